@@ -1,0 +1,36 @@
+# flapsym: `make regenerate` rebuilds and verifies generated/; `make test` runs the whole test suite.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: setup system-packages regenerate verify test report benchmark clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+# TeX Live, the Arm toolchain and QEMU for the report and embedded tests: installed when missing and
+# running as root, otherwise listed.
+system-packages:
+	@sh scripts/system-packages.sh
+
+regenerate: setup
+	$(BIN)/flapsym regenerate
+
+verify: setup
+	$(BIN)/flapsym verify
+
+test: setup system-packages
+	$(BIN)/flapsym regenerate --check
+	$(BIN)/pytest
+
+benchmark: setup
+	$(BIN)/python benchmarks/run.py
+
+clean:
+	rm -rf $(VENV) build .pytest_cache .hypothesis

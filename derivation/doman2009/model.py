@@ -1,0 +1,144 @@
+"""The doman2009 model as the code generators consume it: named functions of (p, u, t).
+
+`p` is the lumped parameter vector in the order of the C struct `flapsym_doman2009_params`
+(k_L, k_D, x_cp, y_cp, alpha, w, dx_R, dz_R, dx_L, dz_L, A, eta); `u` is (omega_L, delta_L, omega_R,
+delta_R); wrench outputs are (X, Y, Z, L, M, N) in the body frame.
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import sympy as sp
+
+from . import allocation, cycle_average, forces, planform, split_cycle
+from .symbols import (
+    INPUTS, PARAMS, C_D, C_L, R, b, c, alpha, delta, g, inputs, m, omega, omega_0, phi, phidot, rho, t,
+)
+
+
+def stroke() -> tuple[sp.Expr, sp.Expr]:
+    """(phi, phidot) of one wing of (omega, delta) at 0 <= t < 2 pi / omega (Eqs 21-22, 26-27)."""
+    return split_cycle.stroke(omega, delta, t)
+
+
+@lru_cache(maxsize=None)
+def instantaneous_wrench() -> sp.Matrix:
+    """Body-frame (X, Y, Z, L, M, N) of both wings at time t within the wingbeat of each wing.
+
+    Each wing's own period is 2 pi / omega_W; t must already be reduced to [0, 2 pi / omega_W) for the
+    wing concerned: both wings start their upstroke at t = 0 (the paper's phasing)."""
+    total = sp.zeros(6, 1)
+    for wing in ("L", "R"):
+        w_sym, d_sym = inputs(wing)
+        (pu, pd), (ru, rd) = split_cycle.stroke_angle(w_sym, d_sym, t), split_cycle.stroke_rate(w_sym, d_sym, t)
+        t1 = split_cycle.upstroke_end(w_sym, d_sym)
+        up = forces.body_wrench(wing, "U")
+        down = forces.body_wrench(wing, "D")
+        for i in range(6):
+            total[i] += sp.Piecewise(
+                (up[i].subs({phi: pu, phidot: ru}, simultaneous=True), t < t1),
+                (down[i].subs({phi: pd, phidot: rd}, simultaneous=True), True),
+            )
+    return total
+
+
+def average_wrench() -> sp.Matrix:
+    return cycle_average.average_wrench()
+
+
+def average_wrench_jacobian() -> sp.Matrix:
+    """6x4: d(X, Y, Z, L, M, N) / d(omega_L, delta_L, omega_R, delta_R) at any admissible u."""
+    return cycle_average.average_wrench_jacobian()
+
+
+def hover_frequency() -> sp.Expr:
+    """omega_0(p, m, g): both wings at delta = 0 lift the weight m g."""
+    return allocation.hover_frequency()
+
+
+def allocation_matrices() -> tuple[sp.Matrix, sp.Matrix]:
+    """(E, E^-1): 5x5 hover effectiveness (omega_L, delta_L, omega_R, delta_R, zeta) -> (X, Z, L, M, N),
+    in terms of p and omega_0."""
+    return allocation.effectiveness(), allocation.effectiveness_inverse()
+
+
+def lumped_from_geometry() -> dict[sp.Symbol, sp.Expr]:
+    """k_L, k_D, x_cp, y_cp from (R, b, c, alpha, rho) with Eq 7's fits; w, offsets, A, eta pass through."""
+    from .symbols import k_D, k_L, x_cp, y_cp
+
+    cd, cl = planform.sane_dickinson(alpha)
+    kl, kd = planform.lumped_constants()
+    xc, yc, _ = planform.centre_of_pressure()
+    return {k_L: kl.subs(C_L, cl), k_D: kd.subs(C_D, cd), x_cp: xc, y_cp: yc}
+
+
+GEOMETRY = (R, b, c, alpha, rho)
+__all__ = [
+    "PARAMS", "INPUTS", "GEOMETRY", "stroke", "instantaneous_wrench", "average_wrench",
+    "average_wrench_jacobian", "hover_frequency", "allocation_matrices", "lumped_from_geometry",
+    "omega_0", "m", "g",
+]
+
+
+# ------------------------------------------------------------------------- numeric evaluation, validated
+
+def check_wing_inputs(omega_value: float, delta_value: float, wing: str = "") -> None:
+    """Admissible inputs: omega > 0, -omega/2 < delta < omega/2, all finite; else a ValueError naming
+    the argument and its allowed range."""
+    import math
+
+    suffix = f"_{wing}" if wing else ""
+    try:
+        om, de = float(omega_value), float(delta_value)
+    except (TypeError, ValueError):
+        raise ValueError(f"omega{suffix} and delta{suffix} must be real numbers, got "
+                         f"{omega_value!r}, {delta_value!r}") from None
+    if not math.isfinite(om) or om <= 0:
+        raise ValueError(f"omega{suffix} must be finite and > 0 rad/s, got {omega_value!r}")
+    if not math.isfinite(de) or not -om / 2 < de < om / 2:
+        raise ValueError(f"delta{suffix} must be finite and in (-omega{suffix}/2, omega{suffix}/2) = "
+                         f"({-om / 2:g}, {om / 2:g}) rad/s, got {delta_value!r}")
+
+
+def check_params(values) -> list[float]:
+    import math
+
+    vals = [float(v) for v in values]
+    if len(vals) != len(PARAMS):
+        raise ValueError(f"p must hold {len(PARAMS)} values ({', '.join(map(str, PARAMS))}), got {len(vals)}")
+    for sym, v in zip(PARAMS, vals):
+        if not math.isfinite(v):
+            raise ValueError(f"parameter {sym} must be finite, got {v!r}")
+    return vals
+
+
+@lru_cache(maxsize=None)
+def _average_function():
+    return sp.lambdify(tuple(INPUTS) + tuple(PARAMS), list(average_wrench()), "scipy")
+
+
+def evaluate_average_wrench(p, u) -> list[float]:
+    """Numeric (X, Y, Z, L, M, N) for parameter vector p and inputs u = (omega_L, delta_L, omega_R, delta_R)."""
+    vals = check_params(p)
+    if len(u) != 4:
+        raise ValueError(f"u must hold (omega_L, delta_L, omega_R, delta_R), got {len(u)} values")
+    check_wing_inputs(u[0], u[1], "L")
+    check_wing_inputs(u[2], u[3], "R")
+    return [float(v) for v in _average_function()(*[float(x) for x in u], *vals)]
+
+
+def evaluate_stroke(omega_value: float, delta_value: float, time: float, A_value: float = 1.0,
+                    eta_value: float = 0.0) -> tuple[float, float]:
+    """(phi, phidot) of one wing at time t (taken modulo the period 2 pi / omega)."""
+    import math
+
+    check_wing_inputs(omega_value, delta_value)
+    if not math.isfinite(float(time)):
+        raise ValueError(f"t must be finite, got {time!r}")
+    from .symbols import A, eta
+
+    tt = math.fmod(float(time), 2 * math.pi / float(omega_value))
+    tt += 2 * math.pi / float(omega_value) if tt < 0 else 0.0
+    ph, rate = stroke()
+    vals = {omega: float(omega_value), delta: float(delta_value), t: tt, A: A_value, eta: eta_value}
+    return float(ph.subs(vals)), float(rate.subs(vals))

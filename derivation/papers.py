@@ -1,0 +1,32 @@
+"""The papers flapsym derives, and where each one's catalogue is built."""
+from __future__ import annotations
+
+from importlib import import_module
+
+from .catalogue import Catalogue
+
+# paper id -> module with `build_catalogue() -> Catalogue`
+PAPERS = {
+    "doman2009": "derivation.doman2009.verification",
+    "schenato2003": "derivation.schenato2003.verification",
+}
+
+
+def available() -> list[str]:
+    """Paper ids whose package is present (schenato2003 may be absent in a partial checkout)."""
+    out = []
+    for paper, module in PAPERS.items():
+        try:
+            import_module(module)
+        except ModuleNotFoundError as exc:
+            if exc.name and module.startswith(exc.name):
+                continue
+            raise
+        out.append(paper)
+    return out
+
+
+def build(paper: str) -> Catalogue:
+    if paper not in PAPERS:
+        raise ValueError(f"paper must be one of {sorted(PAPERS)}, got {paper!r}")
+    return import_module(PAPERS[paper]).build_catalogue()

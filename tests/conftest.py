@@ -1,0 +1,17 @@
+"""Shared fixtures: a tool a test needs is required under CI=true (missing -> fail), else skipped."""
+from __future__ import annotations
+
+import os
+import shutil
+
+import pytest
+
+
+def require_tool(name: str, packages: str) -> str:
+    path = shutil.which(name)
+    if path:
+        return path
+    message = f"{name} not found; install the Debian packages: {packages}"
+    if os.environ.get("CI") == "true":
+        pytest.fail(message)
+    pytest.skip(message)
