@@ -1,4 +1,4 @@
-"""The flapsym command line: verify, regenerate, report.
+"""flapsym: derive, verify and regenerate the flapping-wing models.
 
 Exit codes: 0 ok; 1 a derived result failed verification, or generated/ is stale (--check);
 2 bad input (unknown paper, bad vehicle file, bad option).
@@ -7,11 +7,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 import time
 from pathlib import Path
 
-from derivation import papers
+from derivation.papers import PAPERS
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -20,37 +21,63 @@ def project_root() -> Path:
     return Path(__file__).resolve().parent.parent
 
 
+class Steps:
+    """Progress of a long run: rich on stderr, silent with --quiet."""
+
+    def __init__(self, quiet: bool):
+        self.quiet = quiet
+        self._progress = None
+        self._task = None
+
+    def __enter__(self):
+        if not self.quiet:
+            from rich.console import Console
+            from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+            self._progress = Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(),
+                                      console=Console(stderr=True), transient=False)
+            self._progress.start()
+        return self
+
+    def __call__(self, message: str) -> None:
+        if self._progress is None:
+            return
+        if self._task is not None:
+            self._progress.update(self._task, completed=1, total=1)
+        self._task = self._progress.add_task(message, total=None)
+
+    def __exit__(self, *exc) -> None:
+        if self._progress is not None:
+            if self._task is not None:
+                self._progress.update(self._task, completed=1, total=1)
+            self._progress.stop()
+
+
 def _print_table(cats, out) -> None:
-    try:
-        from rich.console import Console
-        from rich.table import Table
-    except ImportError:  # pragma: no cover - rich is a declared dependency
-        Console = None
+    from rich.console import Console
+    from rich.table import Table
+
     for paper, cat in cats.items():
-        rows = []
-        for e in cat.entries:
-            q = "" if e.quadrature is None else f"{e.quadrature.max_rel_error:.1e} ({e.quadrature.points})"
-            status = "FAILED" if e.failed else e.verdict
-            rows.append((e.id, e.title, status, q))
-        if Console is None:
-            for r in rows:
-                print(" | ".join(r), file=out)
-            continue
-        table = Table(title=f"{paper}: {len(cat.entries)} entries, {len(cat.errata)} errata, "
-                            f"{len(cat.failed)} failed")
+        table = Table(title=f"{paper}: {len(cat.entries)} entries, {len(cat.errata)} errata, {len(cat.failed)} failed")
         for col in ("id", "title", "verdict", "max quad rel err (points)"):
             table.add_column(col)
-        for r in rows:
-            table.add_row(*r)
+        for e in cat.entries:
+            q = "" if e.quadrature is None else f"{e.quadrature.max_rel_error:.1e} ({e.quadrature.points})"
+            table.add_row(e.id, e.title, "FAILED" if e.failed else e.verdict, q)
         Console(file=out, width=140).print(table)
+
+
+def _summary(cats) -> dict:
+    return {p: {"entries": len(c.entries), "errata": [e.id for e in c.errata], "failed": [e.id for e in c.failed]}
+            for p, c in cats.items()}
 
 
 def cmd_verify(args) -> int:
     from codegen.pipeline import verify
 
-    selected = [args.paper] if args.paper else None
     started = time.perf_counter()
-    cats = verify(selected, progress=None if args.quiet else lambda m: print(m, file=sys.stderr))
+    with Steps(args.quiet) as steps:
+        cats = verify([args.paper] if args.paper else None, progress=steps)
     elapsed = time.perf_counter() - started
     if args.json:
         payload = cats[args.paper].to_json() if args.paper else {"papers": [c.to_json() for c in cats.values()]}
@@ -66,45 +93,105 @@ def cmd_verify(args) -> int:
 
 
 def cmd_regenerate(args) -> int:
-    from codegen.pipeline import Context, VerificationFailed, regenerate, stale_files, verify
+    from codegen import cache
+    from codegen.generated_tree import compare_trees, install, new_tree, recover
+    from codegen.vehicles import VehicleError, default_files, load_all
 
-    log = (lambda m: None) if args.quiet else (lambda m: print(m, file=sys.stderr))
+    started = time.perf_counter()
     root = project_root()
-    cats = verify(None, progress=log)
-    ctx = Context(catalogues=cats)
-    if args.check:
-        problems = stale_files(root, ctx, progress=log)
-        for p in problems:
-            print(p)
-        if problems:
-            print(f"generated/ is not current: {len(problems)} file(s); run `flapsym regenerate`", file=sys.stderr)
-            return EXIT_FAILED
-        log("generated/ is current")
-        return EXIT_OK
+    report = {"command": "regenerate", "check": bool(args.check)}
+
+    def finish(code: int, status: str, **extra) -> int:
+        report.update(status=status, exit_code=code, seconds=round(time.perf_counter() - started, 3), **extra)
+        if args.json:
+            print(json.dumps(report, indent=2))
+        return code
+
+    recover(root)
+    files = [Path(f) for f in args.vehicle] if args.vehicle else default_files(root)
     try:
-        regenerate(root, ctx, progress=log)
-    except VerificationFailed as exc:
-        print(str(exc), file=sys.stderr)
-        return EXIT_FAILED
-    log("generated/ written")
-    return EXIT_OK
+        vehicles = load_all(files)
+    except VehicleError as exc:
+        print(f"flapsym: bad vehicle file: {exc}", file=sys.stderr)
+        return finish(EXIT_BAD_INPUT, "bad_input", error=str(exc))
+    key = cache.input_key(root, files, {"vehicles": [f.name for f in files]})
+    target = root / "generated"
+    cached = None if args.no_cache else cache.lookup(root, key)
+    report["cache"] = "off" if args.no_cache else ("hit" if cached else "miss")
+
+    with Steps(args.quiet or args.json) as steps:
+        if cached is not None:
+            steps("inputs unchanged: using the cached tree")
+            problems = compare_trees(cached, target)
+            if problems and not args.check:
+                steps("installing the cached tree")
+                tmp = new_tree(root)
+                try:
+                    cache.shutil.copytree(cached, tmp, dirs_exist_ok=True)
+                    install(root, tmp)
+                finally:
+                    cache.shutil.rmtree(tmp, ignore_errors=True)
+                problems = []
+        else:
+            from codegen.pipeline import Context, VerificationFailed, check_verified, generate_into, regenerate, verify
+
+            cats = verify(None, progress=steps)
+            report["papers"] = _summary(cats)
+            ctx = Context(catalogues=cats, vehicles=vehicles)
+            try:
+                if args.check:
+                    check_verified(ctx)
+                    tmp = new_tree(root)
+                    try:
+                        generate_into(tmp, ctx, progress=steps)
+                        if not args.no_cache:
+                            cache.store(root, key, tmp)
+                        problems = compare_trees(tmp, target)
+                    finally:
+                        cache.shutil.rmtree(tmp, ignore_errors=True)
+                else:
+                    store = None if args.no_cache else (lambda tree: cache.store(root, key, tree))
+                    regenerate(root, ctx, progress=steps, on_generated=store)
+                    problems = []
+            except VerificationFailed as exc:
+                print(str(exc), file=sys.stderr)
+                return finish(EXIT_FAILED, "verification_failed")
+    if args.check and problems:
+        if not args.json:
+            for p in problems:
+                print(p)
+        print(f"generated/ is not current: {len(problems)} file(s); run `flapsym regenerate`", file=sys.stderr)
+        return finish(EXIT_FAILED, "stale", problems=problems)
+    if not args.quiet and not args.json:
+        print("generated/ is current" if args.check else "generated/ written", file=sys.stderr)
+    return finish(EXIT_OK, "ok")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="flapsym", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="flapsym", description=__doc__.splitlines()[0],
+                                     epilog="exit codes: 0 ok, 1 verification failed or generated/ stale, 2 bad input")
     sub = parser.add_subparsers(dest="command", required=True)
 
     v = sub.add_parser("verify", help="derive every equation and run every check")
-    v.add_argument("--paper", choices=sorted(papers.PAPERS), help="one paper only (default: all)")
+    v.add_argument("--paper", choices=sorted(PAPERS), help="one paper only (default: all)")
     v.add_argument("--json", metavar="FILE", help="write the catalogue as JSON")
     v.add_argument("--quiet", action="store_true", help="print nothing; the exit code tells")
     v.set_defaults(func=cmd_verify)
 
     r = sub.add_parser("regenerate", help="derive, verify and rewrite generated/ atomically")
-    r.add_argument("--check", action="store_true", help="exit 1 listing stale files instead of writing")
-    r.add_argument("--quiet", action="store_true")
+    r.add_argument("--check", action="store_true", help="exit 1 listing stale or missing files instead of writing")
+    r.add_argument("--no-cache", action="store_true", help="derive everything again even if no input changed")
+    r.add_argument("--vehicle", action="append", metavar="FILE",
+                   help="vehicle file to use instead of vehicles/*.toml (repeatable)")
+    r.add_argument("--quiet", action="store_true", help="no progress or messages")
+    r.add_argument("--json", action="store_true", help="print a JSON summary of the run on stdout")
     r.set_defaults(func=cmd_regenerate)
     return parser
+
+
+def _terminate(signum, frame):  # noqa: ARG001
+    # SIGTERM unwinds like Ctrl-C, so temporary trees are removed and generated/ is left as it was
+    raise SystemExit(128 + signum)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -113,6 +200,7 @@ def main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse exits 2 on bad usage: keep that meaning
         return int(exc.code or 0)
+    signal.signal(signal.SIGTERM, _terminate)
     return args.func(args)
 
 

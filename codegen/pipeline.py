@@ -6,17 +6,16 @@ written beside it and swapped in only when every backend succeeded.
 """
 from __future__ import annotations
 
-import filecmp
 import json
-import os
 import shutil
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
 from derivation import papers
 from derivation.catalogue import Catalogue
+
+from .generated_tree import install, new_tree
 
 
 class VerificationFailed(RuntimeError):
@@ -61,7 +60,7 @@ def load_backends() -> None:
     """Import the optional backends so that they register their emitters."""
     from importlib import import_module
 
-    for module in ("codegen.c", "codegen.casadi_backend", "codegen.report"):
+    for module in ("codegen.hover_trim", "codegen.c", "codegen.casadi_backend", "codegen.report"):
         try:
             import_module(module)
         except ModuleNotFoundError as exc:
@@ -87,41 +86,26 @@ def generate_into(out: Path, ctx: Context, progress: Callable[[str], None] | Non
         fn(out, ctx)
 
 
-def regenerate(root: Path, ctx: Context, progress: Callable[[str], None] | None = None) -> None:
-    """Write a fresh tree beside root/generated and swap it in; on any failure the old tree stays."""
+def check_verified(ctx: Context) -> None:
     failed = [f"{p}:{e.id}" for p, c in ctx.catalogues.items() for e in c.failed]
     if failed:
-        raise VerificationFailed("verification failed: " + ", ".join(failed))
-    target = root / "generated"
-    tmp = Path(tempfile.mkdtemp(prefix=".generated-new-", dir=root))
+        raise VerificationFailed("verification failed, generated/ left as it was: " + ", ".join(failed))
+
+
+def regenerate(root: Path, ctx: Context, progress: Callable[[str], None] | None = None,
+               on_generated: Callable[[Path], None] | None = None) -> Path:
+    """Write a fresh tree beside root/generated and swap it in; on any failure the old tree stays.
+    `on_generated(tree)` sees the finished tree before it is installed (the cache copies it)."""
+    check_verified(ctx)
+    tmp = new_tree(root)
     try:
         generate_into(tmp, ctx, progress)
-        old = None
-        if target.exists():
-            old = Path(tempfile.mkdtemp(prefix=".generated-old-", dir=root))
-            os.rmdir(old)
-            os.replace(target, old)
-        os.replace(tmp, target)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
+        if on_generated is not None:
+            on_generated(tmp)
+        install(root, tmp)
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
+    return root / "generated"
 
 
-def stale_files(root: Path, ctx: Context, progress: Callable[[str], None] | None = None) -> list[str]:
-    """Generate into a temporary directory and list files that differ from, or are missing in, generated/."""
-    target = root / "generated"
-    with tempfile.TemporaryDirectory(prefix=".generated-check-", dir=root) as tmp:
-        generate_into(Path(tmp), ctx, progress)
-        fresh = {p.relative_to(tmp).as_posix() for p in Path(tmp).rglob("*") if p.is_file()}
-        have = {p.relative_to(target).as_posix() for p in target.rglob("*") if p.is_file()} if target.exists() else set()
-        problems = []
-        for rel in sorted(fresh | have):
-            if rel not in have:
-                problems.append(f"missing: generated/{rel}")
-            elif rel not in fresh:
-                problems.append(f"extra: generated/{rel}")
-            elif not filecmp.cmp(Path(tmp) / rel, target / rel, shallow=False):
-                problems.append(f"stale: generated/{rel}")
-        return problems

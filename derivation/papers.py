@@ -2,8 +2,10 @@
 from __future__ import annotations
 
 from importlib import import_module
+from typing import TYPE_CHECKING
 
-from .catalogue import Catalogue
+if TYPE_CHECKING:  # the CLI reads PAPERS without importing SymPy
+    from .catalogue import Catalogue
 
 # paper id -> module with `build_catalogue() -> Catalogue`
 PAPERS = {
@@ -26,7 +28,7 @@ def available() -> list[str]:
     return out
 
 
-def build(paper: str) -> Catalogue:
+def build(paper: str) -> "Catalogue":
     if paper not in PAPERS:
         raise ValueError(f"paper must be one of {sorted(PAPERS)}, got {paper!r}")
     return import_module(PAPERS[paper]).build_catalogue()

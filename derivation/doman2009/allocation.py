@@ -8,6 +8,7 @@ along x_B, then acts with an arm in z and gives a pitching moment -zeta * (total
 from __future__ import annotations
 
 from functools import lru_cache
+import math
 from itertools import combinations
 
 import sympy as sp
@@ -36,13 +37,13 @@ def hover_frequency() -> sp.Expr:
 def hover_derivatives() -> sp.Matrix:
     """Eqs 30-33: the 6x4 Jacobian of the averaged wrench at hover, as a function of omega_0."""
     jac = cycle_average.average_wrench_jacobian()
-    return jac.subs(HOVER).applyfunc(sp.factor)
+    return sp.ImmutableMatrix(jac.subs(HOVER).applyfunc(sp.factor))
 
 
 @lru_cache(maxsize=None)
 def wrench_with_bob_weight() -> sp.Matrix:
     """The averaged wrench about the centre of gravity displaced by zeta along z_B."""
-    return cycle_average.average_wrench().subs({dz_R: dz_R - zeta, dz_L: dz_L - zeta}, simultaneous=True)
+    return sp.ImmutableMatrix(cycle_average.average_wrench().subs({dz_R: dz_R - zeta, dz_L: dz_L - zeta}, simultaneous=True))
 
 
 @lru_cache(maxsize=None)
@@ -52,28 +53,79 @@ def effectiveness() -> sp.Matrix:
     rows = [WRENCH_NAMES.index(n) for n in ALLOCATED_OUTPUTS]
     wrench = wrench_with_bob_weight()
     full = sp.Matrix([wrench[i] for i in rows]).jacobian(sp.Matrix(ALLOCATION_INPUTS))
-    return full.subs(HOVER).subs(zeta, 0).applyfunc(sp.factor)
+    return sp.ImmutableMatrix(full.subs(HOVER).subs(zeta, 0).applyfunc(sp.factor))
+
+
+@lru_cache(maxsize=None)
+def effectiveness_pattern() -> tuple[sp.Matrix, dict]:
+    """E with each structurally non-zero entry replaced by a symbol E_ij, and the map back.
+
+    Inverting the sparse pattern is fast and exact for any values with det != 0; substituting the
+    entries afterwards gives E^-1 without expanding the entries' own expressions."""
+    E = effectiveness()
+    pattern = sp.zeros(5, 5)
+    entries = {}
+    for i in range(5):
+        for j in range(5):
+            if E[i, j] != 0:
+                sym = sp.Symbol(f"E_{i}{j}", real=True)
+                pattern[i, j] = sym
+                entries[sym] = E[i, j]
+    return sp.ImmutableMatrix(pattern), entries
+
+
+@lru_cache(maxsize=None)
+def pattern_inverse() -> sp.Matrix:
+    pattern, _ = effectiveness_pattern()
+    return sp.ImmutableMatrix(sp.Matrix(pattern).inv(method="ADJ").applyfunc(sp.factor))
 
 
 @lru_cache(maxsize=None)
 def effectiveness_inverse() -> sp.Matrix:
-    return effectiveness().inv(method="ADJ").applyfunc(sp.factor)
+    _, entries = effectiveness_pattern()
+    return sp.ImmutableMatrix(pattern_inverse().xreplace(entries))
+
+
+def inverse_identity_holds() -> bool:
+    """E E^-1 = I, proven on the symbolic pattern (hence for every E with this sparsity, det != 0)."""
+    pattern, _ = effectiveness_pattern()
+    return (sp.Matrix(pattern) * sp.Matrix(pattern_inverse())).applyfunc(sp.cancel) == sp.eye(5)
 
 
 def effectiveness_determinant() -> sp.Expr:
     return sp.factor(effectiveness().det())
 
 
-def wing_settable_outputs() -> list[tuple[str, ...]]:
+def wing_settable_outputs(substitutions: dict | None = None, witness: dict | None = None) -> list[tuple[str, ...]]:
     """The sets of four averaged outputs that the four wing inputs alone can set independently (a
-    non-singular 4x4 block of the hover Jacobian), out of all six components."""
-    jac = hover_derivatives()
+    4x4 block of the hover Jacobian that is not identically singular), out of all six components.
+
+    A minor that is non-zero at one admissible witness point is not identically zero; one that
+    vanishes there is proven identically zero symbolically (or the witness was unlucky: an error)."""
+    jac = hover_derivatives().subs(substitutions or {})
+    point = witness or _witness()
     settable = []
     for rows in combinations(range(6), 4):
-        minor = sp.factor(jac.extract(list(rows), list(range(4))).det())
-        if minor != 0:
+        block = sp.Matrix(jac.extract(list(rows), list(range(4))))
+        minor = block.det(method="berkowitz")
+        value = complex(minor.xreplace(point).evalf(30))
+        # Hadamard's bound: |det| <= product of row norms; 1e-20 of it is far above 30-digit round-off
+        bound = 1.0
+        for r in range(4):
+            bound *= math.sqrt(sum(abs(complex(x.xreplace(point).evalf(30))) ** 2 for x in block.row(r)))
+        if abs(value) > 1e-20 * bound:
             settable.append(tuple(WRENCH_NAMES[i] for i in rows))
+        elif sp.factor(minor) != 0:
+            raise RuntimeError(f"minor {rows} vanishes at the witness point but not identically")
     return settable
+
+
+def _witness() -> dict:
+    import random
+
+    from . import sampling
+
+    return {k: sp.Float(v, 30) for k, v in sampling.point(random.Random("allocation-witness")).items()}
 
 
 def inputs_of() -> tuple:

@@ -86,6 +86,7 @@ def half_stroke_integral(instantaneous: sp.Expr, frequency: sp.Expr = Omega) -> 
     return A**2 * frequency * sum(coeffs[k] * basis[k] for k in ("1", "sin", "cos"))
 
 
+@lru_cache(maxsize=None)
 def wing_average(wing: str, keep_sigma: bool = False) -> sp.Matrix:
     """Eq 29 for one wing: (X, Y, Z, L, M, N) averaged over one wingbeat of (omega_W, delta_W).
 
@@ -99,21 +100,22 @@ def wing_average(wing: str, keep_sigma: bool = False) -> sp.Matrix:
         w_sym / (2 * sp.pi) * (half_stroke_integral(up[i], up_freq) + half_stroke_integral(down[i], down_freq))
         for i in range(6)
     ]
-    return sp.Matrix(avg).applyfunc(sp.factor)
+    return sp.ImmutableMatrix(sp.Matrix(avg).applyfunc(sp.factor))
 
 
 @lru_cache(maxsize=None)
 def average_wrench() -> sp.Matrix:
     """Total cycle-averaged body wrench of both wings, as a function of (omega_L, delta_L, omega_R,
     delta_R) and the lumped parameters."""
-    return (wing_average("L") + wing_average("R")).applyfunc(sp.factor)
+    return sp.ImmutableMatrix((wing_average("L") + wing_average("R")).applyfunc(sp.factor))
 
 
+@lru_cache(maxsize=None)
 def average_wrench_jacobian() -> sp.Matrix:
-    """Eqs 30-33 at any operating point: d(averaged wrench) / d(omega_L, delta_L, omega_R, delta_R)."""
-    from .symbols import INPUTS
-
-    return average_wrench().jacobian(sp.Matrix(INPUTS)).applyfunc(sp.factor)
+    """Eqs 30-33 at any operating point: d(averaged wrench) / d(omega_L, delta_L, omega_R, delta_R).
+    Each wing's average depends on its own inputs only, so the Jacobian is built wing by wing."""
+    blocks = [wing_average(w).jacobian(sp.Matrix(inputs(w))).applyfunc(sp.factor) for w in ("L", "R")]
+    return sp.ImmutableMatrix(sp.Matrix.hstack(*blocks))
 
 
 # ------------------------------------------------------------------------------ the paper's I1 ... I6

@@ -1,6 +1,8 @@
 """Forces, centres of pressure and moments in the body frame (Eqs 11-18, Tables 3-4)."""
 from __future__ import annotations
 
+from functools import lru_cache
+
 import sympy as sp
 
 from . import frames
@@ -21,15 +23,17 @@ def lift_direction(wing: str, stroke: str) -> sp.Matrix:
     return (perp / sp.sin(alpha)).applyfunc(sp.simplify)
 
 
+@lru_cache(maxsize=None)
 def spar_force(wing: str, stroke: str) -> sp.Matrix:
     """F^WS: drag against the motion, lift perpendicular to it (Table 3, left column)."""
     v = sp.Matrix([frames.motion_sign(wing, stroke), 0, 0])
-    return -Drag * v + Lift * lift_direction(wing, stroke)
+    return sp.ImmutableMatrix(-Drag * v + Lift * lift_direction(wing, stroke))
 
 
+@lru_cache(maxsize=None)
 def body_force(wing: str, stroke: str) -> sp.Matrix:
     """Eq 11: F^B = R_WR^B R_WS^WR F^WS (Table 3, right column)."""
-    return (frames.root_to_body() * frames.spar_to_root(wing) * spar_force(wing, stroke)).applyfunc(sp.expand)
+    return sp.ImmutableMatrix((frames.root_to_body() * frames.spar_to_root(wing) * spar_force(wing, stroke)).applyfunc(sp.expand))
 
 
 def root_offset(wing: str) -> sp.Matrix:
@@ -39,25 +43,28 @@ def root_offset(wing: str) -> sp.Matrix:
     return sp.Matrix([dx, side * w / 2, dz])
 
 
+@lru_cache(maxsize=None)
 def body_centre_of_pressure(wing: str, stroke: str) -> sp.Matrix:
     """Eq 12: r_cp^B = R_WR^B R_WS^WR R_WP^WS r_cp^WP + Delta r^B (Table 4)."""
     r_planform = sp.Matrix([x_cp, y_cp, 0])
     chain = frames.root_to_body() * frames.spar_to_root(wing) * frames.planform_to_spar(wing, stroke)
-    return (chain * r_planform + root_offset(wing)).applyfunc(sp.expand)
+    return sp.ImmutableMatrix((chain * r_planform + root_offset(wing)).applyfunc(sp.expand))
 
 
+@lru_cache(maxsize=None)
 def body_moment(wing: str, stroke: str) -> sp.Matrix:
     """Eq 14: M^B = r_cp^B x F^B, simplified with sin^2 + cos^2 = 1 (Eqs 15-18)."""
     m = body_centre_of_pressure(wing, stroke).cross(body_force(wing, stroke))
-    return m.applyfunc(lambda e: sp.collect(sp.expand(sp.trigsimp(sp.expand(e))), [Lift, Drag]))
+    return sp.ImmutableMatrix(m.applyfunc(lambda e: sp.collect(sp.expand(sp.trigsimp(sp.expand(e))), [Lift, Drag])))
 
 
+@lru_cache(maxsize=None)
 def body_wrench(wing: str, stroke: str) -> sp.Matrix:
     """Instantaneous (X, Y, Z, L, M, N) of one wing on one stroke, with Eq 6's L = k_L phidot^2,
     D = k_D phidot^2 substituted: a function of phi and phidot only."""
     f = body_force(wing, stroke)
     mo = body_moment(wing, stroke)
-    return sp.Matrix.vstack(f, mo).subs({Lift: k_L * phidot**2, Drag: k_D * phidot**2})
+    return sp.ImmutableMatrix(sp.Matrix.vstack(f, mo).subs({Lift: k_L * phidot**2, Drag: k_D * phidot**2}))
 
 
 # ------------------------------------------------------------------------------------ the printed forms

@@ -39,7 +39,7 @@ def instantaneous_wrench() -> sp.Matrix:
                 (up[i].subs({phi: pu, phidot: ru}, simultaneous=True), t < t1),
                 (down[i].subs({phi: pd, phidot: rd}, simultaneous=True), True),
             )
-    return total
+    return sp.ImmutableMatrix(total)
 
 
 def average_wrench() -> sp.Matrix:

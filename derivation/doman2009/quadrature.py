@@ -176,19 +176,25 @@ def hover(points: int = POINTS) -> Quadrature:
     from scipy.optimize import brentq
 
     w0 = sp.lambdify((s.k_L, s.A, s.m, s.g), allocation.hover_frequency(), "math")
+    th_u, th_d = split_cycle.phases()
+    lift = {}
+    for wing in ("L", "R"):
+        for stroke, th in (("U", th_u), ("D", th_d)):
+            x = forces.body_wrench(wing, stroke)[0].subs({s.phi: s.A * sp.cos(th) + s.eta,
+                                                         s.phidot: sp.diff(s.A * sp.cos(th) + s.eta, s.t)})
+            lift[wing, stroke] = sp.lambdify((s.t, s.omega, s.delta) + LUMPED, x, "math")
     rng = _rng("hover")
     pairs = []
     for _ in range(points):
         p = sampling.point(rng)
         pv = [p[v] for v in LUMPED]
         weight = p[s.m] * p[s.g]
-        fn = {k: v[0] for k, v in _wing_integrands("R").items()}
-        fl = {k: v[0] for k, v in _wing_integrands("L").items()}
 
         def excess(om):
-            sc = _scales(p, "R", om)
-            lift = _integral_over_wingbeat(fn, om, 0.0, pv, sc)[0] + _integral_over_wingbeat(fl, om, 0.0, pv, sc)[0]
-            return om / (2 * math.pi) * lift - weight
+            t1, period = math.pi / om, 2 * math.pi / om
+            total = sum(_quad(lambda tt: lift[w, "U"](tt, om, 0.0, *pv), 0.0, t1)
+                        + _quad(lambda tt: lift[w, "D"](tt, om, 0.0, *pv), t1, period) for w in ("L", "R"))
+            return om / (2 * math.pi) * total - weight
 
         ref = w0(p[s.k_L], p[s.A], p[s.m], p[s.g])
         root = brentq(excess, 0.5 * ref, 2.0 * ref, xtol=1e-14 * ref, rtol=1e-15, maxiter=200)

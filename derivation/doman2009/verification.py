@@ -254,7 +254,7 @@ def _hover_and_allocation(cat: Catalogue, quad: dict) -> None:
     e.quadrature = quad["jacobian"]
     E, Einv = allocation.effectiveness(), allocation.effectiveness_inverse()
     det = allocation.effectiveness_determinant()
-    ident = (E * Einv).applyfunc(sp.cancel) == sp.eye(5)
+    ident = allocation.inverse_identity_holds()
     settable = allocation.wing_settable_outputs()
     at_paper = _settable_at_paper()
     e = cat.add(define(
@@ -266,7 +266,7 @@ def _hover_and_allocation(cat: Catalogue, quad: dict) -> None:
               f"{', '.join('(' + ', '.join(x) + ')' for x in at_paper)}; Y is identically zero and, with "
               "symmetric hinges (dx_L = dx_R, dz = 0), pitch moves only with Z, so the bob-weight is needed "
               "for pitch. With eta != 0 the sets are " + "; ".join("(" + ", ".join(x) + ")" for x in settable) + ".")))
-    e.checks.append(Check("E E^-1 = I (symbolic)", ident))
+    e.checks.append(Check("E E^-1 = I (symbolic, on E's sparsity pattern)", ident))
     e.checks.append(Check("det E != 0 on the admissible domain (J1(A) > 0 for 0 < A < 3.8, |eta| < pi/2)",
                           det != 0, sp.sstr(det)))
     e.quadrature = quad["effectiveness"]
@@ -274,14 +274,7 @@ def _hover_and_allocation(cat: Catalogue, quad: dict) -> None:
 
 
 def _settable_at_paper() -> list[tuple[str, ...]]:
-    from itertools import combinations
-
-    jac = allocation.hover_derivatives().subs({s.A: 1, s.eta: 0, s.dz_R: 0, s.dz_L: 0, s.dx_L: s.dx_R})
-    sets = []
-    for rows in combinations(range(6), 4):
-        if sp.factor(jac.extract(list(rows), list(range(4))).det()) != 0:
-            sets.append(tuple(s.WRENCH_NAMES[i] for i in rows))
-    return sets
+    return allocation.wing_settable_outputs({s.A: 1, s.eta: 0, s.dz_R: 0, s.dz_L: 0, s.dx_L: s.dx_R})
 
 
 def _worst(quads):

@@ -1,0 +1,79 @@
+"""Hover trim tables of each vehicle file, from the derived closed forms (generated/vehicles/*.json)."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import sympy as sp
+
+from .pipeline import Context, emitter, write_text
+from .vehicles import Vehicle
+
+
+def _num(x: float) -> float:
+    """Round to 12 significant digits: the JSON stays stable against last-bit differences of libm."""
+    return float(f"{float(x):.12g}")
+
+
+def doman2009_parameters(v: Vehicle) -> dict:
+    """The lumped parameter vector p (C struct order) of a doman2009 vehicle file."""
+    from derivation.doman2009 import model
+    from derivation.doman2009 import symbols as s
+
+    geometry = {s.R: v.values["wing_length"], s.b: v.values["wing_break"], s.c: v.values["max_chord"],
+                s.alpha: math.radians(v.values["angle_of_attack"]), s.rho: v.values["air_density"]}
+    lumped = {k: float(e.xreplace({g: sp.Float(x, 30) for g, x in geometry.items()}).evalf(30))
+              for k, e in model.lumped_from_geometry().items()}
+    values = {
+        s.alpha: geometry[s.alpha], s.w: v.values["hinge_width"],
+        s.dx_R: v.values["dx_R"], s.dz_R: v.values["dz_R"], s.dx_L: v.values["dx_L"], s.dz_L: v.values["dz_L"],
+        s.A: v.values["stroke_amplitude"], s.eta: v.values["stroke_bias"],
+    }
+    values.update(lumped)
+    return {str(sym): values[sym] for sym in model.PARAMS}
+
+
+def doman2009_trim(v: Vehicle) -> dict:
+    from derivation.doman2009 import model
+    from derivation.doman2009 import symbols as s
+
+    p = doman2009_parameters(v)
+    subs = {sym: sp.Float(p[str(sym)], 30) for sym in model.PARAMS}
+    subs.update({s.m: sp.Float(v.values["mass"], 30), s.g: sp.Float(v.values["gravity"], 30)})
+    w0 = float(model.hover_frequency().xreplace(subs).evalf(30))
+    subs[s.omega_0] = sp.Float(w0, 30)
+    E, Einv = model.allocation_matrices()
+    table = []
+    for amp in (0.6, 0.8, 1.0, 1.2, 1.4):
+        sub_a = {**subs, s.A: sp.Float(amp, 30)}
+        table.append({"stroke_amplitude_rad": amp,
+                      "hover_frequency_hz": _num(float(model.hover_frequency().xreplace(sub_a).evalf(30)) / (2 * math.pi))})
+    return {
+        "vehicle": v.name,
+        "paper": v.paper,
+        "file": f"vehicles/{v.file}",
+        "inputs": {k: {"value": v.values[k], "unit": v.units[k], "source": v.sources[k]} for k in v.values},
+        "parameters": {k: _num(x) for k, x in p.items()},
+        "hover": {"omega_0_rad_s": _num(w0), "frequency_hz": _num(w0 / (2 * math.pi)),
+                  "weight_N": _num(v.values["mass"] * v.values["gravity"])},
+        "allocation": {
+            "inputs": ["omega_L", "delta_L", "omega_R", "delta_R", "zeta"],
+            "outputs": ["X", "Z", "L", "M", "N"],
+            "E": [[_num(E[i, j].xreplace(subs).evalf(30)) for j in range(5)] for i in range(5)],
+            "E_inverse": [[_num(Einv[i, j].xreplace(subs).evalf(30)) for j in range(5)] for i in range(5)],
+        },
+        "hover_frequency_vs_amplitude": table,
+    }
+
+
+TRIMS = {"doman2009": doman2009_trim}
+
+
+@emitter("vehicles")
+def emit_vehicles(out: Path, ctx: Context) -> None:
+    for key, vehicle in sorted(ctx.vehicles.items()):
+        trim = TRIMS.get(vehicle.paper)
+        if trim is None or vehicle.paper not in ctx.catalogues:
+            continue
+        write_text(out / "vehicles" / f"{key}.json", json.dumps(trim(vehicle), indent=2))

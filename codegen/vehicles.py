@@ -1,0 +1,144 @@
+"""Vehicle files (`vehicles/*.toml`): load, validate, and turn into the numbers generated/ reports.
+
+Each value is a table `{value, unit, source}`. Values are parsed as TOML numbers, never evaluated; a
+missing, non-numeric, non-finite or out-of-range value is a VehicleError naming the file, the key, the
+value and the allowed range (the CLI turns it into exit status 2).
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+
+class VehicleError(ValueError):
+    pass
+
+
+@dataclass(frozen=True)
+class Field:
+    unit: str
+    low: float | None = None  # None: unbounded
+    high: float | None = None
+    low_open: bool = True
+    high_open: bool = True
+    meaning: str = ""
+
+    def describe(self) -> str:
+        lo = "-inf" if self.low is None else f"{self.low:g}"
+        hi = "inf" if self.high is None else f"{self.high:g}"
+        return f"{'(' if self.low_open else '['}{lo}, {hi}{')' if self.high_open else ']'} {self.unit}"
+
+    def admits(self, v: float) -> bool:
+        if self.low is not None and (v <= self.low if self.low_open else v < self.low):
+            return False
+        if self.high is not None and (v >= self.high if self.high_open else v > self.high):
+            return False
+        return True
+
+
+LENGTH = Field("m", 0.0, 1.0, meaning="a length")
+OFFSET = Field("m", -1.0, 1.0, meaning="a hinge offset")
+
+SCHEMAS: dict[str, dict[str, Field]] = {
+    "doman2009": {
+        "mass": Field("kg", 0.0, 1.0, meaning="vehicle mass"),
+        "wing_length": LENGTH,
+        "max_chord": LENGTH,
+        "wing_break": LENGTH,  # and below wing_length: see RELATIONS
+        "angle_of_attack": Field("deg", 0.0, 90.0, meaning="hinge-stop angle of attack"),
+        "air_density": Field("kg/m^3", 0.0, 100.0),
+        "hinge_width": LENGTH,
+        "dx_R": OFFSET, "dz_R": OFFSET, "dx_L": OFFSET, "dz_L": OFFSET,
+        # J1(A) > 0 below its first zero 3.8317: the split-cycle Z force and roll keep their sign
+        "stroke_amplitude": Field("rad", 0.0, 3.8317),
+        "stroke_bias": Field("rad", -math.pi / 2, math.pi / 2),
+        "gravity": Field("m/s^2", 0.0, 100.0),
+    },
+    "schenato2003": {
+        "mass": Field("kg", 0.0, 1.0),
+        "wing_length": LENGTH,
+        "wingbeat_frequency": Field("Hz", 0.0, 1e4),
+        "thorax_resonance": Field("Hz", 0.0, 1e4),
+        "quality_factor": Field("1", 0.5, 1e3),
+        "air_density": Field("kg/m^3", 0.0, 100.0),
+        "gravity": Field("m/s^2", 0.0, 100.0),
+    },
+}
+
+# (key, must be below key): relations between values
+RELATIONS = {"doman2009": [("wing_break", "wing_length")]}
+
+
+@dataclass
+class Vehicle:
+    name: str
+    paper: str
+    file: str  # the file's name, never an absolute path (generated/ must not carry one)
+    values: dict[str, float] = field(default_factory=dict)
+    units: dict[str, str] = field(default_factory=dict)
+    sources: dict[str, str] = field(default_factory=dict)
+
+
+def load(path: Path) -> Vehicle:
+    label = path.name
+    try:
+        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise VehicleError(f"{label}: no such vehicle file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise VehicleError(f"{label}: TOML syntax error: {exc}") from None
+    paper = raw.get("paper")
+    if paper not in SCHEMAS:
+        raise VehicleError(f"{label}: key 'paper' must be one of {sorted(SCHEMAS)}, got {paper!r}")
+    name = raw.get("name")
+    if not isinstance(name, str) or not name.strip():
+        raise VehicleError(f"{label}: key 'name' must be a non-empty string, got {name!r}")
+    vehicle = Vehicle(name=name, paper=paper, file=label)
+    schema = SCHEMAS[paper]
+    unknown = sorted(set(raw) - set(schema) - {"paper", "name"})
+    if unknown:
+        raise VehicleError(f"{label}: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(schema)}")
+    for key, spec in schema.items():
+        entry = raw.get(key)
+        if entry is None:
+            raise VehicleError(f"{label}: key '{key}' is missing; allowed range {spec.describe()}")
+        if not isinstance(entry, dict) or "value" not in entry:
+            raise VehicleError(f"{label}: key '{key}' must be a table with value, unit and source")
+        value = entry["value"]
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise VehicleError(f"{label}: key '{key}' must be a number, got {value!r}; allowed range {spec.describe()}")
+        value = float(value)
+        if not math.isfinite(value):
+            raise VehicleError(f"{label}: key '{key}' must be finite, got {value!r}; allowed range {spec.describe()}")
+        if entry.get("unit") != spec.unit:
+            raise VehicleError(f"{label}: key '{key}' must be given in {spec.unit!r}, got unit {entry.get('unit')!r}")
+        if not isinstance(entry.get("source"), str) or not entry["source"].strip():
+            raise VehicleError(f"{label}: key '{key}' needs a source (where the value comes from, or 'assumed: why')")
+        if not spec.admits(value):
+            raise VehicleError(f"{label}: key '{key}' = {value:g} {spec.unit} is out of range; allowed {spec.describe()}")
+        vehicle.values[key] = value
+        vehicle.units[key] = spec.unit
+        vehicle.sources[key] = entry["source"]
+    for low_key, high_key in RELATIONS.get(paper, []):
+        if not vehicle.values[low_key] < vehicle.values[high_key]:
+            raise VehicleError(
+                f"{label}: key '{low_key}' = {vehicle.values[low_key]:g} must be below "
+                f"{high_key} = {vehicle.values[high_key]:g}; allowed (0, {vehicle.values[high_key]:g}) m")
+    return vehicle
+
+
+def load_all(paths: list[Path]) -> dict[str, Vehicle]:
+    out: dict[str, Vehicle] = {}
+    for path in paths:
+        v = load(path)
+        key = path.stem
+        if key in out:
+            raise VehicleError(f"{path.name}: two vehicle files named {key}")
+        out[key] = v
+    return out
+
+
+def default_files(root: Path) -> list[Path]:
+    return sorted((root / "vehicles").glob("*.toml"))

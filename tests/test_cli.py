@@ -1,0 +1,206 @@
+"""The regenerate-and-verify CLI: bad input, --check, determinism, atomicity under kill and failure.
+
+Tests that write run on a copy of the project, so the checkout's generated/ is never touched.
+"""
+from __future__ import annotations
+
+import filecmp
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from codegen import cli
+
+ROOT = Path(__file__).resolve().parent.parent
+IGNORED = shutil.ignore_patterns(".venv", ".git", ".flapsym-cache", "build", "__pycache__", ".hypothesis",
+                                 ".pytest_cache", ".generated-*", "*.egg-info")
+
+
+def copy_project(dest: Path) -> Path:
+    shutil.copytree(ROOT, dest, ignore=IGNORED)
+    return dest
+
+
+def run(project: Path, *args: str, seed: str = "0", **kw) -> subprocess.CompletedProcess:
+    env = dict(os.environ, PYTHONHASHSEED=seed)
+    return subprocess.run([sys.executable, "-m", "codegen.cli", *args], cwd=project, env=env,
+                          capture_output=True, text=True, **kw)
+
+
+def tree_files(tree: Path) -> dict[str, bytes]:
+    return {p.relative_to(tree).as_posix(): p.read_bytes() for p in sorted(tree.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture(scope="module")
+def project(tmp_path_factory) -> Path:
+    """A project copy with a freshly regenerated generated/ (cold run, which fills its cache)."""
+    proj = copy_project(tmp_path_factory.mktemp("cli") / "flapsym")
+    shutil.rmtree(proj / "generated", ignore_errors=True)
+    result = run(proj, "regenerate", "--quiet")
+    assert result.returncode == 0, result.stderr
+    return proj
+
+
+# ------------------------------------------------------------------------------------------ bad input
+
+GOOD = (ROOT / "vehicles" / "robofly.toml").read_text()
+
+
+def _with(text: str, key: str, value: str) -> str:
+    """The RoboFly file with one key's value replaced (the line after the [key] header)."""
+    lines = text.splitlines()
+    i = lines.index(f"[{key}]")
+    assert lines[i + 1].startswith("value = ")
+    lines[i + 1] = f"value = {value}"
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.parametrize("key, value, expect", [
+    ("wing_length", "-0.015", "out of range"),
+    ("wing_break", "0.02", "must be below wing_length"),
+    ("angle_of_attack", "95.0", "out of range"),
+    ("angle_of_attack", "0.0", "out of range"),
+    ("mass", '"60e-6"', "must be a number"),
+    ("mass", "true", "must be a number"),
+    ("air_density", "nan", "must be finite"),
+    ("hinge_width", "inf", "must be finite"),
+])
+def test_bad_vehicle_value_exits_2_naming_file_key_value_and_range(tmp_path, capsys, key, value, expect):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(_with(GOOD, key, value))
+    assert cli.main(["regenerate", "--vehicle", str(bad), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "bad.toml" in err and f"'{key}'" in err and expect in err
+    assert "allowed" in err
+
+
+def test_missing_vehicle_key_exits_2(tmp_path, capsys):
+    text = GOOD.replace("[gravity]\nvalue = 9.80665\nunit = \"m/s^2\"\nsource = \"standard gravity\"\n", "")
+    bad = tmp_path / "missing.toml"
+    bad.write_text(text)
+    assert cli.main(["regenerate", "--vehicle", str(bad), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "'gravity' is missing" in err and "allowed range" in err
+
+
+def test_toml_syntax_error_gives_the_line(tmp_path, capsys):
+    lines = GOOD.splitlines()
+    lines[7] = "value = = 3"  # line 8 of the file
+    bad = tmp_path / "syntax.toml"
+    bad.write_text("\n".join(lines) + "\n")
+    assert cli.main(["regenerate", "--vehicle", str(bad), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "syntax.toml" in err and "line 8" in err
+
+
+def test_unknown_paper_is_bad_usage():
+    assert cli.main(["verify", "--paper", "nosuchpaper"]) == 2
+
+
+# --------------------------------------------------------------------------------------------- --check
+
+def test_check_names_an_edited_file_and_passes_after_regenerate(project):
+    target = project / "generated" / "catalogue" / "doman2009.json"
+    original = target.read_bytes()
+    target.write_bytes(original.replace(b'"agrees"', b'"agreez"', 1))
+    stale = run(project, "regenerate", "--check")
+    assert stale.returncode == 1
+    assert "stale: generated/catalogue/doman2009.json" in stale.stdout
+    extra = project / "generated" / "stray.txt"
+    extra.write_text("not generated")
+    assert "extra: generated/stray.txt" in run(project, "regenerate", "--check").stdout
+    assert run(project, "regenerate", "--quiet").returncode == 0
+    assert target.read_bytes() == original and not extra.exists()
+    assert run(project, "regenerate", "--check", "--quiet").returncode == 0
+
+
+def test_warm_run_reports_a_cache_hit(project):
+    import json
+
+    out = run(project, "regenerate", "--json")
+    assert out.returncode == 0
+    assert json.loads(out.stdout)["cache"] == "hit"
+
+
+# ---------------------------------------------------------------------------------------- determinism
+
+def test_regenerate_is_byte_identical_across_runs_and_hash_seeds(project, tmp_path):
+    """Two cold runs under different PYTHONHASHSEED values, in two copies, give the same bytes as the
+    first run (SymPy's CSE and set iteration order depend on the seed)."""
+    a = copy_project(tmp_path / "a")
+    b = copy_project(tmp_path / "b")
+    for p in (a, b):
+        shutil.rmtree(p / "generated")
+    procs = [subprocess.Popen([sys.executable, "-m", "codegen.cli", "regenerate", "--no-cache", "--quiet"], cwd=p,
+                              env=dict(os.environ, PYTHONHASHSEED=seed), stderr=subprocess.PIPE, text=True)
+             for p, seed in ((a, "1"), (b, "4242"))]
+    for proc in procs:
+        assert proc.wait(timeout=900) == 0, proc.stderr.read()
+    reference = tree_files(project / "generated")
+    assert tree_files(a / "generated") == reference
+    assert tree_files(b / "generated") == reference
+
+
+def test_generated_files_carry_no_absolute_paths_or_machine_names(project):
+    import socket
+
+    markers = [str(project).encode(), str(ROOT).encode(), socket.gethostname().encode(), b"/tmp/", b"/root/"]
+    for rel, data in tree_files(project / "generated").items():
+        for m in markers:
+            assert m not in data, (rel, m)
+
+
+# ----------------------------------------------------------------------------------------- atomicity
+
+def test_a_run_killed_mid_way_leaves_generated_as_it_was(project):
+    before = tree_files(project / "generated")
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        proc = subprocess.Popen([sys.executable, "-m", "codegen.cli", "regenerate", "--no-cache", "--quiet"],
+                                cwd=project, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        deadline = time.monotonic() + 600
+        # wait until the new tree is being written beside generated/, then kill
+        while not list(project.glob(".generated-new-*")) and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert proc.poll() is None, "the run finished before it could be interrupted"
+        proc.send_signal(sig)
+        proc.wait(timeout=60)
+        assert tree_files(project / "generated") == before, sig
+        if sig == signal.SIGTERM:
+            assert not list(project.glob(".generated-*")), "SIGTERM must clean up its temporary tree"
+    # the next run removes what a SIGKILL left behind
+    assert run(project, "regenerate", "--quiet").returncode == 0
+    assert not list(project.glob(".generated-*"))
+    assert tree_files(project / "generated") == before
+
+
+def test_failing_verification_leaves_generated_as_it_was(project):
+    from codegen.pipeline import Context, VerificationFailed, regenerate
+    from derivation.catalogue import Catalogue, Check, Entry
+
+    before = tree_files(project / "generated")
+    cat = Catalogue("doman2009")
+    bad = Entry(id="eq1", title="a derived result that fails", verdict="agrees")
+    bad.checks.append(Check("quadrature", False, "1e-3 > 1e-10"))
+    cat.add(bad)
+    with pytest.raises(VerificationFailed, match="eq1"):
+        regenerate(project, Context(catalogues={"doman2009": cat}))
+    assert tree_files(project / "generated") == before
+    assert not list(project.glob(".generated-*"))
+
+
+def test_recover_restores_a_tree_set_aside_by_an_interrupted_swap(tmp_path):
+    from codegen.generated_tree import recover
+
+    aside = tmp_path / ".generated-old-abc"
+    (aside / "catalogue").mkdir(parents=True)
+    (aside / "catalogue" / "x.json").write_text("{}")
+    (tmp_path / ".generated-new-def").mkdir()
+    recover(tmp_path)
+    assert (tmp_path / "generated" / "catalogue" / "x.json").read_text() == "{}"
+    assert not list(tmp_path.glob(".generated-*"))
