@@ -30,7 +30,7 @@ test: setup system-packages
 	$(BIN)/pytest
 
 benchmark: setup
-	$(BIN)/python benchmarks/run.py
+	$(BIN)/python benchmarks/pipeline.py
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .hypothesis

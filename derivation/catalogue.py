@@ -202,7 +202,11 @@ def compare(
     if evaluate is not None:  # e.g. printed integrals turned into closed form before comparing
         printed = evaluate(printed)
     counterexample = None
-    for _ in range(3):
+    # one random point finds almost every difference; more are drawn only when no proof is found
+    for attempt in range(6):
+        if attempt == 1:
+            if simplifies_to_zero(_as_matrix(derived) - _as_matrix(printed)):
+                break
         point = sample(rng)
         bad, p, d = differs_at(printed, derived, point)
         if bad:
@@ -212,12 +216,12 @@ def compare(
                 "derived": [_real(v) for v in d],
             }
             break
-    if counterexample is None:
-        match = simplifies_to_zero(_as_matrix(derived) - _as_matrix(printed))
-        checks = [] if match else [Check("symbolic", False, "no counterexample found, yet no proof of equality")]
     else:
-        match = False
-        checks = []
+        attempt = 6
+    match = counterexample is None and attempt < 6
+    checks = []
+    if counterexample is None and not match:
+        checks.append(Check("symbolic", False, "no counterexample at 6 points, yet no proof of equality"))
     if not readable:
         verdict = "unreadable"
     else:

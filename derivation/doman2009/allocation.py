@@ -49,11 +49,13 @@ def wrench_with_bob_weight() -> sp.Matrix:
 @lru_cache(maxsize=None)
 def effectiveness() -> sp.Matrix:
     """5x5 control effectiveness at hover: d(X, Z, roll, pitch, yaw) / d(omega_L, delta_L, omega_R,
-    delta_R, zeta) at omega = omega_0, delta = 0, zeta = 0."""
+    delta_R, zeta) at omega = omega_0, delta = 0, zeta = 0. The zeta column is d/d(zeta) of the wrench
+    about the displaced centre of gravity, i.e. -(d/d(dz_R) + d/d(dz_L)) of the averaged wrench."""
     rows = [WRENCH_NAMES.index(n) for n in ALLOCATED_OUTPUTS]
-    wrench = wrench_with_bob_weight()
-    full = sp.Matrix([wrench[i] for i in rows]).jacobian(sp.Matrix(ALLOCATION_INPUTS))
-    return sp.ImmutableMatrix(full.subs(HOVER).subs(zeta, 0).applyfunc(sp.factor))
+    wings = hover_derivatives()
+    wrench = cycle_average.average_wrench()
+    bob = [sp.factor(sp.diff(wrench_with_bob_weight()[i], zeta).subs(zeta, 0).subs(HOVER)) for i in rows]
+    return sp.ImmutableMatrix(sp.Matrix.hstack(sp.Matrix([list(wings.row(i)) for i in rows]), sp.Matrix(bob)))
 
 
 @lru_cache(maxsize=None)
@@ -93,7 +95,11 @@ def inverse_identity_holds() -> bool:
 
 
 def effectiveness_determinant() -> sp.Expr:
-    return sp.factor(effectiveness().det())
+    """det E, from the determinant of the sparsity pattern factor by factor (a direct det of E and
+    its factorisation take seconds)."""
+    pattern, entries = effectiveness_pattern()
+    det = sp.factor(sp.Matrix(pattern).det(method="berkowitz"))
+    return sp.Mul(*[sp.factor(f.xreplace(entries)) for f in sp.Mul.make_args(det)])
 
 
 def wing_settable_outputs(substitutions: dict | None = None, witness: dict | None = None) -> list[tuple[str, ...]]:

@@ -107,7 +107,7 @@ def wing_average(wing: str, keep_sigma: bool = False) -> sp.Matrix:
 def average_wrench() -> sp.Matrix:
     """Total cycle-averaged body wrench of both wings, as a function of (omega_L, delta_L, omega_R,
     delta_R) and the lumped parameters."""
-    return sp.ImmutableMatrix((wing_average("L") + wing_average("R")).applyfunc(sp.factor))
+    return sp.ImmutableMatrix(wing_average("L") + wing_average("R"))
 
 
 @lru_cache(maxsize=None)
