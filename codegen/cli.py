@@ -64,7 +64,12 @@ def _print_table(cats, out) -> None:
         for e in cat.entries:
             q = "" if e.quadrature is None else f"{e.quadrature.max_rel_error:.1e} ({e.quadrature.points})"
             table.add_row(e.id, e.title, "FAILED" if e.failed else e.verdict, q)
-        Console(file=out, width=140).print(table)
+        console = Console(file=out, width=140)
+        console.print(table)
+        for e in cat.errata:
+            ce = e.counterexample or {}
+            console.print(f"erratum {paper}:{e.id} ({e.title}): printed {ce.get('printed')} vs derived "
+                          f"{ce.get('derived')} at {ce.get('at')}", highlight=False)
 
 
 def _summary(cats) -> dict:

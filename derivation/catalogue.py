@@ -133,6 +133,8 @@ def _text(obj: Any) -> str | None:
         return None
     if isinstance(obj, str):
         return obj
+    if isinstance(obj, sp.MatrixBase):  # one line per matrix: nested rows
+        return sp.sstr(obj.tolist(), order="lex")
     return sp.sstr(obj, order="lex")
 
 
@@ -210,8 +212,9 @@ def compare(
         point = sample(rng)
         bad, p, d = differs_at(printed, derived, point)
         if bad:
+            used = _as_matrix(printed).free_symbols | _as_matrix(derived).free_symbols
             counterexample = {
-                "at": {str(k): float(v) for k, v in sorted(point.items(), key=lambda kv: str(kv[0]))},
+                "at": {str(k): float(v) for k, v in sorted(point.items(), key=lambda kv: str(kv[0])) if k in used},
                 "printed": [_real(v) for v in p],
                 "derived": [_real(v) for v in d],
             }
