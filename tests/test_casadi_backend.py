@@ -1,0 +1,477 @@
+"""The CasADi backend: the translator node by node, the saved functions against the SymPy model, AD
+against symbolic and finite-difference Jacobians, determinism, loading without flapsym, CasADi's C."""
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+import os
+import random
+import subprocess
+import sys
+from functools import lru_cache
+from pathlib import Path
+
+import casadi as ca
+import mpmath
+import numpy as np
+import pytest
+import sympy as sp
+
+from codegen import casadi_backend
+from codegen.casadi_backend import bessel, translator
+from codegen.casadi_backend.functions import build
+from codegen.casadi_backend.translator import Translator, UnmappedSymbol, UnsupportedNode
+from derivation.doman2009 import sampling
+from derivation.doman2009 import symbols as s
+from tests.conftest import require_tool
+
+ROOT = Path(__file__).resolve().parents[1]
+GENERATED = ROOT / "generated" / "casadi"
+SPECS = {spec.name: spec for spec in casadi_backend.specs_of("doman2009")}
+DIGITS = 30
+
+# The saved functions evaluate the translated closed forms in double: a few ulps per operation on
+# expressions of about a thousand operations, with mild cancellation, stays well inside 1e-12 of the
+# natural scale (the largest entry of the same unit in the same output) while a wrong term would not.
+MODEL_TOLERANCE = 1e-12
+# CasADi's AD differentiates the same double computation: the Jacobian carries the rounding of the
+# function through one more chain rule, so 1e-10 of the natural scale.
+AD_TOLERANCE = 1e-10
+# Central differences with a step of 1e-5 of each wing's distance to the edge of its domain,
+# omega - 2 |delta| (the averages have poles at delta = omega / 2): truncation (h/distance)^2 ~ 1e-10 and
+# rounding eps/(h/distance) ~ 1e-11, so 1e-7 of the natural scale leaves a wide margin.
+FD_TOLERANCE = 1e-7
+FD_STEP = 1e-5
+
+
+# --------------------------------------------------------------------------------------------- translator
+
+x, y, z = sp.symbols("x y z", real=True)
+X, Y, Z = ca.SX.sym("x"), ca.SX.sym("y"), ca.SX.sym("z")
+SYMBOLS = {x: X, y: Y, z: Z}
+
+# (node type under test, expression, point): each claimed node type at a point inside its real domain.
+NODE_CASES = [
+    (sp.Add, x + y - z, (0.3, -1.7, 2.5)),
+    (sp.Mul, x * y / z, (0.3, -1.7, 2.5)),
+    (sp.Pow, x**3, (0.7, 0, 0)),
+    (sp.Pow, x**-2, (0.7, 0, 0)),
+    (sp.Pow, sp.sqrt(x), (0.7, 0, 0)),
+    (sp.Pow, 1 / sp.sqrt(x), (0.7, 0, 0)),
+    (sp.Pow, x ** sp.Rational(3, 2), (0.7, 0, 0)),
+    (sp.Pow, x ** sp.Rational(-5, 2), (0.7, 0, 0)),
+    (sp.Pow, x ** sp.Rational(1, 3), (0.7, 0, 0)),
+    (sp.Pow, x ** sp.Float(2.25), (0.7, 0, 0)),
+    (sp.Pow, x**y, (0.7, 1.3, 0)),
+    (sp.sin, sp.sin(x), (0.7, 0, 0)),
+    (sp.cos, sp.cos(x), (0.7, 0, 0)),
+    (sp.tan, sp.tan(x), (0.7, 0, 0)),
+    (sp.asin, sp.asin(x), (0.7, 0, 0)),
+    (sp.acos, sp.acos(x), (0.7, 0, 0)),
+    (sp.atan, sp.atan(x), (0.7, 0, 0)),
+    (sp.sinh, sp.sinh(x), (0.7, 0, 0)),
+    (sp.cosh, sp.cosh(x), (0.7, 0, 0)),
+    (sp.tanh, sp.tanh(x), (0.7, 0, 0)),
+    (sp.exp, sp.exp(x), (0.7, 0, 0)),
+    (sp.log, sp.log(x), (0.7, 0, 0)),
+    (sp.Abs, sp.Abs(x), (-0.7, 0, 0)),
+    (sp.sign, sp.sign(x), (-0.7, 0, 0)),
+    (sp.floor, sp.floor(x), (-0.7, 0, 0)),
+    (sp.ceiling, sp.ceiling(x), (-0.7, 0, 0)),
+    (sp.atan2, sp.atan2(y, x), (-0.7, -0.2, 0)),
+    (sp.Min, sp.Min(x, y, z), (0.3, -1.7, 2.5)),
+    (sp.Max, sp.Max(x, y, z), (0.3, -1.7, 2.5)),
+    (sp.Mod, sp.Mod(x, y), (-2.5, 0.7, 0)),  # SymPy's sign convention: that of the divisor
+    (sp.besselj, sp.besselj(1, x), (2.9, 0, 0)),
+    (sp.Piecewise, sp.Piecewise((x, x < y), (y**2, True)), (0.3, -1.7, 0)),
+    (sp.StrictLessThan, sp.Piecewise((1, x < y), (0, True)), (0.3, 0.3, 0)),
+    (sp.LessThan, sp.Piecewise((1, x <= y), (0, True)), (0.3, 0.3, 0)),
+    (sp.StrictGreaterThan, sp.Piecewise((1, x > y), (0, True)), (0.3, 0.3, 0)),
+    (sp.GreaterThan, sp.Piecewise((1, x >= y), (0, True)), (0.3, 0.3, 0)),
+    (sp.Equality, sp.Piecewise((1, sp.Eq(x, y)), (0, True)), (0.3, 0.3, 0)),
+    (sp.Unequality, sp.Piecewise((1, sp.Ne(x, y)), (0, True)), (0.3, 0.3, 0)),
+    (sp.And, sp.Piecewise((1, (x < y) & (y < z)), (0, True)), (0.3, 0.5, 0.4)),
+    (sp.Or, sp.Piecewise((1, (x < y) | (y < z)), (0, True)), (0.3, 0.5, 0.4)),
+    (sp.Not, sp.Piecewise((1, sp.Not(x < y)), (0, True)), (0.3, 0.5, 0)),
+    (sp.Integer, x + 7, (0.3, 0, 0)),
+    (sp.Rational, x + sp.Rational(1, 3), (0.3, 0, 0)),
+    (sp.Float, x + sp.Float("0.1"), (0.3, 0, 0)),
+    (sp.pi, x + sp.pi, (0.3, 0, 0)),
+    (sp.E, x * sp.E, (0.3, 0, 0)),
+    (sp.besselj(1, 2), x * sp.besselj(1, 2), (0.3, 0, 0)),  # a special-function value: a constant
+]
+
+
+def _evaluate(expr: sp.Expr, point) -> float:
+    fn = ca.Function("f", [X, Y, Z], [Translator(SYMBOLS).matrix(expr)])
+    return float(fn(*point))
+
+
+def _reference(expr: sp.Expr, point) -> float:
+    return float(sp.N(expr.subs({x: point[0], y: point[1], z: point[2]}), DIGITS))
+
+
+@pytest.mark.parametrize("node, expr, point", NODE_CASES, ids=[f"{i}-{getattr(c[0], '__name__', c[0])}"
+                                                             for i, c in enumerate(NODE_CASES)])
+def test_translator_node_matches_sympy(node, expr, point):
+    # 4 ulps of the value: each case is one or two correctly rounded libm operations.
+    ref = _reference(expr, point)
+    assert _evaluate(expr, point) == pytest.approx(ref, rel=4 * 2.0**-52, abs=1e-300)
+
+
+def test_node_cases_cover_every_dispatched_type():
+    covered = {c[0] for c in NODE_CASES}
+    claimed = set(translator._UNARY) | set(translator._RELATIONAL) | {
+        sp.Add, sp.Mul, sp.Pow, sp.atan2, sp.Min, sp.Max, sp.Mod, sp.besselj, sp.Piecewise, sp.And, sp.Or, sp.Not}
+    assert claimed <= covered, claimed - covered
+
+
+def test_piecewise_conditions_choose_the_right_piece():
+    pw = sp.Piecewise((x, x < -1), (y, x <= 1), (z, True))
+    for point, expected in (((-2.0, 5.0, 7.0), -2.0), ((1.0, 5.0, 7.0), 5.0), ((1.5, 5.0, 7.0), 7.0)):
+        assert _evaluate(pw, point) == expected
+
+
+def test_piecewise_without_a_true_piece_is_nan_where_no_condition_holds():
+    pw = sp.Piecewise((x, x < 0))
+    assert math.isnan(_evaluate(pw, (0.5, 0, 0)))
+    assert _evaluate(pw, (-0.5, 0, 0)) == -0.5
+
+
+def test_piecewise_masks_the_branch_not_taken():
+    pw = sp.Piecewise((1 / x, x > 0), (sp.log(-x) * 0 + 3, True))
+    assert _evaluate(pw, (0.0, 0, 0)) == 3.0
+
+
+def test_unsupported_node_is_named():
+    with pytest.raises(UnsupportedNode, match="gamma"):
+        Translator(SYMBOLS)(sp.gamma(x))
+    with pytest.raises(UnsupportedNode, match="besselj of order 0"):
+        Translator(SYMBOLS)(sp.besselj(0, x))
+
+
+def test_unmapped_symbol_is_named():
+    with pytest.raises(UnmappedSymbol, match="symbol w is not an input"):
+        Translator(SYMBOLS)(x + sp.Symbol("w"))
+
+
+def test_complex_constant_is_refused():
+    with pytest.raises(ValueError, match="not a finite real number"):
+        Translator(SYMBOLS)(x + sp.sqrt(-2))
+
+
+def test_equal_subtrees_share_one_node():
+    tr = Translator(SYMBOLS)
+    assert ca.is_equal(tr(sp.sin(x * y)), tr(sp.sin(x * y)))
+    fn = ca.Function("f", [X, Y], [tr(sp.sin(x * y) + sp.cos(sp.sin(x * y)))])
+    assert fn.n_instructions() == 2 + 4 + 1  # inputs, product, sin, cos, sum, output
+
+
+# ----------------------------------------------------------------------------------------- J1 series
+
+def test_besselj1_series_accurate_to_double_on_its_domain():
+    # The truncation bound is half an ulp; Horner's rounding with the series' mild cancellation at
+    # |x| = 3 (sum of |terms| / |J1| ~ 12) stays below 2e-15 relative.
+    fn = ca.Function("j1", [X], [bessel.besselj1(X)])
+    xs = np.concatenate([np.linspace(-bessel.X_MAX, bessel.X_MAX, 4001), np.geomspace(1e-200, bessel.X_MAX, 400)])
+    values = np.array(fn(xs[None, :])).ravel()
+    with mpmath.workdps(DIGITS):
+        worst = max(abs(v - float(mpmath.besselj(1, xv))) / abs(float(mpmath.besselj(1, xv)))
+                    for v, xv in zip(values, xs) if xv != 0)
+    assert worst < 2e-15
+    assert float(fn(0.0)) == 0.0
+
+
+def test_besselj1_series_is_nan_outside_its_domain():
+    fn = ca.Function("j1", [X], [bessel.besselj1(X)])
+    assert math.isnan(float(fn(bessel.X_MAX * (1 + 1e-12))))
+    assert math.isnan(float(fn(-4.0)))
+
+
+def test_besselj1_term_count_is_the_least_that_meets_the_bound():
+    last = abs(bessel._coefficient(bessel.TERMS - 1)) * bessel.X_MAX ** (2 * (bessel.TERMS - 1))
+    assert last >= bessel.HALF_ULP * float(mpmath.besselj(1, bessel.X_MAX)) / (bessel.X_MAX / 2)
+
+
+# ------------------------------------------------------------------------ saved functions vs the model
+
+@lru_cache(maxsize=None)
+def saved(name: str) -> ca.Function:
+    path = GENERATED / SPECS[name].file_name
+    if not path.exists():
+        pytest.fail(f"{path} missing: run `flapsym regenerate`")
+    return ca.Function.load(str(path))
+
+
+@lru_cache(maxsize=None)
+def reference(name: str):
+    """mpmath evaluators of the model's expressions, one per output, over all the inputs' symbols."""
+    spec = SPECS[name]
+    args = [sym for port in spec.inputs for sym in port.symbols]
+    matrices = []
+    for out in spec.outputs:
+        expr = out.expression()
+        matrices.append(expr if isinstance(expr, sp.MatrixBase) else sp.Matrix([[expr]]))
+    return [sp.lambdify(args, m, "mpmath") for m in matrices]
+
+
+def random_inputs(rng: random.Random) -> dict[str, list[float]]:
+    """An admissible value of every input of every doman2009 function."""
+    params = sampling.lumped(rng)
+    params[s.A] = rng.uniform(0.05, bessel.X_MAX)  # the whole domain of the J1 series
+    u = [*sampling.wing_inputs(rng), *sampling.wing_inputs(rng)]
+    period = 2 * math.pi / max(u[0], u[2])
+    return {"p": [params[sym] for sym in s.PARAMS], "u": u, "t": [rng.uniform(0.0, period)],
+            "m": [math.exp(rng.uniform(math.log(2e-5), math.log(2e-3)))], "g": [9.80665],
+            "omega_0": [sampling.wing_inputs(rng)[0]]}
+
+
+def natural_scale(out, ref: np.ndarray) -> np.ndarray:
+    """Per entry: the largest |entry| of the same physical unit (row unit, column unit) in that output."""
+    rows = [c.unit for c in out.rows]
+    cols = [c.unit for c in out.cols] or [""]
+    scale = np.zeros_like(ref)
+    for i, j in np.ndindex(ref.shape):
+        group = [(k, l) for k in range(len(rows)) for l in range(len(cols)) if rows[k] == rows[i] and cols[l] == cols[j]]
+        scale[i, j] = max(abs(ref[k, l]) for k, l in group)
+    return scale
+
+
+def relative_error(out, value: np.ndarray, ref: np.ndarray) -> float:
+    """Largest |value - ref| over the natural scale; a unit group that is zero in the model (such as
+    d(forces)/d(zeta)) must be exactly zero."""
+    scale, error = natural_scale(out, ref), np.abs(value - ref)
+    if np.any(error[scale == 0] != 0):
+        return math.inf
+    return float(np.max(np.where(scale > 0, error / np.where(scale > 0, scale, 1.0), 0.0)))
+
+
+def _mp_args(spec, values):
+    return [mpmath.mpf(v) for port in spec.inputs for v in values[port.name]]
+
+
+@pytest.mark.parametrize("name", sorted(SPECS))
+def test_saved_function_matches_model(name):
+    spec, fn = SPECS[name], saved(name)
+    assert fn.name_in() == [p.name for p in spec.inputs]
+    assert fn.name_out() == [o.name for o in spec.outputs]
+    rng = random.Random(f"casadi-{name}")
+    worst = 0.0
+    for _ in range(25):
+        values = random_inputs(rng)
+        got = fn(**{port.name: values[port.name] for port in spec.inputs})
+        with mpmath.workdps(DIGITS):
+            refs = [np.array(r(*_mp_args(spec, values)).tolist(), dtype=float) for r in reference(name)]
+        for out, ref in zip(spec.outputs, refs):
+            value = np.array(got[out.name]).reshape(ref.shape)
+            worst = max(worst, relative_error(out, value, ref))
+    assert worst <= MODEL_TOLERANCE, f"{name}: max relative error {worst:.2e}"
+
+
+def test_hover_trim_lifts_the_weight():
+    rng = random.Random("casadi-hover")
+    for _ in range(10):
+        values = random_inputs(rng)
+        trim = saved("hover_trim")(p=values["p"], m=values["m"], g=values["g"])
+        wrench = np.array(saved("average_wrench")(values["p"], trim["u"])).ravel()
+        assert wrench[0] == pytest.approx(values["m"][0] * values["g"][0], rel=1e-13)
+        assert np.array(trim["u"]).ravel().tolist() == [float(trim["omega_0"]), 0.0, float(trim["omega_0"]), 0.0]
+
+
+# ---------------------------------------------------------------------------- AD against the model
+
+def _ad_jacobian(fn: ca.Function, wrt: str) -> ca.Function:
+    sym = {name: ca.SX.sym(name, fn.size1_in(i)) for i, name in enumerate(fn.name_in())}
+    out = fn(**sym)[fn.name_out()[0]]
+    return ca.Function("ad_jacobian", [sym[n] for n in fn.name_in()], [ca.densify(ca.jacobian(out, sym[wrt]))],
+                       fn.name_in(), ["jac"])
+
+
+def test_ad_jacobian_of_average_wrench_matches_symbolic_jacobian():
+    jac = _ad_jacobian(saved("average_wrench"), "u")
+    spec = SPECS["average_wrench_jacobian"]
+    rng = random.Random("casadi-ad")
+    worst = 0.0
+    for _ in range(25):
+        values = random_inputs(rng)
+        got = np.array(jac(p=values["p"], u=values["u"])["jac"])
+        with mpmath.workdps(DIGITS):
+            ref = np.array(reference("average_wrench_jacobian")[0](*_mp_args(spec, values)).tolist(), dtype=float)
+        worst = max(worst, relative_error(spec.outputs[0], got, ref))
+    assert worst <= AD_TOLERANCE, f"max relative error {worst:.2e}"
+
+
+def _input_steps(u: np.ndarray) -> np.ndarray:
+    margins = [u[0] - 2 * abs(u[1]), u[2] - 2 * abs(u[3])]
+    return FD_STEP * np.array([margins[0], margins[0], margins[1], margins[1]])
+
+
+def _central_differences(f, x0: np.ndarray, steps: np.ndarray) -> np.ndarray:
+    cols = []
+    for j, h in enumerate(steps):
+        e = np.zeros_like(x0)
+        e[j] = h
+        cols.append((f(x0 + e) - f(x0 - e)) / (2 * h))
+    return np.column_stack(cols)
+
+
+def test_ad_jacobian_of_average_wrench_matches_central_differences():
+    fn = saved("average_wrench")
+    jac = _ad_jacobian(fn, "u")
+    out = SPECS["average_wrench_jacobian"].outputs[0]
+    rng = random.Random("casadi-fd")
+    worst = 0.0
+    for _ in range(25):
+        values = random_inputs(rng)
+        u0 = np.array(values["u"])
+        fd = _central_differences(lambda u: np.array(fn(values["p"], u)).ravel(), u0, _input_steps(u0))
+        ad = np.array(jac(p=values["p"], u=u0)["jac"])
+        worst = max(worst, relative_error(out, fd, ad))
+    assert worst <= FD_TOLERANCE, f"max relative error {worst:.2e}"
+
+
+def test_ad_derivatives_of_instantaneous_wrench_match_central_differences():
+    fn = saved("instantaneous_wrench")
+    by_t, by_u = SPECS["instantaneous_wrench"].outputs[0], SPECS["average_wrench_jacobian"].outputs[0]
+    jac_u, jac_t = _ad_jacobian(fn, "u"), _ad_jacobian(fn, "t")
+    rng = random.Random("casadi-fd-t")
+    worst, checked = 0.0, 0
+    while checked < 25:
+        values = random_inputs(rng)
+        p, u0, t0 = values["p"], np.array(values["u"]), values["t"][0]
+        period = 2 * math.pi / max(u0[0], u0[2])
+        switches = [math.pi / (u0[0] - u0[1]), math.pi / (u0[2] - u0[3])]
+        if min(abs(t0 - t1) for t1 in switches) < 0.01 * period:
+            continue  # the derivative jumps at the half-stroke switch: differences across it mean nothing
+        checked += 1
+        # The phase runs at omega - delta on the upstroke, omega (omega - delta) / (omega - 2 delta) on the
+        # downstroke: steps in t are a fraction of the fastest period, and in u ten times finer than for
+        # the averages (the phase depends on u through t times the rate).
+        rate = max(max(w - d, w * (w - d) / (w - 2 * d)) for w, d in ((u0[0], u0[1]), (u0[2], u0[3])))
+        fd_u = _central_differences(lambda u: np.array(fn(p, u, t0)).ravel(), u0, 0.1 * _input_steps(u0))
+        fd_t = _central_differences(lambda t: np.array(fn(p, u0, t[0])).ravel(), np.array([t0]),
+                                    np.array([FD_STEP / rate]))
+        ad_u, ad_t = np.array(jac_u(p=p, u=u0, t=t0)["jac"]), np.array(jac_t(p=p, u=u0, t=t0)["jac"])
+        worst = max(worst, relative_error(by_u, fd_u, ad_u), relative_error(by_t, fd_t, ad_t))
+    assert worst <= FD_TOLERANCE, f"max relative error {worst:.2e}"
+
+
+def test_allocation_matrix_is_the_ad_jacobian_at_hover():
+    """E from the allocation function equals CasADi's AD of the averaged wrench with the bob-weight
+    (dz -> dz - zeta) at the hover trim: two functions, one model."""
+    average, hover, alloc = saved("average_wrench"), saved("hover_trim"), saved("allocation")
+    out = SPECS["allocation"].outputs[0]
+    rng = random.Random("casadi-alloc")
+    for _ in range(10):
+        values = random_inputs(rng)
+        p = ca.DM(values["p"])
+        trim = hover(p=p, m=values["m"], g=values["g"])
+        v = ca.SX.sym("v", 5)
+        shifted = ca.SX(p)
+        for i in (s.PARAMS.index(s.dz_R), s.PARAMS.index(s.dz_L)):
+            shifted[i] = shifted[i] - v[4]
+        w = average(shifted, v[:4])
+        rows = ca.vertcat(*[w[i] for i in (0, 2, 3, 4, 5)])
+        ad = np.array(ca.Function("E", [v], [ca.densify(ca.jacobian(rows, v))])(ca.vertcat(trim["u"], 0)))
+        E = np.array(alloc(p=p, omega_0=trim["omega_0"])["E"])
+        assert relative_error(out, ad, E) <= AD_TOLERANCE
+        E_inv = np.array(alloc(p=p, omega_0=trim["omega_0"])["E_inv"])
+        assert np.max(np.abs(E_inv @ E - np.eye(5))) <= 1e-9  # E is well conditioned at these points
+
+
+# ------------------------------------------------------------------------------ files and portability
+
+def test_saved_files_are_deterministic_across_hash_seeds(tmp_path):
+    """Emit under a fixed PYTHONHASHSEED and compare byte for byte with the committed files, which
+    `flapsym regenerate` wrote (and `regenerate --check` rewrites) under Python's random seed."""
+    script = ("import sys; from pathlib import Path; from codegen.pipeline import Context; "
+              "from codegen import casadi_backend as cb; "
+              "cb.emit(Path(sys.argv[1]), Context(catalogues={'doman2009': None}))")
+    env = dict(os.environ, PYTHONHASHSEED="4242")
+    subprocess.run([sys.executable, "-c", script, str(tmp_path)], cwd=ROOT, env=env, check=True, timeout=600)
+    committed = sorted(p.name for p in GENERATED.iterdir())
+    assert sorted(p.name for p in (tmp_path / "casadi").iterdir()) == committed
+    for name in committed:
+        assert (tmp_path / "casadi" / name).read_bytes() == (GENERATED / name).read_bytes(), name
+
+
+def test_readme_lists_every_function_signature():
+    text = (GENERATED / "README.md").read_text()
+    for spec in SPECS.values():
+        signature = ", ".join(f"{p.name}[{len(p.symbols)}]" for p in spec.inputs)
+        assert f"`{spec.function_name}({signature}) -> (" in text, spec.function_name
+        assert f"`{spec.file_name}`" in text
+
+
+def test_functions_load_in_a_python_with_only_casadi(tmp_path):
+    """A Python started isolated (-I -S) with nothing on its path but casadi and its one dependency,
+    numpy: neither SymPy nor flapsym is importable, yet every function loads and evaluates alike."""
+    site = tmp_path / "site"
+    site.mkdir()
+    for package in ("casadi", "numpy"):
+        location = Path(importlib.util.find_spec(package).submodule_search_locations[0])
+        (site / package).symlink_to(location)
+        libs = location.parent / f"{package}.libs"  # wheels' bundled shared libraries
+        if libs.exists():
+            (site / libs.name).symlink_to(libs)
+    values = random_inputs(random.Random("casadi-isolated"))
+    script = f"""
+import importlib.util, json, sys
+sys.path.insert(0, {str(site)!r})
+import casadi
+assert importlib.util.find_spec("sympy") is None and importlib.util.find_spec("derivation") is None
+values = json.loads(sys.argv[1])
+out = {{}}
+for path in sys.argv[2:]:
+    fn = casadi.Function.load(path)
+    res = fn(**{{n: values[n] for n in fn.name_in()}})
+    out[fn.name()] = {{k: casadi.DM(v).full().ravel().tolist() for k, v in res.items()}}
+print(json.dumps(out))
+"""
+    paths = [str(GENERATED / spec.file_name) for spec in SPECS.values()]
+    proc = subprocess.run([sys.executable, "-I", "-S", "-c", script, json.dumps(values), *paths],
+                          cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    isolated = json.loads(proc.stdout)
+    for spec in SPECS.values():
+        here = saved(spec.name)(**{p.name: values[p.name] for p in spec.inputs})
+        for out in spec.outputs:
+            assert isolated[spec.function_name][out.name] == np.array(here[out.name]).ravel().tolist()
+
+
+def test_casadi_c_compiles_and_agrees_with_the_saved_functions(tmp_path):
+    """CasADi's own C (build output for the benchmark), compiled and loaded back through
+    casadi.external: bit-for-bit the SX virtual machine's values up to libm differences."""
+    gcc = require_tool("gcc", "gcc")
+    from codegen.casadi_backend.c_sources import generate_c
+
+    written = generate_c(tmp_path)
+    assert sorted(written) == sorted(spec.function_name for spec in SPECS.values())
+    values = random_inputs(random.Random("casadi-c"))
+    for spec in SPECS.values():
+        c_file, header = written[spec.function_name]
+        assert header.exists()
+        library = tmp_path / f"{spec.function_name}.so"
+        subprocess.run([gcc, "-std=c99", "-O2", "-fPIC", "-shared", str(c_file), "-o", str(library), "-lm"],
+                       check=True, capture_output=True)
+        compiled = ca.external(spec.function_name, str(library))
+        args = {p.name: values[p.name] for p in spec.inputs}
+        c_out, vm_out = compiled(**args), saved(spec.name)(**args)
+        for out in spec.outputs:
+            ref = np.array(vm_out[out.name])
+            # the same operations in the same order, compiled: only libm and contraction may differ
+            assert np.allclose(np.array(c_out[out.name]), ref, rtol=1e-13, atol=1e-13 * np.max(np.abs(ref)))
+
+
+def test_allocation_example_agrees_for_small_requests_and_parts_for_large(capsys):
+    """examples/casadi_allocation.py: Newton on the averaged model and E^-1 agree to first order (the
+    gap between them shrinks in proportion to the request) and part for large requests."""
+    import runpy
+
+    rows = {r.size: r for r in runpy.run_path(str(ROOT / "examples" / "casadi_allocation.py"))["main"]()}
+    assert rows[1e-4].input_gap < 1e-3
+    assert 5 < rows[1e-3].input_gap / rows[1e-4].input_gap < 20  # first order: ten times the request
+    assert rows[1e-4].linear_wrench_error < 1e-3
+    assert rows[0.3].linear_wrench_error > 0.01
+    assert "They part from a request of" in capsys.readouterr().out
