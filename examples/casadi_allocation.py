@@ -135,7 +135,8 @@ def main() -> list[Comparison]:
     if parted is None:
         print(f"E^-1 stays within 1 % of the requested wrench up to a request of {SIZES[-1]:g}.")
     else:
-        print(f"They part from a request of {parted:g}: there E^-1 misses the requested wrench by more than 1 %.")
+        print(f"They part from a request of {parted:g}: there E^-1 misses the requested wrench by more "
+              "than 1 %.")
     return rows
 
 

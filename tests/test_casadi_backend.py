@@ -20,15 +20,18 @@ import sympy as sp
 
 from codegen import casadi_backend
 from codegen.casadi_backend import bessel, translator
-from codegen.casadi_backend.functions import build
+from codegen.casadi_backend.functions import Component, FunctionSpec, Input, Output, build
 from codegen.casadi_backend.translator import Translator, UnmappedSymbol, UnsupportedNode
 from derivation.doman2009 import sampling
 from derivation.doman2009 import symbols as s
-from tests.conftest import require_tool
+from conftest import require_tool
 
 ROOT = Path(__file__).resolve().parents[1]
 GENERATED = ROOT / "generated" / "casadi"
-SPECS = {spec.name: spec for spec in casadi_backend.specs_of("doman2009")}
+# Every function of every paper with CasADi specs, by function name (doman2009_average_wrench, ...).
+SPECS = {spec.function_name: spec for paper in casadi_backend.PAPER_SPECS
+         for spec in casadi_backend.specs_of(paper)}
+PAPERS = sorted(casadi_backend.PAPER_SPECS)
 DIGITS = 30
 
 # The saved functions evaluate the translated closed forms in double: a few ulps per operation on
@@ -123,7 +126,8 @@ def test_translator_node_matches_sympy(node, expr, point):
 def test_node_cases_cover_every_dispatched_type():
     covered = {c[0] for c in NODE_CASES}
     claimed = set(translator._UNARY) | set(translator._RELATIONAL) | {
-        sp.Add, sp.Mul, sp.Pow, sp.atan2, sp.Min, sp.Max, sp.Mod, sp.besselj, sp.Piecewise, sp.And, sp.Or, sp.Not}
+        sp.Add, sp.Mul, sp.Pow, sp.atan2, sp.Min, sp.Max, sp.Mod, sp.besselj, sp.Piecewise,
+        sp.And, sp.Or, sp.Not}
     assert claimed <= covered, claimed - covered
 
 
@@ -168,13 +172,31 @@ def test_equal_subtrees_share_one_node():
     assert fn.n_instructions() == 2 + 4 + 1  # inputs, product, sin, cos, sum, output
 
 
+def test_build_refuses_an_output_of_the_wrong_shape():
+    spec = FunctionSpec("demo", "wrong", (Input("v", (x, y), ("m", "m"), "two lengths"),),
+                        (Output("pair", lambda: sp.Matrix([x, y, x * y]), (Component("a", "m"), Component("b", "m")),
+                                "declared 2x1, built 3x1"),), "a spec whose output shape is wrong", "none")
+    with pytest.raises(ValueError, match=r"output pair has shape \(3, 1\), spec says \(2, 1\)"):
+        build(spec)
+
+
+def test_build_names_inputs_and_outputs():
+    spec = FunctionSpec("demo", "norm", (Input("v", (x, y), ("m", "m"), "two lengths"),),
+                        (Output("r", lambda: sp.sqrt(x**2 + y**2), (Component("r", "m"),), "length"),),
+                        "Euclidean length", "none")
+    fn = build(spec)
+    assert (fn.name(), fn.name_in(), fn.name_out()) == ("demo_norm", ["v"], ["r"])
+    assert float(fn(v=[3.0, 4.0])["r"]) == 5.0
+
+
 # ----------------------------------------------------------------------------------------- J1 series
 
 def test_besselj1_series_accurate_to_double_on_its_domain():
     # The truncation bound is half an ulp; Horner's rounding with the series' mild cancellation at
     # |x| = 3 (sum of |terms| / |J1| ~ 12) stays below 2e-15 relative.
     fn = ca.Function("j1", [X], [bessel.besselj1(X)])
-    xs = np.concatenate([np.linspace(-bessel.X_MAX, bessel.X_MAX, 4001), np.geomspace(1e-200, bessel.X_MAX, 400)])
+    xs = np.concatenate([np.linspace(-bessel.X_MAX, bessel.X_MAX, 4001),
+                         np.geomspace(1e-200, bessel.X_MAX, 400)])
     values = np.array(fn(xs[None, :])).ravel()
     with mpmath.workdps(DIGITS):
         worst = max(abs(v - float(mpmath.besselj(1, xv))) / abs(float(mpmath.besselj(1, xv)))
@@ -216,7 +238,7 @@ def reference(name: str):
     return [sp.lambdify(args, m, "mpmath") for m in matrices]
 
 
-def random_inputs(rng: random.Random) -> dict[str, list[float]]:
+def doman2009_inputs(rng: random.Random) -> dict[str, list[float]]:
     """An admissible value of every input of every doman2009 function."""
     params = sampling.lumped(rng)
     params[s.A] = rng.uniform(0.05, bessel.X_MAX)  # the whole domain of the J1 series
@@ -227,14 +249,22 @@ def random_inputs(rng: random.Random) -> dict[str, list[float]]:
             "omega_0": [sampling.wing_inputs(rng)[0]]}
 
 
+# paper -> random admissible values of every input name its functions take
+SAMPLERS = {"doman2009": doman2009_inputs}
+
+
+def random_inputs(paper: str, rng: random.Random) -> dict[str, list[float]]:
+    return SAMPLERS[paper](rng)
+
+
 def natural_scale(out, ref: np.ndarray) -> np.ndarray:
     """Per entry: the largest |entry| of the same physical unit (row unit, column unit) in that output."""
     rows = [c.unit for c in out.rows]
     cols = [c.unit for c in out.cols] or [""]
     scale = np.zeros_like(ref)
     for i, j in np.ndindex(ref.shape):
-        group = [(k, l) for k in range(len(rows)) for l in range(len(cols)) if rows[k] == rows[i] and cols[l] == cols[j]]
-        scale[i, j] = max(abs(ref[k, l]) for k, l in group)
+        same_unit = np.outer([r == rows[i] for r in rows], [c == cols[j] for c in cols])
+        scale[i, j] = np.max(np.abs(ref[same_unit]))
     return scale
 
 
@@ -259,7 +289,7 @@ def test_saved_function_matches_model(name):
     rng = random.Random(f"casadi-{name}")
     worst = 0.0
     for _ in range(25):
-        values = random_inputs(rng)
+        values = random_inputs(spec.paper, rng)
         got = fn(**{port.name: values[port.name] for port in spec.inputs})
         with mpmath.workdps(DIGITS):
             refs = [np.array(r(*_mp_args(spec, values)).tolist(), dtype=float) for r in reference(name)]
@@ -272,11 +302,12 @@ def test_saved_function_matches_model(name):
 def test_hover_trim_lifts_the_weight():
     rng = random.Random("casadi-hover")
     for _ in range(10):
-        values = random_inputs(rng)
-        trim = saved("hover_trim")(p=values["p"], m=values["m"], g=values["g"])
-        wrench = np.array(saved("average_wrench")(values["p"], trim["u"])).ravel()
+        values = random_inputs("doman2009", rng)
+        trim = saved("doman2009_hover_trim")(p=values["p"], m=values["m"], g=values["g"])
+        wrench = np.array(saved("doman2009_average_wrench")(values["p"], trim["u"])).ravel()
         assert wrench[0] == pytest.approx(values["m"][0] * values["g"][0], rel=1e-13)
-        assert np.array(trim["u"]).ravel().tolist() == [float(trim["omega_0"]), 0.0, float(trim["omega_0"]), 0.0]
+        omega_0 = float(trim["omega_0"])
+        assert np.array(trim["u"]).ravel().tolist() == [omega_0, 0.0, omega_0, 0.0]
 
 
 # ---------------------------------------------------------------------------- AD against the model
@@ -288,16 +319,17 @@ def _ad_jacobian(fn: ca.Function, wrt: str) -> ca.Function:
                        fn.name_in(), ["jac"])
 
 
-def test_ad_jacobian_of_average_wrench_matches_symbolic_jacobian():
-    jac = _ad_jacobian(saved("average_wrench"), "u")
-    spec = SPECS["average_wrench_jacobian"]
-    rng = random.Random("casadi-ad")
+@pytest.mark.parametrize("paper", PAPERS)
+def test_ad_jacobian_of_average_wrench_matches_symbolic_jacobian(paper):
+    jac = _ad_jacobian(saved(f"{paper}_average_wrench"), "u")
+    spec = SPECS[f"{paper}_average_wrench_jacobian"]
+    rng = random.Random(f"casadi-ad-{paper}")
     worst = 0.0
     for _ in range(25):
-        values = random_inputs(rng)
+        values = random_inputs(paper, rng)
         got = np.array(jac(p=values["p"], u=values["u"])["jac"])
         with mpmath.workdps(DIGITS):
-            ref = np.array(reference("average_wrench_jacobian")[0](*_mp_args(spec, values)).tolist(), dtype=float)
+            ref = np.array(reference(spec.function_name)[0](*_mp_args(spec, values)).tolist(), dtype=float)
         worst = max(worst, relative_error(spec.outputs[0], got, ref))
     assert worst <= AD_TOLERANCE, f"max relative error {worst:.2e}"
 
@@ -317,13 +349,13 @@ def _central_differences(f, x0: np.ndarray, steps: np.ndarray) -> np.ndarray:
 
 
 def test_ad_jacobian_of_average_wrench_matches_central_differences():
-    fn = saved("average_wrench")
+    fn = saved("doman2009_average_wrench")
     jac = _ad_jacobian(fn, "u")
-    out = SPECS["average_wrench_jacobian"].outputs[0]
+    out = SPECS["doman2009_average_wrench_jacobian"].outputs[0]
     rng = random.Random("casadi-fd")
     worst = 0.0
     for _ in range(25):
-        values = random_inputs(rng)
+        values = random_inputs("doman2009", rng)
         u0 = np.array(values["u"])
         fd = _central_differences(lambda u: np.array(fn(values["p"], u)).ravel(), u0, _input_steps(u0))
         ad = np.array(jac(p=values["p"], u=u0)["jac"])
@@ -332,13 +364,14 @@ def test_ad_jacobian_of_average_wrench_matches_central_differences():
 
 
 def test_ad_derivatives_of_instantaneous_wrench_match_central_differences():
-    fn = saved("instantaneous_wrench")
-    by_t, by_u = SPECS["instantaneous_wrench"].outputs[0], SPECS["average_wrench_jacobian"].outputs[0]
+    fn = saved("doman2009_instantaneous_wrench")
+    by_t = SPECS["doman2009_instantaneous_wrench"].outputs[0]
+    by_u = SPECS["doman2009_average_wrench_jacobian"].outputs[0]
     jac_u, jac_t = _ad_jacobian(fn, "u"), _ad_jacobian(fn, "t")
     rng = random.Random("casadi-fd-t")
     worst, checked = 0.0, 0
     while checked < 25:
-        values = random_inputs(rng)
+        values = random_inputs("doman2009", rng)
         p, u0, t0 = values["p"], np.array(values["u"]), values["t"][0]
         period = 2 * math.pi / max(u0[0], u0[2])
         switches = [math.pi / (u0[0] - u0[1]), math.pi / (u0[2] - u0[3])]
@@ -360,11 +393,12 @@ def test_ad_derivatives_of_instantaneous_wrench_match_central_differences():
 def test_allocation_matrix_is_the_ad_jacobian_at_hover():
     """E from the allocation function equals CasADi's AD of the averaged wrench with the bob-weight
     (dz -> dz - zeta) at the hover trim: two functions, one model."""
-    average, hover, alloc = saved("average_wrench"), saved("hover_trim"), saved("allocation")
-    out = SPECS["allocation"].outputs[0]
+    average, hover = saved("doman2009_average_wrench"), saved("doman2009_hover_trim")
+    alloc = saved("doman2009_allocation")
+    out = SPECS["doman2009_allocation"].outputs[0]
     rng = random.Random("casadi-alloc")
     for _ in range(10):
-        values = random_inputs(rng)
+        values = random_inputs("doman2009", rng)
         p = ca.DM(values["p"])
         trim = hover(p=p, m=values["m"], g=values["g"])
         v = ca.SX.sym("v", 5)
@@ -387,7 +421,7 @@ def test_saved_files_are_deterministic_across_hash_seeds(tmp_path):
     `flapsym regenerate` wrote (and `regenerate --check` rewrites) under Python's random seed."""
     script = ("import sys; from pathlib import Path; from codegen.pipeline import Context; "
               "from codegen import casadi_backend as cb; "
-              "cb.emit(Path(sys.argv[1]), Context(catalogues={'doman2009': None}))")
+              f"cb.emit(Path(sys.argv[1]), Context(catalogues={dict.fromkeys(PAPERS)!r}))")
     env = dict(os.environ, PYTHONHASHSEED="4242")
     subprocess.run([sys.executable, "-c", script, str(tmp_path)], cwd=ROOT, env=env, check=True, timeout=600)
     committed = sorted(p.name for p in GENERATED.iterdir())
@@ -415,27 +449,26 @@ def test_functions_load_in_a_python_with_only_casadi(tmp_path):
         libs = location.parent / f"{package}.libs"  # wheels' bundled shared libraries
         if libs.exists():
             (site / libs.name).symlink_to(libs)
-    values = random_inputs(random.Random("casadi-isolated"))
+    values = {paper: random_inputs(paper, random.Random("casadi-isolated")) for paper in PAPERS}
     script = f"""
 import importlib.util, json, sys
 sys.path.insert(0, {str(site)!r})
 import casadi
 assert importlib.util.find_spec("sympy") is None and importlib.util.find_spec("derivation") is None
-values = json.loads(sys.argv[1])
 out = {{}}
-for path in sys.argv[2:]:
+for path, values in json.loads(sys.argv[1]).items():
     fn = casadi.Function.load(path)
     res = fn(**{{n: values[n] for n in fn.name_in()}})
     out[fn.name()] = {{k: casadi.DM(v).full().ravel().tolist() for k, v in res.items()}}
 print(json.dumps(out))
 """
-    paths = [str(GENERATED / spec.file_name) for spec in SPECS.values()]
-    proc = subprocess.run([sys.executable, "-I", "-S", "-c", script, json.dumps(values), *paths],
+    jobs = {str(GENERATED / spec.file_name): values[spec.paper] for spec in SPECS.values()}
+    proc = subprocess.run([sys.executable, "-I", "-S", "-c", script, json.dumps(jobs)],
                           cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     isolated = json.loads(proc.stdout)
     for spec in SPECS.values():
-        here = saved(spec.name)(**{p.name: values[p.name] for p in spec.inputs})
+        here = saved(spec.function_name)(**{p.name: values[spec.paper][p.name] for p in spec.inputs})
         for out in spec.outputs:
             assert isolated[spec.function_name][out.name] == np.array(here[out.name]).ravel().tolist()
 
@@ -448,7 +481,7 @@ def test_casadi_c_compiles_and_agrees_with_the_saved_functions(tmp_path):
 
     written = generate_c(tmp_path)
     assert sorted(written) == sorted(spec.function_name for spec in SPECS.values())
-    values = random_inputs(random.Random("casadi-c"))
+    values = {paper: random_inputs(paper, random.Random("casadi-c")) for paper in PAPERS}
     for spec in SPECS.values():
         c_file, header = written[spec.function_name]
         assert header.exists()
@@ -456,8 +489,8 @@ def test_casadi_c_compiles_and_agrees_with_the_saved_functions(tmp_path):
         subprocess.run([gcc, "-std=c99", "-O2", "-fPIC", "-shared", str(c_file), "-o", str(library), "-lm"],
                        check=True, capture_output=True)
         compiled = ca.external(spec.function_name, str(library))
-        args = {p.name: values[p.name] for p in spec.inputs}
-        c_out, vm_out = compiled(**args), saved(spec.name)(**args)
+        args = {p.name: values[spec.paper][p.name] for p in spec.inputs}
+        c_out, vm_out = compiled(**args), saved(spec.function_name)(**args)
         for out in spec.outputs:
             ref = np.array(vm_out[out.name])
             # the same operations in the same order, compiled: only libm and contraction may differ
