@@ -173,9 +173,10 @@ def test_equal_subtrees_share_one_node():
 
 
 def test_build_refuses_an_output_of_the_wrong_shape():
-    spec = FunctionSpec("demo", "wrong", (Input("v", (x, y), ("m", "m"), "two lengths"),),
-                        (Output("pair", lambda: sp.Matrix([x, y, x * y]), (Component("a", "m"), Component("b", "m")),
-                                "declared 2x1, built 3x1"),), "a spec whose output shape is wrong", "none")
+    pair = Output("pair", lambda: sp.Matrix([x, y, x * y]), (Component("a", "m"), Component("b", "m")),
+                  "declared 2x1, built 3x1")
+    spec = FunctionSpec("demo", "wrong", (Input("v", (x, y), ("m", "m"), "two lengths"),), (pair,),
+                        "a spec whose output shape is wrong", "none")
     with pytest.raises(ValueError, match=r"output pair has shape \(3, 1\), spec says \(2, 1\)"):
         build(spec)
 
