@@ -2,6 +2,9 @@
 
 A paper takes part by listing FunctionSpecs in a module named after it (doman2009.py) and by an entry
 in PAPER_SPECS; `emit` builds, saves and documents every function of every verified paper listed.
+Adding a paper: write <paper>.py with SPECS (inputs from its model's PARAMS / INPUTS with their units,
+outputs as its model's functions with component names and units), add it to PAPER_SPECS, and give
+tests/test_casadi_backend.py a sampler of admissible inputs in SAMPLERS; the generic tests then cover it.
 """
 from __future__ import annotations
 
