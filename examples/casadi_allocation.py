@@ -19,18 +19,14 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from derivation.doman2009 import model
-from derivation.doman2009.symbols import PARAMS, A, R, alpha, b, c, dx_L, dx_R, dz_L, dz_R, eta, rho, w
+from codegen import hover_trim, vehicles
+from derivation.doman2009.symbols import PARAMS, dz_L, dz_R
 
 FUNCTIONS = Path(__file__).resolve().parents[1] / "generated" / "casadi"
 
-# RoboFly-class vehicle. Mass: Wood 2008 (60 mg). Wing length 15 mm and mean chord 3.5 mm: RoboBee-class
-# wing figures (shared/papers/vehicle-data.md); Doman's planform is two triangles, whose mean chord is
-# half the maximum chord c. Assumed here (no published figure): the break at mid-span, 45 deg angle of
-# attack, 2 mm between the hinges, hinges 3 mm above the centre of gravity along x_B.
-MASS, GRAVITY = 60e-6, 9.80665
-GEOMETRY = {R: 15e-3, b: 7.5e-3, c: 7.0e-3, alpha: math.radians(45.0), rho: 1.225}
-LAYOUT = {w: 2e-3, dx_R: 3e-3, dz_R: 0.0, dx_L: 3e-3, dz_L: 0.0, A: 1.0, eta: 0.0}
+# The RoboFly-class vehicle file: every value with its unit and its source (or why it is assumed).
+VEHICLE = vehicles.load(Path(__file__).resolve().parents[1] / "vehicles" / "robofly.toml")
+MASS, GRAVITY = VEHICLE.values["mass"], VEHICLE.values["gravity"]
 
 ALLOCATED_ROWS = [0, 2, 3, 4, 5]  # X, Z, L, M, N of the averaged wrench (X, Y, Z, L, M, N)
 NAMES = ("X", "Z", "L", "M", "N")
@@ -38,10 +34,8 @@ NAMES = ("X", "Z", "L", "M", "N")
 
 def parameter_vector() -> list[float]:
     """p in the C struct order, from the planform through Eq 7's fits (lumped_from_geometry)."""
-    values = {sym: float(expr.subs(GEOMETRY)) for sym, expr in model.lumped_from_geometry().items()}
-    values.update(LAYOUT)
-    values[alpha] = GEOMETRY[alpha]
-    return [values[s] for s in PARAMS]
+    p = hover_trim.doman2009_parameters(VEHICLE)
+    return [p[str(s)] for s in PARAMS]
 
 
 def load(name: str) -> ca.Function:
@@ -70,7 +64,7 @@ class Allocator:
         E, E_inv = allocation(self.p, omega_0)
         self.E, self.E_inv = np.array(E), np.array(E_inv)
         self.v0 = np.append(np.array(u_trim).ravel(), 0.0)
-        length = GEOMETRY[R]
+        length = VEHICLE.values["wing_length"]
         self.v_scale = np.array([self.omega_0] * 4 + [length])
         self.y_scale = np.array([MASS * GRAVITY] * 2 + [MASS * GRAVITY * length] * 3)
 
