@@ -1,0 +1,75 @@
+"""The report's figures: which paper has which, and how a figure is saved so that its bytes repeat.
+
+Each paper with figures has a module `codegen.report.<paper>_figures` whose `figures(out_dir)` writes
+PDFs into out_dir and returns a `ReportFigure` per file. A PDF repeats byte for byte when the style
+starts from Matplotlib's defaults (no matplotlibrc of the machine), the date and producer entries are
+dropped, and fonts are embedded as Type 3 (Matplotlib writes those glyphs itself; TrueType subsetting
+would stamp the font with the time).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from importlib import import_module
+from pathlib import Path
+
+import matplotlib
+import matplotlib.style
+from matplotlib.figure import Figure
+
+matplotlib.use("Agg")
+
+# The PDF information dictionary: None removes an entry. No date, no tool or version of the machine.
+PDF_METADATA = {"Creator": None, "Producer": None, "CreationDate": None, "ModDate": None}
+
+STYLE = {
+    "pdf.fonttype": 3,
+    "pdf.compression": 6,
+    "svg.hashsalt": "flapsym",
+    "path.simplify": False,  # every computed sample is drawn
+    "font.family": "DejaVu Sans",
+    "font.size": 8.5,
+    "mathtext.fontset": "cm",
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "lines.linewidth": 1.2,
+    "legend.fontsize": 7.5,
+    "figure.dpi": 100,
+}
+
+FIGURE_MODULES = {
+    "doman2009": "codegen.report.doman2009_figures",
+    "schenato2003": "codegen.report.schenato2003_figures",
+}
+
+
+@dataclass(frozen=True)
+class ReportFigure:
+    """A figure file (relative to the report's directory) with its LaTeX caption."""
+
+    path: str
+    caption: str
+    width: str = r"\linewidth"
+
+
+def new_figure(width_in: float, height_in: float) -> Figure:
+    """A Matplotlib figure independent of pyplot's global state."""
+    return Figure(figsize=(width_in, height_in), layout="constrained")
+
+
+def style():
+    """Matplotlib's default style with the report's settings, whatever the machine's matplotlibrc."""
+    return matplotlib.style.context(["default", STYLE])
+
+
+def save_pdf(fig: Figure, path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, format="pdf", metadata=PDF_METADATA)
+
+
+def figures_for(paper: str, out_dir: Path) -> list[ReportFigure]:
+    """The figures of one paper, written below out_dir; none for a paper without a figure module."""
+    module = FIGURE_MODULES.get(paper)
+    if module is None:
+        return []
+    with style():
+        return import_module(module).figures(out_dir)
