@@ -90,6 +90,46 @@ def cmd_regenerate(args) -> int:
     return EXIT_OK
 
 
+def cmd_report(args) -> int:
+    """Render the report into generated/report/ from a fresh verification; with --pdf, build the PDF in
+    build/report/ (outside generated/: the PDF is a build output)."""
+    from codegen.pipeline import Context, verify
+
+    log = (lambda m: None) if args.quiet else (lambda m: print(m, file=sys.stderr))
+    typeset = None
+    if args.pdf:  # before the slow derivation: say at once what is missing
+        from codegen.report import typeset
+
+        try:
+            typeset.require_tex()
+        except typeset.TexMissing as exc:
+            print(f"flapsym report --pdf: {exc}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+    from codegen.report import write_report
+
+    root = project_root()
+    cats = verify(None, progress=log)
+    failed = [f"{p}:{e.id}" for p, c in cats.items() for e in c.failed]
+    if failed:
+        print("verification failed, report not written: " + ", ".join(failed), file=sys.stderr)
+        return EXIT_FAILED
+    log("rendering the report")
+    source = write_report(root, Context(catalogues=cats))
+    print(source.relative_to(root) / "flapsym-derivations.tex")
+    if typeset is not None:
+        log("building the PDF with latexmk")
+        try:
+            pdf = typeset.build_pdf(source, root / "build" / "report")
+        except typeset.TexFailed as exc:
+            print(str(exc), file=sys.stderr)
+            return EXIT_FAILED
+        problems = typeset.overfull_boxes((pdf.with_suffix(".log")).read_text(errors="replace"))
+        for width, line in problems:
+            print(f"warning: {line}", file=sys.stderr)
+        print(pdf.relative_to(root))
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="flapsym", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -104,6 +144,12 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--check", action="store_true", help="exit 1 listing stale files instead of writing")
     r.add_argument("--quiet", action="store_true")
     r.set_defaults(func=cmd_regenerate)
+
+    rep = sub.add_parser("report", help="render the LaTeX report of the derivations into generated/report/")
+    rep.add_argument("--pdf", action="store_true",
+                     help="also build build/report/flapsym-derivations.pdf with latexmk (TeX Live from Debian)")
+    rep.add_argument("--quiet", action="store_true")
+    rep.set_defaults(func=cmd_report)
     return parser
 
 
