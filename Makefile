@@ -25,6 +25,10 @@ regenerate: setup
 verify: setup
 	$(BIN)/flapsym verify
 
+# The PDF of the derivations, in build/report/ (TeX Live from Debian; see README "The report").
+report: setup system-packages
+	$(BIN)/flapsym report --pdf
+
 test: setup system-packages
 	$(BIN)/flapsym regenerate --check
 	$(BIN)/pytest
