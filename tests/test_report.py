@@ -282,3 +282,10 @@ def test_report_emitter_is_registered():
 
     load_backends()
     assert "report" in [name for name, _ in EMITTERS]
+
+
+def test_relation_breaks_on_either_side():
+    xs = sp.symbols("w0:30", real=True)
+    lines = equations.break_lines(sp.Eq(sp.Symbol("F"), sp.Add(*[x**2 * sp.sin(x) for x in xs])))
+    assert len(lines) > 1 and lines[0].startswith("F = ")
+    assert all(equations.width(ln) <= equations.LINE_BUDGET for ln in lines)

@@ -322,25 +322,30 @@ def _factor_pieces(factor: sp.Expr, budget: float) -> list[Piece]:
 
 def _product_pieces(expr: sp.Mul, budget: float) -> list[Piece]:
     """A product: the narrow factors over the denominator in front, as one fraction, then the wide
-    factors each broken inside; when even the fraction is too wide, every factor on its own."""
+    factors each broken inside. When even that fraction is too wide: the narrow factors, the wide ones,
+    then the denominator as a bracket to the power -1."""
     num, den = sp.fraction(expr)
     factors = list(num.as_ordered_factors()) if isinstance(num, sp.Mul) else [num]
     wide = [f for f in factors if width(latex(f)) > budget / 2]
     narrow = [f for f in factors if not any(f is w for w in wide)]
     front = sp.Mul(*narrow) / den
     out: list[Piece] = []
+    tail: list[Piece] = []
     if front != 1 and width(latex(front)) <= budget:
         out.append(Piece(latex(front)))
     elif front != 1:
         for f in narrow:
-            out += _factor_pieces(f, budget)
-        if den != 1:
-            if width(latex(1 / den)) <= budget:
-                out.append(Piece(latex(1 / den), r"\times "))
-            else:
-                out += _around(_bracketed(den, budget), "", "^{-1}")
+            if f != 1:
+                out += _factor_pieces(f, budget)
+        if width(latex(1 / den)) <= budget:
+            tail.append(Piece(latex(1 / den), r"\times "))
+        else:
+            tail += _around(_factor_pieces(den, budget) if not isinstance(den, sp.Mul)
+                            else _bracketed(den, budget), "", "^{-1}")
+            tail[0] = Piece(tail[0].text, r"\times ")
     for f in wide:
         out += _factor_pieces(f, budget)
+    out += tail
     out[0] = Piece(out[0].text)
     return out
 
@@ -368,6 +373,11 @@ def pieces(expr: Any, budget: float = LINE_BUDGET) -> list[Piece]:
         return _around(parts, before, after)
     if isinstance(expr, sp.Pow) and isinstance(expr.base, sp.Add) and expr.exp.is_Integer and expr.exp > 0:
         return _bracketed(expr.base, budget, "^{%s}" % latex(expr.exp))
+    if isinstance(expr, sp.core.relational.Relational):
+        # a = b: break either side; the relation starts the right-hand side
+        relation = latex(expr.func(_MARK, _MARK, evaluate=False)).split(latex(_MARK))[1].strip()
+        rhs = pieces(expr.rhs, budget)
+        return pieces(expr.lhs, budget) + _around(rhs, relation + " ", "")
     return [Piece(tex)]
 
 

@@ -4,7 +4,8 @@ Each paper with figures has a module `codegen.report.<paper>_figures` whose `fig
 PDFs into out_dir and returns a `ReportFigure` per file. A PDF repeats byte for byte when the style
 starts from Matplotlib's defaults (no matplotlibrc of the machine), the date and producer entries are
 dropped, and fonts are embedded as Type 3 (Matplotlib writes those glyphs itself; TrueType subsetting
-would stamp the font with the time).
+would stamp the font with the time). The DejaVu Sans used is the copy bundled with Matplotlib: its font
+list puts its own fonts before the system's, and the first of equally good matches wins.
 """
 from __future__ import annotations
 

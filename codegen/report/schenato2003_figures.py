@@ -30,7 +30,7 @@ def model() -> ModuleType | None:
 
 
 def mean_wrench_maps(pwm_mean_wrench) -> np.ndarray:
-    """3 x duties x frequencies: (f_z, f_x, tau_y) in N and N m over the grid."""
+    """3 x duties x frequencies: (f_z, f_x, tau_y) over the grid, in the model's SI units (N, N m)."""
     out = np.empty((3, DUTIES.size, FREQUENCIES_HZ.size))
     for i, duty in enumerate(DUTIES):
         for j, freq in enumerate(FREQUENCIES_HZ):
@@ -65,7 +65,7 @@ def figures(out_dir: Path) -> list[ReportFigure]:
     maps_figure(mean_wrench_maps(mod.pwm_mean_wrench), out_dir / rel)
     return [ReportFigure(
         rel,
-        r"Mean wrench of one PWM-driven wing-thorax (Eq 18) against the square wave's frequency and duty "
-        r"cycle, with the model's default parameters: the paper's Figs 4--5. The cross marks the nominal "
+        r"Mean wrench of the thorax-filtered PWM drive (Eq 18) against the square wave's frequency and "
+        r"duty cycle, with the model's default parameters: the paper's Figs 4--5. The cross marks the nominal "
         r"%g\,Hz, $d = %g$; white lines are the zero contours of $\bar f_x$ and $\bar\tau_y$, whose signs "
         r"split the plane into the four quadrants of the paper's table." % (NOMINAL_HZ, NOMINAL_DUTY))]
