@@ -76,13 +76,13 @@ def test_pdf_text_has_every_catalogue_id_and_every_erratum(built, catalogues):
     # the errata table: after the heading (the second "Errata", the first is in the contents), before
     # the first paper's sections
     errata_section = words.split("Errata", 2)[2].split("Conventions", 1)[0]
+    errata = [e.id for cat in catalogues.values() for e in cat.errata]
+    assert errata  # doman2009 alone has two (eq9, eq68): the check below is never vacuous
+    assert [i for i in errata if i not in errata_section] == [], "errata missing from the errata table"
     for paper, cat in catalogues.items():
         assert paper in words
         missing = [e.id for e in cat.entries if e.id not in words]
         assert missing == [], f"{paper}: ids missing from the PDF"
-        errata = [e.id for e in cat.errata]
-        assert errata, f"{paper}: the catalogue has errata to list"
-        assert [i for i in errata if i not in errata_section] == [], "errata missing from the errata table"
 
 
 def test_report_sets_every_printed_and_derived_form(rendered, catalogues):

@@ -58,10 +58,8 @@ class EntryView:
     colour: str
     failed: bool
     symbolic: str
-    printed: equations.Form | None
-    printed_text: str
-    derived: equations.Form | None
-    derived_text: str
+    forms: list[tuple[str, equations.Form | None, str]]  # ("Printed" | "Derived", typeset form, or text)
+    has_printed: bool
     quadrature: dict | None
     checks: list[dict]
     counterexample: Counterexample | None
@@ -151,10 +149,9 @@ def entry_view(paper: str, index: int, entry: Entry) -> EntryView:
         colour=VERDICT_COLOURS.get(entry.verdict, "black"),
         failed=entry.failed,
         symbolic=_symbolic(entry),
-        printed=printed,
-        printed_text=printed_text,
-        derived=derived,
-        derived_text=derived_text,
+        forms=[(name, form, txt) for name, form, txt in (("Printed", printed, printed_text),
+                                                         ("Derived", derived, derived_text)) if form or txt],
+        has_printed=bool(printed or printed_text),
         quadrature=quad,
         checks=[{"name": escape(c.name), "passed": c.passed, "detail": escape(c.detail)} for c in entry.checks],
         counterexample=counterexample(entry),

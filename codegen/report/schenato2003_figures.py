@@ -15,8 +15,9 @@ from .figures import ReportFigure, new_figure, save_pdf
 
 MODEL = "derivation.schenato2003.model"
 NOMINAL_HZ, NOMINAL_DUTY = 150.0, 0.5  # the paper's nominal square wave (Sec. III)
-FREQUENCIES_HZ = np.linspace(120.0, 180.0, 31)
-DUTIES = np.linspace(0.3, 0.7, 31)
+# 25 x 21 evaluations of the model: smooth maps, and a bounded cost if each evaluation is slow
+FREQUENCIES_HZ = np.linspace(120.0, 180.0, 25)
+DUTIES = np.linspace(0.3, 0.7, 21)
 
 
 def model() -> ModuleType | None:
