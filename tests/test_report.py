@@ -64,6 +64,14 @@ def test_report_builds_without_undefined_references(built):
     assert "Rerun to get" not in log  # the log is the last pass's: latexmk ran until references settled
 
 
+def test_report_text_uses_no_bitmap_font(built):
+    """Only Type 1 Computer Modern: a glyph outside OT1 (TS1, T1) would pull in a bitmap font that
+    TeX must first generate with METAFONT."""
+    pdf, _ = built
+    read = pdf.with_suffix(".fls").read_text(errors="replace")
+    assert re.findall(r"^INPUT .*\.\d+pk$", read, re.M) == []
+
+
 def test_nothing_runs_off_the_page(built):
     _, log = built
     widths = [float(w) for w in re.findall(r"^Overfull \\[hv]box \((\d+(?:\.\d+)?)pt too", log, re.M)]
@@ -146,6 +154,7 @@ def test_latex_breaking_catalogue_text_is_escaped_and_compiles(tmp_path):
     log = pdf.with_suffix(".log").read_text(errors="replace")
     assert not re.findall(r"undefined", log, re.I)
     assert typeset.overfull_boxes(log) == []
+    assert not re.findall(r"^INPUT .*\.\d+pk$", pdf.with_suffix(".fls").read_text(), re.M)  # no bitmap font
     words = _pdftotext(pdf)
     assert AWKWARD_ID in words  # typewriter: every character back as typed
     assert "plain_text_form" in words
@@ -155,7 +164,8 @@ def test_latex_breaking_catalogue_text_is_escaped_and_compiles(tmp_path):
 
 def test_escape_leaves_no_tex_special_unescaped():
     bare = text.escape(AWKWARD_TITLE)
-    for known in (r"\\ensuremath\{[<>|]\}", r"\\[A-Za-z]+\{\}", r"\\[A-Za-z]+", r"\\[{}%#&$_]", r"\{\}"):
+    for known in (r"\\ensuremath\{(?:[<>|]|\\\$)\}", r"\\[A-Za-z^~]+\{\}", r"\\[A-Za-z]+", r"\\[{}%#&$_]",
+                  r"\{\}"):
         bare = re.sub(known, "", bare)
     assert [ch for ch in "\\{}%#&$_^~<>|" if ch in bare] == []
     assert "--" not in text.escape("a -- b")  # no en dash ligature from a double hyphen

@@ -22,7 +22,7 @@ from .text import escape, label, number, typewriter
 TEMPLATES = Path(__file__).resolve().parents[2] / "templates" / "latex"
 TEMPLATE = "flapsym-derivations.tex.j2"
 
-# How each paper is cited at the head of its part; a paper not listed is cited by its id.
+# How each paper is cited at the head of its part; a paper not listed goes by its id alone.
 CITATIONS = {
     "doman2009": r"D.~B. Doman, M.~W. Oppenheimer, D.~O. Sigthorsson, \emph{Dynamics and Control of a "
                  r"Minimally Actuated Biomimetic Vehicle: Part I --- Aerodynamic Model}, AIAA Guidance, "
@@ -164,7 +164,7 @@ def paper_view(paper: str, cat: Catalogue, figures: list[ReportFigure]) -> Paper
     view = PaperView(
         id=typewriter(paper),
         key=label("paper", paper),
-        citation=CITATIONS.get(paper, r"\texttt{%s}" % typewriter(paper)),
+        citation=CITATIONS.get(paper, ""),
         conventions=[escape(c) for c in cat.conventions],
         counts=[(escape(v), n) for v, n in counts if n],
         figures=figures,

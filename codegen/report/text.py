@@ -2,7 +2,8 @@
 
 The report is set in Computer Modern with the OT1 encoding (the Type 1 fonts that texlive-latex-base
 ships; T1 would need cm-super), where <, >, | and the ASCII accents are not text glyphs: each special
-character is replaced by a command that sets it. Ids go in typewriter type, whose OT1 font has every
+character is replaced by a command that sets it from OT1, OMS or math fonts, never from TS1 (textcomp),
+whose Computer Modern glyphs exist only as bitmaps. Ids go in typewriter type, whose OT1 font has every
 ASCII glyph, so they are set character for character and `pdftotext` gives them back unchanged.
 """
 from __future__ import annotations
@@ -18,10 +19,10 @@ _ROMAN = {
     "%": r"\%",
     "#": r"\#",
     "&": r"\&",
-    "$": r"\$",
+    "$": r"\ensuremath{\$}",  # \textdollar, like \textasciicircum, would load a TS1 (bitmap) font
     "_": r"\_\allowbreak{}",
-    "^": r"\textasciicircum{}",
-    "~": r"\textasciitilde{}",
+    "^": r"\^{}",  # accents on nothing
+    "~": r"\~{}",
     "<": r"\ensuremath{<}",
     ">": r"\ensuremath{>}",
     "|": r"\ensuremath{|}",

@@ -16,6 +16,7 @@ TOOLS = ("latexmk", "pdflatex")
 MAIN = "flapsym-derivations"
 # Overfull boxes up to this wide are invisible in print; anything wider counts as running off the page.
 OVERFULL_LIMIT_PT = 20.0
+MAX_BUILDS = 4  # latexmk invocations before giving up on references that never settle
 
 
 class TexMissing(RuntimeError):
@@ -38,19 +39,30 @@ def require_tex() -> None:
 
 
 def build_pdf(source: Path, build: Path, timeout: float = 900) -> Path:
-    """Copy the rendered report (the .tex and its figures) into `build` and run latexmk there."""
+    """Copy the rendered report (the .tex and its figures) into `build` and run latexmk there.
+
+    latexmk judges an unchanged .aux by its size and modification time in whole seconds, so a pass
+    that moves a page reference within the same second can end the build early; while the last
+    pass's log still asks for a rerun, latexmk is run again with -g (force one more pass)."""
     require_tex()
     build.mkdir(parents=True, exist_ok=True)
     shutil.copytree(source, build, dirs_exist_ok=True)
     env = dict(os.environ, SOURCE_DATE_EPOCH="0", FORCE_SOURCE_DATE="1")  # no build date in the PDF
     cmd = ["latexmk", "-pdf", "-interaction=nonstopmode", "-halt-on-error", "-file-line-error", f"{MAIN}.tex"]
-    proc = subprocess.run(cmd, cwd=build, env=env, capture_output=True, text=True, timeout=timeout)
-    pdf = build / f"{MAIN}.pdf"
-    if proc.returncode != 0 or not pdf.exists():
-        log = build / f"{MAIN}.log"
-        tail = log.read_text(errors="replace")[-3000:] if log.exists() else proc.stdout[-3000:]
-        raise TexFailed(f"latexmk failed (exit {proc.returncode}) in {build}:\n{tail}")
-    return pdf
+    pdf, log = build / f"{MAIN}.pdf", build / f"{MAIN}.log"
+    for attempt in range(MAX_BUILDS):
+        proc = subprocess.run(cmd if attempt == 0 else cmd[:1] + ["-g"] + cmd[1:], cwd=build, env=env,
+                              capture_output=True, text=True, timeout=timeout)
+        if proc.returncode != 0 or not pdf.exists():
+            tail = log.read_text(errors="replace")[-3000:] if log.exists() else proc.stdout[-3000:]
+            raise TexFailed(f"latexmk failed (exit {proc.returncode}) in {build}:\n{tail}")
+        if not asks_for_rerun(log.read_text(errors="replace")):
+            return pdf
+    raise TexFailed(f"cross-references did not settle after {MAX_BUILDS} latexmk runs in {build}")
+
+
+def asks_for_rerun(log_text: str) -> bool:
+    return bool(re.search(r"Rerun to get|Rerun LaTeX|Table widths have changed", log_text))
 
 
 def overfull_boxes(log_text: str) -> list[tuple[float, str]]:
