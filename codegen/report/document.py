@@ -175,7 +175,8 @@ def paper_view(paper: str, cat: Catalogue, figures: list[ReportFigure]) -> Paper
 
 
 def environment() -> jinja2.Environment:
-    """Jinja2 with delimiters that LaTeX never uses: \\BLOCK{...}, \\VAR{...}, \\#{...}."""
+    """Jinja2 with delimiters that read as LaTeX macros and clash with none: \\BLOCK{...}, \\VAR{...},
+    \\#{...} (the template itself never writes \\#)."""
     return jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(TEMPLATES)),
         block_start_string=r"\BLOCK{", block_end_string="}",
