@@ -189,14 +189,21 @@ def cmd_report(args) -> int:
             return EXIT_BAD_INPUT
     from codegen.report import write_report
 
+    from codegen.vehicles import VehicleError, default_files, load_all
+
     root = project_root()
+    try:
+        vehicles = load_all(default_files(root))
+    except VehicleError as exc:
+        print(f"flapsym: bad vehicle file: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     cats = verify(None, progress=log)
     failed = [f"{p}:{e.id}" for p, c in cats.items() for e in c.failed]
     if failed:
         print("verification failed, report not written: " + ", ".join(failed), file=sys.stderr)
         return EXIT_FAILED
     log("rendering the report")
-    source = write_report(root, Context(catalogues=cats))
+    source = write_report(root, Context(catalogues=cats, vehicles=vehicles))
     print(source.relative_to(root) / "flapsym-derivations.tex")
     if typeset is not None:
         log("building the PDF with latexmk")

@@ -15,3 +15,11 @@ def require_tool(name: str, packages: str) -> str:
     if os.environ.get("CI") == "true":
         pytest.fail(message)
     pytest.skip(message)
+
+
+@pytest.fixture(scope="session")
+def catalogues():
+    """Every paper present in the checkout, derived and verified once per test session."""
+    from codegen.pipeline import verify
+
+    return verify()

@@ -11,10 +11,8 @@ from derivation.doman2009 import symbols as s
 
 
 @pytest.fixture(scope="session")
-def catalogue():
-    from derivation.doman2009.verification import build_catalogue
-
-    return build_catalogue()
+def catalogue(catalogues):
+    return catalogues["doman2009"]
 
 
 def test_catalogue_covers_every_numbered_equation_and_tables(catalogue):

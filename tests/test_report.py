@@ -38,12 +38,6 @@ def _pdftotext(pdf: Path) -> str:
 # ------------------------------------------------------------------------------- the report of the papers
 
 @pytest.fixture(scope="session")
-def catalogues():
-    """Every paper present in the checkout, derived and verified once per test session (about 40 s)."""
-    return verify()
-
-
-@pytest.fixture(scope="session")
 def rendered(catalogues, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("generated")
     emit(out, Context(catalogues=catalogues))

@@ -21,7 +21,7 @@ SUBDIR = "report"
 @emitter("report")
 def emit(out: Path, ctx: Context) -> None:
     root = out / SUBDIR
-    figures = {paper: figures_for(paper, root) for paper in sorted(ctx.catalogues)}
+    figures = {paper: figures_for(paper, root, ctx.vehicles) for paper in sorted(ctx.catalogues)}
     write_text(root / f"{document.TEMPLATE.removesuffix('.j2')}", document.render(ctx.catalogues, figures))
 
 

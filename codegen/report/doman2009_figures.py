@@ -1,9 +1,8 @@
 """doman2009 figures: the split-cycle stroke over one wingbeat, and one wing's body wrench with its
 cycle average, at a RoboFly-class vehicle hovering.
 
-The vehicle's figures are published ones (shared/papers/vehicle-data.md): mass 60 mg (Wood 2008),
-wing length 15 mm and area 55 mm^2 (RoboBee-class wing); the paper gives neither the break b nor the
-chord c of its triangular wing, so b = 0.3 R is assumed and c = 2 area / R follows from the area.
+The vehicle comes from a vehicle file (vehicles/robofly.toml by default), whose every value carries its
+unit and its source; the caption names the values that are assumed.
 """
 from __future__ import annotations
 
@@ -18,6 +17,7 @@ import sympy as sp
 from derivation.doman2009 import allocation, cycle_average, forces, model
 from derivation.doman2009 import symbols as s
 
+from .. import hover_trim, vehicles
 from .figures import ReportFigure, new_figure, save_pdf
 from .text import number
 
@@ -26,30 +26,22 @@ SAMPLES = 1201  # per wingbeat: the kinks at the stroke reversals fall within on
 
 @dataclass(frozen=True)
 class Vehicle:
-    """A vehicle in SI units; the chord of the triangular planform follows from its area."""
+    """A doman2009 vehicle file (vehicles/*.toml) as the figures use it, in SI units."""
 
-    mass: float = 60e-6  # kg, RoboFly (Wood 2008)
-    wing_length: float = 15e-3  # m, RoboBee-class wing
-    wing_area: float = 55e-6  # m^2, RoboBee-class wing
-    break_fraction: float = 0.3  # b / R, assumed (not given by the paper)
-    alpha: float = math.pi / 4  # rad, the paper's hinge stop
-    rho: float = 1.225  # kg/m^3, ISA sea level
-    fuselage_width: float = 3e-3  # m, w
-    g: float = 9.80665  # m/s^2
+    source: vehicles.Vehicle
     split_ratio: float = 0.15  # delta / omega_0 of the split-cycle example
 
-    @property
-    def chord(self) -> float:
-        return 2 * self.wing_area / self.wing_length
+    def __getattr__(self, key: str) -> float:
+        aliases = {"mass": "mass", "g": "gravity", "wing_length": "wing_length", "chord": "max_chord",
+                   "wing_break": "wing_break", "rho": "air_density", "fuselage_width": "hinge_width"}
+        if key in aliases:
+            return self.source.values[aliases[key]]
+        raise AttributeError(key)
 
     def params(self) -> dict[sp.Symbol, float]:
-        """The lumped parameter vector p from the geometry (Eqs 5, 7-9), offsets zero, the paper's stroke."""
-        geometry = {s.R: self.wing_length, s.b: self.break_fraction * self.wing_length, s.c: self.chord,
-                    s.alpha: self.alpha, s.rho: self.rho}
-        lumped = {k: float(v.subs(geometry)) for k, v in model.lumped_from_geometry().items()}
-        rest = {s.alpha: self.alpha, s.w: self.fuselage_width, s.dx_R: 0.0, s.dz_R: 0.0, s.dx_L: 0.0,
-                s.dz_L: 0.0, s.A: 1.0, s.eta: 0.0}
-        return {p: float({**lumped, **rest}[p]) for p in s.PARAMS}
+        """The lumped parameter vector p from the file's geometry (Eqs 5, 7-9) and layout."""
+        p = hover_trim.doman2009_parameters(self.source)
+        return {sym: float(p[str(sym)]) for sym in s.PARAMS}
 
     def hover_frequency(self) -> float:
         """omega_0 in rad/s: both wings at delta = 0 lift the weight (allocation.hover_frequency)."""
@@ -58,7 +50,8 @@ class Vehicle:
                                                         s.g: self.g}))
 
 
-ROBOFLY_CLASS = Vehicle()
+DEFAULT_FILE = Path(__file__).resolve().parents[2] / "vehicles" / "robofly.toml"
+ROBOFLY_CLASS = Vehicle(vehicles.load(DEFAULT_FILE))
 
 
 @lru_cache(maxsize=None)
@@ -106,12 +99,17 @@ def _cases(vehicle: Vehicle) -> list[tuple[float, str]]:
 
 
 def _vehicle_caption(vehicle: Vehicle, omega0: float) -> str:
-    return (r"RoboFly-class vehicle: $m = %s$\,mg, $R = %s$\,mm, wing area $%s$\,mm$^2$ (so $c = %s$\,mm), "
-            r"$b = %s R$ (assumed), $\alpha = 45^\circ$, $\rho = %s$\,kg/m$^3$, $w = %s$\,mm, zero hinge "
-            r"offsets, $A = 1$\,rad, $\eta = 0$; hover at $\omega_0 = %s$\,rad/s ($%s$\,Hz)."
-            % (number(vehicle.mass * 1e6), number(vehicle.wing_length * 1e3), number(vehicle.wing_area * 1e6),
-               number(vehicle.chord * 1e3), number(vehicle.break_fraction), number(vehicle.rho),
-               number(vehicle.fuselage_width * 1e3), number(omega0), number(omega0 / (2 * math.pi))))
+    v = vehicle.source
+    assumed = [k.replace("_", " ") for k, src in sorted(v.sources.items()) if src.startswith("assumed")]
+    return (r"%s vehicle (vehicles/%s): $m = %s$\,mg, $R = %s$\,mm, $c = %s$\,mm, $b = %s$\,mm, "
+            r"$\alpha = %s^\circ$, $\rho = %s$\,kg/m$^3$, $w = %s$\,mm, $A = %s$\,rad, $\eta = %s$\,rad "
+            r"(assumed: %s); hover at $\omega_0 = %s$\,rad/s ($%s$\,Hz)."
+            % (v.name, v.file.replace("_", r"\_"), number(v.values["mass"] * 1e6), number(v.values["wing_length"] * 1e3),
+               number(v.values["max_chord"] * 1e3), number(v.values["wing_break"] * 1e3),
+               number(v.values["angle_of_attack"]), number(v.values["air_density"]),
+               number(v.values["hinge_width"] * 1e3), number(v.values["stroke_amplitude"]),
+               number(v.values["stroke_bias"]), ", ".join(assumed) or "nothing",
+               number(omega0), number(omega0 / (2 * math.pi))))
 
 
 def stroke_figure(vehicle: Vehicle, path: Path) -> None:
@@ -156,7 +154,10 @@ def wrench_figure(vehicle: Vehicle, path: Path) -> None:
     save_pdf(fig, path)
 
 
-def figures(out_dir: Path, vehicle: Vehicle = ROBOFLY_CLASS) -> list[ReportFigure]:
+def figures(out_dir: Path, vehicle_files: dict | None = None) -> list[ReportFigure]:
+    """The figures at the first doman2009 vehicle of the run (by file name), else vehicles/robofly.toml."""
+    chosen = [v for _, v in sorted((vehicle_files or {}).items()) if v.paper == "doman2009"]
+    vehicle = Vehicle(chosen[0]) if chosen else ROBOFLY_CLASS
     omega0 = vehicle.hover_frequency()
     stroke_path, wrench_path = "figures/doman2009-stroke.pdf", "figures/doman2009-wrench.pdf"
     stroke_figure(vehicle, out_dir / stroke_path)

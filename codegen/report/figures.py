@@ -67,10 +67,11 @@ def save_pdf(fig: Figure, path: Path) -> None:
     fig.savefig(path, format="pdf", metadata=PDF_METADATA)
 
 
-def figures_for(paper: str, out_dir: Path) -> list[ReportFigure]:
-    """The figures of one paper, written below out_dir; none for a paper without a figure module."""
+def figures_for(paper: str, out_dir: Path, vehicles: dict | None = None) -> list[ReportFigure]:
+    """The figures of one paper, written below out_dir; none for a paper without a figure module.
+    `vehicles` are the run's vehicle files (key -> codegen.vehicles.Vehicle)."""
     module = FIGURE_MODULES.get(paper)
     if module is None:
         return []
     with style():
-        return import_module(module).figures(out_dir)
+        return import_module(module).figures(out_dir, vehicles)

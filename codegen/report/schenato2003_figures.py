@@ -58,7 +58,7 @@ def maps_figure(maps: np.ndarray, path: Path) -> None:
     save_pdf(fig, path)
 
 
-def figures(out_dir: Path) -> list[ReportFigure]:
+def figures(out_dir: Path, vehicle_files: dict | None = None) -> list[ReportFigure]:
     mod = model()
     if mod is None:
         return []
