@@ -1,0 +1,195 @@
+"""The thorax's response to the PWM drive, numerically exact: piecewise matrix exponentials.
+
+The input is constant on each piece of the wingbeat, so the state there is x(tau) = x_eq + e^{A tau}
+(x_k - x_eq) with x_eq = -A^-1 b u the equilibrium of that piece. The periodic steady state starts from
+the x_0 that returns to itself after one period: x_0 = M x_0 + m with (M, m) the product of the two
+pieces' augmented exponentials exp([[A, b u], [0, 0]] tau), solved as (I - M) x_0 = m.
+
+A and b are those of `thorax.state_space()`, lambdified: the numbers follow the derivation. The filter
+must be underdamped (Q > 1/2) so that e^{A tau} has the closed form used for fast evaluation:
+e^{-a tau} (cos(b tau) I + sin(b tau)/b (A + a I)), a = omega_n/(2Q), b = omega_n sqrt(1 - 1/(4Q^2)).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+import sympy as sp
+from scipy.linalg import expm
+
+from . import pwm, thorax
+from .symbols import K_DC, Q, V_0, d, n, omega_0, omega_n
+
+GAUSS_NODES = 48  # per piece between switches and zeros of phidot: the integrand is analytic there
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(GAUSS_NODES)
+
+
+@lru_cache(maxsize=None)
+def _matrices():
+    A, b = thorax.state_space()
+    return sp.lambdify((omega_n, Q, K_DC), (A, b), "numpy")
+
+
+@dataclass(frozen=True)
+class Thorax:
+    omega_n: float
+    Q: float
+    K_DC: float
+
+    def __post_init__(self):
+        for name in ("omega_n", "Q", "K_DC"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+        if self.Q <= 0.5:
+            raise ValueError(f"Q must be > 0.5 (an underdamped, resonant thorax), got {self.Q!r}")
+
+    @property
+    def A(self) -> np.ndarray:
+        return np.asarray(_matrices()(self.omega_n, self.Q, self.K_DC)[0], dtype=float)
+
+    @property
+    def b(self) -> np.ndarray:
+        return np.asarray(_matrices()(self.omega_n, self.Q, self.K_DC)[1], dtype=float).reshape(2)
+
+    @property
+    def decay(self) -> float:
+        return -np.trace(self.A) / 2
+
+    @property
+    def damped_frequency(self) -> float:
+        return math.sqrt(np.linalg.det(self.A) - self.decay**2)
+
+    def exp(self, tau: np.ndarray) -> np.ndarray:
+        """e^{A tau} for an array of tau: shape (..., 2, 2), closed form."""
+        tau = np.asarray(tau, dtype=float)
+        a, w = self.decay, self.damped_frequency
+        M = self.A + a * np.eye(2)
+        env = np.exp(-a * tau)[..., None, None]
+        return env * (np.cos(w * tau)[..., None, None] * np.eye(2) + (np.sin(w * tau) / w)[..., None, None] * M)
+
+    def equilibrium(self, u: float) -> np.ndarray:
+        return -np.linalg.solve(self.A, self.b * u)
+
+    def propagator(self, u: float, tau: float) -> np.ndarray:
+        """3x3 exp([[A, b u], [0, 0]] tau): maps (x, 1) at the start of a piece to (x, 1) at its end."""
+        M = np.zeros((3, 3))
+        M[:2, :2] = self.A
+        M[:2, 2] = self.b * u
+        return expm(M * tau)
+
+
+@dataclass
+class Piece:
+    """Constant input u on [t0, t1), starting from state x0."""
+    t0: float
+    t1: float
+    u: float
+    x0: np.ndarray
+    thorax: Thorax = field(repr=False)
+
+    def state(self, tt: np.ndarray) -> np.ndarray:
+        """(..., 2) state at absolute times tt inside the piece."""
+        xe = self.thorax.equilibrium(self.u)
+        E = self.thorax.exp(np.asarray(tt) - self.t0)
+        return xe + E @ (self.x0 - xe)
+
+    def end_state(self) -> np.ndarray:
+        return self.state(np.array(self.t1))
+
+    def rate_zeros(self) -> list[float]:
+        """Times where phidot = 0: phidot(tau) = e^{-a tau} (c1 cos(w tau) + c2 sin(w tau))."""
+        th = self.thorax
+        delta = self.x0 - th.equilibrium(self.u)
+        a, w = th.decay, th.damped_frequency
+        c1 = delta[1]
+        c2 = ((th.A + a * np.eye(2)) @ delta)[1] / w
+        if c1 == 0 and c2 == 0:
+            return []
+        base = math.atan2(c2, c1) + math.pi / 2  # zeros at w tau = base + k pi
+        span = self.t1 - self.t0
+        out = []
+        k = math.ceil((-base) / math.pi)
+        while True:
+            tau = (base + k * math.pi) / w
+            if tau >= span:
+                break
+            if tau > 0:
+                out.append(self.t0 + tau)
+            k += 1
+        return out
+
+
+@dataclass
+class Drive:
+    """The PWM drive of Eq 16 at frequency omega_0 (rad/s), duty d and amplitude V_0."""
+    V_0: float
+    d: float
+    omega_0: float
+
+    @property
+    def period(self) -> float:
+        return 2 * math.pi / self.omega_0
+
+    def levels(self) -> list[tuple[float, float, float]]:
+        T = self.period
+        return [(0.0, self.d * T, self.V_0), (self.d * T, T, -self.V_0)]
+
+
+def periodic_initial_state(th: Thorax, drive: Drive) -> np.ndarray:
+    """x_0 with x(T) = x_0: the product of the pieces' augmented exponentials, solved for its fixed point."""
+    M = np.eye(3)
+    for t0, t1, u in drive.levels():
+        M = th.propagator(u, t1 - t0) @ M
+    return np.linalg.solve(np.eye(2) - M[:2, :2], M[:2, 2])
+
+
+def cycle(th: Thorax, drive: Drive, x0: np.ndarray | None = None, start: float = 0.0) -> list[Piece]:
+    """The pieces of one wingbeat from state x0 (default: the periodic steady state)."""
+    x = periodic_initial_state(th, drive) if x0 is None else np.asarray(x0, dtype=float)
+    pieces = []
+    for t0, t1, u in drive.levels():
+        p = Piece(start + t0, start + t1, u, x, th)
+        pieces.append(p)
+        x = p.end_state()
+    return pieces
+
+
+def cycle_integral(pieces: list[Piece], integrand) -> np.ndarray:
+    """int over the cycle of integrand(phi, phidot) (vector-valued), Gauss-Legendre on each analytic
+    sub-piece between the input switches and the zeros of phidot (where |phidot| has its kink)."""
+    total = 0.0
+    for p in pieces:
+        cuts = [p.t0] + p.rate_zeros() + [p.t1]
+        for a, b in zip(cuts[:-1], cuts[1:]):
+            tt = (b - a) / 2 * _GL_X + (a + b) / 2
+            x = p.state(tt)
+            vals = np.asarray(integrand(x[:, 0], x[:, 1]))
+            total = total + (b - a) / 2 * (vals @ _GL_W)
+    return np.asarray(total)
+
+
+# ------------------------------------------------------------------------- the Fourier route (Table I)
+
+@lru_cache(maxsize=None)
+def _table1_functions():
+    tab = pwm.table1()
+    args = (n, omega_0, d, V_0, K_DC, omega_n, Q)
+    return sp.lambdify(args, [tab[0, 1], tab[1, 1], tab[1, 2]], "numpy")
+
+
+def fourier_coefficients(th: Thorax, drive: Drive, harmonics: int) -> tuple[float, np.ndarray, np.ndarray]:
+    """(Phi_DC, Phi_n, Phidot_n) for n = 1..harmonics from the derived Table I."""
+    nn = np.arange(1, harmonics + 1, dtype=float)
+    dc, ph, pd = _table1_functions()(nn, drive.omega_0, drive.d, drive.V_0, th.K_DC, th.omega_n, th.Q)
+    return float(np.real(dc if np.ndim(dc) == 0 else dc[0])), np.asarray(ph, complex), np.asarray(pd, complex)
+
+
+def fourier_state(th: Thorax, drive: Drive, harmonics: int, tt: np.ndarray) -> np.ndarray:
+    """(phi, phidot) of Eq 17's series truncated after `harmonics` terms, at times tt: shape (len, 2)."""
+    dc, ph, pd = fourier_coefficients(th, drive, harmonics)
+    tt = np.asarray(tt, dtype=float)
+    e = np.exp(1j * np.outer(tt, np.arange(1, harmonics + 1)) * drive.omega_0)
+    return np.stack([dc + np.real(e @ ph), np.real(e @ pd)], axis=-1)
