@@ -51,16 +51,17 @@ def stroke_geometry(wing: str, sgn: int, convention: str = "stated") -> dict:
     psi = -sgn * sp.pi / 4
     out = {}
     for sense in (1, -1):
-        chord = _rotate(Z, sense * r, psi).applyfunc(sp.simplify)
-        cos_alpha = sp.simplify(chord.dot(v_hat))
+        chord = _rotate(Z, sense * r, psi).applyfunc(lambda e: sp.trigsimp(sp.expand(e)))
+        cos_alpha = sp.trigsimp(sp.expand(chord.dot(v_hat)))
         if cos_alpha.is_positive:  # the leading edge leads: alpha < pi/2
             out = {"r": r, "v_hat": v_hat, "chord": chord, "alpha": sp.acos(cos_alpha), "sense": sense}
     if not out:
         raise RuntimeError(f"no rotation sense gives a leading chord for wing {wing}")
     # normal to the wing, against the velocity: -v_hat with its chord and span parts removed
     t_hat = out["chord"]
-    raw = -(v_hat - v_hat.dot(t_hat) * t_hat - v_hat.dot(r) * r)
-    out["normal"] = (raw / sp.sqrt(raw.dot(raw))).applyfunc(sp.simplify)
+    tidy = lambda e: sp.trigsimp(sp.expand(e))  # noqa: E731
+    raw = -(v_hat - tidy(v_hat.dot(t_hat)) * t_hat - tidy(v_hat.dot(r)) * r).applyfunc(tidy)
+    out["normal"] = (raw / sp.sqrt(tidy(raw.dot(raw)))).applyfunc(tidy)
     return out
 
 
@@ -82,15 +83,16 @@ def wing_force_physical(wing: str, convention: str = "stated") -> sp.Matrix:
     a = (per[1] + per[-1]) / 2
     b = (per[1] - per[-1]) / 2
     joined = a + b * sigma
-    return joined.subs(sigma * sp.Abs(phidot) ** 2, phidot * sp.Abs(phidot)).applyfunc(
-        lambda e: sp.simplify(e.subs(sp.Abs(phidot) ** 2, phidot**2)).subs(sigma, phidot / sp.Abs(phidot)))
+    # |phidot|^2 = phidot^2, then sigma phidot^2 = phidot |phidot|
+    return joined.applyfunc(lambda e: sp.factor(sp.expand(e.subs(sp.Abs(phidot) ** 2, phidot**2))).subs(
+        sigma * phidot**2, phidot * sp.Abs(phidot)))
 
 
 @lru_cache(maxsize=None)
 def lumped_constant() -> sp.Expr:
     """F: the force per phidot^2 along z_b at alpha = 45 deg (the paper's F = rho_a C A_w L^2 / 4)."""
     fz = wing_force_physical("l")[2]
-    return sp.simplify(fz / phidot**2)
+    return sp.cancel(fz / phidot**2)
 
 
 @lru_cache(maxsize=None)

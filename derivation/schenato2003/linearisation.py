@@ -19,6 +19,10 @@ ROWS = ("f_x", "f_z", "tau_x", "tau_y", "tau_z")  # the wrench components w_1 ..
 SCALES = {"f_x": F0, "f_z": F0, "tau_x": TAU0, "tau_y": TAU0, "tau_z": TAU0}
 
 
+def _tidy(expr: sp.Expr) -> sp.Expr:
+    return sp.factor(sp.expand(expr))
+
+
 @lru_cache(maxsize=None)
 def jacobian(convention: str = "stated") -> sp.Matrix:
     """6x6: d(averaged wrench)/d nu at any admissible nu."""
@@ -27,13 +31,13 @@ def jacobian(convention: str = "stated") -> sp.Matrix:
 
 @lru_cache(maxsize=None)
 def hover_wrench(convention: str = "stated") -> sp.Matrix:
-    return averaging.average_wrench(convention).subs(HOVER).applyfunc(sp.simplify)
+    return averaging.average_wrench(convention).subs(HOVER).applyfunc(_tidy)
 
 
 @lru_cache(maxsize=None)
 def hover_jacobian(convention: str = "stated") -> sp.Matrix:
     """6x6 Jacobian at symmetric hover."""
-    return jacobian(convention).subs(HOVER).applyfunc(sp.simplify)
+    return jacobian(convention).subs(HOVER).applyfunc(_tidy)
 
 
 @lru_cache(maxsize=None)
@@ -41,14 +45,14 @@ def input_map(convention: str = "stated") -> sp.Matrix:
     """The 5x6 B: rows (f_x, f_z, tau_x, tau_y, tau_z) of the hover Jacobian over f_0 or tau_0."""
     J = hover_jacobian(convention)
     rows = [J[WRENCH_NAMES.index(r), :] / SCALES[r] for r in ROWS]
-    return sp.Matrix.vstack(*rows).applyfunc(sp.simplify)
+    return sp.Matrix.vstack(*rows).applyfunc(_tidy)
 
 
 @lru_cache(maxsize=None)
 def input_map_pinv(convention: str = "stated") -> sp.Matrix:
     """Right inverse B^T (B B^T)^-1: B has full row rank 5, so B B^T is invertible (B^T B is not)."""
     B = input_map(convention)
-    return (B.T * (B * B.T).inv()).applyfunc(sp.simplify)
+    return (B.T * (B * B.T).inv()).applyfunc(_tidy)
 
 
 def unsettable_components(convention: str = "stated") -> list[str]:

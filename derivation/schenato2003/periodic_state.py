@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 import sympy as sp
@@ -23,7 +23,21 @@ from . import pwm, thorax
 from .symbols import K_DC, Q, V_0, d, n, omega_0, omega_n
 
 GAUSS_NODES = 48  # per piece between switches and zeros of phidot: the integrand is analytic there
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(GAUSS_NODES)
+
+
+# 2x2 determinant and inverse written out: LAPACK calls on tiny matrices cost more than they compute
+# (and far more when its threads compete for a loaded machine).
+def _det2(M: np.ndarray) -> float:
+    return float(M[0, 0] * M[1, 1] - M[0, 1] * M[1, 0])
+
+
+def _inv2(M: np.ndarray) -> np.ndarray:
+    return np.array([[M[1, 1], -M[0, 1]], [-M[1, 0], M[0, 0]]]) / _det2(M)
+
+
+@lru_cache(maxsize=None)
+def gauss_legendre(nodes: int) -> tuple[np.ndarray, np.ndarray]:
+    return np.polynomial.legendre.leggauss(nodes)
 
 
 @lru_cache(maxsize=None)
@@ -46,21 +60,25 @@ class Thorax:
         if self.Q <= 0.5:
             raise ValueError(f"Q must be > 0.5 (an underdamped, resonant thorax), got {self.Q!r}")
 
-    @property
+    @cached_property
     def A(self) -> np.ndarray:
         return np.asarray(_matrices()(self.omega_n, self.Q, self.K_DC)[0], dtype=float)
 
-    @property
+    @cached_property
     def b(self) -> np.ndarray:
         return np.asarray(_matrices()(self.omega_n, self.Q, self.K_DC)[1], dtype=float).reshape(2)
 
-    @property
+    @cached_property
     def decay(self) -> float:
-        return -np.trace(self.A) / 2
+        return float(-np.trace(self.A) / 2)
 
-    @property
+    @cached_property
     def damped_frequency(self) -> float:
-        return math.sqrt(np.linalg.det(self.A) - self.decay**2)
+        return math.sqrt(_det2(self.A) - self.decay**2)
+
+    @cached_property
+    def A_inv(self) -> np.ndarray:
+        return _inv2(self.A)
 
     def exp(self, tau: np.ndarray) -> np.ndarray:
         """e^{A tau} for an array of tau: shape (..., 2, 2), closed form."""
@@ -71,7 +89,7 @@ class Thorax:
         return env * (np.cos(w * tau)[..., None, None] * np.eye(2) + (np.sin(w * tau) / w)[..., None, None] * M)
 
     def equilibrium(self, u: float) -> np.ndarray:
-        return -np.linalg.solve(self.A, self.b * u)
+        return -self.A_inv @ (self.b * u)
 
     def propagator(self, u: float, tau: float) -> np.ndarray:
         """3x3 exp([[A, b u], [0, 0]] tau): maps (x, 1) at the start of a piece to (x, 1) at its end."""
@@ -138,12 +156,21 @@ class Drive:
         return [(0.0, self.d * T, self.V_0), (self.d * T, T, -self.V_0)]
 
 
-def periodic_initial_state(th: Thorax, drive: Drive) -> np.ndarray:
-    """x_0 with x(T) = x_0: the product of the pieces' augmented exponentials, solved for its fixed point."""
+def periodic_initial_state(th: Thorax, drive: Drive, augmented: bool = False) -> np.ndarray:
+    """x_0 with x(T) = x_0: one period maps (x, 1) by the product of the pieces' augmented exponentials
+    [[e^{A h}, (I - e^{A h}) x_eq], [0, 1]]; its fixed point solves (I - M) x_0 = m. With `augmented`,
+    each block is scipy's expm of [[A, b u], [0, 0]] h instead of the closed form (a cross-check)."""
     M = np.eye(3)
     for t0, t1, u in drive.levels():
-        M = th.propagator(u, t1 - t0) @ M
-    return np.linalg.solve(np.eye(2) - M[:2, :2], M[:2, 2])
+        if augmented:
+            P = th.propagator(u, t1 - t0)
+        else:
+            E = th.exp(np.array(t1 - t0))
+            P = np.eye(3)
+            P[:2, :2] = E
+            P[:2, 2] = (np.eye(2) - E) @ th.equilibrium(u)
+        M = P @ M
+    return _inv2(np.eye(2) - M[:2, :2]) @ M[:2, 2]
 
 
 def cycle(th: Thorax, drive: Drive, x0: np.ndarray | None = None, start: float = 0.0) -> list[Piece]:
@@ -157,17 +184,18 @@ def cycle(th: Thorax, drive: Drive, x0: np.ndarray | None = None, start: float =
     return pieces
 
 
-def cycle_integral(pieces: list[Piece], integrand) -> np.ndarray:
+def cycle_integral(pieces: list[Piece], integrand, nodes: int = GAUSS_NODES) -> np.ndarray:
     """int over the cycle of integrand(phi, phidot) (vector-valued), Gauss-Legendre on each analytic
     sub-piece between the input switches and the zeros of phidot (where |phidot| has its kink)."""
+    gl_x, gl_w = gauss_legendre(nodes)
     total = 0.0
     for p in pieces:
         cuts = [p.t0] + p.rate_zeros() + [p.t1]
         for a, b in zip(cuts[:-1], cuts[1:]):
-            tt = (b - a) / 2 * _GL_X + (a + b) / 2
+            tt = (b - a) / 2 * gl_x + (a + b) / 2
             x = p.state(tt)
             vals = np.asarray(integrand(x[:, 0], x[:, 1]))
-            total = total + (b - a) / 2 * (vals @ _GL_W)
+            total = total + (b - a) / 2 * (vals @ gl_w)
     return np.asarray(total)
 
 

@@ -76,26 +76,32 @@ def _wing_terms(wing: str):
     return r, k, g, (1 + k) ** 2 / (r * (1 - r))
 
 
-def eq9() -> sp.Matrix:
+def _sinc_default(wing: str) -> sp.Expr:
+    return SINC
+
+
+def eq9(sinc_of=_sinc_default) -> sp.Matrix:
     """Eq 9 as extracted: a bracket of four lines and no third row. Read as (f_x, f_y): lines 1 + 3 and
-    lines 2 + 4; the f_z row is lost."""
+    lines 2 + 4; the f_z row is lost. `sinc_of(wing)` replaces each wing's sinc(A_0/4) (to test readings)."""
     rl, kl, gl, ml = _wing_terms("l")
     rr, kr, gr, mr = _wing_terms("r")
+    sl, sr = sinc_of("l"), sinc_of("r")
     pre = 4 * s.F * s.A_0**2 / s.T**2
     return pre * sp.Matrix([
-        SINC * sp.cos(gl * s.A_0) * ml * (1 - 2 * rl) + SINC * sp.cos(gr * s.A_0) * mr * (1 - 2 * rr),
-        -SINC * sp.sin(gl * s.A_0) * ml * (1 - 2 * rl) + SINC * sp.sin(gr * s.A_0) * mr * (1 - 2 * rr),
+        sl * sp.cos(gl * s.A_0) * ml * (1 - 2 * rl) + sr * sp.cos(gr * s.A_0) * mr * (1 - 2 * rr),
+        -sl * sp.sin(gl * s.A_0) * ml * (1 - 2 * rl) + sr * sp.sin(gr * s.A_0) * mr * (1 - 2 * rr),
     ])
 
 
-def eq10() -> sp.Matrix:
+def eq10(sinc_of=_sinc_default) -> sp.Matrix:
     """Eq 10 as extracted, read the same way: (tau_x, tau_y) from lines 1 + 3 and 2 + 4; tau_z lost."""
     rl, kl, gl, ml = _wing_terms("l")
     rr, kr, gr, mr = _wing_terms("r")
+    sl, sr = sinc_of("l"), sinc_of("r")
     pre = 4 * s.F * s.L * s.A_0**3 / s.T**2
     return pre * sp.Matrix([
-        SINC * sp.cos(gl * s.A_0) * ml + SINC * sp.cos(gr * s.A_0) * mr,
-        -2 * SINC * sp.sin(gl * s.A_0) * ml / s.A_0 - 2 * SINC * sp.sin(gr * s.A_0) * mr / s.A_0,
+        sl * sp.cos(gl * s.A_0) * ml + sr * sp.cos(gr * s.A_0) * mr,
+        -2 * sl * sp.sin(gl * s.A_0) * ml / s.A_0 - 2 * sr * sp.sin(gr * s.A_0) * mr / s.A_0,
     ])
 
 

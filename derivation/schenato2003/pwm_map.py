@@ -123,25 +123,30 @@ def mean_wrench_fourier(frequency_hz: float, duty: float, harmonics: int, params
     p = checked_params(params)
     th, drive = _setup(p, frequency_hz, duty)
     T = drive.period
+
+    def rate(tt):
+        return ps.fourier_state(th, drive, harmonics, tt)[:, 1]
+
     grid = np.linspace(0.0, T, 64 * harmonics + 2001)
-    rate = ps.fourier_state(th, drive, harmonics, grid)[:, 1]
-    cuts = [0.0]
-    for i in np.nonzero(np.sign(rate[:-1]) * np.sign(rate[1:]) < 0)[0]:
-        cuts.append(optimize.brentq(lambda tt: ps.fourier_state(th, drive, harmonics, [tt])[0, 1],
-                                    grid[i], grid[i + 1], xtol=1e-15 * T, rtol=1e-15))
-    cuts.append(T)
-    f = integrand(p)
-    x_gl, w_gl = np.polynomial.legendre.leggauss(ps.GAUSS_NODES)
-    total = np.zeros(3)
-    for a, b in zip(cuts[:-1], cuts[1:]):
-        # the truncated series oscillates up to `harmonics` times per period: subdivide accordingly
-        k = max(1, int(math.ceil(harmonics * (b - a) / T)))
-        edges = np.linspace(a, b, k + 1)
-        for lo, hi in zip(edges[:-1], edges[1:]):
-            tt = (hi - lo) / 2 * x_gl + (lo + hi) / 2
-            x = ps.fourier_state(th, drive, harmonics, tt)
-            total += (hi - lo) / 2 * (f(x[:, 0], x[:, 1]) @ w_gl)
-    return total / T
+    r = rate(grid)
+    idx = np.nonzero(np.sign(r[:-1]) * np.sign(r[1:]) < 0)[0]
+    lo, hi, r_lo = grid[idx], grid[idx + 1], r[idx]
+    for _ in range(60):  # bisection of every bracket at once, to below 1e-15 T
+        mid = (lo + hi) / 2
+        r_mid = rate(mid)
+        left = np.sign(r_mid) == np.sign(r_lo)
+        lo, r_lo = np.where(left, mid, lo), np.where(left, r_mid, r_lo)
+        hi = np.where(left, hi, mid)
+    cuts = np.r_[0.0, (lo + hi) / 2, T]
+    # the truncated series oscillates up to `harmonics` times per period: subdivide accordingly
+    edges = [np.linspace(a, b, max(1, int(math.ceil(harmonics * (b - a) / T))) + 1) for a, b in zip(cuts[:-1], cuts[1:])]
+    panels = np.concatenate([np.column_stack([e[:-1], e[1:]]) for e in edges])
+    x_gl, w_gl = ps.gauss_legendre(ps.GAUSS_NODES)
+    half = (panels[:, 1] - panels[:, 0]) / 2
+    nodes = (half[:, None] * x_gl + (panels[:, 0] + panels[:, 1])[:, None] / 2).ravel()
+    x = ps.fourier_state(th, drive, harmonics, nodes)
+    vals = integrand(p)(x[:, 0], x[:, 1]).reshape(3, len(panels), ps.GAUSS_NODES)
+    return np.einsum("kpn,n,p->k", vals, w_gl, half) / T
 
 
 # ------------------------------------------------------------------------------------ the claims

@@ -156,8 +156,11 @@ def _state_scales(pieces) -> np.ndarray:
 
 def table1(points: int = POINTS) -> Quadrature:
     """Table I derived: (2/T) int x exp(-j n omega_0 t) dt of the exact periodic state against
-    V_n F(j n omega_0) and V_n Fdot(j n omega_0), and the DC row, for random n in 1..20."""
+    V_n F(j n omega_0) and V_n Fdot(j n omega_0), and the DC row, for random n in 1..20. The state is
+    analytic on each input piece; composite Gauss-Legendre with 2n + 4 panels of 48 nodes per piece
+    resolves the n oscillations of the kernel to double precision."""
     rng = _rng("table1")
+    x_gl, w_gl = periodic_state.gauss_legendre(48)
     pairs = []
     for _ in range(points):
         th, dr = _thorax_point(rng)
@@ -166,17 +169,19 @@ def table1(points: int = POINTS) -> Quadrature:
         T, w0 = dr.period, dr.omega_0
         scale = _state_scales(pieces)
         dc, ph, pd = periodic_state.fourier_coefficients(th, dr, nh)
-        total = np.zeros(6)
+        coef, mean = np.zeros(2, complex), np.zeros(2)
         for pc in pieces:
-            def f(tt, pc=pc):
-                x = pc.state(np.array([tt]))[0]
-                c, sn = math.cos(nh * w0 * tt), -math.sin(nh * w0 * tt)
-                return np.array([x[0] * c, x[0] * sn, x[1] * c, x[1] * sn, x[0], x[1]]) / np.r_[scale, scale, scale]
-            total += integrate.quad_vec(f, pc.t0, pc.t1, **QUAD)[0] * np.r_[scale, scale, scale]
-        q_phi = 2 / T * complex(total[0], total[1])
-        q_rate = 2 / T * complex(total[2], total[3])
-        pairs += [(0.0, abs(q_phi - ph[-1]), scale[0]), (0.0, abs(q_rate - pd[-1]), scale[1]),
-                  (dc, total[4] / T, scale[0]), (0.0, total[5] / T, scale[1])]
+            edges = np.linspace(pc.t0, pc.t1, 2 * nh + 5)
+            half = (edges[1:] - edges[:-1]) / 2
+            tt = (half[:, None] * x_gl + (edges[1:] + edges[:-1])[:, None] / 2).ravel()
+            wts = (half[:, None] * w_gl).ravel()
+            x = pc.state(tt)
+            coef += (np.exp(-1j * nh * w0 * tt) * wts) @ x
+            mean += wts @ x
+        coef *= 2 / T
+        mean /= T
+        pairs += [(0.0, abs(coef[0] - ph[-1]), scale[0]), (0.0, abs(coef[1] - pd[-1]), scale[1]),
+                  (dc, mean[0], scale[0]), (0.0, mean[1], scale[1])]
     return Quadrature(points, max_relative_error(pairs))
 
 
@@ -231,13 +236,15 @@ def pwm_drive(points: int = POINTS) -> dict[str, Quadrature]:
     period; the mean wrench (Gauss-Legendre on the exact state) against the integrals carried by the
     same ODE run; the mean lift against its Van Loan closed form."""
     rng = _rng("pwm")
-    err = {"periodic_state": [], "mean_wrench": [], "mean_lift": [], "expm": []}
+    err = {"periodic_state": [], "mean_wrench": [], "mean_lift": [], "expm": [], "augmented": [], "gauss_nodes": []}
     for _ in range(points):
         th, dr = _thorax_point(rng)
         geo = sampling.lumped(rng)
         params = {"F": geo[s.F], "L": geo[s.L], "K_DC": th.K_DC, "omega_n": th.omega_n, "Q": th.Q, "V_0": dr.V_0}
         pieces = periodic_state.cycle(th, dr)
         ends, ode_mean, scale = _ode_cycle(th, dr, pieces, geo[s.F], geo[s.L])
+        x_aug = periodic_state.periodic_initial_state(th, dr, augmented=True)
+        err["augmented"] += [(pieces[0].x0[i], x_aug[i], scale[i]) for i in range(2)]
         for pc, e in zip(pieces, ends):
             x_end = pc.end_state()
             err["periodic_state"] += [(x_end[i], e[i], scale[i]) for i in range(2)]
@@ -246,6 +253,8 @@ def pwm_drive(points: int = POINTS) -> dict[str, Quadrature]:
         sc = [mean[0], mean[0], mean[0] * geo[s.L]]
         err["mean_wrench"] += [(mean[i], ode_mean[i], sc[i]) for i in range(3)]
         err["mean_lift"].append((pwm_map.mean_lift_exact(f_hz, dr.d, params), mean[0], mean[0]))
+        fine = periodic_state.cycle_integral(pieces, pwm_map.integrand(pwm_map.checked_params(params)), nodes=96) / dr.period
+        err["gauss_nodes"] += [(mean[i], fine[i], sc[i]) for i in range(3)]
         h = dr.d * dr.period
         # entries of e^{A h} scale as [[1, 1/omega_n], [omega_n, 1]]
         unit = np.array([[1.0, 1.0 / th.omega_n], [th.omega_n, 1.0]]).ravel()

@@ -113,9 +113,9 @@ def euler_equation() -> sp.Matrix:
     w, J = omega_body(), inertia()
     wdot = sp.Matrix(sp.symbols("wdot_x wdot_y wdot_z", real=True))
     residual = hat(w) * J * w + J * wdot - torque_body()
-    coeff = residual.jacobian(wdot)  # the residual is linear in domega/dt
+    coeff = residual.jacobian(wdot)  # the residual is linear in domega/dt: Cramer's rule
     rest = residual.subs({k: 0 for k in wdot})
-    return coeff.LUsolve(-rest).applyfunc(sp.cancel)
+    return coeff.adjugate() * (-rest) / coeff.det()
 
 
 @lru_cache(maxsize=None)

@@ -1,0 +1,189 @@
+"""The schenato2003 model as the code generators consume it: named functions of (p, u, t).
+
+`p` is the lumped parameter vector PARAMS = (F, L, A_0, T, K_DC, omega_n, Q), in the order of the C
+struct `flapsym_schenato2003_params` (units in `symbols.py`); `u` is INPUTS = (rho_l, kappa_l, gamma_l,
+rho_r, kappa_r, gamma_r), the paper's six wing parameters. Every wrench is (f_x, f_y, f_z, tau_x,
+tau_y, tau_z) in the body frame, about the centre of mass, with the tip positions as the paper states
+them (p_l = L (sin phi_l, -cos phi_l, 0), p_r = L (sin phi_r, cos phi_r, 0)).
+"""
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import sympy as sp
+
+from . import averaging, delayed_stall, linearisation, pwm_map, triangle_wave
+from .symbols import (
+    A_0, F, HOVER, INPUTS, PARAMS, T, WRENCH_NAMES, g, gamma, kappa, m, phidot, rho, t, wing_inputs,
+)
+
+PWM_OUTPUTS = ("f_z", "f_x", "tau_y")
+
+
+def stroke() -> tuple[sp.Piecewise, sp.Piecewise]:
+    """(phi, phidot) of one wing of (kappa, rho, gamma) for 0 <= t < T (Eq 4): the downstroke on
+    t <= rho T, the upstroke after."""
+    return triangle_wave.stroke()
+
+
+@lru_cache(maxsize=None)
+def instantaneous_wrench() -> sp.Matrix:
+    """Body wrench (f_x, f_y, f_z, tau_x, tau_y, tau_z) of both wings at time t in [0, T) (Eqs 4-6).
+
+    Each component is a sum of one Piecewise per wing (its own rho_w T switch). |phidot| is resolved on
+    each half-stroke (negative on the downstroke, positive on the upstroke), so no Abs remains."""
+    signs = triangle_wave.rate_signs()
+    total = sp.zeros(6, 1)
+    for wing in ("l", "r"):
+        rho_w, kappa_w, gamma_w = wing_inputs(wing)
+        own = {rho: rho_w, kappa: kappa_w, gamma: gamma_w}
+        hs = triangle_wave.half_strokes()
+        pieces = {}
+        for name in ("down", "up"):
+            w = delayed_stall.wing_wrench(wing).subs(sp.Abs(phidot), signs[name] * phidot)
+            pieces[name] = delayed_stall.along(w, hs[name]["phi"], hs[name]["rate"]).subs(own, simultaneous=True)
+        for i in range(6):
+            total[i] += sp.Piecewise((pieces["down"][i], t <= rho_w * T), (pieces["up"][i], True))
+    return total
+
+
+def average_wrench() -> sp.Matrix:
+    """Eqs 9-10 derived: the wingbeat-averaged (f_x, f_y, f_z, tau_x, tau_y, tau_z); the paper's
+    w_1..w_5 are (f_x/f_0, (f_z - f_0)/f_0, tau_x/tau_0, tau_y/tau_0, tau_z/tau_0) to first order."""
+    return averaging.average_wrench()
+
+
+def average_wrench_jacobian() -> sp.Matrix:
+    """6x6: d(average wrench)/d(rho_l, kappa_l, gamma_l, rho_r, kappa_r, gamma_r) at any admissible u."""
+    return linearisation.jacobian()
+
+
+def input_map() -> sp.Matrix:
+    """The 5x6 B of Eq 11 derived at symmetric hover (rho = 1/2, kappa = gamma = 0): rows
+    (f_x, f_z, tau_x, tau_y, tau_z) of the hover Jacobian over (f_0, f_0, tau_0, tau_0, tau_0)."""
+    return linearisation.input_map()
+
+
+def input_map_pinv() -> sp.Matrix:
+    """6x5 right inverse B^T (B B^T)^-1 of input_map()."""
+    return linearisation.input_map_pinv()
+
+
+def hover_period() -> sp.Expr:
+    """T at which the symmetric-hover lift f_0 = 32 F A_0^2 / T^2 equals m g."""
+    return sp.sqrt(32 * F * A_0**2 / (m * g))
+
+
+__all__ = [
+    "PARAMS", "INPUTS", "WRENCH_NAMES", "PWM_OUTPUTS", "HOVER", "stroke", "instantaneous_wrench",
+    "average_wrench", "average_wrench_jacobian", "input_map", "input_map_pinv", "hover_period",
+    "pwm_mean_wrench", "evaluate_average_wrench", "evaluate_stroke", "check_params", "check_inputs",
+]
+
+
+# ------------------------------------------------------------------------- numeric evaluation, validated
+
+POSITIVE = ("F", "L", "A_0", "T", "K_DC", "omega_n", "Q")
+
+
+def _real(name: str, value) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a real number, got {value!r}") from None
+    if not math.isfinite(v):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return v
+
+
+def check_params(values) -> list[float]:
+    """p = (F, L, A_0, T, K_DC, omega_n, Q), each finite and > 0."""
+    vals = list(values)
+    if len(vals) != len(PARAMS):
+        raise ValueError(f"p must hold {len(PARAMS)} values ({', '.join(map(str, PARAMS))}), got {len(vals)}")
+    out = []
+    for sym, v in zip(PARAMS, vals):
+        x = _real(str(sym), v)
+        if x <= 0:
+            raise ValueError(f"{sym} must be > 0, got {v!r}")
+        out.append(x)
+    return out
+
+
+def check_inputs(values) -> list[float]:
+    """u = (rho_l, kappa_l, gamma_l, rho_r, kappa_r, gamma_r): 0 < rho < 1, kappa > -1, gamma finite."""
+    vals = list(values)
+    if len(vals) != len(INPUTS):
+        raise ValueError(f"u must hold {len(INPUTS)} values ({', '.join(map(str, INPUTS))}), got {len(vals)}")
+    out = []
+    for sym, v in zip(INPUTS, vals):
+        x = _real(str(sym), v)
+        name = str(sym)
+        if name.startswith("rho") and not 0.0 < x < 1.0:
+            raise ValueError(f"{name} must be in the open interval (0, 1), got {v!r}")
+        if name.startswith("kappa") and not x > -1.0:
+            raise ValueError(f"{name} must be > -1 (the stroke amplitude A_0 (1 + kappa) > 0), got {v!r}")
+        out.append(x)
+    return out
+
+
+@lru_cache(maxsize=None)
+def _average_function():
+    return sp.lambdify(tuple(INPUTS) + tuple(PARAMS), list(average_wrench()), "math")
+
+
+def evaluate_average_wrench(p, u) -> list[float]:
+    """Numeric (f_x, f_y, f_z, tau_x, tau_y, tau_z) for parameters p and wing parameters u."""
+    pv, uv = check_params(p), check_inputs(u)
+    return [float(v) for v in _average_function()(*uv, *pv)]
+
+
+@lru_cache(maxsize=None)
+def _stroke_function():
+    ph, rate = stroke()
+    return sp.lambdify((t, kappa, rho, gamma, A_0, T), [ph, rate], "math")
+
+
+def evaluate_stroke(kappa_value: float, rho_value: float, gamma_value: float, time: float, A_0_value: float,
+                    T_value: float) -> tuple[float, float]:
+    """(phi, phidot) of one wing at time t, taken modulo the period T."""
+    k = _real("kappa", kappa_value)
+    r = _real("rho", rho_value)
+    gm = _real("gamma", gamma_value)
+    if not 0.0 < r < 1.0:
+        raise ValueError(f"rho must be in the open interval (0, 1), got {rho_value!r}")
+    if not k > -1.0:
+        raise ValueError(f"kappa must be > -1, got {kappa_value!r}")
+    a0, period = _real("A_0", A_0_value), _real("T", T_value)
+    if a0 <= 0:
+        raise ValueError(f"A_0 must be > 0, got {A_0_value!r}")
+    if period <= 0:
+        raise ValueError(f"T must be > 0, got {T_value!r}")
+    tt = math.fmod(_real("t", time), period)
+    tt += period if tt < 0 else 0.0
+    ph, rate = _stroke_function()(tt, k, r, gm, a0, period)
+    return float(ph), float(rate)
+
+
+def pwm_mean_wrench(frequency_hz: float, duty: float, params: dict | None = None,
+                    harmonics: int | None = None) -> tuple[float, float, float]:
+    """Mean (f_z, f_x, tau_y) of the thorax-filtered PWM drive (Eq 18, Figs 4-5), both wings symmetric.
+
+    `params` maps any of F, L, K_DC, omega_n, Q, V_0 to a value (the rest are pwm_map.NOMINAL: the
+    paper's omega_n = 2 pi 150 rad/s and Q = 3). harmonics=None uses the exact periodic steady state
+    (matrix exponentials; about 1e-14 relative); an integer N uses Eq 17's series truncated after N
+    terms of Table I (error ~ N^-3 in f_z)."""
+    f, dd = pwm_map.check_drive(frequency_hz, duty)
+    if harmonics is None:
+        w = pwm_map.mean_wrench(f, dd, params)
+    else:
+        if isinstance(harmonics, bool) or not isinstance(harmonics, int) or harmonics < 1:
+            raise ValueError(f"harmonics must be None or an integer >= 1, got {harmonics!r}")
+        w = pwm_map.mean_wrench_fourier(f, dd, harmonics, params)
+    return float(w[0]), float(w[1]), float(w[2])
+
+
+def hover_inputs() -> dict:
+    """u at symmetric hover."""
+    return dict(HOVER)
