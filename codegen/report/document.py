@@ -86,13 +86,24 @@ def _symbol_tex(name: str) -> str:
 
 
 def _values(vals: Any) -> str:
+    """Counterexample values as running text: numbers in math mode, a claim's worded value as text."""
+    if isinstance(vals, str):
+        return escape(vals)
     out = []
     for v in vals if isinstance(vals, (list, tuple)) else [vals]:
-        if isinstance(v, (list, tuple)) and len(v) == 2:  # (real, imaginary)
-            out.append(f"{number(v[0])} + {number(v[1])}\\,i")
+        if isinstance(v, str):
+            out.append(escape(v))
+        elif isinstance(v, (list, tuple)) and len(v) == 2:  # (real, imaginary)
+            out.append(f"${number(v[0])} + {number(v[1])}\\,i$")
         else:
-            out.append(number(v))
-    return ",\\ ".join(out)
+            out.append(f"${number(v)}$")
+    return ", ".join(out)
+
+
+def _point_value(v: Any) -> str:
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return number(v)
+    return r"\text{%s}" % escape(str(v))
 
 
 def _free_names(entry: Entry) -> set[str]:
@@ -111,7 +122,7 @@ def counterexample(entry: Entry) -> Counterexample | None:
     at = ce.get("at", {})
     used = _free_names(entry)
     shown = {k: v for k, v in at.items() if k in used} or at
-    point = [(_symbol_tex(k), number(v)) for k, v in sorted(shown.items())]
+    point = [(_symbol_tex(k), _point_value(v)) for k, v in sorted(shown.items())]
     return Counterexample(point, _values(ce.get("printed", [])), _values(ce.get("derived", [])))
 
 
