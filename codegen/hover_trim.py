@@ -67,7 +67,50 @@ def doman2009_trim(v: Vehicle) -> dict:
     }
 
 
-TRIMS = {"doman2009": doman2009_trim}
+def schenato2003_parameters(v: Vehicle) -> dict:
+    """p = (F, L, A_0, T, K_DC, omega_n, Q) of a schenato2003 vehicle file; T at its wingbeat
+    frequency, K_DC = 1 (the thorax gain is per unit of drive and does not enter the trim)."""
+    from derivation.schenato2003 import delayed_stall, model
+    from derivation.schenato2003 import symbols as s
+
+    lever = v.values["pressure_centre_fraction"] * v.values["wing_length"]
+    geometry = {s.rho_a: v.values["air_density"], s.C: v.values["force_coefficient"], s.A_w: v.values["wing_area"],
+                s.L: lever, s.alpha: math.pi / 4}
+    force = float(delayed_stall.lumped_constant().xreplace({k: sp.Float(x, 30) for k, x in geometry.items()}).evalf(30))
+    values = {s.F: force, s.L: lever, s.A_0: v.values["stroke_amplitude"], s.T: 1.0 / v.values["wingbeat_frequency"],
+              s.K_DC: 1.0, s.omega_n: 2 * math.pi * v.values["thorax_resonance"], s.Q: v.values["quality_factor"]}
+    return {str(sym): values[sym] for sym in model.PARAMS}
+
+
+def schenato2003_trim(v: Vehicle) -> dict:
+    from derivation.schenato2003 import model
+    from derivation.schenato2003 import symbols as s
+
+    p = schenato2003_parameters(v)
+    subs = {sym: sp.Float(p[str(sym)], 30) for sym in model.PARAMS}
+    subs.update({s.m: sp.Float(v.values["mass"], 30), s.g: sp.Float(v.values["gravity"], 30)})
+    period = float(model.hover_period().xreplace(subs).evalf(30))
+    B, Bp = model.input_map().xreplace(subs), model.input_map_pinv().xreplace(subs)
+    return {
+        "vehicle": v.name,
+        "paper": v.paper,
+        "file": f"vehicles/{v.file}",
+        "inputs": {k: {"value": v.values[k], "unit": v.units[k], "source": v.sources[k]} for k in v.values},
+        "parameters": {k: _num(x) for k, x in p.items()},
+        "hover": {"period_s": _num(period), "frequency_hz": _num(1.0 / period),
+                  "weight_N": _num(v.values["mass"] * v.values["gravity"]),
+                  "wingbeat_frequency_hz": v.values["wingbeat_frequency"],
+                  "note": "the symmetric wingbeat (rho = 1/2, kappa = gamma = 0) whose mean lift equals the weight"},
+        "input_map": {
+            "inputs": [str(x) for x in model.INPUTS],
+            "outputs": ["w1", "w2", "w3", "w4", "w5"],
+            "B": [[_num(B[i, j].evalf(30)) for j in range(6)] for i in range(5)],
+            "B_pinv": [[_num(Bp[i, j].evalf(30)) for j in range(5)] for i in range(6)],
+        },
+    }
+
+
+TRIMS = {"doman2009": doman2009_trim, "schenato2003": schenato2003_trim}
 
 
 @emitter("vehicles")

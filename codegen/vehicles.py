@@ -64,6 +64,11 @@ SCHEMAS: dict[str, dict[str, Field]] = {
         "quality_factor": Field("1", 0.5, 1e3),
         "air_density": Field("kg/m^3", 0.0, 100.0),
         "gravity": Field("m/s^2", 0.0, 100.0),
+        "wing_area": Field("m^2", 0.0, 1.0),
+        "pressure_centre_fraction": Field("1", 0.0, 1.0),
+        "force_coefficient": Field("1", 0.0, 10.0),
+        # the triangle wave keeps |phi| < pi/2 on each side of the offset
+        "stroke_amplitude": Field("rad", 0.0, math.pi / 2),
     },
 }
 
