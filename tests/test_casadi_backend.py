@@ -9,7 +9,9 @@ import os
 import random
 import subprocess
 import sys
+from dataclasses import dataclass
 from functools import lru_cache
+from typing import Callable
 from pathlib import Path
 
 import casadi as ca
@@ -24,6 +26,8 @@ from codegen.casadi_backend.functions import Component, FunctionSpec, Input, Out
 from codegen.casadi_backend.translator import Translator, UnmappedSymbol, UnsupportedNode
 from derivation.doman2009 import sampling
 from derivation.doman2009 import symbols as s
+from derivation.schenato2003 import sampling as schenato_sampling
+from derivation.schenato2003 import symbols as sch
 from conftest import require_tool
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -41,9 +45,10 @@ MODEL_TOLERANCE = 1e-12
 # CasADi's AD differentiates the same double computation: the Jacobian carries the rounding of the
 # function through one more chain rule, so 1e-10 of the natural scale.
 AD_TOLERANCE = 1e-10
-# Central differences with a step of 1e-5 of each wing's distance to the edge of its domain,
-# omega - 2 |delta| (the averages have poles at delta = omega / 2): truncation (h/distance)^2 ~ 1e-10 and
-# rounding eps/(h/distance) ~ 1e-11, so 1e-7 of the natural scale leaves a wide margin.
+# Central differences with a step of 1e-5 of each input's distance to the nearest pole of the averages
+# (doman2009: omega - 2 |delta|, the poles at delta = omega / 2; schenato2003: min(rho, 1 - rho), and
+# 1 + kappa and 1 for the polynomial and trigonometric kappa and gamma): truncation (h/distance)^2 ~ 1e-10
+# and rounding eps/(h/distance) ~ 1e-11, so 1e-7 of the natural scale leaves a wide margin.
 FD_TOLERANCE = 1e-7
 FD_STEP = 1e-5
 
@@ -239,6 +244,17 @@ def reference(name: str):
     return [sp.lambdify(args, m, "mpmath") for m in matrices]
 
 
+@dataclass(frozen=True)
+class Points:
+    """Admissible points of one paper's functions, and how to difference its wrench there."""
+
+    inputs: Callable[[random.Random], dict[str, list[float]]]  # a value of every input its functions take
+    input_steps: Callable[[dict], np.ndarray]  # central-difference steps in u (see FD_STEP)
+    period: Callable[[dict], float]  # the wingbeat
+    switch_times: Callable[[dict], list[float]]  # where d(wrench)/dt jumps: the half-stroke switches
+    time_step: Callable[[dict], float]  # a central-difference step in t: FD_STEP over the fastest phase rate
+
+
 def doman2009_inputs(rng: random.Random) -> dict[str, list[float]]:
     """An admissible value of every input of every doman2009 function."""
     params = sampling.lumped(rng)
@@ -250,12 +266,73 @@ def doman2009_inputs(rng: random.Random) -> dict[str, list[float]]:
             "omega_0": [sampling.wing_inputs(rng)[0]]}
 
 
-# paper -> random admissible values of every input name its functions take
-SAMPLERS = {"doman2009": doman2009_inputs}
+def _doman2009_wings(values):
+    u = values["u"]
+    return (u[0], u[1]), (u[2], u[3])
+
+
+def _doman2009_steps(values) -> np.ndarray:
+    margins = [w - 2 * abs(d) for w, d in _doman2009_wings(values)]
+    return FD_STEP * np.array([margins[0], margins[0], margins[1], margins[1]])
+
+
+def _doman2009_phase_rate(values) -> float:
+    """The phase runs at omega - delta on the upstroke, omega (omega - delta) / (omega - 2 delta) on the
+    downstroke."""
+    return max(max(w - d, w * (w - d) / (w - 2 * d)) for w, d in _doman2009_wings(values))
+
+
+DOMAN2009 = Points(
+    inputs=doman2009_inputs, input_steps=_doman2009_steps,
+    period=lambda v: 2 * math.pi / max(v["u"][0], v["u"][2]),
+    switch_times=lambda v: [math.pi / (w - d) for w, d in _doman2009_wings(v)],
+    time_step=lambda v: FD_STEP / _doman2009_phase_rate(v),
+)
+
+
+def schenato2003_inputs(rng: random.Random) -> dict[str, list[float]]:
+    """An admissible value of every input of every schenato2003 function."""
+    params = {**schenato_sampling.lumped(rng), **schenato_sampling.thorax(rng)}
+    u = [*schenato_sampling.wing(rng), *schenato_sampling.wing(rng)]  # (rho, kappa, gamma) of each wing
+    return {"p": [params[sym] for sym in sch.PARAMS], "u": u, "t": [rng.uniform(0.0, params[sch.T])],
+            "m": [math.exp(rng.uniform(math.log(2e-5), math.log(2e-3)))], "g": [9.80665],
+            "A_0": [rng.uniform(0.05, 2.0)]}  # where B has full rank (below 2.03 rad)
+
+
+def _schenato2003_wings(values):
+    u = values["u"]
+    return (u[0], u[1], u[2]), (u[3], u[4], u[5])
+
+
+def _schenato2003_steps(values) -> np.ndarray:
+    return FD_STEP * np.array([d for rho, kappa, _ in _schenato2003_wings(values)
+                               for d in (min(rho, 1 - rho), 1 + kappa, 1.0)])
+
+
+def _schenato2003_phase_rate(values) -> float:
+    """|phidot| = 2 A_0 (1 + kappa) / (rho T) on the downstroke, / ((1 - rho) T) on the upstroke."""
+    a_0, period = values["p"][sch.PARAMS.index(sch.A_0)], values["p"][sch.PARAMS.index(sch.T)]
+    return max(2 * a_0 * (1 + kappa) / (min(rho, 1 - rho) * period)
+               for rho, kappa, _ in _schenato2003_wings(values))
+
+
+SCHENATO2003 = Points(
+    inputs=schenato2003_inputs, input_steps=_schenato2003_steps,
+    period=lambda v: v["p"][sch.PARAMS.index(sch.T)],
+    switch_times=lambda v: [w[0] * v["p"][sch.PARAMS.index(sch.T)] for w in _schenato2003_wings(v)],
+    time_step=lambda v: FD_STEP / _schenato2003_phase_rate(v),
+)
+
+# paper -> its admissible points and finite-difference steps
+SAMPLERS = {"doman2009": DOMAN2009, "schenato2003": SCHENATO2003}
+
+
+def test_every_paper_has_a_sampler():
+    assert sorted(SAMPLERS) == PAPERS
 
 
 def random_inputs(paper: str, rng: random.Random) -> dict[str, list[float]]:
-    return SAMPLERS[paper](rng)
+    return SAMPLERS[paper].inputs(rng)
 
 
 def natural_scale(out, ref: np.ndarray) -> np.ndarray:
@@ -300,7 +377,7 @@ def test_saved_function_matches_model(name):
     assert worst <= MODEL_TOLERANCE, f"{name}: max relative error {worst:.2e}"
 
 
-def test_hover_trim_lifts_the_weight():
+def test_doman2009_hover_trim_lifts_the_weight():
     rng = random.Random("casadi-hover")
     for _ in range(10):
         values = random_inputs("doman2009", rng)
@@ -335,11 +412,6 @@ def test_ad_jacobian_of_average_wrench_matches_symbolic_jacobian(paper):
     assert worst <= AD_TOLERANCE, f"max relative error {worst:.2e}"
 
 
-def _input_steps(u: np.ndarray) -> np.ndarray:
-    margins = [u[0] - 2 * abs(u[1]), u[2] - 2 * abs(u[3])]
-    return FD_STEP * np.array([margins[0], margins[0], margins[1], margins[1]])
-
-
 def _central_differences(f, x0: np.ndarray, steps: np.ndarray) -> np.ndarray:
     cols = []
     for j, h in enumerate(steps):
@@ -349,43 +421,43 @@ def _central_differences(f, x0: np.ndarray, steps: np.ndarray) -> np.ndarray:
     return np.column_stack(cols)
 
 
-def test_ad_jacobian_of_average_wrench_matches_central_differences():
-    fn = saved("doman2009_average_wrench")
+@pytest.mark.parametrize("paper", PAPERS)
+def test_ad_jacobian_of_average_wrench_matches_central_differences(paper):
+    fn = saved(f"{paper}_average_wrench")
     jac = _ad_jacobian(fn, "u")
-    out = SPECS["doman2009_average_wrench_jacobian"].outputs[0]
-    rng = random.Random("casadi-fd")
+    out = SPECS[f"{paper}_average_wrench_jacobian"].outputs[0]
+    rng = random.Random(f"casadi-fd-{paper}")
     worst = 0.0
     for _ in range(25):
-        values = random_inputs("doman2009", rng)
+        values = random_inputs(paper, rng)
         u0 = np.array(values["u"])
-        fd = _central_differences(lambda u: np.array(fn(values["p"], u)).ravel(), u0, _input_steps(u0))
+        steps = SAMPLERS[paper].input_steps(values)
+        fd = _central_differences(lambda u: np.array(fn(values["p"], u)).ravel(), u0, steps)
         ad = np.array(jac(p=values["p"], u=u0)["jac"])
         worst = max(worst, relative_error(out, fd, ad))
     assert worst <= FD_TOLERANCE, f"max relative error {worst:.2e}"
 
 
-def test_ad_derivatives_of_instantaneous_wrench_match_central_differences():
-    fn = saved("doman2009_instantaneous_wrench")
-    by_t = SPECS["doman2009_instantaneous_wrench"].outputs[0]
-    by_u = SPECS["doman2009_average_wrench_jacobian"].outputs[0]
+@pytest.mark.parametrize("paper", PAPERS)
+def test_ad_derivatives_of_instantaneous_wrench_match_central_differences(paper):
+    fn = saved(f"{paper}_instantaneous_wrench")
+    by_t = SPECS[f"{paper}_instantaneous_wrench"].outputs[0]
+    by_u = SPECS[f"{paper}_average_wrench_jacobian"].outputs[0]
+    points = SAMPLERS[paper]
     jac_u, jac_t = _ad_jacobian(fn, "u"), _ad_jacobian(fn, "t")
-    rng = random.Random("casadi-fd-t")
+    rng = random.Random(f"casadi-fd-t-{paper}")
     worst, checked = 0.0, 0
     while checked < 25:
-        values = random_inputs("doman2009", rng)
+        values = random_inputs(paper, rng)
         p, u0, t0 = values["p"], np.array(values["u"]), values["t"][0]
-        period = 2 * math.pi / max(u0[0], u0[2])
-        switches = [math.pi / (u0[0] - u0[1]), math.pi / (u0[2] - u0[3])]
-        if min(abs(t0 - t1) for t1 in switches) < 0.01 * period:
+        if min(abs(t0 - t1) for t1 in points.switch_times(values)) < 0.01 * points.period(values):
             continue  # the derivative jumps at the half-stroke switch: differences across it mean nothing
         checked += 1
-        # The phase runs at omega - delta on the upstroke, omega (omega - delta) / (omega - 2 delta) on the
-        # downstroke: steps in t are a fraction of the fastest period, and in u ten times finer than for
-        # the averages (the phase depends on u through t times the rate).
-        rate = max(max(w - d, w * (w - d) / (w - 2 * d)) for w, d in ((u0[0], u0[1]), (u0[2], u0[3])))
-        fd_u = _central_differences(lambda u: np.array(fn(p, u, t0)).ravel(), u0, 0.1 * _input_steps(u0))
+        # Steps in t are FD_STEP over the fastest phase rate, and in u ten times finer than for the
+        # averages (the phase depends on u through t times the rate).
+        fd_u = _central_differences(lambda u: np.array(fn(p, u, t0)).ravel(), u0, 0.1 * points.input_steps(values))
         fd_t = _central_differences(lambda t: np.array(fn(p, u0, t[0])).ravel(), np.array([t0]),
-                                    np.array([FD_STEP / rate]))
+                                    np.array([points.time_step(values)]))
         ad_u, ad_t = np.array(jac_u(p=p, u=u0, t=t0)["jac"]), np.array(jac_t(p=p, u=u0, t=t0)["jac"])
         worst = max(worst, relative_error(by_u, fd_u, ad_u), relative_error(by_t, fd_t, ad_t))
     assert worst <= FD_TOLERANCE, f"max relative error {worst:.2e}"
@@ -413,6 +485,55 @@ def test_allocation_matrix_is_the_ad_jacobian_at_hover():
         assert relative_error(out, ad, E) <= AD_TOLERANCE
         E_inv = np.array(alloc(p=p, omega_0=trim["omega_0"])["E_inv"])
         assert np.max(np.abs(E_inv @ E - np.eye(5))) <= 1e-9  # E is well conditioned at these points
+
+
+def test_schenato2003_hover_trim_lifts_the_weight():
+    rng = random.Random("casadi-schenato-hover")
+    for _ in range(10):
+        values = random_inputs("schenato2003", rng)
+        trim = saved("schenato2003_hover_trim")(p=values["p"], m=values["m"], g=values["g"])
+        p_hover, u_hover = np.array(trim["p_hover"]).ravel(), np.array(trim["u"]).ravel()
+        wrench = np.array(saved("schenato2003_average_wrench")(p_hover, u_hover)).ravel()
+        # the lift 32 F A_0^2 / T^2 at T = sqrt(32 F A_0^2 / (m g)): a few roundings
+        assert wrench[2] == pytest.approx(values["m"][0] * values["g"][0], rel=1e-13)
+        assert u_hover.tolist() == [0.5, 0.0, 0.0, 0.5, 0.0, 0.0]
+        period = sch.PARAMS.index(sch.T)
+        assert p_hover[period] == float(trim["T"])
+        assert np.delete(p_hover, period).tolist() == np.delete(values["p"], period).tolist()
+
+
+def test_schenato2003_input_map_is_the_normalised_ad_jacobian_at_hover():
+    """B from the input-map function equals CasADi's AD of the averaged wrench at symmetric hover, rows
+    (f_x, f_z, tau_x, tau_y, tau_z) over Eq 12's f_0 (the hover lift) and tau_0 = f_0 L A_0; the f_y row,
+    which no wing parameter moves, is zero; B B^+ = I."""
+    average, input_map = saved("schenato2003_average_wrench"), saved("schenato2003_input_map")
+    out = SPECS["schenato2003_input_map"].outputs[0]
+    jac = _ad_jacobian(average, "u")
+    hover = [float(sch.HOVER[v]) for v in sch.INPUTS]
+    rng = random.Random("casadi-schenato-input-map")
+    for _ in range(10):
+        p = random_inputs("schenato2003", rng)["p"]
+        J = np.array(jac(p=p, u=hover)["jac"])
+        f_0 = float(average(p, hover)[2])
+        tau_0 = f_0 * p[sch.PARAMS.index(sch.L)] * p[sch.PARAMS.index(sch.A_0)]
+        ad = np.vstack([J[0] / f_0, J[2] / f_0, J[3:] / tau_0])
+        res = input_map(A_0=p[sch.PARAMS.index(sch.A_0)])
+        B, B_pinv = np.array(res["B"]), np.array(res["B_pinv"])
+        assert relative_error(out, ad, B) <= AD_TOLERANCE
+        assert np.max(np.abs(J[1])) <= 1e-15 * f_0
+        assert np.max(np.abs(B @ B_pinv - np.eye(5))) <= 1e-13  # B is well conditioned for A_0 <= 1.2
+
+
+def test_schenato2003_input_map_loses_rank_where_its_docs_say():
+    """The A_0 input's documented edge: B loses rank at the first zero of A_0 cos A_0 + sin A_0."""
+    from scipy.optimize import brentq
+
+    edge = brentq(lambda a: a * math.cos(a) + math.sin(a), 1.6, 3.0, xtol=1e-15)
+    assert f"{edge:.2f}" in SPECS["schenato2003_input_map"].inputs[0].doc
+    input_map = saved("schenato2003_input_map")
+    singular = np.linalg.svd(np.array(input_map(A_0=edge)["B"]), compute_uv=False)
+    assert singular[-1] <= 1e-14 * singular[0]
+    assert np.linalg.svd(np.array(input_map(A_0=2.0)["B"]), compute_uv=False)[-1] > 1e-2
 
 
 # ------------------------------------------------------------------------------ files and portability

@@ -4,7 +4,8 @@ A paper takes part by listing FunctionSpecs in a module named after it (doman200
 in PAPER_SPECS; `emit` builds, saves and documents every function of every verified paper listed.
 Adding a paper: write <paper>.py with SPECS (inputs from its model's PARAMS / INPUTS with their units,
 outputs as its model's functions with component names and units), add it to PAPER_SPECS, and give
-tests/test_casadi_backend.py a sampler of admissible inputs in SAMPLERS; the generic tests then cover it.
+tests/test_casadi_backend.py its Points in SAMPLERS (a sampler of admissible inputs, and the steps and
+half-stroke switch times for finite differences of its wrench); the generic tests then cover it.
 """
 from __future__ import annotations
 
@@ -23,6 +24,7 @@ TEMPLATES = Path(__file__).resolve().parents[2] / "templates" / "casadi"
 # paper id -> module holding its SPECS
 PAPER_SPECS = {
     "doman2009": "codegen.casadi_backend.doman2009",
+    "schenato2003": "codegen.casadi_backend.schenato2003",
 }
 
 
