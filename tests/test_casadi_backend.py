@@ -630,3 +630,19 @@ def test_allocation_example_agrees_for_small_requests_and_parts_for_large(capsys
     assert rows[1e-4].linear_wrench_error < 1e-3
     assert rows[0.3].linear_wrench_error > 0.01
     assert "They part from a request of" in capsys.readouterr().out
+
+
+def test_schenato2003_example_agrees_with_b_pinv_for_small_requests_and_parts_for_large(capsys):
+    """examples/casadi_schenato2003.py: the least-norm wing parameters of the averaged model and B^+ w
+    agree to first order (the gap shrinks in proportion to the request) and part for large requests; the
+    side force f_y, whose row of the hover Jacobian vanishes, grows with the square of the request."""
+    import runpy
+
+    rows = {r.size: r for r in runpy.run_path(str(ROOT / "examples" / "casadi_schenato2003.py"))["main"]()}
+    assert rows[1e-4].input_gap < 1e-3
+    assert 5 < rows[1e-3].input_gap / rows[1e-4].input_gap < 20  # first order: ten times the request
+    assert rows[1e-4].linear_wrench_error < 1e-3
+    assert rows[0.3].linear_wrench_error > 0.01
+    assert 50 < rows[1e-3].side_force / rows[1e-4].side_force < 200  # second order: a hundred times
+    assert all(r.admissible for r in rows.values())
+    assert "They part from a request of" in capsys.readouterr().out
