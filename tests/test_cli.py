@@ -150,10 +150,18 @@ def test_regenerate_is_byte_identical_across_runs_and_hash_seeds(project, tmp_pa
 def test_generated_files_carry_no_absolute_paths_or_machine_names(project):
     import socket
 
-    markers = [str(project).encode(), str(ROOT).encode(), socket.gethostname().encode(), b"/tmp/", b"/root/"]
+    import re
+
+    paths = [str(project).encode(), str(ROOT).encode(), b"/tmp/", b"/root/", b"/home/"]
+    host = re.compile(rb"\b" + re.escape(socket.gethostname().encode()) + rb"\b")
     for rel, data in tree_files(project / "generated").items():
-        for m in markers:
+        for m in paths:
             assert m not in data, (rel, m)
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError:  # binary (PDF, .casadi): a short host name matches random bytes
+            continue
+        assert not host.search(text.encode()), (rel, "host name")
 
 
 # ----------------------------------------------------------------------------------------- atomicity
