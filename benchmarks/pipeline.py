@@ -71,12 +71,12 @@ CPU: list[float] = []
 def main() -> None:
     rows = []
     verify = timed([PY, "-m", "codegen.cli", "verify", "--paper", "doman2009", "--quiet"], ROOT)
+    verify_cpu = CPU[-1]
     split = json.loads(subprocess.run([PY, "-c", SPLIT], cwd=ROOT, check=True, capture_output=True,
                                       text=True).stdout)
     import_sympy = timed([PY, "-c", "import sympy"], ROOT)
     naive = float(subprocess.run([PY, "-c", PEER_INTEGRATE], cwd=ROOT, check=True, capture_output=True,
                                  text=True).stdout)
-    verify_cpu = CPU[-1]
     rows.append(("flapsym verify --paper doman2009", verify, "target 20 s", verify / 20.0))
     rows.append(("  the same, CPU seconds", verify_cpu, "target 20 s", verify_cpu / 20.0))
     for k in ("import", "derivation", "quadrature", "comparison"):
