@@ -8,11 +8,9 @@ Phi_a = A_0 (1 + kappa), rho_u = 1 - rho and c = gamma A_0 are put back.
 """
 from __future__ import annotations
 
-from functools import lru_cache
-
 import sympy as sp
 
-from . import delayed_stall, triangle_wave
+from . import cached, delayed_stall, triangle_wave
 from .symbols import A_0, Phi_a, T, gamma, kappa, phi, phidot, rho, wing_inputs
 
 OFFSET = sp.Symbol("c_gamma", real=True)  # gamma A_0 while integrating
@@ -34,21 +32,21 @@ def _restore(expr: sp.Expr) -> sp.Expr:
     return expr.subs({Phi_a: A_0 * (1 + kappa), triangle_wave.RHO_U: 1 - rho, OFFSET: gamma * A_0})
 
 
-@lru_cache(maxsize=None)
+@cached
 def wing_average_generic(wing: str, convention: str = "stated") -> sp.Matrix:
     """One wing's averaged wrench in the generic (kappa, rho, gamma)."""
     w = delayed_stall.wing_wrench(wing, convention)
     return sp.Matrix([_restore(cycle_average(w[i], w[i])) for i in range(6)])
 
 
-@lru_cache(maxsize=None)
+@cached
 def wing_average(wing: str, convention: str = "stated") -> sp.Matrix:
     rho_w, kappa_w, gamma_w = wing_inputs(wing)
     return wing_average_generic(wing, convention).subs({rho: rho_w, kappa: kappa_w, gamma: gamma_w},
                                                        simultaneous=True)
 
 
-@lru_cache(maxsize=None)
+@cached
 def average_wrench(convention: str = "stated") -> sp.Matrix:
     """Eqs 9-10 derived: (f_x, f_y, f_z, tau_x, tau_y, tau_z) averaged over the wingbeat, both wings."""
     return wing_average("l", convention) + wing_average("r", convention)

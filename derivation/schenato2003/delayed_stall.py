@@ -12,10 +12,9 @@ it is the one for which alpha = arccos(t . v/|v|) comes out 45 degrees with the 
 """
 from __future__ import annotations
 
-from functools import lru_cache
-
 import sympy as sp
 
+from . import cached
 from .symbols import A_w, C, F, L, alpha, phi, phidot, rho_a, sigma, wing_state
 
 Z = sp.Matrix([0, 0, 1])
@@ -41,7 +40,7 @@ def _rotate(v: sp.Matrix, axis: sp.Matrix, angle: sp.Expr) -> sp.Matrix:
     return v * sp.cos(angle) + axis.cross(v) * sp.sin(angle) + axis * axis.dot(v) * (1 - sp.cos(angle))
 
 
-@lru_cache(maxsize=None)
+@cached
 def stroke_geometry(wing: str, sgn: int, convention: str = "stated") -> dict:
     """Unit vectors of one wing on a stroke where sign(phidot) = sgn (psi = 45 deg sign(rho T - t):
     the downstroke, sgn = -1, has psi = +pi/4; the upstroke, sgn = +1, psi = -pi/4)."""
@@ -70,7 +69,7 @@ def force_magnitude(angle_of_attack: sp.Expr = alpha) -> sp.Expr:
     return rho_a * C * sp.sin(angle_of_attack) * A_w * (L * sp.Abs(phidot)) ** 2 / 2
 
 
-@lru_cache(maxsize=None)
+@cached
 def wing_force_physical(wing: str, convention: str = "stated") -> sp.Matrix:
     """f^w = |f| n for both signs of phidot, joined into one expression.
 
@@ -88,28 +87,28 @@ def wing_force_physical(wing: str, convention: str = "stated") -> sp.Matrix:
         sigma * phidot**2, phidot * sp.Abs(phidot)))
 
 
-@lru_cache(maxsize=None)
+@cached
 def lumped_constant() -> sp.Expr:
     """F: the force per phidot^2 along z_b at alpha = 45 deg (the paper's F = rho_a C A_w L^2 / 4)."""
     fz = wing_force_physical("l")[2]
     return sp.cancel(fz / phidot**2)
 
 
-@lru_cache(maxsize=None)
+@cached
 def wing_force(wing: str, convention: str = "stated") -> sp.Matrix:
     """Eq 5 for one wing in terms of F, in the generic (phi, phidot)."""
     f = wing_force_physical(wing, convention)
     return f.subs(rho_a, sp.solve(sp.Eq(lumped_constant(), F), rho_a)[0]).applyfunc(sp.factor)
 
 
-@lru_cache(maxsize=None)
+@cached
 def wing_torque(wing: str, convention: str = "stated") -> sp.Matrix:
     """p^w x f^w about the centre of mass (Eq 3), generic (phi, phidot)."""
     p = tip_position(wing, convention)
     return p.cross(wing_force(wing, convention)).applyfunc(lambda e: sp.factor(sp.trigsimp(e)))
 
 
-@lru_cache(maxsize=None)
+@cached
 def wing_wrench(wing: str, convention: str = "stated") -> sp.Matrix:
     """(f_x, f_y, f_z, tau_x, tau_y, tau_z) of one wing, generic (phi, phidot)."""
     return sp.Matrix.vstack(wing_force(wing, convention), wing_torque(wing, convention))
@@ -120,7 +119,7 @@ def along(expr: sp.Matrix, angle: sp.Expr, rate: sp.Expr) -> sp.Matrix:
     return expr.subs({phi: angle, phidot: rate}, simultaneous=True)
 
 
-@lru_cache(maxsize=None)
+@cached
 def total_wrench(convention: str = "stated") -> sp.Matrix:
     """Eq 6: the body wrench (f_x, f_y, f_z, tau_x, tau_y, tau_z) of both wings, in phi_l, phidot_l, phi_r,
     phidot_r (Eq 3: forces add, torques are p x f of each wing)."""

@@ -6,11 +6,9 @@ Eq 12 reads f - f_0 z = f_0 (w_1, 0, w_2) and tau = tau_0 (w_3, w_4, w_5) with w
 """
 from __future__ import annotations
 
-from functools import lru_cache
-
 import sympy as sp
 
-from . import averaging
+from . import averaging, cached
 from .symbols import A_0, F, HOVER, INPUTS, L, T, WRENCH_NAMES
 
 F0 = 32 * F * A_0**2 / T**2  # Eq 12's definitions, adopted as the normalisation of B
@@ -23,24 +21,24 @@ def _tidy(expr: sp.Expr) -> sp.Expr:
     return sp.factor(sp.expand(expr))
 
 
-@lru_cache(maxsize=None)
+@cached
 def jacobian(convention: str = "stated") -> sp.Matrix:
     """6x6: d(averaged wrench)/d nu at any admissible nu."""
     return averaging.average_wrench(convention).jacobian(sp.Matrix(INPUTS))
 
 
-@lru_cache(maxsize=None)
+@cached
 def hover_wrench(convention: str = "stated") -> sp.Matrix:
     return averaging.average_wrench(convention).subs(HOVER).applyfunc(_tidy)
 
 
-@lru_cache(maxsize=None)
+@cached
 def hover_jacobian(convention: str = "stated") -> sp.Matrix:
     """6x6 Jacobian at symmetric hover."""
     return jacobian(convention).subs(HOVER).applyfunc(_tidy)
 
 
-@lru_cache(maxsize=None)
+@cached
 def input_map(convention: str = "stated") -> sp.Matrix:
     """The 5x6 B: rows (f_x, f_z, tau_x, tau_y, tau_z) of the hover Jacobian over f_0 or tau_0."""
     J = hover_jacobian(convention)
@@ -48,7 +46,7 @@ def input_map(convention: str = "stated") -> sp.Matrix:
     return sp.Matrix.vstack(*rows).applyfunc(_tidy)
 
 
-@lru_cache(maxsize=None)
+@cached
 def input_map_pinv(convention: str = "stated") -> sp.Matrix:
     """Right inverse B^T (B B^T)^-1: B has full row rank 5, so B B^T is invertible (B^T B is not)."""
     B = input_map(convention)
@@ -61,7 +59,7 @@ def unsettable_components(convention: str = "stated") -> list[str]:
     return [WRENCH_NAMES[i] for i in range(6) if all(sp.simplify(v) == 0 for v in J[i, :])]
 
 
-@lru_cache(maxsize=None)
+@cached
 def first_order_wrench(convention: str = "stated") -> sp.Matrix:
     """Eq 12 derived: hover wrench + hover Jacobian (nu - nu_hover)."""
     dnu = sp.Matrix([v - HOVER[v] for v in INPUTS])

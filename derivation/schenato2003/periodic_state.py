@@ -15,9 +15,9 @@ import math
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
 
+import mpmath
 import numpy as np
 import sympy as sp
-from scipy.linalg import expm
 
 from . import pwm, thorax
 from .symbols import K_DC, Q, V_0, d, n, omega_0, omega_n
@@ -92,11 +92,15 @@ class Thorax:
         return -self.A_inv @ (self.b * u)
 
     def propagator(self, u: float, tau: float) -> np.ndarray:
-        """3x3 exp([[A, b u], [0, 0]] tau): maps (x, 1) at the start of a piece to (x, 1) at its end."""
-        M = np.zeros((3, 3))
-        M[:2, :2] = self.A
-        M[:2, 2] = self.b * u
-        return expm(M * tau)
+        """3x3 exp([[A, b u], [0, 0]] tau) by mpmath's general expm at 30 digits, for cross-checks."""
+        with mpmath.workdps(30):
+            M = mpmath.zeros(3, 3)
+            for i in range(2):
+                for j in range(2):
+                    M[i, j] = mpmath.mpf(float(self.A[i, j])) * tau
+                M[i, 2] = mpmath.mpf(float(self.b[i])) * u * tau
+            E = mpmath.expm(M)
+            return np.array([[float(E[i, j]) for j in range(3)] for i in range(3)])
 
 
 @dataclass
@@ -156,19 +160,16 @@ class Drive:
         return [(0.0, self.d * T, self.V_0), (self.d * T, T, -self.V_0)]
 
 
-def periodic_initial_state(th: Thorax, drive: Drive, augmented: bool = False) -> np.ndarray:
+def periodic_initial_state(th: Thorax, drive: Drive) -> np.ndarray:
     """x_0 with x(T) = x_0: one period maps (x, 1) by the product of the pieces' augmented exponentials
-    [[e^{A h}, (I - e^{A h}) x_eq], [0, 1]]; its fixed point solves (I - M) x_0 = m. With `augmented`,
-    each block is scipy's expm of [[A, b u], [0, 0]] h instead of the closed form (a cross-check)."""
+    exp([[A, b u], [0, 0]] h) = [[e^{A h}, (I - e^{A h}) x_eq], [0, 1]]; its fixed point solves
+    (I - M) x_0 = m."""
     M = np.eye(3)
     for t0, t1, u in drive.levels():
-        if augmented:
-            P = th.propagator(u, t1 - t0)
-        else:
-            E = th.exp(np.array(t1 - t0))
-            P = np.eye(3)
-            P[:2, :2] = E
-            P[:2, 2] = (np.eye(2) - E) @ th.equilibrium(u)
+        E = th.exp(np.array(t1 - t0))
+        P = np.eye(3)
+        P[:2, :2] = E
+        P[:2, 2] = (np.eye(2) - E) @ th.equilibrium(u)
         M = P @ M
     return _inv2(np.eye(2) - M[:2, :2]) @ M[:2, 2]
 
@@ -219,5 +220,10 @@ def fourier_state(th: Thorax, drive: Drive, harmonics: int, tt: np.ndarray) -> n
     """(phi, phidot) of Eq 17's series truncated after `harmonics` terms, at times tt: shape (len, 2)."""
     dc, ph, pd = fourier_coefficients(th, drive, harmonics)
     tt = np.asarray(tt, dtype=float)
-    e = np.exp(1j * np.outer(tt, np.arange(1, harmonics + 1)) * drive.omega_0)
-    return np.stack([dc + np.real(e @ ph), np.real(e @ pd)], axis=-1)
+    # exp(j n w t) for n = 1..N as running products of exp(j w t): N multiplications instead of N
+    # exponentials, with a rounding drift of about N eps, far below the truncation error studied
+    base = np.exp(1j * drive.omega_0 * tt)
+    e = np.cumprod(np.broadcast_to(base[:, None], (tt.size, harmonics)), axis=1)
+    # elementwise sums, not a BLAS product: a threaded BLAS call leaves its workers spinning, which
+    # costs more on a shared machine than the product saves
+    return np.stack([dc + np.real(e * ph).sum(axis=1), np.real(e * pd).sum(axis=1)], axis=-1)

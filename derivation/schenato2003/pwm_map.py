@@ -98,22 +98,25 @@ def mean_wrench_adaptive(frequency_hz: float, duty: float, params: dict | None =
 
 
 def mean_lift_exact(frequency_hz: float, duty: float, params: dict | None = None) -> float:
-    """f_z in closed form: 2F/T sum over pieces of delta^T W(h) delta, W(h) = int_0^h e^{A^T s} e2 e2^T
-    e^{A s} ds from Van Loan's block exponential (phidot = e2^T e^{A s} delta on each piece)."""
-    from scipy.linalg import expm
-
+    """f_z in closed form: 2F/T sum over pieces of delta^T W(h) delta, where phidot = e2^T e^{A s} delta on
+    a piece and W(h) = int_0^h e^{A^T s} e2 e2^T e^{A s} ds solves the Lyapunov identity
+    A^T W + W A = e^{A^T h} e2 e2^T e^{A h} - e2 e2^T (differentiate the integrand, integrate over s)."""
     p = checked_params(params)
     th, drive = _setup(p, frequency_hz, duty)
     A = th.A
     C = np.array([[0.0, 0.0], [0.0, 1.0]])
+    # A^T W + W A for symmetric W = [[w0, w1], [w1, w2]], as a 3x3 map on (w0, w1, w2)
+    K = np.array([[2 * A[0, 0], 2 * A[1, 0], 0.0],
+                  [A[0, 1], A[0, 0] + A[1, 1], A[1, 0]],
+                  [0.0, 2 * A[0, 1], 2 * A[1, 1]]])
     total = 0.0
     for piece in ps.cycle(th, drive):
-        h = piece.t1 - piece.t0
-        M = np.block([[-A.T, C], [np.zeros((2, 2)), A]])
-        E = expm(M * h)
-        Wh = E[2:, 2:].T @ E[:2, 2:]
+        E = th.exp(np.array(piece.t1 - piece.t0))
+        R = E.T @ C @ E - C
+        w0, w1, w2 = np.linalg.solve(K, np.array([R[0, 0], R[0, 1], R[1, 1]]))
+        W = np.array([[w0, w1], [w1, w2]])
         delta = piece.x0 - th.equilibrium(piece.u)
-        total += delta @ Wh @ delta
+        total += delta @ W @ delta
     return 2 * p["F"] * total / drive.period
 
 
@@ -177,7 +180,7 @@ def quadrant_signs(df_hz: float, dd: float, params: dict | None = None) -> dict[
 def lift_maximum(params: dict | None = None) -> dict:
     """The maximum of the exact mean lift over frequency at d = 1/2, and the curvature in d there."""
     res = optimize.minimize_scalar(lambda f: -mean_lift_exact(f, 0.5, params), bracket=(145.0, 150.0, 155.0),
-                                   tol=1e-12)
+                                   tol=1e-9)
     f_star = float(res.x)
     top = mean_lift_exact(f_star, 0.5, params)
     nominal = mean_lift_exact(NOMINAL_HZ, 0.5, params)

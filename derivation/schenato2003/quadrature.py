@@ -17,7 +17,6 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 from scipy import integrate
-from scipy.linalg import expm
 
 from . import averaging, delayed_stall, linearisation, periodic_state, pwm_map, sampling, triangle_wave
 from . import symbols as s
@@ -234,17 +233,16 @@ def _ode_cycle(th, dr, pieces, Fv: float, Lv: float):
 def pwm_drive(points: int = POINTS) -> dict[str, Quadrature]:
     """At random thoraxes and drives: the periodic state (matrix exponentials) against DOP853 through one
     period; the mean wrench (Gauss-Legendre on the exact state) against the integrals carried by the
-    same ODE run; the mean lift against its Van Loan closed form."""
+    same ODE run; the mean lift against its closed form (Lyapunov identity); the closed-form augmented
+    exponential against mpmath's general expm."""
     rng = _rng("pwm")
-    err = {"periodic_state": [], "mean_wrench": [], "mean_lift": [], "expm": [], "augmented": [], "gauss_nodes": []}
+    err = {"periodic_state": [], "mean_wrench": [], "mean_lift": [], "expm": [], "gauss_nodes": []}
     for _ in range(points):
         th, dr = _thorax_point(rng)
         geo = sampling.lumped(rng)
         params = {"F": geo[s.F], "L": geo[s.L], "K_DC": th.K_DC, "omega_n": th.omega_n, "Q": th.Q, "V_0": dr.V_0}
         pieces = periodic_state.cycle(th, dr)
         ends, ode_mean, scale = _ode_cycle(th, dr, pieces, geo[s.F], geo[s.L])
-        x_aug = periodic_state.periodic_initial_state(th, dr, augmented=True)
-        err["augmented"] += [(pieces[0].x0[i], x_aug[i], scale[i]) for i in range(2)]
         for pc, e in zip(pieces, ends):
             x_end = pc.end_state()
             err["periodic_state"] += [(x_end[i], e[i], scale[i]) for i in range(2)]
@@ -256,9 +254,14 @@ def pwm_drive(points: int = POINTS) -> dict[str, Quadrature]:
         fine = periodic_state.cycle_integral(pieces, pwm_map.integrand(pwm_map.checked_params(params)), nodes=96) / dr.period
         err["gauss_nodes"] += [(mean[i], fine[i], sc[i]) for i in range(3)]
         h = dr.d * dr.period
-        # entries of e^{A h} scale as [[1, 1/omega_n], [omega_n, 1]]
-        unit = np.array([[1.0, 1.0 / th.omega_n], [th.omega_n, 1.0]]).ravel()
-        err["expm"] += list(zip(th.exp(np.array(h)).ravel(), expm(th.A * h).ravel(), unit))
+        # the augmented exponential of the first piece, closed form against mpmath's expm; entries of
+        # e^{A h} scale as [[1, 1/omega_n], [omega_n, 1]], the last column as max|x|
+        u0 = dr.levels()[0][2]
+        E = th.exp(np.array(h))
+        closed = np.c_[E, (np.eye(2) - E) @ th.equilibrium(u0)]
+        general = th.propagator(u0, h)[:2, :]
+        unit = np.array([[1.0, 1.0 / th.omega_n, scale[0]], [th.omega_n, 1.0, scale[1]]])
+        err["expm"] += list(zip(closed.ravel(), general.ravel(), unit.ravel()))
     return {k: Quadrature(points, max_relative_error(v)) for k, v in err.items()}
 
 

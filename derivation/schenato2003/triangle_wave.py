@@ -6,10 +6,9 @@ in (1 - rho) T. Rotation is instantaneous at the reversals (psi = +-45 deg), the
 """
 from __future__ import annotations
 
-from functools import lru_cache
-
 import sympy as sp
 
+from . import cached
 from .symbols import A_0, Phi_a, T, gamma, kappa, rho, t
 
 RHO_U = sp.Symbol("rho_u", positive=True)  # 1 - rho, the upstroke fraction, positive on the domain
@@ -22,7 +21,7 @@ def extremes(amplitude: sp.Expr = None, offset: sp.Expr = None) -> tuple[sp.Expr
     return offset + amplitude, offset - amplitude
 
 
-@lru_cache(maxsize=None)
+@cached
 def half_strokes(positive: bool = False) -> dict[str, dict[str, sp.Expr]]:
     """Each half-stroke's line phi = start + rate (t - t_start), its rate and its time span.
 
@@ -45,7 +44,7 @@ def half_strokes(positive: bool = False) -> dict[str, dict[str, sp.Expr]]:
     }
 
 
-@lru_cache(maxsize=None)
+@cached
 def stroke() -> tuple[sp.Piecewise, sp.Piecewise]:
     """(phi, phidot) of one wing of (kappa, rho, gamma) on 0 <= t < T (Eq 4)."""
     hs = half_strokes()

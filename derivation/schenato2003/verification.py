@@ -388,10 +388,8 @@ def _pwm(cat: Catalogue, quad: dict, pwm_numbers: dict) -> None:
                              + f". Fitted rates N^-{conv['rate_phi']:.2f} (phi), N^-{conv['rate_phidot']:.2f} "
                                "(phidot): the square wave's coefficients fall as 1/n, F(j n omega_0) as 1/n^2.")))
     e.quadrature = quad["periodic_state"]
-    e.checks.append(check("closed-form e^{A tau} equals scipy's expm (50 points)", quad["expm"].passed,
+    e.checks.append(check("closed-form exp([[A, b u], [0, 0]] h) equals mpmath's expm at 30 digits (50 points)", quad["expm"].passed,
                           f"{quad['expm'].max_rel_error:.1e}"))
-    e.checks.append(check("x_0 from the closed form equals x_0 from scipy's expm of [[A, b u], [0, 0]] (50 points)",
-                          quad["augmented"].passed, f"{quad['augmented'].max_rel_error:.1e}"))
     monotone = all(b_ <= a for a, b_ in zip(conv["phi"], conv["phi"][1:])) and \
         all(b_ <= a for a, b_ in zip(conv["phidot"], conv["phidot"][1:]))
     e.checks.append(check("the truncated series' error decreases as N grows", monotone))
@@ -421,7 +419,7 @@ def _pwm(cat: Catalogue, quad: dict, pwm_numbers: dict) -> None:
                              f"integrals: {quad['mean_wrench'].max_rel_error:.1e} relative to f_z (forces) and L f_z "
                              "(torque), the ODE integrator's error in f_x (rtol 1e-13 over about 1500 steps) being the "
                              f"limit; 48 against 96 Gauss nodes: {quad['gauss_nodes'].max_rel_error:.1e}; f_z against its "
-                             f"Van Loan closed form: {quad['mean_lift'].max_rel_error:.1e}. "
+                             f"closed form (Lyapunov identity): {quad['mean_lift'].max_rel_error:.1e}. "
                              "The pieces are cut at the switch and at the zeros of phidot (known in closed form), so "
                              "|phidot| has no kink inside a piece and Gauss-Legendre converges geometrically. The Fourier "
                              "route of Table I cannot reach 1e-10 in practice: it converges algebraically "
@@ -429,7 +427,7 @@ def _pwm(cat: Catalogue, quad: dict, pwm_numbers: dict) -> None:
                              + "; ".join(f"N = {N}: {a:.1e}, {b_:.1e}, {c_:.1e}" for N, (a, b_, c_) in acc)
                              + ".")))
     e.quadrature = quad["mean_wrench"]
-    e.checks.append(check("f_z by Gauss-Legendre equals its Van Loan closed form within 1e-10", quad["mean_lift"].passed,
+    e.checks.append(check("f_z by Gauss-Legendre equals its closed form within 1e-10", quad["mean_lift"].passed,
                           f"{quad['mean_lift'].max_rel_error:.1e}"))
     e.checks.append(check("48 and 96 Gauss-Legendre nodes agree within 1e-10 (50 points)", quad["gauss_nodes"].passed,
                           f"{quad['gauss_nodes'].max_rel_error:.1e}"))
