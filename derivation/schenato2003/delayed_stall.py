@@ -45,8 +45,8 @@ def stroke_geometry(wing: str, sgn: int, convention: str = "stated") -> dict:
     """Unit vectors of one wing on a stroke where sign(phidot) = sgn (psi = 45 deg sign(rho T - t):
     the downstroke, sgn = -1, has psi = +pi/4; the upstroke, sgn = +1, psi = -pi/4)."""
     r = span_axis(wing, convention)
-    e_phi = r.diff(phi)  # unit: the span axis turns in the stroke plane
-    v_hat = sgn * e_phi  # v / |v| when sign(phidot) = sgn
+    speed = sp.Symbol("speed", positive=True)  # |phidot|
+    v_hat = (tip_velocity(wing, convention).subs(phidot, sgn * speed) / (L * speed)).applyfunc(sp.cancel)
     psi = -sgn * sp.pi / 4
     out = {}
     for sense in (1, -1):

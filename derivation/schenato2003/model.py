@@ -13,7 +13,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from . import averaging, delayed_stall, linearisation, pwm_map, triangle_wave
+from . import averaging, delayed_stall, linearisation, pwm_map, rigid_body, triangle_wave
 from .symbols import (
     A_0, F, HOVER, INPUTS, PARAMS, T, WRENCH_NAMES, g, gamma, kappa, m, phidot, rho, t, wing_inputs,
 )
@@ -70,6 +70,22 @@ def input_map_pinv() -> sp.Matrix:
     return linearisation.input_map_pinv()
 
 
+def rigid_body_rhs() -> tuple[tuple[sp.Symbol, ...], sp.Matrix]:
+    """Eq 1 as derived: the state (p, v, R row by row, omega^b) and d/dt of it, 18 rows, in the body
+    wrench (f_x, f_y, f_z, tau_x, tau_y, tau_z), m, c, g and the inertia J (dR/dt = R hat(omega^b))."""
+    from . import symbols as s
+
+    state = (s.p_x, s.p_y, s.p_z, s.v_x, s.v_y, s.v_z) + tuple(x for row in s.R_ENTRIES for x in row) + (
+        s.omega_x, s.omega_y, s.omega_z)
+    return state, rigid_body.equations_of_motion()
+
+
+def planar_map() -> sp.Matrix:
+    """Eq 15 as derived: (m p_x'', m (p_z'' + g), J_yy vartheta'') = M(vartheta) (f_x, f_z, tau_y), with
+    vartheta right-handed about y_b."""
+    return rigid_body.planar_map()
+
+
 def hover_period() -> sp.Expr:
     """T at which the symmetric-hover lift f_0 = 32 F A_0^2 / T^2 equals m g."""
     return sp.sqrt(32 * F * A_0**2 / (m * g))
@@ -78,6 +94,7 @@ def hover_period() -> sp.Expr:
 __all__ = [
     "PARAMS", "INPUTS", "WRENCH_NAMES", "PWM_OUTPUTS", "HOVER", "stroke", "instantaneous_wrench",
     "average_wrench", "average_wrench_jacobian", "input_map", "input_map_pinv", "hover_period",
+    "rigid_body_rhs", "planar_map",
     "pwm_mean_wrench", "evaluate_average_wrench", "evaluate_stroke", "check_params", "check_inputs",
 ]
 
@@ -182,8 +199,3 @@ def pwm_mean_wrench(frequency_hz: float, duty: float, params: dict | None = None
             raise ValueError(f"harmonics must be None or an integer >= 1, got {harmonics!r}")
         w = pwm_map.mean_wrench_fourier(f, dd, harmonics, params)
     return float(w[0]), float(w[1]), float(w[2])
-
-
-def hover_inputs() -> dict:
-    """u at symmetric hover."""
-    return dict(HOVER)

@@ -5,7 +5,8 @@ The nominal drive is the paper's (150 Hz, d = 0.5, omega_n = 2 pi 150 rad/s, Q =
 no F, L, K_DC or V_0: flapsym takes a blowfly-sized F = rho_a C A_w L^2 / 4 (rho_a = 1.2 kg/m^3,
 C = 3.5, A_w = 25 mm^2, L = 7 mm) and K_DC V_0 = pi / (4 Q) rad, for which the stroke's fundamental at
 resonance has amplitude 1 rad (the A_0 = 1 rad scale of Section II). Signs and ranks below do not
-depend on F and L; they were checked to depend on K_DC V_0 only in the third digit of the frequencies.
+depend on F and L; the catalogue checks that the frequency where the duty slopes change sign does not
+depend on K_DC V_0 either.
 """
 from __future__ import annotations
 
@@ -164,6 +165,18 @@ def duty_slopes(frequency_hz: float, params: dict | None = None, eps: float = 1e
 def sign_change_frequency(component: int, lo: float, hi: float, params: dict | None = None) -> float:
     """Frequency (Hz) in (lo, hi) where the duty slope of component (1: f_x, 2: tau_y) changes sign."""
     return optimize.brentq(lambda f: duty_slopes(f, params)[component], lo, hi, xtol=1e-6)
+
+
+def reversal_at_switch_frequency(lo: float = 140.0, hi: float = 150.0, params: dict | None = None) -> float:
+    """Frequency (Hz) at which the symmetric drive (d = 1/2) switches exactly at the stroke reversals:
+    phidot = 0 at t = 0 in the periodic steady state. A property of the linear filter alone."""
+    p = checked_params(params)
+
+    def rate_at_switch(f):
+        th, drive = _setup(p, f, 0.5)
+        return ps.periodic_initial_state(th, drive)[1]
+
+    return optimize.brentq(rate_at_switch, lo, hi, xtol=1e-9)
 
 
 def quadrant_signs(df_hz: float, dd: float, params: dict | None = None) -> dict[tuple[str, str], tuple[int, int, np.ndarray]]:

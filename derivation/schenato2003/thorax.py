@@ -37,11 +37,6 @@ def transfer_functions() -> sp.Matrix:
     return ((s * sp.eye(2) - A).inv() * b).applyfunc(sp.factor)
 
 
-def response(frequency: sp.Expr) -> sp.Matrix:
-    """(F(j w), Fdot(j w)) at s = j frequency."""
-    return transfer_functions().subs(s, sp.I * frequency)
-
-
 @lru_cache(maxsize=None)
 def characteristics() -> dict[str, sp.Expr]:
     """DC gain, the gain at resonance |F(j omega_n)| (= K_DC Q for this Q) and the velocity peak."""

@@ -61,9 +61,10 @@ def _worst(quads) -> Quadrature:
 def _claim(id: str, title: str, holds: bool, *, printed_form=None, derived_form=None, numbers: dict,
            checks: list[Check], note: str) -> Entry:
     """A claim of the paper decided by computed numbers: agrees when it holds, erratum (with the numbers
-    as the counterexample) when it does not."""
-    return Entry(id=id, title=title, verdict="agrees" if holds else "erratum", printed=printed_form,
-                 derived=derived_form, symbolic_match=None,
+    as the counterexample) when it does not. Without explicit forms the numbers stand for them."""
+    return Entry(id=id, title=title, verdict="agrees" if holds else "erratum",
+                 printed=numbers["printed"] if printed_form is None else printed_form,
+                 derived=numbers["derived"] if derived_form is None else derived_form, symbolic_match=None,
                  counterexample=None if holds else {"at": numbers.get("at", {}), "printed": numbers["printed"],
                                                     "derived": numbers["derived"]},
                  checks=checks, note=note)
@@ -122,6 +123,10 @@ def _delayed_stall(cat: Catalogue) -> None:
             e.checks.append(check(f"{wing} wing {stroke}: force normal to the wing, against the velocity", normal))
     e.checks.append(check("lift is upward: f_z = F phidot^2 > 0 on both wings",
                           all(sp.simplify(delayed_stall.wing_force(w)[2] - s.F * s.phidot**2) == 0 for w in s.WINGS)))
+    cat.add(define("tip_positions", "Centres of pressure p_l, p_r in the body frame (text before Eq 5)",
+                   sp.Matrix.hstack(*[delayed_stall.tip_position(w, angle=s.wing_state(w)[0]) for w in s.WINGS]),
+                   note="As stated: p_l = L (sin phi_l, -cos phi_l, 0), p_r = L (sin phi_r, cos phi_r, 0); the wing "
+                        "bases at the centre of mass and the stroke plane the x_b-y_b plane."))
     cat.add(define("eq3", "Total force and torque: sum of the wings' forces and of p x f",
                    delayed_stall.total_wrench(),
                    note="Definition (the wing bases are at the centre of mass); derived form: Eq 6 below."))
@@ -285,12 +290,15 @@ def _linearisation(cat: Catalogue, quad: dict) -> None:
     e.checks.append(check("f_y is the one component that cannot be set", unsettable == ["f_y"]))
     cat.add(define("input_map_pinv", "Pseudo-inverse B^+ = B^T (B B^T)^-1", Bplus))
     BtB = sp.simplify((B.T * B).det())
+    singular = BtB == 0  # then the printed left inverse does not exist
     cat.add(Entry(
-        id="pseudo_inverse", title="B^dagger = (B^T B)^-1 B^T as printed", verdict="erratum",
-        printed="(B^T B)^-1 B^T", derived="B^T (B B^T)^-1", symbolic_match=False,
-        counterexample={"at": {"A_0": 1.0}, "printed": f"det(B^T B) = {sp.sstr(BtB)}: B^T B (6x6, rank 5) has no inverse",
-                        "derived": f"det(B B^T) = {float(sp.simplify((B * B.T).det()).subs(s.A_0, 1)):.6g} != 0"},
-        checks=[check("det(B^T B) = 0 identically", BtB == 0, sp.sstr(BtB))],
+        id="pseudo_inverse", title="B^dagger = (B^T B)^-1 B^T as printed", verdict="erratum" if singular else "agrees",
+        printed="(B^T B)^-1 B^T", derived="B^T (B B^T)^-1", symbolic_match=not singular,
+        counterexample=None if not singular else {
+            "at": {"A_0": 1.0}, "printed": f"det(B^T B) = {sp.sstr(BtB)}: B^T B (6x6, rank 5) has no inverse",
+            "derived": f"det(B B^T) = {float(sp.simplify((B * B.T).det()).subs(s.A_0, 1)):.6g} != 0"},
+        checks=[check("rank B^T B = 5 < 6 (a 6x6 product of a rank-5 map)", (B.T * B).rank(simplify=True) == 5,
+                      sp.sstr(BtB))],
         note="For a 5x6 B of full row rank the right inverse is B^T (B B^T)^-1; (B^T B)^-1 B^T is the left inverse "
              "of a tall matrix."))
     cat.add(define("hover_trim", "Hover: f_0 = m g fixes the period T for a given A_0",
@@ -442,7 +450,8 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
     # phase-plane area
     area, fz_area, ty_area = n["area"]
     cat.add(_claim(
-        "phase_plane_area", "tau_y is the area of the (phi, phidot) loop divided by T", False,
+        "phase_plane_area", "tau_y is the area of the (phi, phidot) loop divided by T",
+        abs(abs(ty_area) - area) <= 1e-6 * area,
         numbers={"at": {"frequency_hz": 150.0, "duty": 0.5},
                  "printed": f"T tau_y/(2 F L) = area = {area:.6g}",
                  "derived": f"area = {area:.6g} = T f_z/(2F) = {fz_area:.6g}; T tau_y/(2 F L) = {ty_area:.3g}"},
@@ -466,8 +475,8 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
         printed_form=str({f"omega_0 {a} 2 pi 150, d {b} 0.5": v for (a, b), v in printed.QUADRANTS.items()}),
         derived_form="; ".join(rows),
         numbers={"at": {"radii": [list(r) for r in probes]}, "printed": "f_x changes sign across 150 Hz, tau_y does not",
-                 "derived": f"d(f_x)/dd and d(tau_y)/dd at d = 0.5 both change sign at {zero_fx:.3f} Hz "
-                            f"(tau_y's at {zero_ty:.3f} Hz), not at 150 Hz"},
+                 "derived": f"d(f_x)/dd at d = 0.5 changes sign at {zero_fx:.3f} Hz and d(tau_y)/dd at "
+                            f"{zero_ty:.3f} Hz, not at 150 Hz"},
         checks=[check("f_x and tau_y vanish at d = 0.5 for every frequency (half-wave symmetry)",
                       all(abs(v) <= 1e-9 for v in n["symmetric_values"]),
                       "max |f_x|/f_z, |tau_y|/(L f_z) at d = 0.5, 140-165 Hz: "
@@ -475,14 +484,26 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
                 check("the sign-change frequency is bracketed (slopes of opposite sign at 145 and 150 Hz)",
                       slopes[145.0][1] * slopes[150.0][1] < 0 and slopes[145.0][2] * slopes[150.0][2] < 0,
                       f"d(f_x, tau_y)/dd at 145 Hz: {slopes[145.0][1]:.3e}, {slopes[145.0][2]:.3e}; "
-                      f"150 Hz: {slopes[150.0][1]:.3e}, {slopes[150.0][2]:.3e}")],
+                      f"150 Hz: {slopes[150.0][1]:.3e}, {slopes[150.0][2]:.3e}"),
+                check("both slopes change sign where the symmetric drive switches at the stroke reversals "
+                      "(phidot = 0 at the switch), within 1e-4 Hz",
+                      abs(zero_fx - n["reversal_at_switch"]) < 1e-4 and abs(zero_ty - n["reversal_at_switch"]) < 1e-4,
+                      f"{zero_fx:.6f}, {zero_ty:.6f} and {n['reversal_at_switch']:.6f} Hz"),
+                check("above 150 Hz the slopes keep the signs (f_x +, tau_y -) at 151, 155, 165 and 200 Hz",
+                      all(slopes[f][1] > 0 > slopes[f][2] for f in (151.0, 155.0, 165.0, 200.0)),
+                      "; ".join(f"{f:.0f} Hz: {slopes[f][1]:.2e}, {slopes[f][2]:.2e}" for f in (151.0, 155.0, 165.0, 200.0))),
+                check("the sign change does not depend on the stroke amplitude (0.2 rad against 1 rad, 1e-4 Hz)",
+                      abs(n["sign_change_small_stroke"] - zero_fx) < 1e-4,
+                      f"{n['sign_change_small_stroke']:.6f} Hz")],
         note="Derived on the exact steady state. At d = 0.5 the drive has half-wave symmetry, so f_x = tau_y = 0 at "
-             "every frequency; near it (f_x, tau_y) ~ (d - 0.5) s(omega_0). s changes sign at "
-             f"{zero_fx:.2f} Hz, below the nominal 150 Hz, so within +-2 Hz of 150 Hz the signs follow d alone "
-             "(f_x with d - 0.5, tau_y against it) and across the printed table's frequency line nothing changes. "
-             "No sign convention (which flips a whole column) reconciles a sign change placed at the wrong "
-             "frequency. The table also implies (f_x, tau_y) can take all four sign pairs near the nominal drive; "
-             "to first order they move along one line (see pi_local_invertibility)."))
+             "every frequency; near it (f_x, tau_y) ~ (d - 0.5) s(omega_0). Both components of s change sign at "
+             f"{zero_fx:.2f} Hz, the frequency at which the switches fall exactly on the stroke reversals (phidot = 0 "
+             f"there; at 150 Hz phidot = {n['rate_at_switch_150']:.1f} rad/s at the switch), whatever the stroke "
+             "amplitude. From 147.9 Hz up to at least 200 Hz the signs follow d alone (f_x with d - 0.5, tau_y "
+             "against it), so across the printed table's frequency line nothing changes. No sign "
+             "convention (which flips a whole column) moves a sign change to another frequency. The table also "
+             "implies (f_x, tau_y) can take all four sign pairs near the nominal drive; to first order they move "
+             "along one line (see pi_local_invertibility)."))
 
     # f_z maximum
     mx = n["lift_max"]
@@ -567,8 +588,13 @@ def pwm_numbers() -> dict:
     area = pwm_map.phase_plane_area(150.0, 0.5)
     out["area"] = (area, T * fz[0] / (2 * pwm_map.NOMINAL["F"]), T * fz[2] / (2 * pwm_map.NOMINAL["F"] * pwm_map.NOMINAL["L"]))
     out["quadrants"] = {(1.0, 0.01): pwm_map.quadrant_signs(1.0, 0.01), (5.0, 0.05): pwm_map.quadrant_signs(5.0, 0.05)}
-    out["slopes"] = {f: pwm_map.duty_slopes(f) for f in (145.0, 150.0)}
+    out["slopes"] = {f: pwm_map.duty_slopes(f) for f in (145.0, 150.0, 151.0, 155.0, 165.0, 200.0)}
     out["sign_change"] = (pwm_map.sign_change_frequency(1, 145.0, 150.0), pwm_map.sign_change_frequency(2, 145.0, 150.0))
+    out["reversal_at_switch"] = pwm_map.reversal_at_switch_frequency()
+    small = {"K_DC": 0.2 * pwm_map.NOMINAL["K_DC"]}  # a 0.2 rad stroke instead of 1 rad
+    out["sign_change_small_stroke"] = pwm_map.sign_change_frequency(1, 145.0, 150.0, small)
+    th, dr = pwm_map._setup(pwm_map.checked_params(None), 150.0, 0.5)
+    out["rate_at_switch_150"] = float(periodic_state.periodic_initial_state(th, dr)[1])
     sym = []
     for f in (140.0, 150.0, 165.0):
         w = pwm_map.mean_wrench(f, 0.5)
@@ -619,7 +645,7 @@ def build_catalogue() -> Catalogue:
     _pwm(cat, quad, numbers)
     _pwm_claims(cat, numbers)
     order = {f"eq{i}": float(i) for i in range(1, 22)}
-    order.update({"eq4_rotation": 4.1, "eq5_F": 5.1, "eq9_fz": 9.1, "eq10_tz": 10.1, "jacobian": 10.2,
+    order.update({"eq4_rotation": 4.1, "tip_positions": 2.5, "eq5_F": 5.1, "eq9_fz": 9.1, "eq10_tz": 10.1, "jacobian": 10.2,
                   "input_map": 12.1, "input_map_pinv": 12.2, "pseudo_inverse": 12.3, "hover_trim": 12.4,
                   "eq13_input": 13.1, "table1": 17.1, "steady_state": 17.2, "pwm_mean_wrench": 18.1,
                   "phase_plane_area": 18.2, "quadrant_table": 18.3, "fz_maximum": 18.4,
