@@ -35,6 +35,16 @@ def tip_velocity(wing: str, convention: str = "stated") -> sp.Matrix:
     return L * phidot * span_axis(wing, convention).diff(phi)
 
 
+_S, _C = sp.symbols("S_phi C_phi", real=True)
+
+
+def _reduce(expr: sp.Expr) -> sp.Expr:
+    """Normal form of a polynomial in sin(phi), cos(phi) modulo sin^2 + cos^2 = 1 (cheaper than trigsimp)."""
+    e = sp.expand(expr).subs({sp.sin(phi): _S, sp.cos(phi): _C})
+    _, rem = sp.reduced(e, [_S**2 + _C**2 - 1], _S, _C)
+    return sp.expand(rem).subs({_S: sp.sin(phi), _C: sp.cos(phi)})
+
+
 def _rotate(v: sp.Matrix, axis: sp.Matrix, angle: sp.Expr) -> sp.Matrix:
     """Rodrigues' rotation of v about the unit axis."""
     return v * sp.cos(angle) + axis.cross(v) * sp.sin(angle) + axis * axis.dot(v) * (1 - sp.cos(angle))
@@ -50,17 +60,16 @@ def stroke_geometry(wing: str, sgn: int, convention: str = "stated") -> dict:
     psi = -sgn * sp.pi / 4
     out = {}
     for sense in (1, -1):
-        chord = _rotate(Z, sense * r, psi).applyfunc(lambda e: sp.trigsimp(sp.expand(e)))
-        cos_alpha = sp.trigsimp(sp.expand(chord.dot(v_hat)))
+        chord = _rotate(Z, sense * r, psi).applyfunc(_reduce)
+        cos_alpha = _reduce(chord.dot(v_hat))
         if cos_alpha.is_positive:  # the leading edge leads: alpha < pi/2
             out = {"r": r, "v_hat": v_hat, "chord": chord, "alpha": sp.acos(cos_alpha), "sense": sense}
     if not out:
         raise RuntimeError(f"no rotation sense gives a leading chord for wing {wing}")
     # normal to the wing, against the velocity: -v_hat with its chord and span parts removed
     t_hat = out["chord"]
-    tidy = lambda e: sp.trigsimp(sp.expand(e))  # noqa: E731
-    raw = -(v_hat - tidy(v_hat.dot(t_hat)) * t_hat - tidy(v_hat.dot(r)) * r).applyfunc(tidy)
-    out["normal"] = (raw / sp.sqrt(tidy(raw.dot(raw)))).applyfunc(tidy)
+    raw = -(v_hat - _reduce(v_hat.dot(t_hat)) * t_hat - _reduce(v_hat.dot(r)) * r).applyfunc(_reduce)
+    out["normal"] = (raw / sp.sqrt(_reduce(raw.dot(raw)))).applyfunc(_reduce)
     return out
 
 
@@ -105,7 +114,7 @@ def wing_force(wing: str, convention: str = "stated") -> sp.Matrix:
 def wing_torque(wing: str, convention: str = "stated") -> sp.Matrix:
     """p^w x f^w about the centre of mass (Eq 3), generic (phi, phidot)."""
     p = tip_position(wing, convention)
-    return p.cross(wing_force(wing, convention)).applyfunc(lambda e: sp.factor(sp.trigsimp(e)))
+    return p.cross(wing_force(wing, convention)).applyfunc(lambda e: sp.factor(_reduce(e)))
 
 
 @cached
