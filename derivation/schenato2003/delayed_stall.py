@@ -12,10 +12,9 @@ it is the one for which alpha = arccos(t . v/|v|) comes out 45 degrees with the 
 """
 from __future__ import annotations
 
-from functools import lru_cache
-
 import sympy as sp
 
+from . import cached
 from .symbols import A_w, C, F, L, alpha, phi, phidot, rho_a, sigma, wing_state
 
 Z = sp.Matrix([0, 0, 1])
@@ -36,32 +35,41 @@ def tip_velocity(wing: str, convention: str = "stated") -> sp.Matrix:
     return L * phidot * span_axis(wing, convention).diff(phi)
 
 
+_S, _C = sp.symbols("S_phi C_phi", real=True)
+
+
+def _reduce(expr: sp.Expr) -> sp.Expr:
+    """Normal form of a polynomial in sin(phi), cos(phi) modulo sin^2 + cos^2 = 1 (cheaper than trigsimp)."""
+    e = sp.expand(expr).subs({sp.sin(phi): _S, sp.cos(phi): _C})
+    _, rem = sp.reduced(e, [_S**2 + _C**2 - 1], _S, _C)
+    return sp.expand(rem).subs({_S: sp.sin(phi), _C: sp.cos(phi)})
+
+
 def _rotate(v: sp.Matrix, axis: sp.Matrix, angle: sp.Expr) -> sp.Matrix:
     """Rodrigues' rotation of v about the unit axis."""
     return v * sp.cos(angle) + axis.cross(v) * sp.sin(angle) + axis * axis.dot(v) * (1 - sp.cos(angle))
 
 
-@lru_cache(maxsize=None)
+@cached
 def stroke_geometry(wing: str, sgn: int, convention: str = "stated") -> dict:
     """Unit vectors of one wing on a stroke where sign(phidot) = sgn (psi = 45 deg sign(rho T - t):
     the downstroke, sgn = -1, has psi = +pi/4; the upstroke, sgn = +1, psi = -pi/4)."""
     r = span_axis(wing, convention)
-    e_phi = r.diff(phi)  # unit: the span axis turns in the stroke plane
-    v_hat = sgn * e_phi  # v / |v| when sign(phidot) = sgn
+    speed = sp.Symbol("speed", positive=True)  # |phidot|
+    v_hat = (tip_velocity(wing, convention).subs(phidot, sgn * speed) / (L * speed)).applyfunc(sp.cancel)
     psi = -sgn * sp.pi / 4
     out = {}
     for sense in (1, -1):
-        chord = _rotate(Z, sense * r, psi).applyfunc(lambda e: sp.trigsimp(sp.expand(e)))
-        cos_alpha = sp.trigsimp(sp.expand(chord.dot(v_hat)))
+        chord = _rotate(Z, sense * r, psi).applyfunc(_reduce)
+        cos_alpha = _reduce(chord.dot(v_hat))
         if cos_alpha.is_positive:  # the leading edge leads: alpha < pi/2
             out = {"r": r, "v_hat": v_hat, "chord": chord, "alpha": sp.acos(cos_alpha), "sense": sense}
     if not out:
         raise RuntimeError(f"no rotation sense gives a leading chord for wing {wing}")
     # normal to the wing, against the velocity: -v_hat with its chord and span parts removed
     t_hat = out["chord"]
-    tidy = lambda e: sp.trigsimp(sp.expand(e))  # noqa: E731
-    raw = -(v_hat - tidy(v_hat.dot(t_hat)) * t_hat - tidy(v_hat.dot(r)) * r).applyfunc(tidy)
-    out["normal"] = (raw / sp.sqrt(tidy(raw.dot(raw)))).applyfunc(tidy)
+    raw = -(v_hat - _reduce(v_hat.dot(t_hat)) * t_hat - _reduce(v_hat.dot(r)) * r).applyfunc(_reduce)
+    out["normal"] = (raw / sp.sqrt(_reduce(raw.dot(raw)))).applyfunc(_reduce)
     return out
 
 
@@ -70,7 +78,7 @@ def force_magnitude(angle_of_attack: sp.Expr = alpha) -> sp.Expr:
     return rho_a * C * sp.sin(angle_of_attack) * A_w * (L * sp.Abs(phidot)) ** 2 / 2
 
 
-@lru_cache(maxsize=None)
+@cached
 def wing_force_physical(wing: str, convention: str = "stated") -> sp.Matrix:
     """f^w = |f| n for both signs of phidot, joined into one expression.
 
@@ -88,28 +96,28 @@ def wing_force_physical(wing: str, convention: str = "stated") -> sp.Matrix:
         sigma * phidot**2, phidot * sp.Abs(phidot)))
 
 
-@lru_cache(maxsize=None)
+@cached
 def lumped_constant() -> sp.Expr:
     """F: the force per phidot^2 along z_b at alpha = 45 deg (the paper's F = rho_a C A_w L^2 / 4)."""
     fz = wing_force_physical("l")[2]
     return sp.cancel(fz / phidot**2)
 
 
-@lru_cache(maxsize=None)
+@cached
 def wing_force(wing: str, convention: str = "stated") -> sp.Matrix:
     """Eq 5 for one wing in terms of F, in the generic (phi, phidot)."""
     f = wing_force_physical(wing, convention)
     return f.subs(rho_a, sp.solve(sp.Eq(lumped_constant(), F), rho_a)[0]).applyfunc(sp.factor)
 
 
-@lru_cache(maxsize=None)
+@cached
 def wing_torque(wing: str, convention: str = "stated") -> sp.Matrix:
     """p^w x f^w about the centre of mass (Eq 3), generic (phi, phidot)."""
     p = tip_position(wing, convention)
-    return p.cross(wing_force(wing, convention)).applyfunc(lambda e: sp.factor(sp.trigsimp(e)))
+    return p.cross(wing_force(wing, convention)).applyfunc(lambda e: sp.factor(_reduce(e)))
 
 
-@lru_cache(maxsize=None)
+@cached
 def wing_wrench(wing: str, convention: str = "stated") -> sp.Matrix:
     """(f_x, f_y, f_z, tau_x, tau_y, tau_z) of one wing, generic (phi, phidot)."""
     return sp.Matrix.vstack(wing_force(wing, convention), wing_torque(wing, convention))
@@ -120,7 +128,7 @@ def along(expr: sp.Matrix, angle: sp.Expr, rate: sp.Expr) -> sp.Matrix:
     return expr.subs({phi: angle, phidot: rate}, simultaneous=True)
 
 
-@lru_cache(maxsize=None)
+@cached
 def total_wrench(convention: str = "stated") -> sp.Matrix:
     """Eq 6: the body wrench (f_x, f_y, f_z, tau_x, tau_y, tau_z) of both wings, in phi_l, phidot_l, phi_r,
     phidot_r (Eq 3: forces add, torques are p x f of each wing)."""
