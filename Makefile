@@ -35,6 +35,7 @@ test: setup system-packages
 
 benchmark: setup
 	$(BIN)/python benchmarks/pipeline.py
+	$(BIN)/python benchmarks/schenato2003.py 3
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .hypothesis
