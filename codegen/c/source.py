@@ -1,0 +1,281 @@
+"""The C text of one function: its signature, its header comment and its body, from a Function.
+
+Body order: NULL checks, reading the inputs the program needs, finiteness checks, domain checks, the
+program (results into a local array), singularity guards, finiteness of the results, then the stores:
+outputs are written only when every check passed.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from .interface import Function, Output, PaperInterface, Quantity, ScalarIn, StructIn
+from .program import BodyPrinter
+
+INDENT = "    "
+
+
+@dataclass
+class FunctionCode:
+    c_name: str
+    parameters: list[str]
+    doc: list[str]
+    body: list[str]
+    helpers: set[str]
+    validators: list = None
+    subroutines: list = None
+
+    @property
+    def prototype(self) -> str:
+        return f"int {self.c_name}({', '.join(self.parameters)})"
+
+
+def _output_parameter(out: Output) -> str:
+    if out.kind == "scalar":
+        return f"flapsym_real *{out.name}"
+    if out.kind == "struct":
+        return f"{out.struct.c_name} *{out.name}"
+    return f"flapsym_real {out.name}[{out.size}]"
+
+
+def _input_parameter(arg) -> str:
+    if isinstance(arg, StructIn):
+        return f"const {arg.struct.c_name} *{arg.name}"
+    if isinstance(arg, ScalarIn):
+        return f"flapsym_real {arg.name}"
+    return f"const flapsym_real {arg.name}[{len(arg.elements)}]"
+
+
+def _reads(fn: Function, used: set[sp.Symbol]) -> list[tuple[Quantity, str]]:
+    """(quantity, C expression reading it) for every input the function checks or uses: all scalars and
+    array elements, and the struct fields that the program or a domain bound needs."""
+    reads: list[tuple[Quantity, str]] = []
+    for arg in fn.args:
+        if isinstance(arg, StructIn):
+            need = set(used)
+            for f in arg.struct.fields:  # a field bounded by another field needs that one too
+                if f.symbol in need:
+                    for bound in (f.domain.lo, f.domain.hi):
+                        if bound is not None:
+                            need |= sp.sympify(bound).free_symbols
+            reads += [(f, f"{arg.name}->{f.name}") for f in arg.struct.fields if f.symbol in need]
+        elif isinstance(arg, ScalarIn):
+            reads.append((arg.quantity, ""))
+        else:
+            reads += [(q, f"{arg.name}[{k}]") for k, q in enumerate(arg.elements)]
+    return reads
+
+
+def _domain_condition(q: Quantity, code) -> str | None:
+    d = q.domain
+    parts = []
+    if d.lo is not None:
+        parts.append(f"{q.name} {'>=' if d.lo_closed else '>'} {code(d.lo)}")
+    if d.hi is not None:
+        parts.append(f"{q.name} {'<=' if d.hi_closed else '<'} {code(d.hi)}")
+    return " && ".join(parts) if parts else None
+
+
+def _guard_scale(guard: sp.Expr) -> sp.Expr:
+    """The sum of the magnitudes of a guard's terms: the size its rounding error is relative to."""
+    return sp.Add(*[sp.Abs(t) for t in sp.Add.make_args(sp.expand(guard))])
+
+
+def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
+    c_name = f"{paper.prefix}_{fn.name}"
+    program = fn.program
+    outputs_size = sum(o.size for o in fn.outputs)
+    used = program.free_symbols()
+    reads = _reads(fn, used)
+    names = {q.name for q, _ in reads}
+    clash = names & {o.name for o in fn.outputs}
+    if clash:
+        raise ValueError(f"{c_name}: output names clash with inputs: {clash}")
+    missing = {sym.name for sym in used} - names
+    if missing:
+        raise ValueError(f"{c_name}: program reads symbols no argument provides: {sorted(missing)}")
+
+    bp = BodyPrinter(INDENT)
+    body: list[str] = []
+    pointers = [a.name for a in fn.args if not isinstance(a, ScalarIn)] + [o.name for o in fn.outputs]
+    body.append(f"flapsym_real r[{outputs_size}];")
+    checked = [a for a in fn.args if not isinstance(a, ScalarIn)]
+    if checked:
+        body.append("int status;")
+    if pointers:
+        body.append("if (" + " || ".join(f"{n} == NULL" for n in pointers) + ") {")
+        body.append(INDENT + "return FLAPSYM_ERR_NULL;")
+        body.append("}")
+    validators = []
+    for arg in checked:
+        v = validator(arg, bp.expression)
+        validators.append(v)
+        body += [f"status = {v.name}({arg.name});", "if (status != FLAPSYM_OK) {", INDENT + "return status;", "}"]
+    body += check_lines([a.quantity for a in fn.args if isinstance(a, ScalarIn)], bp.expression)
+    for q, source in reads:
+        if source:
+            body.append(f"const flapsym_real {q.name} = {source};")
+
+    # an output that is a checked input (params_from_geometry's alpha) is stored from its local directly
+    inputs = {q.symbol for q, _ in reads}
+    where: list[str] = []  # per output element: its C source at the store
+    results = []
+    for v in program.results:
+        if v in inputs:
+            where.append(v.name)
+        else:
+            where.append(f"r[{len(results)}]")
+            results.append(v)
+    computed = len(results)
+    body[0] = f"flapsym_real r[{max(computed, 1)}];"
+    guard_names = []
+    result_names = [f"r[{k}]" for k in range(computed)]
+    for k, g in enumerate(program.guards):
+        results += [g, _guard_scale(g)]
+        guard_names.append((f"guard{k}", f"scale{k}"))
+        result_names += [f"guard{k}", f"scale{k}"]
+    if guard_names:
+        body.append("flapsym_real " + ", ".join(n for pair in guard_names for n in pair) + ";")
+    from .program import Program
+
+    emitted = bp.program(Program(program.steps, tuple(results)), result_names, level=0)
+    body += emitted.lines
+    for g, sc in guard_names:
+        body.append(f"if (!(FLAPSYM_FABS({g}) > FLAPSYM_SINGULAR_TOLERANCE*{sc})) {{")
+        body.append(INDENT + "return FLAPSYM_ERR_SINGULAR;")
+        body.append("}")
+    if computed:
+        body.append(f"if (!flapsym_all_finite(r, {computed})) {{")
+        body.append(INDENT + "return FLAPSYM_ERR_RANGE;")
+        body.append("}")
+    offset = 0
+    for out in fn.outputs:
+        mine = where[offset:offset + out.size]
+        if out.kind == "scalar":
+            body.append(f"*{out.name} = {mine[0]};")
+        elif out.kind == "struct":
+            body += [f"{out.name}->{f.name} = {src};" for f, src in zip(out.struct.fields, mine)]
+        elif mine == [f"r[{int(mine[0][2:-1]) + k}]" for k in range(out.size)] if mine[0].startswith("r[") else False:
+            start = mine[0][2:-1]
+            body.append(f"flapsym_store({'r' if start == '0' else 'r + ' + start}, {out.size}, {out.name});")
+        else:
+            body += [f"{out.name}[{k}] = {src};" for k, src in enumerate(mine)]
+        offset += out.size
+    body.append("return FLAPSYM_OK;")
+    helpers = emitted.helpers | bp.out.helpers | {"all_finite", "store"}
+    for sub in emitted.subroutines:
+        if not any(isinstance(a, StructIn) and a.name == sub.struct_name and a.struct == sub.struct
+                   for a in fn.args) and sub.struct is not None:
+            raise ValueError(f"{c_name} calls {sub.name} without its struct argument {sub.struct_name}")
+    return FunctionCode(c_name, [_input_parameter(a) for a in fn.args] + [_output_parameter(o) for o in fn.outputs],
+                        documentation(paper, fn, reads), body, helpers, validators, emitted.subroutines)
+
+
+@dataclass(frozen=True)
+class SubroutineCode:
+    name: str
+    prototype: str
+    comment: str
+    body: tuple[str, ...]
+    helpers: frozenset[str]
+
+
+def subroutine_code(sub) -> SubroutineCode:
+    """A static void function: reads the struct fields it needs, writes its results to out[]."""
+    n = len(sub.program.results)
+    params = ([f"const {sub.struct.c_name} *{sub.struct_name}"] if sub.struct is not None else [])
+    params += [f"flapsym_real {s}" for s in sub.inputs] + [f"flapsym_real out[{n}]"]
+    used = sub.program.free_symbols()
+    fields = [f for f in sub.struct.fields if f.symbol in used] if sub.struct is not None else []
+    missing = used - set(sub.inputs) - {f.symbol for f in fields}
+    if missing:
+        raise ValueError(f"{sub.name} reads symbols it is not given: {sorted(map(str, missing))}")
+    bp = BodyPrinter(INDENT)
+    lines = [f"const flapsym_real {f.name} = {sub.struct_name}->{f.name};" for f in fields]
+    emitted = bp.program(sub.program, [f"out[{k}]" for k in range(n)], level=0)
+    if emitted.subroutines:
+        raise ValueError(f"{sub.name}: subroutines do not call subroutines")
+    return SubroutineCode(sub.name, f"static void {sub.name}({', '.join(params)})", sub.comment,
+                          tuple(lines + emitted.lines), frozenset(emitted.helpers))
+
+
+@dataclass(frozen=True)
+class Validator:
+    """A static function checking every value of one struct or array argument."""
+    name: str
+    prototype: str
+    body: tuple[str, ...]
+
+
+def check_lines(quantities: list[Quantity], code) -> list[str]:
+    """Finiteness of all, then each domain (bounds may use the others, which are then finite)."""
+    if not quantities:
+        return []
+    # x - x is 0 for finite x and NaN otherwise: the sum is 0 exactly when every value is finite (one
+    # subtraction and one addition per value, no branch)
+    total = " + ".join(f"({q.name} - {q.name})" for q in quantities)
+    lines = [f"if (!({total} == FLAPSYM_REAL(0.0))) {{", INDENT + "return FLAPSYM_ERR_NONFINITE;", "}"]
+    for q in quantities:
+        cond = _domain_condition(q, code)
+        if cond:
+            lines += [f"if (!({cond})) {{", INDENT + "return FLAPSYM_ERR_DOMAIN;", "}"]
+    return lines
+
+
+def validator(arg, code) -> Validator:
+    if isinstance(arg, StructIn):
+        quantities = list(arg.struct.fields)
+        short = arg.struct.c_name.split("_", 2)[-1]
+        prototype = f"static int flapsym_check_{short}(const {arg.struct.c_name} *v)"
+        reads = [f"const flapsym_real {q.name} = v->{q.name};" for q in quantities]
+    else:
+        quantities = list(arg.elements)
+        short = arg.name
+        prototype = f"static int flapsym_check_{short}(const flapsym_real v[{len(quantities)}])"
+        reads = [f"const flapsym_real {q.name} = v[{k}];" for k, q in enumerate(quantities)]
+    own = {q.symbol for q in quantities}
+    for q in quantities:
+        for bound in (q.domain.lo, q.domain.hi):
+            if bound is not None and not sp.sympify(bound).free_symbols <= own:
+                raise ValueError(f"the domain of {q.name} refers to values outside its argument")
+    body = tuple(reads + check_lines(quantities, code) + ["return FLAPSYM_OK;"])
+    return Validator(f"flapsym_check_{short}", prototype, body)
+
+
+# ------------------------------------------------------------------------------------- header comment
+
+def documentation(paper: PaperInterface, fn: Function, reads) -> list[str]:
+    lines = [fn.summary, "", f"Source: {paper.paper}, {fn.equations}."]
+    lines.append("")
+    lines.append("Inputs:")
+    for arg in fn.args:
+        if isinstance(arg, StructIn):
+            checked = [q.name for q, src in reads if src.startswith(f"{arg.name}->")]
+            lines.append(f"  {arg.name}: {arg.struct.c_name}; reads and checks {', '.join(checked)}.")
+        elif isinstance(arg, ScalarIn):
+            q = arg.quantity
+            lines.append(f"  {q.name} [{q.unit}]: {q.meaning}; {q.domain.text(q.name)}.")
+        else:
+            lines.append(f"  {arg.name}[{len(arg.elements)}]: {arg.summary}:")
+            for k, q in enumerate(arg.elements):
+                lines.append(f"    {arg.name}[{k}] = {q.name} [{q.unit}]: {q.meaning}; {q.domain.text(q.name)}.")
+    lines.append("Outputs (written only when the function returns FLAPSYM_OK):")
+    for out in fn.outputs:
+        where = "" if out.kind != "array" else f"[{out.size}]"
+        lines.append(f"  {out.name}{where}: {out.summary} [{out.unit}].")
+    lines.append("Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is")
+    lines.append("NaN or infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above),")
+    if fn.program.guards:
+        lines.append("FLAPSYM_ERR_SINGULAR (see below),")
+    lines.append("FLAPSYM_ERR_RANGE (a result overflowed).")
+    for note in fn.notes:
+        lines.append(note)
+    for text in fn.program.guard_text:
+        lines.append(f"FLAPSYM_ERR_SINGULAR when {text} vanishes: |value| <= 64 epsilon times the sum of")
+        lines.append("the magnitudes of its terms.")
+    return lines
+
+
+def struct_documentation(struct) -> list[str]:
+    return [f"{f.name} [{f.unit}]: {f.meaning}; {f.domain.text(f.name)}." for f in struct.fields]
