@@ -23,7 +23,8 @@ TEMPLATES = Path(__file__).resolve().parent.parent.parent / "templates" / "c"
 SUBDIR = "c"
 # macro -> <math.h> double function; the float build appends f
 FUNCTIONS = tuple(sorted({**{m: n for n, m in MATH_MACROS.items() if n != "Abs"}, "FLAPSYM_FABS": "fabs",
-                          "FLAPSYM_SQRT": "sqrt", "FLAPSYM_FMOD": "fmod", "FLAPSYM_POW": "pow"}.items()))
+                          "FLAPSYM_SQRT": "sqrt", "FLAPSYM_FMOD": "fmod", "FLAPSYM_POW": "pow",
+                          "FLAPSYM_FMAX": "fmax"}.items()))
 
 
 def _environment() -> jinja2.Environment:

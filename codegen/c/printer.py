@@ -145,6 +145,13 @@ class FlapsymCPrinter(C99CodePrinter):
             raise ValueError(f"no C implementation for the function {name} in {expr}")
         return super()._print_Function(expr)
 
+    def _print_Max(self, expr):
+        args = [self._print(a) for a in expr.args]
+        text = args[-1]
+        for a in reversed(args[:-1]):
+            text = f"FLAPSYM_FMAX({a}, {text})"
+        return text
+
     def _print_Piecewise(self, expr):
         raise ValueError("Piecewise must be lifted into branches before printing")
 

@@ -178,9 +178,19 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
  * FLAPSYM_ERR_RANGE (a result overflowed).
  * zeta is the bob-weight shift of the centre of gravity along z_B (ventral positive).
  * E^-1 is computed from E's entries (2 x 2 block determinants), proven equal to the closed form at generation.
- * FLAPSYM_ERR_SINGULAR when the factor E[1][1]*E[2][3] - E[1][3]*E[2][1] of det E vanishes: |value| <= 64 epsilon times the sum of
+ * FLAPSYM_ERR_SINGULAR when the largest entry of row 0 of E vanishes: |value| <= 64 epsilon times the sum of
  * the magnitudes of its terms.
- * FLAPSYM_ERR_SINGULAR when the factor E[0][0]*E[4][2] - E[0][2]*E[4][0] of det E vanishes: |value| <= 64 epsilon times the sum of
+ * FLAPSYM_ERR_SINGULAR when the largest entry of row 1 of E vanishes: |value| <= 64 epsilon times the sum of
+ * the magnitudes of its terms.
+ * FLAPSYM_ERR_SINGULAR when the largest entry of row 2 of E vanishes: |value| <= 64 epsilon times the sum of
+ * the magnitudes of its terms.
+ * FLAPSYM_ERR_SINGULAR when the largest entry of row 3 of E vanishes: |value| <= 64 epsilon times the sum of
+ * the magnitudes of its terms.
+ * FLAPSYM_ERR_SINGULAR when the largest entry of row 4 of E vanishes: |value| <= 64 epsilon times the sum of
+ * the magnitudes of its terms.
+ * FLAPSYM_ERR_SINGULAR when the factor E[0][0]*E[4][2] - E[0][2]*E[4][0] of det E (rows equilibrated) vanishes: |value| <= 64 epsilon times the sum of
+ * the magnitudes of its terms.
+ * FLAPSYM_ERR_SINGULAR when the factor E[1][1]*E[2][3] - E[1][3]*E[2][1] of det E (rows equilibrated) vanishes: |value| <= 64 epsilon times the sum of
  * the magnitudes of its terms.
  */
 int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real omega_0, flapsym_real E[25], flapsym_real E_inv[25]);

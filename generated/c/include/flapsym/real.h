@@ -17,6 +17,7 @@ typedef float flapsym_real;
 #define FLAPSYM_COS cosf
 #define FLAPSYM_EXP expf
 #define FLAPSYM_FABS fabsf
+#define FLAPSYM_FMAX fmaxf
 #define FLAPSYM_FMOD fmodf
 #define FLAPSYM_LOG logf
 #define FLAPSYM_POW powf
@@ -32,6 +33,7 @@ typedef double flapsym_real;
 #define FLAPSYM_COS cos
 #define FLAPSYM_EXP exp
 #define FLAPSYM_FABS fabs
+#define FLAPSYM_FMAX fmax
 #define FLAPSYM_FMOD fmod
 #define FLAPSYM_LOG log
 #define FLAPSYM_POW pow
