@@ -21,6 +21,7 @@ MATH_MACROS = {
 # Static helpers of src/<paper>.c, by the SymPy construct they implement.
 HELPERS = {"Mod": "flapsym_wrap", "besselj1": "flapsym_bessel_j1"}
 
+HANDLED = ("besselj", "Mod", "Max", "Piecewise")  # printed by the methods below
 LITERAL_DIGITS = 21  # enough that the compiler's correctly rounded conversion is the nearest double
 
 
@@ -59,6 +60,9 @@ class FlapsymCPrinter(C99CodePrinter):
         # any constant subexpression (2*pi, sqrt(2), sin(1)) becomes one literal, folded here in 21 digits
         if isinstance(expr, sp.Expr) and expr.is_number and not expr.is_Integer:
             return real_literal(expr)
+        if isinstance(expr, sp.Function) and type(expr).__name__ not in self.known_functions \
+                and type(expr).__name__ not in HANDLED:
+            raise ValueError(f"no C implementation for the function {type(expr).__name__} in {expr}")
         return super()._print(expr, **kwargs)
 
     # -- numbers: one literal each, never M_PI or pow
