@@ -33,7 +33,6 @@ measured against the size of the quantity it belongs to):
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import mpmath
 import numpy as np
@@ -45,13 +44,12 @@ from hypothesis import strategies as st
 from c_library import GENERATED, build_and_load, status_codes
 from codegen.c import doman2009 as iface
 from conftest import require_tool
-from derivation.doman2009 import model
 from derivation.doman2009 import symbols as s
+from doman2009_reference import as_real, reference, relative_errors
 
 PAPER = "doman2009"
 PREFIX = f"flapsym_{PAPER}_"
 TOL = {False: 1e-12, True: 1e-5}
-DIGITS = 40
 STATUS = status_codes()
 SETTINGS = settings(max_examples=300, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
@@ -66,72 +64,7 @@ def libs(tmp_path_factory):
             for single in (False, True)}
 
 
-# ------------------------------------------------------------------------------- references (mpmath)
-
-def _lambdify(args, exprs):
-    return sp.lambdify(args, exprs, modules="mpmath")
-
-
-@lru_cache(maxsize=None)
-def ref_geometry():
-    lumped = model.lumped_from_geometry()
-    geometry = (s.R, s.b, s.c, s.alpha, s.rho, s.w, s.dx_R, s.dz_R, s.dx_L, s.dz_L, s.A, s.eta)
-    return _lambdify(geometry, [lumped.get(q, q) for q in model.PARAMS])
-
-
-@lru_cache(maxsize=None)
-def ref_stroke():
-    return _lambdify((s.omega, s.delta, s.t, s.A, s.eta), list(model.stroke()))
-
-
-@lru_cache(maxsize=None)
-def ref_wrench():
-    t_L, t_R = sp.symbols("t_L t_R", real=True)
-
-    def retime(pw):  # each Piecewise belongs to one wing: give it that wing's own reduced time
-        return pw.xreplace({s.t: t_L if s.omega_L in pw.free_symbols else t_R})
-
-    W = model.instantaneous_wrench().applyfunc(lambda e: e.replace(lambda x: isinstance(x, sp.Piecewise), retime))
-    return _lambdify((t_L, t_R, *model.INPUTS, *model.PARAMS), list(W))
-
-
-@lru_cache(maxsize=None)
-def ref_average():
-    return _lambdify((*model.INPUTS, *model.PARAMS), list(model.average_wrench()))
-
-
-@lru_cache(maxsize=None)
-def ref_jacobian():
-    return _lambdify((*model.INPUTS, *model.PARAMS), list(model.average_wrench_jacobian()))
-
-
-@lru_cache(maxsize=None)
-def ref_hover():
-    return _lambdify((s.m, s.g, *model.PARAMS), [model.hover_frequency()])
-
-
-@lru_cache(maxsize=None)
-def ref_allocation():
-    E, E_inv = model.allocation_matrices()
-    return _lambdify((s.omega_0, *model.PARAMS), list(E) + list(E_inv))
-
-
-def mp(x: float):
-    return mpmath.mpf(float(x))
-
-
-def reduced_time(t: float, omega: float):
-    """t mod 2 pi / omega in [0, period), exactly for the binary t and omega."""
-    period = 2 * mpmath.pi / mp(omega)
-    r = mpmath.fmod(mp(t), period)
-    return r + period if r < 0 else r
-
-
 # ------------------------------------------------------------------------------- admissible points
-
-def as_real(x: float, single: bool) -> float:
-    return float(np.float32(x)) if single else float(x)
-
 
 def log_uniform(lo: float, hi: float):
     return st.floats(math.log(lo), math.log(hi)).map(math.exp)
@@ -170,24 +103,24 @@ def wing(draw, single: bool):
     return omega, delta
 
 
-def rates(omega: float, delta: float) -> tuple[float, float]:
-    return omega - delta, omega * (omega - delta) / (omega - 2 * delta)
+def flat(out: dict) -> list[float]:
+    """A call's outputs in C order (struct fields in order; allocation: E then E^-1)."""
+    vals = []
+    for buf in out.values():
+        vals += list(buf.values()) if isinstance(buf, dict) else buf
+    return vals
 
 
-def lever(p: dict) -> float:
-    return abs(p["x_cp"]) + p["y_cp"] + p["w"] / 2 + max(abs(p["dx_L"]), abs(p["dx_R"])) + \
-        max(abs(p["dz_L"]), abs(p["dz_R"]))
-
-
-def pvec(p: dict) -> list:
-    return [mp(p[q.name]) for q in model.PARAMS]
-
-
-def check(got, ref, scale, tol, what):
-    got, ref, scale = np.asarray(got, float), np.asarray([float(r) for r in ref]), np.asarray(scale, float)
-    err = np.abs(got - ref) / scale
+def compare(lib, name, inputs, single) -> object:
+    """Call name at inputs, compare every output with the model; returns the Reference."""
+    status, out = lib.call(PREFIX + name, inputs)
+    assert status == STATUS["FLAPSYM_OK"], f"{name} returned {status} at {inputs}"
+    ref = reference(name, inputs)
+    err = relative_errors(flat(out), ref.values, ref.scales)
     worst = int(np.argmax(err))
-    assert err[worst] <= tol, f"{what}: component {worst} C={got[worst]!r} ref={ref[worst]!r} rel.err={err[worst]:.3e}"
+    assert err[worst] <= TOL[single] * ref.kappa, \
+        f"{name} at {inputs}: output {worst} C={flat(out)[worst]!r} model={ref.values[worst]!r} rel.err={err[worst]:.3e}"
+    return ref
 
 
 def call_ok(lib, name, inputs):
@@ -200,8 +133,6 @@ def call_ok(lib, name, inputs):
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 def test_params_from_geometry(libs, single):
-    lib = libs[single]
-
     @SETTINGS
     @given(st.data())
     def run(data):
@@ -211,150 +142,81 @@ def test_params_from_geometry(libs, single):
              "rho": data.draw(st.floats(0.9, 1.3)), "w": data.draw(st.floats(0.05, 0.5)) * R,
              "dx_R": 1e-3, "dz_R": -2e-3, "dx_L": 3e-4, "dz_L": 0.0,
              "A": data.draw(st.floats(1e-3, 3.0)), "eta": data.draw(st.floats(-1.5, 1.5))}
-        g = {k: as_real(v, single) for k, v in g.items()}
-        out = call_ok(lib, "params_from_geometry", {"geometry": g})["p"]
-        with mpmath.workdps(DIGITS):
-            ref = ref_geometry()(*[mp(g[k]) for k in ("R", "b", "c", "alpha", "rho", "w", "dx_R", "dz_R",
-                                                      "dx_L", "dz_L", "A", "eta")])
-        got = [out[q.name] for q in model.PARAMS]
-        check(got, ref, [max(abs(float(r)), 1e-300) for r in ref], TOL[single], "params_from_geometry")
+        compare(libs[single], "params_from_geometry", {"geometry": {k: as_real(v, single) for k, v in g.items()}},
+                single)
 
     run()
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 def test_stroke(libs, single):
-    lib = libs[single]
-
     @SETTINGS
     @given(params(single), wing(single), st.data())
     def run(p, w_in, data):
         omega, delta = w_in
-        period = 2 * math.pi / omega
-        t1 = math.pi / (omega - delta)
-        t = as_real(data.draw(st.one_of(st.floats(-3 * period, 3 * period),
-                                        st.sampled_from([0.0, t1, period, -period, 2 * t1, 5 * period]))), single)
-        out = call_ok(lib, "stroke", {"p": p, "omega": omega, "delta": delta, "t": t})
-        with mpmath.workdps(DIGITS):
-            ref = ref_stroke()(mp(omega), mp(delta), reduced_time(t, omega), mp(p["A"]), mp(p["eta"]))
-        big = max(rates(omega, delta))
-        kappa = max(1.0, big * (abs(t) + period))
-        check([out["phi"][0], out["phidot"][0]], ref, [p["A"] + abs(p["eta"]), p["A"] * big],
-              TOL[single] * kappa, f"stroke at omega={omega}, delta={delta}, t={t}")
+        period, t1 = 2 * math.pi / omega, math.pi / (omega - delta)
+        t = data.draw(st.one_of(st.floats(-3 * period, 3 * period),
+                                st.sampled_from([0.0, t1, period, -period, 2 * t1, 5 * period])))
+        compare(libs[single], "stroke", {"p": p, "omega": omega, "delta": delta, "t": as_real(t, single)}, single)
 
     run()
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 def test_wrench(libs, single):
-    lib = libs[single]
-
     @SETTINGS
     @given(params(single), wing(single), wing(single), st.data())
     def run(p, left, right, data):
         (om_L, de_L), (om_R, de_R) = left, right
         period = 2 * math.pi / min(om_L, om_R)
-        t = as_real(data.draw(st.one_of(st.floats(-2 * period, 2 * period),
-                                        st.sampled_from([0.0, math.pi / (om_L - de_L), 2 * math.pi / om_R]))), single)
-        u = [om_L, de_L, om_R, de_R]
-        out = call_ok(lib, "wrench", {"p": p, "u": u, "t": t})["wrench"]
-        with mpmath.workdps(DIGITS):
-            ref = ref_wrench()(reduced_time(t, om_L), reduced_time(t, om_R), *[mp(x) for x in u], *pvec(p))
-        big = [max(rates(om_L, de_L)), max(rates(om_R, de_R))]
-        force = (p["k_L"] + p["k_D"]) * p["A"] ** 2 * sum(b * b for b in big)
-        kappa = max(1.0, max(big) * (abs(t) + period))
-        check(out, ref, [force] * 3 + [force * lever(p)] * 3, TOL[single] * kappa, f"wrench at u={u}, t={t}")
+        t = data.draw(st.one_of(st.floats(-2 * period, 2 * period),
+                                st.sampled_from([0.0, math.pi / (om_L - de_L), 2 * math.pi / om_R])))
+        compare(libs[single], "wrench", {"p": p, "u": [om_L, de_L, om_R, de_R], "t": as_real(t, single)}, single)
 
     run()
 
 
-def average_scale(p, u):
-    """Per wing: the cycle average of (k_L + k_D) phidot^2."""
-    per_wing = []
-    for om, de in ((u[0], u[1]), (u[2], u[3])):
-        up, down = rates(om, de)
-        per_wing.append((p["k_L"] + p["k_D"]) * p["A"] ** 2 * om * (up + down) / 4)
-    return per_wing
-
-
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 def test_average_wrench(libs, single):
-    lib = libs[single]
-
     @SETTINGS
     @given(params(single), wing(single), wing(single))
     def run(p, left, right):
-        u = [*left, *right]
-        out = call_ok(lib, "average_wrench", {"p": p, "u": u})["wrench"]
-        with mpmath.workdps(DIGITS):
-            ref = ref_average()(*[mp(x) for x in u], *pvec(p))
-        f = sum(average_scale(p, u))
-        check(out, ref, [f] * 3 + [f * lever(p)] * 3, TOL[single], f"average_wrench at u={u}")
+        compare(libs[single], "average_wrench", {"p": p, "u": [*left, *right]}, single)
 
     run()
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 def test_average_wrench_jacobian(libs, single):
-    lib = libs[single]
-
     @SETTINGS
     @given(params(single), wing(single), wing(single))
     def run(p, left, right):
-        u = [*left, *right]
-        out = call_ok(lib, "average_wrench_jacobian", {"p": p, "u": u})["jacobian"]
-        with mpmath.workdps(DIGITS):
-            ref = ref_jacobian()(*[mp(x) for x in u], *pvec(p))
-        per_wing = average_scale(p, u)
-        dist = [u[0] - 2 * abs(u[1]), u[2] - 2 * abs(u[3])]
-        scale = [per_wing[j // 2] / dist[j // 2] * (1 if i < 3 else lever(p)) for i in range(6) for j in range(4)]
-        check(out, ref, scale, TOL[single], f"average_wrench_jacobian at u={u}")
+        compare(libs[single], "average_wrench_jacobian", {"p": p, "u": [*left, *right]}, single)
 
     run()
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 def test_hover_frequency(libs, single):
-    lib = libs[single]
-
     @SETTINGS
     @given(params(single), log_uniform(2e-5, 2e-3), st.sampled_from([9.80665, 1.62, 24.79]))
     def run(p, m, g):
-        m, g = as_real(m, single), as_real(g, single)
-        out = call_ok(lib, "hover_frequency", {"p": p, "m": m, "g": g})["omega_0"]
-        with mpmath.workdps(DIGITS):
-            ref = ref_hover()(mp(m), mp(g), *pvec(p))
-        check(out, ref, [float(ref[0])], TOL[single], "hover_frequency")
+        compare(libs[single], "hover_frequency", {"p": p, "m": as_real(m, single), "g": as_real(g, single)}, single)
 
     run()
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 def test_allocation(libs, single):
-    lib = libs[single]
-
     compared = []
 
     @SETTINGS
     @given(params(single), log_uniform(2 * math.pi * 30, 2 * math.pi * 800))
     def run(p, omega_0):
-        omega_0 = as_real(omega_0, single)
-        status, out = lib.call(PREFIX + "allocation", {"p": p, "omega_0": omega_0})
-        with mpmath.workdps(DIGITS):
-            ref = ref_allocation()(mp(omega_0), *pvec(p))
-        ell = lever(p)
-        S = (p["k_L"] + p["k_D"]) * p["A"] ** 2 * omega_0**2
-        rows = [S, S, S * ell, S * ell, S * ell]
-        cols = [omega_0] * 4 + [ell]
-        inv = [float(x) for x in ref[25:]]
-        c = max(1.0, max(abs(inv[j * 5 + i]) * rows[i] / cols[j] for i in range(5) for j in range(5)))
-        # near-singular E (c large) is the singularity test's business; here E is well conditioned
-        assume(c < (1e3 if not single else 30.0))
-        assert status == STATUS["FLAPSYM_OK"], f"allocation returned {status}"
-        check(out["E"], ref[:25], [rows[i] / cols[j] for i in range(5) for j in range(5)], TOL[single], "E")
-        check(out["E_inv"], ref[25:], [c * cols[j] / rows[i] for j in range(5) for i in range(5)],
-              TOL[single], "E_inv")
-        compared.append(c)
+        inputs = {"p": p, "omega_0": as_real(omega_0, single)}
+        # near-singular E (a large inverse) is the singularity test's business; here E is well conditioned
+        assume(reference("allocation", inputs).conditioning < (1e3 if not single else 30.0))
+        compared.append(compare(libs[single], "allocation", inputs, single))
 
     run()
     assert len(compared) >= 250, len(compared)
@@ -369,8 +231,8 @@ def test_bessel_j1_through_the_allocation(libs):
     worst = 0.0
     for A in np.concatenate([np.linspace(1e-6, 3.0, 600), [3.0, 1e-3, 1e-9]]):
         out = call_ok(lib, "allocation", {"p": {**base, "A": float(A)}, "omega_0": 1.0})
-        with mpmath.workdps(DIGITS):
-            exact = -mp(A) * mpmath.besselj(1, mp(A))
+        with mpmath.workdps(40):
+            exact = -mpmath.mpf(float(A)) * mpmath.besselj(1, mpmath.mpf(float(A)))
         worst = max(worst, abs(out["E"][6] - float(exact)) / abs(float(exact)))
     assert worst <= 5e-15, worst
 

@@ -1,0 +1,154 @@
+"""The doman2009 model evaluated with mpmath, and each output's natural scale, for the C tests.
+
+`reference(name, inputs)` gives (values, scales, kappa) for a C function's inputs (the dicts and lists
+that tests/c_library.Library.call takes): the model's value of every output at exactly those binary
+inputs (40 digits), the size each output is measured against, and the condition factor of
+time-dependent outputs. The scales are defined in tests/test_c_backend.py's docstring.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import mpmath
+import numpy as np
+import sympy as sp
+
+from derivation.doman2009 import model
+from derivation.doman2009 import symbols as s
+
+DIGITS = 40
+GEOMETRY_ORDER = ("R", "b", "c", "alpha", "rho", "w", "dx_R", "dz_R", "dx_L", "dz_L", "A", "eta")
+
+
+def _lambdify(args, exprs):
+    return sp.lambdify(args, exprs, modules="mpmath")
+
+
+@lru_cache(maxsize=None)
+def _functions():
+    lumped = model.lumped_from_geometry()
+    t_L, t_R = sp.symbols("t_L t_R", real=True)
+
+    def retime(pw):  # each Piecewise belongs to one wing: it takes that wing's own reduced time
+        return pw.xreplace({s.t: t_L if s.omega_L in pw.free_symbols else t_R})
+
+    wrench = model.instantaneous_wrench().applyfunc(
+        lambda e: e.replace(lambda x: isinstance(x, sp.Piecewise), retime))
+    E, E_inv = model.allocation_matrices()
+    P, U = model.PARAMS, model.INPUTS
+    return {
+        "params_from_geometry": _lambdify([s.TABLE[n].symbol for n in GEOMETRY_ORDER],
+                                          [lumped.get(q, q) for q in P]),
+        "stroke": _lambdify((s.omega, s.delta, s.t, s.A, s.eta), list(model.stroke())),
+        "wrench": _lambdify((t_L, t_R, *U, *P), list(wrench)),
+        "average_wrench": _lambdify((*U, *P), list(model.average_wrench())),
+        "average_wrench_jacobian": _lambdify((*U, *P), list(model.average_wrench_jacobian())),
+        "hover_frequency": _lambdify((s.m, s.g, *P), [model.hover_frequency()]),
+        "allocation": _lambdify((s.omega_0, *P), list(E) + list(E_inv)),
+    }
+
+
+def mp(x: float):
+    return mpmath.mpf(float(x))
+
+
+def as_real(x: float, single: bool) -> float:
+    return float(np.float32(x)) if single else float(x)
+
+
+def reduced_time(t: float, omega: float):
+    """t mod 2 pi / omega in [0, period), exactly for the binary t and omega."""
+    period = 2 * mpmath.pi / mp(omega)
+    r = mpmath.fmod(mp(t), period)
+    return r + period if r < 0 else r
+
+
+def rates(omega: float, delta: float) -> tuple[float, float]:
+    """Half-stroke oscillator frequencies (omega - delta, omega (omega - delta) / (omega - 2 delta))."""
+    return omega - delta, omega * (omega - delta) / (omega - 2 * delta)
+
+
+def lever(p: dict) -> float:
+    return abs(p["x_cp"]) + p["y_cp"] + p["w"] / 2 + max(abs(p["dx_L"]), abs(p["dx_R"])) + \
+        max(abs(p["dz_L"]), abs(p["dz_R"]))
+
+
+def average_scale(p: dict, u) -> list[float]:
+    """Per wing: the cycle average of (k_L + k_D) phidot^2."""
+    out = []
+    for om, de in ((u[0], u[1]), (u[2], u[3])):
+        up, down = rates(om, de)
+        out.append((p["k_L"] + p["k_D"]) * p["A"] ** 2 * om * (up + down) / 4)
+    return out
+
+
+def _pvec(p: dict) -> list:
+    return [mp(p[q.name]) for q in model.PARAMS]
+
+
+@dataclass
+class Reference:
+    values: list[float]  # the model's outputs, in the C output order (allocation: E then E^-1)
+    scales: list[float]  # the natural scale of each
+    kappa: float = 1.0  # condition factor of time-dependent outputs (multiplies the tolerance)
+    conditioning: float = 1.0  # allocation: largest dimensionless entry of E^-1
+
+
+def reference(name: str, inputs: dict) -> Reference:
+    """The model's outputs of the C function `name` at `inputs`, with their natural scales."""
+    f = _functions()[name]
+    kappa, conditioning = 1.0, 1.0
+    with mpmath.workdps(DIGITS):
+        if name == "params_from_geometry":
+            g = inputs["geometry"]
+            ref = f(*[mp(g[k]) for k in GEOMETRY_ORDER])
+            scale = [max(abs(float(r)), 1e-300) for r in ref]
+        elif name == "stroke":
+            p, om, de, t = inputs["p"], inputs["omega"], inputs["delta"], inputs["t"]
+            ref = f(mp(om), mp(de), reduced_time(t, om), mp(p["A"]), mp(p["eta"]))
+            big = max(rates(om, de))
+            scale = [p["A"] + abs(p["eta"]), p["A"] * big]
+            kappa = max(1.0, big * (abs(t) + 2 * math.pi / om))
+        elif name == "wrench":
+            p, u, t = inputs["p"], inputs["u"], inputs["t"]
+            ref = f(reduced_time(t, u[0]), reduced_time(t, u[2]), *[mp(x) for x in u], *_pvec(p))
+            big = [max(rates(u[0], u[1])), max(rates(u[2], u[3]))]
+            force = (p["k_L"] + p["k_D"]) * p["A"] ** 2 * sum(b * b for b in big)
+            scale = [force] * 3 + [force * lever(p)] * 3
+            kappa = max(1.0, max(big) * (abs(t) + 2 * math.pi / min(u[0], u[2])))
+        elif name == "average_wrench":
+            p, u = inputs["p"], inputs["u"]
+            ref = f(*[mp(x) for x in u], *_pvec(p))
+            force = sum(average_scale(p, u))
+            scale = [force] * 3 + [force * lever(p)] * 3
+        elif name == "average_wrench_jacobian":
+            p, u = inputs["p"], inputs["u"]
+            ref = f(*[mp(x) for x in u], *_pvec(p))
+            per_wing = average_scale(p, u)
+            dist = [u[0] - 2 * abs(u[1]), u[2] - 2 * abs(u[3])]
+            scale = [per_wing[j // 2] / dist[j // 2] * (1 if i < 3 else lever(p)) for i in range(6) for j in range(4)]
+        elif name == "hover_frequency":
+            p = inputs["p"]
+            ref = f(mp(inputs["m"]), mp(inputs["g"]), *_pvec(p))
+            scale = [float(ref[0])]
+        elif name == "allocation":
+            p, omega_0 = inputs["p"], inputs["omega_0"]
+            ref = f(mp(omega_0), *_pvec(p))
+            ell = lever(p)
+            S = (p["k_L"] + p["k_D"]) * p["A"] ** 2 * omega_0**2
+            rows = [S, S, S * ell, S * ell, S * ell]
+            cols = [omega_0] * 4 + [ell]
+            inv = [float(x) for x in ref[25:]]
+            c = max(1.0, max(abs(inv[j * 5 + i]) * rows[i] / cols[j] for i in range(5) for j in range(5)))
+            scale = [rows[i] / cols[j] for i in range(5) for j in range(5)] + \
+                [c * cols[j] / rows[i] for j in range(5) for i in range(5)]
+            conditioning = c
+        else:
+            raise KeyError(name)
+    return Reference([float(r) for r in ref], scale, kappa, conditioning)
+
+
+def relative_errors(got, ref, scale) -> np.ndarray:
+    return np.abs(np.asarray(got, float) - np.asarray(ref, float)) / np.asarray(scale, float)

@@ -1,0 +1,21 @@
+# The probe program: every flapsym_doman2009 function at the points of probe_points.h. Built for the
+# host (optionally with sanitizers) and, with examples/embedded/cortex-m4.cmake, for QEMU's mps2-an386.
+cmake_minimum_required(VERSION 3.13)
+project(flapsym_probe C)
+
+set(FLAPSYM_DIR "" CACHE PATH "the generated/c directory")
+set(PROBE_POINTS_DIR "" CACHE PATH "directory holding probe_points.h")
+add_subdirectory(${FLAPSYM_DIR} flapsym)
+
+add_executable(probe probe.c)
+target_include_directories(probe PRIVATE ${PROBE_POINTS_DIR})
+target_link_libraries(probe PRIVATE flapsym)
+set_target_properties(probe PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+    target_sources(probe PRIVATE startup.c)
+    set_source_files_properties(startup.c PROPERTIES COMPILE_OPTIONS "-Wno-pedantic")
+    target_link_options(probe PRIVATE --specs=rdimon.specs -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld
+                        -Wl,--gc-sections)
+    set_target_properties(probe PROPERTIES SUFFIX ".elf")
+endif()
