@@ -256,14 +256,29 @@ def valid_inputs() -> dict[str, dict]:
     }
 
 
+def checked_fields(name: str, arg: str) -> list[str] | None:
+    """The struct fields the header says `name` checks: a list, or None for every field."""
+    import re
+
+    header = (GENERATED / "include" / "flapsym" / f"{PAPER}.h").read_text()
+    doc = header[:header.index(f"int {PREFIX}{name}(")].rsplit("/*", 1)[1]
+    m = re.search(rf"\b{arg}: \w+; reads and checks ([\w, ]+) only\.", doc)
+    if m:
+        return m.group(1).split(", ")
+    assert re.search(rf"\b{arg}: \w+; every field is checked", doc), doc
+    return None
+
+
 def bad_cases(name: str, inputs: dict):
     """(description, inputs with one value replaced, expected status) for NaN, infinities and each
-    domain bound of every scalar input (at the bound when it is open, and beyond it)."""
+    domain bound of every scalar input (at the bound when it is open, and beyond it), for every struct
+    field the header says the function checks."""
     structs = {"p": iface.PARAMS, "geometry": iface.GEOMETRY}
     slots = []
     for arg, value in inputs.items():
         if isinstance(value, dict):
-            slots += [(arg, f.name, f) for f in structs[arg].fields]
+            only = checked_fields(name, arg)
+            slots += [(arg, f.name, f) for f in structs[arg].fields if only is None or f.name in only]
         elif isinstance(value, list):
             slots += [(arg, k, q) for k, q in enumerate(iface.U.elements)]
         else:
@@ -310,6 +325,20 @@ def test_bad_inputs_return_their_code_and_leave_outputs_untouched(libs, single, 
         for buf in out.values():
             vals = buf.values() if isinstance(buf, dict) else buf
             assert all(v == 12345.0 for v in vals), f"{what}: an output was written"
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+@pytest.mark.parametrize("name", ["stroke", "hover_frequency"])
+def test_fields_a_function_does_not_read_are_not_checked(libs, single, name):
+    """As its header says: stroke reads A and eta only, so a NaN elsewhere in p does not matter."""
+    lib = libs[single]
+    only = checked_fields(name, "p")
+    assert only and len(only) < len(iface.PARAMS.fields)
+    for f in iface.PARAMS.fields:
+        if f.name not in only:
+            inputs = valid_inputs()[name]
+            status, _ = lib.call(PREFIX + name, {**inputs, "p": {**inputs["p"], f.name: math.nan}})
+            assert status == STATUS["FLAPSYM_OK"], f.name
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])

@@ -219,7 +219,7 @@ def average_wrench_jacobian() -> Function:
 
 
 def hover_frequency() -> Function:
-    omega_0 = sp.powsimp(model.hover_frequency())  # one square root: m, g, k_L > 0
+    omega_0 = model.hover_frequency()
     return Function(
         "hover_frequency", "Flapping frequency at which both wings at delta = 0 lift the weight m g.",
         "Eqs 43-44 (averaged lift) set equal to the weight (catalogue entry hover_trim)",

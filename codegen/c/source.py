@@ -10,10 +10,11 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from .interface import Function, Output, PaperInterface, Quantity, ScalarIn, StructIn
-from .program import BodyPrinter
+from .interface import ArrayIn, Function, Output, PaperInterface, Quantity, ScalarIn, StructIn
+from .program import BodyPrinter, Call
 
 INDENT = "    "
+INLINE_FINITE_CHECK = 4  # up to this many results, no call of flapsym_all_finite
 
 
 @dataclass
@@ -67,14 +68,14 @@ def _reads(fn: Function, used: set[sp.Symbol]) -> list[tuple[Quantity, str]]:
     return reads
 
 
-def _domain_condition(q: Quantity, code) -> str | None:
+def _domain_comparisons(q: Quantity, code) -> list[str]:
     d = q.domain
     parts = []
     if d.lo is not None:
         parts.append(f"{q.name} {'>=' if d.lo_closed else '>'} {code(d.lo)}")
     if d.hi is not None:
         parts.append(f"{q.name} {'<=' if d.hi_closed else '<'} {code(d.hi)}")
-    return " && ".join(parts) if parts else None
+    return parts
 
 
 def _guard_scale(guard: sp.Expr) -> sp.Expr:
@@ -87,7 +88,19 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     program = fn.program
     outputs_size = sum(o.size for o in fn.outputs)
     used = program.free_symbols()
-    reads = _reads(fn, used)
+    called = set().union(*[step.sub.program.free_symbols() for step in program.steps if isinstance(step, Call)])
+    # a struct whose fields the function needs mostly is checked whole by its shared validator; one
+    # needed only in part (stroke: A and eta) has just those fields checked here
+    whole, part = [], {}
+    for arg in fn.args:
+        if isinstance(arg, StructIn):
+            need = [q for q, _ in _reads(fn, used | called) if q in arg.struct.fields]
+            if 2 * len(need) > len(arg.struct.fields):
+                whole.append(arg)
+            else:
+                part[arg.name] = need
+    reads = [(q, src) for q, src in _reads(fn, used | called)
+             if not src or any(src.startswith(f"{n}->") for n in part) or q.symbol in used]
     names = {q.name for q, _ in reads}
     clash = names & {o.name for o in fn.outputs}
     if clash:
@@ -100,7 +113,7 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     body: list[str] = []
     pointers = [a.name for a in fn.args if not isinstance(a, ScalarIn)] + [o.name for o in fn.outputs]
     body.append(f"flapsym_real r[{outputs_size}];")
-    checked = [a for a in fn.args if not isinstance(a, ScalarIn)]
+    checked = whole + [a for a in fn.args if isinstance(a, ArrayIn)]
     if checked:
         body.append("int status;")
     if pointers:
@@ -112,10 +125,11 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
         v = validator(arg, bp.expression)
         validators.append(v)
         body += [f"status = {v.name}({arg.name});", "if (status != FLAPSYM_OK) {", INDENT + "return status;", "}"]
-    body += check_lines([a.quantity for a in fn.args if isinstance(a, ScalarIn)], bp.expression)
     for q, source in reads:
         if source:
             body.append(f"const flapsym_real {q.name} = {source};")
+    body += check_lines([q for n in part for q in part[n]] + [a.quantity for a in fn.args if isinstance(a, ScalarIn)],
+                        bp.expression)
 
     # an output that is a checked input (params_from_geometry's alpha) is stored from its local directly
     inputs = {q.symbol for q, _ in reads}
@@ -145,10 +159,13 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
         body.append(f"if (!(FLAPSYM_FABS({g}) > FLAPSYM_SINGULAR_TOLERANCE*{sc})) {{")
         body.append(INDENT + "return FLAPSYM_ERR_SINGULAR;")
         body.append("}")
-    if computed:
+    if computed > INLINE_FINITE_CHECK:
         body.append(f"if (!flapsym_all_finite(r, {computed})) {{")
-        body.append(INDENT + "return FLAPSYM_ERR_RANGE;")
-        body.append("}")
+        body += [INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
+    elif computed:  # a few results: checked in line (x*0 is 0 for finite x, NaN otherwise)
+        total = " + ".join(f"r[{k}]*FLAPSYM_REAL(0.0)" for k in range(computed))
+        body.append(f"if (!({total} == FLAPSYM_REAL(0.0))) {{")
+        body += [INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
     offset = 0
     for out in fn.outputs:
         mine = where[offset:offset + out.size]
@@ -163,13 +180,14 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
             body += [f"{out.name}[{k}] = {src};" for k, src in enumerate(mine)]
         offset += out.size
     body.append("return FLAPSYM_OK;")
-    helpers = emitted.helpers | bp.out.helpers | {"all_finite", "store"}
+    helpers = emitted.helpers | bp.out.helpers | {"store"} | ({"all_finite"} if computed > INLINE_FINITE_CHECK else set())
     for sub in emitted.subroutines:
         if not any(isinstance(a, StructIn) and a.name == sub.struct_name and a.struct == sub.struct
                    for a in fn.args) and sub.struct is not None:
             raise ValueError(f"{c_name} calls {sub.name} without its struct argument {sub.struct_name}")
     return FunctionCode(c_name, [_input_parameter(a) for a in fn.args] + [_output_parameter(o) for o in fn.outputs],
-                        documentation(paper, fn, reads), body, helpers, validators, emitted.subroutines)
+                        documentation(paper, fn, reads, [a.name for a in whole]), body, helpers, validators,
+                        emitted.subroutines)
 
 
 @dataclass(frozen=True)
@@ -213,14 +231,23 @@ def check_lines(quantities: list[Quantity], code) -> list[str]:
     if not quantities:
         return []
     # x - x is 0 for finite x and NaN otherwise: the sum is 0 exactly when every value is finite (one
-    # subtraction and one addition per value, no branch)
-    total = " + ".join(f"({q.name} - {q.name})" for q in quantities)
+    # subtraction and one addition per value, no branch; summed as a balanced tree, so its latency grows
+    # with the logarithm of the count)
+    total = _balanced_sum([f"({q.name} - {q.name})" for q in quantities])
     lines = [f"if (!({total} == FLAPSYM_REAL(0.0))) {{", INDENT + "return FLAPSYM_ERR_NONFINITE;", "}"]
     for q in quantities:
-        cond = _domain_condition(q, code)
-        if cond:
-            lines += [f"if (!({cond})) {{", INDENT + "return FLAPSYM_ERR_DOMAIN;", "}"]
+        conds = _domain_comparisons(q, code)
+        if conds:
+            lines += [f"if (!({' && '.join(conds)})) {{", INDENT + "return FLAPSYM_ERR_DOMAIN;", "}"]
     return lines
+
+
+def _balanced_sum(terms: list[str]) -> str:
+    if len(terms) == 1:
+        return terms[0]
+    mid = (len(terms) + 1) // 2
+    left, right = _balanced_sum(terms[:mid]), _balanced_sum(terms[mid:])
+    return f"{left} + {right}" if len(terms) == 2 else f"({left}) + ({right})"
 
 
 def validator(arg, code) -> Validator:
@@ -245,14 +272,17 @@ def validator(arg, code) -> Validator:
 
 # ------------------------------------------------------------------------------------- header comment
 
-def documentation(paper: PaperInterface, fn: Function, reads) -> list[str]:
+def documentation(paper: PaperInterface, fn: Function, reads, whole: list[str]) -> list[str]:
     lines = [fn.summary, "", f"Source: {paper.paper}, {fn.equations}."]
     lines.append("")
     lines.append("Inputs:")
     for arg in fn.args:
-        if isinstance(arg, StructIn):
+        if isinstance(arg, StructIn) and arg.name in whole:
+            lines.append(f"  {arg.name}: {arg.struct.c_name}; every field is checked against its domain (see the")
+            lines.append("    struct).")
+        elif isinstance(arg, StructIn):
             checked = [q.name for q, src in reads if src.startswith(f"{arg.name}->")]
-            lines.append(f"  {arg.name}: {arg.struct.c_name}; reads and checks {', '.join(checked)}.")
+            lines.append(f"  {arg.name}: {arg.struct.c_name}; reads and checks {', '.join(checked)} only.")
         elif isinstance(arg, ScalarIn):
             q = arg.quantity
             lines.append(f"  {q.name} [{q.unit}]: {q.meaning}; {q.domain.text(q.name)}.")

@@ -9,16 +9,21 @@
 /* A guard of a matrix inverse counts as zero below this fraction of the size of its terms. */
 #define FLAPSYM_SINGULAR_TOLERANCE (FLAPSYM_REAL(64.0)*FLAPSYM_EPSILON)
 
-/* 1 when every v[0..n-1] is finite. */
+/* 1 when every v[0..n-1] is finite: x*0 is 0 for finite x and NaN otherwise. Two sums, so that
+ * consecutive additions do not wait for each other. */
 static int flapsym_all_finite(const flapsym_real *v, int n)
 {
+    flapsym_real even = FLAPSYM_REAL(0.0);
+    flapsym_real odd = FLAPSYM_REAL(0.0);
     int i;
-    for (i = 0; i < n; ++i) {
-        if (!isfinite(v[i])) {
-            return 0;
-        }
+    for (i = 0; i + 1 < n; i += 2) {
+        even += v[i] * FLAPSYM_REAL(0.0);
+        odd += v[i + 1] * FLAPSYM_REAL(0.0);
     }
-    return 1;
+    if (i < n) {
+        even += v[i] * FLAPSYM_REAL(0.0);
+    }
+    return even + odd == FLAPSYM_REAL(0.0);
 }
 
 static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
@@ -74,7 +79,7 @@ static int flapsym_check_geometry(const flapsym_doman2009_geometry *v)
     const flapsym_real dz_L = v->dz_L;
     const flapsym_real A = v->A;
     const flapsym_real eta = v->eta;
-    if (!((R - R) + (b - b) + (c - c) + (alpha - alpha) + (rho - rho) + (w - w) + (dx_R - dx_R) + (dz_R - dz_R) + (dx_L - dx_L) + (dz_L - dz_L) + (A - A) + (eta - eta) == FLAPSYM_REAL(0.0))) {
+    if (!(((((R - R) + (b - b)) + ((c - c))) + (((alpha - alpha) + (rho - rho)) + ((w - w)))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L))) + (((dz_L - dz_L) + (A - A)) + ((eta - eta)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_NONFINITE;
     }
     if (!(R > FLAPSYM_REAL(0.0))) {
@@ -119,7 +124,7 @@ static int flapsym_check_params(const flapsym_doman2009_params *v)
     const flapsym_real dz_L = v->dz_L;
     const flapsym_real A = v->A;
     const flapsym_real eta = v->eta;
-    if (!((k_L - k_L) + (k_D - k_D) + (x_cp - x_cp) + (y_cp - y_cp) + (alpha - alpha) + (w - w) + (dx_R - dx_R) + (dz_R - dz_R) + (dx_L - dx_L) + (dz_L - dz_L) + (A - A) + (eta - eta) == FLAPSYM_REAL(0.0))) {
+    if (!(((((k_L - k_L) + (k_D - k_D)) + ((x_cp - x_cp))) + (((y_cp - y_cp) + (alpha - alpha)) + ((w - w)))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L))) + (((dz_L - dz_L) + (A - A)) + ((eta - eta)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_NONFINITE;
     }
     if (!(k_L > FLAPSYM_REAL(0.0))) {
@@ -153,7 +158,7 @@ static int flapsym_check_u(const flapsym_real v[4])
     const flapsym_real delta_L = v[1];
     const flapsym_real omega_R = v[2];
     const flapsym_real delta_R = v[3];
-    if (!((omega_L - omega_L) + (delta_L - delta_L) + (omega_R - omega_R) + (delta_R - delta_R) == FLAPSYM_REAL(0.0))) {
+    if (!(((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R)) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_NONFINITE;
     }
     if (!(omega_L > FLAPSYM_REAL(0.0))) {
@@ -295,7 +300,7 @@ int flapsym_doman2009_params_from_geometry(const flapsym_doman2009_geometry *geo
     r[1] = x5*(FLAPSYM_REAL(1.92) - FLAPSYM_REAL(1.55)*FLAPSYM_COS(FLAPSYM_REAL(2.04)*alpha - FLAPSYM_REAL(0.171391332545843173774)));
     r[2] = -FLAPSYM_REAL(0.2)*x6*c*(FLAPSYM_REAL(2.0)*x0 + x1 + FLAPSYM_REAL(3.0)*x2);
     r[3] = FLAPSYM_REAL(0.6)*x3*x6*(R + b);
-    if (!flapsym_all_finite(r, 4)) {
+    if (!(r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0) + r[2]*FLAPSYM_REAL(0.0) + r[3]*FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     p->k_L = r[0];
@@ -316,16 +321,19 @@ int flapsym_doman2009_params_from_geometry(const flapsym_doman2009_geometry *geo
 int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real omega, flapsym_real delta, flapsym_real t, flapsym_real *phi, flapsym_real *phidot)
 {
     flapsym_real r[2];
-    int status;
     if (p == NULL || phi == NULL || phidot == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_params(p);
-    if (status != FLAPSYM_OK) {
-        return status;
-    }
-    if (!((omega - omega) + (delta - delta) + (t - t) == FLAPSYM_REAL(0.0))) {
+    const flapsym_real A = p->A;
+    const flapsym_real eta = p->eta;
+    if (!((((A - A) + (eta - eta)) + ((omega - omega))) + ((delta - delta) + (t - t)) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_NONFINITE;
+    }
+    if (!(A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(eta > -FLAPSYM_REAL(1.57079632679489661923) && eta < FLAPSYM_REAL(1.57079632679489661923))) {
+        return FLAPSYM_ERR_DOMAIN;
     }
     if (!(omega > FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_DOMAIN;
@@ -339,7 +347,7 @@ int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real ome
     const flapsym_real phidot_t = half_stroke_0[1];
     r[0] = phi_t;
     r[1] = phidot_t;
-    if (!flapsym_all_finite(r, 2)) {
+    if (!(r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     *phi = r[0];
@@ -362,9 +370,6 @@ int flapsym_doman2009_wrench(const flapsym_doman2009_params *p, const flapsym_re
     if (status != FLAPSYM_OK) {
         return status;
     }
-    if (!((t - t) == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
-    }
     const flapsym_real k_L = p->k_L;
     const flapsym_real k_D = p->k_D;
     const flapsym_real x_cp = p->x_cp;
@@ -379,6 +384,9 @@ int flapsym_doman2009_wrench(const flapsym_doman2009_params *p, const flapsym_re
     const flapsym_real delta_L = u[1];
     const flapsym_real omega_R = u[2];
     const flapsym_real delta_R = u[3];
+    if (!((t - t) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_NONFINITE;
+    }
     /* left wing */
     flapsym_real half_stroke_0[3];
     flapsym_half_stroke(p, omega_L, delta_L, t, half_stroke_0);
@@ -587,16 +595,19 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
 int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym_real m, flapsym_real g, flapsym_real *omega_0)
 {
     flapsym_real r[1];
-    int status;
     if (p == NULL || omega_0 == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_params(p);
-    if (status != FLAPSYM_OK) {
-        return status;
-    }
-    if (!((m - m) + (g - g) == FLAPSYM_REAL(0.0))) {
+    const flapsym_real k_L = p->k_L;
+    const flapsym_real A = p->A;
+    if (!(((k_L - k_L) + (A - A)) + ((m - m) + (g - g)) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_NONFINITE;
+    }
+    if (!(k_L > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0))) {
+        return FLAPSYM_ERR_DOMAIN;
     }
     if (!(m > FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_DOMAIN;
@@ -604,10 +615,8 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
     if (!(g > FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_DOMAIN;
     }
-    const flapsym_real k_L = p->k_L;
-    const flapsym_real A = p->A;
     r[0] = FLAPSYM_SQRT(g)*FLAPSYM_SQRT(m)/(FLAPSYM_SQRT(k_L)*A);
-    if (!flapsym_all_finite(r, 1)) {
+    if (!(r[0]*FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     *omega_0 = r[0];
@@ -625,12 +634,6 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     if (status != FLAPSYM_OK) {
         return status;
     }
-    if (!((omega_0 - omega_0) == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
-    }
-    if (!(omega_0 > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
     const flapsym_real k_L = p->k_L;
     const flapsym_real k_D = p->k_D;
     const flapsym_real x_cp = p->x_cp;
@@ -643,6 +646,12 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     const flapsym_real dz_L = p->dz_L;
     const flapsym_real A = p->A;
     const flapsym_real eta = p->eta;
+    if (!((omega_0 - omega_0) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_NONFINITE;
+    }
+    if (!(omega_0 > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
     flapsym_real guard0, scale0, guard1, scale1, guard2, scale2, guard3, scale3, guard4, scale4, guard5, scale5, guard6, scale6;
     const flapsym_real x0 = k_L*(A*A);
     const flapsym_real x1 = x0*omega_0;

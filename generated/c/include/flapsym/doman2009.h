@@ -55,7 +55,8 @@ typedef struct {
  * Source: doman2009, Eqs 3-5 (k_L, k_D, with the planform's I_A), Eq 7 (Sane & Dickinson C_L, C_D; alpha in degrees inside the fits), Eqs 8-9 (centre of pressure; Eq 9 as derived, see the catalogue's erratum).
  *
  * Inputs:
- *   geometry: flapsym_doman2009_geometry; reads and checks R, b, c, alpha, rho, w, dx_R, dz_R, dx_L, dz_L, A, eta.
+ *   geometry: flapsym_doman2009_geometry; every field is checked against its domain (see the
+ *     struct).
  * Outputs (written only when the function returns FLAPSYM_OK):
  *   p: the lumped model [as the fields].
  * Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is
@@ -70,7 +71,7 @@ int flapsym_doman2009_params_from_geometry(const flapsym_doman2009_geometry *geo
  * Source: doman2009, Eqs 21-27 (split-cycle stroke), generalised to phi = A cos(theta) + eta.
  *
  * Inputs:
- *   p: flapsym_doman2009_params; reads and checks .
+ *   p: flapsym_doman2009_params; reads and checks A, eta only.
  *   omega [rad/s]: fundamental flapping frequency of one wing; 0 < omega.
  *   delta [rad/s]: split-cycle parameter, -omega/2 < delta < omega/2; -omega/2 < delta < omega/2.
  *   t [s]: time; reduced modulo each wing's period 2 pi / omega; finite.
@@ -89,7 +90,8 @@ int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real ome
  * Source: doman2009, Eq 6 (L = k_L phidot^2, D = k_D phidot^2), Eqs 11-18 and Tables 3-4 (body-frame forces and moments, both wings, both strokes), Eqs 21-27 (the stroke).
  *
  * Inputs:
- *   p: flapsym_doman2009_params; reads and checks k_L, k_D, x_cp, y_cp, alpha, w, dx_R, dz_R, dx_L, dz_L.
+ *   p: flapsym_doman2009_params; every field is checked against its domain (see the
+ *     struct).
  *   u[4]: wing inputs {omega_L, delta_L, omega_R, delta_R}:
  *     u[0] = omega_L [rad/s]: left wing fundamental frequency; 0 < omega_L.
  *     u[1] = delta_L [rad/s]: left wing split-cycle parameter; -omega_L/2 < delta_L < omega_L/2.
@@ -111,7 +113,8 @@ int flapsym_doman2009_wrench(const flapsym_doman2009_params *p, const flapsym_re
  * Source: doman2009, Eqs 28-29, closed forms Eqs 40-68 (generalised to A and eta; Eq 68 as derived, see the catalogue's erratum).
  *
  * Inputs:
- *   p: flapsym_doman2009_params; reads and checks .
+ *   p: flapsym_doman2009_params; every field is checked against its domain (see the
+ *     struct).
  *   u[4]: wing inputs {omega_L, delta_L, omega_R, delta_R}:
  *     u[0] = omega_L [rad/s]: left wing fundamental frequency; 0 < omega_L.
  *     u[1] = delta_L [rad/s]: left wing split-cycle parameter; -omega_L/2 < delta_L < omega_L/2.
@@ -131,7 +134,8 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
  * Source: doman2009, Eqs 30-33 (read as partial derivatives), at any u rather than at hover only.
  *
  * Inputs:
- *   p: flapsym_doman2009_params; reads and checks .
+ *   p: flapsym_doman2009_params; every field is checked against its domain (see the
+ *     struct).
  *   u[4]: wing inputs {omega_L, delta_L, omega_R, delta_R}:
  *     u[0] = omega_L [rad/s]: left wing fundamental frequency; 0 < omega_L.
  *     u[1] = delta_L [rad/s]: left wing split-cycle parameter; -omega_L/2 < delta_L < omega_L/2.
@@ -151,7 +155,7 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
  * Source: doman2009, Eqs 43-44 (averaged lift) set equal to the weight (catalogue entry hover_trim).
  *
  * Inputs:
- *   p: flapsym_doman2009_params; reads and checks k_L, A.
+ *   p: flapsym_doman2009_params; reads and checks k_L, A only.
  *   m [kg]: vehicle mass; 0 < m.
  *   g [m/s^2]: gravitational acceleration; 0 < g.
  * Outputs (written only when the function returns FLAPSYM_OK):
@@ -167,7 +171,8 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
  * Source: doman2009, Eqs 30-33 at hover (omega = omega_0, delta = 0) with the bob-weight column (catalogue entries allocation, allocation_inverse).
  *
  * Inputs:
- *   p: flapsym_doman2009_params; reads and checks k_L, k_D, x_cp, y_cp, alpha, w, dx_R, dz_R, dx_L, dz_L, A, eta.
+ *   p: flapsym_doman2009_params; every field is checked against its domain (see the
+ *     struct).
  *   omega_0 [rad/s]: hover frequency: total cycle-averaged lift equals weight; 0 < omega_0.
  * Outputs (written only when the function returns FLAPSYM_OK):
  *   E[25]: d{X, Z, L, M, N}/d{omega_L, delta_L, omega_R, delta_R, zeta}, 5 x 5 row-major [N/(rad/s), N m/(rad/s); the zeta column N/m, N m/m].

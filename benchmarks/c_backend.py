@@ -1,0 +1,624 @@
+"""Benchmark of the generated C (generated/c) against CasADi's generated C and SymPy's lambdify/NumPy.
+
+One run measures, for every doman2009 function:
+- ns per call on this machine: ours (double, gcc -O2 -std=c99) against CasADi's own C of the same model
+  expressions (built here from the SymPy expressions by a small SymPy -> CasADi walk, with CasADi's cse,
+  generated with Function.generate's code generator and compiled with the same flags), and against
+  lambdify/NumPy (one call with Python floats, and per point over a vector of points);
+- arithmetic operation counts of both C sources, counted the same way (count_operations below);
+- .text bytes per function of the Cortex-M4 float build (arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb
+  -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os -ffunction-sections), ours against CasADi's (casadi_real=float).
+Results go to BENCHMARKS.md under "## C backend" (the section is replaced, the rest of the file kept).
+CasADi's C is written to a temporary directory, never to generated/.
+
+    python benchmarks/c_backend.py [--quick]
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import platform
+import random
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+import casadi as ca  # noqa: E402
+import numpy as np  # noqa: E402
+import sympy as sp  # noqa: E402
+
+from codegen.c import bessel  # noqa: E402
+from derivation.doman2009 import model  # noqa: E402
+from derivation.doman2009 import symbols as s  # noqa: E402
+
+GENERATED = ROOT / "generated" / "c"
+CFLAGS = ["-O2", "-std=c99"]
+M4 = ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16", "-Os", "-ffunction-sections",
+      "-std=c99"]
+NAMES = ("params_from_geometry", "stroke", "wrench", "average_wrench", "average_wrench_jacobian",
+         "hover_frequency", "allocation")
+GEOMETRY = (s.R, s.b, s.c, s.alpha, s.rho, s.w, s.dx_R, s.dz_R, s.dx_L, s.dz_L, s.A, s.eta)
+POINTS = 64  # input sets cycled through, so no call sees the inputs of the previous one
+
+
+# ------------------------------------------------------------------------------- the model, per function
+
+def model_functions() -> dict[str, tuple[list[list[sp.Symbol]], list[sp.Expr]]]:
+    """name -> (input groups in the C argument order, outputs in the C output order)."""
+    P, U = list(model.PARAMS), list(model.INPUTS)
+    lumped = model.lumped_from_geometry()
+    phi, rate = model.stroke()
+    t_L, t_R = sp.symbols("t_L t_R", real=True)
+    period = {t_L: 2 * sp.pi / s.omega_L, t_R: 2 * sp.pi / s.omega_R}
+
+    def retime(pw):  # each wing's Piecewise in that wing's own time, t mod its period
+        tw = t_L if s.omega_L in pw.free_symbols else t_R
+        return pw.xreplace({s.t: sp.Mod(s.t, period[tw], evaluate=False)})
+
+    wrench = model.instantaneous_wrench().applyfunc(lambda e: e.replace(lambda x: isinstance(x, sp.Piecewise), retime))
+    reduced = sp.Mod(s.t, 2 * sp.pi / s.omega, evaluate=False)
+    E, E_inv = model.allocation_matrices()
+    return {
+        "params_from_geometry": ([list(GEOMETRY)], [lumped.get(q, q) for q in P]),
+        "stroke": ([P, [s.omega], [s.delta], [s.t]], [phi.xreplace({s.t: reduced}), rate.xreplace({s.t: reduced})]),
+        "wrench": ([P, U, [s.t]], list(wrench)),
+        "average_wrench": ([P, U], list(model.average_wrench())),
+        "average_wrench_jacobian": ([P, U], list(model.average_wrench_jacobian())),
+        "hover_frequency": ([P, [s.m], [s.g]], [model.hover_frequency()]),
+        "allocation": ([P, [s.omega_0]], list(E) + list(E_inv)),
+    }
+
+
+# ------------------------------------------------------------------------------------ SymPy -> CasADi
+
+def to_casadi(expr: sp.Expr, env: dict, memo: dict):
+    """Walk a SymPy expression into CasADi SX; shared subtrees are built once (memo)."""
+    if expr in memo:
+        return memo[expr]
+    if expr.is_Symbol:
+        out = env[expr]
+    elif expr.is_number:
+        out = float(expr)
+    elif expr.is_Add:
+        out = 0
+        for a in expr.args:
+            out = out + to_casadi(a, env, memo)
+    elif expr.is_Mul:
+        out = 1
+        for a in expr.args:
+            out = out * to_casadi(a, env, memo)
+    elif expr.is_Pow:
+        base, e = to_casadi(expr.base, env, memo), expr.exp
+        if e == sp.Rational(1, 2):
+            out = ca.sqrt(base)
+        elif e == -sp.Rational(1, 2):
+            out = 1 / ca.sqrt(base)
+        elif e.is_Integer and e < 0:
+            out = 1 / base ** int(-e)
+        else:
+            out = base ** float(e)
+    elif isinstance(expr, (sp.sin, sp.cos)):
+        out = (ca.sin if isinstance(expr, sp.sin) else ca.cos)(to_casadi(expr.args[0], env, memo))
+    elif isinstance(expr, sp.Abs):
+        out = ca.fabs(to_casadi(expr.args[0], env, memo))
+    elif isinstance(expr, sp.besselj):
+        # CasADi has no Bessel function: the same series as the generated C, in Horner form
+        x = to_casadi(expr.args[1], env, memo)
+        y = 0.25 * x * x
+        coeffs = bessel.series("double").coefficients
+        acc = float(coeffs[-1])
+        for c in reversed(coeffs[:-1]):
+            acc = float(c) + y * acc
+        out = 0.5 * x * acc
+    elif isinstance(expr, sp.Mod):
+        a, b = to_casadi(expr.args[0], env, memo), to_casadi(expr.args[1], env, memo)
+        r = ca.fmod(a, b)
+        out = ca.if_else(r < 0, r + b, r)
+    elif isinstance(expr, sp.Piecewise):
+        out = to_casadi(expr.args[-1].expr, env, memo)
+        for arg in reversed(expr.args[:-1]):
+            out = ca.if_else(to_casadi(arg.cond, env, memo), to_casadi(arg.expr, env, memo), out)
+    elif isinstance(expr, sp.core.relational.StrictLessThan):
+        out = to_casadi(expr.lhs, env, memo) < to_casadi(expr.rhs, env, memo)
+    else:
+        raise NotImplementedError(f"no CasADi translation for {type(expr).__name__}")
+    memo[expr] = out
+    return out
+
+
+def casadi_functions() -> list:
+    out = []
+    for name, (groups, outputs) in model_functions().items():
+        sx = [ca.SX.sym(f"i{k}", len(g)) for k, g in enumerate(groups)]
+        env = {sym: sx[k][j] for k, g in enumerate(groups) for j, sym in enumerate(g)}
+        memo: dict = {}
+        res = ca.vertcat(*[to_casadi(e, env, memo) for e in outputs])
+        out.append(ca.Function(name, sx, [res], {"cse": True}))
+    return out
+
+
+def generate_casadi(directory: Path, real: str) -> Path:
+    cg = ca.CodeGenerator(f"casadi_{real}.c", {"with_header": True, "casadi_real": real})
+    for f in casadi_functions():
+        cg.add(f)
+    cg.generate(str(directory) + "/")
+    return directory / f"casadi_{real}.c"
+
+
+# ---------------------------------------------------------------------------------- operation counts
+
+MATH = {"sin", "cos", "tan", "sqrt", "fmod", "fabs", "fmax", "fmin", "exp", "log", "pow", "atan2", "floor"}
+MATH |= {m + "f" for m in MATH} | {"FLAPSYM_" + m.upper() for m in MATH}
+TOKEN = re.compile(r"FLAPSYM_REAL\([^)]*\)|0[xX][0-9a-fA-F.]+[pP][+-]?\d+[fFlL]?|\d+\.\d*(?:[eE][+-]?\d+)?[fFlL]?"
+                   r"|\.\d+(?:[eE][+-]?\d+)?[fFlL]?|\d+[eE][+-]?\d+[fFlL]?|\d+[uUlL]*|[A-Za-z_]\w*"
+                   r"|->|\+\+|--|[+\-*/]=|==|!=|<=|>=|&&|\|\||\S")
+TYPES = {"flapsym_real", "casadi_real", "casadi_int", "int", "double", "float", "const", "char", "void"}
+
+
+def _preprocess(src: str) -> str:
+    """Strip comments and directives; of #if/#ifdef/#ifndef keep the branch taken with no macros defined
+    (the double build), except that `#ifndef X` is taken."""
+    src = re.sub(r"/\*.*?\*/", "", src, flags=re.S)
+    src = re.sub(r"//[^\n]*", "", src)
+    out, stack = [], []
+    for line in src.splitlines():
+        d = line.strip()
+        if d.startswith("#"):
+            word = d[1:].strip().split()[0] if d[1:].strip() else ""
+            if word in ("if", "ifdef"):
+                stack.append(False)
+            elif word == "ifndef":
+                stack.append(True)
+            elif word == "else":
+                stack[-1] = not stack[-1]
+            elif word == "endif":
+                stack.pop()
+            continue
+        if all(stack):
+            out.append(line)
+    return "\n".join(out)
+
+
+def function_bodies(src: str) -> dict[str, str]:
+    src = _preprocess(src)
+    bodies = {}
+    for m in re.finditer(r"^[A-Za-z_][\w \t\*]*?\b(\w+)\s*\(([^;{}]*)\)\s*\{", src, re.M):
+        depth, i = 0, m.end() - 1
+        for j in range(i, len(src)):
+            depth += {"{": 1, "}": -1}.get(src[j], 0)
+            if depth == 0:
+                bodies[m.group(1)] = src[i + 1:j]
+                break
+    return bodies
+
+
+def _is_int(tok: str) -> bool:
+    return bool(re.fullmatch(r"\d+[uUlL]*", tok))
+
+
+def _is_number(tok: str) -> bool:
+    return tok.startswith("FLAPSYM_REAL(") or bool(re.fullmatch(r"[\d.][\w.+-]*", tok))
+
+
+def count_operations(bodies: dict[str, str], name: str, memo: dict | None = None) -> tuple[int, int]:
+    """(computation, checks): floating-point operations in a C function as written, binary + - * / and
+    their compound assignments, negation of a non-literal, and one per call of a <math.h> function; a
+    call of another function of the same file adds that function's counts (per call site). Operations
+    inside the condition of an `if` (input checks, singularity and overflow tests, and any callee called
+    there) are the second count. Not counted: comparisons, logic, the ternary, and integer or pointer
+    arithmetic (an integer literal operand, or within [])."""
+    memo = {} if memo is None else memo
+    if name in memo:
+        return memo[name]
+    memo[name] = (0, 0)  # no recursion in either source; this only guards a cycle
+    toks = TOKEN.findall(bodies[name])
+    counts = [0, 0]
+    bracket, paren, cond_depth = 0, 0, None
+    for k, tok in enumerate(toks):
+        prev = toks[k - 1] if k else ";"
+        nxt = toks[k + 1] if k + 1 < len(toks) else ";"
+        if tok == "(":
+            paren += 1
+            if prev == "if" and cond_depth is None:
+                cond_depth = paren
+        elif tok == ")":
+            if cond_depth == paren:
+                cond_depth = None
+            paren -= 1
+        if tok == "[":
+            bracket += 1
+        elif tok == "]":
+            bracket -= 1
+        if bracket:
+            continue
+        where = 1 if cond_depth is not None else 0
+        if tok in ("+", "-", "*", "/"):
+            operand_before = prev in (")", "]") or (re.fullmatch(r"\w+", prev) and prev not in TYPES) or \
+                _is_number(prev)
+            if operand_before:
+                if not (_is_int(prev) or _is_int(nxt)):
+                    counts[where] += 1
+            elif tok == "-" and not _is_number(nxt):
+                counts[where] += 1
+        elif tok in ("+=", "-=", "*=", "/="):
+            counts[where] += 0 if _is_int(nxt) else 1
+        elif nxt == "(" and re.fullmatch(r"[A-Za-z_]\w*", tok):
+            if tok in MATH:
+                counts[where] += 1
+            elif tok in bodies and tok != name:
+                compute, check = count_operations(bodies, tok, memo)
+                if where:
+                    counts[1] += compute + check
+                else:
+                    counts[0] += compute
+                    counts[1] += check
+    memo[name] = (counts[0], counts[1])
+    return memo[name]
+
+
+# --------------------------------------------------------------------------------------------- inputs
+
+def sample_points(rng: random.Random) -> list[dict]:
+    pts = []
+    for _ in range(POINTS):
+        R = math.exp(rng.uniform(math.log(5e-3), math.log(5e-2)))
+        k = math.exp(rng.uniform(math.log(1e-11), math.log(1e-7)))
+        p = {"k_L": k, "k_D": k * rng.uniform(0.5, 2), "x_cp": -rng.uniform(0.02, 0.3) * R,
+             "y_cp": rng.uniform(0.5, 0.8) * R, "alpha": rng.uniform(0.2, 1.4), "w": rng.uniform(0.05, 0.5) * R,
+             "dx_R": rng.uniform(-0.3, 0.3) * R, "dz_R": rng.uniform(-0.1, 0.1) * R,
+             "dx_L": rng.uniform(-0.3, 0.3) * R, "dz_L": rng.uniform(-0.1, 0.1) * R,
+             "A": rng.uniform(0.3, 1.5), "eta": rng.uniform(-0.3, 0.3)}
+        u = []
+        for _ in range(2):
+            om = math.exp(rng.uniform(math.log(2 * math.pi * 30), math.log(2 * math.pi * 800)))
+            u += [om, rng.uniform(-0.45, 0.45) * om]
+        g = {"R": R, "b": rng.uniform(0.1, 0.9) * R, "c": rng.uniform(0.1, 0.6) * R, "alpha": p["alpha"],
+             "rho": rng.uniform(0.9, 1.3), "w": p["w"], "dx_R": 0.0, "dz_R": 0.0, "dx_L": 0.0, "dz_L": 0.0,
+             "A": p["A"], "eta": p["eta"]}
+        pts.append({"p": p, "g": g, "u": u, "t": rng.uniform(0, 4) * 2 * math.pi / u[0],
+                    "m": math.exp(rng.uniform(math.log(2e-5), math.log(2e-3))), "grav": 9.80665,
+                    "omega_0": u[0]})
+    return pts
+
+
+def points_header(points: list[dict]) -> str:
+    def lit(x):
+        return repr(float(x)) if x == x else "NAN"
+
+    pnames = [q.name for q in model.PARAMS]
+    gnames = [q.name for q in GEOMETRY]
+    rows = {
+        "PV": [[pt["p"][n] for n in pnames] for pt in points],
+        "GV": [[pt["g"][n] for n in gnames] for pt in points],
+        "UV": [pt["u"] for pt in points],
+    }
+    text = [f"#define NPOINTS {len(points)}"]
+    for name, data in rows.items():
+        text.append(f"static const double {name}[NPOINTS][{len(data[0])}] = {{"
+                    + ",".join("{" + ",".join(lit(v) for v in r) + "}" for r in data) + "};")
+    for name, key in (("TV", "t"), ("MV", "m"), ("GRV", "grav"), ("W0V", "omega_0")):
+        text.append(f"static const double {name}[NPOINTS] = {{" + ",".join(lit(pt[key]) for pt in points) + "};")
+    return "\n".join(text) + "\n"
+
+
+# ------------------------------------------------------------------------------------------- timing
+
+OURS = {  # the call of our function at point k, and the output summed into the sink
+    "params_from_geometry": ("flapsym_doman2009_params_from_geometry(&G[k], &q);", "q.k_L"),
+    "stroke": ("flapsym_doman2009_stroke(&P[k], UV[k][0], UV[k][1], TV[k], &o[0], &o[1]);", "o[0]"),
+    "wrench": ("flapsym_doman2009_wrench(&P[k], UV[k], TV[k], o);", "o[0]"),
+    "average_wrench": ("flapsym_doman2009_average_wrench(&P[k], UV[k], o);", "o[0]"),
+    "average_wrench_jacobian": ("flapsym_doman2009_average_wrench_jacobian(&P[k], UV[k], o);", "o[0]"),
+    "hover_frequency": ("flapsym_doman2009_hover_frequency(&P[k], MV[k], GRV[k], &o[0]);", "o[0]"),
+    "allocation": ("flapsym_doman2009_allocation(&P[k], W0V[k], o, o + 25);", "o[0]"),
+}
+CASADI_ARGS = {
+    "params_from_geometry": ["GV[k]"],
+    "stroke": ["PV[k]", "&UV[k][0]", "&UV[k][1]", "&TV[k]"],
+    "wrench": ["PV[k]", "UV[k]", "&TV[k]"],
+    "average_wrench": ["PV[k]", "UV[k]"],
+    "average_wrench_jacobian": ["PV[k]", "UV[k]"],
+    "hover_frequency": ["PV[k]", "&MV[k]", "&GRV[k]"],
+    "allocation": ["PV[k]", "&W0V[k]"],
+}
+
+
+def bench_source() -> str:
+    pnames = [q.name for q in model.PARAMS]
+    gnames = [q.name for q in GEOMETRY]
+    lines = ["#define _POSIX_C_SOURCE 199309L", "#include <stdio.h>", "#include <time.h>",
+             '#include "flapsym/doman2009.h"', '#include "casadi_double.h"', '#include "points.h"',
+             "static volatile double sink;",
+             "static double now(void) { struct timespec ts; clock_gettime(CLOCK_MONOTONIC, &ts);"
+             " return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec; }",
+             "static flapsym_doman2009_params P[NPOINTS];", "static flapsym_doman2009_geometry G[NPOINTS];",
+             "static double cw[100000]; static casadi_int ciw[10000];"]
+    for name in NAMES:
+        call, acc = OURS[name]
+        lines.append(f"static double ours_{name}(long n) {{ long i; double acc = 0, t0; flapsym_real o[50];"
+                     f" flapsym_doman2009_params q; int status = 0; t0 = now();"
+                     f" for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1)); status |= {call} acc += {acc}; }}"
+                     f" sink = acc + status; (void)q; return (now() - t0) / (double)n; }}")
+        args = CASADI_ARGS[name]
+        lines.append(f"static double casadi_{name}(long n) {{ long i; double acc = 0, t0; double o[50];"
+                     f" const double *arg[{len(args)}]; double *res[1]; casadi_int sz_arg, sz_res, sz_iw, sz_w;"
+                     f" {name}_work(&sz_arg, &sz_res, &sz_iw, &sz_w);"
+                     f" if (sz_w > 100000 || sz_iw > 10000 || sz_arg > {len(args)} || sz_res > 1) return -1.0;"
+                     f" res[0] = o; t0 = now();"
+                     f" for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1)); "
+                     + " ".join(f"arg[{j}] = {a};" for j, a in enumerate(args))
+                     + f" {name}(arg, res, ciw, cw, 0); acc += o[0]; }}"
+                     f" sink = acc; return (now() - t0) / (double)n; }}")
+    lines.append("typedef double (*timer)(long);")
+    # ours and CasADi's in alternation, nine rounds of at least 20 ms each, the best round of each: the
+    # machine is shared, and alternation exposes both to the same background load
+    lines.append("static void best(timer a, timer b, double *ta, double *tb) { long n = 1000; double t; int r;"
+                 " *ta = *tb = 1e300; while ((t = a(n)) * (double)n < 2e7) n *= 4;"
+                 " for (r = 0; r < 9; ++r) { t = a(n); if (t < *ta) *ta = t; t = b(n); if (t < *tb) *tb = t; } }")
+    body = ["int main(void) { int k;",
+            "for (k = 0; k < NPOINTS; ++k) {",
+            "  " + " ".join(f"P[k].{n} = PV[k][{j}];" for j, n in enumerate(pnames)),
+            "  " + " ".join(f"G[k].{n} = GV[k][{j}];" for j, n in enumerate(gnames)),
+            "}"]
+    body.append("{ double ta, tb;")
+    for name in NAMES:
+        body.append(f'best(ours_{name}, casadi_{name}, &ta, &tb); printf("{name} %.2f %.2f\\n", ta, tb);')
+    body.append("}")
+    body.append("return 0; }")
+    return "\n".join(lines + body) + "\n"
+
+
+def run(cmd, **kw):
+    done = subprocess.run(cmd, capture_output=True, text=True, **kw)
+    if done.returncode != 0:
+        raise RuntimeError(f"{' '.join(map(str, cmd))}:\n{done.stdout}\n{done.stderr}")
+    return done.stdout
+
+
+def time_c(tmp: Path, points: list[dict]) -> dict[str, tuple[float, float]]:
+    generate_casadi(tmp, "double")
+    (tmp / "points.h").write_text(points_header(points))
+    (tmp / "bench.c").write_text(bench_source())
+    objs = []
+    for src in (GENERATED / "src" / "doman2009.c", tmp / "casadi_double.c", tmp / "bench.c"):
+        obj = tmp / (src.stem + ".o")
+        run(["gcc", *CFLAGS, "-I", str(GENERATED / "include"), "-I", str(tmp), "-c", str(src), "-o", str(obj)])
+        objs.append(str(obj))
+    run(["gcc", *objs, "-o", str(tmp / "bench"), "-lm"])
+    out = {}
+    for line in run([str(tmp / "bench")]).splitlines():
+        name, ours, theirs = line.split()
+        out[name] = (float(ours), float(theirs))
+    return out
+
+
+def time_lambdify(points: list[dict], quick: bool) -> dict[str, tuple[float, float]]:
+    """(ns per call with Python floats, ns per point over a vector of points) of lambdify/NumPy."""
+    out = {}
+    n_vec = 2000 if quick else 20000
+    for name, (groups, outputs) in model_functions().items():
+        args = [sym for g in groups for sym in g]
+        f = sp.lambdify(args, outputs, modules=["numpy", "scipy"])
+        values = []
+        for pt in points:
+            env = {**{q: pt["p"][q.name] for q in model.PARAMS}, **dict(zip(model.INPUTS, pt["u"])),
+                   **{q: pt["g"][q.name] for q in GEOMETRY if q.name in ("R", "b", "c", "rho")},
+                   s.omega: pt["u"][0], s.delta: pt["u"][1], s.t: pt["t"], s.m: pt["m"], s.g: pt["grav"],
+                   s.omega_0: pt["omega_0"]}
+            if name == "params_from_geometry":
+                env.update({q: pt["g"][q.name] for q in GEOMETRY})
+            values.append([env[a] for a in args])
+        reps = 200 if quick else 2000
+        t0 = time.perf_counter()
+        for r in range(reps):
+            f(*values[r % len(values)])
+        per_call = (time.perf_counter() - t0) / reps * 1e9
+        cols = [np.resize(np.array([v[j] for v in values]), n_vec) for j in range(len(args))]
+        best = math.inf
+        for _ in range(3):
+            t0 = time.perf_counter()
+            f(*cols)
+            best = min(best, (time.perf_counter() - t0) / n_vec * 1e9)
+        out[name] = (per_call, best)
+    return out
+
+
+# ------------------------------------------------------------------------------------ Cortex-M4 sizes
+
+def symbol_sizes(obj: Path) -> dict[str, int]:
+    out = {}
+    for line in run(["arm-none-eabi-nm", "-S", "--size-sort", "-t", "d", str(obj)]).splitlines():
+        parts = line.split()
+        if len(parts) == 4 and parts[2] in ("t", "T"):
+            out[parts[3]] = int(parts[1])
+    return out
+
+
+def text_size(obj: Path) -> int:
+    return int(run(["arm-none-eabi-size", str(obj)]).splitlines()[1].split()[0])
+
+
+def m4_sizes(tmp: Path) -> dict:
+    ours_o = tmp / "ours_m4.o"
+    run(["arm-none-eabi-gcc", *M4, "-DFLAPSYM_SINGLE_PRECISION", "-I", str(GENERATED / "include"), "-c",
+         str(GENERATED / "src" / "doman2009.c"), "-o", str(ours_o)])
+    cas_dir = tmp / "m4"
+    cas_dir.mkdir()
+    cas_c = generate_casadi(cas_dir, "float")
+    cas_o = tmp / "casadi_m4.o"
+    run(["arm-none-eabi-gcc", *M4, "-c", str(cas_c), "-o", str(cas_o)])
+    ours, theirs = symbol_sizes(ours_o), symbol_sizes(cas_o)
+    per_ours = {n: ours.get(f"flapsym_doman2009_{n}", 0) for n in NAMES}
+    shared_ours = {k: v for k, v in ours.items() if not k.startswith("flapsym_doman2009_")}
+    # CasADi: the entry point and the casadi_fN it calls (static, possibly inlined into the entry)
+    per_theirs = {}
+    fn_index = {n: k for k, n in enumerate(NAMES)}
+    for n in NAMES:
+        per_theirs[n] = theirs.get(n, 0) + theirs.get(f"casadi_f{fn_index[n]}", 0) + \
+            theirs.get(f"cg_f{fn_index[n]}", 0)
+    computational = set(NAMES) | {f"casadi_f{k}" for k in range(len(NAMES))} | {f"cg_f{k}" for k in range(len(NAMES))}
+    helpers_theirs = {k: v for k, v in theirs.items() if k.startswith(("casadi_", "cg_")) and k not in computational
+                      and not re.search(r"_(n_in|n_out|name_|sparsity|work|default_in|incref|decref|checkout|release)", k)}
+    linked = {}
+    for who, obj, calls in (("ours", ours_o, _m4_main_ours()), ("casadi", cas_o, _m4_main_casadi())):
+        main_c = tmp / f"main_{who}.c"
+        main_c.write_text(calls)
+        elf = tmp / f"{who}.elf"
+        run(["arm-none-eabi-gcc", *M4, "-DFLAPSYM_SINGLE_PRECISION", "-I", str(GENERATED / "include"),
+             "-I", str(cas_dir), str(main_c), str(obj), "--specs=nosys.specs", "-Wl,--gc-sections", "-o", str(elf),
+             "-lm"])
+        linked[who] = text_size(elf)
+    return {"ours": per_ours, "ours_shared": shared_ours, "ours_total": text_size(ours_o),
+            "casadi": per_theirs, "casadi_helpers": helpers_theirs,
+            "casadi_total_computational": sum(per_theirs.values()) + sum(helpers_theirs.values()),
+            "casadi_total": text_size(cas_o), "linked": linked}
+
+
+def _m4_main_ours() -> str:
+    return """#include "flapsym/doman2009.h"
+static volatile flapsym_real in[64];
+int main(void)
+{
+    flapsym_doman2009_params p = {in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9], in[10], in[11]};
+    flapsym_doman2009_geometry g = {in[12], in[13], in[14], in[15], in[16], in[17], in[18], in[19], in[20], in[21], in[22], in[23]};
+    flapsym_real u[4] = {in[24], in[25], in[26], in[27]}, o[50];
+    int s = flapsym_doman2009_params_from_geometry(&g, &p);
+    s |= flapsym_doman2009_stroke(&p, u[0], u[1], in[28], &o[0], &o[1]);
+    s |= flapsym_doman2009_wrench(&p, u, in[28], o);
+    s |= flapsym_doman2009_average_wrench(&p, u, o);
+    s |= flapsym_doman2009_average_wrench_jacobian(&p, u, o);
+    s |= flapsym_doman2009_hover_frequency(&p, in[29], in[30], &o[0]);
+    s |= flapsym_doman2009_allocation(&p, in[31], o, o + 25);
+    in[32] = o[0];
+    return s;
+}
+"""
+
+
+def _m4_main_casadi() -> str:
+    calls = []
+    for n in NAMES:
+        k = len(CASADI_ARGS[n])
+        calls.append(f"    {{ const float *arg[{k}] = {{" + ", ".join(["x"] * k) + f"}}; float *res[1] = {{o}}; "
+                     f"s |= {n}(arg, res, iw, w, 0); }}")
+    return ('#include "casadi_float.h"\nstatic volatile float in[64];\nstatic float x[64], o[64], w[4096];\n'
+            "static casadi_int iw[64];\nint main(void)\n{\n    int s = 0, i;\n"
+            "    for (i = 0; i < 64; ++i) x[i] = in[i];\n" + "\n".join(calls) + "\n    in[0] = o[0];\n    return s;\n}\n")
+
+
+# ------------------------------------------------------------------------------------------- report
+
+def machine() -> str:
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    gcc = run(["gcc", "-dumpfullversion"]).strip()
+    arm = run(["arm-none-eabi-gcc", "-dumpfullversion"]).strip()
+    return f"{cpu}; gcc {gcc}, arm-none-eabi-gcc {arm}, CasADi {ca.__version__}, SymPy {sp.__version__}, NumPy {np.__version__}"
+
+
+def report(timing, lamb, ops, sizes) -> str:
+    lines = ["## C backend", "",
+             "Measured by `python benchmarks/c_backend.py` (one run measures everything below) on "
+             f"{machine()}.", "",
+             "Timing: each function over 64 random admissible input sets in turn, double precision, gcc "
+             "`-O2 -std=c99` for ours and for CasADi's generated C (built from the same SymPy model "
+             "expressions, CasADi `cse` on); the two in alternation, the best of nine rounds of at least 20 ms each. lambdify: one "
+             "call with Python floats, and per point over a NumPy vector.", "",
+             "| function | ours ns/call | CasADi ns/call | ratio ours/CasADi | lambdify ns/call | lambdify ns/point (vector) |",
+             "| --- | ---: | ---: | ---: | ---: | ---: |"]
+    for n in NAMES:
+        o, c = timing[n]
+        lines.append(f"| `{n}` | {o:.1f} | {c:.1f} | {o / c:.2f} | {lamb[n][0]:,.0f} | {lamb[n][1]:,.1f} |")
+    lines += ["", "Arithmetic operations in the C source, counted the same way for both (`count_operations`: "
+              "+ - * / and compound assignments, negation, one per <math.h> call, callees counted per call "
+              "site, every branch counted; CasADi evaluates both sides of a branch anyway). Operations in `if` "
+              "conditions (ours: the input checks, the singularity and overflow tests) are counted apart; "
+              "CasADi's C checks nothing:", "",
+              "| function | ours | CasADi | ratio | ours: in checks |", "| --- | ---: | ---: | ---: | ---: |"]
+    for n in NAMES:
+        (o, chk), (c, _) = ops[n]
+        lines.append(f"| `{n}` | {o} | {c} | {o / c:.2f} | {chk} |")
+    lines += ["", "Cortex-M4 float build, `arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard "
+              "-mfpu=fpv4-sp-d16 -Os -ffunction-sections`, `.text` bytes per function (ours: the public "
+              "function; its shared static helpers listed below. CasADi, `casadi_real=float`: the entry "
+              "point and its `casadi_fN`):", "",
+              "| function | ours | CasADi |", "| --- | ---: | ---: |"]
+    for n in NAMES:
+        lines.append(f"| `{n}` | {sizes['ours'][n]} | {sizes['casadi'][n]} |")
+    shared = ", ".join(f"`{k}` {v}" for k, v in sorted(sizes["ours_shared"].items(), key=lambda kv: -kv[1]))
+    helpers = ", ".join(f"`{k}` {v}" for k, v in sorted(sizes["casadi_helpers"].items(), key=lambda kv: -kv[1])) or "none"
+    target = "meets" if sizes["ours_total"] < 4096 else "misses"
+    lines += ["", f"Ours, shared static helpers: {shared}.",
+              f"Total `.text` of the whole doman2009 set: ours {sizes['ours_total']} bytes ({target} the "
+              f"4 KiB target); CasADi {sizes['casadi_total_computational']} bytes of computation "
+              f"(helpers: {helpers}), {sizes['casadi_total']} bytes with its interface functions "
+              "(names, sparsity patterns, work sizes).",
+              f"Linked into a program calling every function (`--specs=nosys.specs -Wl,--gc-sections`, "
+              f"newlib's libm included): ours {sizes['linked']['ours']} bytes, CasADi "
+              f"{sizes['linked']['casadi']} bytes (CasADi's float code still calls the double `sin`, `cos`, "
+              "`sqrt` and `fmod`, which brings in double-precision software floating point).", ""]
+    return "\n".join(lines)
+
+
+def write_section(text: str) -> Path:
+    path = ROOT / "BENCHMARKS.md"
+    old = path.read_text() if path.exists() else "# Benchmarks\n"
+    pattern = re.compile(r"^## C backend\n.*?(?=^## |\Z)", re.S | re.M)
+    new = pattern.sub(text.rstrip() + "\n\n", old) if pattern.search(old) else old.rstrip() + "\n\n" + text
+    path.write_text(new.rstrip() + "\n")
+    return path
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer lambdify repetitions")
+    parser.add_argument("--no-write", action="store_true", help="print the section instead of writing it")
+    parser.add_argument("--generated", type=Path, default=None,
+                        help="another generated C tree to measure (default: generated/c)")
+    parser.add_argument("--timing-only", action="store_true", help="C timings only (for quick comparisons)")
+    args = parser.parse_args(argv)
+    if args.generated is not None:
+        globals()["GENERATED"] = args.generated.resolve()
+    for tool in ("gcc", "arm-none-eabi-gcc"):
+        if shutil.which(tool) is None:
+            print(f"{tool} not found", file=sys.stderr)
+            return 2
+    points = sample_points(random.Random(2009))
+    with tempfile.TemporaryDirectory(prefix="flapsym-bench-") as tmp:
+        tmp = Path(tmp)
+        timing = time_c(tmp, points)
+        if args.timing_only:
+            for n, (o, c) in timing.items():
+                print(f"{n:26s} ours {o:7.1f} ns  CasADi {c:7.1f} ns  ratio {o / c:.2f}")
+            return 0
+        ours_bodies = function_bodies((GENERATED / "src" / "doman2009.c").read_text())
+        cas_bodies = function_bodies((tmp / "casadi_double.c").read_text())
+        ops = {n: (count_operations(ours_bodies, f"flapsym_doman2009_{n}"), count_operations(cas_bodies, n))
+               for n in NAMES}
+        sizes = m4_sizes(tmp)
+    lamb = time_lambdify(points, args.quick)
+    text = report(timing, lamb, ops, sizes)
+    if args.no_write:
+        print(text)
+    else:
+        print(f"wrote {write_section(text)}")
+        print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
