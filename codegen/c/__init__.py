@@ -16,7 +16,7 @@ from codegen.pipeline import Context, emitter, write_text
 from . import bessel, status
 from .interface import PaperInterface
 from .printer import MATH_MACROS, real_literal
-from .source import function_code, struct_documentation, subroutine_code
+from .source import function_code, struct_documentation, subroutine_code, wrap
 
 PAPERS = {"doman2009": "codegen.c.doman2009"}
 TEMPLATES = Path(__file__).resolve().parent.parent.parent / "templates" / "c"
@@ -75,9 +75,10 @@ def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, st
                 raise ValueError(f"two different subroutines named {sub.name}")
     helpers |= set().union(*[sc.helpers for sc in subroutines.values()])
     structs = [{"c_name": st.c_name, "summary": st.summary,
-                "fields": list(zip([f.name for f in st.fields], struct_documentation(st)))}
+                "fields": [(f.name, wrap([d], 92)) for f, d in zip(st.fields, struct_documentation(st))]}
                for st in paper.structs]
-    common = {"banner": banner(paper.paper), "paper": paper, "functions": codes}
+    common = {"banner": banner(paper.paper), "paper": paper, "functions": codes,
+              "intro": wrap([paper.citation, paper.summary, *paper.notes], 96), "citation": wrap([paper.citation], 96)}
     header = env.get_template("include/flapsym/paper.h.j2").render(
         **common, structs=structs, guard=f"FLAPSYM_{paper.paper.upper()}_H")
     source = env.get_template("src/paper.c.j2").render(**common, helpers=helpers, bessel=_bessel_context(),

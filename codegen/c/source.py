@@ -6,6 +6,7 @@ outputs are written only when every check passed.
 """
 from __future__ import annotations
 
+import textwrap
 from dataclasses import dataclass
 
 import sympy as sp
@@ -163,7 +164,7 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
         body.append(f"if (!flapsym_all_finite(r, {computed})) {{")
         body += [INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
     elif computed:  # a few results: checked in line (x*0 is 0 for finite x, NaN otherwise)
-        total = " + ".join(f"r[{k}]*FLAPSYM_REAL(0.0)" for k in range(computed))
+        total = _balanced_sum([f"r[{k}]*FLAPSYM_REAL(0.0)" for k in range(computed)])
         body.append(f"if (!({total} == FLAPSYM_REAL(0.0))) {{")
         body += [INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
     offset = 0
@@ -285,27 +286,43 @@ def documentation(paper: PaperInterface, fn: Function, reads, whole: list[str]) 
             lines.append(f"  {arg.name}: {arg.struct.c_name}; reads and checks {', '.join(checked)} only.")
         elif isinstance(arg, ScalarIn):
             q = arg.quantity
-            lines.append(f"  {q.name} [{q.unit}]: {q.meaning}; {q.domain.text(q.name)}.")
+            lines.append(f"  {q.name} [{q.unit}]: {describe(q)}.")
         else:
             lines.append(f"  {arg.name}[{len(arg.elements)}]: {arg.summary}:")
             for k, q in enumerate(arg.elements):
-                lines.append(f"    {arg.name}[{k}] = {q.name} [{q.unit}]: {q.meaning}; {q.domain.text(q.name)}.")
+                lines.append(f"    {arg.name}[{k}] = {q.name} [{q.unit}]: {describe(q)}.")
     lines.append("Outputs (written only when the function returns FLAPSYM_OK):")
     for out in fn.outputs:
         where = "" if out.kind != "array" else f"[{out.size}]"
         lines.append(f"  {out.name}{where}: {out.summary} [{out.unit}].")
-    lines.append("Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is")
-    lines.append("NaN or infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above),")
-    if fn.program.guards:
-        lines.append("FLAPSYM_ERR_SINGULAR (see below),")
-    lines.append("FLAPSYM_ERR_RANGE (a result overflowed).")
+    lines.append("Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is "
+                 "NaN or infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), "
+                 + ("FLAPSYM_ERR_SINGULAR (see below), " if fn.program.guards else "")
+                 + "FLAPSYM_ERR_RANGE (a result overflowed). Arguments are checked in order, each for "
+                 "finiteness before its domain.")
     for note in fn.notes:
         lines.append(note)
     for text in fn.program.guard_text:
-        lines.append(f"FLAPSYM_ERR_SINGULAR when {text} vanishes: |value| <= 64 epsilon times the sum of")
-        lines.append("the magnitudes of its terms.")
-    return lines
+        lines.append(f"FLAPSYM_ERR_SINGULAR when {text} vanishes (|value| <= 64 epsilon times the sum of "
+                     "the magnitudes of its terms).")
+    return wrap(lines)
+
+
+def describe(q: Quantity) -> str:
+    """`meaning; domain` (the domain once: some meanings state it already)."""
+    domain = q.domain.text(q.name)
+    return q.meaning if domain in q.meaning else f"{q.meaning}; {domain}"
 
 
 def struct_documentation(struct) -> list[str]:
-    return [f"{f.name} [{f.unit}]: {f.meaning}; {f.domain.text(f.name)}." for f in struct.fields]
+    return [f"{f.name} [{f.unit}]: {describe(f)}." for f in struct.fields]
+
+
+def wrap(lines: list[str], width: int = 100) -> list[str]:
+    """Wrap comment lines, continuing each at its own indentation plus two spaces."""
+    out = []
+    for line in lines:
+        indent = len(line) - len(line.lstrip())
+        out += textwrap.wrap(line, width, subsequent_indent=" " * (indent + 2), break_on_hyphens=False,
+                             break_long_words=False) or [""]
+    return out
