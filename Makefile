@@ -25,12 +25,16 @@ regenerate: setup
 verify: setup
 	$(BIN)/flapsym verify
 
+# The PDF of the derivations, in build/report/ (TeX Live from Debian; see README "The report").
+report: setup system-packages
+	$(BIN)/flapsym report --pdf
+
 test: setup system-packages
 	$(BIN)/flapsym regenerate --check
 	$(BIN)/pytest
 
 benchmark: setup
-	$(BIN)/python benchmarks/run.py
+	$(BIN)/python benchmarks/pipeline.py
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .hypothesis
