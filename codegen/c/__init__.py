@@ -18,7 +18,7 @@ from .interface import PaperInterface
 from .printer import MATH_MACROS, real_literal
 from .source import function_code, struct_documentation, subroutine_code, wrap
 
-PAPERS = {"doman2009": "codegen.c.doman2009"}
+PAPERS = {"doman2009": "codegen.c.doman2009", "schenato2003": "codegen.c.schenato2003"}
 TEMPLATES = Path(__file__).resolve().parent.parent.parent / "templates" / "c"
 SUBDIR = "c"
 # macro -> <math.h> double function; the float build appends f
