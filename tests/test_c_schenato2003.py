@@ -1,0 +1,341 @@
+"""The generated schenato2003 C functions against the SymPy model evaluated with mpmath.
+
+Built as tests/test_c_backend.py builds the library (CMake, gcc, -std=c99 -Wall -Wextra -Wpedantic
+-Wconversion -Wshadow -Werror, float also -Wdouble-promotion), in double and float, called through
+ctypes at a few hundred hypothesis points per function, boundaries included, against
+derivation.schenato2003.model at 40 digits at exactly the binary inputs the C function received.
+
+Tolerance: as for doman2009, |C - reference| <= tol * scale * kappa per output, tol = 1e-12 in double
+and 1e-5 in float.
+
+Natural scales:
+- Half-stroke rates Omega_D = 2 A_0 (1 + kappa) / (T rho), Omega_U = 2 A_0 (1 + kappa) / (T (1 - rho));
+  Omega = the larger.
+- stroke: phi against A_0 (|gamma| + 1 + kappa) (the largest |phi| of the wingbeat), phidot against
+  Omega.
+- wrench: forces against F sum_W Omega_W^2 (the peak force of the wingbeat), torques against that
+  times L.
+- average_wrench: forces against Fbar = sum_W 4 F A_0^2 (1 + kappa_W)^2 / (T^2 rho_W (1 - rho_W)) (the
+  wingbeat mean of F phidot^2), torques against Fbar L.
+- average_wrench_jacobian: entry (i, wing W's input) against wing W's own Fbar_W (times L for torques)
+  times max(1, A_0 (1 + kappa_W + |gamma_W|)) over the input's reach: min(rho, 1 - rho) for rho (the
+  distance to the singular split), 1 + kappa for kappa, 1 / A_0 for gamma (the phase is A_0 gamma).
+- input_map: B and B^+ are dimensionless with entries of a few at most on 0 < A_0 <= pi/2: each entry
+  against max(1, its magnitude).
+- kappa: 1, except for the time-dependent outputs: t mod T carries a rounding of eps (|t| + T), which
+  moves the phase by Omega times that. At a half-stroke switch the rate jumps; a C result within that
+  rounding of the switch may be either side's (schenato2003_reference.references).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from c_library import GENERATED, build_and_load, status_codes
+from codegen.c import schenato2003 as iface
+from conftest import require_tool
+from derivation.schenato2003 import symbols as s
+from doman2009_reference import as_real, relative_errors
+from schenato2003_reference import references
+
+PAPER = "schenato2003"
+PREFIX = f"flapsym_{PAPER}_"
+TOL = {False: 1e-12, True: 1e-5}
+STATUS = status_codes()
+SETTINGS = settings(max_examples=300, deadline=None, derandomize=True,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+FUNCTIONS = tuple(fn.name for fn in iface.interface().functions)
+
+
+@pytest.fixture(scope="session")
+def libs(tmp_path_factory):
+    require_tool("cmake", "cmake")
+    require_tool("gcc", "gcc")
+    root = tmp_path_factory.mktemp("c-build-schenato2003")
+    return {single: build_and_load(root / ("float" if single else "double"), PAPER, single)
+            for single in (False, True)}
+
+
+def log_uniform(lo: float, hi: float):
+    return st.floats(math.log(lo), math.log(hi)).map(math.exp)
+
+
+@st.composite
+def params(draw, single: bool):
+    """Lumped models from a 100 mg robofly to a 1 g vehicle (F from 1e-10 to 1e-7 kg m, L 5-30 mm,
+    50-300 Hz), with A_0 at its edges (pi/2 and near 0)."""
+    p = {"F": draw(log_uniform(1e-10, 1e-7)), "L": draw(log_uniform(5e-3, 3e-2)),
+         "A_0": draw(st.one_of(st.floats(0.3, 1.5), st.sampled_from([math.pi / 2, 1e-3, 1.0]))),
+         "T": 1 / draw(st.one_of(log_uniform(50.0, 300.0), st.sampled_from([1.0, 1e3]))),
+         "K_DC": draw(log_uniform(1e-3, 1.0)), "omega_n": draw(log_uniform(100.0, 5e3)),
+         "Q": draw(log_uniform(0.5, 10.0))}
+    p = {k: as_real(v, single) for k, v in p.items()}
+    assume(p["A_0"] <= as_real(math.pi / 2, single))
+    return p
+
+
+@st.composite
+def wing(draw, single: bool):
+    """(rho, kappa, gamma): rho over (0, 1) with its edges, kappa from near -1 to 1, gamma to +-1."""
+    eps = 2.0**-20 if single else 1e-9
+    rho = draw(st.one_of(st.floats(0.05, 0.95), st.sampled_from([0.5, eps, 1 - eps, 0.01, 0.99])))
+    kappa = draw(st.one_of(st.floats(-0.9, 1.0), st.sampled_from([0.0, -1 + 1e-3])))
+    gamma = draw(st.one_of(st.floats(-1.0, 1.0), st.sampled_from([0.0])))
+    return [as_real(rho, single), as_real(kappa, single), as_real(gamma, single)]
+
+
+def flat(out: dict) -> list[float]:
+    vals = []
+    for buf in out.values():
+        vals += list(buf.values()) if isinstance(buf, dict) else buf
+    return vals
+
+
+def compare(lib, name, inputs, single):
+    status, out = lib.call(PREFIX + name, inputs)
+    assert status == STATUS["FLAPSYM_OK"], f"{name} returned {status} at {inputs}"
+    best = None
+    for ref in references(name, inputs, single):
+        err = relative_errors(flat(out), ref.values, ref.scales) / ref.kappa
+        if best is None or err.max() < best[0].max():
+            best = (err, ref)
+    err, ref = best
+    worst = int(np.argmax(err))
+    assert err[worst] <= TOL[single], \
+        f"{name} at {inputs}: output {worst} C={flat(out)[worst]!r} model={ref.values[worst]!r} " \
+        f"rel.err={err[worst] * ref.kappa:.3e} kappa={ref.kappa:.1f}"
+    return float(err[worst])
+
+
+# ------------------------------------------------------------------------------------------ the tests
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_stroke(libs, single):
+    @SETTINGS
+    @given(params(single), wing(single), st.data())
+    def run(p, w, data):
+        rho, kappa, gamma = w
+        T = p["T"]
+        t = data.draw(st.one_of(st.floats(-3 * T, 3 * T), st.sampled_from([0.0, rho * T, T, -T, 2 * T + rho * T])))
+        compare(libs[single], "stroke", {"p": p, "rho": rho, "kappa": kappa, "gamma": gamma,
+                                         "t": as_real(t, single)}, single)
+
+    run()
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_wrench(libs, single):
+    @SETTINGS
+    @given(params(single), wing(single), wing(single), st.data())
+    def run(p, left, right, data):
+        T = p["T"]
+        t = data.draw(st.one_of(st.floats(-2 * T, 2 * T), st.sampled_from([0.0, left[0] * T, right[0] * T, T])))
+        compare(libs[single], "wrench", {"p": p, "u": left + right, "t": as_real(t, single)}, single)
+
+    run()
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_average_wrench(libs, single):
+    @SETTINGS
+    @given(params(single), wing(single), wing(single))
+    def run(p, left, right):
+        compare(libs[single], "average_wrench", {"p": p, "u": left + right}, single)
+
+    run()
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_average_wrench_jacobian(libs, single):
+    @SETTINGS
+    @given(params(single), wing(single), wing(single))
+    def run(p, left, right):
+        compare(libs[single], "average_wrench_jacobian", {"p": p, "u": left + right}, single)
+
+    run()
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_input_map(libs, single):
+    @SETTINGS
+    @given(params(single))
+    def run(p):
+        compare(libs[single], "input_map", {"p": p}, single)
+
+    run()
+
+
+def test_input_map_is_the_averaged_jacobian_at_hover_over_f_0_and_tau_0(libs):
+    """B from input_map equals the rows (f_x, f_z, tau_x, tau_y, tau_z) of average_wrench_jacobian at
+    u_hover over f_0 = 32 F A_0^2 / T^2 and tau_0 = f_0 L A_0: two C functions, one derivation, and
+    B B^+ = I."""
+    lib = libs[False]
+    p = valid_inputs()["input_map"]["p"]
+    B = np.array(lib.call(PREFIX + "input_map", {"p": p})[1]["B"]).reshape(5, 6)
+    B_pinv = np.array(lib.call(PREFIX + "input_map", {"p": p})[1]["B_pinv"]).reshape(6, 5)
+    J = np.array(lib.call(PREFIX + "average_wrench_jacobian", {"p": p, "u": [0.5, 0, 0, 0.5, 0, 0]})[1]["jacobian"])
+    J = J.reshape(6, 6)
+    f_0 = 32 * p["F"] * p["A_0"] ** 2 / p["T"] ** 2
+    tau_0 = f_0 * p["L"] * p["A_0"]
+    scaled = np.vstack([J[0] / f_0, J[2] / f_0, J[3] / tau_0, J[4] / tau_0, J[5] / tau_0])
+    assert np.max(np.abs(scaled - B)) <= 1e-13
+    assert np.max(np.abs(B @ B_pinv - np.eye(5))) <= 1e-14
+
+
+def test_time_is_taken_modulo_the_period(libs):
+    lib = libs[False]
+    inputs = valid_inputs()["wrench"]
+    a = lib.call(PREFIX + "wrench", inputs)[1]["wrench"]
+    b = lib.call(PREFIX + "wrench", {**inputs, "t": inputs["t"] + 5 * inputs["p"]["T"]})[1]["wrench"]
+    c = lib.call(PREFIX + "wrench", {**inputs, "t": inputs["t"] - 3 * inputs["p"]["T"]})[1]["wrench"]
+    f = max(abs(x) for x in a[:3])
+    assert max(abs(x - y) for x, y in zip(a, b)) <= 1e-9 * f
+    assert max(abs(x - y) for x, y in zip(a, c)) <= 1e-9 * f
+
+
+# ----------------------------------------------------------------------------------------- bad inputs
+
+def valid_inputs() -> dict[str, dict]:
+    p = {"F": 1.2e-9, "L": 1.1e-2, "A_0": 1.0, "T": 1 / 150.0, "K_DC": 0.05, "omega_n": 2 * math.pi * 150,
+         "Q": 3.0}
+    u = [0.55, 0.1, -0.05, 0.45, -0.1, 0.08]
+    return {
+        "stroke": {"p": p, "rho": 0.4, "kappa": 0.2, "gamma": 0.1, "t": 1e-3},
+        "wrench": {"p": p, "u": u, "t": 2.5e-3},
+        "average_wrench": {"p": p, "u": u},
+        "average_wrench_jacobian": {"p": p, "u": u},
+        "input_map": {"p": p},
+    }
+
+
+def checked_fields(name: str, arg: str) -> list[str] | None:
+    """The struct fields the header says `name` checks: a list, or None for every field."""
+    import re
+
+    header = (GENERATED / "include" / "flapsym" / f"{PAPER}.h").read_text()
+    doc = header[:header.index(f"int {PREFIX}{name}(")].rsplit("/*", 1)[1]
+    m = re.search(rf"\b{arg}: \w+; reads and checks ([\w, ]+) only\.", doc)
+    if m:
+        return m.group(1).split(", ")
+    assert re.search(rf"\b{arg}: \w+; every field is checked", doc), doc
+    return None
+
+
+def bad_cases(name: str, inputs: dict):
+    """(description, inputs with one value replaced, expected status): NaN, +-inf and each domain bound
+    (at it when open, and beyond it) of every scalar, array element and checked struct field."""
+    slots = []
+    for arg, value in inputs.items():
+        if isinstance(value, dict):
+            only = checked_fields(name, arg)
+            slots += [(arg, f.name, f) for f in iface.PARAMS.fields if only is None or f.name in only]
+        elif isinstance(value, list):
+            slots += [(arg, k, q) for k, q in enumerate(iface.U.elements)]
+        else:
+            slots.append((arg, None, iface.quantity(s.TABLE[arg].symbol)))
+    for arg, key, q in slots:
+        bad = [(math.nan, "FLAPSYM_ERR_NONFINITE"), (math.inf, "FLAPSYM_ERR_NONFINITE"),
+               (-math.inf, "FLAPSYM_ERR_NONFINITE")]
+        for bound, closed, direction in ((q.domain.lo, q.domain.lo_closed, -1), (q.domain.hi, q.domain.hi_closed, 1)):
+            if bound is None:
+                continue
+            b = float(sp.sympify(bound))  # schenato2003's bounds are constants
+            if not closed:
+                bad.append((b, "FLAPSYM_ERR_DOMAIN"))
+            bad.append((b + direction * max(abs(b), 1e-3) * 0.5, "FLAPSYM_ERR_DOMAIN"))
+        for v, code in bad:
+            new = {a: (dict(x) if isinstance(x, dict) else list(x) if isinstance(x, list) else x)
+                   for a, x in inputs.items()}
+            if key is None:
+                new[arg] = v
+            else:
+                new[arg][key] = v
+            yield f"{name}: {arg}{'' if key is None else f'[{key!r}]'} = {v}", new, code
+
+
+def test_every_function_is_tested():
+    assert set(valid_inputs()) == set(FUNCTIONS)
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+@pytest.mark.parametrize("name", FUNCTIONS)
+def test_bad_inputs_return_their_code_and_leave_outputs_untouched(libs, single, name):
+    lib = libs[single]
+    inputs = valid_inputs()[name]
+    assert lib.call(PREFIX + name, inputs)[0] == STATUS["FLAPSYM_OK"]
+    cases = list(bad_cases(name, inputs))
+    assert len(cases) >= 3 * len(inputs)
+    for what, new, code in cases:
+        status, out = lib.call(PREFIX + name, new, fill=12345.0)
+        assert status == STATUS[code], f"{what}: got {status}, expected {code}"
+        for buf in out.values():
+            vals = buf.values() if isinstance(buf, dict) else buf
+            assert all(v == 12345.0 for v in vals), f"{what}: an output was written"
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_the_domain_edges_themselves(libs, single):
+    """rho at 0 and 1, kappa at -1 and A_0 past pi/2 are rejected; A_0 = pi/2 (closed) is accepted."""
+    lib = libs[single]
+    base = valid_inputs()
+    for k, v in ((0, 0.0), (0, 1.0), (3, 1.0), (1, -1.0), (4, -1.0)):
+        u = list(base["average_wrench"]["u"])
+        u[k] = v
+        assert lib.call(PREFIX + "average_wrench", {**base["average_wrench"], "u": u})[0] == STATUS["FLAPSYM_ERR_DOMAIN"]
+    edge = as_real(math.pi / 2, single)
+    above = float(np.nextafter(np.float32(edge), np.float32(2))) if single else math.nextafter(edge, 2)
+    p = dict(base["input_map"]["p"])
+    assert lib.call(PREFIX + "input_map", {"p": {**p, "A_0": edge}})[0] == STATUS["FLAPSYM_OK"]
+    assert lib.call(PREFIX + "input_map", {"p": {**p, "A_0": above}})[0] == STATUS["FLAPSYM_ERR_DOMAIN"]
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+@pytest.mark.parametrize("name", ["stroke", "input_map"])
+def test_fields_a_function_does_not_read_are_not_checked(libs, single, name):
+    lib = libs[single]
+    only = checked_fields(name, "p")
+    assert only and len(only) < len(iface.PARAMS.fields)
+    for f in iface.PARAMS.fields:
+        if f.name not in only:
+            inputs = valid_inputs()[name]
+            status, _ = lib.call(PREFIX + name, {**inputs, "p": {**inputs["p"], f.name: math.nan}})
+            assert status == STATUS["FLAPSYM_OK"], f.name
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+@pytest.mark.parametrize("name", FUNCTIONS)
+def test_null_pointers(libs, single, name):
+    lib = libs[single]
+    proto = lib.prototypes[PREFIX + name]
+    pointers = [pname for t, pname, _ in proto.params if t != "flapsym_real"]
+    assert pointers
+    for pname in pointers:
+        status, out = lib.call(PREFIX + name, valid_inputs()[name], null=pname)
+        assert status == STATUS["FLAPSYM_ERR_NULL"], pname
+        for k, buf in out.items():
+            if k != pname:
+                vals = buf.values() if isinstance(buf, dict) else buf
+                assert all(v == 12345.0 for v in vals)
+
+
+def test_overflow_is_reported(libs):
+    lib = libs[False]
+    inputs = valid_inputs()["average_wrench"]
+    status, out = lib.call(PREFIX + "average_wrench", {**inputs, "p": {**inputs["p"], "F": 1e306, "T": 1e-6}})
+    assert status == STATUS["FLAPSYM_ERR_RANGE"]
+    assert out["wrench"] == [12345.0] * 6
+
+
+def test_generated_source_has_no_m_pi_pow_heap_or_file_scope_data():
+    import re
+
+    src = re.sub(r"/\*.*?\*/", "", (GENERATED / "src" / f"{PAPER}.c").read_text(), flags=re.S)
+    for banned in ("M_PI", "pow(", "powf(", "malloc", "free(", "double", "float"):
+        assert banned not in src, banned
+    for m in re.finditer(r"^static (.*)$", src, re.M):
+        assert "(" in m.group(1), m.group(0)
