@@ -21,6 +21,7 @@ import pytest
 from c_library import GENERATED, ROOT, cmake_build, run, status_codes
 from conftest import require_tool
 from doman2009_reference import as_real, reference, relative_errors
+import schenato2003_probe
 
 EMBEDDED = Path(__file__).resolve().parent / "embedded"
 EXAMPLE = ROOT / "examples" / "embedded"
@@ -162,6 +163,7 @@ def check_against_model(results: dict, points: list[dict], tol: float) -> int:
 
 def probe_build(tmp: Path, single: bool, flags: str = "", toolchain: Path | None = None, opt: str = "-O2") -> Path:
     definitions = {"PROBE_POINTS_DIR": write_points(probe_points(single), tmp / "points")}
+    schenato2003_probe.write_points(schenato2003_probe.points(single), tmp / "points")
     if toolchain:  # the CPU flags of the toolchain file's CMAKE_C_FLAGS_INIT: restated, as C flags are given
         definitions["CMAKE_TOOLCHAIN_FILE"] = toolchain
         flags = f"{CORTEX_M4} {flags}"
@@ -234,6 +236,8 @@ def test_cortex_m4_on_qemu_matches_the_host(cortex_m4, host_float):
     for key, (status, vals) in target.items():
         host_status, host_vals = host_float[key]
         assert status == host_status, key
+        if key[0].startswith(schenato2003_probe.PREFIX):
+            continue  # compared in tests/test_c_embedded_schenato2003.py
         if status == STATUS["FLAPSYM_OK"] and vals:
             name, k = key
             ref_name = "allocation" if name == "allocation_inverse" else name

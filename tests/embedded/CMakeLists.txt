@@ -7,7 +7,7 @@ set(FLAPSYM_DIR "" CACHE PATH "the generated/c directory")
 set(PROBE_POINTS_DIR "" CACHE PATH "directory holding probe_points.h")
 add_subdirectory(${FLAPSYM_DIR} flapsym)
 
-add_executable(probe probe.c)
+add_executable(probe probe.c probe_schenato2003.c)
 target_include_directories(probe PRIVATE ${PROBE_POINTS_DIR})
 target_link_libraries(probe PRIVATE flapsym)
 set_target_properties(probe PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)

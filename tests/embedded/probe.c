@@ -7,7 +7,11 @@
 #include "flapsym/doman2009.h"
 #include "probe_points.h"
 
-static void print_bits(const char *name, int k, int status, const flapsym_real *v, int n)
+/* shared with probe_schenato2003.c, which prints every flapsym_schenato2003 function the same way */
+void print_bits(const char *name, int k, int status, const flapsym_real *v, int n);
+void probe_schenato2003(void);
+
+void print_bits(const char *name, int k, int status, const flapsym_real *v, int n)
 {
     int i;
     printf("%s %d %d", name, k, status);
@@ -65,6 +69,7 @@ int main(void)
         print_bits("allocation", k, status, E, 25);
         print_bits("allocation_inverse", k, status, E_inv, 25);
     }
+    probe_schenato2003();
     printf("done %d\n", PROBE_N);
     return 0;
 }
