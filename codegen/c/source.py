@@ -1,0 +1,328 @@
+"""The C text of one function: its signature, its header comment and its body, from a Function.
+
+Body order: NULL checks, reading the inputs the program needs, finiteness checks, domain checks, the
+program (results into a local array), singularity guards, finiteness of the results, then the stores:
+outputs are written only when every check passed.
+"""
+from __future__ import annotations
+
+import textwrap
+from dataclasses import dataclass
+
+import sympy as sp
+
+from .interface import ArrayIn, Function, Output, PaperInterface, Quantity, ScalarIn, StructIn
+from .program import BodyPrinter, Call
+
+INDENT = "    "
+INLINE_FINITE_CHECK = 4  # up to this many results, no call of flapsym_all_finite
+
+
+@dataclass
+class FunctionCode:
+    c_name: str
+    parameters: list[str]
+    doc: list[str]
+    body: list[str]
+    helpers: set[str]
+    validators: list = None
+    subroutines: list = None
+
+    @property
+    def prototype(self) -> str:
+        return f"int {self.c_name}({', '.join(self.parameters)})"
+
+
+def _output_parameter(out: Output) -> str:
+    if out.kind == "scalar":
+        return f"flapsym_real *{out.name}"
+    if out.kind == "struct":
+        return f"{out.struct.c_name} *{out.name}"
+    return f"flapsym_real {out.name}[{out.size}]"
+
+
+def _input_parameter(arg) -> str:
+    if isinstance(arg, StructIn):
+        return f"const {arg.struct.c_name} *{arg.name}"
+    if isinstance(arg, ScalarIn):
+        return f"flapsym_real {arg.name}"
+    return f"const flapsym_real {arg.name}[{len(arg.elements)}]"
+
+
+def _reads(fn: Function, used: set[sp.Symbol]) -> list[tuple[Quantity, str]]:
+    """(quantity, C expression reading it) for every input the function checks or uses: all scalars and
+    array elements, and the struct fields that the program or a domain bound needs."""
+    reads: list[tuple[Quantity, str]] = []
+    for arg in fn.args:
+        if isinstance(arg, StructIn):
+            need = set(used)
+            for f in arg.struct.fields:  # a field bounded by another field needs that one too
+                if f.symbol in need:
+                    for bound in (f.domain.lo, f.domain.hi):
+                        if bound is not None:
+                            need |= sp.sympify(bound).free_symbols
+            reads += [(f, f"{arg.name}->{f.name}") for f in arg.struct.fields if f.symbol in need]
+        elif isinstance(arg, ScalarIn):
+            reads.append((arg.quantity, ""))
+        else:
+            reads += [(q, f"{arg.name}[{k}]") for k, q in enumerate(arg.elements)]
+    return reads
+
+
+def _domain_comparisons(q: Quantity, code) -> list[str]:
+    d = q.domain
+    parts = []
+    if d.lo is not None:
+        parts.append(f"{q.name} {'>=' if d.lo_closed else '>'} {code(d.lo)}")
+    if d.hi is not None:
+        parts.append(f"{q.name} {'<=' if d.hi_closed else '<'} {code(d.hi)}")
+    return parts
+
+
+def _guard_scale(guard: sp.Expr) -> sp.Expr:
+    """The sum of the magnitudes of a guard's terms: the size its rounding error is relative to."""
+    return sp.Add(*[sp.Abs(t) for t in sp.Add.make_args(sp.expand(guard))])
+
+
+def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
+    c_name = f"{paper.prefix}_{fn.name}"
+    program = fn.program
+    outputs_size = sum(o.size for o in fn.outputs)
+    used = program.free_symbols()
+    called = set().union(*[step.sub.program.free_symbols() for step in program.steps if isinstance(step, Call)])
+    # a struct whose fields the function needs mostly is checked whole by its shared validator; one
+    # needed only in part (stroke: A and eta) has just those fields checked here
+    whole, part = [], {}
+    for arg in fn.args:
+        if isinstance(arg, StructIn):
+            need = [q for q, _ in _reads(fn, used | called) if q in arg.struct.fields]
+            if 2 * len(need) > len(arg.struct.fields):
+                whole.append(arg)
+            else:
+                part[arg.name] = need
+    reads = [(q, src) for q, src in _reads(fn, used | called)
+             if not src or any(src.startswith(f"{n}->") for n in part) or q.symbol in used]
+    names = {q.name for q, _ in reads}
+    clash = names & {o.name for o in fn.outputs}
+    if clash:
+        raise ValueError(f"{c_name}: output names clash with inputs: {clash}")
+    missing = {sym.name for sym in used} - names
+    if missing:
+        raise ValueError(f"{c_name}: program reads symbols no argument provides: {sorted(missing)}")
+
+    bp = BodyPrinter(INDENT)
+    body: list[str] = []
+    pointers = [a.name for a in fn.args if not isinstance(a, ScalarIn)] + [o.name for o in fn.outputs]
+    body.append(f"flapsym_real r[{outputs_size}];")
+    checked = whole + [a for a in fn.args if isinstance(a, ArrayIn)]
+    if checked:
+        body.append("int status;")
+    if pointers:
+        body.append("if (" + " || ".join(f"{n} == NULL" for n in pointers) + ") {")
+        body.append(INDENT + "return FLAPSYM_ERR_NULL;")
+        body.append("}")
+    validators = []
+    for arg in checked:
+        v = validator(arg, bp.expression)
+        validators.append(v)
+        body += [f"status = {v.name}({arg.name});", "if (status != FLAPSYM_OK) {", INDENT + "return status;", "}"]
+    for q, source in reads:
+        if source:
+            body.append(f"const flapsym_real {q.name} = {source};")
+    body += check_lines([q for n in part for q in part[n]] + [a.quantity for a in fn.args if isinstance(a, ScalarIn)],
+                        bp.expression)
+
+    # an output that is a checked input (params_from_geometry's alpha) is stored from its local directly
+    inputs = {q.symbol for q, _ in reads}
+    where: list[str] = []  # per output element: its C source at the store
+    results = []
+    for v in program.results:
+        if v in inputs:
+            where.append(v.name)
+        else:
+            where.append(f"r[{len(results)}]")
+            results.append(v)
+    computed = len(results)
+    body[0] = f"flapsym_real r[{max(computed, 1)}];"
+    guard_names = []
+    result_names = [f"r[{k}]" for k in range(computed)]
+    for k, g in enumerate(program.guards):
+        results += [g, _guard_scale(g)]
+        guard_names.append((f"guard{k}", f"scale{k}"))
+        result_names += [f"guard{k}", f"scale{k}"]
+    if guard_names:
+        body.append("flapsym_real " + ", ".join(n for pair in guard_names for n in pair) + ";")
+    from .program import Program
+
+    emitted = bp.program(Program(program.steps, tuple(results)), result_names, level=0)
+    body += emitted.lines
+    for g, sc in guard_names:
+        body.append(f"if (!(FLAPSYM_FABS({g}) > FLAPSYM_SINGULAR_TOLERANCE*{sc})) {{")
+        body.append(INDENT + "return FLAPSYM_ERR_SINGULAR;")
+        body.append("}")
+    if computed > INLINE_FINITE_CHECK:
+        body.append(f"if (!flapsym_all_finite(r, {computed})) {{")
+        body += [INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
+    elif computed:  # a few results: checked in line (x*0 is 0 for finite x, NaN otherwise)
+        total = _balanced_sum([f"r[{k}]*FLAPSYM_REAL(0.0)" for k in range(computed)])
+        body.append(f"if (!({total} == FLAPSYM_REAL(0.0))) {{")
+        body += [INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
+    offset = 0
+    for out in fn.outputs:
+        mine = where[offset:offset + out.size]
+        if out.kind == "scalar":
+            body.append(f"*{out.name} = {mine[0]};")
+        elif out.kind == "struct":
+            body += [f"{out.name}->{f.name} = {src};" for f, src in zip(out.struct.fields, mine)]
+        elif mine == [f"r[{int(mine[0][2:-1]) + k}]" for k in range(out.size)] if mine[0].startswith("r[") else False:
+            start = mine[0][2:-1]
+            body.append(f"flapsym_store({'r' if start == '0' else 'r + ' + start}, {out.size}, {out.name});")
+        else:
+            body += [f"{out.name}[{k}] = {src};" for k, src in enumerate(mine)]
+        offset += out.size
+    body.append("return FLAPSYM_OK;")
+    helpers = emitted.helpers | bp.out.helpers | {"store"} | ({"all_finite"} if computed > INLINE_FINITE_CHECK else set())
+    for sub in emitted.subroutines:
+        if not any(isinstance(a, StructIn) and a.name == sub.struct_name and a.struct == sub.struct
+                   for a in fn.args) and sub.struct is not None:
+            raise ValueError(f"{c_name} calls {sub.name} without its struct argument {sub.struct_name}")
+    return FunctionCode(c_name, [_input_parameter(a) for a in fn.args] + [_output_parameter(o) for o in fn.outputs],
+                        documentation(paper, fn, reads, [a.name for a in whole]), body, helpers, validators,
+                        emitted.subroutines)
+
+
+@dataclass(frozen=True)
+class SubroutineCode:
+    name: str
+    prototype: str
+    comment: str
+    body: tuple[str, ...]
+    helpers: frozenset[str]
+
+
+def subroutine_code(sub) -> SubroutineCode:
+    """A static void function: reads the struct fields it needs, writes its results to out[]."""
+    n = len(sub.program.results)
+    params = ([f"const {sub.struct.c_name} *{sub.struct_name}"] if sub.struct is not None else [])
+    params += [f"flapsym_real {s}" for s in sub.inputs] + [f"flapsym_real out[{n}]"]
+    used = sub.program.free_symbols()
+    fields = [f for f in sub.struct.fields if f.symbol in used] if sub.struct is not None else []
+    missing = used - set(sub.inputs) - {f.symbol for f in fields}
+    if missing:
+        raise ValueError(f"{sub.name} reads symbols it is not given: {sorted(map(str, missing))}")
+    bp = BodyPrinter(INDENT)
+    lines = [f"const flapsym_real {f.name} = {sub.struct_name}->{f.name};" for f in fields]
+    emitted = bp.program(sub.program, [f"out[{k}]" for k in range(n)], level=0)
+    if emitted.subroutines:
+        raise ValueError(f"{sub.name}: subroutines do not call subroutines")
+    return SubroutineCode(sub.name, f"static void {sub.name}({', '.join(params)})", sub.comment,
+                          tuple(lines + emitted.lines), frozenset(emitted.helpers))
+
+
+@dataclass(frozen=True)
+class Validator:
+    """A static function checking every value of one struct or array argument."""
+    name: str
+    prototype: str
+    body: tuple[str, ...]
+
+
+def check_lines(quantities: list[Quantity], code) -> list[str]:
+    """Finiteness of all, then each domain (bounds may use the others, which are then finite)."""
+    if not quantities:
+        return []
+    # x - x is 0 for finite x and NaN otherwise: the sum is 0 exactly when every value is finite (one
+    # subtraction and one addition per value, no branch; summed as a balanced tree, so its latency grows
+    # with the logarithm of the count)
+    total = _balanced_sum([f"({q.name} - {q.name})" for q in quantities])
+    lines = [f"if (!({total} == FLAPSYM_REAL(0.0))) {{", INDENT + "return FLAPSYM_ERR_NONFINITE;", "}"]
+    for q in quantities:
+        conds = _domain_comparisons(q, code)
+        if conds:
+            lines += [f"if (!({' && '.join(conds)})) {{", INDENT + "return FLAPSYM_ERR_DOMAIN;", "}"]
+    return lines
+
+
+def _balanced_sum(terms: list[str]) -> str:
+    if len(terms) == 1:
+        return terms[0]
+    mid = (len(terms) + 1) // 2
+    left, right = _balanced_sum(terms[:mid]), _balanced_sum(terms[mid:])
+    return f"{left} + {right}" if len(terms) == 2 else f"({left}) + ({right})"
+
+
+def validator(arg, code) -> Validator:
+    if isinstance(arg, StructIn):
+        quantities = list(arg.struct.fields)
+        short = arg.struct.c_name.split("_", 2)[-1]
+        prototype = f"static int flapsym_check_{short}(const {arg.struct.c_name} *v)"
+        reads = [f"const flapsym_real {q.name} = v->{q.name};" for q in quantities]
+    else:
+        quantities = list(arg.elements)
+        short = arg.name
+        prototype = f"static int flapsym_check_{short}(const flapsym_real v[{len(quantities)}])"
+        reads = [f"const flapsym_real {q.name} = v[{k}];" for k, q in enumerate(quantities)]
+    own = {q.symbol for q in quantities}
+    for q in quantities:
+        for bound in (q.domain.lo, q.domain.hi):
+            if bound is not None and not sp.sympify(bound).free_symbols <= own:
+                raise ValueError(f"the domain of {q.name} refers to values outside its argument")
+    body = tuple(reads + check_lines(quantities, code) + ["return FLAPSYM_OK;"])
+    return Validator(f"flapsym_check_{short}", prototype, body)
+
+
+# ------------------------------------------------------------------------------------- header comment
+
+def documentation(paper: PaperInterface, fn: Function, reads, whole: list[str]) -> list[str]:
+    lines = [fn.summary, "", f"Source: {paper.paper}, {fn.equations}."]
+    lines.append("")
+    lines.append("Inputs:")
+    for arg in fn.args:
+        if isinstance(arg, StructIn) and arg.name in whole:
+            lines.append(f"  {arg.name}: {arg.struct.c_name}; every field is checked against its domain (see the")
+            lines.append("    struct).")
+        elif isinstance(arg, StructIn):
+            checked = [q.name for q, src in reads if src.startswith(f"{arg.name}->")]
+            lines.append(f"  {arg.name}: {arg.struct.c_name}; reads and checks {', '.join(checked)} only.")
+        elif isinstance(arg, ScalarIn):
+            q = arg.quantity
+            lines.append(f"  {q.name} [{q.unit}]: {describe(q)}.")
+        else:
+            lines.append(f"  {arg.name}[{len(arg.elements)}]: {arg.summary}:")
+            for k, q in enumerate(arg.elements):
+                lines.append(f"    {arg.name}[{k}] = {q.name} [{q.unit}]: {describe(q)}.")
+    lines.append("Outputs (written only when the function returns FLAPSYM_OK):")
+    for out in fn.outputs:
+        where = "" if out.kind != "array" else f"[{out.size}]"
+        lines.append(f"  {out.name}{where}: {out.summary} [{out.unit}].")
+    lines.append("Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is "
+                 "NaN or infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), "
+                 + ("FLAPSYM_ERR_SINGULAR (see below), " if fn.program.guards else "")
+                 + "FLAPSYM_ERR_RANGE (a result overflowed). Arguments are checked in order, each for "
+                 "finiteness before its domain.")
+    for note in fn.notes:
+        lines.append(note)
+    for text in fn.program.guard_text:
+        lines.append(f"FLAPSYM_ERR_SINGULAR when {text} vanishes (|value| <= 64 epsilon times the sum of "
+                     "the magnitudes of its terms).")
+    return wrap(lines)
+
+
+def describe(q: Quantity) -> str:
+    """`meaning; domain` (the domain once: some meanings state it already)."""
+    domain = q.domain.text(q.name)
+    return q.meaning if domain in q.meaning else f"{q.meaning}; {domain}"
+
+
+def struct_documentation(struct) -> list[str]:
+    return [f"{f.name} [{f.unit}]: {describe(f)}." for f in struct.fields]
+
+
+def wrap(lines: list[str], width: int = 100) -> list[str]:
+    """Wrap comment lines, continuing each at its own indentation plus two spaces."""
+    out = []
+    for line in lines:
+        indent = len(line) - len(line.lstrip())
+        out += textwrap.wrap(line, width, subsequent_indent=" " * (indent + 2), break_on_hyphens=False,
+                             break_long_words=False) or [""]
+    return out
