@@ -341,14 +341,18 @@ def bench_source() -> str:
              " return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec; }",
              "static flapsym_doman2009_params P[NPOINTS];", "static flapsym_doman2009_geometry G[NPOINTS];",
              "static double cw[100000]; static casadi_int ciw[10000];"]
+    header = (GENERATED / "include" / "flapsym" / "doman2009.h").read_text()
+    lines += [proto.replace("flapsym_doman2009_", "unchecked_", 1) + ";"
+              for proto in re.findall(r"^int flapsym_doman2009_\w+\(.*\)(?=;$)", header, re.M)]
     for name in NAMES:
         call, acc = OURS[name]
-        lines.append(f"static double ours_{name}(long n) {{ long i; double acc = 0, t0; flapsym_real o[50];"
-                     f" flapsym_doman2009_params q; int status = 0; t0 = now();"
-                     f" for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1)); status |= {call} acc += {acc}; }}"
-                     f" sink = acc + status; (void)q; return (now() - t0) / (double)n; }}")
+        for label, fn_call in (("ours", call), ("unchecked", call.replace("flapsym_doman2009_", "unchecked_"))):
+            lines.append(f"static double time_{label}_{name}(long n) {{ long i; double acc = 0, t0; flapsym_real o[50];"
+                         f" flapsym_doman2009_params q; int status = 0; t0 = now();"
+                         f" for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1)); status |= {fn_call}"
+                         f" acc += {acc}; }} sink = acc + status; (void)q; return (now() - t0) / (double)n; }}")
         args = CASADI_ARGS[name]
-        lines.append(f"static double casadi_{name}(long n) {{ long i; double acc = 0, t0; double o[50];"
+        lines.append(f"static double time_casadi_{name}(long n) {{ long i; double acc = 0, t0; double o[50];"
                      f" const double *arg[{len(args)}]; double *res[1]; casadi_int sz_arg, sz_res, sz_iw, sz_w;"
                      f" {name}_work(&sz_arg, &sz_res, &sz_iw, &sz_w);"
                      f" if (sz_w > 100000 || sz_iw > 10000 || sz_arg > {len(args)} || sz_res > 1) return -1.0;"
@@ -360,17 +364,18 @@ def bench_source() -> str:
     lines.append("typedef double (*timer)(long);")
     # ours and CasADi's in alternation, nine rounds of at least 20 ms each, the best round of each: the
     # machine is shared, and alternation exposes both to the same background load
-    lines.append("static void best(timer a, timer b, double *ta, double *tb) { long n = 1000; double t; int r;"
-                 " *ta = *tb = 1e300; while ((t = a(n)) * (double)n < 2e7) n *= 4;"
-                 " for (r = 0; r < 9; ++r) { t = a(n); if (t < *ta) *ta = t; t = b(n); if (t < *tb) *tb = t; } }")
+    lines.append("static void best(timer *f, double *lo) { long n = 1000; double t; int r, j;"
+                 " for (j = 0; j < 3; ++j) lo[j] = 1e300; while ((t = f[0](n)) * (double)n < 2e7) n *= 4;"
+                 " for (r = 0; r < 9; ++r) for (j = 0; j < 3; ++j) { t = f[j](n); if (t < lo[j]) lo[j] = t; } }")
     body = ["int main(void) { int k;",
             "for (k = 0; k < NPOINTS; ++k) {",
             "  " + " ".join(f"P[k].{n} = PV[k][{j}];" for j, n in enumerate(pnames)),
             "  " + " ".join(f"G[k].{n} = GV[k][{j}];" for j, n in enumerate(gnames)),
             "}"]
-    body.append("{ double ta, tb;")
+    body.append("{ double lo[3];")
     for name in NAMES:
-        body.append(f'best(ours_{name}, casadi_{name}, &ta, &tb); printf("{name} %.2f %.2f\\n", ta, tb);')
+        body.append(f"{{ timer f[3] = {{time_ours_{name}, time_casadi_{name}, time_unchecked_{name}}}; best(f, lo);"
+                    f' printf("{name} %.2f %.2f %.2f\\n", lo[0], lo[1], lo[2]); }}')
     body.append("}")
     body.append("return 0; }")
     return "\n".join(lines + body) + "\n"
@@ -387,17 +392,28 @@ def time_c(tmp: Path, points: list[dict]) -> dict[str, tuple[float, float]]:
     generate_casadi(tmp, "double")
     (tmp / "points.h").write_text(points_header(points))
     (tmp / "bench.c").write_text(bench_source())
+    (tmp / "unchecked.c").write_text(without_checks((GENERATED / "src" / "doman2009.c").read_text()))
+    renames = [f"-Dflapsym_doman2009_{n}=unchecked_{n}" for n in NAMES]
     objs = []
-    for src in (GENERATED / "src" / "doman2009.c", tmp / "casadi_double.c", tmp / "bench.c"):
+    for src, extra in ((GENERATED / "src" / "doman2009.c", []), (tmp / "unchecked.c", renames),
+                       (tmp / "casadi_double.c", []), (tmp / "bench.c", [])):
         obj = tmp / (src.stem + ".o")
-        run(["gcc", *CFLAGS, "-I", str(GENERATED / "include"), "-I", str(tmp), "-c", str(src), "-o", str(obj)])
+        run(["gcc", *CFLAGS, *extra, "-I", str(GENERATED / "include"), "-I", str(tmp), "-c", str(src), "-o", str(obj)])
         objs.append(str(obj))
     run(["gcc", *objs, "-o", str(tmp / "bench"), "-lm"])
     out = {}
     for line in run([str(tmp / "bench")]).splitlines():
-        name, ours, theirs = line.split()
-        out[name] = (float(ours), float(theirs))
+        name, ours, theirs, unchecked = line.split()
+        out[name] = (float(ours), float(theirs), float(unchecked))
     return out
+
+
+def without_checks(src: str) -> str:
+    """Our source with every check removed (NULL, finiteness, domain, singularity, overflow): what the
+    checks cost, measured, not estimated."""
+    src = re.sub(r"^ *status = flapsym_check_\w+\(\w+\);\n *if \(status != FLAPSYM_OK\) \{\n *return status;\n *\}\n",
+                 "", src, flags=re.M)
+    return re.sub(r"^ *if \([^\n]*\) \{\n *return FLAPSYM_ERR_\w+;\n *\}\n", "", src, flags=re.M)
 
 
 def time_lambdify(points: list[dict], quick: bool) -> dict[str, tuple[float, float]]:
@@ -538,11 +554,13 @@ def report(timing, lamb, ops, sizes) -> str:
              "`-O2 -std=c99` for ours and for CasADi's generated C (built from the same SymPy model "
              "expressions, CasADi `cse` on); the two in alternation, the best of nine rounds of at least 20 ms each. lambdify: one "
              "call with Python floats, and per point over a NumPy vector.", "",
-             "| function | ours ns/call | CasADi ns/call | ratio ours/CasADi | lambdify ns/call | lambdify ns/point (vector) |",
-             "| --- | ---: | ---: | ---: | ---: | ---: |"]
+             "\"ours, checks removed\" is the same source with every NULL, input, singularity and overflow check "
+             "deleted (`without_checks`), to show what the checks cost; CasADi's C checks nothing.", "",
+             "| function | ours ns/call | CasADi ns/call | ratio ours/CasADi | ours, checks removed | lambdify ns/call | lambdify ns/point (vector) |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for n in NAMES:
-        o, c = timing[n]
-        lines.append(f"| `{n}` | {o:.1f} | {c:.1f} | {o / c:.2f} | {lamb[n][0]:,.0f} | {lamb[n][1]:,.1f} |")
+        o, c, u = timing[n]
+        lines.append(f"| `{n}` | {o:.1f} | {c:.1f} | {o / c:.2f} | {u:.1f} | {lamb[n][0]:,.0f} | {lamb[n][1]:,.1f} |")
     lines += ["", "Arithmetic operations in the C source, counted the same way for both (`count_operations`: "
               "+ - * / and compound assignments, negation, one per <math.h> call, callees counted per call "
               "site, every branch counted; CasADi evaluates both sides of a branch anyway). Operations in `if` "
@@ -602,8 +620,8 @@ def main(argv=None) -> int:
         tmp = Path(tmp)
         timing = time_c(tmp, points)
         if args.timing_only:
-            for n, (o, c) in timing.items():
-                print(f"{n:26s} ours {o:7.1f} ns  CasADi {c:7.1f} ns  ratio {o / c:.2f}")
+            for n, (o, c, u) in timing.items():
+                print(f"{n:26s} ours {o:7.1f} ns  CasADi {c:7.1f} ns  ratio {o / c:.2f}  unchecked {u:7.1f} ns")
             return 0
         ours_bodies = function_bodies((GENERATED / "src" / "doman2009.c").read_text())
         cas_bodies = function_bodies((tmp / "casadi_double.c").read_text())

@@ -127,6 +127,22 @@ class FlapsymCPrinter(C99CodePrinter):
             return "FLAPSYM_REAL(1.0)/(" + "*".join([self.parenthesize(base, PRECEDENCE["Mul"])] * int(-exp)) + ")"
         return f"FLAPSYM_POW({self._print(base)}, {self._print(exp)})"
 
+    def _print_Add(self, expr, order=None):
+        # lead with a positive term where there is one: omega - delta, not -delta + omega (a negation)
+        terms = list(self._as_ordered_terms(expr, order=order))
+        positive = [t for t in terms if not t.could_extract_minus_sign()]
+        if positive and terms[0].could_extract_minus_sign():
+            terms.remove(positive[0])
+            terms.insert(0, positive[0])
+        prec = PRECEDENCE["Add"]
+        text = self.parenthesize(terms[0], prec)
+        for t in terms[1:]:
+            if t.could_extract_minus_sign():
+                text += " - " + self.parenthesize(-t, prec)
+            else:
+                text += " + " + self.parenthesize(t, prec)
+        return text
+
     def _print_UnevaluatedExpr(self, expr):
         return self.parenthesize(expr.args[0], PRECEDENCE["Mul"]) if expr.args[0].is_Add else self._print(expr.args[0])
 

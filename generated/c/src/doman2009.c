@@ -211,7 +211,7 @@ static void flapsym_average_coefficients(const flapsym_doman2009_params *p, flap
     const flapsym_real x15 = x7*k_D;
     const flapsym_real x16 = x_cp*FLAPSYM_SIN(alpha);
     const flapsym_real x17 = x_cp*k_L*FLAPSYM_COS(alpha);
-    const flapsym_real x18 = -FLAPSYM_REAL(2.0)*x3*x4*k_L*y_cp + x15*x16 + x17*x7;
+    const flapsym_real x18 = x15*x16 - FLAPSYM_REAL(2.0)*x3*x4*k_L*y_cp + x17*x7;
     const flapsym_real x19 = A*w;
     const flapsym_real x20 = FLAPSYM_REAL(4.0)*x7*y_cp;
     const flapsym_real x21 = FLAPSYM_REAL(0.25)*A*k_L*(x19 + x20);
@@ -244,7 +244,7 @@ static void flapsym_half_stroke(const flapsym_doman2009_params *p, flapsym_real 
     const flapsym_real eta = p->eta;
     /* time within each wing's own wingbeat, in [0, 2 pi / omega) */
     const flapsym_real tau = flapsym_wrap(t, FLAPSYM_REAL(6.28318530717958647693)/omega);
-    const flapsym_real x1 = -delta + omega;
+    const flapsym_real x1 = omega - delta;
     /* where the half-strokes change */
     const flapsym_real t1 = FLAPSYM_REAL(3.14159265358979323846)/x1;
     /* which half-stroke */
@@ -256,8 +256,8 @@ static void flapsym_half_stroke(const flapsym_doman2009_params *p, flapsym_real 
         s = FLAPSYM_REAL(1.0);
     } else {
         const flapsym_real x3 = FLAPSYM_REAL(2.0)*delta;
-        const flapsym_real x4 = FLAPSYM_REAL(1.0)/(-omega + x3);
-        const flapsym_real x5 = -delta*x4*omega + omega;
+        const flapsym_real x4 = FLAPSYM_REAL(1.0)/(x3 - omega);
+        const flapsym_real x5 = omega - delta*x4*omega;
         const flapsym_real x6 = tau*x5 + FLAPSYM_REAL(3.14159265358979323846)*x3*x4;
         phi = A*FLAPSYM_COS(x6) + eta;
         phidot = -x5*A*FLAPSYM_SIN(x6);
@@ -428,9 +428,9 @@ int flapsym_doman2009_wrench(const flapsym_doman2009_params *p, const flapsym_re
     r[0] = x1 + x3;
     r[1] = x4*x6 - x7*x9;
     r[2] = x10*x6 + x11*x9;
-    r[3] = s_L*(-dz_L*x16 - x0*x12 - x15*x17) + s_R*(dz_R*x13 + x12*x2 + x14*x15);
-    r[4] = dz_L*x1 + dz_R*x3 + s_L*(-dx_L*x17 - x10*x22 - x17*x20) + s_R*(-dx_R*x14 - x11*x23 - x14*x20) + x18*x4 + x19*x7;
-    r[5] = s_L*(dx_L*x16 + x16*x20 + x22*x4) + s_R*(-dx_R*x13 - x13*x20 - x23*x7) + x1*x15 + x10*x18 - x11*x19 - x15*x3;
+    r[3] = s_L*((-dz_L*x16) - x0*x12 - x15*x17) + s_R*(dz_R*x13 + x12*x2 + x14*x15);
+    r[4] = dz_L*x1 + dz_R*x3 + s_L*((-dx_L*x17) - x10*x22 - x17*x20) + s_R*((-dx_R*x14) - x11*x23 - x14*x20) + x18*x4 + x19*x7;
+    r[5] = s_L*(dx_L*x16 + x16*x20 + x22*x4) + s_R*((-dx_R*x13) - x13*x20 - x23*x7) + x1*x15 + x10*x18 - x11*x19 - x15*x3;
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
@@ -540,7 +540,7 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     const flapsym_real coef1_5_1 = average_coefficients_0[17];
     const flapsym_real x0 = omega_L*omega_L;
     const flapsym_real x1 = FLAPSYM_REAL(2.0)*delta_L;
-    const flapsym_real x14 = -omega_L + x1;
+    const flapsym_real x14 = x1 - omega_L;
     const flapsym_real x2 = FLAPSYM_REAL(1.0)/(x14*x14);
     const flapsym_real x3 = FLAPSYM_REAL(2.0)*x2;
     const flapsym_real x4 = delta_L*delta_L;
@@ -548,21 +548,21 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     const flapsym_real x6 = x0 + FLAPSYM_REAL(2.0)*x4;
     const flapsym_real x7 = omega_R*omega_R;
     const flapsym_real x8 = FLAPSYM_REAL(2.0)*delta_R;
-    const flapsym_real x15 = -omega_R + x8;
+    const flapsym_real x15 = x8 - omega_R;
     const flapsym_real x9 = FLAPSYM_REAL(1.0)/(x15*x15);
     const flapsym_real x10 = FLAPSYM_REAL(2.0)*x9;
     const flapsym_real x11 = delta_R*delta_R;
     const flapsym_real x12 = delta_R*omega_R;
     const flapsym_real x13 = FLAPSYM_REAL(2.0)*x11 + x7;
     /* basis functions: inputs only */
-    const flapsym_real dbasis0_0_omega_L = -x3*(-FLAPSYM_REAL(3.0)*delta_L*x0 + delta_L*delta_L*delta_L + omega_L*omega_L*omega_L);
+    const flapsym_real dbasis0_0_omega_L = -x3*(delta_L*delta_L*delta_L - FLAPSYM_REAL(3.0)*delta_L*x0 + omega_L*omega_L*omega_L);
     const flapsym_real dbasis0_0_delta_L = -x3*omega_L*(x0 + x4 - x5);
-    const flapsym_real dbasis0_1_omega_L = -delta_L*x2*(-FLAPSYM_REAL(4.0)*x5 + x6);
-    const flapsym_real dbasis0_1_delta_L = -x2*omega_L*(-x1*omega_L + x6);
-    const flapsym_real dbasis1_0_omega_R = -x10*(-FLAPSYM_REAL(3.0)*delta_R*x7 + delta_R*delta_R*delta_R + omega_R*omega_R*omega_R);
+    const flapsym_real dbasis0_1_omega_L = -delta_L*x2*(x6 - FLAPSYM_REAL(4.0)*x5);
+    const flapsym_real dbasis0_1_delta_L = -x2*omega_L*(x6 - x1*omega_L);
+    const flapsym_real dbasis1_0_omega_R = -x10*(delta_R*delta_R*delta_R - FLAPSYM_REAL(3.0)*delta_R*x7 + omega_R*omega_R*omega_R);
     const flapsym_real dbasis1_0_delta_R = -x10*omega_R*(x11 - x12 + x7);
-    const flapsym_real dbasis1_1_omega_R = -delta_R*x9*(-FLAPSYM_REAL(4.0)*x12 + x13);
-    const flapsym_real dbasis1_1_delta_R = -x9*omega_R*(-x8*omega_R + x13);
+    const flapsym_real dbasis1_1_omega_R = -delta_R*x9*(x13 - FLAPSYM_REAL(4.0)*x12);
+    const flapsym_real dbasis1_1_delta_R = -x9*omega_R*(x13 - x8*omega_R);
     r[0] = coef0_0_0*dbasis0_0_omega_L + coef0_0_1*dbasis0_1_omega_L;
     r[1] = coef0_0_0*dbasis0_0_delta_L + coef0_0_1*dbasis0_1_delta_L;
     r[2] = coef1_0_0*dbasis1_0_omega_R + coef1_0_1*dbasis1_1_omega_R;
