@@ -471,6 +471,11 @@ def m4_sizes(tmp: Path) -> dict:
     cas_c = generate_casadi(cas_dir, "float")
     cas_o = tmp / "casadi_m4.o"
     run(["arm-none-eabi-gcc", *M4, "-c", str(cas_c), "-o", str(cas_o)])
+    unchecked_c = tmp / "unchecked_m4.c"
+    unchecked_c.write_text(without_checks((GENERATED / "src" / "doman2009.c").read_text()))
+    unchecked_o = tmp / "unchecked_m4.o"
+    run(["arm-none-eabi-gcc", *M4, "-DFLAPSYM_SINGLE_PRECISION", "-I", str(GENERATED / "include"), "-c",
+         str(unchecked_c), "-o", str(unchecked_o)])
     ours, theirs = symbol_sizes(ours_o), symbol_sizes(cas_o)
     per_ours = {n: ours.get(f"flapsym_doman2009_{n}", 0) for n in NAMES}
     shared_ours = {k: v for k, v in ours.items() if not k.startswith("flapsym_doman2009_")}
@@ -482,7 +487,8 @@ def m4_sizes(tmp: Path) -> dict:
             theirs.get(f"cg_f{fn_index[n]}", 0)
     computational = set(NAMES) | {f"casadi_f{k}" for k in range(len(NAMES))} | {f"cg_f{k}" for k in range(len(NAMES))}
     helpers_theirs = {k: v for k, v in theirs.items() if k.startswith(("casadi_", "cg_")) and k not in computational
-                      and not re.search(r"_(n_in|n_out|name_|sparsity|work|default_in|incref|decref|checkout|release)", k)}
+                      and not re.search(r"_(n_in|n_out|name_|sparsity|work|default_in|incref|decref|checkout|release"
+                                        r"|casadi_version|casadi_int_size|casadi_real_size)", k)}
     linked = {}
     for who, obj, calls in (("ours", ours_o, _m4_main_ours()), ("casadi", cas_o, _m4_main_casadi())):
         main_c = tmp / f"main_{who}.c"
@@ -493,6 +499,7 @@ def m4_sizes(tmp: Path) -> dict:
              "-lm"])
         linked[who] = text_size(elf)
     return {"ours": per_ours, "ours_shared": shared_ours, "ours_total": text_size(ours_o),
+            "ours_unchecked_total": text_size(unchecked_o),
             "casadi": per_theirs, "casadi_helpers": helpers_theirs,
             "casadi_total_computational": sum(per_theirs.values()) + sum(helpers_theirs.values()),
             "casadi_total": text_size(cas_o), "linked": linked}
@@ -546,6 +553,31 @@ def machine() -> str:
     return f"{cpu}; gcc {gcc}, arm-none-eabi-gcc {arm}, CasADi {ca.__version__}, SymPy {sp.__version__}, NumPy {np.__version__}"
 
 
+def targets(timing, ops, sizes) -> list[str]:
+    """The issue's targets, each stated as met or missed, with the functions that miss it."""
+    slow = [f"`{n}` ({timing[n][0] / timing[n][1]:.2f}; {timing[n][2] / timing[n][1]:.2f} with the checks "
+            "removed)" for n in NAMES if timing[n][0] > timing[n][1]]
+    more = [f"`{n}`" for n in NAMES if ops[n][0][0] > ops[n][1][0]]
+    total = sizes["ours_total"]
+    return [
+        "Targets:", "",
+        "- time at most CasADi's (ratio <= 1.0) for every function: "
+        + ("met." if not slow else f"met for {len(NAMES) - len(slow)} of {len(NAMES)}; missed by " + ", ".join(slow)
+           + ": its input checks (a dozen inputs against two trigonometric functions) cost more than the "
+           "difference."),
+        "- arithmetic operations no higher than CasADi's: " + ("met for every function." if not more else
+                                                               "missed by " + ", ".join(more) + "."),
+        f"- `.text` of the whole doman2009 set below 4 KiB on the Cortex-M4: "
+        + (f"met ({total} bytes)." if total < 4096 else
+           f"missed: {total} bytes, {sizes['casadi_total_computational'] / total:.1f} times smaller than "
+           f"CasADi's. Without its checks the same code is {sizes['ours_unchecked_total']} bytes "
+           + ("(within the target): the NULL, input, singularity and overflow checks take the other "
+              f"{total - sizes['ours_unchecked_total']} bytes." if sizes["ours_unchecked_total"] < 4096 else
+              f"(above the target as well; the checks take {total - sizes['ours_unchecked_total']} bytes).")),
+        "",
+    ]
+
+
 def report(timing, lamb, ops, sizes) -> str:
     lines = ["## C backend", "",
              "Measured by `python benchmarks/c_backend.py` (one run measures everything below) on "
@@ -589,6 +621,7 @@ def report(timing, lamb, ops, sizes) -> str:
               f"newlib's libm included): ours {sizes['linked']['ours']} bytes, CasADi "
               f"{sizes['linked']['casadi']} bytes (CasADi's float code still calls the double `sin`, `cos`, "
               "`sqrt` and `fmod`, which brings in double-precision software floating point).", ""]
+    lines += targets(timing, ops, sizes)
     return "\n".join(lines)
 
 
