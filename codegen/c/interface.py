@@ -32,22 +32,6 @@ class Domain:
             parts.append(f"{'<=' if self.hi_closed else '<'} {_plain(self.hi)}")
         return " ".join(parts)
 
-    def contains(self, value: float, env: dict) -> bool:
-        """Numeric membership (finite and within bounds), bounds evaluated with env (symbol -> value)."""
-        import math
-
-        if not math.isfinite(value):
-            return False
-        if self.lo is not None:
-            lo = float(sp.sympify(self.lo).subs(env))
-            if value < lo or (value == lo and not self.lo_closed):
-                return False
-        if self.hi is not None:
-            hi = float(sp.sympify(self.hi).subs(env))
-            if value > hi or (value == hi and not self.hi_closed):
-                return False
-        return True
-
 
 FINITE = Domain()
 POSITIVE = Domain(lo=sp.Integer(0))
@@ -128,14 +112,6 @@ class Output:
     def size(self) -> int:
         return self.values.rows * self.values.cols
 
-    @property
-    def shape(self) -> tuple[int, int]:
-        return self.values.rows, self.values.cols
-
-    def flat(self) -> list[sp.Expr]:
-        """Row-major, the order of the C array."""
-        return [self.values[i, j] for i in range(self.values.rows) for j in range(self.values.cols)]
-
 
 @dataclass
 class Function:
@@ -149,18 +125,6 @@ class Function:
     outputs: tuple[Output, ...]
     program: object
     notes: tuple[str, ...] = ()
-
-    def quantities(self) -> list[Quantity]:
-        """Every scalar input the function may read, in argument order."""
-        out: list[Quantity] = []
-        for a in self.args:
-            if isinstance(a, StructIn):
-                out.extend(a.struct.fields)
-            elif isinstance(a, ScalarIn):
-                out.append(a.quantity)
-            else:
-                out.extend(a.elements)
-        return out
 
 
 @dataclass
@@ -176,6 +140,3 @@ class PaperInterface:
     @property
     def prefix(self) -> str:
         return f"flapsym_{self.paper}"
-
-    def function(self, name: str) -> Function:
-        return next(f for f in self.functions if f.name == name)

@@ -35,6 +35,8 @@ def inverse_program(M: sp.Matrix, M_inv: sp.Matrix, name: str = "M") -> Program:
     values = {m[ij]: M[ij] for ij in pattern}
     guards = [f for f in factors if f.xreplace(values).is_zero is not False]
     names = {m[ij]: sp.Symbol(f"{name}[{ij[0]}][{ij[1]}]") for ij in pattern}
+    # a row holding an entry the parameters' signs keep from zero cannot have a zero norm
+    unknown_rows = [i for i in range(n) if all(M[ij].is_zero is not False for ij in pattern if ij[0] == i)]
     program = Program(
         (Let(tuple(e[ij] for ij in pattern), tuple(M[ij] for ij in pattern), f"the nonzero entries of {name}"),
          Let(tuple(big), tuple(row_max), "each row's 1-norm"),
@@ -42,8 +44,8 @@ def inverse_program(M: sp.Matrix, M_inv: sp.Matrix, name: str = "M") -> Program:
          Let(tuple(m[ij] for ij in pattern), tuple(e[ij] * inv_big[ij[0]] for ij in pattern),
              "the equilibrated entries")),
         tuple(list(forward) + list(inverse)),
-        guards=tuple(big) + tuple(guards),
-        guard_text=tuple(f"the 1-norm of row {i} of {name}" for i in range(n)) +
+        guards=tuple(big[i] for i in unknown_rows) + tuple(guards),
+        guard_text=tuple(f"the 1-norm of row {i} of {name}" for i in unknown_rows) +
         tuple(f"the factor {sp.sstr(g.xreplace(names))} of det {name} (rows equilibrated)" for g in guards),
     )
     # the identity holds for any nonzero row scales: prove it with the scales left as symbols (their

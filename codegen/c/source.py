@@ -295,6 +295,8 @@ def documentation(paper: PaperInterface, fn: Function, reads, whole: list[str]) 
     for out in fn.outputs:
         where = "" if out.kind != "array" else f"[{out.size}]"
         lines.append(f"  {out.name}{where}: {out.summary} [{out.unit}].")
+        if out.col_names:
+            lines.append(f"    rows {{{', '.join(out.row_names)}}}, columns {{{', '.join(out.col_names)}}}.")
     lines.append("Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is "
                  "NaN or infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), "
                  + ("FLAPSYM_ERR_SINGULAR (see below), " if fn.program.guards else "")
@@ -302,16 +304,17 @@ def documentation(paper: PaperInterface, fn: Function, reads, whole: list[str]) 
                  "finiteness before its domain.")
     for note in fn.notes:
         lines.append(note)
-    for text in fn.program.guard_text:
-        lines.append(f"FLAPSYM_ERR_SINGULAR when {text} vanishes (|value| <= 64 epsilon times the sum of "
-                     "the magnitudes of its terms).")
+    if fn.program.guard_text:
+        lines.append("FLAPSYM_ERR_SINGULAR when one of these vanishes (|value| <= 64 epsilon times the sum of "
+                     "the magnitudes of its terms): " + "; ".join(fn.program.guard_text) + ".")
     return wrap(lines)
 
 
 def describe(q: Quantity) -> str:
-    """`meaning; domain` (the domain once: some meanings state it already)."""
+    """`meaning; domain (why)` (the domain once: some meanings state it already)."""
     domain = q.domain.text(q.name)
-    return q.meaning if domain in q.meaning else f"{q.meaning}; {domain}"
+    text = q.meaning if domain in q.meaning else f"{q.meaning}; {domain}"
+    return f"{text} ({q.domain.why})" if q.domain.why else text
 
 
 def struct_documentation(struct) -> list[str]:

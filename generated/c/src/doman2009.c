@@ -654,7 +654,7 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     if (!(omega_0 > FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_DOMAIN;
     }
-    flapsym_real guard0, scale0, guard1, scale1, guard2, scale2, guard3, scale3, guard4, scale4, guard5, scale5, guard6, scale6;
+    flapsym_real guard0, scale0, guard1, scale1, guard2, scale2, guard3, scale3, guard4, scale4;
     const flapsym_real x0 = k_L*(A*A);
     const flapsym_real x1 = x0*omega_0;
     const flapsym_real x2 = flapsym_bessel_j1(A);
@@ -795,20 +795,16 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     r[47] = x35*x44*(x19*x45 - x19*x46 - x20*x45 + x20*x46 + x33*x40 - x33*x43 - x34*x40 + x34*x43);
     r[48] = invrow3*x39;
     r[49] = -x37*x39*(x40 - x43);
-    guard0 = rownorm0;
-    scale0 = FLAPSYM_FABS(rownorm0);
-    guard1 = rownorm1;
-    scale1 = FLAPSYM_FABS(rownorm1);
-    guard2 = rownorm2;
-    scale2 = FLAPSYM_FABS(rownorm2);
-    guard3 = rownorm3;
-    scale3 = FLAPSYM_FABS(rownorm3);
-    guard4 = rownorm4;
-    scale4 = FLAPSYM_FABS(rownorm4);
-    guard5 = x21;
-    scale5 = FLAPSYM_FABS(x19) + FLAPSYM_FABS(x20);
-    guard6 = x29;
-    scale6 = FLAPSYM_FABS(x27) + FLAPSYM_FABS(x28);
+    guard0 = rownorm1;
+    scale0 = FLAPSYM_FABS(rownorm1);
+    guard1 = rownorm2;
+    scale1 = FLAPSYM_FABS(rownorm2);
+    guard2 = rownorm4;
+    scale2 = FLAPSYM_FABS(rownorm4);
+    guard3 = x21;
+    scale3 = FLAPSYM_FABS(x19) + FLAPSYM_FABS(x20);
+    guard4 = x29;
+    scale4 = FLAPSYM_FABS(x27) + FLAPSYM_FABS(x28);
     if (!(FLAPSYM_FABS(guard0) > FLAPSYM_SINGULAR_TOLERANCE*scale0)) {
         return FLAPSYM_ERR_SINGULAR;
     }
@@ -822,12 +818,6 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
         return FLAPSYM_ERR_SINGULAR;
     }
     if (!(FLAPSYM_FABS(guard4) > FLAPSYM_SINGULAR_TOLERANCE*scale4)) {
-        return FLAPSYM_ERR_SINGULAR;
-    }
-    if (!(FLAPSYM_FABS(guard5) > FLAPSYM_SINGULAR_TOLERANCE*scale5)) {
-        return FLAPSYM_ERR_SINGULAR;
-    }
-    if (!(FLAPSYM_FABS(guard6) > FLAPSYM_SINGULAR_TOLERANCE*scale6)) {
         return FLAPSYM_ERR_SINGULAR;
     }
     if (!flapsym_all_finite(r, 50)) {

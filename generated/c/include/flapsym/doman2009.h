@@ -32,7 +32,8 @@ typedef struct {
     flapsym_real x_cp;
     /* y_cp [m]: spanwise centre of pressure in the planform frame; 0 < y_cp. */
     flapsym_real y_cp;
-    /* alpha [rad]: wing angle of attack, held by the passive hinge stop, 0 < alpha < pi/2. */
+    /* alpha [rad]: wing angle of attack, held by the passive hinge stop, 0 < alpha < pi/2 (the
+     *   passive hinge stop holds 0 < alpha < pi/2). */
     flapsym_real alpha;
     /* w [m]: fuselage width between the two root hinges; 0 < w. */
     flapsym_real w;
@@ -44,9 +45,11 @@ typedef struct {
     flapsym_real dx_L;
     /* dz_L [m]: z_B offset of the left root hinge from the body origin; finite. */
     flapsym_real dz_L;
-    /* A [rad]: stroke amplitude (the paper: 1 rad); 0 < A <= 3. */
+    /* A [rad]: stroke amplitude (the paper: 1 rad); 0 < A <= 3 (J1(A) is evaluated by a series
+     *   valid to full precision for A <= 3 rad, where J1 > 0). */
     flapsym_real A;
-    /* eta [rad]: stroke bias (the paper: 0); -pi/2 < eta < pi/2. */
+    /* eta [rad]: stroke bias (the paper: 0); -pi/2 < eta < pi/2 (cos(eta) > 0 keeps the allocation
+     *   matrix invertible). */
     flapsym_real eta;
 } flapsym_doman2009_params;
 
@@ -54,11 +57,13 @@ typedef struct {
 typedef struct {
     /* R [m]: wing length, root hinge to tip; 0 < R. */
     flapsym_real R;
-    /* b [m]: span station of the wing break (maximum chord), 0 < b < R. */
+    /* b [m]: span station of the wing break (maximum chord), 0 < b < R (the wing break lies
+     *   between root and tip). */
     flapsym_real b;
     /* c [m]: maximum chord, at the break; 0 < c. */
     flapsym_real c;
-    /* alpha [rad]: wing angle of attack, held by the passive hinge stop, 0 < alpha < pi/2. */
+    /* alpha [rad]: wing angle of attack, held by the passive hinge stop, 0 < alpha < pi/2 (the
+     *   passive hinge stop holds 0 < alpha < pi/2). */
     flapsym_real alpha;
     /* rho [kg/m^3]: air density; 0 < rho. */
     flapsym_real rho;
@@ -72,9 +77,11 @@ typedef struct {
     flapsym_real dx_L;
     /* dz_L [m]: z_B offset of the left root hinge from the body origin; finite. */
     flapsym_real dz_L;
-    /* A [rad]: stroke amplitude (the paper: 1 rad); 0 < A <= 3. */
+    /* A [rad]: stroke amplitude (the paper: 1 rad); 0 < A <= 3 (J1(A) is evaluated by a series
+     *   valid to full precision for A <= 3 rad, where J1 > 0). */
     flapsym_real A;
-    /* eta [rad]: stroke bias (the paper: 0); -pi/2 < eta < pi/2. */
+    /* eta [rad]: stroke bias (the paper: 0); -pi/2 < eta < pi/2 (cos(eta) > 0 keeps the allocation
+     *   matrix invertible). */
     flapsym_real eta;
 } flapsym_doman2009_geometry;
 
@@ -103,7 +110,8 @@ int flapsym_doman2009_params_from_geometry(const flapsym_doman2009_geometry *geo
  * Inputs:
  *   p: flapsym_doman2009_params; reads and checks A, eta only.
  *   omega [rad/s]: fundamental flapping frequency of one wing; 0 < omega.
- *   delta [rad/s]: split-cycle parameter, -omega/2 < delta < omega/2.
+ *   delta [rad/s]: split-cycle parameter, -omega/2 < delta < omega/2 (the split cycle needs |delta| <
+ *     omega/2).
  *   t [s]: time; reduced modulo each wing's period 2 pi / omega; finite.
  * Outputs (written only when the function returns FLAPSYM_OK):
  *   phi: wing angle, positive towards the ventral side [rad].
@@ -125,9 +133,11 @@ int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real ome
  *     struct).
  *   u[4]: wing inputs {omega_L, delta_L, omega_R, delta_R}:
  *     u[0] = omega_L [rad/s]: left wing fundamental frequency; 0 < omega_L.
- *     u[1] = delta_L [rad/s]: left wing split-cycle parameter; -omega_L/2 < delta_L < omega_L/2.
+ *     u[1] = delta_L [rad/s]: left wing split-cycle parameter; -omega_L/2 < delta_L < omega_L/2 (the
+ *       split cycle needs |delta| < omega/2).
  *     u[2] = omega_R [rad/s]: right wing fundamental frequency; 0 < omega_R.
- *     u[3] = delta_R [rad/s]: right wing split-cycle parameter; -omega_R/2 < delta_R < omega_R/2.
+ *     u[3] = delta_R [rad/s]: right wing split-cycle parameter; -omega_R/2 < delta_R < omega_R/2 (the
+ *       split cycle needs |delta| < omega/2).
  *   t [s]: time; reduced modulo each wing's period 2 pi / omega; finite.
  * Outputs (written only when the function returns FLAPSYM_OK):
  *   wrench[6]: {X, Y, Z, L, M, N} [N (X, Y, Z), N m (L, M, N)].
@@ -152,9 +162,11 @@ int flapsym_doman2009_wrench(const flapsym_doman2009_params *p, const flapsym_re
  *     struct).
  *   u[4]: wing inputs {omega_L, delta_L, omega_R, delta_R}:
  *     u[0] = omega_L [rad/s]: left wing fundamental frequency; 0 < omega_L.
- *     u[1] = delta_L [rad/s]: left wing split-cycle parameter; -omega_L/2 < delta_L < omega_L/2.
+ *     u[1] = delta_L [rad/s]: left wing split-cycle parameter; -omega_L/2 < delta_L < omega_L/2 (the
+ *       split cycle needs |delta| < omega/2).
  *     u[2] = omega_R [rad/s]: right wing fundamental frequency; 0 < omega_R.
- *     u[3] = delta_R [rad/s]: right wing split-cycle parameter; -omega_R/2 < delta_R < omega_R/2.
+ *     u[3] = delta_R [rad/s]: right wing split-cycle parameter; -omega_R/2 < delta_R < omega_R/2 (the
+ *       split cycle needs |delta| < omega/2).
  * Outputs (written only when the function returns FLAPSYM_OK):
  *   wrench[6]: {X, Y, Z, L, M, N} [N (X, Y, Z), N m (L, M, N)].
  * Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is NaN or
@@ -174,12 +186,15 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
  *     struct).
  *   u[4]: wing inputs {omega_L, delta_L, omega_R, delta_R}:
  *     u[0] = omega_L [rad/s]: left wing fundamental frequency; 0 < omega_L.
- *     u[1] = delta_L [rad/s]: left wing split-cycle parameter; -omega_L/2 < delta_L < omega_L/2.
+ *     u[1] = delta_L [rad/s]: left wing split-cycle parameter; -omega_L/2 < delta_L < omega_L/2 (the
+ *       split cycle needs |delta| < omega/2).
  *     u[2] = omega_R [rad/s]: right wing fundamental frequency; 0 < omega_R.
- *     u[3] = delta_R [rad/s]: right wing split-cycle parameter; -omega_R/2 < delta_R < omega_R/2.
+ *     u[3] = delta_R [rad/s]: right wing split-cycle parameter; -omega_R/2 < delta_R < omega_R/2 (the
+ *       split cycle needs |delta| < omega/2).
  * Outputs (written only when the function returns FLAPSYM_OK):
  *   jacobian[24]: d{X, Y, Z, L, M, N}/d{omega_L, delta_L, omega_R, delta_R}, 6 x 4 row-major
  *     [N/(rad/s) (X, Y, Z rows), N m/(rad/s) (L, M, N rows)].
+ *     rows {X, Y, Z, L, M, N}, columns {omega_L, delta_L, omega_R, delta_R}.
  * Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is NaN or
  *   infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), FLAPSYM_ERR_RANGE (a result
  *   overflowed). Arguments are checked in order, each for finiteness before its domain.
@@ -215,8 +230,10 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
  * Outputs (written only when the function returns FLAPSYM_OK):
  *   E[25]: d{X, Z, L, M, N}/d{omega_L, delta_L, omega_R, delta_R, zeta}, 5 x 5 row-major [N/(rad/s), N
  *     m/(rad/s); the zeta column N/m, N m/m].
+ *     rows {X, Z, L, M, N}, columns {omega_L, delta_L, omega_R, delta_R, zeta}.
  *   E_inv[25]: E^-1: {X, Z, L, M, N} -> {omega_L, delta_L, omega_R, delta_R, zeta}, 5 x 5 row-major
  *     [the reciprocal units of E, transposed].
+ *     rows {omega_L, delta_L, omega_R, delta_R, zeta}, columns {X, Z, L, M, N}.
  * Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is NaN or
  *   infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), FLAPSYM_ERR_SINGULAR (see
  *   below), FLAPSYM_ERR_RANGE (a result overflowed). Arguments are checked in order, each for
@@ -224,20 +241,10 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
  * zeta is the bob-weight shift of the centre of gravity along z_B (ventral positive).
  * E^-1 is computed from E's entries (2 x 2 block determinants), proven equal to the closed form at
  *   generation.
- * FLAPSYM_ERR_SINGULAR when the 1-norm of row 0 of E vanishes (|value| <= 64 epsilon times the sum of
- *   the magnitudes of its terms).
- * FLAPSYM_ERR_SINGULAR when the 1-norm of row 1 of E vanishes (|value| <= 64 epsilon times the sum of
- *   the magnitudes of its terms).
- * FLAPSYM_ERR_SINGULAR when the 1-norm of row 2 of E vanishes (|value| <= 64 epsilon times the sum of
- *   the magnitudes of its terms).
- * FLAPSYM_ERR_SINGULAR when the 1-norm of row 3 of E vanishes (|value| <= 64 epsilon times the sum of
- *   the magnitudes of its terms).
- * FLAPSYM_ERR_SINGULAR when the 1-norm of row 4 of E vanishes (|value| <= 64 epsilon times the sum of
- *   the magnitudes of its terms).
- * FLAPSYM_ERR_SINGULAR when the factor E[0][0]*E[4][2] - E[0][2]*E[4][0] of det E (rows equilibrated)
- *   vanishes (|value| <= 64 epsilon times the sum of the magnitudes of its terms).
- * FLAPSYM_ERR_SINGULAR when the factor E[1][1]*E[2][3] - E[1][3]*E[2][1] of det E (rows equilibrated)
- *   vanishes (|value| <= 64 epsilon times the sum of the magnitudes of its terms).
+ * FLAPSYM_ERR_SINGULAR when one of these vanishes (|value| <= 64 epsilon times the sum of the
+ *   magnitudes of its terms): the 1-norm of row 1 of E; the 1-norm of row 2 of E; the 1-norm of row 4
+ *   of E; the factor E[0][0]*E[4][2] - E[0][2]*E[4][0] of det E (rows equilibrated); the factor
+ *   E[1][1]*E[2][3] - E[1][3]*E[2][1] of det E (rows equilibrated).
  */
 int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real omega_0, flapsym_real E[25], flapsym_real E_inv[25]);
 
