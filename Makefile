@@ -36,6 +36,7 @@ test: setup system-packages
 benchmark: setup
 	$(BIN)/python benchmarks/pipeline.py
 	$(BIN)/python benchmarks/schenato2003.py 3
+	$(BIN)/python benchmarks/c_backend.py
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .hypothesis

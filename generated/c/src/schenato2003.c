@@ -204,7 +204,7 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     /* left wing: downstroke, then upstroke */
     flapsym_real f_x_l, f_y_l, f_z_l, tau_x_l, tau_y_l, tau_z_l;
     if (tau <= x0) {
-        const flapsym_real x6 = -x5*tau/rho_l + x1 + x3;
+        const flapsym_real x6 = x1 - x5*tau/rho_l + x3;
         const flapsym_real x9 = x8/(rho_l*rho_l);
         const flapsym_real x10 = x9*FLAPSYM_COS(x6);
         const flapsym_real x11 = x9*FLAPSYM_SIN(x6);
@@ -216,7 +216,7 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
         tau_z_l = x9*L;
     } else {
         const flapsym_real x12 = rho_l - FLAPSYM_REAL(1.0);
-        const flapsym_real x14 = -x1 + x3 + x5*(tau - x0)/x12;
+        const flapsym_real x14 = x3 - x1 + x5*(tau - x0)/x12;
         const flapsym_real x15 = x8/(x12*x12);
         const flapsym_real x16 = x15*FLAPSYM_COS(x14);
         const flapsym_real x17 = x15*FLAPSYM_SIN(x14);
@@ -236,7 +236,7 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     /* right wing: downstroke, then upstroke */
     flapsym_real f_x_r, f_y_r, f_z_r, tau_x_r, tau_y_r, tau_z_r;
     if (tau <= x18) {
-        const flapsym_real x23 = -x22*tau/rho_r + x19 + x21;
+        const flapsym_real x23 = x19 - x22*tau/rho_r + x21;
         const flapsym_real x25 = x24/(rho_r*rho_r);
         const flapsym_real x26 = x25*FLAPSYM_COS(x23);
         const flapsym_real x27 = x25*FLAPSYM_SIN(x23);
@@ -248,7 +248,7 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
         tau_z_r = -x25*L;
     } else {
         const flapsym_real x28 = rho_r - FLAPSYM_REAL(1.0);
-        const flapsym_real x29 = -x19 + x21 + x22*(tau - x18)/x28;
+        const flapsym_real x29 = x21 - x19 + x22*(tau - x18)/x28;
         const flapsym_real x30 = x24/(x28*x28);
         const flapsym_real x31 = x30*FLAPSYM_COS(x29);
         const flapsym_real x32 = x30*FLAPSYM_SIN(x29);
@@ -321,11 +321,11 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     const flapsym_real x21 = x14*x19*(x12*x12);
     const flapsym_real x22 = x7*L;
     const flapsym_real x23 = x15*L;
-    r[0] = -x1*x8 - x10*x16;
+    r[0] = (-x1*x8) - x10*x16;
     r[1] = x16*x18 - x17*x8;
     r[2] = x20 + x21;
-    r[3] = -x1*x22 + x10*x23;
-    r[4] = -x17*x22 - x18*x23;
+    r[3] = x10*x23 - x1*x22;
+    r[4] = (-x17*x22) - x18*x23;
     r[5] = x11*x21*L - x2*x20*L;
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
@@ -447,34 +447,34 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     const flapsym_real x85 = x16*L;
     const flapsym_real x86 = x46*L;
     r[0] = FLAPSYM_REAL(4.0)*x1*x10*x15*x16*x2*x4*x5*A_0*F - x14*x8 - x17*x18*x19;
-    r[1] = -x1*x29 - x18*x21;
+    r[1] = (-x1*x29) - x18*x21;
     r[2] = x30*x31;
     r[3] = FLAPSYM_REAL(4.0)*x33*x34*x36*x40*x45*x46*x5*A_0*F - x38*x44 - x47*x48*x49;
-    r[4] = -x33*x55 - x48*x50;
+    r[4] = (-x33*x55) - x48*x50;
     r[5] = x56*x57;
     r[6] = FLAPSYM_REAL(4.0)*x10*x15*x16*x2*x30*x4*x5*A_0*F - x14*x58 - x16*x58*x59;
-    r[7] = -x16*x60 - x29*x30;
+    r[7] = (-x16*x60) - x29*x30;
     r[8] = -x1*x31;
     r[9] = x44*x61 - x63*x64 + x64*x65;
     r[10] = x46*x66 + x55*x56;
     r[11] = x33*x57;
-    r[12] = -x10*x15*x68 + x69;
+    r[12] = x69 - x10*x15*x68;
     r[13] = x70;
     r[14] = FLAPSYM_REAL(0.0);
-    r[15] = -x73 + x74;
+    r[15] = x74 - x73;
     r[16] = x75;
     r[17] = FLAPSYM_REAL(0.0);
     r[18] = FLAPSYM_REAL(4.0)*x1*x10*x15*x2*x4*x5*A_0*F*L - x59*x76;
-    r[19] = -x1*x78 - x21*x76;
+    r[19] = (-x1*x78) - x21*x76;
     r[20] = x30*x79;
-    r[21] = -x63*x80 + x65*x80;
+    r[21] = x65*x80 - x63*x80;
     r[22] = x33*x82 + x50*x80;
     r[23] = -x56*x83;
     r[24] = FLAPSYM_REAL(4.0)*x10*x15*x2*x30*x4*x5*A_0*F*L - x58*x59*L;
-    r[25] = -x60*L - x30*x78;
+    r[25] = (-x60*L) - x30*x78;
     r[26] = -x1*x79;
     r[27] = FLAPSYM_REAL(4.0)*x34*x36*x40*x45*x5*x56*A_0*F*L - x61*x65*L;
-    r[28] = -x66*L - x56*x82;
+    r[28] = (-x66*L) - x56*x82;
     r[29] = -x33*x83;
     r[30] = FLAPSYM_REAL(4.0)*x10*x15*x16*x23*x5*x67*F*L - x13*x67*x84 - x69*x85;
     r[31] = -x70*x85;

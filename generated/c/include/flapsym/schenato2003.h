@@ -30,7 +30,8 @@ typedef struct {
     flapsym_real F;
     /* L [m]: distance from the wing base to the centre of pressure; 0 < L. */
     flapsym_real L;
-    /* A_0 [rad]: stroke amplitude: phi spans gamma A_0 +- A_0 (1 + kappa); 0 < A_0 <= pi/2. */
+    /* A_0 [rad]: stroke amplitude: phi spans gamma A_0 +- A_0 (1 + kappa); 0 < A_0 <= pi/2 (the
+     *   nominal stroke spans at most a quarter turn either side; B has full rank there). */
     flapsym_real A_0;
     /* T [s]: wingbeat period; 0 < T. */
     flapsym_real T;
@@ -49,8 +50,10 @@ typedef struct {
  *
  * Inputs:
  *   p: flapsym_schenato2003_params; reads and checks A_0, T only.
- *   rho [1]: downstroke fraction of the wingbeat, 0 < rho < 1.
- *   kappa [1]: relative amplitude change; -1 < kappa.
+ *   rho [1]: downstroke fraction of the wingbeat, 0 < rho < 1 (a downstroke and an upstroke both take
+ *     part of the wingbeat).
+ *   kappa [1]: relative amplitude change; -1 < kappa (the stroke amplitude A_0 (1 + kappa) is
+ *     positive).
  *   gamma [1]: relative stroke offset; finite.
  *   t [s]: time; reduced modulo the wingbeat period T; finite.
  * Outputs (written only when the function returns FLAPSYM_OK):
@@ -73,11 +76,15 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
  *   p: flapsym_schenato2003_params; every field is checked against its domain (see the
  *     struct).
  *   u[6]: wing parameters {rho_l, kappa_l, gamma_l, rho_r, kappa_r, gamma_r}:
- *     u[0] = rho_l [1]: left downstroke fraction; 0 < rho_l < 1.
- *     u[1] = kappa_l [1]: left relative amplitude change; -1 < kappa_l.
+ *     u[0] = rho_l [1]: left downstroke fraction; 0 < rho_l < 1 (a downstroke and an upstroke both
+ *       take part of the wingbeat).
+ *     u[1] = kappa_l [1]: left relative amplitude change; -1 < kappa_l (the stroke amplitude A_0 (1 +
+ *       kappa) is positive).
  *     u[2] = gamma_l [1]: left relative offset; finite.
- *     u[3] = rho_r [1]: right downstroke fraction; 0 < rho_r < 1.
- *     u[4] = kappa_r [1]: right relative amplitude change; -1 < kappa_r.
+ *     u[3] = rho_r [1]: right downstroke fraction; 0 < rho_r < 1 (a downstroke and an upstroke both
+ *       take part of the wingbeat).
+ *     u[4] = kappa_r [1]: right relative amplitude change; -1 < kappa_r (the stroke amplitude A_0 (1 +
+ *       kappa) is positive).
  *     u[5] = gamma_r [1]: right relative offset; finite.
  *   t [s]: time; reduced modulo the wingbeat period T; finite.
  * Outputs (written only when the function returns FLAPSYM_OK):
@@ -100,11 +107,15 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
  *   p: flapsym_schenato2003_params; every field is checked against its domain (see the
  *     struct).
  *   u[6]: wing parameters {rho_l, kappa_l, gamma_l, rho_r, kappa_r, gamma_r}:
- *     u[0] = rho_l [1]: left downstroke fraction; 0 < rho_l < 1.
- *     u[1] = kappa_l [1]: left relative amplitude change; -1 < kappa_l.
+ *     u[0] = rho_l [1]: left downstroke fraction; 0 < rho_l < 1 (a downstroke and an upstroke both
+ *       take part of the wingbeat).
+ *     u[1] = kappa_l [1]: left relative amplitude change; -1 < kappa_l (the stroke amplitude A_0 (1 +
+ *       kappa) is positive).
  *     u[2] = gamma_l [1]: left relative offset; finite.
- *     u[3] = rho_r [1]: right downstroke fraction; 0 < rho_r < 1.
- *     u[4] = kappa_r [1]: right relative amplitude change; -1 < kappa_r.
+ *     u[3] = rho_r [1]: right downstroke fraction; 0 < rho_r < 1 (a downstroke and an upstroke both
+ *       take part of the wingbeat).
+ *     u[4] = kappa_r [1]: right relative amplitude change; -1 < kappa_r (the stroke amplitude A_0 (1 +
+ *       kappa) is positive).
  *     u[5] = gamma_r [1]: right relative offset; finite.
  * Outputs (written only when the function returns FLAPSYM_OK):
  *   wrench[6]: {f_x, f_y, f_z, tau_x, tau_y, tau_z}, body frame, about the centre of mass [N (f_x,
@@ -124,16 +135,22 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
  *   p: flapsym_schenato2003_params; every field is checked against its domain (see the
  *     struct).
  *   u[6]: wing parameters {rho_l, kappa_l, gamma_l, rho_r, kappa_r, gamma_r}:
- *     u[0] = rho_l [1]: left downstroke fraction; 0 < rho_l < 1.
- *     u[1] = kappa_l [1]: left relative amplitude change; -1 < kappa_l.
+ *     u[0] = rho_l [1]: left downstroke fraction; 0 < rho_l < 1 (a downstroke and an upstroke both
+ *       take part of the wingbeat).
+ *     u[1] = kappa_l [1]: left relative amplitude change; -1 < kappa_l (the stroke amplitude A_0 (1 +
+ *       kappa) is positive).
  *     u[2] = gamma_l [1]: left relative offset; finite.
- *     u[3] = rho_r [1]: right downstroke fraction; 0 < rho_r < 1.
- *     u[4] = kappa_r [1]: right relative amplitude change; -1 < kappa_r.
+ *     u[3] = rho_r [1]: right downstroke fraction; 0 < rho_r < 1 (a downstroke and an upstroke both
+ *       take part of the wingbeat).
+ *     u[4] = kappa_r [1]: right relative amplitude change; -1 < kappa_r (the stroke amplitude A_0 (1 +
+ *       kappa) is positive).
  *     u[5] = gamma_r [1]: right relative offset; finite.
  * Outputs (written only when the function returns FLAPSYM_OK):
  *   jacobian[36]: d{f_x, f_y, f_z, tau_x, tau_y, tau_z}/d{rho_l, kappa_l, gamma_l, rho_r, kappa_r,
  *     gamma_r}, 6 x 6 row-major [N (f_x, f_y, f_z rows), N m (tau_x, tau_y, tau_z rows): the wing
  *     parameters are dimensionless].
+ *     rows {f_x, f_y, f_z, tau_x, tau_y, tau_z}, columns {rho_l, kappa_l, gamma_l, rho_r, kappa_r,
+ *       gamma_r}.
  * Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is NaN or
  *   infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), FLAPSYM_ERR_RANGE (a result
  *   overflowed). Arguments are checked in order, each for finiteness before its domain.
@@ -152,7 +169,9 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
  * Outputs (written only when the function returns FLAPSYM_OK):
  *   B[30]: w = B (u - u_hover) to first order, w = {f_x / f_0, (f_z - f_0) / f_0, tau_x / tau_0, tau_y
  *     / tau_0, tau_z / tau_0}, 5 x 6 row-major [1].
+ *     rows {w_1, w_2, w_3, w_4, w_5}, columns {rho_l, kappa_l, gamma_l, rho_r, kappa_r, gamma_r}.
  *   B_pinv[30]: B^T (B B^T)^-1: the least-norm u - u_hover giving w, 6 x 5 row-major [1].
+ *     rows {rho_l, kappa_l, gamma_l, rho_r, kappa_r, gamma_r}, columns {w_1, w_2, w_3, w_4, w_5}.
  * Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is NaN or
  *   infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), FLAPSYM_ERR_RANGE (a result
  *   overflowed). Arguments are checked in order, each for finiteness before its domain.
