@@ -1,25 +1,12 @@
 """One symbol table for Doman, Oppenheimer & Sigthorsson 2009: every symbol with its assumptions and unit."""
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import sympy as sp
 
+from ..quantities import SymbolTable
 
-@dataclass(frozen=True)
-class Quantity:
-    symbol: sp.Symbol
-    unit: str
-    meaning: str
-
-
-TABLE: dict[str, Quantity] = {}
-
-
-def _q(name: str, unit: str, meaning: str, **assumptions) -> sp.Symbol:
-    s = sp.Symbol(name, real=True, **assumptions)
-    TABLE[name] = Quantity(s, unit, meaning)
-    return s
+TABLE = SymbolTable()
+_q = TABLE.define
 
 
 # Planform (Eqs 1-10, Fig. 4)

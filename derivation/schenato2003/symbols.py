@@ -4,26 +4,12 @@ Angles are in radians throughout (the paper's 45 degrees is pi/4); frequencies o
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import sympy as sp
 
+from ..quantities import Quantity, SymbolTable
 
-@dataclass(frozen=True)
-class Quantity:
-    symbol: sp.Symbol
-    unit: str
-    meaning: str
-
-
-TABLE: dict[str, Quantity] = {}
-
-
-def _q(name: str, unit: str, meaning: str, **assumptions) -> sp.Symbol:
-    assumptions.setdefault("real", True)
-    s = sp.Symbol(name, **assumptions)
-    TABLE[name] = Quantity(s, unit, meaning)
-    return s
+TABLE = SymbolTable()
+_q = TABLE.define
 
 
 # Rigid body (Eq 1) and its planar reduction (Eq 15)
