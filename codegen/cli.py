@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import signal
 import sys
 import time
@@ -132,10 +133,10 @@ def cmd_regenerate(args) -> int:
                 steps("installing the cached tree")
                 tmp = new_tree(root)
                 try:
-                    cache.shutil.copytree(cached, tmp, dirs_exist_ok=True)
+                    shutil.copytree(cached, tmp, dirs_exist_ok=True)
                     install(root, tmp)
                 finally:
-                    cache.shutil.rmtree(tmp, ignore_errors=True)
+                    shutil.rmtree(tmp, ignore_errors=True)
                 problems = []
         else:
             from codegen.pipeline import Context, VerificationFailed, check_verified, generate_into, regenerate, verify
@@ -153,7 +154,7 @@ def cmd_regenerate(args) -> int:
                             cache.store(root, key, tmp)
                         problems = compare_trees(tmp, target)
                     finally:
-                        cache.shutil.rmtree(tmp, ignore_errors=True)
+                        shutil.rmtree(tmp, ignore_errors=True)
                 else:
                     store = None if args.no_cache else (lambda tree: cache.store(root, key, tree))
                     regenerate(root, ctx, progress=steps, on_generated=store)
