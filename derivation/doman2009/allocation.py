@@ -14,7 +14,7 @@ from itertools import combinations
 import sympy as sp
 
 from . import cycle_average
-from .symbols import INPUTS, WRENCH_NAMES, dz_L, dz_R, delta_L, delta_R, g, m, omega_0, omega_L, omega_R, zeta
+from .symbols import WRENCH_NAMES, dz_L, dz_R, delta_L, delta_R, g, m, omega_0, omega_L, omega_R, zeta
 
 HOVER = {omega_L: omega_0, omega_R: omega_0, delta_L: 0, delta_R: 0}
 ALLOCATED_OUTPUTS = ("X", "Z", "L", "M", "N")
@@ -50,10 +50,9 @@ def wrench_with_bob_weight() -> sp.Matrix:
 def effectiveness() -> sp.Matrix:
     """5x5 control effectiveness at hover: d(X, Z, roll, pitch, yaw) / d(omega_L, delta_L, omega_R,
     delta_R, zeta) at omega = omega_0, delta = 0, zeta = 0. The zeta column is d/d(zeta) of the wrench
-    about the displaced centre of gravity, i.e. -(d/d(dz_R) + d/d(dz_L)) of the averaged wrench."""
+    about the displaced centre of gravity (both hinge offsets dz lowered by zeta)."""
     rows = [WRENCH_NAMES.index(n) for n in ALLOCATED_OUTPUTS]
     wings = hover_derivatives()
-    wrench = cycle_average.average_wrench()
     bob = [sp.factor(sp.diff(wrench_with_bob_weight()[i], zeta).subs(zeta, 0).subs(HOVER)) for i in rows]
     return sp.ImmutableMatrix(sp.Matrix.hstack(sp.Matrix([list(wings.row(i)) for i in rows]), sp.Matrix(bob)))
 
@@ -132,7 +131,3 @@ def _witness() -> dict:
     from . import sampling
 
     return {k: sp.Float(v, 30) for k, v in sampling.point(random.Random("allocation-witness")).items()}
-
-
-def inputs_of() -> tuple:
-    return INPUTS

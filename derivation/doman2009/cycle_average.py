@@ -12,7 +12,7 @@ from functools import lru_cache
 import sympy as sp
 
 from . import forces, split_cycle
-from .symbols import A, Omega, eta, inputs, omega, phi, phidot, sigma, t, theta, u, delta
+from .symbols import A, Omega, eta, inputs, phi, phidot, sigma, theta, u
 
 
 # ----------------------------------------------------------------------------- the three basis integrals
@@ -148,16 +148,6 @@ def definite_integrands() -> dict[str, tuple[sp.Expr, sp.Expr, sp.Expr]]:
     }
 
 
-__all__ = [
-    "average_wrench",
-    "average_wrench_jacobian",
-    "definite_integrals",
-    "half_stroke_integral",
-    "wing_average",
-    "omega",
-    "delta",
-    "t",
-]
 
 
 # ---------------------------------------------------------- the paper's integrals, evaluated as printed

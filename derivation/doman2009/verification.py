@@ -1,7 +1,6 @@
 """The doman2009 catalogue: every numbered equation 1-68 and Tables 1-4, printed against derived."""
 from __future__ import annotations
 
-import math
 import warnings
 
 import sympy as sp
@@ -132,7 +131,7 @@ def _frames(cat: Catalogue) -> None:
 
 def _split_cycle(cat: Catalogue) -> None:
     pr = split_cycle.printed()
-    om, de, t = s.omega, s.delta, s.t
+    om, t = s.omega, s.t
     sol = split_cycle.solve_sigma_xi()
     up, down = split_cycle.stroke_angle()
     rate_u, rate_d = split_cycle.stroke_rate()
