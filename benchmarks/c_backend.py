@@ -462,6 +462,17 @@ def text_size(obj: Path) -> int:
     return int(run(["arm-none-eabi-size", str(obj)]).splitlines()[1].split()[0])
 
 
+def rodata_size(obj: Path) -> int:
+    """Bytes of the object's .rodata sections (constant tables; with -ffunction-sections, -fdata-sections
+    off, one section per object)."""
+    total = 0
+    for line in run(["arm-none-eabi-size", "-A", str(obj)]).splitlines():
+        parts = line.split()
+        if parts and parts[0].startswith(".rodata"):
+            total += int(parts[1])
+    return total
+
+
 def m4_sizes(tmp: Path) -> dict:
     ours_o = tmp / "ours_m4.o"
     run(["arm-none-eabi-gcc", *M4, "-DFLAPSYM_SINGLE_PRECISION", "-I", str(GENERATED / "include"), "-c",
@@ -499,6 +510,7 @@ def m4_sizes(tmp: Path) -> dict:
              "-lm"])
         linked[who] = text_size(elf)
     return {"ours": per_ours, "ours_shared": shared_ours, "ours_total": text_size(ours_o),
+            "ours_rodata": rodata_size(ours_o), "casadi_rodata": rodata_size(cas_o),
             "ours_unchecked_total": text_size(unchecked_o),
             "casadi": per_theirs, "casadi_helpers": helpers_theirs,
             "casadi_total_computational": sum(per_theirs.values()) + sum(helpers_theirs.values()),
@@ -535,6 +547,219 @@ def _m4_main_casadi() -> str:
     return ('#include "casadi_float.h"\nstatic volatile float in[64];\nstatic float x[64], o[64], w[4096];\n'
             "static casadi_int iw[64];\nint main(void)\n{\n    int s = 0, i;\n"
             "    for (i = 0; i < 64; ++i) x[i] = in[i];\n" + "\n".join(calls) + "\n    in[0] = o[0];\n    return s;\n}\n")
+
+
+# ----------------------------------------------------------------------------------- schenato2003
+
+S_NAMES = ("stroke", "wrench", "average_wrench", "average_wrench_jacobian", "input_map")
+S_OURS = {
+    "stroke": ("flapsym_schenato2003_stroke(&P[k], UV[k][0], UV[k][1], UV[k][2], TV[k], &o[0], &o[1]);", "o[0]"),
+    "wrench": ("flapsym_schenato2003_wrench(&P[k], UV[k], TV[k], o);", "o[0]"),
+    "average_wrench": ("flapsym_schenato2003_average_wrench(&P[k], UV[k], o);", "o[0]"),
+    "average_wrench_jacobian": ("flapsym_schenato2003_average_wrench_jacobian(&P[k], UV[k], o);", "o[0]"),
+    "input_map": ("flapsym_schenato2003_input_map(&P[k], o, o + 30);", "o[0]"),
+}
+S_CASADI_ARGS = {
+    "stroke": ["PV[k]", "&UV[k][0]", "&UV[k][1]", "&UV[k][2]", "&TV[k]"],
+    "wrench": ["PV[k]", "UV[k]", "&TV[k]"],
+    "average_wrench": ["PV[k]", "UV[k]"],
+    "average_wrench_jacobian": ["PV[k]", "UV[k]"],
+    "input_map": ["&PV[k][2]"],
+}
+
+
+def schenato_functions() -> dict[str, tuple[list[list[sp.Symbol]], list[sp.Expr]]]:
+    """name -> (input groups in the C argument order, outputs): the model expressions the C backend and
+    codegen/casadi_backend/schenato2003.py both generate from; time reduced modulo T as our C does."""
+    from derivation.schenato2003 import model as sm
+    from derivation.schenato2003 import symbols as ss
+
+    P, U = list(sm.PARAMS), list(sm.INPUTS)
+    reduced = {sm.t: sp.Mod(sm.t, ss.T, evaluate=False)}
+    phi, rate = sm.stroke()
+    return {
+        "stroke": ([P, [ss.rho], [ss.kappa], [ss.gamma], [sm.t]], [phi.xreplace(reduced), rate.xreplace(reduced)]),
+        "wrench": ([P, U, [sm.t]], list(sm.instantaneous_wrench().xreplace(reduced))),
+        "average_wrench": ([P, U], list(sm.average_wrench())),
+        "average_wrench_jacobian": ([P, U], list(sm.average_wrench_jacobian())),
+        "input_map": ([[ss.A_0]], list(sm.input_map()) + list(sm.input_map_pinv())),
+    }
+
+
+def schenato_casadi(directory: Path, real: str) -> Path:
+    """CasADi's C of the same expressions, through the CasADi backend's own Translator, cse on."""
+    from codegen.casadi_backend.translator import Translator
+
+    cg = ca.CodeGenerator(f"casadi_{real}.c", {"with_header": True, "casadi_real": real})
+    for name, (groups, outputs) in schenato_functions().items():
+        sx = [ca.SX.sym(f"i{k}", len(g)) for k, g in enumerate(groups)]
+        translate = Translator({sym: sx[k][j] for k, g in enumerate(groups) for j, sym in enumerate(g)})
+        cg.add(ca.Function(name, sx, [ca.vertcat(*[translate(e) for e in outputs])], {"cse": True}))
+    cg.generate(str(directory) + "/")
+    return directory / f"casadi_{real}.c"
+
+
+def schenato_points(rng: random.Random) -> list[dict]:
+    pts = []
+    for _ in range(POINTS):
+        T = 1 / math.exp(rng.uniform(math.log(50), math.log(300)))
+        p = [math.exp(rng.uniform(math.log(1e-7), math.log(1e-5))), rng.uniform(5e-3, 2e-2),
+             rng.uniform(0.3, 1.5), T, 1.0, 2 * math.pi / T, 2.0]
+        u = [rng.uniform(0.3, 0.7), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3),
+             rng.uniform(0.3, 0.7), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)]
+        pts.append({"p": p, "u": u, "t": rng.uniform(0, 1) * T})
+    return pts
+
+
+def schenato_bench_source(points: list[dict]) -> str:
+    from derivation.schenato2003 import model as sm
+
+    lit = lambda x: repr(float(x))  # noqa: E731
+    pnames = [q.name for q in sm.PARAMS]
+    lines = ["#define _POSIX_C_SOURCE 199309L", "#include <stdio.h>", "#include <time.h>",
+             '#include "flapsym/schenato2003.h"', '#include "casadi_double.h"', f"#define NPOINTS {len(points)}",
+             "static const double PV[NPOINTS][7] = {" + ",".join("{" + ",".join(map(lit, pt["p"])) + "}" for pt in points) + "};",
+             "static const double UV[NPOINTS][6] = {" + ",".join("{" + ",".join(map(lit, pt["u"])) + "}" for pt in points) + "};",
+             "static const double TV[NPOINTS] = {" + ",".join(lit(pt["t"]) for pt in points) + "};",
+             "static volatile double sink;",
+             "static double now(void) { struct timespec ts; clock_gettime(CLOCK_MONOTONIC, &ts);"
+             " return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec; }",
+             "static flapsym_schenato2003_params P[NPOINTS];",
+             "static double cw[100000]; static casadi_int ciw[10000];"]
+    header = (GENERATED / "include" / "flapsym" / "schenato2003.h").read_text()
+    lines += [proto.replace("flapsym_schenato2003_", "unchecked_", 1) + ";"
+              for proto in re.findall(r"^int flapsym_schenato2003_\w+\(.*\)(?=;$)", header, re.M)]
+    for name in S_NAMES:
+        call, acc = S_OURS[name]
+        for label, fn_call in (("ours", call), ("unchecked", call.replace("flapsym_schenato2003_", "unchecked_"))):
+            lines.append(f"static double time_{label}_{name}(long n) {{ long i; double acc = 0, t0; flapsym_real o[64];"
+                         f" int status = 0; t0 = now();"
+                         f" for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1)); status |= {fn_call}"
+                         f" acc += {acc}; }} sink = acc + status; return (now() - t0) / (double)n; }}")
+        args = S_CASADI_ARGS[name]
+        lines.append(f"static double time_casadi_{name}(long n) {{ long i; double acc = 0, t0; double o[64];"
+                     f" const double *arg[{len(args)}]; double *res[1]; casadi_int sz_arg, sz_res, sz_iw, sz_w;"
+                     f" {name}_work(&sz_arg, &sz_res, &sz_iw, &sz_w);"
+                     f" if (sz_w > 100000 || sz_iw > 10000 || sz_arg > {len(args)} || sz_res > 1) return -1.0;"
+                     f" res[0] = o; t0 = now();"
+                     f" for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1)); "
+                     + " ".join(f"arg[{j}] = {a};" for j, a in enumerate(args))
+                     + f" {name}(arg, res, ciw, cw, 0); acc += o[0]; }}"
+                     f" sink = acc; return (now() - t0) / (double)n; }}")
+    lines.append("typedef double (*timer)(long);")
+    lines.append("static void best(timer *f, double *lo) { long n = 1000; double t; int r, j;"
+                 " for (j = 0; j < 3; ++j) lo[j] = 1e300; while ((t = f[0](n)) * (double)n < 2e7) n *= 4;"
+                 " for (r = 0; r < 9; ++r) for (j = 0; j < 3; ++j) { t = f[j](n); if (t < lo[j]) lo[j] = t; } }")
+    body = ["int main(void) { int k; double lo[3];",
+            "for (k = 0; k < NPOINTS; ++k) { " + " ".join(f"P[k].{n} = PV[k][{j}];" for j, n in enumerate(pnames)) + " }"]
+    for name in S_NAMES:
+        body.append(f"{{ timer f[3] = {{time_ours_{name}, time_casadi_{name}, time_unchecked_{name}}}; best(f, lo);"
+                    f' printf("{name} %.2f %.2f %.2f\\n", lo[0], lo[1], lo[2]); }}')
+    body.append("return 0; }")
+    return "\n".join(lines + body) + "\n"
+
+
+def schenato_measure(tmp: Path, points: list[dict], quick: bool) -> dict:
+    """Timing, operation counts, lambdify and Cortex-M4 sizes of schenato2003, as for doman2009."""
+    from derivation.schenato2003 import model as sm
+
+    tmp = tmp / "schenato2003"
+    (tmp / "m4").mkdir(parents=True)
+    ours_c = GENERATED / "src" / "schenato2003.c"
+    schenato_casadi(tmp, "double")
+    (tmp / "bench.c").write_text(schenato_bench_source(points))
+    (tmp / "unchecked.c").write_text(without_checks(ours_c.read_text()))
+    renames = [f"-Dflapsym_schenato2003_{n}=unchecked_{n}" for n in S_NAMES]
+    objs = []
+    for src, extra in ((ours_c, []), (tmp / "unchecked.c", renames), (tmp / "casadi_double.c", []),
+                       (tmp / "bench.c", [])):
+        obj = tmp / (src.stem + ".o")
+        run(["gcc", *CFLAGS, *extra, "-I", str(GENERATED / "include"), "-I", str(tmp), "-c", str(src), "-o", str(obj)])
+        objs.append(str(obj))
+    run(["gcc", *objs, "-o", str(tmp / "bench"), "-lm"])
+    timing = {}
+    for line in run([str(tmp / "bench")]).splitlines():
+        name, ours, theirs, unchecked = line.split()
+        timing[name] = (float(ours), float(theirs), float(unchecked))
+    ours_bodies = function_bodies(ours_c.read_text())
+    cas_bodies = function_bodies((tmp / "casadi_double.c").read_text())
+    ops = {n: (count_operations(ours_bodies, f"flapsym_schenato2003_{n}"), count_operations(cas_bodies, n))
+           for n in S_NAMES}
+    # Cortex-M4 float build
+    ours_o, cas_o, unchecked_o = tmp / "ours_m4.o", tmp / "casadi_m4.o", tmp / "unchecked_m4.o"
+    run(["arm-none-eabi-gcc", *M4, "-DFLAPSYM_SINGLE_PRECISION", "-I", str(GENERATED / "include"), "-c",
+         str(ours_c), "-o", str(ours_o)])
+    run(["arm-none-eabi-gcc", *M4, "-DFLAPSYM_SINGLE_PRECISION", "-I", str(GENERATED / "include"), "-c",
+         str(tmp / "unchecked.c"), "-o", str(unchecked_o)])
+    run(["arm-none-eabi-gcc", *M4, "-c", str(schenato_casadi(tmp / "m4", "float")), "-o", str(cas_o)])
+    ours, theirs = symbol_sizes(ours_o), symbol_sizes(cas_o)
+    per_theirs = {n: theirs.get(n, 0) + theirs.get(f"casadi_f{k}", 0) for k, n in enumerate(S_NAMES)}
+    sizes = {"ours": {n: ours.get(f"flapsym_schenato2003_{n}", 0) for n in S_NAMES},
+             "ours_shared": {k: v for k, v in ours.items() if not k.startswith("flapsym_schenato2003_")},
+             "ours_total": text_size(ours_o), "ours_rodata": rodata_size(ours_o),
+             "ours_unchecked_total": text_size(unchecked_o), "casadi": per_theirs,
+             "casadi_total_computational": sum(per_theirs.values()), "casadi_total": text_size(cas_o)}
+    # lambdify/NumPy
+    lamb = {}
+    n_vec = 2000 if quick else 20000
+    for name, (groups, outputs) in schenato_functions().items():
+        args = [sym for g in groups for sym in g]
+        f = sp.lambdify(args, outputs, modules=["numpy", "scipy"])
+        values = []
+        for pt in points:
+            env = {**dict(zip(sm.PARAMS, pt["p"])), **dict(zip(sm.INPUTS, pt["u"])), sm.t: pt["t"]}
+            env.update(zip(groups[1] + groups[2] + groups[3] if name == "stroke" else [], pt["u"][:3]))
+            values.append([env[a] for a in args])
+        reps = 200 if quick else 2000
+        t0 = time.perf_counter()
+        for r in range(reps):
+            f(*values[r % len(values)])
+        per_call = (time.perf_counter() - t0) / reps * 1e9
+        cols = [np.resize(np.array([v[j] for v in values]), n_vec) for j in range(len(args))]
+        best = math.inf
+        for _ in range(3):
+            t0 = time.perf_counter()
+            f(*cols)
+            best = min(best, (time.perf_counter() - t0) / n_vec * 1e9)
+        lamb[name] = (per_call, best)
+    return {"timing": timing, "ops": ops, "sizes": sizes, "lamb": lamb}
+
+
+def schenato_report(m: dict) -> list[str]:
+    timing, ops, sizes, lamb = m["timing"], m["ops"], m["sizes"], m["lamb"]
+    lines = ["### schenato2003", "",
+             "The same measurements (64 random admissible input sets: 0.3 <= rho <= 0.7, |kappa|, |gamma| <= 0.3, "
+             "T from 1/300 to 1/50 s, 0 <= t < T). CasADi's functions are built from the same SymPy model "
+             "expressions through the CasADi backend's `Translator` (`codegen/casadi_backend/`), `cse` on, with "
+             "t reduced modulo T as ours does. CasADi's `input_map` takes A_0 alone; ours reads and checks it "
+             "from the params struct.", "",
+             "| function | ours ns/call | CasADi ns/call | ratio ours/CasADi | ours, checks removed | lambdify ns/call | lambdify ns/point (vector) |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    for n in S_NAMES:
+        o, c, u = timing[n]
+        lines.append(f"| `{n}` | {o:.1f} | {c:.1f} | {o / c:.2f} | {u:.1f} | {lamb[n][0]:,.0f} | {lamb[n][1]:,.1f} |")
+    lines += ["", "Arithmetic operations (`count_operations`, as above):", "",
+              "| function | ours | CasADi | ratio | ours: in checks |", "| --- | ---: | ---: | ---: | ---: |"]
+    for n in S_NAMES:
+        (o, chk), (c, _) = ops[n]
+        lines.append(f"| `{n}` | {o} | {c} | {o / c:.2f} | {chk} |")
+    lines += ["", "Cortex-M4 float build (flags as above), `.text` bytes per function:", "",
+              "| function | ours | CasADi |", "| --- | ---: | ---: |"]
+    for n in S_NAMES:
+        lines.append(f"| `{n}` | {sizes['ours'][n]} | {sizes['casadi'][n]} |")
+    shared = ", ".join(f"`{k}` {v}" for k, v in sorted(sizes["ours_shared"].items(), key=lambda kv: -kv[1]))
+    lines += ["", f"Ours, shared static helpers: {shared}.",
+              f"Total of the whole schenato2003 set: ours `.text` {sizes['ours_total']} bytes and `.rodata` "
+              f"{sizes['ours_rodata']} bytes ({sizes['ours_unchecked_total']} bytes of `.text` with the checks "
+              f"removed); CasADi {sizes['casadi_total_computational']} bytes of computation, {sizes['casadi_total']} "
+              "bytes with its interface functions.", ""]
+    slow = [f"`{n}` ({timing[n][0] / timing[n][1]:.2f})" for n in S_NAMES if timing[n][0] > timing[n][1]]
+    more = [f"`{n}`" for n in S_NAMES if ops[n][0][0] > ops[n][1][0]]
+    lines += ["Targets for schenato2003:", "",
+              "- time at most CasADi's: " + ("met for every function." if not slow else "missed by " + ", ".join(slow) + "."),
+              "- arithmetic operations no higher than CasADi's: " + ("met for every function." if not more else
+                                                                     "missed by " + ", ".join(more) + "."), ""]
+    return lines
 
 
 # ------------------------------------------------------------------------------------------- report
@@ -586,6 +811,7 @@ def report(timing, lamb, ops, sizes) -> str:
              "`-O2 -std=c99` for ours and for CasADi's generated C (built from the same SymPy model "
              "expressions, CasADi `cse` on); the two in alternation, the best of nine rounds of at least 20 ms each. lambdify: one "
              "call with Python floats, and per point over a NumPy vector.", "",
+             "### doman2009", "",
              "\"ours, checks removed\" is the same source with every NULL, input, singularity and overflow check "
              "deleted (`without_checks`), to show what the checks cost; CasADi's C checks nothing.", "",
              "| function | ours ns/call | CasADi ns/call | ratio ours/CasADi | ours, checks removed | lambdify ns/call | lambdify ns/point (vector) |",
@@ -614,7 +840,8 @@ def report(timing, lamb, ops, sizes) -> str:
     target = "meets" if sizes["ours_total"] < 4096 else "misses"
     lines += ["", f"Ours, shared static helpers: {shared}.",
               f"Total `.text` of the whole doman2009 set: ours {sizes['ours_total']} bytes ({target} the "
-              f"4 KiB target); CasADi {sizes['casadi_total_computational']} bytes of computation "
+              f"4 KiB target), plus {sizes['ours_rodata']} bytes of `.rodata` (constant tables: literal pools "
+              f"are in `.text`, counted there); CasADi {sizes['casadi_rodata']} bytes of `.rodata` and {sizes['casadi_total_computational']} bytes of computation "
               f"(helpers: {helpers}), {sizes['casadi_total']} bytes with its interface functions "
               "(names, sparsity patterns, work sizes).",
               f"Linked into a program calling every function (`--specs=nosys.specs -Wl,--gc-sections`, "
@@ -661,8 +888,9 @@ def main(argv=None) -> int:
         ops = {n: (count_operations(ours_bodies, f"flapsym_doman2009_{n}"), count_operations(cas_bodies, n))
                for n in NAMES}
         sizes = m4_sizes(tmp)
+        schenato = schenato_measure(tmp, schenato_points(random.Random(2003)), args.quick)
     lamb = time_lambdify(points, args.quick)
-    text = report(timing, lamb, ops, sizes)
+    text = report(timing, lamb, ops, sizes) + "\n" + "\n".join(schenato_report(schenato))
     if args.no_write:
         print(text)
     else:
