@@ -411,8 +411,8 @@ def time_c(tmp: Path, points: list[dict]) -> dict[str, tuple[float, float]]:
 def without_checks(src: str) -> str:
     """Our source with every check removed (NULL, finiteness, domain, singularity, overflow): what the
     checks cost, measured, not estimated."""
-    src = re.sub(r"^ *status = flapsym_check_\w+\(\w+\);\n *if \(status != FLAPSYM_OK\) \{\n *return status;\n *\}\n",
-                 "", src, flags=re.M)
+    src = re.sub(r"^ *(?:const int )?(status\w*) = flapsym_check_\w+\([^;]*\);\n *if \(\1 != FLAPSYM_OK\) \{\n"
+                 r" *return \1;\n *\}\n", "", src, flags=re.M)
     return re.sub(r"^ *if \([^\n]*\) \{\n *return FLAPSYM_ERR_\w+;\n *\}\n", "", src, flags=re.M)
 
 
@@ -459,7 +459,18 @@ def symbol_sizes(obj: Path) -> dict[str, int]:
 
 
 def text_size(obj: Path) -> int:
-    return int(run(["arm-none-eabi-size", str(obj)]).splitlines()[1].split()[0])
+    """Bytes of the object's .text sections only (Berkeley `size` counts .rodata as text too)."""
+    total = 0
+    for line in run(["arm-none-eabi-size", "-A", str(obj)]).splitlines():
+        parts = line.split()
+        if parts and (parts[0] == ".text" or parts[0].startswith(".text.")):
+            total += int(parts[1])
+    return total
+
+
+def image_size(elf: Path) -> int:
+    """Berkeley `size` text of a linked image: its code and its read-only data, both in flash."""
+    return int(run(["arm-none-eabi-size", str(elf)]).splitlines()[1].split()[0])
 
 
 def rodata_size(obj: Path) -> int:
@@ -508,7 +519,7 @@ def m4_sizes(tmp: Path) -> dict:
         run(["arm-none-eabi-gcc", *M4, "-DFLAPSYM_SINGLE_PRECISION", "-I", str(GENERATED / "include"),
              "-I", str(cas_dir), str(main_c), str(obj), "--specs=nosys.specs", "-Wl,--gc-sections", "-o", str(elf),
              "-lm"])
-        linked[who] = text_size(elf)
+        linked[who] = image_size(elf)
     return {"ours": per_ours, "ours_shared": shared_ours, "ours_total": text_size(ours_o),
             "ours_rodata": rodata_size(ours_o), "casadi_rodata": rodata_size(cas_o),
             "ours_unchecked_total": text_size(unchecked_o),
@@ -845,7 +856,7 @@ def report(timing, lamb, ops, sizes) -> str:
               f"(helpers: {helpers}), {sizes['casadi_total']} bytes with its interface functions "
               "(names, sparsity patterns, work sizes).",
               f"Linked into a program calling every function (`--specs=nosys.specs -Wl,--gc-sections`, "
-              f"newlib's libm included): ours {sizes['linked']['ours']} bytes, CasADi "
+              f"newlib's libm included; code and read-only data, as `size` reports text): ours {sizes['linked']['ours']} bytes, CasADi "
               f"{sizes['linked']['casadi']} bytes (CasADi's float code still calls the double `sin`, `cos`, "
               "`sqrt` and `fmod`, which brings in double-precision software floating point).", ""]
     lines += targets(timing, ops, sizes)

@@ -337,5 +337,7 @@ def test_generated_source_has_no_m_pi_pow_heap_or_file_scope_data():
     src = re.sub(r"/\*.*?\*/", "", (GENERATED / "src" / f"{PAPER}.c").read_text(), flags=re.S)
     for banned in ("M_PI", "pow(", "powf(", "malloc", "free(", "double", "float"):
         assert banned not in src, banned
+    # every file-scope static is a function or a read-only table: no state between calls
     for m in re.finditer(r"^static (.*)$", src, re.M):
-        assert "(" in m.group(1), m.group(0)
+        assert "(" in m.group(1) or m.group(1).startswith("const "), m.group(0)
+    assert not re.search(r"^[ \t]+static (?!const )", src, re.M), "a mutable function-scope static"

@@ -74,6 +74,9 @@ def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, st
             if subroutines.setdefault(sub.name, code) != code:
                 raise ValueError(f"two different subroutines named {sub.name}")
     helpers |= set().union(*[sc.helpers for sc in subroutines.values()])
+    if any("flapsym_check_domains(" in line for c in codes for line in c.body) or \
+            any(v.table for v in validators.values()):
+        helpers.add("domains")
     structs = [{"c_name": st.c_name, "summary": st.summary,
                 "fields": [(f.name, wrap([d], 92)) for f, d in zip(st.fields, struct_documentation(st))]}
                for st in paper.structs]

@@ -69,8 +69,17 @@ def _reads(fn: Function, used: set[sp.Symbol]) -> list[tuple[Quantity, str]]:
     return reads
 
 
+def _symmetric(q: Quantity) -> bool:
+    """-h < x < h (or with <= on both sides): for finite x the same as |x| < h, one compare instead of two."""
+    d = q.domain
+    return (d.lo is not None and d.hi is not None and d.lo_closed == d.hi_closed
+            and sp.simplify(sp.sympify(d.lo) + sp.sympify(d.hi)) == 0)
+
+
 def _domain_comparisons(q: Quantity, code) -> list[str]:
     d = q.domain
+    if _symmetric(q):  # the values are finite here: finiteness is checked before every domain
+        return [f"FLAPSYM_FABS({q.name}) {'<=' if d.hi_closed else '<'} {code(d.hi)}"]
     parts = []
     if d.lo is not None:
         parts.append(f"{q.name} {'>=' if d.lo_closed else '>'} {code(d.lo)}")
@@ -125,7 +134,7 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     for arg in checked:
         v = validator(arg, bp.expression)
         validators.append(v)
-        body += [f"status = {v.name}({arg.name});", "if (status != FLAPSYM_OK) {", INDENT + "return status;", "}"]
+        body += [f"status = {v.check(arg.name)};", "if (status != FLAPSYM_OK) {", INDENT + "return status;", "}"]
     for q, source in reads:
         if source:
             body.append(f"const flapsym_real {q.name} = {source};")
@@ -223,14 +232,63 @@ def subroutine_code(sub) -> SubroutineCode:
 class Validator:
     """A static function checking every value of one struct or array argument."""
     name: str
-    prototype: str
+    prototype: str | None  # None: no function, the call checks the table directly
     body: tuple[str, ...]
+    table: tuple[str, ...] = ()  # the file-scope flapsym_domain table it checks from
+    call: str = ""  # the expression that checks an argument `{}`
+
+    def check(self, arg_name: str) -> str:
+        return self.call.format(arg_name) if self.call else f"{self.name}({arg_name})"
 
 
-def check_lines(quantities: list[Quantity], code) -> list[str]:
-    """Finiteness of all, then each domain (bounds may use the others, which are then finite)."""
+TABLE_CHECK = 3  # from this many values on, their constant bounds are checked from a table by one loop
+
+
+def _numeric(bound) -> bool:
+    return bound is not None and not sp.sympify(bound).free_symbols
+
+
+def _table_entry(q: Quantity, offset: str, code) -> str:
+    """{lo, hi, offset, closed} of flapsym_domain: a missing or symbolic bound is an infinite one here
+    (a symbolic bound is then tested in line)."""
+    d = q.domain
+    lo = code(d.lo) if _numeric(d.lo) else "-FLAPSYM_INFINITY"
+    hi = code(d.hi) if _numeric(d.hi) else "FLAPSYM_INFINITY"
+    closed = (1 if _numeric(d.lo) and d.lo_closed else 0) | (2 if _numeric(d.hi) and d.hi_closed else 0)
+    return f"{{{lo}, {hi}, {offset}, {closed}}}"
+
+
+def check_lines(quantities: list[Quantity], code, values: str | None = None, offsets: list[str] | None = None) -> list[str]:
+    """Finiteness of all, then each domain (bounds may use the others, which are then finite).
+
+    Many values (TABLE_CHECK or more) are checked by the shared flapsym_check_domains from a constant
+    table (data, not code: a few bytes of .rodata per value instead of a compare and branch each), at
+    `offsets` from `values`, or from a local array of them; bounds naming other values stay in line."""
     if not quantities:
         return []
+    if len(quantities) >= TABLE_CHECK:
+        lines = []
+        if values is None:
+            values = "checked"
+            lines.append(f"const flapsym_real checked[{len(quantities)}] = {{{', '.join(q.name for q in quantities)}}};")
+            offsets = [f"{k}*sizeof(flapsym_real)" for k in range(len(quantities))]
+        entries = [_table_entry(q, off, code) for q, off in zip(quantities, offsets)]
+        lines.append(f"static const flapsym_domain domains[{len(quantities)}] = {{")
+        lines += [INDENT + e + ("," if k + 1 < len(entries) else "") for k, e in enumerate(entries)]
+        lines += ["};", f"const int status_domains = flapsym_check_domains({values}, domains, {len(quantities)});",
+                  "if (status_domains != FLAPSYM_OK) {", INDENT + "return status_domains;", "}"]
+        for q in quantities:
+            d = q.domain
+            conds = []
+            if _symmetric(q) and not _numeric(d.hi):
+                conds.append(_domain_comparisons(q, code)[0])
+            elif d.lo is not None and not _numeric(d.lo):
+                conds.append(f"{q.name} {'>=' if d.lo_closed else '>'} {code(d.lo)}")
+            if d.hi is not None and not _numeric(d.hi) and not _symmetric(q):
+                conds.append(f"{q.name} {'<=' if d.hi_closed else '<'} {code(d.hi)}")
+            if conds:
+                lines += [f"if (!({' && '.join(conds)})) {{", INDENT + "return FLAPSYM_ERR_DOMAIN;", "}"]
+        return lines
     # x - x is 0 for finite x and NaN otherwise: the sum is 0 exactly when every value is finite (one
     # subtraction and one addition per value, no branch; summed as a balanced tree, so its latency grows
     # with the logarithm of the count)
@@ -256,18 +314,41 @@ def validator(arg, code) -> Validator:
         quantities = list(arg.struct.fields)
         short = arg.struct.c_name.split("_", 2)[-1]
         prototype = f"static int flapsym_check_{short}(const {arg.struct.c_name} *v)"
-        reads = [f"const flapsym_real {q.name} = v->{q.name};" for q in quantities]
+        sources = [f"v->{q.name}" for q in quantities]
+        offsets = [f"offsetof({arg.struct.c_name}, {q.name})" for q in quantities]
     else:
         quantities = list(arg.elements)
         short = arg.name
         prototype = f"static int flapsym_check_{short}(const flapsym_real v[{len(quantities)}])"
-        reads = [f"const flapsym_real {q.name} = v[{k}];" for k, q in enumerate(quantities)]
+        sources = [f"v[{k}]" for k in range(len(quantities))]
+        offsets = [f"{k}*sizeof(flapsym_real)" for k in range(len(quantities))]
     own = {q.symbol for q in quantities}
     for q in quantities:
         for bound in (q.domain.lo, q.domain.hi):
             if bound is not None and not sp.sympify(bound).free_symbols <= own:
                 raise ValueError(f"the domain of {q.name} refers to values outside its argument")
-    body = tuple(reads + check_lines(quantities, code) + ["return FLAPSYM_OK;"])
+    if len(quantities) >= TABLE_CHECK:  # the table reads v itself; only the values of symbolic bounds in line
+        named = set().union(*[sp.sympify(b).free_symbols for q in quantities for b in (q.domain.lo, q.domain.hi)
+                              if b is not None and not _numeric(b)])
+        named |= {q.symbol for q in quantities if any(b is not None and not _numeric(b)
+                                                       for b in (q.domain.lo, q.domain.hi))}
+        reads = [f"const flapsym_real {q.name} = {s};" for q, s in zip(quantities, sources) if q.symbol in named]
+        lines = check_lines(quantities, code, "v", offsets)
+        # the table at file scope, named after the argument; its call first, then the bounds in line
+        end = lines.index("};") + 1
+        table_name = f"flapsym_domains_{short}"
+        table = tuple([lines[0].replace("static const flapsym_domain domains", f"static const flapsym_domain {table_name}")]
+                      + lines[1:end])
+        call = lines[end].split(" = ", 1)[1].rstrip(";").replace("(v, domains,", "({}, " + table_name + ",")
+        rest = lines[end + 4:]
+        if not rest:  # constant bounds only: the table's check is the whole validator, called directly
+            return Validator(table_name, None, (), table, call)
+        body = tuple([f"const int status_domains = {call.format('v')};", "if (status_domains != FLAPSYM_OK) {",
+                      INDENT + "return status_domains;", "}"] + reads + rest + ["return FLAPSYM_OK;"])
+        return Validator(f"flapsym_check_{short}", prototype, body, table)
+    else:
+        reads = [f"const flapsym_real {q.name} = {s};" for q, s in zip(quantities, sources)]
+        body = tuple(reads + check_lines(quantities, code) + ["return FLAPSYM_OK;"])
     return Validator(f"flapsym_check_{short}", prototype, body)
 
 
