@@ -135,8 +135,8 @@ class Library:
         return [float(x) for x in buf]
 
 
-def build_and_load(build_dir: Path, paper: str, single: bool) -> Library:
-    cmake_build(build_dir, single)
+def build_and_load(build_dir: Path, paper: str, single: bool, extra_flags: str = "") -> Library:
+    cmake_build(build_dir, single, extra_flags)
     return Library(build_dir / "libflapsym_ctypes.so", paper, single)
 
 

@@ -66,6 +66,16 @@ def libs(tmp_path_factory):
 
 # ------------------------------------------------------------------------------- admissible points
 
+
+@pytest.fixture(scope="session")
+def compact_libs(tmp_path_factory):
+    """Built with FLAPSYM_COMPACT_CHECKS: the domain checks from constant tables that -Os builds use."""
+    require_tool("cmake", "cmake")
+    require_tool("gcc", "gcc")
+    root = tmp_path_factory.mktemp("c-build-compact")
+    return {single: build_and_load(root / ("float" if single else "double"), PAPER, single, "-DFLAPSYM_COMPACT_CHECKS")
+            for single in (False, True)}
+
 def log_uniform(lo: float, hi: float):
     return st.floats(math.log(lo), math.log(hi)).map(math.exp)
 
@@ -313,8 +323,9 @@ def bad_cases(name: str, inputs: dict):
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 @pytest.mark.parametrize("name", list(valid_inputs()))
-def test_bad_inputs_return_their_code_and_leave_outputs_untouched(libs, single, name):
-    lib = libs[single]
+@pytest.mark.parametrize("checks", ["inline", "compact"])
+def test_bad_inputs_return_their_code_and_leave_outputs_untouched(request, checks, single, name):
+    lib = request.getfixturevalue("compact_libs" if checks == "compact" else "libs")[single]
     inputs = valid_inputs()[name]
     assert lib.call(PREFIX + name, inputs)[0] == STATUS["FLAPSYM_OK"]
     cases = list(bad_cases(name, inputs))

@@ -61,6 +61,16 @@ def libs(tmp_path_factory):
             for single in (False, True)}
 
 
+
+@pytest.fixture(scope="session")
+def compact_libs(tmp_path_factory):
+    """Built with FLAPSYM_COMPACT_CHECKS: the domain checks from constant tables that -Os builds use."""
+    require_tool("cmake", "cmake")
+    require_tool("gcc", "gcc")
+    root = tmp_path_factory.mktemp("c-build-schenato2003-compact")
+    return {single: build_and_load(root / ("float" if single else "double"), PAPER, single, "-DFLAPSYM_COMPACT_CHECKS")
+            for single in (False, True)}
+
 def log_uniform(lo: float, hi: float):
     return st.floats(math.log(lo), math.log(hi)).map(math.exp)
 
@@ -264,8 +274,9 @@ def test_every_function_is_tested():
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 @pytest.mark.parametrize("name", FUNCTIONS)
-def test_bad_inputs_return_their_code_and_leave_outputs_untouched(libs, single, name):
-    lib = libs[single]
+@pytest.mark.parametrize("checks", ["inline", "compact"])
+def test_bad_inputs_return_their_code_and_leave_outputs_untouched(request, checks, single, name):
+    lib = request.getfixturevalue("compact_libs" if checks == "compact" else "libs")[single]
     inputs = valid_inputs()[name]
     assert lib.call(PREFIX + name, inputs)[0] == STATUS["FLAPSYM_OK"]
     cases = list(bad_cases(name, inputs))

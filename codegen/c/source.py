@@ -266,29 +266,42 @@ def check_lines(quantities: list[Quantity], code, values: str | None = None, off
     `offsets` from `values`, or from a local array of them; bounds naming other values stay in line."""
     if not quantities:
         return []
+    if len(quantities) >= TABLE_CHECK and values is None:
+        return ["#ifdef FLAPSYM_COMPACT_CHECKS", *_compact_lines(quantities, code, None, None), "#else",
+                *_inline_lines(quantities, code), "#endif"]
     if len(quantities) >= TABLE_CHECK:
-        lines = []
-        if values is None:
-            values = "checked"
-            lines.append(f"const flapsym_real checked[{len(quantities)}] = {{{', '.join(q.name for q in quantities)}}};")
-            offsets = [f"{k}*sizeof(flapsym_real)" for k in range(len(quantities))]
-        entries = [_table_entry(q, off, code) for q, off in zip(quantities, offsets)]
-        lines.append(f"static const flapsym_domain domains[{len(quantities)}] = {{")
-        lines += [INDENT + e + ("," if k + 1 < len(entries) else "") for k, e in enumerate(entries)]
-        lines += ["};", f"const int status_domains = flapsym_check_domains({values}, domains, {len(quantities)});",
-                  "if (status_domains != FLAPSYM_OK) {", INDENT + "return status_domains;", "}"]
-        for q in quantities:
-            d = q.domain
-            conds = []
-            if _symmetric(q) and not _numeric(d.hi):
-                conds.append(_domain_comparisons(q, code)[0])
-            elif d.lo is not None and not _numeric(d.lo):
-                conds.append(f"{q.name} {'>=' if d.lo_closed else '>'} {code(d.lo)}")
-            if d.hi is not None and not _numeric(d.hi) and not _symmetric(q):
-                conds.append(f"{q.name} {'<=' if d.hi_closed else '<'} {code(d.hi)}")
-            if conds:
-                lines += [f"if (!({' && '.join(conds)})) {{", INDENT + "return FLAPSYM_ERR_DOMAIN;", "}"]
-        return lines
+        return _compact_lines(quantities, code, values, offsets)
+    return _inline_lines(quantities, code)
+
+
+def _compact_lines(quantities: list[Quantity], code, values: str | None, offsets: list[str] | None) -> list[str]:
+    """The FLAPSYM_COMPACT_CHECKS form: a flapsym_domain table of the constant bounds, checked by
+    flapsym_check_domains, then the symbolic bounds in line."""
+    lines = []
+    if values is None:
+        values = "checked"
+        lines.append(f"const flapsym_real checked[{len(quantities)}] = {{{', '.join(q.name for q in quantities)}}};")
+        offsets = [f"{k}*sizeof(flapsym_real)" for k in range(len(quantities))]
+    entries = [_table_entry(q, off, code) for q, off in zip(quantities, offsets)]
+    lines.append(f"static const flapsym_domain domains[{len(quantities)}] = {{")
+    lines += [INDENT + e + ("," if k + 1 < len(entries) else "") for k, e in enumerate(entries)]
+    lines += ["};", f"const int status_domains = flapsym_check_domains({values}, domains, {len(quantities)});",
+              "if (status_domains != FLAPSYM_OK) {", INDENT + "return status_domains;", "}"]
+    for q in quantities:
+        d = q.domain
+        conds = []
+        if _symmetric(q) and not _numeric(d.hi):
+            conds.append(_domain_comparisons(q, code)[0])
+        elif d.lo is not None and not _numeric(d.lo):
+            conds.append(f"{q.name} {'>=' if d.lo_closed else '>'} {code(d.lo)}")
+        if d.hi is not None and not _numeric(d.hi) and not _symmetric(q):
+            conds.append(f"{q.name} {'<=' if d.hi_closed else '<'} {code(d.hi)}")
+        if conds:
+            lines += [f"if (!({' && '.join(conds)})) {{", INDENT + "return FLAPSYM_ERR_DOMAIN;", "}"]
+    return lines
+
+
+def _inline_lines(quantities: list[Quantity], code) -> list[str]:
     # x - x is 0 for finite x and NaN otherwise: the sum is 0 exactly when every value is finite (one
     # subtraction and one addition per value, no branch; summed as a balanced tree, so its latency grows
     # with the logarithm of the count)
@@ -327,29 +340,26 @@ def validator(arg, code) -> Validator:
         for bound in (q.domain.lo, q.domain.hi):
             if bound is not None and not sp.sympify(bound).free_symbols <= own:
                 raise ValueError(f"the domain of {q.name} refers to values outside its argument")
-    if len(quantities) >= TABLE_CHECK:  # the table reads v itself; only the values of symbolic bounds in line
-        named = set().union(*[sp.sympify(b).free_symbols for q in quantities for b in (q.domain.lo, q.domain.hi)
-                              if b is not None and not _numeric(b)])
-        named |= {q.symbol for q in quantities if any(b is not None and not _numeric(b)
-                                                       for b in (q.domain.lo, q.domain.hi))}
-        reads = [f"const flapsym_real {q.name} = {s};" for q, s in zip(quantities, sources) if q.symbol in named]
-        lines = check_lines(quantities, code, "v", offsets)
-        # the table at file scope, named after the argument; its call first, then the bounds in line
-        end = lines.index("};") + 1
-        table_name = f"flapsym_domains_{short}"
-        table = tuple([lines[0].replace("static const flapsym_domain domains", f"static const flapsym_domain {table_name}")]
-                      + lines[1:end])
-        call = lines[end].split(" = ", 1)[1].rstrip(";").replace("(v, domains,", "({}, " + table_name + ",")
-        rest = lines[end + 4:]
-        if not rest:  # constant bounds only: the table's check is the whole validator, called directly
-            return Validator(table_name, None, (), table, call)
-        body = tuple([f"const int status_domains = {call.format('v')};", "if (status_domains != FLAPSYM_OK) {",
-                      INDENT + "return status_domains;", "}"] + reads + rest + ["return FLAPSYM_OK;"])
-        return Validator(f"flapsym_check_{short}", prototype, body, table)
-    else:
-        reads = [f"const flapsym_real {q.name} = {s};" for q, s in zip(quantities, sources)]
-        body = tuple(reads + check_lines(quantities, code) + ["return FLAPSYM_OK;"])
-    return Validator(f"flapsym_check_{short}", prototype, body)
+    all_reads = [f"const flapsym_real {q.name} = {s};" for q, s in zip(quantities, sources)]
+    inline = all_reads + _inline_lines(quantities, code)
+    if len(quantities) < TABLE_CHECK:
+        return Validator(f"flapsym_check_{short}", prototype, tuple(inline + ["return FLAPSYM_OK;"]))
+    # FLAPSYM_COMPACT_CHECKS: the table at file scope, named after the argument; its call first, then
+    # the symbolic bounds in line, reading only the values they name
+    named = set().union(*[sp.sympify(b).free_symbols for q in quantities for b in (q.domain.lo, q.domain.hi)
+                          if b is not None and not _numeric(b)])
+    named |= {q.symbol for q in quantities if any(b is not None and not _numeric(b)
+                                                   for b in (q.domain.lo, q.domain.hi))}
+    reads = [r for q, r in zip(quantities, all_reads) if q.symbol in named]
+    lines = _compact_lines(quantities, code, "v", offsets)
+    end = lines.index("};") + 1
+    table_name = f"flapsym_domains_{short}"
+    table = tuple(["#ifdef FLAPSYM_COMPACT_CHECKS",
+                   lines[0].replace("static const flapsym_domain domains", f"static const flapsym_domain {table_name}"),
+                   *lines[1:end], "#endif"])
+    compact = [lines[end].replace("(v, domains,", f"(v, {table_name},"), *lines[end + 1:end + 4], *reads, *lines[end + 4:]]
+    body = ["#ifdef FLAPSYM_COMPACT_CHECKS", *compact, "#else", *inline, "#endif", "return FLAPSYM_OK;"]
+    return Validator(f"flapsym_check_{short}", prototype, tuple(body), table)
 
 
 # ------------------------------------------------------------------------------------- header comment

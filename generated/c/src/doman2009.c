@@ -28,6 +28,14 @@ static int flapsym_all_finite(const flapsym_real *v, int n)
     return even + odd == FLAPSYM_REAL(0.0);
 }
 
+/* Builds for size (-Os) check many values against constant bounds from a table by one shared loop: a
+ * few bytes of .rodata per value instead of a compare and branch each. Other builds check them in
+ * line, which is faster. Define FLAPSYM_COMPACT_CHECKS or FLAPSYM_INLINE_CHECKS to choose. */
+#if defined(__OPTIMIZE_SIZE__) && !defined(FLAPSYM_INLINE_CHECKS) && !defined(FLAPSYM_COMPACT_CHECKS)
+#define FLAPSYM_COMPACT_CHECKS
+#endif
+#ifdef FLAPSYM_COMPACT_CHECKS
+
 /* The domain of one value: lo < x < hi, <= where `closed` has bit 0 (lo) or bit 1 (hi) set; a missing
  * bound is infinite. `offset` is in bytes from the start of the values checked. */
 #define FLAPSYM_INFINITY ((flapsym_real)INFINITY)
@@ -57,6 +65,7 @@ static int flapsym_check_domains(const void *values, const flapsym_domain *d, in
     }
     return FLAPSYM_OK;
 }
+#endif
 
 static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
 {
@@ -97,6 +106,7 @@ static flapsym_real flapsym_bessel_j1(flapsym_real x)
 }
 
 /* The domains of every value of the argument (see the header), for flapsym_check_domains. */
+#ifdef FLAPSYM_COMPACT_CHECKS
 static const flapsym_domain flapsym_domains_geometry[12] = {
     {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, R), 0},
     {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, b), 0},
@@ -111,10 +121,12 @@ static const flapsym_domain flapsym_domains_geometry[12] = {
     {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), offsetof(flapsym_doman2009_geometry, A), 2},
     {-FLAPSYM_REAL(1.57079632679489661923), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_doman2009_geometry, eta), 0}
 };
+#endif
 
 /* FLAPSYM_OK when every value is finite and within its domain (see the header). */
 static int flapsym_check_geometry(const flapsym_doman2009_geometry *v)
 {
+    #ifdef FLAPSYM_COMPACT_CHECKS
     const int status_domains = flapsym_check_domains(v, flapsym_domains_geometry, 12);
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
@@ -124,38 +136,52 @@ static int flapsym_check_geometry(const flapsym_doman2009_geometry *v)
     if (!(b < R)) {
         return FLAPSYM_ERR_DOMAIN;
     }
+    #else
+    const flapsym_real R = v->R;
+    const flapsym_real b = v->b;
+    const flapsym_real c = v->c;
+    const flapsym_real alpha = v->alpha;
+    const flapsym_real rho = v->rho;
+    const flapsym_real w = v->w;
+    const flapsym_real dx_R = v->dx_R;
+    const flapsym_real dz_R = v->dz_R;
+    const flapsym_real dx_L = v->dx_L;
+    const flapsym_real dz_L = v->dz_L;
+    const flapsym_real A = v->A;
+    const flapsym_real eta = v->eta;
+    if (!(((((R - R) + (b - b)) + ((c - c))) + (((alpha - alpha) + (rho - rho)) + ((w - w)))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L))) + (((dz_L - dz_L) + (A - A)) + ((eta - eta)))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_NONFINITE;
+    }
+    if (!(R > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(b > FLAPSYM_REAL(0.0) && b < R)) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(c > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(alpha > FLAPSYM_REAL(0.0) && alpha < FLAPSYM_REAL(1.57079632679489661923))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(rho > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(w > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    #endif
     return FLAPSYM_OK;
 }
 
 /* The domains of every value of the argument (see the header), for flapsym_check_domains. */
-static const flapsym_domain flapsym_domains_u[4] = {
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 2*sizeof(flapsym_real), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0}
-};
-
-/* FLAPSYM_OK when every value is finite and within its domain (see the header). */
-static int flapsym_check_u(const flapsym_real v[4])
-{
-    const int status_domains = flapsym_check_domains(v, flapsym_domains_u, 4);
-    if (status_domains != FLAPSYM_OK) {
-        return status_domains;
-    }
-    const flapsym_real omega_L = v[0];
-    const flapsym_real delta_L = v[1];
-    const flapsym_real omega_R = v[2];
-    const flapsym_real delta_R = v[3];
-    if (!(FLAPSYM_FABS(delta_L) < FLAPSYM_REAL(0.5)*omega_L)) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(FLAPSYM_FABS(delta_R) < FLAPSYM_REAL(0.5)*omega_R)) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    return FLAPSYM_OK;
-}
-
-/* The domains of every value of the argument (see the header), for flapsym_check_domains. */
+#ifdef FLAPSYM_COMPACT_CHECKS
 static const flapsym_domain flapsym_domains_params[12] = {
     {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, k_L), 0},
     {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, k_D), 0},
@@ -170,6 +196,108 @@ static const flapsym_domain flapsym_domains_params[12] = {
     {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), offsetof(flapsym_doman2009_params, A), 2},
     {-FLAPSYM_REAL(1.57079632679489661923), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_doman2009_params, eta), 0}
 };
+#endif
+
+/* FLAPSYM_OK when every value is finite and within its domain (see the header). */
+static int flapsym_check_params(const flapsym_doman2009_params *v)
+{
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    const int status_domains = flapsym_check_domains(v, flapsym_domains_params, 12);
+    if (status_domains != FLAPSYM_OK) {
+        return status_domains;
+    }
+    #else
+    const flapsym_real k_L = v->k_L;
+    const flapsym_real k_D = v->k_D;
+    const flapsym_real x_cp = v->x_cp;
+    const flapsym_real y_cp = v->y_cp;
+    const flapsym_real alpha = v->alpha;
+    const flapsym_real w = v->w;
+    const flapsym_real dx_R = v->dx_R;
+    const flapsym_real dz_R = v->dz_R;
+    const flapsym_real dx_L = v->dx_L;
+    const flapsym_real dz_L = v->dz_L;
+    const flapsym_real A = v->A;
+    const flapsym_real eta = v->eta;
+    if (!(((((k_L - k_L) + (k_D - k_D)) + ((x_cp - x_cp))) + (((y_cp - y_cp) + (alpha - alpha)) + ((w - w)))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L))) + (((dz_L - dz_L) + (A - A)) + ((eta - eta)))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_NONFINITE;
+    }
+    if (!(k_L > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(k_D > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(y_cp > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(alpha > FLAPSYM_REAL(0.0) && alpha < FLAPSYM_REAL(1.57079632679489661923))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(w > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    #endif
+    return FLAPSYM_OK;
+}
+
+/* The domains of every value of the argument (see the header), for flapsym_check_domains. */
+#ifdef FLAPSYM_COMPACT_CHECKS
+static const flapsym_domain flapsym_domains_u[4] = {
+    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
+    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
+    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 2*sizeof(flapsym_real), 0},
+    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0}
+};
+#endif
+
+/* FLAPSYM_OK when every value is finite and within its domain (see the header). */
+static int flapsym_check_u(const flapsym_real v[4])
+{
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    const int status_domains = flapsym_check_domains(v, flapsym_domains_u, 4);
+    if (status_domains != FLAPSYM_OK) {
+        return status_domains;
+    }
+    const flapsym_real omega_L = v[0];
+    const flapsym_real delta_L = v[1];
+    const flapsym_real omega_R = v[2];
+    const flapsym_real delta_R = v[3];
+    if (!(FLAPSYM_FABS(delta_L) < FLAPSYM_REAL(0.5)*omega_L)) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(FLAPSYM_FABS(delta_R) < FLAPSYM_REAL(0.5)*omega_R)) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    #else
+    const flapsym_real omega_L = v[0];
+    const flapsym_real delta_L = v[1];
+    const flapsym_real omega_R = v[2];
+    const flapsym_real delta_R = v[3];
+    if (!(((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R)) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_NONFINITE;
+    }
+    if (!(omega_L > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(FLAPSYM_FABS(delta_L) < FLAPSYM_REAL(0.5)*omega_L)) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(omega_R > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(FLAPSYM_FABS(delta_R) < FLAPSYM_REAL(0.5)*omega_R)) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    #endif
+    return FLAPSYM_OK;
+}
 
 /* coefficients of the averaged model: parameters only */
 static void flapsym_average_coefficients(const flapsym_doman2009_params *p, flapsym_real out[18])
@@ -321,6 +449,7 @@ int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real ome
     }
     const flapsym_real A = p->A;
     const flapsym_real eta = p->eta;
+    #ifdef FLAPSYM_COMPACT_CHECKS
     const flapsym_real checked[5] = {A, eta, omega, delta, t};
     static const flapsym_domain domains[5] = {
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), 0*sizeof(flapsym_real), 2},
@@ -336,6 +465,23 @@ int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real ome
     if (!(FLAPSYM_FABS(delta) < FLAPSYM_REAL(0.5)*omega)) {
         return FLAPSYM_ERR_DOMAIN;
     }
+    #else
+    if (!((((A - A) + (eta - eta)) + ((omega - omega))) + ((delta - delta) + (t - t)) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_NONFINITE;
+    }
+    if (!(A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(omega > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(FLAPSYM_FABS(delta) < FLAPSYM_REAL(0.5)*omega)) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    #endif
     flapsym_real half_stroke_0[3];
     flapsym_half_stroke(p, omega, delta, t, half_stroke_0);
     const flapsym_real phi_t = half_stroke_0[0];
@@ -357,7 +503,7 @@ int flapsym_doman2009_wrench(const flapsym_doman2009_params *p, const flapsym_re
     if (p == NULL || u == NULL || wrench == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_domains(p, flapsym_domains_params, 12);
+    status = flapsym_check_params(p);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -438,7 +584,7 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
     if (p == NULL || u == NULL || wrench == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_domains(p, flapsym_domains_params, 12);
+    status = flapsym_check_params(p);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -498,7 +644,7 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     if (p == NULL || u == NULL || jacobian == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_domains(p, flapsym_domains_params, 12);
+    status = flapsym_check_params(p);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -595,6 +741,7 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
     }
     const flapsym_real k_L = p->k_L;
     const flapsym_real A = p->A;
+    #ifdef FLAPSYM_COMPACT_CHECKS
     const flapsym_real checked[4] = {k_L, A, m, g};
     static const flapsym_domain domains[4] = {
         {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
@@ -606,6 +753,23 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
     }
+    #else
+    if (!(((k_L - k_L) + (A - A)) + ((m - m) + (g - g)) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_NONFINITE;
+    }
+    if (!(k_L > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(m > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(g > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    #endif
     r[0] = FLAPSYM_SQRT(g)*FLAPSYM_SQRT(m)/(FLAPSYM_SQRT(k_L)*A);
     if (!(r[0]*FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
@@ -621,7 +785,7 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     if (p == NULL || E == NULL || E_inv == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_domains(p, flapsym_domains_params, 12);
+    status = flapsym_check_params(p);
     if (status != FLAPSYM_OK) {
         return status;
     }

@@ -28,6 +28,14 @@ static int flapsym_all_finite(const flapsym_real *v, int n)
     return even + odd == FLAPSYM_REAL(0.0);
 }
 
+/* Builds for size (-Os) check many values against constant bounds from a table by one shared loop: a
+ * few bytes of .rodata per value instead of a compare and branch each. Other builds check them in
+ * line, which is faster. Define FLAPSYM_COMPACT_CHECKS or FLAPSYM_INLINE_CHECKS to choose. */
+#if defined(__OPTIMIZE_SIZE__) && !defined(FLAPSYM_INLINE_CHECKS) && !defined(FLAPSYM_COMPACT_CHECKS)
+#define FLAPSYM_COMPACT_CHECKS
+#endif
+#ifdef FLAPSYM_COMPACT_CHECKS
+
 /* The domain of one value: lo < x < hi, <= where `closed` has bit 0 (lo) or bit 1 (hi) set; a missing
  * bound is infinite. `offset` is in bytes from the start of the values checked. */
 #define FLAPSYM_INFINITY ((flapsym_real)INFINITY)
@@ -57,6 +65,7 @@ static int flapsym_check_domains(const void *values, const flapsym_domain *d, in
     }
     return FLAPSYM_OK;
 }
+#endif
 
 static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
 {
@@ -81,6 +90,7 @@ static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period)
 }
 
 /* The domains of every value of the argument (see the header), for flapsym_check_domains. */
+#ifdef FLAPSYM_COMPACT_CHECKS
 static const flapsym_domain flapsym_domains_params[7] = {
     {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_schenato2003_params, F), 0},
     {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_schenato2003_params, L), 0},
@@ -90,8 +100,54 @@ static const flapsym_domain flapsym_domains_params[7] = {
     {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_schenato2003_params, omega_n), 0},
     {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_schenato2003_params, Q), 0}
 };
+#endif
+
+/* FLAPSYM_OK when every value is finite and within its domain (see the header). */
+static int flapsym_check_params(const flapsym_schenato2003_params *v)
+{
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    const int status_domains = flapsym_check_domains(v, flapsym_domains_params, 7);
+    if (status_domains != FLAPSYM_OK) {
+        return status_domains;
+    }
+    #else
+    const flapsym_real F = v->F;
+    const flapsym_real L = v->L;
+    const flapsym_real A_0 = v->A_0;
+    const flapsym_real T = v->T;
+    const flapsym_real K_DC = v->K_DC;
+    const flapsym_real omega_n = v->omega_n;
+    const flapsym_real Q = v->Q;
+    if (!((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) + (((K_DC - K_DC) + (omega_n - omega_n)) + ((Q - Q))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_NONFINITE;
+    }
+    if (!(F > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(L > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(T > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(K_DC > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(omega_n > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(Q > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    #endif
+    return FLAPSYM_OK;
+}
 
 /* The domains of every value of the argument (see the header), for flapsym_check_domains. */
+#ifdef FLAPSYM_COMPACT_CHECKS
 static const flapsym_domain flapsym_domains_u[6] = {
     {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 0*sizeof(flapsym_real), 0},
     {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
@@ -100,6 +156,41 @@ static const flapsym_domain flapsym_domains_u[6] = {
     {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, 4*sizeof(flapsym_real), 0},
     {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 5*sizeof(flapsym_real), 0}
 };
+#endif
+
+/* FLAPSYM_OK when every value is finite and within its domain (see the header). */
+static int flapsym_check_u(const flapsym_real v[6])
+{
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    const int status_domains = flapsym_check_domains(v, flapsym_domains_u, 6);
+    if (status_domains != FLAPSYM_OK) {
+        return status_domains;
+    }
+    #else
+    const flapsym_real rho_l = v[0];
+    const flapsym_real kappa_l = v[1];
+    const flapsym_real gamma_l = v[2];
+    const flapsym_real rho_r = v[3];
+    const flapsym_real kappa_r = v[4];
+    const flapsym_real gamma_r = v[5];
+    if (!((((rho_l - rho_l) + (kappa_l - kappa_l)) + ((gamma_l - gamma_l))) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + ((gamma_r - gamma_r))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_NONFINITE;
+    }
+    if (!(rho_l > FLAPSYM_REAL(0.0) && rho_l < FLAPSYM_REAL(1.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(kappa_l > -FLAPSYM_REAL(1.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(rho_r > FLAPSYM_REAL(0.0) && rho_r < FLAPSYM_REAL(1.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(kappa_r > -FLAPSYM_REAL(1.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    #endif
+    return FLAPSYM_OK;
+}
 
 int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_real rho, flapsym_real kappa, flapsym_real gamma, flapsym_real t, flapsym_real *phi, flapsym_real *phidot)
 {
@@ -109,6 +200,7 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
     }
     const flapsym_real A_0 = p->A_0;
     const flapsym_real T = p->T;
+    #ifdef FLAPSYM_COMPACT_CHECKS
     const flapsym_real checked[6] = {A_0, T, rho, kappa, gamma, t};
     static const flapsym_domain domains[6] = {
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 0*sizeof(flapsym_real), 2},
@@ -122,6 +214,23 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
     }
+    #else
+    if (!((((A_0 - A_0) + (T - T)) + ((rho - rho))) + (((kappa - kappa) + (gamma - gamma)) + ((t - t))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_NONFINITE;
+    }
+    if (!(A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(T > FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(rho > FLAPSYM_REAL(0.0) && rho < FLAPSYM_REAL(1.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(kappa > -FLAPSYM_REAL(1.0))) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    #endif
     /* time within the wingbeat, in [0, T) */
     const flapsym_real tau = flapsym_wrap(t, T);
     const flapsym_real x0 = T*rho;
@@ -155,11 +264,11 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     if (p == NULL || u == NULL || wrench == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_domains(p, flapsym_domains_params, 7);
+    status = flapsym_check_params(p);
     if (status != FLAPSYM_OK) {
         return status;
     }
-    status = flapsym_check_domains(u, flapsym_domains_u, 6);
+    status = flapsym_check_u(u);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -264,11 +373,11 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     if (p == NULL || u == NULL || wrench == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_domains(p, flapsym_domains_params, 7);
+    status = flapsym_check_params(p);
     if (status != FLAPSYM_OK) {
         return status;
     }
-    status = flapsym_check_domains(u, flapsym_domains_u, 6);
+    status = flapsym_check_u(u);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -326,11 +435,11 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     if (p == NULL || u == NULL || jacobian == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_domains(p, flapsym_domains_params, 7);
+    status = flapsym_check_params(p);
     if (status != FLAPSYM_OK) {
         return status;
     }
-    status = flapsym_check_domains(u, flapsym_domains_u, 6);
+    status = flapsym_check_u(u);
     if (status != FLAPSYM_OK) {
         return status;
     }
