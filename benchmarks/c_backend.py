@@ -792,15 +792,15 @@ def machine() -> str:
 def targets(timing, ops, sizes) -> list[str]:
     """The issue's targets, each stated as met or missed, with the functions that miss it."""
     slow = [f"`{n}` ({timing[n][0] / timing[n][1]:.2f}; {timing[n][2] / timing[n][1]:.2f} with the checks "
-            "removed)" for n in NAMES if timing[n][0] > timing[n][1]]
+            "removed: " + ("the checks cost more than the difference)" if timing[n][2] <= timing[n][1] else
+                           "slower than CasADi's even without them)") for n in NAMES if timing[n][0] > timing[n][1]]
     more = [f"`{n}`" for n in NAMES if ops[n][0][0] > ops[n][1][0]]
     total = sizes["ours_total"]
     return [
         "Targets:", "",
         "- time at most CasADi's (ratio <= 1.0) for every function: "
         + ("met." if not slow else f"met for {len(NAMES) - len(slow)} of {len(NAMES)}; missed by " + ", ".join(slow)
-           + ": its input checks (a dozen inputs against two trigonometric functions) cost more than the "
-           "difference."),
+           + "."),
         "- arithmetic operations no higher than CasADi's: " + ("met for every function." if not more else
                                                                "missed by " + ", ".join(more) + "."),
         f"- `.text` of the whole doman2009 set below 4 KiB on the Cortex-M4: "
@@ -824,7 +824,11 @@ def report(timing, lamb, ops, sizes) -> str:
              "call with Python floats, and per point over a NumPy vector.", "",
              "### doman2009", "",
              "\"ours, checks removed\" is the same source with every NULL, input, singularity and overflow check "
-             "deleted (`without_checks`), to show what the checks cost; CasADi's C checks nothing.", "",
+             "deleted (`without_checks`), to show what the checks cost; CasADi's C checks nothing. CasADi's "
+             "side follows the model's expressions: since the previous run of this benchmark the doman2009 "
+             "cycle average and allocation were rederived in simpler form, which made CasADi's "
+             "`average_wrench` and `allocation` smaller and faster (ours is generated from its own "
+             "parameter/input split and did not change).", "",
              "| function | ours ns/call | CasADi ns/call | ratio ours/CasADi | ours, checks removed | lambdify ns/call | lambdify ns/point (vector) |",
              "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for n in NAMES:
@@ -851,8 +855,10 @@ def report(timing, lamb, ops, sizes) -> str:
     target = "meets" if sizes["ours_total"] < 4096 else "misses"
     lines += ["", f"Ours, shared static helpers: {shared}.",
               f"Total `.text` of the whole doman2009 set: ours {sizes['ours_total']} bytes ({target} the "
-              f"4 KiB target), plus {sizes['ours_rodata']} bytes of `.rodata` (constant tables: literal pools "
-              f"are in `.text`, counted there); CasADi {sizes['casadi_rodata']} bytes of `.rodata` and {sizes['casadi_total_computational']} bytes of computation "
+              f"4 KiB target), plus {sizes['ours_rodata']} bytes of `.rodata`: built with `-Os` the sources "
+              "check struct and many-value inputs against their constant bounds from `static const` tables by "
+              "one shared loop (`FLAPSYM_COMPACT_CHECKS`, `flapsym_check_domains`), the `-O2` build times them "
+              f"in line; literal pools are in `.text` and counted there. CasADi {sizes['casadi_rodata']} bytes of `.rodata` and {sizes['casadi_total_computational']} bytes of computation "
               f"(helpers: {helpers}), {sizes['casadi_total']} bytes with its interface functions "
               "(names, sparsity patterns, work sizes).",
               f"Linked into a program calling every function (`--specs=nosys.specs -Wl,--gc-sections`, "
