@@ -140,5 +140,20 @@ def build_and_load(build_dir: Path, paper: str, single: bool, extra_flags: str =
     return Library(build_dir / "libflapsym_ctypes.so", paper, single)
 
 
+def log_uniform(lo: float, hi: float):
+    """Hypothesis floats spread evenly in log scale over [lo, hi]."""
+    import math
+
+    from hypothesis import strategies as st
+
+    return st.floats(math.log(lo), math.log(hi)).map(math.exp)
+
+
+def build_both_precisions(root: Path, paper: str, extra_flags: str = "") -> dict[bool, Library]:
+    """The paper's library built and loaded in double (False) and float (True) under root."""
+    return {single: build_and_load(root / ("float" if single else "double"), paper, single, extra_flags)
+            for single in (False, True)}
+
+
 def run(cmd: list[str], timeout: float = 120, **kw) -> subprocess.CompletedProcess:
     return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, **kw)

@@ -41,7 +41,7 @@ import sympy as sp
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from c_library import GENERATED, build_and_load, status_codes
+from c_library import GENERATED, build_both_precisions, log_uniform, status_codes
 from codegen.c import doman2009 as iface
 from conftest import require_tool
 from derivation.doman2009 import symbols as s
@@ -59,9 +59,7 @@ SETTINGS = settings(max_examples=300, deadline=None, derandomize=True,
 def libs(tmp_path_factory):
     require_tool("cmake", "cmake")
     require_tool("gcc", "gcc")
-    root = tmp_path_factory.mktemp("c-build")
-    return {single: build_and_load(root / ("float" if single else "double"), PAPER, single)
-            for single in (False, True)}
+    return build_both_precisions(tmp_path_factory.mktemp("c-build"), PAPER)
 
 
 # ------------------------------------------------------------------------------- admissible points
@@ -72,12 +70,8 @@ def compact_libs(tmp_path_factory):
     """Built with FLAPSYM_COMPACT_CHECKS: the domain checks from constant tables that -Os builds use."""
     require_tool("cmake", "cmake")
     require_tool("gcc", "gcc")
-    root = tmp_path_factory.mktemp("c-build-compact")
-    return {single: build_and_load(root / ("float" if single else "double"), PAPER, single, "-DFLAPSYM_COMPACT_CHECKS")
-            for single in (False, True)}
+    return build_both_precisions(tmp_path_factory.mktemp("c-build-compact"), PAPER, "-DFLAPSYM_COMPACT_CHECKS")
 
-def log_uniform(lo: float, hi: float):
-    return st.floats(math.log(lo), math.log(hi)).map(math.exp)
 
 
 @st.composite
