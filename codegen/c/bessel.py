@@ -1,4 +1,4 @@
-"""J1 of a runtime argument for C: the Maclaurin series of 2 J1(x) / x in y = x^2 / 4, in Horner form.
+"""J1 of a runtime argument for C: the Maclaurin series of 2 J1(x) / x in y = x^2 / 4, evaluated by Estrin's scheme in the C.
 
 2 J1(x) / x = sum_k (-1)^k y^k / (k! (k+1)!). The number of terms is the least N for which every omitted
 term together (bounded by a geometric series, the term ratio being y / ((k+1)(k+2)) < 1 from k = 1 on
@@ -23,7 +23,7 @@ class Series:
     precision: str
     coefficients: tuple[sp.Rational, ...]  # c_0 .. c_{N-1} of 2 J1(x) / x in y = x^2 / 4
     truncation_bound: float  # relative to 2 J1(x_max) / x_max
-    rounding_factor: float  # sum |c_k| y_max^k / (2 J1(x_max) / x_max): Horner's error amplification
+    rounding_factor: float  # sum |c_k| y_max^k / (2 J1(x_max) / x_max): the rounding error's amplification
 
 
 def coefficient(k: int) -> sp.Rational:

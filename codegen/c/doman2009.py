@@ -245,8 +245,8 @@ def allocation() -> Function:
                 row_names=inputs, col_names=outputs)),
         inverse_program(E, E_inv, "E"),
         notes=("zeta is the bob-weight shift of the centre of gravity along z_B (ventral positive).",
-               "E^-1 is computed from E's entries (2 x 2 block determinants), proven equal to the closed "
-               "form at generation."))
+               "E^-1 is computed from E's entries by Gauss-Jordan elimination on its sparsity pattern, proven "
+               "equal to the closed form at generation."))
 
 
 @lru_cache(maxsize=None)

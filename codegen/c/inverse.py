@@ -1,13 +1,19 @@
-"""A matrix and its inverse through the matrix's own entries, for sparse matrices with closed forms.
+"""A matrix and its inverse through the matrix's own entries, by Gauss-Jordan elimination on its
+sparsity pattern.
 
-The closed form of a 5x5 inverse, written in the model's parameters, repeats long polynomials; written
-in the matrix's entries it is a few 2x2 determinants (the blocks of the sparsity pattern). The rows are
-equilibrated first (each divided by the sum of its entries' magnitudes, as numerical practice has it
-before an inversion), so the products the inverse forms stay far from overflow and underflow even in
-float for a vehicle of a few milligrams: M^-1 = (D Mhat)^-1 = Mhat^-1 D^-1. The irreducible factors of det Mhat are
-the singularity guards.
+The closed form of a 5x5 inverse, written in the model's parameters, repeats long polynomials; even
+written in the matrix's entries, the expanded cofactors multiply four or five entries and divide by
+products of determinants, which overflows float for a vehicle of a few milligrams. Elimination instead
+names every updated entry: each intermediate is a ratio of entries or a Schur complement, of the size of
+the entries themselves, and the steps needed are few because the pattern is nearly block-triangular.
+
+Pivots are chosen on the pattern alone (Markowitz's least fill-in), preferring entries the parameters'
+signs keep from zero. A pivot that is not such an entry (a Schur complement) is a singularity guard: it
+is tested against the sum of its own terms' magnitudes, which does not depend on the rows' scales.
 """
 from __future__ import annotations
+
+from itertools import count
 
 import sympy as sp
 
@@ -15,41 +21,64 @@ from .program import Let, Program, check_equal
 
 
 def inverse_program(M: sp.Matrix, M_inv: sp.Matrix, name: str = "M") -> Program:
-    """Program whose results are M (row-major) then M^-1, proven equal to M_inv; guards: the row scales
-    and the factors of the determinant of the equilibrated matrix, described in M's entries."""
+    """Program whose results are M (row-major) then M^-1, proven equal to M_inv; guards: the pivots that
+    the parameters' signs do not keep from zero."""
     n = M.rows
     pattern = [(i, j) for i in range(n) for j in range(n) if M[i, j] != 0]
     e = {ij: sp.Symbol(f"e{ij[0]}_{ij[1]}", real=True) for ij in pattern}
-    big = [sp.Symbol(f"rownorm{i}", real=True) for i in range(n)]
-    inv_big = [sp.Symbol(f"invrow{i}", real=True) for i in range(n)]
-    m = {ij: sp.Symbol(f"m{ij[0]}_{ij[1]}", real=True) for ij in pattern}
-    row_max = [sp.Add(*[sp.Abs(e[ij]) for ij in pattern if ij[0] == i]) for i in range(n)]
-    if any(r == 0 for r in row_max):
-        raise ValueError(f"{name} has a zero row")
-    S = sp.Matrix(n, n, lambda i, j: m.get((i, j), 0))
-    S_inv = S.inv(method="LU").applyfunc(lambda x: sp.factor(sp.cancel(x)))
-    forward = sp.Matrix(n, n, lambda i, j: e.get((i, j), 0))
-    inverse = sp.Matrix(n, n, lambda i, j: S_inv[i, j] * inv_big[j])
-    factors = [f for f, _ in sp.factor_list(sp.factor(S.det()))[1] if f.free_symbols]
-    # a factor that the entries' signs keep from zero (a single entry such as -A k_L omega_0) needs no check
-    values = {m[ij]: M[ij] for ij in pattern}
-    guards = [f for f in factors if f.xreplace(values).is_zero is not False]
-    names = {m[ij]: sp.Symbol(f"{name}[{ij[0]}][{ij[1]}]") for ij in pattern}
-    # a row holding an entry the parameters' signs keep from zero cannot have a zero norm
-    unknown_rows = [i for i in range(n) if all(M[ij].is_zero is not False for ij in pattern if ij[0] == i)]
-    program = Program(
-        (Let(tuple(e[ij] for ij in pattern), tuple(M[ij] for ij in pattern), f"the nonzero entries of {name}"),
-         Let(tuple(big), tuple(row_max), "each row's 1-norm"),
-         Let(tuple(inv_big), tuple(1 / b for b in big)),
-         Let(tuple(m[ij] for ij in pattern), tuple(e[ij] * inv_big[ij[0]] for ij in pattern),
-             "the equilibrated entries")),
-        tuple(list(forward) + list(inverse)),
-        guards=tuple(big[i] for i in unknown_rows) + tuple(guards),
-        guard_text=tuple(f"the 1-norm of row {i} of {name}" for i in unknown_rows) +
-        tuple(f"the factor {sp.sstr(g.xreplace(names))} of det {name} (rows equilibrated)" for g in guards),
-    )
-    # the identity holds for any nonzero row scales: prove it with the scales left as symbols (their
-    # sums of magnitudes would only make the proof expand)
-    unscaled = Program(tuple(st for st in program.steps if st.targets != tuple(big)), program.results)
-    check_equal(unscaled, list(M) + list(M_inv), f"{name} and its inverse")
+    for i in range(n):
+        if not any(ij[0] == i for ij in pattern):
+            raise ValueError(f"{name} has a zero row")
+    nonzero = {e[ij] for ij in pattern if M[ij].is_zero is False}
+    # [M | I] in the entries' symbols; rows are eliminated in place
+    work = [[e.get((i, j), sp.Integer(0)) for j in range(n)] + [sp.Integer(int(i == k)) for k in range(n)]
+            for i in range(n)]
+    steps = [Let(tuple(e[ij] for ij in pattern), tuple(M[ij] for ij in pattern), f"the nonzero entries of {name}")]
+    guards, guard_text, definitions = [], [], {}
+    names = (sp.Symbol(f"q{k}", real=True) for k in count())
+    rows, cols, where = set(range(n)), set(range(n)), {}
+    for _ in range(n):
+        def fill(ij):
+            i, j = ij
+            return ((sum(1 for c in cols if work[i][c] != 0) - 1) * (sum(1 for r in rows if work[r][j] != 0) - 1))
+        candidates = [(i, j) for i in sorted(rows) for j in sorted(cols) if work[i][j] != 0]
+        if not candidates:
+            raise ValueError(f"{name} is structurally singular")
+        i, j = min(candidates, key=lambda ij: (work[ij[0]][ij[1]] not in nonzero, fill(ij), ij))
+        pivot = work[i][j]
+        if pivot not in nonzero:
+            guards.append(definitions.get(pivot, pivot))
+            guard_text.append(f"the pivot of row {i}, column {j} of {name} in Gauss-Jordan elimination")
+        inv = next(names)
+        steps.append(Let((inv,), (1 / pivot,)))
+        targets, values = [], []
+        work[i] = [sp.Integer(1) if k == j else v * inv for k, v in enumerate(work[i])]
+        for r in range(n):
+            if r != i and work[r][j] != 0:
+                f = work[r][j]
+                work[r] = [sp.Integer(0) if k == j else v - f * work[i][k] for k, v in enumerate(work[r])]
+        # every updated entry gets its own name, so later steps build on it rather than on its expansion
+        for r in range(n):
+            for k in range(2 * n):
+                v = work[r][k]
+                if not (v.is_Symbol or v.is_Number):
+                    s = next(names)
+                    targets.append(s)
+                    values.append(v)
+                    definitions[s] = v
+                    work[r][k] = s
+        steps.append(Let(tuple(targets), tuple(values)))
+        rows.remove(i)
+        cols.remove(j)
+        where[j] = i
+    inverse = [work[where[j]][n + k] for j in range(n) for k in range(n)]
+    program = Program(tuple(steps), tuple(list(M) + inverse), guards=tuple(guards), guard_text=tuple(guard_text))
+    # the proof in the entries' symbols (S X = I is a rational identity in them), then that the model's
+    # M_inv is that inverse at M's entries
+    S = sp.Matrix(n, n, lambda a, b: e.get((a, b), 0))
+    in_entries = Program(tuple(steps[1:]), tuple(inverse))
+    X = sp.Matrix(n, n, in_entries.flatten())
+    if (S * X - sp.eye(n)).applyfunc(lambda x: sp.cancel(sp.together(x))) != sp.zeros(n, n):
+        raise AssertionError(f"{name}: the elimination does not invert {name}")
+    check_equal(Program(steps[:1], tuple(S.inv(method="LU").applyfunc(sp.cancel))), list(M_inv), f"{name}^-1")
     return program

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from .interface import ArrayIn, Function, Output, PaperInterface, Quantity, ScalarIn, StructIn
+from .printer import real_literal
 from .program import BodyPrinter, Call
 
 INDENT = "    "
@@ -86,6 +87,11 @@ def _domain_comparisons(q: Quantity, code) -> list[str]:
     if d.hi is not None:
         parts.append(f"{q.name} {'<=' if d.hi_closed else '<'} {code(d.hi)}")
     return parts
+
+
+def _constant(value: sp.Expr) -> str | None:
+    """The C literal of a constant result, None for any other."""
+    return real_literal(value) if value.is_number else None
 
 
 def _guard_scale(guard: sp.Expr) -> sp.Expr:
@@ -166,16 +172,20 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     emitted = bp.program(Program(program.steps, tuple(results)), result_names, level=0)
     body += emitted.lines
     for g, sc in guard_names:
-        body.append(f"if (!(FLAPSYM_FABS({g}) > FLAPSYM_SINGULAR_TOLERANCE*{sc})) {{")
+        body.append(f"if (!(FLAPSYM_FABS({g}) > FLAPSYM_SINGULAR_TOLERANCE*{sc} && {sc} >= FLAPSYM_GUARD_FLOOR)) {{")
         body.append(INDENT + "return FLAPSYM_ERR_SINGULAR;")
         body.append("}")
-    if computed > INLINE_FINITE_CHECK:
-        body.append(f"if (!flapsym_all_finite(r, {computed})) {{")
-        body += [INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
-    elif computed:  # a few results: checked in line (x*0 is 0 for finite x, NaN otherwise)
-        total = _balanced_sum([f"r[{k}]*FLAPSYM_REAL(0.0)" for k in range(computed)])
-        body.append(f"if (!({total} == FLAPSYM_REAL(0.0))) {{")
-        body += [INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
+    # results checked in line, as a balanced sum (x*0 is 0 for finite x, NaN otherwise), skipping the
+    # constants; a size-optimised build checks many results by one shared loop instead
+    varying = [k for k, v in enumerate(results[:computed]) if not v.is_number]
+    if varying:
+        total = _balanced_sum([f"r[{k}]*FLAPSYM_REAL(0.0)" for k in varying])
+        inline = [f"if (!({total} == FLAPSYM_REAL(0.0))) {{", INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
+        if computed > INLINE_FINITE_CHECK:
+            body += ["#ifdef FLAPSYM_COMPACT_CHECKS", f"if (!flapsym_all_finite(r, {computed})) {{",
+                     INDENT + "return FLAPSYM_ERR_RANGE;", "}", "#else", *inline, "#endif"]
+        else:
+            body += inline
     offset = 0
     for out in fn.outputs:
         mine = where[offset:offset + out.size]
@@ -184,8 +194,13 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
         elif out.kind == "struct":
             body += [f"{out.name}->{f.name} = {src};" for f, src in zip(out.struct.fields, mine)]
         elif mine == [f"r[{int(mine[0][2:-1]) + k}]" for k in range(out.size)] if mine[0].startswith("r[") else False:
+            # a size-optimised build copies by one shared loop; others store each element, a constant as
+            # its literal, so that r is only ever indexed by constants and the compiler keeps it in registers
             start = mine[0][2:-1]
-            body.append(f"flapsym_store({'r' if start == '0' else 'r + ' + start}, {out.size}, {out.name});")
+            each = [f"{out.name}[{k}] = {_constant(results[int(src[2:-1])]) or src};" for k, src in enumerate(mine)]
+            body += ["#ifdef FLAPSYM_COMPACT_CHECKS",
+                     f"flapsym_store({'r' if start == '0' else 'r + ' + start}, {out.size}, {out.name});",
+                     "#else", *each, "#endif"]
         else:
             body += [f"{out.name}[{k}] = {src};" for k, src in enumerate(mine)]
         offset += out.size
@@ -397,7 +412,8 @@ def documentation(paper: PaperInterface, fn: Function, reads, whole: list[str]) 
         lines.append(note)
     if fn.program.guard_text:
         lines.append("FLAPSYM_ERR_SINGULAR when one of these vanishes (|value| <= 64 epsilon times the sum of "
-                     "the magnitudes of its terms): " + "; ".join(fn.program.guard_text) + ".")
+                     "the magnitudes of its terms, or that sum is below FLAPSYM_MIN / FLAPSYM_EPSILON, where "
+                     "underflow has taken its digits): " + "; ".join(fn.program.guard_text) + ".")
     return wrap(lines)
 
 

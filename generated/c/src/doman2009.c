@@ -8,8 +8,19 @@
 
 #include <stddef.h>
 
-/* A guard of a matrix inverse counts as zero below this fraction of the size of its terms. */
+/* A guard of a matrix inverse counts as zero below this fraction of the size of its terms, or when its
+ * terms are so small that their products have lost digits to underflow. */
 #define FLAPSYM_SINGULAR_TOLERANCE (FLAPSYM_REAL(64.0)*FLAPSYM_EPSILON)
+#define FLAPSYM_GUARD_FLOOR (FLAPSYM_MIN/FLAPSYM_EPSILON)
+
+/* Builds for size (-Os) check many values against constant bounds from a table by one shared loop (a
+ * few bytes of .rodata per value instead of a compare and branch each), and many results by one shared
+ * loop. Other builds check them in line, which is faster. Define FLAPSYM_COMPACT_CHECKS or
+ * FLAPSYM_INLINE_CHECKS to choose. */
+#if defined(__OPTIMIZE_SIZE__) && !defined(FLAPSYM_INLINE_CHECKS) && !defined(FLAPSYM_COMPACT_CHECKS)
+#define FLAPSYM_COMPACT_CHECKS
+#endif
+#ifdef FLAPSYM_COMPACT_CHECKS
 
 /* 1 when every v[0..n-1] is finite: x*0 is 0 for finite x and NaN otherwise. Two sums, so that
  * consecutive additions do not wait for each other. */
@@ -27,13 +38,8 @@ static int flapsym_all_finite(const flapsym_real *v, int n)
     }
     return even + odd == FLAPSYM_REAL(0.0);
 }
-
-/* Builds for size (-Os) check many values against constant bounds from a table by one shared loop: a
- * few bytes of .rodata per value instead of a compare and branch each. Other builds check them in
- * line, which is faster. Define FLAPSYM_COMPACT_CHECKS or FLAPSYM_INLINE_CHECKS to choose. */
-#if defined(__OPTIMIZE_SIZE__) && !defined(FLAPSYM_INLINE_CHECKS) && !defined(FLAPSYM_COMPACT_CHECKS)
-#define FLAPSYM_COMPACT_CHECKS
 #endif
+
 #ifdef FLAPSYM_COMPACT_CHECKS
 
 /* The domain of one value: lo < x < hi, <= where `closed` has bit 0 (lo) or bit 1 (hi) set; a missing
@@ -66,7 +72,9 @@ static int flapsym_check_domains(const void *values, const flapsym_domain *d, in
     return FLAPSYM_OK;
 }
 #endif
+#ifdef FLAPSYM_COMPACT_CHECKS
 
+/* A size-optimised build copies results by this one loop; other builds store each in line. */
 static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
 {
     int i;
@@ -74,6 +82,7 @@ static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
         to[i] = from[i];
     }
 }
+#endif
 
 /* t reduced to [0, period) for period > 0. fmod is exact; a negative remainder is shifted up by one
  * period, and if that rounds up to the period itself the phase is the start of the next wingbeat. */
@@ -90,17 +99,25 @@ static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period)
 }
 
 /* J1(x) for 0 < x <= 3: x/2 times the Maclaurin series of 2 J1(x)/x in y = x^2/4,
- * sum_k (-1)^k y^k / (k! (k+1)!), in Horner form (14 terms in double,
- * 9 in float). The omitted terms are below 3.3e-18 (double) and
- * 5.1e-09 (float) of 2 J1(x)/x; Horner's rounding error is at most about
- * 2 N u times 11.7 (the sum of the terms' magnitudes over the value at x = 3). */
+ * sum_k (-1)^k y^k / (k! (k+1)!), by Estrin's scheme (14 terms in double,
+ * 9 in float): a tree a few levels deep rather than Horner's chain of N steps. The
+ * omitted terms are below 3.3e-18 (double) and 5.1e-09 (float) of 2 J1(x)/x; the rounding error is at
+ * most about 17 u (double; 12 u in float) times 11.7, the sum of the terms'
+ * magnitudes over the value at x = 3 (the longest path: N - 1 roundings in a term's products and
+ * powers, ceil(log2 N) in the additions). */
 static flapsym_real flapsym_bessel_j1(flapsym_real x)
 {
     const flapsym_real y = FLAPSYM_REAL(0.25)*x*x;
 #ifdef FLAPSYM_SINGLE_PRECISION
-    const flapsym_real s = FLAPSYM_REAL(1.0) + y*(-FLAPSYM_REAL(0.5) + y*(FLAPSYM_REAL(0.0833333333333333333333) + y*(-FLAPSYM_REAL(0.00694444444444444444444) + y*(FLAPSYM_REAL(3.47222222222222222222e-4) + y*(-FLAPSYM_REAL(1.15740740740740740741e-5) + y*(FLAPSYM_REAL(2.75573192239858906526e-7) + y*(-FLAPSYM_REAL(4.92094986142605190224e-9) + y*(FLAPSYM_REAL(6.83465258531396097534e-11)))))))));
+    const flapsym_real y2 = y*y;
+    const flapsym_real y4 = y2*y2;
+    const flapsym_real y8 = y4*y4;
+    const flapsym_real s = (((FLAPSYM_REAL(1.0) - FLAPSYM_REAL(0.5)*y) + (FLAPSYM_REAL(0.0833333333333333333333) - FLAPSYM_REAL(0.00694444444444444444444)*y)*y2) + ((FLAPSYM_REAL(3.47222222222222222222e-4) - FLAPSYM_REAL(1.15740740740740740741e-5)*y) + (FLAPSYM_REAL(2.75573192239858906526e-7) - FLAPSYM_REAL(4.92094986142605190224e-9)*y)*y2)*y4) + FLAPSYM_REAL(6.83465258531396097534e-11)*y8;
 #else
-    const flapsym_real s = FLAPSYM_REAL(1.0) + y*(-FLAPSYM_REAL(0.5) + y*(FLAPSYM_REAL(0.0833333333333333333333) + y*(-FLAPSYM_REAL(0.00694444444444444444444) + y*(FLAPSYM_REAL(3.47222222222222222222e-4) + y*(-FLAPSYM_REAL(1.15740740740740740741e-5) + y*(FLAPSYM_REAL(2.75573192239858906526e-7) + y*(-FLAPSYM_REAL(4.92094986142605190224e-9) + y*(FLAPSYM_REAL(6.83465258531396097534e-11) + y*(-FLAPSYM_REAL(7.59405842812662330593e-13) + y*(FLAPSYM_REAL(6.9036894801151120963e-15) + y*(-FLAPSYM_REAL(5.23006778796599401235e-17) + y*(FLAPSYM_REAL(3.35260755638845770022e-19) + y*(-FLAPSYM_REAL(1.84209206394970203309e-21))))))))))))));
+    const flapsym_real y2 = y*y;
+    const flapsym_real y4 = y2*y2;
+    const flapsym_real y8 = y4*y4;
+    const flapsym_real s = (((FLAPSYM_REAL(1.0) - FLAPSYM_REAL(0.5)*y) + (FLAPSYM_REAL(0.0833333333333333333333) - FLAPSYM_REAL(0.00694444444444444444444)*y)*y2) + ((FLAPSYM_REAL(3.47222222222222222222e-4) - FLAPSYM_REAL(1.15740740740740740741e-5)*y) + (FLAPSYM_REAL(2.75573192239858906526e-7) - FLAPSYM_REAL(4.92094986142605190224e-9)*y)*y2)*y4) + (((FLAPSYM_REAL(6.83465258531396097534e-11) - FLAPSYM_REAL(7.59405842812662330593e-13)*y) + (FLAPSYM_REAL(6.9036894801151120963e-15) - FLAPSYM_REAL(5.23006778796599401235e-17)*y)*y2) + (FLAPSYM_REAL(3.35260755638845770022e-19) - FLAPSYM_REAL(1.84209206394970203309e-21)*y)*y4)*y8;
 #endif
     return FLAPSYM_REAL(0.5)*x*s;
 }
@@ -570,10 +587,25 @@ int flapsym_doman2009_wrench(const flapsym_doman2009_params *p, const flapsym_re
     r[3] = s_L*((-dz_L*x16) - x0*x12 - x15*x17) + s_R*(dz_R*x13 + x12*x2 + x14*x15);
     r[4] = dz_L*x1 + dz_R*x3 + s_L*((-dx_L*x17) - x10*x22 - x17*x20) + s_R*((-dx_R*x14) - x11*x23 - x14*x20) + x18*x4 + x19*x7;
     r[5] = s_L*(dx_L*x16 + x16*x20 + x22*x4) + s_R*((-dx_R*x13) - x13*x20 - x23*x7) + x1*x15 + x10*x18 - x11*x19 - x15*x3;
+    #ifdef FLAPSYM_COMPACT_CHECKS
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
+    #else
+    if (!(((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    #endif
+    #ifdef FLAPSYM_COMPACT_CHECKS
     flapsym_store(r, 6, wrench);
+    #else
+    wrench[0] = r[0];
+    wrench[1] = r[1];
+    wrench[2] = r[2];
+    wrench[3] = r[3];
+    wrench[4] = r[4];
+    wrench[5] = r[5];
+    #endif
     return FLAPSYM_OK;
 }
 
@@ -630,10 +662,25 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
     r[3] = basis0_1*coef0_3_1 + basis1_1*coef1_3_1;
     r[4] = basis0_0*coef0_4_0 + basis0_1*coef0_4_1 + basis1_0*coef1_4_0 + basis1_1*coef1_4_1;
     r[5] = basis0_0*coef0_5_0 + basis0_1*coef0_5_1 + basis1_0*coef1_5_0 + basis1_1*coef1_5_1;
+    #ifdef FLAPSYM_COMPACT_CHECKS
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
+    #else
+    if (!(((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    #endif
+    #ifdef FLAPSYM_COMPACT_CHECKS
     flapsym_store(r, 6, wrench);
+    #else
+    wrench[0] = r[0];
+    wrench[1] = r[1];
+    wrench[2] = r[2];
+    wrench[3] = r[3];
+    wrench[4] = r[4];
+    wrench[5] = r[5];
+    #endif
     return FLAPSYM_OK;
 }
 
@@ -726,10 +773,43 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     r[21] = coef0_5_0*dbasis0_0_delta_L + coef0_5_1*dbasis0_1_delta_L;
     r[22] = coef1_5_0*dbasis1_0_omega_R + coef1_5_1*dbasis1_1_omega_R;
     r[23] = coef1_5_0*dbasis1_0_delta_R + coef1_5_1*dbasis1_1_delta_R;
+    #ifdef FLAPSYM_COMPACT_CHECKS
     if (!flapsym_all_finite(r, 24)) {
         return FLAPSYM_ERR_RANGE;
     }
+    #else
+    if (!(((((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0)))) + (((r[6]*FLAPSYM_REAL(0.0) + r[7]*FLAPSYM_REAL(0.0)) + (r[8]*FLAPSYM_REAL(0.0))) + ((r[9]*FLAPSYM_REAL(0.0) + r[10]*FLAPSYM_REAL(0.0)) + (r[11]*FLAPSYM_REAL(0.0))))) + ((((r[12]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0)) + (r[14]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0) + r[16]*FLAPSYM_REAL(0.0)) + (r[17]*FLAPSYM_REAL(0.0)))) + (((r[18]*FLAPSYM_REAL(0.0) + r[19]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0))) + ((r[21]*FLAPSYM_REAL(0.0) + r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    #endif
+    #ifdef FLAPSYM_COMPACT_CHECKS
     flapsym_store(r, 24, jacobian);
+    #else
+    jacobian[0] = r[0];
+    jacobian[1] = r[1];
+    jacobian[2] = r[2];
+    jacobian[3] = r[3];
+    jacobian[4] = r[4];
+    jacobian[5] = r[5];
+    jacobian[6] = r[6];
+    jacobian[7] = r[7];
+    jacobian[8] = r[8];
+    jacobian[9] = r[9];
+    jacobian[10] = r[10];
+    jacobian[11] = r[11];
+    jacobian[12] = r[12];
+    jacobian[13] = r[13];
+    jacobian[14] = r[14];
+    jacobian[15] = r[15];
+    jacobian[16] = r[16];
+    jacobian[17] = r[17];
+    jacobian[18] = r[18];
+    jacobian[19] = r[19];
+    jacobian[20] = r[20];
+    jacobian[21] = r[21];
+    jacobian[22] = r[22];
+    jacobian[23] = r[23];
+    #endif
     return FLAPSYM_OK;
 }
 
@@ -807,7 +887,7 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     if (!(omega_0 > FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_DOMAIN;
     }
-    flapsym_real guard0, scale0, guard1, scale1, guard2, scale2, guard3, scale3, guard4, scale4;
+    flapsym_real guard0, scale0, guard1, scale1, guard2, scale2;
     const flapsym_real x0 = k_L*(A*A);
     const flapsym_real x1 = x0*omega_0;
     const flapsym_real x2 = flapsym_bessel_j1(A);
@@ -819,164 +899,225 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     const flapsym_real x8 = FLAPSYM_REAL(2.0)*x7;
     const flapsym_real x9 = A*y_cp + x3*w;
     const flapsym_real x10 = FLAPSYM_REAL(0.5)*x5;
-    const flapsym_real x11 = x8*y_cp;
-    const flapsym_real x12 = x4*k_L;
-    const flapsym_real x13 = x_cp*k_D*FLAPSYM_SIN(alpha) + x_cp*k_L*FLAPSYM_COS(alpha);
-    const flapsym_real x14 = dx_L*k_D + x13;
-    const flapsym_real x15 = x3*x4;
-    const flapsym_real x16 = dx_R*k_D + x13;
-    const flapsym_real x17 = FLAPSYM_REAL(0.5)*x12*(A*w + FLAPSYM_REAL(4.0)*x3*y_cp);
-    const flapsym_real x18 = x4*x7;
+    const flapsym_real x11 = x10*(dz_L*x8 + x9);
+    const flapsym_real x12 = -x10*(dz_R*x8 + x9);
+    const flapsym_real x13 = x8*y_cp;
+    const flapsym_real x14 = x4*k_L;
+    const flapsym_real x15 = x14*(dz_L*A + x13);
+    const flapsym_real x16 = x_cp*k_D*FLAPSYM_SIN(alpha) + x_cp*k_L*FLAPSYM_COS(alpha);
+    const flapsym_real x17 = dx_L*k_D + x16;
+    const flapsym_real x18 = x3*x4;
+    const flapsym_real x19 = x17*x18;
+    const flapsym_real x20 = x14*(dz_R*A + x13);
+    const flapsym_real x21 = dx_R*k_D + x16;
+    const flapsym_real x22 = x18*x21;
+    const flapsym_real x23 = -x0*(omega_0*omega_0);
+    const flapsym_real x24 = FLAPSYM_REAL(0.5)*x14*(A*w + FLAPSYM_REAL(4.0)*x3*y_cp);
+    const flapsym_real x25 = x4*x7;
+    const flapsym_real x26 = -x17*x25;
+    const flapsym_real x28 = x21*x25;
     /* the nonzero entries of E */
     const flapsym_real e0_0 = x1;
     const flapsym_real e0_2 = x1;
     const flapsym_real e1_1 = x6;
     const flapsym_real e1_3 = x6;
-    const flapsym_real e2_1 = x10*(dz_L*x8 + x9);
-    const flapsym_real e2_3 = -x10*(dz_R*x8 + x9);
-    const flapsym_real e3_0 = x12*(dz_L*A + x11);
-    const flapsym_real e3_1 = x14*x15;
-    const flapsym_real e3_2 = x12*(dz_R*A + x11);
-    const flapsym_real e3_3 = x15*x16;
-    const flapsym_real e3_4 = -x0*(omega_0*omega_0);
-    const flapsym_real e4_0 = x17;
-    const flapsym_real e4_1 = -x14*x18;
-    const flapsym_real e4_2 = -x17;
-    const flapsym_real e4_3 = x16*x18;
-    /* each row's 1-norm */
-    const flapsym_real rownorm0 = FLAPSYM_FABS(e0_0) + FLAPSYM_FABS(e0_2);
-    const flapsym_real rownorm1 = FLAPSYM_FABS(e1_1) + FLAPSYM_FABS(e1_3);
-    const flapsym_real rownorm2 = FLAPSYM_FABS(e2_1) + FLAPSYM_FABS(e2_3);
-    const flapsym_real rownorm3 = FLAPSYM_FABS(e3_0) + FLAPSYM_FABS(e3_1) + FLAPSYM_FABS(e3_2) + FLAPSYM_FABS(e3_3) + FLAPSYM_FABS(e3_4);
-    const flapsym_real rownorm4 = FLAPSYM_FABS(e4_0) + FLAPSYM_FABS(e4_1) + FLAPSYM_FABS(e4_2) + FLAPSYM_FABS(e4_3);
-    const flapsym_real invrow0 = FLAPSYM_REAL(1.0)/rownorm0;
-    const flapsym_real invrow1 = FLAPSYM_REAL(1.0)/rownorm1;
-    const flapsym_real invrow2 = FLAPSYM_REAL(1.0)/rownorm2;
-    const flapsym_real invrow3 = FLAPSYM_REAL(1.0)/rownorm3;
-    const flapsym_real invrow4 = FLAPSYM_REAL(1.0)/rownorm4;
-    /* the equilibrated entries */
-    const flapsym_real m0_0 = e0_0*invrow0;
-    const flapsym_real m0_2 = e0_2*invrow0;
-    const flapsym_real m1_1 = e1_1*invrow1;
-    const flapsym_real m1_3 = e1_3*invrow1;
-    const flapsym_real m2_1 = e2_1*invrow2;
-    const flapsym_real m2_3 = e2_3*invrow2;
-    const flapsym_real m3_0 = e3_0*invrow3;
-    const flapsym_real m3_1 = e3_1*invrow3;
-    const flapsym_real m3_2 = e3_2*invrow3;
-    const flapsym_real m3_3 = e3_3*invrow3;
-    const flapsym_real m3_4 = e3_4*invrow3;
-    const flapsym_real m4_0 = e4_0*invrow4;
-    const flapsym_real m4_1 = e4_1*invrow4;
-    const flapsym_real m4_2 = e4_2*invrow4;
-    const flapsym_real m4_3 = e4_3*invrow4;
-    const flapsym_real x19 = m0_0*m4_2;
-    const flapsym_real x20 = m0_2*m4_0;
-    const flapsym_real x21 = x19 - x20;
-    const flapsym_real x22 = FLAPSYM_REAL(1.0)/x21;
-    const flapsym_real x23 = invrow0*x22;
-    const flapsym_real x24 = m0_2*x22;
-    const flapsym_real x25 = m2_1*m4_3;
-    const flapsym_real x26 = m2_3*m4_1;
-    const flapsym_real x27 = m1_1*m2_3;
-    const flapsym_real x28 = m1_3*m2_1;
-    const flapsym_real x29 = x27 - x28;
-    const flapsym_real x30 = FLAPSYM_REAL(1.0)/x29;
-    const flapsym_real x31 = invrow1*x30;
-    const flapsym_real x32 = x31*(x25 - x26);
-    const flapsym_real x33 = m1_1*m4_3;
-    const flapsym_real x34 = m1_3*m4_1;
-    const flapsym_real x35 = invrow2*x30;
-    const flapsym_real x36 = x35*(x33 - x34);
-    const flapsym_real x37 = invrow4*x22;
-    const flapsym_real x38 = m0_0*x22;
-    const flapsym_real x39 = FLAPSYM_REAL(1.0)/m3_4;
-    const flapsym_real x40 = m0_0*m3_2;
-    const flapsym_real x41 = m2_3*m3_1;
-    const flapsym_real x42 = m2_1*m3_3;
-    const flapsym_real x43 = m0_2*m3_0;
-    const flapsym_real x44 = x22*x39;
-    const flapsym_real x45 = m1_3*m3_1;
-    const flapsym_real x46 = m1_1*m3_3;
-    r[0] = e0_0;
+    const flapsym_real e2_1 = x11;
+    const flapsym_real e2_3 = x12;
+    const flapsym_real e3_0 = x15;
+    const flapsym_real e3_1 = x19;
+    const flapsym_real e3_2 = x20;
+    const flapsym_real e3_3 = x22;
+    const flapsym_real e3_4 = x23;
+    const flapsym_real e4_0 = x24;
+    const flapsym_real e4_1 = x26;
+    const flapsym_real e4_2 = -x24;
+    const flapsym_real e4_3 = x28;
+    const flapsym_real q0 = FLAPSYM_REAL(1.0)/e3_4;
+    const flapsym_real q1 = e3_0*q0;
+    const flapsym_real q2 = e3_1*q0;
+    const flapsym_real q3 = e3_2*q0;
+    const flapsym_real q4 = e3_3*q0;
+    const flapsym_real q5 = FLAPSYM_REAL(1.0)/e0_0;
+    const flapsym_real x29 = e0_2*q5;
+    const flapsym_real x30 = e4_0*x29;
+    const flapsym_real x31 = e4_2 - x30;
+    const flapsym_real q6 = x29;
+    const flapsym_real q7 = q3 - q1*x29;
+    const flapsym_real q8 = -q1*q5;
+    const flapsym_real q9 = x31;
+    const flapsym_real q10 = -e4_0*q5;
+    const flapsym_real q11 = FLAPSYM_REAL(1.0)/q9;
+    const flapsym_real x32 = q11*q6;
+    const flapsym_real x33 = q11*q7;
+    const flapsym_real q12 = -e4_1*x32;
+    const flapsym_real q13 = -e4_3*x32;
+    const flapsym_real q14 = q5 - q10*x32;
+    const flapsym_real q15 = -x32;
+    const flapsym_real q16 = q2 - e4_1*x33;
+    const flapsym_real q17 = q4 - e4_3*x33;
+    const flapsym_real q18 = q8 - q10*x33;
+    const flapsym_real q19 = -x33;
+    const flapsym_real q20 = e4_1*q11;
+    const flapsym_real q21 = e4_3*q11;
+    const flapsym_real q22 = q10*q11;
+    const flapsym_real q23 = FLAPSYM_REAL(1.0)/e1_1;
+    const flapsym_real x34 = q12*q23;
+    const flapsym_real x35 = e1_3*q23;
+    const flapsym_real x36 = e2_1*x35;
+    const flapsym_real x37 = e2_3 - x36;
+    const flapsym_real q24 = q13 - e1_3*x34;
+    const flapsym_real q25 = -x34;
+    const flapsym_real q26 = x35;
+    const flapsym_real q27 = x37;
+    const flapsym_real q28 = -e2_1*q23;
+    const flapsym_real q29 = q17 - q16*x35;
+    const flapsym_real q30 = -q16*q23;
+    const flapsym_real q31 = q21 - q20*x35;
+    const flapsym_real q32 = -q20*q23;
+    const flapsym_real q33 = FLAPSYM_REAL(1.0)/q27;
+    const flapsym_real x38 = q24*q33;
+    const flapsym_real x39 = q26*q33;
+    const flapsym_real x40 = q28*q33;
+    const flapsym_real q34 = q25 - q28*x38;
+    const flapsym_real q35 = -x38;
+    const flapsym_real q36 = q23 - q28*x39;
+    const flapsym_real q37 = -x39;
+    const flapsym_real q38 = x40;
+    const flapsym_real q39 = q30 - q29*x40;
+    const flapsym_real q40 = -q29*q33;
+    const flapsym_real q41 = q32 - q31*x40;
+    const flapsym_real q42 = -q31*q33;
+    r[0] = x1;
     r[1] = FLAPSYM_REAL(0.0);
-    r[2] = e0_2;
+    r[2] = x1;
     r[3] = FLAPSYM_REAL(0.0);
     r[4] = FLAPSYM_REAL(0.0);
     r[5] = FLAPSYM_REAL(0.0);
-    r[6] = e1_1;
+    r[6] = x6;
     r[7] = FLAPSYM_REAL(0.0);
-    r[8] = e1_3;
+    r[8] = x6;
     r[9] = FLAPSYM_REAL(0.0);
     r[10] = FLAPSYM_REAL(0.0);
-    r[11] = e2_1;
+    r[11] = x11;
     r[12] = FLAPSYM_REAL(0.0);
-    r[13] = e2_3;
+    r[13] = x12;
     r[14] = FLAPSYM_REAL(0.0);
-    r[15] = e3_0;
-    r[16] = e3_1;
-    r[17] = e3_2;
-    r[18] = e3_3;
-    r[19] = e3_4;
-    r[20] = e4_0;
-    r[21] = e4_1;
-    r[22] = e4_2;
-    r[23] = e4_3;
+    r[15] = x15;
+    r[16] = x19;
+    r[17] = x20;
+    r[18] = x22;
+    r[19] = x23;
+    r[20] = x24;
+    r[21] = x26;
+    r[22] = -x24;
+    r[23] = x28;
     r[24] = FLAPSYM_REAL(0.0);
-    r[25] = m4_2*x23;
-    r[26] = -x24*x32;
-    r[27] = x24*x36;
+    r[25] = q14;
+    r[26] = q34;
+    r[27] = q35;
     r[28] = FLAPSYM_REAL(0.0);
-    r[29] = -m0_2*x37;
+    r[29] = q15;
     r[30] = FLAPSYM_REAL(0.0);
-    r[31] = m2_3*x31;
-    r[32] = -m1_3*x35;
+    r[31] = q36;
+    r[32] = q37;
     r[33] = FLAPSYM_REAL(0.0);
     r[34] = FLAPSYM_REAL(0.0);
-    r[35] = -m4_0*x23;
-    r[36] = x32*x38;
-    r[37] = -x36*x38;
+    r[35] = q22;
+    r[36] = q41;
+    r[37] = q42;
     r[38] = FLAPSYM_REAL(0.0);
-    r[39] = m0_0*x37;
+    r[39] = q11;
     r[40] = FLAPSYM_REAL(0.0);
-    r[41] = -m2_1*x31;
-    r[42] = m1_1*x35;
+    r[41] = q38;
+    r[42] = q33;
     r[43] = FLAPSYM_REAL(0.0);
     r[44] = FLAPSYM_REAL(0.0);
-    r[45] = -x23*x39*(m3_0*m4_2 - m3_2*m4_0);
-    r[46] = -x31*x44*(x19*x41 - x19*x42 - x20*x41 + x20*x42 + x25*x40 - x25*x43 - x26*x40 + x26*x43);
-    r[47] = x35*x44*(x19*x45 - x19*x46 - x20*x45 + x20*x46 + x33*x40 - x33*x43 - x34*x40 + x34*x43);
-    r[48] = invrow3*x39;
-    r[49] = -x37*x39*(x40 - x43);
-    guard0 = rownorm1;
-    scale0 = FLAPSYM_FABS(rownorm1);
-    guard1 = rownorm2;
-    scale1 = FLAPSYM_FABS(rownorm2);
-    guard2 = rownorm4;
-    scale2 = FLAPSYM_FABS(rownorm4);
-    guard3 = x21;
-    scale3 = FLAPSYM_FABS(x19) + FLAPSYM_FABS(x20);
-    guard4 = x29;
-    scale4 = FLAPSYM_FABS(x27) + FLAPSYM_FABS(x28);
-    if (!(FLAPSYM_FABS(guard0) > FLAPSYM_SINGULAR_TOLERANCE*scale0)) {
+    r[45] = q18;
+    r[46] = q39;
+    r[47] = q40;
+    r[48] = q0;
+    r[49] = q19;
+    guard0 = x31;
+    scale0 = FLAPSYM_FABS(e4_2) + FLAPSYM_FABS(x30);
+    guard1 = e1_1;
+    scale1 = FLAPSYM_FABS(e1_1);
+    guard2 = x37;
+    scale2 = FLAPSYM_FABS(e2_3) + FLAPSYM_FABS(x36);
+    if (!(FLAPSYM_FABS(guard0) > FLAPSYM_SINGULAR_TOLERANCE*scale0 && scale0 >= FLAPSYM_GUARD_FLOOR)) {
         return FLAPSYM_ERR_SINGULAR;
     }
-    if (!(FLAPSYM_FABS(guard1) > FLAPSYM_SINGULAR_TOLERANCE*scale1)) {
+    if (!(FLAPSYM_FABS(guard1) > FLAPSYM_SINGULAR_TOLERANCE*scale1 && scale1 >= FLAPSYM_GUARD_FLOOR)) {
         return FLAPSYM_ERR_SINGULAR;
     }
-    if (!(FLAPSYM_FABS(guard2) > FLAPSYM_SINGULAR_TOLERANCE*scale2)) {
+    if (!(FLAPSYM_FABS(guard2) > FLAPSYM_SINGULAR_TOLERANCE*scale2 && scale2 >= FLAPSYM_GUARD_FLOOR)) {
         return FLAPSYM_ERR_SINGULAR;
     }
-    if (!(FLAPSYM_FABS(guard3) > FLAPSYM_SINGULAR_TOLERANCE*scale3)) {
-        return FLAPSYM_ERR_SINGULAR;
-    }
-    if (!(FLAPSYM_FABS(guard4) > FLAPSYM_SINGULAR_TOLERANCE*scale4)) {
-        return FLAPSYM_ERR_SINGULAR;
-    }
+    #ifdef FLAPSYM_COMPACT_CHECKS
     if (!flapsym_all_finite(r, 50)) {
         return FLAPSYM_ERR_RANGE;
     }
+    #else
+    if (!(((((r[0]*FLAPSYM_REAL(0.0) + r[2]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0) + r[8]*FLAPSYM_REAL(0.0))) + ((r[11]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0)) + (r[15]*FLAPSYM_REAL(0.0) + r[16]*FLAPSYM_REAL(0.0)))) + (((r[17]*FLAPSYM_REAL(0.0) + r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0) + r[20]*FLAPSYM_REAL(0.0))) + ((r[21]*FLAPSYM_REAL(0.0) + r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0) + r[25]*FLAPSYM_REAL(0.0))))) + ((((r[26]*FLAPSYM_REAL(0.0) + r[27]*FLAPSYM_REAL(0.0)) + (r[29]*FLAPSYM_REAL(0.0) + r[31]*FLAPSYM_REAL(0.0))) + ((r[32]*FLAPSYM_REAL(0.0) + r[35]*FLAPSYM_REAL(0.0)) + (r[36]*FLAPSYM_REAL(0.0) + r[37]*FLAPSYM_REAL(0.0)))) + (((r[39]*FLAPSYM_REAL(0.0) + r[41]*FLAPSYM_REAL(0.0)) + (r[42]*FLAPSYM_REAL(0.0) + r[45]*FLAPSYM_REAL(0.0))) + ((r[46]*FLAPSYM_REAL(0.0) + r[47]*FLAPSYM_REAL(0.0)) + (r[48]*FLAPSYM_REAL(0.0) + r[49]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    #endif
+    #ifdef FLAPSYM_COMPACT_CHECKS
     flapsym_store(r, 25, E);
+    #else
+    E[0] = r[0];
+    E[1] = FLAPSYM_REAL(0.0);
+    E[2] = r[2];
+    E[3] = FLAPSYM_REAL(0.0);
+    E[4] = FLAPSYM_REAL(0.0);
+    E[5] = FLAPSYM_REAL(0.0);
+    E[6] = r[6];
+    E[7] = FLAPSYM_REAL(0.0);
+    E[8] = r[8];
+    E[9] = FLAPSYM_REAL(0.0);
+    E[10] = FLAPSYM_REAL(0.0);
+    E[11] = r[11];
+    E[12] = FLAPSYM_REAL(0.0);
+    E[13] = r[13];
+    E[14] = FLAPSYM_REAL(0.0);
+    E[15] = r[15];
+    E[16] = r[16];
+    E[17] = r[17];
+    E[18] = r[18];
+    E[19] = r[19];
+    E[20] = r[20];
+    E[21] = r[21];
+    E[22] = r[22];
+    E[23] = r[23];
+    E[24] = FLAPSYM_REAL(0.0);
+    #endif
+    #ifdef FLAPSYM_COMPACT_CHECKS
     flapsym_store(r + 25, 25, E_inv);
+    #else
+    E_inv[0] = r[25];
+    E_inv[1] = r[26];
+    E_inv[2] = r[27];
+    E_inv[3] = FLAPSYM_REAL(0.0);
+    E_inv[4] = r[29];
+    E_inv[5] = FLAPSYM_REAL(0.0);
+    E_inv[6] = r[31];
+    E_inv[7] = r[32];
+    E_inv[8] = FLAPSYM_REAL(0.0);
+    E_inv[9] = FLAPSYM_REAL(0.0);
+    E_inv[10] = r[35];
+    E_inv[11] = r[36];
+    E_inv[12] = r[37];
+    E_inv[13] = FLAPSYM_REAL(0.0);
+    E_inv[14] = r[39];
+    E_inv[15] = FLAPSYM_REAL(0.0);
+    E_inv[16] = r[41];
+    E_inv[17] = r[42];
+    E_inv[18] = FLAPSYM_REAL(0.0);
+    E_inv[19] = FLAPSYM_REAL(0.0);
+    E_inv[20] = r[45];
+    E_inv[21] = r[46];
+    E_inv[22] = r[47];
+    E_inv[23] = r[48];
+    E_inv[24] = r[49];
+    #endif
     return FLAPSYM_OK;
 }

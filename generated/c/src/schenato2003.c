@@ -8,8 +8,19 @@
 
 #include <stddef.h>
 
-/* A guard of a matrix inverse counts as zero below this fraction of the size of its terms. */
+/* A guard of a matrix inverse counts as zero below this fraction of the size of its terms, or when its
+ * terms are so small that their products have lost digits to underflow. */
 #define FLAPSYM_SINGULAR_TOLERANCE (FLAPSYM_REAL(64.0)*FLAPSYM_EPSILON)
+#define FLAPSYM_GUARD_FLOOR (FLAPSYM_MIN/FLAPSYM_EPSILON)
+
+/* Builds for size (-Os) check many values against constant bounds from a table by one shared loop (a
+ * few bytes of .rodata per value instead of a compare and branch each), and many results by one shared
+ * loop. Other builds check them in line, which is faster. Define FLAPSYM_COMPACT_CHECKS or
+ * FLAPSYM_INLINE_CHECKS to choose. */
+#if defined(__OPTIMIZE_SIZE__) && !defined(FLAPSYM_INLINE_CHECKS) && !defined(FLAPSYM_COMPACT_CHECKS)
+#define FLAPSYM_COMPACT_CHECKS
+#endif
+#ifdef FLAPSYM_COMPACT_CHECKS
 
 /* 1 when every v[0..n-1] is finite: x*0 is 0 for finite x and NaN otherwise. Two sums, so that
  * consecutive additions do not wait for each other. */
@@ -27,13 +38,8 @@ static int flapsym_all_finite(const flapsym_real *v, int n)
     }
     return even + odd == FLAPSYM_REAL(0.0);
 }
-
-/* Builds for size (-Os) check many values against constant bounds from a table by one shared loop: a
- * few bytes of .rodata per value instead of a compare and branch each. Other builds check them in
- * line, which is faster. Define FLAPSYM_COMPACT_CHECKS or FLAPSYM_INLINE_CHECKS to choose. */
-#if defined(__OPTIMIZE_SIZE__) && !defined(FLAPSYM_INLINE_CHECKS) && !defined(FLAPSYM_COMPACT_CHECKS)
-#define FLAPSYM_COMPACT_CHECKS
 #endif
+
 #ifdef FLAPSYM_COMPACT_CHECKS
 
 /* The domain of one value: lo < x < hi, <= where `closed` has bit 0 (lo) or bit 1 (hi) set; a missing
@@ -66,7 +72,9 @@ static int flapsym_check_domains(const void *values, const flapsym_domain *d, in
     return FLAPSYM_OK;
 }
 #endif
+#ifdef FLAPSYM_COMPACT_CHECKS
 
+/* A size-optimised build copies results by this one loop; other builds store each in line. */
 static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
 {
     int i;
@@ -74,6 +82,7 @@ static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
         to[i] = from[i];
     }
 }
+#endif
 
 /* t reduced to [0, period) for period > 0. fmod is exact; a negative remainder is shifted up by one
  * period, and if that rounds up to the period itself the phase is the start of the next wingbeat. */
@@ -359,10 +368,25 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     r[3] = tau_x_l + tau_x_r;
     r[4] = tau_y_l + tau_y_r;
     r[5] = tau_z_l + tau_z_r;
+    #ifdef FLAPSYM_COMPACT_CHECKS
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
+    #else
+    if (!(((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    #endif
+    #ifdef FLAPSYM_COMPACT_CHECKS
     flapsym_store(r, 6, wrench);
+    #else
+    wrench[0] = r[0];
+    wrench[1] = r[1];
+    wrench[2] = r[2];
+    wrench[3] = r[3];
+    wrench[4] = r[4];
+    wrench[5] = r[5];
+    #endif
     return FLAPSYM_OK;
 }
 
@@ -421,10 +445,25 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     r[3] = x10*x23 - x1*x22;
     r[4] = (-x17*x22) - x18*x23;
     r[5] = x11*x21*L - x2*x20*L;
+    #ifdef FLAPSYM_COMPACT_CHECKS
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
+    #else
+    if (!(((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    #endif
+    #ifdef FLAPSYM_COMPACT_CHECKS
     flapsym_store(r, 6, wrench);
+    #else
+    wrench[0] = r[0];
+    wrench[1] = r[1];
+    wrench[2] = r[2];
+    wrench[3] = r[3];
+    wrench[4] = r[4];
+    wrench[5] = r[5];
+    #endif
     return FLAPSYM_OK;
 }
 
@@ -576,10 +615,55 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     r[33] = x43*x71*x84 - x73*x86 + x74*x86;
     r[34] = x75*x86;
     r[35] = FLAPSYM_REAL(0.0);
+    #ifdef FLAPSYM_COMPACT_CHECKS
     if (!flapsym_all_finite(r, 36)) {
         return FLAPSYM_ERR_RANGE;
     }
+    #else
+    if (!(((((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0) + r[3]*FLAPSYM_REAL(0.0))) + ((r[4]*FLAPSYM_REAL(0.0) + r[5]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0) + r[7]*FLAPSYM_REAL(0.0)))) + (((r[8]*FLAPSYM_REAL(0.0) + r[9]*FLAPSYM_REAL(0.0)) + (r[10]*FLAPSYM_REAL(0.0) + r[11]*FLAPSYM_REAL(0.0))) + ((r[12]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0)) + (r[15]*FLAPSYM_REAL(0.0) + r[16]*FLAPSYM_REAL(0.0))))) + ((((r[18]*FLAPSYM_REAL(0.0) + r[19]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0) + r[21]*FLAPSYM_REAL(0.0))) + ((r[22]*FLAPSYM_REAL(0.0) + r[23]*FLAPSYM_REAL(0.0)) + (r[24]*FLAPSYM_REAL(0.0) + r[25]*FLAPSYM_REAL(0.0)))) + (((r[26]*FLAPSYM_REAL(0.0) + r[27]*FLAPSYM_REAL(0.0)) + (r[28]*FLAPSYM_REAL(0.0) + r[29]*FLAPSYM_REAL(0.0))) + ((r[30]*FLAPSYM_REAL(0.0) + r[31]*FLAPSYM_REAL(0.0)) + (r[33]*FLAPSYM_REAL(0.0) + r[34]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    #endif
+    #ifdef FLAPSYM_COMPACT_CHECKS
     flapsym_store(r, 36, jacobian);
+    #else
+    jacobian[0] = r[0];
+    jacobian[1] = r[1];
+    jacobian[2] = r[2];
+    jacobian[3] = r[3];
+    jacobian[4] = r[4];
+    jacobian[5] = r[5];
+    jacobian[6] = r[6];
+    jacobian[7] = r[7];
+    jacobian[8] = r[8];
+    jacobian[9] = r[9];
+    jacobian[10] = r[10];
+    jacobian[11] = r[11];
+    jacobian[12] = r[12];
+    jacobian[13] = r[13];
+    jacobian[14] = FLAPSYM_REAL(0.0);
+    jacobian[15] = r[15];
+    jacobian[16] = r[16];
+    jacobian[17] = FLAPSYM_REAL(0.0);
+    jacobian[18] = r[18];
+    jacobian[19] = r[19];
+    jacobian[20] = r[20];
+    jacobian[21] = r[21];
+    jacobian[22] = r[22];
+    jacobian[23] = r[23];
+    jacobian[24] = r[24];
+    jacobian[25] = r[25];
+    jacobian[26] = r[26];
+    jacobian[27] = r[27];
+    jacobian[28] = r[28];
+    jacobian[29] = r[29];
+    jacobian[30] = r[30];
+    jacobian[31] = r[31];
+    jacobian[32] = FLAPSYM_REAL(0.0);
+    jacobian[33] = r[33];
+    jacobian[34] = r[34];
+    jacobian[35] = FLAPSYM_REAL(0.0);
+    #endif
     return FLAPSYM_OK;
 }
 
@@ -668,10 +752,82 @@ int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym
     r[57] = FLAPSYM_REAL(0.0);
     r[58] = x12;
     r[59] = FLAPSYM_REAL(0.0);
+    #ifdef FLAPSYM_COMPACT_CHECKS
     if (!flapsym_all_finite(r, 60)) {
         return FLAPSYM_ERR_RANGE;
     }
+    #else
+    if (!((((r[0]*FLAPSYM_REAL(0.0) + r[3]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0) + r[16]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0) + r[23]*FLAPSYM_REAL(0.0)) + (r[24]*FLAPSYM_REAL(0.0) + r[27]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0) + r[34]*FLAPSYM_REAL(0.0)) + (r[37]*FLAPSYM_REAL(0.0) + r[43]*FLAPSYM_REAL(0.0))) + ((r[45]*FLAPSYM_REAL(0.0) + r[49]*FLAPSYM_REAL(0.0)) + (r[52]*FLAPSYM_REAL(0.0) + r[58]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    #endif
+    #ifdef FLAPSYM_COMPACT_CHECKS
     flapsym_store(r, 30, B);
+    #else
+    B[0] = r[0];
+    B[1] = FLAPSYM_REAL(0.0);
+    B[2] = FLAPSYM_REAL(0.0);
+    B[3] = r[3];
+    B[4] = FLAPSYM_REAL(0.0);
+    B[5] = FLAPSYM_REAL(0.0);
+    B[6] = FLAPSYM_REAL(0.0);
+    B[7] = FLAPSYM_REAL(1.0);
+    B[8] = FLAPSYM_REAL(0.0);
+    B[9] = FLAPSYM_REAL(0.0);
+    B[10] = FLAPSYM_REAL(1.0);
+    B[11] = FLAPSYM_REAL(0.0);
+    B[12] = FLAPSYM_REAL(0.0);
+    B[13] = r[13];
+    B[14] = FLAPSYM_REAL(0.0);
+    B[15] = FLAPSYM_REAL(0.0);
+    B[16] = r[16];
+    B[17] = FLAPSYM_REAL(0.0);
+    B[18] = FLAPSYM_REAL(0.0);
+    B[19] = FLAPSYM_REAL(0.0);
+    B[20] = r[20];
+    B[21] = FLAPSYM_REAL(0.0);
+    B[22] = FLAPSYM_REAL(0.0);
+    B[23] = r[23];
+    B[24] = r[24];
+    B[25] = FLAPSYM_REAL(0.0);
+    B[26] = FLAPSYM_REAL(0.0);
+    B[27] = r[27];
+    B[28] = FLAPSYM_REAL(0.0);
+    B[29] = FLAPSYM_REAL(0.0);
+    #endif
+    #ifdef FLAPSYM_COMPACT_CHECKS
     flapsym_store(r + 30, 30, B_pinv);
+    #else
+    B_pinv[0] = r[30];
+    B_pinv[1] = FLAPSYM_REAL(0.0);
+    B_pinv[2] = FLAPSYM_REAL(0.0);
+    B_pinv[3] = FLAPSYM_REAL(0.0);
+    B_pinv[4] = r[34];
+    B_pinv[5] = FLAPSYM_REAL(0.0);
+    B_pinv[6] = FLAPSYM_REAL(0.5);
+    B_pinv[7] = r[37];
+    B_pinv[8] = FLAPSYM_REAL(0.0);
+    B_pinv[9] = FLAPSYM_REAL(0.0);
+    B_pinv[10] = FLAPSYM_REAL(0.0);
+    B_pinv[11] = FLAPSYM_REAL(0.0);
+    B_pinv[12] = FLAPSYM_REAL(0.0);
+    B_pinv[13] = r[43];
+    B_pinv[14] = FLAPSYM_REAL(0.0);
+    B_pinv[15] = r[45];
+    B_pinv[16] = FLAPSYM_REAL(0.0);
+    B_pinv[17] = FLAPSYM_REAL(0.0);
+    B_pinv[18] = FLAPSYM_REAL(0.0);
+    B_pinv[19] = r[49];
+    B_pinv[20] = FLAPSYM_REAL(0.0);
+    B_pinv[21] = FLAPSYM_REAL(0.5);
+    B_pinv[22] = r[52];
+    B_pinv[23] = FLAPSYM_REAL(0.0);
+    B_pinv[24] = FLAPSYM_REAL(0.0);
+    B_pinv[25] = FLAPSYM_REAL(0.0);
+    B_pinv[26] = FLAPSYM_REAL(0.0);
+    B_pinv[27] = FLAPSYM_REAL(0.0);
+    B_pinv[28] = r[58];
+    B_pinv[29] = FLAPSYM_REAL(0.0);
+    #endif
     return FLAPSYM_OK;
 }

@@ -239,12 +239,13 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
  *   below), FLAPSYM_ERR_RANGE (a result overflowed). Arguments are checked in order, each for
  *   finiteness before its domain.
  * zeta is the bob-weight shift of the centre of gravity along z_B (ventral positive).
- * E^-1 is computed from E's entries (2 x 2 block determinants), proven equal to the closed form at
- *   generation.
+ * E^-1 is computed from E's entries by Gauss-Jordan elimination on its sparsity pattern, proven equal
+ *   to the closed form at generation.
  * FLAPSYM_ERR_SINGULAR when one of these vanishes (|value| <= 64 epsilon times the sum of the
- *   magnitudes of its terms): the 1-norm of row 1 of E; the 1-norm of row 2 of E; the 1-norm of row 4
- *   of E; the factor E[0][0]*E[4][2] - E[0][2]*E[4][0] of det E (rows equilibrated); the factor
- *   E[1][1]*E[2][3] - E[1][3]*E[2][1] of det E (rows equilibrated).
+ *   magnitudes of its terms, or that sum is below FLAPSYM_MIN / FLAPSYM_EPSILON, where underflow has
+ *   taken its digits): the pivot of row 4, column 2 of E in Gauss-Jordan elimination; the pivot of row
+ *   1, column 1 of E in Gauss-Jordan elimination; the pivot of row 2, column 3 of E in Gauss-Jordan
+ *   elimination.
  */
 int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real omega_0, flapsym_real E[25], flapsym_real E_inv[25]);
 

@@ -12,6 +12,7 @@
 typedef float flapsym_real;
 #define FLAPSYM_REAL(x) x##f
 #define FLAPSYM_EPSILON FLT_EPSILON
+#define FLAPSYM_MIN FLT_MIN
 #define FLAPSYM_ATAN atanf
 #define FLAPSYM_ATAN2 atan2f
 #define FLAPSYM_COS cosf
@@ -28,6 +29,7 @@ typedef float flapsym_real;
 typedef double flapsym_real;
 #define FLAPSYM_REAL(x) x
 #define FLAPSYM_EPSILON DBL_EPSILON
+#define FLAPSYM_MIN DBL_MIN
 #define FLAPSYM_ATAN atan
 #define FLAPSYM_ATAN2 atan2
 #define FLAPSYM_COS cos
