@@ -176,8 +176,14 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
         body.append(INDENT + "return FLAPSYM_ERR_SINGULAR;")
         body.append("}")
     # results checked in line, as a balanced sum (x*0 is 0 for finite x, NaN otherwise), skipping the
-    # constants; a size-optimised build checks many results by one shared loop instead
-    varying = [k for k, v in enumerate(results[:computed]) if not v.is_number]
+    # constants and a result equal to an earlier one or to its negation; a size-optimised build checks
+    # many results by one shared loop instead
+    varying, seen = [], set()
+    for k, v in enumerate(results[:computed]):
+        key = -v if v.could_extract_minus_sign() else v
+        if not v.is_number and key not in seen:
+            varying.append(k)
+            seen.add(key)
     if varying:
         total = _balanced_sum([f"r[{k}]*FLAPSYM_REAL(0.0)" for k in varying])
         inline = [f"if (!({total} == FLAPSYM_REAL(0.0))) {{", INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
@@ -317,16 +323,23 @@ def _compact_lines(quantities: list[Quantity], code, values: str | None, offsets
 
 
 def _inline_lines(quantities: list[Quantity], code) -> list[str]:
-    # x - x is 0 for finite x and NaN otherwise: the sum is 0 exactly when every value is finite (one
-    # subtraction and one addition per value, no branch; summed as a balanced tree, so its latency grows
-    # with the logarithm of the count)
+    """One test on the path every valid call takes, the exact status only when it fails.
+
+    x - x is 0 for finite x and NaN otherwise, so a sum of such differences (a balanced tree: its latency
+    grows with the logarithm of the count) is 0 exactly when every value is finite. A value between two
+    constant bounds needs no term of its own: NaN and the infinities fail its comparisons. When the test
+    fails, the finiteness of every value decides between FLAPSYM_ERR_NONFINITE and FLAPSYM_ERR_DOMAIN, as
+    checking every value's finiteness before any domain would."""
+    bounded = [q for q in quantities if _numeric(q.domain.lo) and _numeric(q.domain.hi)]
+    unbounded = [q for q in quantities if q not in bounded]
+    conds = [c for q in quantities for c in _domain_comparisons(q, code)]
+    if unbounded:
+        conds.insert(0, f"{_balanced_sum([f'({q.name} - {q.name})' for q in unbounded])} == FLAPSYM_REAL(0.0)")
     total = _balanced_sum([f"({q.name} - {q.name})" for q in quantities])
-    lines = [f"if (!({total} == FLAPSYM_REAL(0.0))) {{", INDENT + "return FLAPSYM_ERR_NONFINITE;", "}"]
-    for q in quantities:
-        conds = _domain_comparisons(q, code)
-        if conds:
-            lines += [f"if (!({' && '.join(conds)})) {{", INDENT + "return FLAPSYM_ERR_DOMAIN;", "}"]
-    return lines
+    if not bounded and len(conds) == 1:  # finiteness is the whole test
+        return [f"if (!({conds[0]})) {{", INDENT + "return FLAPSYM_ERR_NONFINITE;", "}"]
+    return [f"if (!({' && '.join(conds)})) {{",
+            INDENT + f"return {total} == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;", "}"]
 
 
 def _balanced_sum(terms: list[str]) -> str:

@@ -166,32 +166,8 @@ static int flapsym_check_geometry(const flapsym_doman2009_geometry *v)
     const flapsym_real dz_L = v->dz_L;
     const flapsym_real A = v->A;
     const flapsym_real eta = v->eta;
-    if (!(((((R - R) + (b - b)) + ((c - c))) + (((alpha - alpha) + (rho - rho)) + ((w - w)))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L))) + (((dz_L - dz_L) + (A - A)) + ((eta - eta)))) == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
-    }
-    if (!(R > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(b > FLAPSYM_REAL(0.0) && b < R)) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(c > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(alpha > FLAPSYM_REAL(0.0) && alpha < FLAPSYM_REAL(1.57079632679489661923))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(rho > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(w > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) {
-        return FLAPSYM_ERR_DOMAIN;
+    if (!(((((R - R) + (b - b)) + ((c - c))) + ((rho - rho) + (w - w))) + (((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L) + (dz_L - dz_L))) == FLAPSYM_REAL(0.0) && R > FLAPSYM_REAL(0.0) && b > FLAPSYM_REAL(0.0) && b < R && c > FLAPSYM_REAL(0.0) && alpha > FLAPSYM_REAL(0.0) && alpha < FLAPSYM_REAL(1.57079632679489661923) && rho > FLAPSYM_REAL(0.0) && w > FLAPSYM_REAL(0.0) && A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0) && FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) {
+        return ((((R - R) + (b - b)) + ((c - c))) + (((alpha - alpha) + (rho - rho)) + ((w - w)))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L))) + (((dz_L - dz_L) + (A - A)) + ((eta - eta)))) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     return FLAPSYM_OK;
@@ -236,29 +212,8 @@ static int flapsym_check_params(const flapsym_doman2009_params *v)
     const flapsym_real dz_L = v->dz_L;
     const flapsym_real A = v->A;
     const flapsym_real eta = v->eta;
-    if (!(((((k_L - k_L) + (k_D - k_D)) + ((x_cp - x_cp))) + (((y_cp - y_cp) + (alpha - alpha)) + ((w - w)))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L))) + (((dz_L - dz_L) + (A - A)) + ((eta - eta)))) == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
-    }
-    if (!(k_L > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(k_D > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(y_cp > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(alpha > FLAPSYM_REAL(0.0) && alpha < FLAPSYM_REAL(1.57079632679489661923))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(w > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) {
-        return FLAPSYM_ERR_DOMAIN;
+    if (!(((((k_L - k_L) + (k_D - k_D)) + ((x_cp - x_cp))) + ((y_cp - y_cp) + (w - w))) + (((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L) + (dz_L - dz_L))) == FLAPSYM_REAL(0.0) && k_L > FLAPSYM_REAL(0.0) && k_D > FLAPSYM_REAL(0.0) && y_cp > FLAPSYM_REAL(0.0) && alpha > FLAPSYM_REAL(0.0) && alpha < FLAPSYM_REAL(1.57079632679489661923) && w > FLAPSYM_REAL(0.0) && A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0) && FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) {
+        return ((((k_L - k_L) + (k_D - k_D)) + ((x_cp - x_cp))) + (((y_cp - y_cp) + (alpha - alpha)) + ((w - w)))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L))) + (((dz_L - dz_L) + (A - A)) + ((eta - eta)))) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     return FLAPSYM_OK;
@@ -297,20 +252,8 @@ static int flapsym_check_u(const flapsym_real v[4])
     const flapsym_real delta_L = v[1];
     const flapsym_real omega_R = v[2];
     const flapsym_real delta_R = v[3];
-    if (!(((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R)) == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
-    }
-    if (!(omega_L > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(FLAPSYM_FABS(delta_L) < FLAPSYM_REAL(0.5)*omega_L)) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(omega_R > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(FLAPSYM_FABS(delta_R) < FLAPSYM_REAL(0.5)*omega_R)) {
-        return FLAPSYM_ERR_DOMAIN;
+    if (!(((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R)) == FLAPSYM_REAL(0.0) && omega_L > FLAPSYM_REAL(0.0) && FLAPSYM_FABS(delta_L) < FLAPSYM_REAL(0.5)*omega_L && omega_R > FLAPSYM_REAL(0.0) && FLAPSYM_FABS(delta_R) < FLAPSYM_REAL(0.5)*omega_R)) {
+        return ((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     return FLAPSYM_OK;
@@ -483,20 +426,8 @@ int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real ome
         return FLAPSYM_ERR_DOMAIN;
     }
     #else
-    if (!((((A - A) + (eta - eta)) + ((omega - omega))) + ((delta - delta) + (t - t)) == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
-    }
-    if (!(A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(omega > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(FLAPSYM_FABS(delta) < FLAPSYM_REAL(0.5)*omega)) {
-        return FLAPSYM_ERR_DOMAIN;
+    if (!(((omega - omega) + (delta - delta)) + ((t - t)) == FLAPSYM_REAL(0.0) && A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0) && FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923) && omega > FLAPSYM_REAL(0.0) && FLAPSYM_FABS(delta) < FLAPSYM_REAL(0.5)*omega)) {
+        return (((A - A) + (eta - eta)) + ((omega - omega))) + ((delta - delta) + (t - t)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     flapsym_real half_stroke_0[3];
@@ -834,20 +765,8 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
         return status_domains;
     }
     #else
-    if (!(((k_L - k_L) + (A - A)) + ((m - m) + (g - g)) == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
-    }
-    if (!(k_L > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(m > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(g > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
+    if (!(((k_L - k_L) + (m - m)) + ((g - g)) == FLAPSYM_REAL(0.0) && k_L > FLAPSYM_REAL(0.0) && A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0) && m > FLAPSYM_REAL(0.0) && g > FLAPSYM_REAL(0.0))) {
+        return ((k_L - k_L) + (A - A)) + ((m - m) + (g - g)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     r[0] = FLAPSYM_SQRT(g)*FLAPSYM_SQRT(m)/(FLAPSYM_SQRT(k_L)*A);
@@ -881,11 +800,8 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     const flapsym_real dz_L = p->dz_L;
     const flapsym_real A = p->A;
     const flapsym_real eta = p->eta;
-    if (!((omega_0 - omega_0) == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
-    }
-    if (!(omega_0 > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
+    if (!((omega_0 - omega_0) == FLAPSYM_REAL(0.0) && omega_0 > FLAPSYM_REAL(0.0))) {
+        return (omega_0 - omega_0) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     flapsym_real guard0, scale0, guard1, scale1, guard2, scale2;
     const flapsym_real x0 = k_L*(A*A);
@@ -1057,7 +973,7 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((r[0]*FLAPSYM_REAL(0.0) + r[2]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0) + r[8]*FLAPSYM_REAL(0.0))) + ((r[11]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0)) + (r[15]*FLAPSYM_REAL(0.0) + r[16]*FLAPSYM_REAL(0.0)))) + (((r[17]*FLAPSYM_REAL(0.0) + r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0) + r[20]*FLAPSYM_REAL(0.0))) + ((r[21]*FLAPSYM_REAL(0.0) + r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0) + r[25]*FLAPSYM_REAL(0.0))))) + ((((r[26]*FLAPSYM_REAL(0.0) + r[27]*FLAPSYM_REAL(0.0)) + (r[29]*FLAPSYM_REAL(0.0) + r[31]*FLAPSYM_REAL(0.0))) + ((r[32]*FLAPSYM_REAL(0.0) + r[35]*FLAPSYM_REAL(0.0)) + (r[36]*FLAPSYM_REAL(0.0) + r[37]*FLAPSYM_REAL(0.0)))) + (((r[39]*FLAPSYM_REAL(0.0) + r[41]*FLAPSYM_REAL(0.0)) + (r[42]*FLAPSYM_REAL(0.0) + r[45]*FLAPSYM_REAL(0.0))) + ((r[46]*FLAPSYM_REAL(0.0) + r[47]*FLAPSYM_REAL(0.0)) + (r[48]*FLAPSYM_REAL(0.0) + r[49]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0]*FLAPSYM_REAL(0.0) + r[6]*FLAPSYM_REAL(0.0)) + (r[11]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0) + r[16]*FLAPSYM_REAL(0.0)) + (r[17]*FLAPSYM_REAL(0.0) + r[18]*FLAPSYM_REAL(0.0)))) + (((r[19]*FLAPSYM_REAL(0.0) + r[20]*FLAPSYM_REAL(0.0)) + (r[21]*FLAPSYM_REAL(0.0) + r[23]*FLAPSYM_REAL(0.0))) + ((r[25]*FLAPSYM_REAL(0.0) + r[26]*FLAPSYM_REAL(0.0)) + (r[27]*FLAPSYM_REAL(0.0))))) + ((((r[29]*FLAPSYM_REAL(0.0) + r[31]*FLAPSYM_REAL(0.0)) + (r[32]*FLAPSYM_REAL(0.0) + r[35]*FLAPSYM_REAL(0.0))) + ((r[36]*FLAPSYM_REAL(0.0) + r[37]*FLAPSYM_REAL(0.0)) + (r[39]*FLAPSYM_REAL(0.0)))) + (((r[41]*FLAPSYM_REAL(0.0) + r[42]*FLAPSYM_REAL(0.0)) + (r[45]*FLAPSYM_REAL(0.0) + r[46]*FLAPSYM_REAL(0.0))) + ((r[47]*FLAPSYM_REAL(0.0) + r[48]*FLAPSYM_REAL(0.0)) + (r[49]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif

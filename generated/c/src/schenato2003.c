@@ -127,29 +127,8 @@ static int flapsym_check_params(const flapsym_schenato2003_params *v)
     const flapsym_real K_DC = v->K_DC;
     const flapsym_real omega_n = v->omega_n;
     const flapsym_real Q = v->Q;
-    if (!((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) + (((K_DC - K_DC) + (omega_n - omega_n)) + ((Q - Q))) == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
-    }
-    if (!(F > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(L > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(T > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(K_DC > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(omega_n > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(Q > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
+    if (!((((F - F) + (L - L)) + ((T - T))) + (((K_DC - K_DC) + (omega_n - omega_n)) + ((Q - Q))) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0) && K_DC > FLAPSYM_REAL(0.0) && omega_n > FLAPSYM_REAL(0.0) && Q > FLAPSYM_REAL(0.0))) {
+        return (((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) + (((K_DC - K_DC) + (omega_n - omega_n)) + ((Q - Q))) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     return FLAPSYM_OK;
@@ -182,20 +161,8 @@ static int flapsym_check_u(const flapsym_real v[6])
     const flapsym_real rho_r = v[3];
     const flapsym_real kappa_r = v[4];
     const flapsym_real gamma_r = v[5];
-    if (!((((rho_l - rho_l) + (kappa_l - kappa_l)) + ((gamma_l - gamma_l))) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + ((gamma_r - gamma_r))) == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
-    }
-    if (!(rho_l > FLAPSYM_REAL(0.0) && rho_l < FLAPSYM_REAL(1.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(kappa_l > -FLAPSYM_REAL(1.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(rho_r > FLAPSYM_REAL(0.0) && rho_r < FLAPSYM_REAL(1.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(kappa_r > -FLAPSYM_REAL(1.0))) {
-        return FLAPSYM_ERR_DOMAIN;
+    if (!(((kappa_l - kappa_l) + (gamma_l - gamma_l)) + ((kappa_r - kappa_r) + (gamma_r - gamma_r)) == FLAPSYM_REAL(0.0) && rho_l > FLAPSYM_REAL(0.0) && rho_l < FLAPSYM_REAL(1.0) && kappa_l > -FLAPSYM_REAL(1.0) && rho_r > FLAPSYM_REAL(0.0) && rho_r < FLAPSYM_REAL(1.0) && kappa_r > -FLAPSYM_REAL(1.0))) {
+        return (((rho_l - rho_l) + (kappa_l - kappa_l)) + ((gamma_l - gamma_l))) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + ((gamma_r - gamma_r))) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     return FLAPSYM_OK;
@@ -224,20 +191,8 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
         return status_domains;
     }
     #else
-    if (!((((A_0 - A_0) + (T - T)) + ((rho - rho))) + (((kappa - kappa) + (gamma - gamma)) + ((t - t))) == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
-    }
-    if (!(A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(T > FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(rho > FLAPSYM_REAL(0.0) && rho < FLAPSYM_REAL(1.0))) {
-        return FLAPSYM_ERR_DOMAIN;
-    }
-    if (!(kappa > -FLAPSYM_REAL(1.0))) {
-        return FLAPSYM_ERR_DOMAIN;
+    if (!(((T - T) + (kappa - kappa)) + ((gamma - gamma) + (t - t)) == FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0) && rho > FLAPSYM_REAL(0.0) && rho < FLAPSYM_REAL(1.0) && kappa > -FLAPSYM_REAL(1.0))) {
+        return (((A_0 - A_0) + (T - T)) + ((rho - rho))) + (((kappa - kappa) + (gamma - gamma)) + ((t - t))) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     /* time within the wingbeat, in [0, T) */
@@ -674,11 +629,8 @@ int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real A_0 = p->A_0;
-    if (!((A_0 - A_0) == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
-    }
     if (!(A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923))) {
-        return FLAPSYM_ERR_DOMAIN;
+        return (A_0 - A_0) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     const flapsym_real x0 = FLAPSYM_SIN(A_0);
     const flapsym_real x1 = FLAPSYM_REAL(1.0)/A_0;
@@ -757,7 +709,7 @@ int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!((((r[0]*FLAPSYM_REAL(0.0) + r[3]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0) + r[16]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0) + r[23]*FLAPSYM_REAL(0.0)) + (r[24]*FLAPSYM_REAL(0.0) + r[27]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0) + r[34]*FLAPSYM_REAL(0.0)) + (r[37]*FLAPSYM_REAL(0.0) + r[43]*FLAPSYM_REAL(0.0))) + ((r[45]*FLAPSYM_REAL(0.0) + r[49]*FLAPSYM_REAL(0.0)) + (r[52]*FLAPSYM_REAL(0.0) + r[58]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
+    if (!(((r[0]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0) + r[24]*FLAPSYM_REAL(0.0))) + ((r[30]*FLAPSYM_REAL(0.0) + r[34]*FLAPSYM_REAL(0.0)) + (r[37]*FLAPSYM_REAL(0.0) + r[43]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
