@@ -213,7 +213,8 @@ def count_operations(bodies: dict[str, str], name: str, memo: dict | None = None
     their compound assignments, negation of a non-literal, and one per call of a <math.h> function; a
     call of another function of the same file adds that function's counts (per call site). Operations
     inside the condition of an `if` (input checks, singularity and overflow tests, and any callee called
-    there) are the second count. Not counted: comparisons, logic, the ternary, and integer or pointer
+    there, and the status expression of a `return` of an error code, which only a failed check
+    evaluates) are the second count. Not counted: comparisons, logic, the ternary, and integer or pointer
     arithmetic (an integer literal operand, or within [])."""
     memo = {} if memo is None else memo
     if name in memo:
@@ -221,10 +222,15 @@ def count_operations(bodies: dict[str, str], name: str, memo: dict | None = None
     memo[name] = (0, 0)  # no recursion in either source; this only guards a cycle
     toks = TOKEN.findall(bodies[name])
     counts = [0, 0]
-    bracket, paren, cond_depth = 0, 0, None
+    bracket, paren, cond_depth, error_return = 0, 0, None, False
     for k, tok in enumerate(toks):
         prev = toks[k - 1] if k else ";"
         nxt = toks[k + 1] if k + 1 < len(toks) else ";"
+        if tok == "return":
+            end = toks.index(";", k)
+            error_return = any(t.startswith("FLAPSYM_ERR_") for t in toks[k:end])
+        elif tok == ";":
+            error_return = False
         if tok == "(":
             paren += 1
             if prev == "if" and cond_depth is None:
@@ -239,7 +245,7 @@ def count_operations(bodies: dict[str, str], name: str, memo: dict | None = None
             bracket -= 1
         if bracket:
             continue
-        where = 1 if cond_depth is not None else 0
+        where = 1 if cond_depth is not None or error_return else 0
         if tok in ("+", "-", "*", "/"):
             operand_before = prev in (")", "]") or (re.fullmatch(r"\w+", prev) and prev not in TYPES) or \
                 _is_number(prev)
@@ -413,7 +419,7 @@ def without_checks(src: str) -> str:
     checks cost, measured, not estimated."""
     src = re.sub(r"^ *(?:const int )?(status\w*) = flapsym_check_\w+\([^;]*\);\n *if \(\1 != FLAPSYM_OK\) \{\n"
                  r" *return \1;\n *\}\n", "", src, flags=re.M)
-    return re.sub(r"^ *if \([^\n]*\) \{\n *return FLAPSYM_ERR_\w+;\n *\}\n", "", src, flags=re.M)
+    return re.sub(r"^ *if \([^\n]*\) \{\n *return [^\n]*FLAPSYM_ERR_\w+;\n *\}\n", "", src, flags=re.M)
 
 
 def time_lambdify(points: list[dict], quick: bool) -> dict[str, tuple[float, float]]:
@@ -824,11 +830,10 @@ def report(timing, lamb, ops, sizes) -> str:
              "call with Python floats, and per point over a NumPy vector.", "",
              "### doman2009", "",
              "\"ours, checks removed\" is the same source with every NULL, input, singularity and overflow check "
-             "deleted (`without_checks`), to show what the checks cost; CasADi's C checks nothing. CasADi's "
-             "side follows the model's expressions: since the previous run of this benchmark the doman2009 "
-             "cycle average and allocation were rederived in simpler form, which made CasADi's "
-             "`average_wrench` and `allocation` smaller and faster (ours is generated from its own "
-             "parameter/input split and did not change).", "",
+             "deleted (`without_checks`), to show what the checks cost; CasADi's C checks nothing. Ours "
+             "evaluates J1 by Estrin's scheme (CasADi's side: the same series by Horner's rule), inverts E "
+             "by Gauss-Jordan elimination on its pattern, and in this `-O2` build checks and stores each "
+             "result in line.", "",
              "| function | ours ns/call | CasADi ns/call | ratio ours/CasADi | ours, checks removed | lambdify ns/call | lambdify ns/point (vector) |",
              "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for n in NAMES:
