@@ -22,21 +22,15 @@
 #endif
 #ifdef FLAPSYM_COMPACT_CHECKS
 
-/* 1 when every v[0..n-1] is finite: x*0 is 0 for finite x and NaN otherwise. Two sums, so that
- * consecutive additions do not wait for each other. */
+/* 1 when every v[0..n-1] is finite: x*0 is 0 for finite x and NaN otherwise. */
 static int flapsym_all_finite(const flapsym_real *v, int n)
 {
-    flapsym_real even = FLAPSYM_REAL(0.0);
-    flapsym_real odd = FLAPSYM_REAL(0.0);
+    flapsym_real zero = FLAPSYM_REAL(0.0);
     int i;
-    for (i = 0; i + 1 < n; i += 2) {
-        even += v[i] * FLAPSYM_REAL(0.0);
-        odd += v[i + 1] * FLAPSYM_REAL(0.0);
+    for (i = 0; i < n; ++i) {
+        zero += v[i] * FLAPSYM_REAL(0.0);
     }
-    if (i < n) {
-        even += v[i] * FLAPSYM_REAL(0.0);
-    }
-    return even + odd == FLAPSYM_REAL(0.0);
+    return zero == FLAPSYM_REAL(0.0);
 }
 #endif
 
@@ -50,26 +44,24 @@ typedef struct {
     unsigned char offset, closed;
 } flapsym_domain;
 
-/* FLAPSYM_OK when the n values at d[k].offset from `values` are all finite (x*0 is 0 for finite x and
- * NaN otherwise), and then each within d[k] (finite x is never equal to an infinite bound). */
+/* FLAPSYM_ERR_NONFINITE when one of the n values at d[k].offset from `values` is NaN or infinite (x*0
+ * is 0 for finite x and NaN otherwise), else FLAPSYM_ERR_DOMAIN when one is outside its d[k] (a finite x
+ * is never equal to an infinite bound), else FLAPSYM_OK. */
 static int flapsym_check_domains(const void *values, const flapsym_domain *d, int n)
 {
     const char *base = (const char *)values;
-    flapsym_real zero = FLAPSYM_REAL(0.0);
+    int status = FLAPSYM_OK;
     int i;
     for (i = 0; i < n; ++i) {
-        zero += *(const flapsym_real *)(const void *)(base + d[i].offset) * FLAPSYM_REAL(0.0);
-    }
-    if (!(zero == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
-    }
-    for (i = 0; i < n; ++i) {
         const flapsym_real x = *(const flapsym_real *)(const void *)(base + d[i].offset);
+        if (!(x * FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
+            return FLAPSYM_ERR_NONFINITE;
+        }
         if (x < d[i].lo || x > d[i].hi || (x == d[i].lo && !(d[i].closed & 1u)) || (x == d[i].hi && !(d[i].closed & 2u))) {
-            return FLAPSYM_ERR_DOMAIN;
+            status = FLAPSYM_ERR_DOMAIN;
         }
     }
-    return FLAPSYM_OK;
+    return status;
 }
 #endif
 #ifdef FLAPSYM_COMPACT_CHECKS
