@@ -105,13 +105,13 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     outputs_size = sum(o.size for o in fn.outputs)
     used = program.free_symbols()
     called = set().union(*[step.sub.program.free_symbols() for step in program.steps if isinstance(step, Call)])
-    # a struct whose fields the function needs mostly is checked whole by its shared validator; one
-    # needed only in part (stroke: A and eta) has just those fields checked here
+    # a function checks exactly the struct fields it reads: a struct it reads whole by the struct's
+    # shared validator, one it reads in part (stroke: A and eta) by those fields' checks here
     whole, part = [], {}
     for arg in fn.args:
         if isinstance(arg, StructIn):
             need = [q for q, _ in _reads(fn, used | called) if q in arg.struct.fields]
-            if 2 * len(need) > len(arg.struct.fields):
+            if len(need) == len(arg.struct.fields):
                 whole.append(arg)
             else:
                 part[arg.name] = need

@@ -92,42 +92,6 @@ static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period)
 
 /* The domains of every value of the argument (see the header), for flapsym_check_domains. */
 #ifdef FLAPSYM_COMPACT_CHECKS
-static const flapsym_domain flapsym_domains_params[7] = {
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_schenato2003_params, F), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_schenato2003_params, L), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_schenato2003_params, A_0), 2},
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_schenato2003_params, T), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_schenato2003_params, K_DC), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_schenato2003_params, omega_n), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_schenato2003_params, Q), 0}
-};
-#endif
-
-/* FLAPSYM_OK when every value is finite and within its domain (see the header). */
-static int flapsym_check_params(const flapsym_schenato2003_params *v)
-{
-    #ifdef FLAPSYM_COMPACT_CHECKS
-    const int status_domains = flapsym_check_domains(v, flapsym_domains_params, 7);
-    if (status_domains != FLAPSYM_OK) {
-        return status_domains;
-    }
-    #else
-    const flapsym_real F = v->F;
-    const flapsym_real L = v->L;
-    const flapsym_real A_0 = v->A_0;
-    const flapsym_real T = v->T;
-    const flapsym_real K_DC = v->K_DC;
-    const flapsym_real omega_n = v->omega_n;
-    const flapsym_real Q = v->Q;
-    if (!((((F - F) + (L - L)) + ((T - T))) + (((K_DC - K_DC) + (omega_n - omega_n)) + ((Q - Q))) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0) && K_DC > FLAPSYM_REAL(0.0) && omega_n > FLAPSYM_REAL(0.0) && Q > FLAPSYM_REAL(0.0))) {
-        return (((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) + (((K_DC - K_DC) + (omega_n - omega_n)) + ((Q - Q))) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
-    }
-    #endif
-    return FLAPSYM_OK;
-}
-
-/* The domains of every value of the argument (see the header), for flapsym_check_domains. */
-#ifdef FLAPSYM_COMPACT_CHECKS
 static const flapsym_domain flapsym_domains_u[6] = {
     {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 0*sizeof(flapsym_real), 0},
     {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
@@ -220,10 +184,6 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     if (p == NULL || u == NULL || wrench == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_params(p);
-    if (status != FLAPSYM_OK) {
-        return status;
-    }
     status = flapsym_check_u(u);
     if (status != FLAPSYM_OK) {
         return status;
@@ -238,9 +198,24 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     const flapsym_real rho_r = u[3];
     const flapsym_real kappa_r = u[4];
     const flapsym_real gamma_r = u[5];
-    if (!((t - t) == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    const flapsym_real checked[5] = {F, L, A_0, T, t};
+    static const flapsym_domain domains[5] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2*sizeof(flapsym_real), 2},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 4*sizeof(flapsym_real), 0}
+    };
+    const int status_domains = flapsym_check_domains(checked, domains, 5);
+    if (status_domains != FLAPSYM_OK) {
+        return status_domains;
     }
+    #else
+    if (!(((F - F) + (L - L)) + ((T - T) + (t - t)) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0))) {
+        return (((F - F) + (L - L)) + ((A_0 - A_0))) + ((T - T) + (t - t)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    }
+    #endif
     /* time within the wingbeat, in [0, T) */
     const flapsym_real tau = flapsym_wrap(t, T);
     const flapsym_real x0 = T*rho_l;
@@ -344,10 +319,6 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     if (p == NULL || u == NULL || wrench == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_params(p);
-    if (status != FLAPSYM_OK) {
-        return status;
-    }
     status = flapsym_check_u(u);
     if (status != FLAPSYM_OK) {
         return status;
@@ -362,6 +333,23 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     const flapsym_real rho_r = u[3];
     const flapsym_real kappa_r = u[4];
     const flapsym_real gamma_r = u[5];
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    const flapsym_real checked[4] = {F, L, A_0, T};
+    static const flapsym_domain domains[4] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2*sizeof(flapsym_real), 2},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0}
+    };
+    const int status_domains = flapsym_check_domains(checked, domains, 4);
+    if (status_domains != FLAPSYM_OK) {
+        return status_domains;
+    }
+    #else
+    if (!(((F - F) + (L - L)) + ((T - T)) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0))) {
+        return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    }
+    #endif
     const flapsym_real x0 = gamma_l*A_0;
     const flapsym_real x1 = FLAPSYM_COS(x0);
     const flapsym_real x2 = FLAPSYM_REAL(2.0)*rho_l - FLAPSYM_REAL(1.0);
@@ -421,10 +409,6 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     if (p == NULL || u == NULL || jacobian == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_params(p);
-    if (status != FLAPSYM_OK) {
-        return status;
-    }
     status = flapsym_check_u(u);
     if (status != FLAPSYM_OK) {
         return status;
@@ -439,6 +423,23 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     const flapsym_real rho_r = u[3];
     const flapsym_real kappa_r = u[4];
     const flapsym_real gamma_r = u[5];
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    const flapsym_real checked[4] = {F, L, A_0, T};
+    static const flapsym_domain domains[4] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2*sizeof(flapsym_real), 2},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0}
+    };
+    const int status_domains = flapsym_check_domains(checked, domains, 4);
+    if (status_domains != FLAPSYM_OK) {
+        return status_domains;
+    }
+    #else
+    if (!(((F - F) + (L - L)) + ((T - T)) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0))) {
+        return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    }
+    #endif
     const flapsym_real x0 = gamma_l*A_0;
     const flapsym_real x1 = FLAPSYM_COS(x0);
     const flapsym_real x2 = kappa_l + FLAPSYM_REAL(1.0);

@@ -73,8 +73,7 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
  *   x f with the tip positions as the paper states them), along the stroke of Eq 4.
  *
  * Inputs:
- *   p: flapsym_schenato2003_params; every field is checked against its domain (see the
- *     struct).
+ *   p: flapsym_schenato2003_params; reads and checks F, L, A_0, T only.
  *   u[6]: wing parameters {rho_l, kappa_l, gamma_l, rho_r, kappa_r, gamma_r}:
  *     u[0] = rho_l [1]: left downstroke fraction; 0 < rho_l < 1 (a downstroke and an upstroke both
  *       take part of the wingbeat).
@@ -104,8 +103,7 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
  *   entries eq9, eq9_fz, eq10, eq10_tz).
  *
  * Inputs:
- *   p: flapsym_schenato2003_params; every field is checked against its domain (see the
- *     struct).
+ *   p: flapsym_schenato2003_params; reads and checks F, L, A_0, T only.
  *   u[6]: wing parameters {rho_l, kappa_l, gamma_l, rho_r, kappa_r, gamma_r}:
  *     u[0] = rho_l [1]: left downstroke fraction; 0 < rho_l < 1 (a downstroke and an upstroke both
  *       take part of the wingbeat).
@@ -132,8 +130,7 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
  *   hover value over f_0 and tau_0.
  *
  * Inputs:
- *   p: flapsym_schenato2003_params; every field is checked against its domain (see the
- *     struct).
+ *   p: flapsym_schenato2003_params; reads and checks F, L, A_0, T only.
  *   u[6]: wing parameters {rho_l, kappa_l, gamma_l, rho_r, kappa_r, gamma_r}:
  *     u[0] = rho_l [1]: left downstroke fraction; 0 < rho_l < 1 (a downstroke and an upstroke both
  *       take part of the wingbeat).
