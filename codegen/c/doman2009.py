@@ -19,7 +19,7 @@ from .interface import (
 )
 from .inverse import inverse_program
 from .program import Branch, Call, Let, Program, Subroutine
-from .regressor import averaged_program
+from .regressor import averaged_program, in_terms_of
 
 PAPER = "doman2009"
 CITATION = ("D. B. Doman, M. W. Oppenheimer, D. O. Sigthorsson, \"Dynamics and Control of a Minimally "
@@ -228,8 +228,21 @@ def hover_frequency() -> Function:
         Program((), (omega_0,)))
 
 
+def _entries_from_coefficients(E: sp.Matrix) -> tuple[tuple, dict | None]:
+    """(prelude, entries): E's entries as combinations of the averaged model's coefficients, whose
+    subroutine the averages already call, so the allocation does not repeat that code; ((), None) when
+    some entry is not such a combination."""
+    call = averaged_program(model.average_wrench(), model.INPUTS, WINGS, AT_REST, shared=COEFFICIENTS).steps[0]
+    pattern = [(i, j) for i in range(E.rows) for j in range(E.cols) if E[i, j] != 0]
+    combos = in_terms_of([E[ij] for ij in pattern], call.targets, call.sub.program.results, (s.omega_0,))
+    if combos is None:
+        return (), None
+    return (call,), dict(zip(pattern, combos))
+
+
 def allocation() -> Function:
     E, E_inv = model.allocation_matrices()
+    prelude, entries = _entries_from_coefficients(E)
     outputs = tuple(ALLOCATED_OUTPUTS)
     inputs = tuple(q.name for q in ALLOCATION_INPUTS)
     return Function(
@@ -245,8 +258,10 @@ def allocation() -> Function:
                 row_names=inputs, col_names=outputs)),
         inverse_program(E, E_inv, "E"),
         notes=("zeta is the bob-weight shift of the centre of gravity along z_B (ventral positive).",
-               "E^-1 is computed from E's entries by Gauss-Jordan elimination on its sparsity pattern, proven "
-               "equal to the closed form at generation."))
+               "E^-1 is computed from E's entries by Gauss-Jordan elimination on its sparsity pattern; in the "
+               "size-optimised build E's entries are combinations of the averaged model's coefficients, from "
+               "the subroutine the averages call. Both are proven equal to the closed forms at generation."),
+        compact_program=inverse_program(E, E_inv, "E", prelude, entries) if entries else None)
 
 
 @lru_cache(maxsize=None)

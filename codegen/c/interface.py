@@ -125,6 +125,8 @@ class Function:
     outputs: tuple[Output, ...]
     program: object
     notes: tuple[str, ...] = ()
+    # a program with less code for the size-optimised build (FLAPSYM_COMPACT_CHECKS), same results
+    compact_program: object | None = None
 
 
 @dataclass

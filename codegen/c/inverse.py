@@ -20,9 +20,11 @@ import sympy as sp
 from .program import Let, Program, check_equal
 
 
-def inverse_program(M: sp.Matrix, M_inv: sp.Matrix, name: str = "M") -> Program:
+def inverse_program(M: sp.Matrix, M_inv: sp.Matrix, name: str = "M", prelude: tuple = (),
+                    entries: dict | None = None) -> Program:
     """Program whose results are M (row-major) then M^-1, proven equal to M_inv; guards: the pivots that
-    the parameters' signs do not keep from zero."""
+    the parameters' signs do not keep from zero. `entries` may give M's nonzero entries in terms of
+    what the `prelude` steps compute (proven equal to M's)."""
     n = M.rows
     pattern = [(i, j) for i in range(n) for j in range(n) if M[i, j] != 0]
     e = {ij: sp.Symbol(f"e{ij[0]}_{ij[1]}", real=True) for ij in pattern}
@@ -33,7 +35,13 @@ def inverse_program(M: sp.Matrix, M_inv: sp.Matrix, name: str = "M") -> Program:
     # [M | I] in the entries' symbols; rows are eliminated in place
     work = [[e.get((i, j), sp.Integer(0)) for j in range(n)] + [sp.Integer(int(i == k)) for k in range(n)]
             for i in range(n)]
-    steps = [Let(tuple(e[ij] for ij in pattern), tuple(M[ij] for ij in pattern), f"the nonzero entries of {name}")]
+    given = entries or {}
+    steps = [*prelude, Let(tuple(e[ij] for ij in pattern), tuple(given.get(ij, M[ij]) for ij in pattern),
+                           f"the nonzero entries of {name}")]
+    head = len(steps)
+    if entries:
+        check_equal(Program(tuple(steps), tuple(e[ij] for ij in pattern)), [M[ij] for ij in pattern],
+                    f"the entries of {name}")
     guards, guard_text, definitions = [], [], {}
     names = (sp.Symbol(f"q{k}", real=True) for k in count())
     rows, cols, where = set(range(n)), set(range(n)), {}
@@ -72,13 +80,14 @@ def inverse_program(M: sp.Matrix, M_inv: sp.Matrix, name: str = "M") -> Program:
         cols.remove(j)
         where[j] = i
     inverse = [work[where[j]][n + k] for j in range(n) for k in range(n)]
-    program = Program(tuple(steps), tuple(list(M) + inverse), guards=tuple(guards), guard_text=tuple(guard_text))
+    S = sp.Matrix(n, n, lambda a, b: e.get((a, b), 0))
+    program = Program(tuple(steps), tuple(list(S) + inverse), guards=tuple(guards), guard_text=tuple(guard_text))
     # the proof in the entries' symbols (S X = I is a rational identity in them), then that the model's
     # M_inv is that inverse at M's entries
-    S = sp.Matrix(n, n, lambda a, b: e.get((a, b), 0))
-    in_entries = Program(tuple(steps[1:]), tuple(inverse))
+    in_entries = Program(tuple(steps[head:]), tuple(inverse))
     X = sp.Matrix(n, n, in_entries.flatten())
     if (S * X - sp.eye(n)).applyfunc(lambda x: sp.cancel(sp.together(x))) != sp.zeros(n, n):
         raise AssertionError(f"{name}: the elimination does not invert {name}")
-    check_equal(Program(steps[:1], tuple(S.inv(method="LU").applyfunc(sp.cancel))), list(M_inv), f"{name}^-1")
+    check_equal(Program(tuple(steps[:head]), tuple(S.inv(method="LU").applyfunc(sp.cancel))), list(M_inv),
+                f"{name}^-1")
     return program

@@ -152,3 +152,36 @@ def averaged_program(values: sp.Matrix, inputs: tuple[sp.Symbol, ...], groups: l
     if reference is not None:
         check_equal(program, list(reference), "averaged program")
     return program
+
+
+def in_terms_of(targets: list[sp.Expr], names: tuple[sp.Symbol, ...], values: tuple[sp.Expr, ...],
+                free: tuple[sp.Symbol, ...]) -> list[sp.Expr] | None:
+    """Each target as sum_k w_k * names[k], with names[k] standing for values[k] and the weights w_k
+    functions of the `free` symbols only (allocation: E's entries from the average's coefficients, the
+    weights polynomials in omega_0). None unless every target has such a form, proven.
+
+    The weights solve the linear system at random rational points of the other symbols (functions such
+    as sin(eta) taken as symbols of their own, which asks more than the identity needs); the identity is
+    then proven symbolically."""
+    exprs = list(targets) + list(values)
+    atoms = sorted(set().union(*[e.atoms(sp.Function) for e in exprs]), key=sp.default_sort_key)
+    plain = {a: sp.Symbol(f"_atom{k}", real=True) for k, a in enumerate(atoms)}
+    T = [t.xreplace(plain) for t in targets]
+    C = [v.xreplace(plain) for v in values]
+    others = sorted(set().union(*[e.free_symbols for e in T + C]) - set(free), key=sp.default_sort_key)
+    rng = random.Random(20091003)
+    points = [{q: sp.Rational(rng.randint(1, 997), rng.randint(1, 997)) for q in others}
+              for _ in range(len(C) + 6)]
+    A = sp.Matrix([[c.xreplace(pt) for c in C] for pt in points])
+    _, pivots = A.rref()
+    A_p = A[:, list(pivots)]
+    normal = (A_p.T * A_p).inv()
+    out = []
+    for t, original in zip(T, targets):
+        b = sp.Matrix([sp.cancel(t.xreplace(pt)) for pt in points])
+        w = (normal * (A_p.T * b)).applyfunc(sp.factor)
+        combo = sum((w[k] * names[j] for k, j in enumerate(pivots)), sp.Integer(0))
+        if sp.cancel(sp.expand(combo.xreplace(dict(zip(names, values))) - original)) != 0:
+            return None
+        out.append(combo)
+    return out

@@ -101,10 +101,10 @@ def _guard_scale(guard: sp.Expr) -> sp.Expr:
 
 def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     c_name = f"{paper.prefix}_{fn.name}"
-    program = fn.program
-    outputs_size = sum(o.size for o in fn.outputs)
-    used = program.free_symbols()
-    called = set().union(*[step.sub.program.free_symbols() for step in program.steps if isinstance(step, Call)])
+    programs = [fn.program] + ([fn.compact_program] if fn.compact_program is not None else [])
+    used = set().union(*[pr.free_symbols() for pr in programs])
+    called = set().union(*[step.sub.program.free_symbols() for pr in programs for step in pr.steps
+                           if isinstance(step, Call)])
     # a function checks exactly the struct fields it reads: a struct it reads whole by the struct's
     # shared validator, one it reads in part (stroke: A and eta) by those fields' checks here
     whole, part = [], {}
@@ -128,7 +128,7 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     bp = BodyPrinter(INDENT)
     body: list[str] = []
     pointers = [a.name for a in fn.args if not isinstance(a, ScalarIn)] + [o.name for o in fn.outputs]
-    body.append(f"flapsym_real r[{outputs_size}];")
+    body.append("")  # the declaration of r, once its size is known
     checked = whole + [a for a in fn.args if isinstance(a, ArrayIn)]
     if checked:
         body.append("int status;")
@@ -141,11 +141,56 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
         v = validator(arg, bp.expression)
         validators.append(v)
         body += [f"status = {v.check(arg.name)};", "if (status != FLAPSYM_OK) {", INDENT + "return status;", "}"]
-    for q, source in reads:
-        if source:
-            body.append(f"const flapsym_real {q.name} = {source};")
+    # the inputs the checks need are read here; the rest where the program that uses them begins
+    checked_names = {q.name for n in part for q in part[n]}
+    early = [(q, src) for q, src in reads if src and q.name in checked_names]
+    body += [f"const flapsym_real {q.name} = {src};" for q, src in early]
     body += check_lines([q for n in part for q in part[n]] + [a.quantity for a in fn.args if isinstance(a, ScalarIn)],
                         bp.expression)
+    late = [(q, src) for q, src in reads if src and q.name not in checked_names]
+    if len(programs) == 1:
+        code = _program_lines(fn, programs[0], reads, late, BodyPrinter(INDENT), None)
+        body += code.lines
+        codes = [code]
+    else:  # the size-optimised build has a program of its own (less code, the same results)
+        codes = [_program_lines(fn, pr, reads, late, BodyPrinter(INDENT), build)
+                 for pr, build in ((programs[1], "compact"), (programs[0], "inline"))]
+        body += ["#ifdef FLAPSYM_COMPACT_CHECKS", *codes[0].lines, "#else", *codes[1].lines, "#endif"]
+    body[0] = f"flapsym_real r[{max(max(c.computed for c in codes), 1)}];"
+    helpers = bp.out.helpers.union(*[c.helpers for c in codes])
+    subroutines = [sub for c in codes for sub in c.subroutines]
+    for sub in subroutines:
+        if not any(isinstance(a, StructIn) and a.name == sub.struct_name and a.struct == sub.struct
+                   for a in fn.args) and sub.struct is not None:
+            raise ValueError(f"{c_name} calls {sub.name} without its struct argument {sub.struct_name}")
+    return FunctionCode(c_name, [_input_parameter(a) for a in fn.args] + [_output_parameter(o) for o in fn.outputs],
+                        documentation(paper, fn, reads, [a.name for a in whole]), body, helpers, validators,
+                        subroutines)
+
+
+@dataclass
+class _ProgramLines:
+    lines: list[str]
+    helpers: set[str]
+    subroutines: list
+    computed: int
+
+
+def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: str | None) -> _ProgramLines:
+    """The part of a body after the input checks: the reads the program needs, the program (results
+    into r), its guards, the results' finiteness and the stores. `build` is "compact" or "inline" when
+    these lines serve one build only, None when they serve both (each choosing its own checks)."""
+    from .program import Program
+
+    used = program.free_symbols()  # a subroutine reads the struct fields it needs itself
+    lines = [f"const flapsym_real {q.name} = {src};" for q, src in late if q.symbol in used]
+
+    def either(compact: list[str], inline: list[str]) -> list[str]:
+        if build == "compact":
+            return compact
+        if build == "inline":
+            return inline
+        return ["#ifdef FLAPSYM_COMPACT_CHECKS", *compact, "#else", *inline, "#endif"]
 
     # an output that is a checked input (params_from_geometry's alpha) is stored from its local directly
     inputs = {q.symbol for q, _ in reads}
@@ -158,7 +203,6 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
             where.append(f"r[{len(results)}]")
             results.append(v)
     computed = len(results)
-    body[0] = f"flapsym_real r[{max(computed, 1)}];"
     guard_names = []
     result_names = [f"r[{k}]" for k in range(computed)]
     for k, g in enumerate(program.guards):
@@ -166,15 +210,13 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
         guard_names.append((f"guard{k}", f"scale{k}"))
         result_names += [f"guard{k}", f"scale{k}"]
     if guard_names:
-        body.append("flapsym_real " + ", ".join(n for pair in guard_names for n in pair) + ";")
-    from .program import Program
-
+        lines.append("flapsym_real " + ", ".join(n for pair in guard_names for n in pair) + ";")
     emitted = bp.program(Program(program.steps, tuple(results)), result_names, level=0)
-    body += emitted.lines
+    lines += emitted.lines
     for g, sc in guard_names:
-        body.append(f"if (!(FLAPSYM_FABS({g}) > FLAPSYM_SINGULAR_TOLERANCE*{sc} && {sc} >= FLAPSYM_GUARD_FLOOR)) {{")
-        body.append(INDENT + "return FLAPSYM_ERR_SINGULAR;")
-        body.append("}")
+        lines.append(f"if (!(FLAPSYM_FABS({g}) > FLAPSYM_SINGULAR_TOLERANCE*{sc} && {sc} >= FLAPSYM_GUARD_FLOOR)) {{")
+        lines.append(INDENT + "return FLAPSYM_ERR_SINGULAR;")
+        lines.append("}")
     # results checked in line, as a balanced sum (x*0 is 0 for finite x, NaN otherwise), skipping the
     # constants and a result equal to an earlier one or to its negation; a size-optimised build checks
     # many results by one shared loop instead
@@ -184,41 +226,39 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
         if not v.is_number and key not in seen:
             varying.append(k)
             seen.add(key)
+    shared_loops = False
     if varying:
         total = _balanced_sum([f"r[{k}]*FLAPSYM_REAL(0.0)" for k in varying])
         inline = [f"if (!({total} == FLAPSYM_REAL(0.0))) {{", INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
         if computed > INLINE_FINITE_CHECK:
-            body += ["#ifdef FLAPSYM_COMPACT_CHECKS", f"if (!flapsym_all_finite(r, {computed})) {{",
-                     INDENT + "return FLAPSYM_ERR_RANGE;", "}", "#else", *inline, "#endif"]
+            lines += either([f"if (!flapsym_all_finite(r, {computed})) {{", INDENT + "return FLAPSYM_ERR_RANGE;",
+                             "}"], inline)
+            shared_loops = build != "inline"
         else:
-            body += inline
+            lines += inline
     offset = 0
+    stores = False
     for out in fn.outputs:
         mine = where[offset:offset + out.size]
         if out.kind == "scalar":
-            body.append(f"*{out.name} = {mine[0]};")
+            lines.append(f"*{out.name} = {mine[0]};")
         elif out.kind == "struct":
-            body += [f"{out.name}->{f.name} = {src};" for f, src in zip(out.struct.fields, mine)]
+            lines += [f"{out.name}->{f.name} = {src};" for f, src in zip(out.struct.fields, mine)]
         elif mine == [f"r[{int(mine[0][2:-1]) + k}]" for k in range(out.size)] if mine[0].startswith("r[") else False:
             # a size-optimised build copies by one shared loop; others store each element, a constant as
             # its literal, so that r is only ever indexed by constants and the compiler keeps it in registers
             start = mine[0][2:-1]
             each = [f"{out.name}[{k}] = {_constant(results[int(src[2:-1])]) or src};" for k, src in enumerate(mine)]
-            body += ["#ifdef FLAPSYM_COMPACT_CHECKS",
-                     f"flapsym_store({'r' if start == '0' else 'r + ' + start}, {out.size}, {out.name});",
-                     "#else", *each, "#endif"]
+            lines += either([f"flapsym_store({'r' if start == '0' else 'r + ' + start}, {out.size}, {out.name});"],
+                            each)
+            stores = stores or build != "inline"
         else:
-            body += [f"{out.name}[{k}] = {src};" for k, src in enumerate(mine)]
+            lines += [f"{out.name}[{k}] = {src};" for k, src in enumerate(mine)]
         offset += out.size
-    body.append("return FLAPSYM_OK;")
-    helpers = emitted.helpers | bp.out.helpers | {"store"} | ({"all_finite"} if computed > INLINE_FINITE_CHECK else set())
-    for sub in emitted.subroutines:
-        if not any(isinstance(a, StructIn) and a.name == sub.struct_name and a.struct == sub.struct
-                   for a in fn.args) and sub.struct is not None:
-            raise ValueError(f"{c_name} calls {sub.name} without its struct argument {sub.struct_name}")
-    return FunctionCode(c_name, [_input_parameter(a) for a in fn.args] + [_output_parameter(o) for o in fn.outputs],
-                        documentation(paper, fn, reads, [a.name for a in whole]), body, helpers, validators,
-                        emitted.subroutines)
+    lines.append("return FLAPSYM_OK;")
+    helpers = emitted.helpers | bp.out.helpers | ({"store"} if stores else set()) | \
+        ({"all_finite"} if shared_loops else set())
+    return _ProgramLines(lines, helpers, emitted.subroutines, computed)
 
 
 @dataclass(frozen=True)

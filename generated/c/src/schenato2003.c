@@ -192,12 +192,6 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     const flapsym_real L = p->L;
     const flapsym_real A_0 = p->A_0;
     const flapsym_real T = p->T;
-    const flapsym_real rho_l = u[0];
-    const flapsym_real kappa_l = u[1];
-    const flapsym_real gamma_l = u[2];
-    const flapsym_real rho_r = u[3];
-    const flapsym_real kappa_r = u[4];
-    const flapsym_real gamma_r = u[5];
     #ifdef FLAPSYM_COMPACT_CHECKS
     const flapsym_real checked[5] = {F, L, A_0, T, t};
     static const flapsym_domain domains[5] = {
@@ -216,6 +210,12 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
         return (((F - F) + (L - L)) + ((A_0 - A_0))) + ((T - T) + (t - t)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
+    const flapsym_real rho_l = u[0];
+    const flapsym_real kappa_l = u[1];
+    const flapsym_real gamma_l = u[2];
+    const flapsym_real rho_r = u[3];
+    const flapsym_real kappa_r = u[4];
+    const flapsym_real gamma_r = u[5];
     /* time within the wingbeat, in [0, T) */
     const flapsym_real tau = flapsym_wrap(t, T);
     const flapsym_real x0 = T*rho_l;
@@ -327,12 +327,6 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     const flapsym_real L = p->L;
     const flapsym_real A_0 = p->A_0;
     const flapsym_real T = p->T;
-    const flapsym_real rho_l = u[0];
-    const flapsym_real kappa_l = u[1];
-    const flapsym_real gamma_l = u[2];
-    const flapsym_real rho_r = u[3];
-    const flapsym_real kappa_r = u[4];
-    const flapsym_real gamma_r = u[5];
     #ifdef FLAPSYM_COMPACT_CHECKS
     const flapsym_real checked[4] = {F, L, A_0, T};
     static const flapsym_domain domains[4] = {
@@ -350,6 +344,12 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
         return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
+    const flapsym_real rho_l = u[0];
+    const flapsym_real kappa_l = u[1];
+    const flapsym_real gamma_l = u[2];
+    const flapsym_real rho_r = u[3];
+    const flapsym_real kappa_r = u[4];
+    const flapsym_real gamma_r = u[5];
     const flapsym_real x0 = gamma_l*A_0;
     const flapsym_real x1 = FLAPSYM_COS(x0);
     const flapsym_real x2 = FLAPSYM_REAL(2.0)*rho_l - FLAPSYM_REAL(1.0);
@@ -417,12 +417,6 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     const flapsym_real L = p->L;
     const flapsym_real A_0 = p->A_0;
     const flapsym_real T = p->T;
-    const flapsym_real rho_l = u[0];
-    const flapsym_real kappa_l = u[1];
-    const flapsym_real gamma_l = u[2];
-    const flapsym_real rho_r = u[3];
-    const flapsym_real kappa_r = u[4];
-    const flapsym_real gamma_r = u[5];
     #ifdef FLAPSYM_COMPACT_CHECKS
     const flapsym_real checked[4] = {F, L, A_0, T};
     static const flapsym_domain domains[4] = {
@@ -440,6 +434,12 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
         return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
+    const flapsym_real rho_l = u[0];
+    const flapsym_real kappa_l = u[1];
+    const flapsym_real gamma_l = u[2];
+    const flapsym_real rho_r = u[3];
+    const flapsym_real kappa_r = u[4];
+    const flapsym_real gamma_r = u[5];
     const flapsym_real x0 = gamma_l*A_0;
     const flapsym_real x1 = FLAPSYM_COS(x0);
     const flapsym_real x2 = kappa_l + FLAPSYM_REAL(1.0);

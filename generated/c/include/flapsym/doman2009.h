@@ -239,8 +239,9 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
  *   below), FLAPSYM_ERR_RANGE (a result overflowed). Arguments are checked in order, each for
  *   finiteness before its domain.
  * zeta is the bob-weight shift of the centre of gravity along z_B (ventral positive).
- * E^-1 is computed from E's entries by Gauss-Jordan elimination on its sparsity pattern, proven equal
- *   to the closed form at generation.
+ * E^-1 is computed from E's entries by Gauss-Jordan elimination on its sparsity pattern; in the
+ *   size-optimised build E's entries are combinations of the averaged model's coefficients, from the
+ *   subroutine the averages call. Both are proven equal to the closed forms at generation.
  * FLAPSYM_ERR_SINGULAR when one of these vanishes (|value| <= 64 epsilon times the sum of the
  *   magnitudes of its terms, or that sum is below FLAPSYM_MIN / FLAPSYM_EPSILON, where underflow has
  *   taken its digits): the pivot of row 4, column 2 of E in Gauss-Jordan elimination; the pivot of row
