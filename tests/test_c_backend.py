@@ -67,7 +67,8 @@ def libs(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def compact_libs(tmp_path_factory):
-    """Built with FLAPSYM_COMPACT_CHECKS: the domain checks from constant tables that -Os builds use."""
+    """Built with FLAPSYM_COMPACT_CHECKS, as -Os builds are: checks from constant tables, and the programs
+    of the size-optimised build."""
     require_tool("cmake", "cmake")
     require_tool("gcc", "gcc")
     return build_both_precisions(tmp_path_factory.mktemp("c-build-compact"), PAPER, "-DFLAPSYM_COMPACT_CHECKS")
@@ -181,21 +182,29 @@ def test_wrench(libs, single):
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
-def test_average_wrench(libs, single):
+@pytest.mark.parametrize("build", ["inline", "compact"])
+def test_average_wrench(request, build, single):
+    """Both builds: the size-optimised one sums the coefficients' terms from a table."""
+    lib = request.getfixturevalue("compact_libs" if build == "compact" else "libs")[single]
+
     @SETTINGS
     @given(params(single), wing(single), wing(single))
     def run(p, left, right):
-        compare(libs[single], "average_wrench", {"p": p, "u": [*left, *right]}, single)
+        compare(lib, "average_wrench", {"p": p, "u": [*left, *right]}, single)
 
     run()
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
-def test_average_wrench_jacobian(libs, single):
+@pytest.mark.parametrize("build", ["inline", "compact"])
+def test_average_wrench_jacobian(request, build, single):
+    """Both builds: the size-optimised one sums the coefficients' terms from a table."""
+    lib = request.getfixturevalue("compact_libs" if build == "compact" else "libs")[single]
+
     @SETTINGS
     @given(params(single), wing(single), wing(single))
     def run(p, left, right):
-        compare(libs[single], "average_wrench_jacobian", {"p": p, "u": [*left, *right]}, single)
+        compare(lib, "average_wrench_jacobian", {"p": p, "u": [*left, *right]}, single)
 
     run()
 
@@ -211,7 +220,10 @@ def test_hover_frequency(libs, single):
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
-def test_allocation(libs, single):
+@pytest.mark.parametrize("build", ["inline", "compact"])
+def test_allocation(request, build, single):
+    """Both builds: the size-optimised one takes E's entries from the averages' coefficients."""
+    lib = request.getfixturevalue("compact_libs" if build == "compact" else "libs")[single]
     compared = []
 
     @SETTINGS
@@ -220,7 +232,7 @@ def test_allocation(libs, single):
         inputs = {"p": p, "omega_0": as_real(omega_0, single)}
         # near-singular E (a large inverse) is the singularity test's business; here E is well conditioned
         assume(reference("allocation", inputs).conditioning < (1e3 if not single else 30.0))
-        compared.append(compare(libs[single], "allocation", inputs, single))
+        compared.append(compare(lib, "allocation", inputs, single))
 
     run()
     assert len(compared) >= 250, len(compared)

@@ -13,7 +13,7 @@ import sympy as sp
 
 from .interface import ArrayIn, Function, Output, PaperInterface, Quantity, ScalarIn, StructIn
 from .printer import real_literal
-from .program import BodyPrinter, Call
+from .program import BodyPrinter, Call, Let
 
 INDENT = "    "
 INLINE_FINITE_CHECK = 4  # up to this many results, no call of flapsym_all_finite
@@ -89,6 +89,42 @@ def _domain_comparisons(q: Quantity, code) -> list[str]:
     return parts
 
 
+def _bilinear_terms(program) -> list[tuple[int, int, int]] | None:
+    """(result, coefficient, basis) index triples when the program is a Call of a coefficient subroutine,
+    one Let of basis values, and results that are sums of coefficient times basis value (the averaged
+    models: codegen.c.regressor); None for any other program."""
+    steps = program.steps
+    if len(steps) != 2 or not isinstance(steps[0], Call) or not isinstance(steps[1], Let) or program.guards:
+        return None
+    coefs = {c: k for k, c in enumerate(steps[0].targets)}
+    basis = {b: k for k, b in enumerate(steps[1].targets)}
+    if len(coefs) > 255 or len(basis) > 255 or len(program.results) > 255:
+        return None
+    terms = []
+    for i, value in enumerate(program.results):
+        for term in sp.Add.make_args(value):
+            if term == 0:
+                continue
+            factors = sp.Mul.make_args(term)
+            c = [f for f in factors if f in coefs]
+            b = [f for f in factors if f in basis]
+            if len(factors) != 2 or len(c) != 1 or len(b) != 1:
+                return None
+            terms.append((i, coefs[c[0]], basis[b[0]]))
+    return terms
+
+
+def _table_lines(program, terms: list[tuple[int, int, int]], computed: int) -> list[str]:
+    """r as the sum of the program's terms, from a table (three bytes a term instead of its code)."""
+    call, let = program.steps
+    coefficients = f"{call.sub.name.removeprefix('flapsym_')}_0"
+    lines = [f"const flapsym_real basis[{len(let.targets)}] = {{{', '.join(str(b) for b in let.targets)}}};",
+             f"static const unsigned char terms[{len(terms)}][3] = {{"]
+    lines += [INDENT + f"{{{i}, {c}, {b}}}" + ("," if k + 1 < len(terms) else "") for k, (i, c, b) in enumerate(terms)]
+    lines += ["};", f"flapsym_combine({coefficients}, basis, terms, {len(terms)}, r, {computed});"]
+    return lines
+
+
 def _constant(value: sp.Expr) -> str | None:
     """The C literal of a constant result, None for any other."""
     return real_literal(value) if value.is_number else None
@@ -148,6 +184,8 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     body += check_lines([q for n in part for q in part[n]] + [a.quantity for a in fn.args if isinstance(a, ScalarIn)],
                         bp.expression)
     late = [(q, src) for q, src in reads if src and q.name not in checked_names]
+    if len(programs) == 1 and _bilinear_terms(programs[0]) is not None:
+        programs.append(programs[0])  # the size-optimised build sums its terms from a table
     if len(programs) == 1:
         code = _program_lines(fn, programs[0], reads, late, BodyPrinter(INDENT), None)
         body += code.lines
@@ -211,8 +249,14 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
         result_names += [f"guard{k}", f"scale{k}"]
     if guard_names:
         lines.append("flapsym_real " + ", ".join(n for pair in guard_names for n in pair) + ";")
-    emitted = bp.program(Program(program.steps, tuple(results)), result_names, level=0)
-    lines += emitted.lines
+    terms = _bilinear_terms(program) if build == "compact" and not guard_names else None
+    if terms is None:
+        emitted = bp.program(Program(program.steps, tuple(results)), result_names, level=0)
+        lines += emitted.lines
+    else:
+        emitted = bp.program(Program(program.steps, ()), [], level=0)
+        lines += emitted.lines + _table_lines(program, terms, computed)
+        emitted.helpers.add("combine")
     for g, sc in guard_names:
         lines.append(f"if (!(FLAPSYM_FABS({g}) > FLAPSYM_SINGULAR_TOLERANCE*{sc} && {sc} >= FLAPSYM_GUARD_FLOOR)) {{")
         lines.append(INDENT + "return FLAPSYM_ERR_SINGULAR;")

@@ -66,6 +66,22 @@ static int flapsym_check_domains(const void *values, const flapsym_domain *d, in
 #endif
 #ifdef FLAPSYM_COMPACT_CHECKS
 
+/* r[0..n-1] = the sum over the nt terms t of c[t[1]] times b[t[2]] into r[t[0]]: an averaged model's
+ * coefficients times its basis functions, from a table of three bytes a term (size-optimised builds). */
+static void flapsym_combine(const flapsym_real *c, const flapsym_real *b, const unsigned char (*t)[3], int nt,
+                            flapsym_real *r, int n)
+{
+    int k;
+    for (k = 0; k < n; ++k) {
+        r[k] = FLAPSYM_REAL(0.0);
+    }
+    for (k = 0; k < nt; ++k) {
+        r[t[k][0]] += c[t[k][1]] * b[t[k][2]];
+    }
+}
+#endif
+#ifdef FLAPSYM_COMPACT_CHECKS
+
 /* A size-optimised build copies results by this one loop; other builds store each in line. */
 static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
 {
@@ -547,6 +563,49 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
     if (status != FLAPSYM_OK) {
         return status;
     }
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    const flapsym_real omega_L = u[0];
+    const flapsym_real delta_L = u[1];
+    const flapsym_real omega_R = u[2];
+    const flapsym_real delta_R = u[3];
+    /* coefficients: parameters only */
+    flapsym_real average_coefficients_0[18];
+    flapsym_average_coefficients(p, average_coefficients_0);
+    const flapsym_real x1 = omega_L*(delta_L - omega_L)/(FLAPSYM_REAL(2.0)*delta_L - omega_L);
+    const flapsym_real x3 = omega_R*(delta_R - omega_R)/(FLAPSYM_REAL(2.0)*delta_R - omega_R);
+    /* basis functions: inputs only */
+    const flapsym_real basis0_0 = -x1*(delta_L + omega_L);
+    const flapsym_real basis0_1 = -delta_L*x1;
+    const flapsym_real basis1_0 = -x3*(delta_R + omega_R);
+    const flapsym_real basis1_1 = -delta_R*x3;
+    const flapsym_real basis[4] = {basis0_0, basis0_1, basis1_0, basis1_1};
+    static const unsigned char terms[18][3] = {
+        {0, 0, 0},
+        {0, 1, 1},
+        {0, 9, 2},
+        {0, 10, 3},
+        {1, 2, 1},
+        {1, 11, 3},
+        {2, 3, 1},
+        {2, 12, 3},
+        {3, 4, 1},
+        {3, 13, 3},
+        {4, 5, 0},
+        {4, 6, 1},
+        {4, 14, 2},
+        {4, 15, 3},
+        {5, 7, 0},
+        {5, 8, 1},
+        {5, 16, 2},
+        {5, 17, 3}
+    };
+    flapsym_combine(average_coefficients_0, basis, terms, 18, r, 6);
+    if (!flapsym_all_finite(r, 6)) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    flapsym_store(r, 6, wrench);
+    return FLAPSYM_OK;
+    #else
     const flapsym_real omega_L = u[0];
     const flapsym_real delta_L = u[1];
     const flapsym_real omega_R = u[2];
@@ -585,26 +644,17 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
     r[3] = basis0_1*coef0_3_1 + basis1_1*coef1_3_1;
     r[4] = basis0_0*coef0_4_0 + basis0_1*coef0_4_1 + basis1_0*coef1_4_0 + basis1_1*coef1_4_1;
     r[5] = basis0_0*coef0_5_0 + basis0_1*coef0_5_1 + basis1_0*coef1_5_0 + basis1_1*coef1_5_1;
-    #ifdef FLAPSYM_COMPACT_CHECKS
-    if (!flapsym_all_finite(r, 6)) {
-        return FLAPSYM_ERR_RANGE;
-    }
-    #else
     if (!(((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
-    #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
-    flapsym_store(r, 6, wrench);
-    #else
     wrench[0] = r[0];
     wrench[1] = r[1];
     wrench[2] = r[2];
     wrench[3] = r[3];
     wrench[4] = r[4];
     wrench[5] = r[5];
-    #endif
     return FLAPSYM_OK;
+    #endif
 }
 
 int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p, const flapsym_real u[4], flapsym_real jacobian[24])
@@ -622,6 +672,85 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     if (status != FLAPSYM_OK) {
         return status;
     }
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    const flapsym_real omega_L = u[0];
+    const flapsym_real delta_L = u[1];
+    const flapsym_real omega_R = u[2];
+    const flapsym_real delta_R = u[3];
+    /* coefficients: parameters only */
+    flapsym_real average_coefficients_0[18];
+    flapsym_average_coefficients(p, average_coefficients_0);
+    const flapsym_real x0 = omega_L*omega_L;
+    const flapsym_real x1 = FLAPSYM_REAL(2.0)*delta_L;
+    const flapsym_real x14 = x1 - omega_L;
+    const flapsym_real x2 = FLAPSYM_REAL(1.0)/(x14*x14);
+    const flapsym_real x3 = FLAPSYM_REAL(2.0)*x2;
+    const flapsym_real x4 = delta_L*delta_L;
+    const flapsym_real x5 = delta_L*omega_L;
+    const flapsym_real x6 = x0 + FLAPSYM_REAL(2.0)*x4;
+    const flapsym_real x7 = omega_R*omega_R;
+    const flapsym_real x8 = FLAPSYM_REAL(2.0)*delta_R;
+    const flapsym_real x15 = x8 - omega_R;
+    const flapsym_real x9 = FLAPSYM_REAL(1.0)/(x15*x15);
+    const flapsym_real x10 = FLAPSYM_REAL(2.0)*x9;
+    const flapsym_real x11 = delta_R*delta_R;
+    const flapsym_real x12 = delta_R*omega_R;
+    const flapsym_real x13 = FLAPSYM_REAL(2.0)*x11 + x7;
+    /* basis functions: inputs only */
+    const flapsym_real dbasis0_0_omega_L = -x3*(delta_L*delta_L*delta_L - FLAPSYM_REAL(3.0)*delta_L*x0 + omega_L*omega_L*omega_L);
+    const flapsym_real dbasis0_0_delta_L = -x3*omega_L*(x0 + x4 - x5);
+    const flapsym_real dbasis0_1_omega_L = -delta_L*x2*(x6 - FLAPSYM_REAL(4.0)*x5);
+    const flapsym_real dbasis0_1_delta_L = -x2*omega_L*(x6 - x1*omega_L);
+    const flapsym_real dbasis1_0_omega_R = -x10*(delta_R*delta_R*delta_R - FLAPSYM_REAL(3.0)*delta_R*x7 + omega_R*omega_R*omega_R);
+    const flapsym_real dbasis1_0_delta_R = -x10*omega_R*(x11 - x12 + x7);
+    const flapsym_real dbasis1_1_omega_R = -delta_R*x9*(x13 - FLAPSYM_REAL(4.0)*x12);
+    const flapsym_real dbasis1_1_delta_R = -x9*omega_R*(x13 - x8*omega_R);
+    const flapsym_real basis[8] = {dbasis0_0_omega_L, dbasis0_0_delta_L, dbasis0_1_omega_L, dbasis0_1_delta_L, dbasis1_0_omega_R, dbasis1_0_delta_R, dbasis1_1_omega_R, dbasis1_1_delta_R};
+    static const unsigned char terms[36][3] = {
+        {0, 0, 0},
+        {0, 1, 2},
+        {1, 0, 1},
+        {1, 1, 3},
+        {2, 9, 4},
+        {2, 10, 6},
+        {3, 9, 5},
+        {3, 10, 7},
+        {4, 2, 2},
+        {5, 2, 3},
+        {6, 11, 6},
+        {7, 11, 7},
+        {8, 3, 2},
+        {9, 3, 3},
+        {10, 12, 6},
+        {11, 12, 7},
+        {12, 4, 2},
+        {13, 4, 3},
+        {14, 13, 6},
+        {15, 13, 7},
+        {16, 5, 0},
+        {16, 6, 2},
+        {17, 5, 1},
+        {17, 6, 3},
+        {18, 14, 4},
+        {18, 15, 6},
+        {19, 14, 5},
+        {19, 15, 7},
+        {20, 7, 0},
+        {20, 8, 2},
+        {21, 7, 1},
+        {21, 8, 3},
+        {22, 16, 4},
+        {22, 17, 6},
+        {23, 16, 5},
+        {23, 17, 7}
+    };
+    flapsym_combine(average_coefficients_0, basis, terms, 36, r, 24);
+    if (!flapsym_all_finite(r, 24)) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    flapsym_store(r, 24, jacobian);
+    return FLAPSYM_OK;
+    #else
     const flapsym_real omega_L = u[0];
     const flapsym_real delta_L = u[1];
     const flapsym_real omega_R = u[2];
@@ -696,18 +825,9 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     r[21] = coef0_5_0*dbasis0_0_delta_L + coef0_5_1*dbasis0_1_delta_L;
     r[22] = coef1_5_0*dbasis1_0_omega_R + coef1_5_1*dbasis1_1_omega_R;
     r[23] = coef1_5_0*dbasis1_0_delta_R + coef1_5_1*dbasis1_1_delta_R;
-    #ifdef FLAPSYM_COMPACT_CHECKS
-    if (!flapsym_all_finite(r, 24)) {
-        return FLAPSYM_ERR_RANGE;
-    }
-    #else
     if (!(((((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0)))) + (((r[6]*FLAPSYM_REAL(0.0) + r[7]*FLAPSYM_REAL(0.0)) + (r[8]*FLAPSYM_REAL(0.0))) + ((r[9]*FLAPSYM_REAL(0.0) + r[10]*FLAPSYM_REAL(0.0)) + (r[11]*FLAPSYM_REAL(0.0))))) + ((((r[12]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0)) + (r[14]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0) + r[16]*FLAPSYM_REAL(0.0)) + (r[17]*FLAPSYM_REAL(0.0)))) + (((r[18]*FLAPSYM_REAL(0.0) + r[19]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0))) + ((r[21]*FLAPSYM_REAL(0.0) + r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
-    #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
-    flapsym_store(r, 24, jacobian);
-    #else
     jacobian[0] = r[0];
     jacobian[1] = r[1];
     jacobian[2] = r[2];
@@ -732,8 +852,8 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     jacobian[21] = r[21];
     jacobian[22] = r[22];
     jacobian[23] = r[23];
-    #endif
     return FLAPSYM_OK;
+    #endif
 }
 
 int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym_real m, flapsym_real g, flapsym_real *omega_0)
