@@ -862,8 +862,10 @@ def report(timing, lamb, ops, sizes) -> str:
               f"Total `.text` of the whole doman2009 set: ours {sizes['ours_total']} bytes ({target} the "
               f"4 KiB target), plus {sizes['ours_rodata']} bytes of `.rodata`: built with `-Os` the sources "
               "check struct and many-value inputs against their constant bounds from `static const` tables by "
-              "one shared loop (`FLAPSYM_COMPACT_CHECKS`, `flapsym_check_domains`), the `-O2` build times them "
-              f"in line; literal pools are in `.text` and counted there. CasADi {sizes['casadi_rodata']} bytes of `.rodata` and {sizes['casadi_total_computational']} bytes of computation "
+              "one shared loop (`FLAPSYM_COMPACT_CHECKS`, `flapsym_check_domains`), sum the averages' terms "
+              "from tables of index triples (`flapsym_combine`) and take E's entries from the averages' "
+              "coefficient subroutine; the `-O2` build timed above does each in line (codegen/c/README.md, "
+              f"\"Two builds from one source\"); literal pools are in `.text` and counted there. CasADi {sizes['casadi_rodata']} bytes of `.rodata` and {sizes['casadi_total_computational']} bytes of computation "
               f"(helpers: {helpers}), {sizes['casadi_total']} bytes with its interface functions "
               "(names, sparsity patterns, work sizes).",
               f"Linked into a program calling every function (`--specs=nosys.specs -Wl,--gc-sections`, "
