@@ -251,8 +251,19 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
         lines.append("flapsym_real " + ", ".join(n for pair in guard_names for n in pair) + ";")
     terms = _bilinear_terms(program) if build == "compact" and not guard_names else None
     if terms is None:
-        emitted = bp.program(Program(program.steps, tuple(results)), result_names, level=0)
-        lines += emitted.lines
+        # a result equal to an earlier one is copied from it rather than computed again
+        first: dict[sp.Expr, int] = {}
+        copies = {}
+        for k, v in enumerate(results[:computed]):
+            if not (v.is_number or v.is_Symbol):
+                if v in first:
+                    copies[k] = first[v]
+                else:
+                    first[v] = k
+        keep = [k for k in range(len(results)) if k not in copies]
+        emitted = bp.program(Program(program.steps, tuple(results[k] for k in keep)),
+                             [result_names[k] for k in keep], level=0)
+        lines += emitted.lines + [f"r[{k}] = r[{j}];" for k, j in copies.items()]
     else:
         emitted = bp.program(Program(program.steps, ()), [], level=0)
         lines += emitted.lines + _table_lines(program, terms, computed)
