@@ -284,6 +284,23 @@ def test_bad_inputs_return_their_code_and_leave_outputs_untouched(request, check
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+@pytest.mark.parametrize("checks", ["inline", "compact"])
+@pytest.mark.parametrize("name", ["wrench", "average_wrench", "average_wrench_jacobian"])
+def test_arguments_are_checked_in_order(request, checks, single, name):
+    """p before u (the header's order): a p field out of its domain gives FLAPSYM_ERR_DOMAIN even when u
+    holds a NaN, and a NaN in p gives FLAPSYM_ERR_NONFINITE even when u is out of its domain."""
+    lib = request.getfixturevalue("compact_libs" if checks == "compact" else "libs")[single]
+    inputs = valid_inputs()[name]
+    bad_u = list(inputs["u"])
+    bad_u[1] = math.nan
+    assert lib.call(PREFIX + name, {**inputs, "p": {**inputs["p"], "F": -1.0}, "u": bad_u})[0] == \
+        STATUS["FLAPSYM_ERR_DOMAIN"]
+    bad_u[1] = -2.0  # kappa > -1
+    assert lib.call(PREFIX + name, {**inputs, "p": {**inputs["p"], "F": math.nan}, "u": bad_u})[0] == \
+        STATUS["FLAPSYM_ERR_NONFINITE"]
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 def test_the_domain_edges_themselves(libs, single):
     """rho at 0 and 1, kappa at -1 and A_0 past pi/2 are rejected; A_0 = pi/2 (closed) is accepted."""
     lib = libs[single]

@@ -172,17 +172,30 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
         body.append("if (" + " || ".join(f"{n} == NULL" for n in pointers) + ") {")
         body.append(INDENT + "return FLAPSYM_ERR_NULL;")
         body.append("}")
+    # arguments are checked in their order: a struct read whole or an array by its shared validator,
+    # struct fields read in part and scalars in line, consecutive ones by one test
     validators = []
-    for arg in checked:
-        v = validator(arg, bp.expression)
-        validators.append(v)
-        body += [f"status = {v.check(arg.name)};", "if (status != FLAPSYM_OK) {", INDENT + "return status;", "}"]
-    # the inputs the checks need are read here; the rest where the program that uses them begins
     checked_names = {q.name for n in part for q in part[n]}
-    early = [(q, src) for q, src in reads if src and q.name in checked_names]
-    body += [f"const flapsym_real {q.name} = {src};" for q, src in early]
-    body += check_lines([q for n in part for q in part[n]] + [a.quantity for a in fn.args if isinstance(a, ScalarIn)],
-                        bp.expression)
+    sources = dict((q.name, src) for q, src in reads if src)
+    pending: list = []
+
+    def flush():
+        if pending:
+            body.extend(f"const flapsym_real {q.name} = {sources[q.name]};" for q in pending if q.name in checked_names)
+            body.extend(check_lines(list(pending), bp.expression))
+            pending.clear()
+
+    for arg in fn.args:
+        if arg in checked:
+            flush()
+            v = validator(arg, bp.expression)
+            validators.append(v)
+            body += [f"status = {v.check(arg.name)};", "if (status != FLAPSYM_OK) {", INDENT + "return status;", "}"]
+        elif isinstance(arg, StructIn):
+            pending.extend(part.get(arg.name, []))
+        elif isinstance(arg, ScalarIn):
+            pending.append(arg.quantity)
+    flush()
     late = [(q, src) for q, src in reads if src and q.name not in checked_names]
     if len(programs) == 1 and _bilinear_terms(programs[0]) is not None:
         programs.append(programs[0])  # the size-optimised build sums its terms from a table

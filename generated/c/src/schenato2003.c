@@ -184,32 +184,34 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     if (p == NULL || u == NULL || wrench == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_u(u);
-    if (status != FLAPSYM_OK) {
-        return status;
-    }
     const flapsym_real F = p->F;
     const flapsym_real L = p->L;
     const flapsym_real A_0 = p->A_0;
     const flapsym_real T = p->T;
     #ifdef FLAPSYM_COMPACT_CHECKS
-    const flapsym_real checked[5] = {F, L, A_0, T, t};
-    static const flapsym_domain domains[5] = {
+    const flapsym_real checked[4] = {F, L, A_0, T};
+    static const flapsym_domain domains[4] = {
         {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
         {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2*sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 4*sizeof(flapsym_real), 0}
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0}
     };
-    const int status_domains = flapsym_check_domains(checked, domains, 5);
+    const int status_domains = flapsym_check_domains(checked, domains, 4);
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
     }
     #else
-    if (!(((F - F) + (L - L)) + ((T - T) + (t - t)) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0))) {
-        return (((F - F) + (L - L)) + ((A_0 - A_0))) + ((T - T) + (t - t)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((F - F) + (L - L)) + ((T - T)) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0))) {
+        return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
+    status = flapsym_check_u(u);
+    if (status != FLAPSYM_OK) {
+        return status;
+    }
+    if (!((t - t) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_NONFINITE;
+    }
     const flapsym_real rho_l = u[0];
     const flapsym_real kappa_l = u[1];
     const flapsym_real gamma_l = u[2];
@@ -319,10 +321,6 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     if (p == NULL || u == NULL || wrench == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_u(u);
-    if (status != FLAPSYM_OK) {
-        return status;
-    }
     const flapsym_real F = p->F;
     const flapsym_real L = p->L;
     const flapsym_real A_0 = p->A_0;
@@ -344,6 +342,10 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
         return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
+    status = flapsym_check_u(u);
+    if (status != FLAPSYM_OK) {
+        return status;
+    }
     const flapsym_real rho_l = u[0];
     const flapsym_real kappa_l = u[1];
     const flapsym_real gamma_l = u[2];
@@ -409,10 +411,6 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     if (p == NULL || u == NULL || jacobian == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_u(u);
-    if (status != FLAPSYM_OK) {
-        return status;
-    }
     const flapsym_real F = p->F;
     const flapsym_real L = p->L;
     const flapsym_real A_0 = p->A_0;
@@ -434,6 +432,10 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
         return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
+    status = flapsym_check_u(u);
+    if (status != FLAPSYM_OK) {
+        return status;
+    }
     const flapsym_real rho_l = u[0];
     const flapsym_real kappa_l = u[1];
     const flapsym_real gamma_l = u[2];
