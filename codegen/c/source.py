@@ -119,6 +119,7 @@ def _table_lines(program, terms: list[tuple[int, int, int]], computed: int) -> l
     call, let = program.steps
     coefficients = f"{call.sub.name.removeprefix('flapsym_')}_0"
     lines = [f"const flapsym_real basis[{len(let.targets)}] = {{{', '.join(str(b) for b in let.targets)}}};",
+             f"/* each term {{i, c, b}}: r[i] += {coefficients}[c]*basis[b] */",
              f"static const unsigned char terms[{len(terms)}][3] = {{"]
     lines += [INDENT + f"{{{i}, {c}, {b}}}" + ("," if k + 1 < len(terms) else "") for k, (i, c, b) in enumerate(terms)]
     lines += ["};", f"flapsym_combine({coefficients}, basis, terms, {len(terms)}, r, {computed});"]

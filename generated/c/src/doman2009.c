@@ -579,6 +579,7 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
     const flapsym_real basis1_0 = -x3*(delta_R + omega_R);
     const flapsym_real basis1_1 = -delta_R*x3;
     const flapsym_real basis[4] = {basis0_0, basis0_1, basis1_0, basis1_1};
+    /* each term {i, c, b}: r[i] += average_coefficients_0[c]*basis[b] */
     static const unsigned char terms[18][3] = {
         {0, 0, 0},
         {0, 1, 1},
@@ -706,6 +707,7 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     const flapsym_real dbasis1_1_omega_R = -delta_R*x9*(x13 - FLAPSYM_REAL(4.0)*x12);
     const flapsym_real dbasis1_1_delta_R = -x9*omega_R*(x13 - x8*omega_R);
     const flapsym_real basis[8] = {dbasis0_0_omega_L, dbasis0_0_delta_L, dbasis0_1_omega_L, dbasis0_1_delta_L, dbasis1_0_omega_R, dbasis1_0_delta_R, dbasis1_1_omega_R, dbasis1_1_delta_R};
+    /* each term {i, c, b}: r[i] += average_coefficients_0[c]*basis[b] */
     static const unsigned char terms[36][3] = {
         {0, 0, 0},
         {0, 1, 2},
