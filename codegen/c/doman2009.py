@@ -189,9 +189,15 @@ AT_REST = [[(d, 0), (om, 0)] for om, d in WINGS]  # a wing that does not flap ex
 COEFFICIENTS = ("flapsym_average_coefficients", PARAMS, "p")
 
 
+@lru_cache(maxsize=None)
+def _average_program() -> Program:
+    values = model.average_wrench()
+    return averaged_program(values, model.INPUTS, WINGS, AT_REST, reference=values, shared=COEFFICIENTS)
+
+
 def average_wrench() -> Function:
     values = model.average_wrench()
-    program = averaged_program(values, model.INPUTS, WINGS, AT_REST, reference=values, shared=COEFFICIENTS)
+    program = _average_program()
     return Function(
         "average_wrench", "Cycle-averaged body-frame forces and moments of both wings.",
         "Eqs 28-29, closed forms Eqs 40-68 (generalised to A and eta; Eq 68 as derived, see the "
@@ -232,7 +238,7 @@ def _entries_from_coefficients(E: sp.Matrix) -> tuple[tuple, dict | None]:
     """(prelude, entries): E's entries as combinations of the averaged model's coefficients, whose
     subroutine the averages already call, so the allocation does not repeat that code; ((), None) when
     some entry is not such a combination."""
-    call = averaged_program(model.average_wrench(), model.INPUTS, WINGS, AT_REST, shared=COEFFICIENTS).steps[0]
+    call = _average_program().steps[0]
     pattern = [(i, j) for i in range(E.rows) for j in range(E.cols) if E[i, j] != 0]
     combos = in_terms_of([E[ij] for ij in pattern], call.targets, call.sub.program.results, (s.omega_0,))
     if combos is None:

@@ -13,7 +13,7 @@ import sympy as sp
 
 from .interface import ArrayIn, Function, Output, PaperInterface, Quantity, ScalarIn, StructIn
 from .printer import real_literal
-from .program import BodyPrinter, Call, Let
+from .program import BodyPrinter, Call, Let, Program
 
 INDENT = "    "
 INLINE_FINITE_CHECK = 4  # up to this many results, no call of flapsym_all_finite
@@ -87,6 +87,19 @@ def _domain_comparisons(q: Quantity, code) -> list[str]:
     if d.hi is not None:
         parts.append(f"{q.name} {'<=' if d.hi_closed else '<'} {code(d.hi)}")
     return parts
+
+
+def _earlier(values: list[sp.Expr], key) -> dict[int, int]:
+    """{k: j} for each value whose key equals that of an earlier value j (the first such)."""
+    first: dict[sp.Expr, int] = {}
+    out = {}
+    for k, v in enumerate(values):
+        kv = key(v)
+        if kv in first:
+            out[k] = first[kv]
+        else:
+            first[kv] = k
+    return out
 
 
 def _bilinear_terms(program) -> list[tuple[int, int, int]] | None:
@@ -232,8 +245,6 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
     """The part of a body after the input checks: the reads the program needs, the program (results
     into r), its guards, the results' finiteness and the stores. `build` is "compact" or "inline" when
     these lines serve one build only, None when they serve both (each choosing its own checks)."""
-    from .program import Program
-
     used = program.free_symbols()  # a subroutine reads the struct fields it needs itself
     lines = [f"const flapsym_real {q.name} = {src};" for q, src in late if q.symbol in used]
 
@@ -266,14 +277,8 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
     terms = _bilinear_terms(program) if build == "compact" and not guard_names else None
     if terms is None:
         # a result equal to an earlier one is copied from it rather than computed again
-        first: dict[sp.Expr, int] = {}
-        copies = {}
-        for k, v in enumerate(results[:computed]):
-            if not (v.is_number or v.is_Symbol):
-                if v in first:
-                    copies[k] = first[v]
-                else:
-                    first[v] = k
+        copies = {k: j for k, j in _earlier(results[:computed], lambda v: v).items()
+                  if not (results[k].is_number or results[k].is_Symbol)}
         keep = [k for k in range(len(results)) if k not in copies]
         emitted = bp.program(Program(program.steps, tuple(results[k] for k in keep)),
                              [result_names[k] for k in keep], level=0)
@@ -289,12 +294,8 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
     # results checked in line, as a balanced sum (x*0 is 0 for finite x, NaN otherwise), skipping the
     # constants and a result equal to an earlier one or to its negation; a size-optimised build checks
     # many results by one shared loop instead
-    varying, seen = [], set()
-    for k, v in enumerate(results[:computed]):
-        key = -v if v.could_extract_minus_sign() else v
-        if not v.is_number and key not in seen:
-            varying.append(k)
-            seen.add(key)
+    repeats = _earlier(results[:computed], lambda v: -v if v.could_extract_minus_sign() else v)
+    varying = [k for k, v in enumerate(results[:computed]) if not v.is_number and k not in repeats]
     shared_loops = False
     if varying:
         total = _balanced_sum([f"r[{k}]*FLAPSYM_REAL(0.0)" for k in varying])
