@@ -155,5 +155,18 @@ def build_both_precisions(root: Path, paper: str, extra_flags: str = "") -> dict
             for single in (False, True)}
 
 
+def assert_rejected(lib: Library, function: str, valid: dict, cases: list) -> None:
+    """`function` accepts `valid`; each (what, inputs, code) of `cases` returns its status code and leaves
+    every output as the call filled it."""
+    codes = status_codes()
+    assert lib.call(function, valid)[0] == codes["FLAPSYM_OK"]
+    for what, new, code in cases:
+        status, out = lib.call(function, new, fill=12345.0)
+        assert status == codes[code], f"{what}: got {status}, expected {code}"
+        for buf in out.values():
+            vals = buf.values() if isinstance(buf, dict) else buf
+            assert all(v == 12345.0 for v in vals), f"{what}: an output was written"
+
+
 def run(cmd: list[str], timeout: float = 120, **kw) -> subprocess.CompletedProcess:
     return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, **kw)

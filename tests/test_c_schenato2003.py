@@ -36,7 +36,7 @@ import sympy as sp
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from c_library import GENERATED, build_both_precisions, log_uniform, status_codes
+from c_library import GENERATED, assert_rejected, build_both_precisions, log_uniform, status_codes
 from codegen.c import schenato2003 as iface
 from conftest import require_tool
 from derivation.schenato2003 import symbols as s
@@ -272,15 +272,9 @@ def test_every_function_is_tested():
 def test_bad_inputs_return_their_code_and_leave_outputs_untouched(request, checks, single, name):
     lib = request.getfixturevalue("compact_libs" if checks == "compact" else "libs")[single]
     inputs = valid_inputs()[name]
-    assert lib.call(PREFIX + name, inputs)[0] == STATUS["FLAPSYM_OK"]
     cases = list(bad_cases(name, inputs))
     assert len(cases) >= 3 * len(inputs)
-    for what, new, code in cases:
-        status, out = lib.call(PREFIX + name, new, fill=12345.0)
-        assert status == STATUS[code], f"{what}: got {status}, expected {code}"
-        for buf in out.values():
-            vals = buf.values() if isinstance(buf, dict) else buf
-            assert all(v == 12345.0 for v in vals), f"{what}: an output was written"
+    assert_rejected(lib, PREFIX + name, inputs, cases)
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
