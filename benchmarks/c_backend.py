@@ -1,17 +1,18 @@
 """Benchmark of the generated C (generated/c) against CasADi's generated C and SymPy's lambdify/NumPy.
 
-One run measures, for every doman2009 function:
+One run measures, for every function of doman2009 and of schenato2003:
 - ns per call on this machine: ours (double, gcc -O2 -std=c99) against CasADi's own C of the same model
-  expressions (built here from the SymPy expressions by a small SymPy -> CasADi walk, with CasADi's cse,
-  generated with Function.generate's code generator and compiled with the same flags), and against
-  lambdify/NumPy (one call with Python floats, and per point over a vector of points);
+  expressions (built here from the SymPy expressions, with CasADi's cse, generated with its code
+  generator and compiled with the same flags), against ours with the NULL and overflow checks removed
+  and with every check removed (what the checks cost), and against lambdify/NumPy (one call with Python
+  floats, and per point over a vector of points);
 - arithmetic operation counts of both C sources, counted the same way (count_operations below);
 - .text bytes per function of the Cortex-M4 float build (arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb
   -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os -ffunction-sections), ours against CasADi's (casadi_real=float).
 Results go to BENCHMARKS.md under "## C backend" (the section is replaced, the rest of the file kept).
 CasADi's C is written to a temporary directory, never to generated/.
 
-    python benchmarks/c_backend.py [--quick]
+    python benchmarks/c_backend.py [--quick] [--timing-only]
 """
 from __future__ import annotations
 
@@ -21,12 +22,13 @@ import platform
 import random
 import re
 import shutil
-import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable, NamedTuple
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -295,24 +297,31 @@ def sample_points(rng: random.Random) -> list[dict]:
     return pts
 
 
-def points_header(points: list[dict]) -> str:
+def c_arrays(rows: dict[str, list[list[float]]], vectors: dict[str, list[float]]) -> str:
+    """C definitions of NPOINTS and of one array of doubles per name: rows of values, or one value a point."""
     def lit(x):
         return repr(float(x)) if x == x else "NAN"
 
-    pnames = [q.name for q in model.PARAMS]
-    gnames = [q.name for q in GEOMETRY]
-    rows = {
-        "PV": [[pt["p"][n] for n in pnames] for pt in points],
-        "GV": [[pt["g"][n] for n in gnames] for pt in points],
-        "UV": [pt["u"] for pt in points],
-    }
-    text = [f"#define NPOINTS {len(points)}"]
+    n = len(next(iter(rows.values())))
+    text = [f"#define NPOINTS {n}"]
     for name, data in rows.items():
         text.append(f"static const double {name}[NPOINTS][{len(data[0])}] = {{"
                     + ",".join("{" + ",".join(lit(v) for v in r) + "}" for r in data) + "};")
-    for name, key in (("TV", "t"), ("MV", "m"), ("GRV", "grav"), ("W0V", "omega_0")):
-        text.append(f"static const double {name}[NPOINTS] = {{" + ",".join(lit(pt[key]) for pt in points) + "};")
+    for name, data in vectors.items():
+        text.append(f"static const double {name}[NPOINTS] = {{" + ",".join(lit(v) for v in data) + "};")
     return "\n".join(text) + "\n"
+
+
+def doman_bench(points: list[dict]) -> Bench:
+    pnames = [q.name for q in model.PARAMS]
+    gnames = [q.name for q in GEOMETRY]
+    arrays = c_arrays({"PV": [[pt["p"][n] for n in pnames] for pt in points],
+                       "GV": [[pt["g"][n] for n in gnames] for pt in points],
+                       "UV": [pt["u"] for pt in points]},
+                      {name: [pt[key] for pt in points]
+                       for name, key in (("TV", "t"), ("MV", "m"), ("GRV", "grav"), ("W0V", "omega_0"))})
+    return Bench("doman2009", NAMES, OURS, CASADI_ARGS, generate_casadi, arrays, {"P": "PV", "G": "GV"},
+                 {"P": pnames, "G": gnames})
 
 
 # ------------------------------------------------------------------------------------------- timing
@@ -337,81 +346,11 @@ CASADI_ARGS = {
 }
 
 
-def bench_source() -> str:
-    pnames = [q.name for q in model.PARAMS]
-    gnames = [q.name for q in GEOMETRY]
-    lines = ["#define _POSIX_C_SOURCE 199309L", "#include <stdio.h>", "#include <time.h>",
-             '#include "flapsym/doman2009.h"', '#include "casadi_double.h"', '#include "points.h"',
-             "static volatile double sink;",
-             "static double now(void) { struct timespec ts; clock_gettime(CLOCK_MONOTONIC, &ts);"
-             " return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec; }",
-             "static flapsym_doman2009_params P[NPOINTS];", "static flapsym_doman2009_geometry G[NPOINTS];",
-             "static double cw[100000]; static casadi_int ciw[10000];"]
-    header = (GENERATED / "include" / "flapsym" / "doman2009.h").read_text()
-    lines += [proto.replace("flapsym_doman2009_", "unchecked_", 1) + ";"
-              for proto in re.findall(r"^int flapsym_doman2009_\w+\(.*\)(?=;$)", header, re.M)]
-    for name in NAMES:
-        call, acc = OURS[name]
-        for label, fn_call in (("ours", call), ("unchecked", call.replace("flapsym_doman2009_", "unchecked_"))):
-            lines.append(f"static double time_{label}_{name}(long n) {{ long i; double acc = 0, t0; flapsym_real o[50];"
-                         f" flapsym_doman2009_params q; int status = 0; t0 = now();"
-                         f" for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1)); status |= {fn_call}"
-                         f" acc += {acc}; }} sink = acc + status; (void)q; return (now() - t0) / (double)n; }}")
-        args = CASADI_ARGS[name]
-        lines.append(f"static double time_casadi_{name}(long n) {{ long i; double acc = 0, t0; double o[50];"
-                     f" const double *arg[{len(args)}]; double *res[1]; casadi_int sz_arg, sz_res, sz_iw, sz_w;"
-                     f" {name}_work(&sz_arg, &sz_res, &sz_iw, &sz_w);"
-                     f" if (sz_w > 100000 || sz_iw > 10000 || sz_arg > {len(args)} || sz_res > 1) return -1.0;"
-                     f" res[0] = o; t0 = now();"
-                     f" for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1)); "
-                     + " ".join(f"arg[{j}] = {a};" for j, a in enumerate(args))
-                     + f" {name}(arg, res, ciw, cw, 0); acc += o[0]; }}"
-                     f" sink = acc; return (now() - t0) / (double)n; }}")
-    lines.append("typedef double (*timer)(long);")
-    # ours and CasADi's in alternation, nine rounds of at least 20 ms each, the best round of each: the
-    # machine is shared, and alternation exposes both to the same background load
-    lines.append("static void best(timer *f, double *lo) { long n = 1000; double t; int r, j;"
-                 " for (j = 0; j < 3; ++j) lo[j] = 1e300; while ((t = f[0](n)) * (double)n < 2e7) n *= 4;"
-                 " for (r = 0; r < 9; ++r) for (j = 0; j < 3; ++j) { t = f[j](n); if (t < lo[j]) lo[j] = t; } }")
-    body = ["int main(void) { int k;",
-            "for (k = 0; k < NPOINTS; ++k) {",
-            "  " + " ".join(f"P[k].{n} = PV[k][{j}];" for j, n in enumerate(pnames)),
-            "  " + " ".join(f"G[k].{n} = GV[k][{j}];" for j, n in enumerate(gnames)),
-            "}"]
-    body.append("{ double lo[3];")
-    for name in NAMES:
-        body.append(f"{{ timer f[3] = {{time_ours_{name}, time_casadi_{name}, time_unchecked_{name}}}; best(f, lo);"
-                    f' printf("{name} %.2f %.2f %.2f\\n", lo[0], lo[1], lo[2]); }}')
-    body.append("}")
-    body.append("return 0; }")
-    return "\n".join(lines + body) + "\n"
-
-
 def run(cmd, **kw):
     done = subprocess.run(cmd, capture_output=True, text=True, **kw)
     if done.returncode != 0:
         raise RuntimeError(f"{' '.join(map(str, cmd))}:\n{done.stdout}\n{done.stderr}")
     return done.stdout
-
-
-def time_c(tmp: Path, points: list[dict]) -> dict[str, tuple[float, float]]:
-    generate_casadi(tmp, "double")
-    (tmp / "points.h").write_text(points_header(points))
-    (tmp / "bench.c").write_text(bench_source())
-    (tmp / "unchecked.c").write_text(without_checks((GENERATED / "src" / "doman2009.c").read_text()))
-    renames = [f"-Dflapsym_doman2009_{n}=unchecked_{n}" for n in NAMES]
-    objs = []
-    for src, extra in ((GENERATED / "src" / "doman2009.c", []), (tmp / "unchecked.c", renames),
-                       (tmp / "casadi_double.c", []), (tmp / "bench.c", [])):
-        obj = tmp / (src.stem + ".o")
-        run(["gcc", *CFLAGS, *extra, "-I", str(GENERATED / "include"), "-I", str(tmp), "-c", str(src), "-o", str(obj)])
-        objs.append(str(obj))
-    run(["gcc", *objs, "-o", str(tmp / "bench"), "-lm"])
-    out = {}
-    for line in run([str(tmp / "bench")]).splitlines():
-        name, ours, theirs, unchecked = line.split()
-        out[name] = (float(ours), float(theirs), float(unchecked))
-    return out
 
 
 def without_checks(src: str) -> str:
@@ -420,6 +359,117 @@ def without_checks(src: str) -> str:
     src = re.sub(r"^ *(?:const int )?(status\w*) = flapsym_check_\w+\([^;]*\);\n *if \(\1 != FLAPSYM_OK\) \{\n"
                  r" *return \1;\n *\}\n", "", src, flags=re.M)
     return re.sub(r"^ *if \([^\n]*\) \{\n *return [^\n]*FLAPSYM_ERR_\w+;\n *\}\n", "", src, flags=re.M)
+
+
+def input_checks_only(src: str) -> str:
+    """Our source with only the checks the issue names: the inputs' finiteness and domains (and the
+    singularity tests, which keep divisions by zero out). The NULL and overflow checks are removed."""
+    return re.sub(r"^ *if \([^\n]*\) \{\n *return FLAPSYM_ERR_(?:NULL|RANGE);\n *\}\n", "", src, flags=re.M)
+
+
+# Timed beside ours, each under its own function names: ours with some checks removed.
+VARIANTS = (("unchecked", without_checks), ("inputs", input_checks_only))
+
+
+class Timing(NamedTuple):
+    """ns per call."""
+    ours: float
+    casadi: float
+    unchecked: float  # ours, without_checks
+    inputs: float  # ours, input_checks_only
+
+
+@dataclass(frozen=True)
+class Bench:
+    """What the timing of one paper's functions needs."""
+    paper: str
+    names: tuple[str, ...]
+    calls: dict[str, tuple[str, str]]  # name -> (our call at point k, the output summed into the sink)
+    casadi_args: dict[str, list[str]]  # name -> CasADi's input pointers at point k
+    casadi: Callable[[Path, str], Path]  # writes CasADi's C of the same expressions (directory, real)
+    points: str  # C: NPOINTS and the point arrays
+    structs: dict[str, str]  # our struct arrays filled from point arrays: "P" -> "PV" with the field names
+    fields: dict[str, list[str]]
+
+
+def bench_source(b: Bench) -> str:
+    """A C program timing ours, its VARIANTS and CasADi's C of every function, printing one line each:
+    name, then ns per call of ours, CasADi's and each variant."""
+    prefix = f"flapsym_{b.paper}_"
+    lines = ["#define _POSIX_C_SOURCE 199309L", "#include <stdio.h>", "#include <time.h>",
+             f'#include "flapsym/{b.paper}.h"', '#include "casadi_double.h"', '#include "points.h"',
+             "static volatile double sink;",
+             "static double now(void) { struct timespec ts; clock_gettime(CLOCK_MONOTONIC, &ts);"
+             " return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec; }",
+             "static double cw[100000]; static casadi_int ciw[10000];"]
+    lines += [f"static {prefix}{struct} {name}[NPOINTS];" for name, struct in
+              ((n, "geometry" if n == "G" else "params") for n in b.structs)]
+    header = (GENERATED / "include" / "flapsym" / f"{b.paper}.h").read_text()
+    protos = re.findall(rf"^int {prefix}\w+\(.*\)(?=;$)", header, re.M)
+    lines += [proto.replace(prefix, f"{label}_", 1) + ";" for label, _ in VARIANTS for proto in protos]
+    labels = ["ours"] + [label for label, _ in VARIANTS]
+    for name in b.names:
+        call, acc = b.calls[name]
+        for label in labels:
+            fn_call = call if label == "ours" else call.replace(prefix, f"{label}_")
+            lines.append(f"static double time_{label}_{name}(long n) {{ long i; double acc = 0, t0; flapsym_real o[64];"
+                         f" {prefix}params q; int status = 0; t0 = now();"
+                         f" for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1)); status |= {fn_call}"
+                         f" acc += {acc}; }} sink = acc + status; (void)q; return (now() - t0) / (double)n; }}")
+        args = b.casadi_args[name]
+        lines.append(f"static double time_casadi_{name}(long n) {{ long i; double acc = 0, t0; double o[64];"
+                     f" const double *arg[{len(args)}]; double *res[1]; casadi_int sz_arg, sz_res, sz_iw, sz_w;"
+                     f" {name}_work(&sz_arg, &sz_res, &sz_iw, &sz_w);"
+                     f" if (sz_w > 100000 || sz_iw > 10000 || sz_arg > {len(args)} || sz_res > 1) return -1.0;"
+                     f" res[0] = o; t0 = now();"
+                     f" for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1)); "
+                     + " ".join(f"arg[{j}] = {a};" for j, a in enumerate(args))
+                     + f" {name}(arg, res, ciw, cw, 0); acc += o[0]; }}"
+                     f" sink = acc; return (now() - t0) / (double)n; }}")
+    m = len(labels) + 1
+    lines.append("typedef double (*timer)(long);")
+    # all in alternation, nine rounds of at least 20 ms each, the best round of each: the machine is
+    # shared, and alternation exposes every one to the same background load
+    lines.append(f"static void best(timer *f, double *lo) {{ long n = 1000; double t; int r, j;"
+                 f" for (j = 0; j < {m}; ++j) lo[j] = 1e300; while ((t = f[0](n)) * (double)n < 2e7) n *= 4;"
+                 f" for (r = 0; r < 9; ++r) for (j = 0; j < {m}; ++j) {{ t = f[j](n); if (t < lo[j]) lo[j] = t; }} }}")
+    body = [f"int main(void) {{ int k; double lo[{m}];", "for (k = 0; k < NPOINTS; ++k) {"]
+    body += ["  " + " ".join(f"{struct}[k].{f} = {array}[k][{j}];" for j, f in enumerate(b.fields[struct]))
+             for struct, array in b.structs.items()]
+    body.append("}")
+    order = ["ours", "casadi"] + [label for label, _ in VARIANTS]
+    for name in b.names:
+        body.append(f"{{ timer f[{m}] = {{" + ", ".join(f"time_{label}_{name}" for label in order) + "}; best(f, lo);"
+                    f' printf("{name}' + " %.2f" * m + '\\n", ' + ", ".join(f"lo[{j}]" for j in range(m)) + "); }")
+    body.append("return 0; }")
+    return "\n".join(lines + body) + "\n"
+
+
+def time_c(b: Bench, tmp: Path) -> dict[str, Timing]:
+    """ns per call of every function of b: ours, CasADi's and the VARIANTS, built with CFLAGS. CasADi's C
+    is left in tmp/<paper>/casadi_double.c for the operation counts."""
+    d = tmp / b.paper
+    d.mkdir(parents=True, exist_ok=True)
+    ours_c = GENERATED / "src" / f"{b.paper}.c"
+    b.casadi(d, "double")
+    (d / "points.h").write_text(b.points)
+    (d / "bench.c").write_text(bench_source(b))
+    builds = [(ours_c, [])]
+    for label, strip in VARIANTS:
+        (d / f"{label}.c").write_text(strip(ours_c.read_text()))
+        builds.append((d / f"{label}.c", [f"-Dflapsym_{b.paper}_{n}={label}_{n}" for n in b.names]))
+    builds += [(d / "casadi_double.c", []), (d / "bench.c", [])]
+    objs = []
+    for src, extra in builds:
+        obj = d / (src.stem + ".o")
+        run(["gcc", *CFLAGS, *extra, "-I", str(GENERATED / "include"), "-I", str(d), "-c", str(src), "-o", str(obj)])
+        objs.append(str(obj))
+    run(["gcc", *objs, "-o", str(d / "bench"), "-lm"])
+    out = {}
+    for line in run([str(d / "bench")]).splitlines():
+        name, *ns = line.split()
+        out[name] = Timing(*map(float, ns))
+    return out
 
 
 def time_lambdify(points: list[dict], quick: bool) -> dict[str, tuple[float, float]]:
@@ -628,76 +678,23 @@ def schenato_points(rng: random.Random) -> list[dict]:
     return pts
 
 
-def schenato_bench_source(points: list[dict]) -> str:
+def schenato_bench(points: list[dict]) -> Bench:
     from derivation.schenato2003 import model as sm
 
-    lit = lambda x: repr(float(x))  # noqa: E731
-    pnames = [q.name for q in sm.PARAMS]
-    lines = ["#define _POSIX_C_SOURCE 199309L", "#include <stdio.h>", "#include <time.h>",
-             '#include "flapsym/schenato2003.h"', '#include "casadi_double.h"', f"#define NPOINTS {len(points)}",
-             "static const double PV[NPOINTS][7] = {" + ",".join("{" + ",".join(map(lit, pt["p"])) + "}" for pt in points) + "};",
-             "static const double UV[NPOINTS][6] = {" + ",".join("{" + ",".join(map(lit, pt["u"])) + "}" for pt in points) + "};",
-             "static const double TV[NPOINTS] = {" + ",".join(lit(pt["t"]) for pt in points) + "};",
-             "static volatile double sink;",
-             "static double now(void) { struct timespec ts; clock_gettime(CLOCK_MONOTONIC, &ts);"
-             " return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec; }",
-             "static flapsym_schenato2003_params P[NPOINTS];",
-             "static double cw[100000]; static casadi_int ciw[10000];"]
-    header = (GENERATED / "include" / "flapsym" / "schenato2003.h").read_text()
-    lines += [proto.replace("flapsym_schenato2003_", "unchecked_", 1) + ";"
-              for proto in re.findall(r"^int flapsym_schenato2003_\w+\(.*\)(?=;$)", header, re.M)]
-    for name in S_NAMES:
-        call, acc = S_OURS[name]
-        for label, fn_call in (("ours", call), ("unchecked", call.replace("flapsym_schenato2003_", "unchecked_"))):
-            lines.append(f"static double time_{label}_{name}(long n) {{ long i; double acc = 0, t0; flapsym_real o[64];"
-                         f" int status = 0; t0 = now();"
-                         f" for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1)); status |= {fn_call}"
-                         f" acc += {acc}; }} sink = acc + status; return (now() - t0) / (double)n; }}")
-        args = S_CASADI_ARGS[name]
-        lines.append(f"static double time_casadi_{name}(long n) {{ long i; double acc = 0, t0; double o[64];"
-                     f" const double *arg[{len(args)}]; double *res[1]; casadi_int sz_arg, sz_res, sz_iw, sz_w;"
-                     f" {name}_work(&sz_arg, &sz_res, &sz_iw, &sz_w);"
-                     f" if (sz_w > 100000 || sz_iw > 10000 || sz_arg > {len(args)} || sz_res > 1) return -1.0;"
-                     f" res[0] = o; t0 = now();"
-                     f" for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1)); "
-                     + " ".join(f"arg[{j}] = {a};" for j, a in enumerate(args))
-                     + f" {name}(arg, res, ciw, cw, 0); acc += o[0]; }}"
-                     f" sink = acc; return (now() - t0) / (double)n; }}")
-    lines.append("typedef double (*timer)(long);")
-    lines.append("static void best(timer *f, double *lo) { long n = 1000; double t; int r, j;"
-                 " for (j = 0; j < 3; ++j) lo[j] = 1e300; while ((t = f[0](n)) * (double)n < 2e7) n *= 4;"
-                 " for (r = 0; r < 9; ++r) for (j = 0; j < 3; ++j) { t = f[j](n); if (t < lo[j]) lo[j] = t; } }")
-    body = ["int main(void) { int k; double lo[3];",
-            "for (k = 0; k < NPOINTS; ++k) { " + " ".join(f"P[k].{n} = PV[k][{j}];" for j, n in enumerate(pnames)) + " }"]
-    for name in S_NAMES:
-        body.append(f"{{ timer f[3] = {{time_ours_{name}, time_casadi_{name}, time_unchecked_{name}}}; best(f, lo);"
-                    f' printf("{name} %.2f %.2f %.2f\\n", lo[0], lo[1], lo[2]); }}')
-    body.append("return 0; }")
-    return "\n".join(lines + body) + "\n"
+    arrays = c_arrays({"PV": [pt["p"] for pt in points], "UV": [pt["u"] for pt in points]},
+                      {"TV": [pt["t"] for pt in points]})
+    return Bench("schenato2003", S_NAMES, S_OURS, S_CASADI_ARGS, schenato_casadi, arrays, {"P": "PV"},
+                 {"P": [q.name for q in sm.PARAMS]})
 
 
 def schenato_measure(tmp: Path, points: list[dict], quick: bool) -> dict:
     """Timing, operation counts, lambdify and Cortex-M4 sizes of schenato2003, as for doman2009."""
     from derivation.schenato2003 import model as sm
 
+    timing = time_c(schenato_bench(points), tmp)
     tmp = tmp / "schenato2003"
     (tmp / "m4").mkdir(parents=True)
     ours_c = GENERATED / "src" / "schenato2003.c"
-    schenato_casadi(tmp, "double")
-    (tmp / "bench.c").write_text(schenato_bench_source(points))
-    (tmp / "unchecked.c").write_text(without_checks(ours_c.read_text()))
-    renames = [f"-Dflapsym_schenato2003_{n}=unchecked_{n}" for n in S_NAMES]
-    objs = []
-    for src, extra in ((ours_c, []), (tmp / "unchecked.c", renames), (tmp / "casadi_double.c", []),
-                       (tmp / "bench.c", [])):
-        obj = tmp / (src.stem + ".o")
-        run(["gcc", *CFLAGS, *extra, "-I", str(GENERATED / "include"), "-I", str(tmp), "-c", str(src), "-o", str(obj)])
-        objs.append(str(obj))
-    run(["gcc", *objs, "-o", str(tmp / "bench"), "-lm"])
-    timing = {}
-    for line in run([str(tmp / "bench")]).splitlines():
-        name, ours, theirs, unchecked = line.split()
-        timing[name] = (float(ours), float(theirs), float(unchecked))
     ours_bodies = function_bodies(ours_c.read_text())
     cas_bodies = function_bodies((tmp / "casadi_double.c").read_text())
     ops = {n: (count_operations(ours_bodies, f"flapsym_schenato2003_{n}"), count_operations(cas_bodies, n))
@@ -749,12 +746,8 @@ def schenato_report(m: dict) -> list[str]:
              "T from 1/300 to 1/50 s, 0 <= t < T). CasADi's functions are built from the same SymPy model "
              "expressions through the CasADi backend's `Translator` (`codegen/casadi_backend/`), `cse` on, with "
              "t reduced modulo T as ours does. CasADi's `input_map` takes A_0 alone; ours reads and checks it "
-             "from the params struct.", "",
-             "| function | ours ns/call | CasADi ns/call | ratio ours/CasADi | ours, checks removed | lambdify ns/call | lambdify ns/point (vector) |",
-             "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
-    for n in S_NAMES:
-        o, c, u = timing[n]
-        lines.append(f"| `{n}` | {o:.1f} | {c:.1f} | {o / c:.2f} | {u:.1f} | {lamb[n][0]:,.0f} | {lamb[n][1]:,.1f} |")
+             "from the params struct.", ""]
+    lines += timing_table(S_NAMES, timing, lamb)
     lines += ["", "Arithmetic operations (`count_operations`, as above):", "",
               "| function | ours | CasADi | ratio | ours: in checks |", "| --- | ---: | ---: | ---: | ---: |"]
     for n in S_NAMES:
@@ -770,10 +763,8 @@ def schenato_report(m: dict) -> list[str]:
               f"{sizes['ours_rodata']} bytes ({sizes['ours_unchecked_total']} bytes of `.text` with the checks "
               f"removed); CasADi {sizes['casadi_total_computational']} bytes of computation, {sizes['casadi_total']} "
               "bytes with its interface functions.", ""]
-    slow = [f"`{n}` ({timing[n][0] / timing[n][1]:.2f})" for n in S_NAMES if timing[n][0] > timing[n][1]]
     more = [f"`{n}`" for n in S_NAMES if ops[n][0][0] > ops[n][1][0]]
-    lines += ["Targets for schenato2003:", "",
-              "- time at most CasADi's: " + ("met for every function." if not slow else "missed by " + ", ".join(slow) + "."),
+    lines += ["Targets for schenato2003:", "", time_target(S_NAMES, timing),
               "- arithmetic operations no higher than CasADi's: " + ("met for every function." if not more else
                                                                      "missed by " + ", ".join(more) + "."), ""]
     return lines
@@ -795,21 +786,37 @@ def machine() -> str:
     return f"{cpu}; gcc {gcc}, arm-none-eabi-gcc {arm}, CasADi {ca.__version__}, SymPy {sp.__version__}, NumPy {np.__version__}"
 
 
+def timing_table(names, timing: dict[str, Timing], lamb) -> list[str]:
+    """The timing table of one paper: ours, CasADi's, the ratio, the two variants, lambdify."""
+    lines = ["| function | ours ns/call | CasADi ns/call | ratio ours/CasADi | ours, input checks only | "
+             "ratio | ours, checks removed | ratio | lambdify ns/call | lambdify ns/point (vector) |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    for n in names:
+        t = timing[n]
+        lines.append(f"| `{n}` | {t.ours:.1f} | {t.casadi:.1f} | {t.ours / t.casadi:.2f} | {t.inputs:.1f} | "
+                     f"{t.inputs / t.casadi:.2f} | {t.unchecked:.1f} | {t.unchecked / t.casadi:.2f} | "
+                     f"{lamb[n][0]:,.0f} | {lamb[n][1]:,.1f} |")
+    return lines
+
+
+def time_target(names, timing: dict[str, Timing]) -> str:
+    """The time target, met or missed, with what each miss would be with fewer checks."""
+    slow = [f"`{n}` ({t.ours / t.casadi:.2f}; {t.inputs / t.casadi:.2f} with input checks only, "
+            f"{t.unchecked / t.casadi:.2f} with none)" for n in names for t in [timing[n]] if t.ours > t.casadi]
+    return ("- time at most CasADi's (ratio <= 1.0) for every function: "
+            + ("met." if not slow else f"met for {len(names) - len(slow)} of {len(names)}; missed by "
+               + ", ".join(slow) + "."))
+
+
 def targets(timing, ops, sizes) -> list[str]:
     """The issue's targets, each stated as met or missed, with the functions that miss it."""
-    slow = [f"`{n}` ({timing[n][0] / timing[n][1]:.2f}; {timing[n][2] / timing[n][1]:.2f} with the checks "
-            "removed: " + ("the checks cost more than the difference)" if timing[n][2] <= timing[n][1] else
-                           "slower than CasADi's even without them)") for n in NAMES if timing[n][0] > timing[n][1]]
     more = [f"`{n}`" for n in NAMES if ops[n][0][0] > ops[n][1][0]]
     total = sizes["ours_total"]
     return [
-        "Targets:", "",
-        "- time at most CasADi's (ratio <= 1.0) for every function: "
-        + ("met." if not slow else f"met for {len(NAMES) - len(slow)} of {len(NAMES)}; missed by " + ", ".join(slow)
-           + "."),
+        "Targets:", "", time_target(NAMES, timing),
         "- arithmetic operations no higher than CasADi's: " + ("met for every function." if not more else
                                                                "missed by " + ", ".join(more) + "."),
-        f"- `.text` of the whole doman2009 set below 4 KiB on the Cortex-M4: "
+        "- `.text` of the whole doman2009 set below 4 KiB on the Cortex-M4: "
         + (f"met ({total} bytes)." if total < 4096 else
            f"missed: {total} bytes, {sizes['casadi_total_computational'] / total:.1f} times smaller than "
            f"CasADi's. Without its checks the same code is {sizes['ours_unchecked_total']} bytes "
@@ -829,16 +836,14 @@ def report(timing, lamb, ops, sizes) -> str:
              "expressions, CasADi `cse` on); the two in alternation, the best of nine rounds of at least 20 ms each. lambdify: one "
              "call with Python floats, and per point over a NumPy vector.", "",
              "### doman2009", "",
-             "\"ours, checks removed\" is the same source with every NULL, input, singularity and overflow check "
-             "deleted (`without_checks`), to show what the checks cost; CasADi's C checks nothing. Ours "
+             "Two variants of ours show what the checks cost, measured, not estimated (CasADi's C checks "
+             "nothing): \"input checks only\" is the same source with the NULL and overflow checks deleted, "
+             "keeping what the issue asks for (each input's finiteness and domain) and the singularity tests "
+             "(`input_checks_only`); \"checks removed\" has every check deleted (`without_checks`). Ours "
              "evaluates J1 by Estrin's scheme (CasADi's side: the same series by Horner's rule), inverts E "
              "by Gauss-Jordan elimination on its pattern, and in this `-O2` build checks and stores each "
-             "result in line.", "",
-             "| function | ours ns/call | CasADi ns/call | ratio ours/CasADi | ours, checks removed | lambdify ns/call | lambdify ns/point (vector) |",
-             "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
-    for n in NAMES:
-        o, c, u = timing[n]
-        lines.append(f"| `{n}` | {o:.1f} | {c:.1f} | {o / c:.2f} | {u:.1f} | {lamb[n][0]:,.0f} | {lamb[n][1]:,.1f} |")
+             "result in line.", ""]
+    lines += timing_table(NAMES, timing, lamb)
     lines += ["", "Arithmetic operations in the C source, counted the same way for both (`count_operations`: "
               "+ - * / and compound assignments, negation, one per <math.h> call, callees counted per call "
               "site, every branch counted; CasADi evaluates both sides of a branch anyway). Operations in `if` "
@@ -902,13 +907,17 @@ def main(argv=None) -> int:
     points = sample_points(random.Random(2009))
     with tempfile.TemporaryDirectory(prefix="flapsym-bench-") as tmp:
         tmp = Path(tmp)
-        timing = time_c(tmp, points)
+        timing = time_c(doman_bench(points), tmp)
         if args.timing_only:
-            for n, (o, c, u) in timing.items():
-                print(f"{n:26s} ours {o:7.1f} ns  CasADi {c:7.1f} ns  ratio {o / c:.2f}  unchecked {u:7.1f} ns")
+            more = time_c(schenato_bench(schenato_points(random.Random(2003))), tmp)
+            for paper, times in (("doman2009", timing), ("schenato2003", more)):
+                for n, t in times.items():
+                    print(f"{paper:12s} {n:24s} ours {t.ours:6.1f} ns  CasADi {t.casadi:6.1f} ns  ratio "
+                          f"{t.ours / t.casadi:.2f}  input checks only {t.inputs / t.casadi:.2f}  none "
+                          f"{t.unchecked / t.casadi:.2f}")
             return 0
         ours_bodies = function_bodies((GENERATED / "src" / "doman2009.c").read_text())
-        cas_bodies = function_bodies((tmp / "casadi_double.c").read_text())
+        cas_bodies = function_bodies((tmp / "doman2009" / "casadi_double.c").read_text())
         ops = {n: (count_operations(ours_bodies, f"flapsym_doman2009_{n}"), count_operations(cas_bodies, n))
                for n in NAMES}
         sizes = m4_sizes(tmp)
