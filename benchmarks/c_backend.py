@@ -320,8 +320,8 @@ def doman_bench(points: list[dict]) -> Bench:
                        "UV": [pt["u"] for pt in points]},
                       {name: [pt[key] for pt in points]
                        for name, key in (("TV", "t"), ("MV", "m"), ("GRV", "grav"), ("W0V", "omega_0"))})
-    return Bench("doman2009", NAMES, OURS, CASADI_ARGS, generate_casadi, arrays, {"P": "PV", "G": "GV"},
-                 {"P": pnames, "G": gnames})
+    return Bench("doman2009", NAMES, OURS, CASADI_ARGS, generate_casadi, arrays,
+                 {"P": ("params", "PV", pnames), "G": ("geometry", "GV", gnames)})
 
 
 # ------------------------------------------------------------------------------------------- timing
@@ -388,8 +388,7 @@ class Bench:
     casadi_args: dict[str, list[str]]  # name -> CasADi's input pointers at point k
     casadi: Callable[[Path, str], Path]  # writes CasADi's C of the same expressions (directory, real)
     points: str  # C: NPOINTS and the point arrays
-    structs: dict[str, str]  # our struct arrays filled from point arrays: "P" -> "PV" with the field names
-    fields: dict[str, list[str]]
+    structs: dict[str, tuple[str, str, list[str]]]  # our struct array -> (its type, point array, fields)
 
 
 def bench_source(b: Bench) -> str:
@@ -402,8 +401,7 @@ def bench_source(b: Bench) -> str:
              "static double now(void) { struct timespec ts; clock_gettime(CLOCK_MONOTONIC, &ts);"
              " return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec; }",
              "static double cw[100000]; static casadi_int ciw[10000];"]
-    lines += [f"static {prefix}{struct} {name}[NPOINTS];" for name, struct in
-              ((n, "geometry" if n == "G" else "params") for n in b.structs)]
+    lines += [f"static {prefix}{kind} {name}[NPOINTS];" for name, (kind, _, _) in b.structs.items()]
     header = (GENERATED / "include" / "flapsym" / f"{b.paper}.h").read_text()
     protos = re.findall(rf"^int {prefix}\w+\(.*\)(?=;$)", header, re.M)
     lines += [proto.replace(prefix, f"{label}_", 1) + ";" for label, _ in VARIANTS for proto in protos]
@@ -434,8 +432,8 @@ def bench_source(b: Bench) -> str:
                  f" for (j = 0; j < {m}; ++j) lo[j] = 1e300; while ((t = f[0](n)) * (double)n < 2e7) n *= 4;"
                  f" for (r = 0; r < 9; ++r) for (j = 0; j < {m}; ++j) {{ t = f[j](n); if (t < lo[j]) lo[j] = t; }} }}")
     body = [f"int main(void) {{ int k; double lo[{m}];", "for (k = 0; k < NPOINTS; ++k) {"]
-    body += ["  " + " ".join(f"{struct}[k].{f} = {array}[k][{j}];" for j, f in enumerate(b.fields[struct]))
-             for struct, array in b.structs.items()]
+    body += ["  " + " ".join(f"{name}[k].{f} = {array}[k][{j}];" for j, f in enumerate(fields))
+             for name, (_, array, fields) in b.structs.items()]
     body.append("}")
     order = ["ours", "casadi"] + [label for label, _ in VARIANTS]
     for name in b.names:
@@ -683,8 +681,8 @@ def schenato_bench(points: list[dict]) -> Bench:
 
     arrays = c_arrays({"PV": [pt["p"] for pt in points], "UV": [pt["u"] for pt in points]},
                       {"TV": [pt["t"] for pt in points]})
-    return Bench("schenato2003", S_NAMES, S_OURS, S_CASADI_ARGS, schenato_casadi, arrays, {"P": "PV"},
-                 {"P": [q.name for q in sm.PARAMS]})
+    return Bench("schenato2003", S_NAMES, S_OURS, S_CASADI_ARGS, schenato_casadi, arrays,
+                 {"P": ("params", "PV", [q.name for q in sm.PARAMS])})
 
 
 def schenato_measure(tmp: Path, points: list[dict], quick: bool) -> dict:
