@@ -73,6 +73,22 @@ def test_cse_shares_subexpressions_and_places_them_in_the_case_that_needs_them()
     assert text.index("FLAPSYM_COS") > text.index("} else {")
 
 
+def test_builds_share_the_steps_their_programs_share():
+    # allocation: the two builds take E's entries from different programs, then eliminate alike; the
+    # elimination, its guards and the stores are printed once, after the per-build entries
+    src = (GENERATED / "src" / "doman2009.c").read_text()
+    body = src[src.index("int flapsym_doman2009_allocation("):]
+    body = body[:body.index("\n}\n")]
+    assert body.count("#ifdef FLAPSYM_COMPACT_CHECKS") == body.count("#endif")
+    assert body.count("/* the nonzero entries of E */") == 2
+    assert body.count("const flapsym_real q0 = ") == 1
+    assert body.count("return FLAPSYM_ERR_SINGULAR;") == 3
+    head = body[:body.index("const flapsym_real q0 = ")]
+    assert head.rstrip().endswith("flapsym_real guard0, scale0, guard1, scale1, guard2, scale2;")
+    assert "flapsym_average_coefficients(p, " in head.split("#else")[0]
+    assert "flapsym_average_coefficients(p, " not in head.split("#else")[1]
+
+
 def test_check_equal_rejects_a_wrong_program():
     good = Program((Let((z,), (x + y,)),), (z * z,))
     check_equal(good, [(x + y) ** 2], "good")

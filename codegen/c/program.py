@@ -139,12 +139,13 @@ class BodyPrinter:
     One `cse` runs over every value of every step, case and result, so a subexpression shared by the
     two half-strokes, or by the two wings, is computed once. Each temporary is then placed where it is
     needed: inside a case when only that case uses it, otherwise before the first step that uses it.
-    Temporaries are numbered in order of definition with one counter per function."""
+    Temporaries are numbered in order of definition with one counter per function: printers of parts of
+    one function share theirs (`numbers`)."""
 
-    def __init__(self, indent: str = "    "):
+    def __init__(self, indent: str = "    ", numbers=None):
         self.indent = indent
         self.printer = FlapsymCPrinter()
-        self._numbers = count()
+        self._numbers = count() if numbers is None else numbers
         self.out = Emitted()
 
     def _temp(self) -> sp.Symbol:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import textwrap
 from dataclasses import dataclass
+from itertools import count
 
 import sympy as sp
 
@@ -213,10 +214,23 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     late = [(q, src) for q, src in reads if src and q.name not in checked_names]
     if len(programs) == 1 and _bilinear_terms(programs[0]) is not None:
         programs.append(programs[0])  # the size-optimised build sums its terms from a table
+    shared = _common_tail(*programs) if len(programs) == 2 and programs[1] is not programs[0] else 0
     if len(programs) == 1:
         code = _program_lines(fn, programs[0], reads, late, BodyPrinter(INDENT), None)
         body += code.lines
         codes = [code]
+    elif shared:
+        # the builds' programs differ only in their first steps (allocation: where E's entries come
+        # from): those per build, the rest (the elimination, checks and stores) once
+        numbers = [count(), count()]  # each build's temporaries from x0, the shared ones after both
+        heads = [_head_lines(Program(pr.steps[:-shared]), Program(pr.steps[-shared:]), late,
+                             BodyPrinter(INDENT, n)) for pr, n in zip((programs[1], programs[0]), numbers)]
+        tail = Program(programs[0].steps[-shared:], programs[0].results, programs[0].guards,
+                       programs[0].guard_text)
+        after = count(max(next(n) for n in numbers))
+        codes = [*heads, _program_lines(fn, tail, reads, [], BodyPrinter(INDENT, after), None)]
+        body += ["#ifdef FLAPSYM_COMPACT_CHECKS", *heads[0].lines, "#else", *heads[1].lines, "#endif",
+                 *codes[2].lines]
     else:  # the size-optimised build has a program of its own (less code, the same results)
         codes = [_program_lines(fn, pr, reads, late, BodyPrinter(INDENT), build)
                  for pr, build in ((programs[1], "compact"), (programs[0], "inline"))]
@@ -239,6 +253,24 @@ class _ProgramLines:
     helpers: set[str]
     subroutines: list
     computed: int
+
+
+def _common_tail(a: Program, b: Program) -> int:
+    """How many last steps two programs with the same results and guards share."""
+    if a.results != b.results or a.guards != b.guards:
+        return 0
+    n = 0
+    while n < min(len(a.steps), len(b.steps)) and a.steps[-1 - n] == b.steps[-1 - n]:
+        n += 1
+    return n
+
+
+def _head_lines(head: Program, tail: Program, late, bp: BodyPrinter) -> _ProgramLines:
+    """One build's first steps, after the reads that they or the shared rest (`tail`) need."""
+    used = head.free_symbols() | tail.free_symbols()
+    lines = [f"const flapsym_real {q.name} = {src};" for q, src in late if q.symbol in used]
+    emitted = bp.program(head, [], level=0)
+    return _ProgramLines(lines + emitted.lines, emitted.helpers | bp.out.helpers, emitted.subroutines, 0)
 
 
 def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: str | None) -> _ProgramLines:

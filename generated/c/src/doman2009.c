@@ -906,7 +906,6 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
         return (omega_0 - omega_0) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #ifdef FLAPSYM_COMPACT_CHECKS
-    flapsym_real guard0, scale0, guard1, scale1, guard2, scale2;
     /* coefficients: parameters only */
     flapsym_real average_coefficients_0[18];
     flapsym_average_coefficients(p, average_coefficients_0);
@@ -943,132 +942,6 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     const flapsym_real e4_1 = (-coef0_5_1*omega_0) - x5;
     const flapsym_real e4_2 = x5;
     const flapsym_real e4_3 = x5 - coef1_5_1*omega_0;
-    const flapsym_real q0 = FLAPSYM_REAL(1.0)/e3_4;
-    const flapsym_real q1 = e3_0*q0;
-    const flapsym_real q2 = e3_1*q0;
-    const flapsym_real q3 = e3_2*q0;
-    const flapsym_real q4 = e3_3*q0;
-    const flapsym_real q5 = FLAPSYM_REAL(1.0)/e0_0;
-    const flapsym_real x6 = e0_2*q5;
-    const flapsym_real x7 = e4_0*x6;
-    const flapsym_real x8 = e4_2 - x7;
-    const flapsym_real q6 = x6;
-    const flapsym_real q7 = q3 - q1*x6;
-    const flapsym_real q8 = -q1*q5;
-    const flapsym_real q9 = x8;
-    const flapsym_real q10 = -e4_0*q5;
-    const flapsym_real q11 = FLAPSYM_REAL(1.0)/q9;
-    const flapsym_real x9 = q11*q6;
-    const flapsym_real x10 = q11*q7;
-    const flapsym_real q12 = -e4_1*x9;
-    const flapsym_real q13 = -e4_3*x9;
-    const flapsym_real q14 = q5 - q10*x9;
-    const flapsym_real q15 = -x9;
-    const flapsym_real q16 = q2 - e4_1*x10;
-    const flapsym_real q17 = q4 - e4_3*x10;
-    const flapsym_real q18 = q8 - q10*x10;
-    const flapsym_real q19 = -x10;
-    const flapsym_real q20 = e4_1*q11;
-    const flapsym_real q21 = e4_3*q11;
-    const flapsym_real q22 = q10*q11;
-    const flapsym_real q23 = FLAPSYM_REAL(1.0)/e1_1;
-    const flapsym_real x11 = q12*q23;
-    const flapsym_real x12 = e1_3*q23;
-    const flapsym_real x13 = e2_1*x12;
-    const flapsym_real x14 = e2_3 - x13;
-    const flapsym_real q24 = q13 - e1_3*x11;
-    const flapsym_real q25 = -x11;
-    const flapsym_real q26 = x12;
-    const flapsym_real q27 = x14;
-    const flapsym_real q28 = -e2_1*q23;
-    const flapsym_real q29 = q17 - q16*x12;
-    const flapsym_real q30 = -q16*q23;
-    const flapsym_real q31 = q21 - q20*x12;
-    const flapsym_real q32 = -q20*q23;
-    const flapsym_real q33 = FLAPSYM_REAL(1.0)/q27;
-    const flapsym_real x15 = q24*q33;
-    const flapsym_real x16 = q26*q33;
-    const flapsym_real x17 = q28*q33;
-    const flapsym_real q34 = q25 - q28*x15;
-    const flapsym_real q35 = -x15;
-    const flapsym_real q36 = q23 - q28*x16;
-    const flapsym_real q37 = -x16;
-    const flapsym_real q38 = x17;
-    const flapsym_real q39 = q30 - q29*x17;
-    const flapsym_real q40 = -q29*q33;
-    const flapsym_real q41 = q32 - q31*x17;
-    const flapsym_real q42 = -q31*q33;
-    r[0] = e0_0;
-    r[1] = FLAPSYM_REAL(0.0);
-    r[2] = e0_2;
-    r[3] = FLAPSYM_REAL(0.0);
-    r[4] = FLAPSYM_REAL(0.0);
-    r[5] = FLAPSYM_REAL(0.0);
-    r[6] = e1_1;
-    r[7] = FLAPSYM_REAL(0.0);
-    r[8] = e1_3;
-    r[9] = FLAPSYM_REAL(0.0);
-    r[10] = FLAPSYM_REAL(0.0);
-    r[11] = e2_1;
-    r[12] = FLAPSYM_REAL(0.0);
-    r[13] = e2_3;
-    r[14] = FLAPSYM_REAL(0.0);
-    r[15] = e3_0;
-    r[16] = e3_1;
-    r[17] = e3_2;
-    r[18] = e3_3;
-    r[19] = e3_4;
-    r[20] = e4_0;
-    r[21] = e4_1;
-    r[22] = e4_2;
-    r[23] = e4_3;
-    r[24] = FLAPSYM_REAL(0.0);
-    r[25] = q14;
-    r[26] = q34;
-    r[27] = q35;
-    r[28] = FLAPSYM_REAL(0.0);
-    r[29] = q15;
-    r[30] = FLAPSYM_REAL(0.0);
-    r[31] = q36;
-    r[32] = q37;
-    r[33] = FLAPSYM_REAL(0.0);
-    r[34] = FLAPSYM_REAL(0.0);
-    r[35] = q22;
-    r[36] = q41;
-    r[37] = q42;
-    r[38] = FLAPSYM_REAL(0.0);
-    r[39] = q11;
-    r[40] = FLAPSYM_REAL(0.0);
-    r[41] = q38;
-    r[42] = q33;
-    r[43] = FLAPSYM_REAL(0.0);
-    r[44] = FLAPSYM_REAL(0.0);
-    r[45] = q18;
-    r[46] = q39;
-    r[47] = q40;
-    r[48] = q0;
-    r[49] = q19;
-    guard0 = x8;
-    scale0 = FLAPSYM_FABS(e4_2) + FLAPSYM_FABS(x7);
-    guard1 = e1_1;
-    scale1 = FLAPSYM_FABS(e1_1);
-    guard2 = x14;
-    scale2 = FLAPSYM_FABS(e2_3) + FLAPSYM_FABS(x13);
-    if (!(FLAPSYM_FABS(guard0) > FLAPSYM_SINGULAR_TOLERANCE*scale0 && scale0 >= FLAPSYM_GUARD_FLOOR)) {
-        return FLAPSYM_ERR_SINGULAR;
-    }
-    if (!(FLAPSYM_FABS(guard1) > FLAPSYM_SINGULAR_TOLERANCE*scale1 && scale1 >= FLAPSYM_GUARD_FLOOR)) {
-        return FLAPSYM_ERR_SINGULAR;
-    }
-    if (!(FLAPSYM_FABS(guard2) > FLAPSYM_SINGULAR_TOLERANCE*scale2 && scale2 >= FLAPSYM_GUARD_FLOOR)) {
-        return FLAPSYM_ERR_SINGULAR;
-    }
-    if (!flapsym_all_finite(r, 50)) {
-        return FLAPSYM_ERR_RANGE;
-    }
-    flapsym_store(r, 25, E);
-    flapsym_store(r + 25, 25, E_inv);
-    return FLAPSYM_OK;
     #else
     const flapsym_real k_L = p->k_L;
     const flapsym_real k_D = p->k_D;
@@ -1082,7 +955,6 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     const flapsym_real dz_L = p->dz_L;
     const flapsym_real A = p->A;
     const flapsym_real eta = p->eta;
-    flapsym_real guard0, scale0, guard1, scale1, guard2, scale2;
     const flapsym_real x0 = k_L*(A*A);
     const flapsym_real x1 = x0*omega_0;
     const flapsym_real x2 = flapsym_bessel_j1(A);
@@ -1118,6 +990,8 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     const flapsym_real e4_1 = -x14*x18;
     const flapsym_real e4_2 = -x17;
     const flapsym_real e4_3 = x16*x18;
+    #endif
+    flapsym_real guard0, scale0, guard1, scale1, guard2, scale2;
     const flapsym_real q0 = FLAPSYM_REAL(1.0)/e3_4;
     const flapsym_real q1 = e3_0*q0;
     const flapsym_real q2 = e3_1*q0;
@@ -1238,9 +1112,18 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     if (!(FLAPSYM_FABS(guard2) > FLAPSYM_SINGULAR_TOLERANCE*scale2 && scale2 >= FLAPSYM_GUARD_FLOOR)) {
         return FLAPSYM_ERR_SINGULAR;
     }
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    if (!flapsym_all_finite(r, 50)) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    #else
     if (!(((((r[0]*FLAPSYM_REAL(0.0) + r[2]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0) + r[8]*FLAPSYM_REAL(0.0))) + ((r[11]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0)) + (r[15]*FLAPSYM_REAL(0.0) + r[16]*FLAPSYM_REAL(0.0)))) + (((r[17]*FLAPSYM_REAL(0.0) + r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0) + r[20]*FLAPSYM_REAL(0.0))) + ((r[21]*FLAPSYM_REAL(0.0) + r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0) + r[25]*FLAPSYM_REAL(0.0))))) + ((((r[26]*FLAPSYM_REAL(0.0) + r[27]*FLAPSYM_REAL(0.0)) + (r[29]*FLAPSYM_REAL(0.0) + r[31]*FLAPSYM_REAL(0.0))) + ((r[32]*FLAPSYM_REAL(0.0) + r[35]*FLAPSYM_REAL(0.0)) + (r[36]*FLAPSYM_REAL(0.0) + r[37]*FLAPSYM_REAL(0.0)))) + (((r[39]*FLAPSYM_REAL(0.0) + r[41]*FLAPSYM_REAL(0.0)) + (r[42]*FLAPSYM_REAL(0.0) + r[45]*FLAPSYM_REAL(0.0))) + ((r[46]*FLAPSYM_REAL(0.0) + r[47]*FLAPSYM_REAL(0.0)) + (r[48]*FLAPSYM_REAL(0.0) + r[49]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
+    #endif
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    flapsym_store(r, 25, E);
+    #else
     E[0] = r[0];
     E[1] = FLAPSYM_REAL(0.0);
     E[2] = r[2];
@@ -1266,6 +1149,10 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     E[22] = r[22];
     E[23] = r[23];
     E[24] = FLAPSYM_REAL(0.0);
+    #endif
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    flapsym_store(r + 25, 25, E_inv);
+    #else
     E_inv[0] = r[25];
     E_inv[1] = r[26];
     E_inv[2] = r[27];
@@ -1291,6 +1178,6 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     E_inv[22] = r[47];
     E_inv[23] = r[48];
     E_inv[24] = r[49];
-    return FLAPSYM_OK;
     #endif
+    return FLAPSYM_OK;
 }
