@@ -168,5 +168,40 @@ def assert_rejected(lib: Library, function: str, valid: dict, cases: list) -> No
             assert all(v == 12345.0 for v in vals), f"{what}: an output was written"
 
 
+def checked_fields(paper: str, function: str, arg: str) -> list[str] | None:
+    """The struct fields the header says flapsym_<paper>_<function> checks of `arg`: a list, or None for
+    every field."""
+    header = (GENERATED / "include" / "flapsym" / f"{paper}.h").read_text()
+    doc = header[:header.index(f"int flapsym_{paper}_{function}(")].rsplit("/*", 1)[1]
+    m = re.search(rf"\b{arg}: \w+; reads and checks ([\w, ]+) only\.", doc)
+    if m:
+        return m.group(1).split(", ")
+    assert re.search(rf"\b{arg}: \w+; every field is checked", doc), doc
+    return None
+
+
+def assert_unread_fields_unchecked(lib: Library, paper: str, function: str, valid: dict, fields: list[str]) -> None:
+    """A NaN in a field of `p` that the header says `function` does not read leaves the call valid."""
+    only = checked_fields(paper, function, "p")
+    assert only and len(only) < len(fields)
+    for f in fields:
+        if f not in only:
+            status, _ = lib.call(f"flapsym_{paper}_{function}", {**valid, "p": {**valid["p"], f: float("nan")}})
+            assert status == status_codes()["FLAPSYM_OK"], f
+
+
+def assert_null_pointers_rejected(lib: Library, function: str, valid: dict) -> None:
+    """NULL for each pointer argument in turn returns FLAPSYM_ERR_NULL and writes no other output."""
+    pointers = [name for t, name, _ in lib.prototypes[function].params if t != "flapsym_real"]
+    assert pointers
+    for name in pointers:
+        status, out = lib.call(function, valid, null=name)
+        assert status == status_codes()["FLAPSYM_ERR_NULL"], name
+        for k, buf in out.items():
+            if k != name:
+                vals = buf.values() if isinstance(buf, dict) else buf
+                assert all(v == 12345.0 for v in vals), f"{name}: {k} was written"
+
+
 def run(cmd: list[str], timeout: float = 120, **kw) -> subprocess.CompletedProcess:
     return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, **kw)

@@ -41,7 +41,8 @@ import sympy as sp
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from c_library import GENERATED, assert_rejected, build_both_precisions, log_uniform, status_codes
+from c_library import (GENERATED, assert_null_pointers_rejected, assert_rejected, assert_unread_fields_unchecked,
+                       build_both_precisions, checked_fields, log_uniform, status_codes)
 from codegen.c import doman2009 as iface
 from conftest import require_tool
 from derivation.doman2009 import symbols as s
@@ -72,7 +73,6 @@ def compact_libs(tmp_path_factory):
     require_tool("cmake", "cmake")
     require_tool("gcc", "gcc")
     return build_both_precisions(tmp_path_factory.mktemp("c-build-compact"), PAPER, "-DFLAPSYM_COMPACT_CHECKS")
-
 
 
 @st.composite
@@ -272,19 +272,6 @@ def valid_inputs() -> dict[str, dict]:
     }
 
 
-def checked_fields(name: str, arg: str) -> list[str] | None:
-    """The struct fields the header says `name` checks: a list, or None for every field."""
-    import re
-
-    header = (GENERATED / "include" / "flapsym" / f"{PAPER}.h").read_text()
-    doc = header[:header.index(f"int {PREFIX}{name}(")].rsplit("/*", 1)[1]
-    m = re.search(rf"\b{arg}: \w+; reads and checks ([\w, ]+) only\.", doc)
-    if m:
-        return m.group(1).split(", ")
-    assert re.search(rf"\b{arg}: \w+; every field is checked", doc), doc
-    return None
-
-
 def bad_cases(name: str, inputs: dict):
     """(description, inputs with one value replaced, expected status) for NaN, infinities and each
     domain bound of every scalar input (at the bound when it is open, and beyond it), for every struct
@@ -293,7 +280,7 @@ def bad_cases(name: str, inputs: dict):
     slots = []
     for arg, value in inputs.items():
         if isinstance(value, dict):
-            only = checked_fields(name, arg)
+            only = checked_fields(PAPER, name, arg)
             slots += [(arg, f.name, f) for f in structs[arg].fields if only is None or f.name in only]
         elif isinstance(value, list):
             slots += [(arg, k, q) for k, q in enumerate(iface.U.elements)]
@@ -342,30 +329,14 @@ def test_bad_inputs_return_their_code_and_leave_outputs_untouched(request, check
 @pytest.mark.parametrize("name", ["stroke", "hover_frequency"])
 def test_fields_a_function_does_not_read_are_not_checked(libs, single, name):
     """As its header says: stroke reads A and eta only, so a NaN elsewhere in p does not matter."""
-    lib = libs[single]
-    only = checked_fields(name, "p")
-    assert only and len(only) < len(iface.PARAMS.fields)
-    for f in iface.PARAMS.fields:
-        if f.name not in only:
-            inputs = valid_inputs()[name]
-            status, _ = lib.call(PREFIX + name, {**inputs, "p": {**inputs["p"], f.name: math.nan}})
-            assert status == STATUS["FLAPSYM_OK"], f.name
+    assert_unread_fields_unchecked(libs[single], PAPER, name, valid_inputs()[name],
+                                   [f.name for f in iface.PARAMS.fields])
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 @pytest.mark.parametrize("name", list(valid_inputs()))
 def test_null_pointers(libs, single, name):
-    lib = libs[single]
-    proto = lib.prototypes[PREFIX + name]
-    pointers = [pname for t, pname, _ in proto.params if t != "flapsym_real"]
-    assert pointers
-    for pname in pointers:
-        status, out = lib.call(PREFIX + name, valid_inputs()[name], null=pname)
-        assert status == STATUS["FLAPSYM_ERR_NULL"], pname
-        for k, buf in out.items():
-            if k != pname:
-                vals = buf.values() if isinstance(buf, dict) else buf
-                assert all(v == 12345.0 for v in vals)
+    assert_null_pointers_rejected(libs[single], PREFIX + name, valid_inputs()[name])
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])

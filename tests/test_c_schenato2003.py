@@ -36,7 +36,8 @@ import sympy as sp
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from c_library import GENERATED, assert_rejected, build_both_precisions, log_uniform, status_codes
+from c_library import (GENERATED, assert_null_pointers_rejected, assert_rejected, assert_unread_fields_unchecked,
+                       build_both_precisions, checked_fields, log_uniform, status_codes)
 from codegen.c import schenato2003 as iface
 from conftest import require_tool
 from derivation.schenato2003 import symbols as s
@@ -59,14 +60,12 @@ def libs(tmp_path_factory):
     return build_both_precisions(tmp_path_factory.mktemp("c-build-schenato2003"), PAPER)
 
 
-
 @pytest.fixture(scope="session")
 def compact_libs(tmp_path_factory):
     """Built with FLAPSYM_COMPACT_CHECKS: the domain checks from constant tables that -Os builds use."""
     require_tool("cmake", "cmake")
     require_tool("gcc", "gcc")
     return build_both_precisions(tmp_path_factory.mktemp("c-build-schenato2003-compact"), PAPER, "-DFLAPSYM_COMPACT_CHECKS")
-
 
 
 @st.composite
@@ -217,26 +216,13 @@ def valid_inputs() -> dict[str, dict]:
     }
 
 
-def checked_fields(name: str, arg: str) -> list[str] | None:
-    """The struct fields the header says `name` checks: a list, or None for every field."""
-    import re
-
-    header = (GENERATED / "include" / "flapsym" / f"{PAPER}.h").read_text()
-    doc = header[:header.index(f"int {PREFIX}{name}(")].rsplit("/*", 1)[1]
-    m = re.search(rf"\b{arg}: \w+; reads and checks ([\w, ]+) only\.", doc)
-    if m:
-        return m.group(1).split(", ")
-    assert re.search(rf"\b{arg}: \w+; every field is checked", doc), doc
-    return None
-
-
 def bad_cases(name: str, inputs: dict):
     """(description, inputs with one value replaced, expected status): NaN, +-inf and each domain bound
     (at it when open, and beyond it) of every scalar, array element and checked struct field."""
     slots = []
     for arg, value in inputs.items():
         if isinstance(value, dict):
-            only = checked_fields(name, arg)
+            only = checked_fields(PAPER, name, arg)
             slots += [(arg, f.name, f) for f in iface.PARAMS.fields if only is None or f.name in only]
         elif isinstance(value, list):
             slots += [(arg, k, q) for k, q in enumerate(iface.U.elements)]
@@ -313,30 +299,14 @@ def test_the_domain_edges_themselves(libs, single):
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 @pytest.mark.parametrize("name", ["stroke", "input_map"])
 def test_fields_a_function_does_not_read_are_not_checked(libs, single, name):
-    lib = libs[single]
-    only = checked_fields(name, "p")
-    assert only and len(only) < len(iface.PARAMS.fields)
-    for f in iface.PARAMS.fields:
-        if f.name not in only:
-            inputs = valid_inputs()[name]
-            status, _ = lib.call(PREFIX + name, {**inputs, "p": {**inputs["p"], f.name: math.nan}})
-            assert status == STATUS["FLAPSYM_OK"], f.name
+    assert_unread_fields_unchecked(libs[single], PAPER, name, valid_inputs()[name],
+                                   [f.name for f in iface.PARAMS.fields])
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 @pytest.mark.parametrize("name", FUNCTIONS)
 def test_null_pointers(libs, single, name):
-    lib = libs[single]
-    proto = lib.prototypes[PREFIX + name]
-    pointers = [pname for t, pname, _ in proto.params if t != "flapsym_real"]
-    assert pointers
-    for pname in pointers:
-        status, out = lib.call(PREFIX + name, valid_inputs()[name], null=pname)
-        assert status == STATUS["FLAPSYM_ERR_NULL"], pname
-        for k, buf in out.items():
-            if k != pname:
-                vals = buf.values() if isinstance(buf, dict) else buf
-                assert all(v == 12345.0 for v in vals)
+    assert_null_pointers_rejected(libs[single], PREFIX + name, valid_inputs()[name])
 
 
 def test_overflow_is_reported(libs):
