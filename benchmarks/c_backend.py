@@ -58,14 +58,7 @@ def model_functions() -> dict[str, tuple[list[list[sp.Symbol]], list[sp.Expr]]]:
     P, U = list(model.PARAMS), list(model.INPUTS)
     lumped = model.lumped_from_geometry()
     phi, rate = model.stroke()
-    t_L, t_R = sp.symbols("t_L t_R", real=True)
-    period = {t_L: 2 * sp.pi / s.omega_L, t_R: 2 * sp.pi / s.omega_R}
-
-    def retime(pw):  # each wing's Piecewise in that wing's own time, t mod its period
-        tw = t_L if s.omega_L in pw.free_symbols else t_R
-        return pw.xreplace({s.t: sp.Mod(s.t, period[tw], evaluate=False)})
-
-    wrench = model.instantaneous_wrench().applyfunc(lambda e: e.replace(lambda x: isinstance(x, sp.Piecewise), retime))
+    wrench = model.periodic_wrench()  # each wing at t mod its own period, as our C
     reduced = sp.Mod(s.t, 2 * sp.pi / s.omega, evaluate=False)
     E, E_inv = model.allocation_matrices()
     return {
@@ -644,7 +637,7 @@ def schenato_functions() -> dict[str, tuple[list[list[sp.Symbol]], list[sp.Expr]
     phi, rate = sm.stroke()
     return {
         "stroke": ([P, [ss.rho], [ss.kappa], [ss.gamma], [sm.t]], [phi.xreplace(reduced), rate.xreplace(reduced)]),
-        "wrench": ([P, U, [sm.t]], list(sm.instantaneous_wrench().xreplace(reduced))),
+        "wrench": ([P, U, [sm.t]], list(sm.periodic_wrench())),
         "average_wrench": ([P, U], list(sm.average_wrench())),
         "average_wrench_jacobian": ([P, U], list(sm.average_wrench_jacobian())),
         "input_map": ([[ss.A_0]], list(sm.input_map()) + list(sm.input_map_pinv())),

@@ -241,7 +241,9 @@ def reference(name: str):
     for out in spec.outputs:
         expr = out.expression()
         matrices.append(expr if isinstance(expr, sp.MatrixBase) else sp.Matrix([[expr]]))
-    return [sp.lambdify(args, m, "mpmath") for m in matrices]
+    # t mod T written out: SymPy's Python printer drops the parentheses of a Mod inside some products
+    # (a*t % T/b, which Python reads as ((a*t) % T)/b)
+    return [sp.lambdify(args, m.replace(sp.Mod, lambda a, b: a - b * sp.floor(a / b)), "mpmath") for m in matrices]
 
 
 @dataclass(frozen=True)
@@ -250,8 +252,8 @@ class Points:
 
     inputs: Callable[[random.Random], dict[str, list[float]]]  # a value of every input its functions take
     input_steps: Callable[[dict], np.ndarray]  # central-difference steps in u (see FD_STEP)
-    period: Callable[[dict], float]  # the wingbeat
-    switch_times: Callable[[dict], list[float]]  # where d(wrench)/dt jumps: the half-stroke switches
+    periods: Callable[[dict], list[float]]  # each wing's wingbeat
+    switch_times: Callable[[dict], list[float]]  # each wing's half-stroke switch within its wingbeat
     time_step: Callable[[dict], float]  # a central-difference step in t: FD_STEP over the fastest phase rate
 
 
@@ -260,8 +262,8 @@ def doman2009_inputs(rng: random.Random) -> dict[str, list[float]]:
     params = sampling.lumped(rng)
     params[s.A] = rng.uniform(0.05, bessel.X_MAX)  # the whole domain of the J1 series
     u = [*sampling.wing_inputs(rng), *sampling.wing_inputs(rng)]
-    period = 2 * math.pi / max(u[0], u[2])
-    return {"p": [params[sym] for sym in s.PARAMS], "u": u, "t": [rng.uniform(0.0, period)],
+    period = 2 * math.pi / min(u[0], u[2])  # t over a few wingbeats of the slower wing, before and after 0
+    return {"p": [params[sym] for sym in s.PARAMS], "u": u, "t": [rng.uniform(-2.0, 6.0) * period],
             "m": [math.exp(rng.uniform(math.log(2e-5), math.log(2e-3)))], "g": [9.80665],
             "omega_0": [sampling.wing_inputs(rng)[0]]}
 
@@ -284,7 +286,7 @@ def _doman2009_phase_rate(values) -> float:
 
 DOMAN2009 = Points(
     inputs=doman2009_inputs, input_steps=_doman2009_steps,
-    period=lambda v: 2 * math.pi / max(v["u"][0], v["u"][2]),
+    periods=lambda v: [2 * math.pi / w for w, _ in _doman2009_wings(v)],
     switch_times=lambda v: [math.pi / (w - d) for w, d in _doman2009_wings(v)],
     time_step=lambda v: FD_STEP / _doman2009_phase_rate(v),
 )
@@ -294,7 +296,7 @@ def schenato2003_inputs(rng: random.Random) -> dict[str, list[float]]:
     """An admissible value of every input of every schenato2003 function."""
     params = {**schenato_sampling.lumped(rng), **schenato_sampling.thorax(rng)}
     u = [*schenato_sampling.wing(rng), *schenato_sampling.wing(rng)]  # (rho, kappa, gamma) of each wing
-    return {"p": [params[sym] for sym in sch.PARAMS], "u": u, "t": [rng.uniform(0.0, params[sch.T])],
+    return {"p": [params[sym] for sym in sch.PARAMS], "u": u, "t": [rng.uniform(-2.0, 6.0) * params[sch.T]],
             "m": [math.exp(rng.uniform(math.log(2e-5), math.log(2e-3)))], "g": [9.80665],
             "A_0": [rng.uniform(0.05, 2.0)]}  # where B has full rank (below 2.03 rad)
 
@@ -318,7 +320,7 @@ def _schenato2003_phase_rate(values) -> float:
 
 SCHENATO2003 = Points(
     inputs=schenato2003_inputs, input_steps=_schenato2003_steps,
-    period=lambda v: v["p"][sch.PARAMS.index(sch.T)],
+    periods=lambda v: [v["p"][sch.PARAMS.index(sch.T)]] * 2,
     switch_times=lambda v: [w[0] * v["p"][sch.PARAMS.index(sch.T)] for w in _schenato2003_wings(v)],
     time_step=lambda v: FD_STEP / _schenato2003_phase_rate(v),
 )
@@ -375,6 +377,28 @@ def test_saved_function_matches_model(name):
             value = np.array(got[out.name]).reshape(ref.shape)
             worst = max(worst, relative_error(out, value, ref))
     assert worst <= MODEL_TOLERANCE, f"{name}: max relative error {worst:.2e}"
+
+
+@pytest.mark.parametrize("paper", PAPERS)
+def test_instantaneous_wrench_takes_each_wings_time_modulo_its_period(paper):
+    """Against the C tests' reference, which reduces t per wing in mpmath and evaluates the one-wingbeat
+    model there (not the Mod of the expression the function is built from): t from two wingbeats before
+    0 to six after. The tolerance is MODEL_TOLERANCE times the reference's condition number in t (the
+    phase is t times a rate, so t mod T carries |t| eps of rounding)."""
+    from doman2009_reference import reference as doman_reference
+    from schenato2003_reference import reference as schenato_reference
+
+    fn, names = saved(f"{paper}_instantaneous_wrench"), {"doman2009": s.PARAMS, "schenato2003": sch.PARAMS}[paper]
+    rng = random.Random(f"casadi-periodic-{paper}")
+    worst = 0.0
+    for _ in range(25):
+        values = random_inputs(paper, rng)
+        inputs = {"p": {q.name: v for q, v in zip(names, values["p"])}, "u": values["u"], "t": values["t"][0]}
+        ref = (doman_reference if paper == "doman2009" else schenato_reference)("wrench", inputs)
+        got = np.array(fn(values["p"], values["u"], values["t"][0])).ravel()
+        errors = np.abs(got - np.array(ref.values, dtype=float)) / np.array(ref.scales)
+        worst = max(worst, float(np.max(errors)) / ref.kappa)
+    assert worst <= MODEL_TOLERANCE, f"max relative error {worst:.2e} (over the condition number)"
 
 
 def test_doman2009_hover_trim_lifts_the_weight():
@@ -450,8 +474,9 @@ def test_ad_derivatives_of_instantaneous_wrench_match_central_differences(paper)
     while checked < 25:
         values = random_inputs(paper, rng)
         p, u0, t0 = values["p"], np.array(values["u"]), values["t"][0]
-        if min(abs(t0 - t1) for t1 in points.switch_times(values)) < 0.01 * points.period(values):
-            continue  # the derivative jumps at the half-stroke switch: differences across it mean nothing
+        if any(min(tau, abs(tau - t1), period - tau) < 0.01 * period for period, t1 in
+               zip(points.periods(values), points.switch_times(values)) for tau in [t0 % period]):
+            continue  # the derivative jumps where a half-stroke ends: differences across it mean nothing
         checked += 1
         # Steps in t are FD_STEP over the fastest phase rate, and in u ten times finer than for the
         # averages (the phase depends on u through t times the rate).

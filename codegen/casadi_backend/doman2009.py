@@ -19,7 +19,8 @@ def _input(name: str, symbols, doc: str) -> Input:
 P = _input("p", model.PARAMS, "lumped parameters, in the field order of the C struct "
            "flapsym_doman2009_params")
 U = _input("u", model.INPUTS, "wing inputs, each delta_W in (-omega_W / 2, omega_W / 2)")
-T = _input("t", (model.t,), "time since the start of the wingbeat, 0 <= t < 2 pi / max(omega_L, omega_R)")
+T = _input("t", (model.t,), "time, any value: each wing's wingbeat repeats with its own period 2 pi / omega_W, "
+           "from the start of an upstroke at t = 0")
 MASS = _input("m", (model.m,), "vehicle mass")
 GRAVITY = _input("g", (model.g,), "gravitational acceleration")
 OMEGA_0 = _input("omega_0", (model.omega_0,), "hover frequency")
@@ -39,9 +40,10 @@ def _hover_inputs() -> sp.Matrix:
 SPECS = (
     FunctionSpec(
         PAPER, "instantaneous_wrench", (P, U, T),
-        (Output("wrench", model.instantaneous_wrench, WRENCH,
+        (Output("wrench", model.periodic_wrench, WRENCH,
                 "body-frame force and moment of both wings at time t"),),
-        "Wrench of both wings at time t within the wingbeat; both wings start their upstroke at t = 0.",
+        "Wrench of both wings at time t, t taken modulo each wing's period 2 pi / omega_W; both wings "
+        "start an upstroke at t = 0.",
         "Eqs 6, 11-18 and Tables 3-4 (forces, moments) with the stroke of Eqs 21-22, 26-27 "
         "(amplitude A, bias eta)",
     ),

@@ -20,7 +20,8 @@ def _input(name: str, symbols, doc: str) -> Input:
 P = _input("p", model.PARAMS, "lumped parameters, in the field order of the C struct "
            "flapsym_schenato2003_params (K_DC, omega_n and Q, the thorax, enter none of these functions)")
 U = _input("u", model.INPUTS, "wing parameters nu of each wing: 0 < rho < 1, kappa > -1")
-T = _input("t", (model.t,), "time since the start of the wingbeat, 0 <= t < T")
+T = _input("t", (model.t,), "time, any value: the wingbeat repeats with period T, from the start of a "
+           "downstroke at t = 0")
 MASS = _input("m", (model.m,), "vehicle mass")
 GRAVITY = _input("g", (model.g,), "gravitational acceleration")
 AMPLITUDE = _input("A_0", (A_0,), "stroke amplitude, from 0 to the first zero of A_0 cos A_0 + sin A_0 "
@@ -46,10 +47,10 @@ def _hover_params() -> sp.Matrix:
 SPECS = (
     FunctionSpec(
         PAPER, "instantaneous_wrench", (P, U, T),
-        (Output("wrench", model.instantaneous_wrench, WRENCH,
+        (Output("wrench", model.periodic_wrench, WRENCH,
                 "body-frame force and torque of both wings at time t, about the centre of mass"),),
-        "Wrench of both wings at time t within the wingbeat; each wing's downstroke runs from t = 0 to "
-        "rho_w T, from the top of its stroke.",
+        "Wrench of both wings at time t, t taken modulo the period T; each wing's downstroke runs from "
+        "t = 0 to rho_w T (mod T), from the top of its stroke.",
         "Eqs 2-3 and 5-6 (delayed-stall force of each wing, torques p x f) along the triangle-wave stroke "
         "of Eq 4, tip positions as stated",
     ),

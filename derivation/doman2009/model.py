@@ -27,19 +27,31 @@ def instantaneous_wrench() -> sp.Matrix:
 
     Each wing's own period is 2 pi / omega_W; t must already be reduced to [0, 2 pi / omega_W) for the
     wing concerned: both wings start their upstroke at t = 0 (the paper's phasing)."""
+    return sp.ImmutableMatrix(_wing_wrench("L") + _wing_wrench("R"))
+
+
+@lru_cache(maxsize=None)
+def periodic_wrench() -> sp.Matrix:
+    """instantaneous_wrench() at any time t: each wing's wingbeat repeats with its own period
+    2 pi / omega_W, so each wing's part takes t mod 2 pi / omega_W (an upstroke starts at every multiple
+    of the period)."""
     total = sp.zeros(6, 1)
     for wing in ("L", "R"):
-        w_sym, d_sym = inputs(wing)
-        (pu, pd), (ru, rd) = split_cycle.stroke_angle(w_sym, d_sym, t), split_cycle.stroke_rate(w_sym, d_sym, t)
-        t1 = split_cycle.upstroke_end(w_sym, d_sym)
-        up = forces.body_wrench(wing, "U")
-        down = forces.body_wrench(wing, "D")
-        for i in range(6):
-            total[i] += sp.Piecewise(
-                (up[i].subs({phi: pu, phidot: ru}, simultaneous=True), t < t1),
-                (down[i].subs({phi: pd, phidot: rd}, simultaneous=True), True),
-            )
+        w_sym, _ = inputs(wing)
+        total += _wing_wrench(wing).xreplace({t: sp.Mod(t, 2 * sp.pi / w_sym, evaluate=False)})
     return sp.ImmutableMatrix(total)
+
+
+def _wing_wrench(wing: str) -> sp.Matrix:
+    """One wing's body-frame wrench at 0 <= t < 2 pi / omega_W: upstroke, then downstroke."""
+    w_sym, d_sym = inputs(wing)
+    (pu, pd), (ru, rd) = split_cycle.stroke_angle(w_sym, d_sym, t), split_cycle.stroke_rate(w_sym, d_sym, t)
+    t1 = split_cycle.upstroke_end(w_sym, d_sym)
+    up = forces.body_wrench(wing, "U")
+    down = forces.body_wrench(wing, "D")
+    return sp.Matrix([sp.Piecewise((up[i].subs({phi: pu, phidot: ru}, simultaneous=True), t < t1),
+                                   (down[i].subs({phi: pd, phidot: rd}, simultaneous=True), True))
+                      for i in range(6)])
 
 
 def average_wrench() -> sp.Matrix:

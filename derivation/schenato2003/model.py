@@ -48,6 +48,13 @@ def instantaneous_wrench() -> sp.Matrix:
     return total
 
 
+@lru_cache(maxsize=None)
+def periodic_wrench() -> sp.Matrix:
+    """instantaneous_wrench() at any time t: the wingbeat repeats with period T (a downstroke starts at
+    every multiple of T), so it takes t mod T."""
+    return sp.ImmutableMatrix(instantaneous_wrench().xreplace({t: sp.Mod(t, T, evaluate=False)}))
+
+
 def average_wrench() -> sp.Matrix:
     """Eqs 9-10 derived: the wingbeat-averaged (f_x, f_y, f_z, tau_x, tau_y, tau_z); the paper's
     w_1..w_5 are (f_x/f_0, (f_z - f_0)/f_0, tau_x/tau_0, tau_y/tau_0, tau_z/tau_0) to first order."""
