@@ -242,7 +242,7 @@ def reference(name: str):
         expr = out.expression()
         matrices.append(expr if isinstance(expr, sp.MatrixBase) else sp.Matrix([[expr]]))
     # t mod T written out: SymPy's Python printer drops the parentheses of a Mod inside some products
-    # (a*t % T/b, which Python reads as ((a*t) % T)/b)
+    # (a*t % T/b, which Python reads as ((a*t) % T)/b; SymPy issue 30389)
     return [sp.lambdify(args, m.replace(sp.Mod, lambda a, b: a - b * sp.floor(a / b)), "mpmath") for m in matrices]
 
 

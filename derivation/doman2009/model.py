@@ -34,7 +34,11 @@ def instantaneous_wrench() -> sp.Matrix:
 def periodic_wrench() -> sp.Matrix:
     """instantaneous_wrench() at any time t: each wing's wingbeat repeats with its own period
     2 pi / omega_W, so each wing's part takes t mod 2 pi / omega_W (an upstroke starts at every multiple
-    of the period)."""
+    of the period).
+
+    To lambdify it with the "math" or "mpmath" modules, write Mod(a, b) out as a - b floor(a / b) first:
+    their printer drops the parentheses of a Mod inside some products (SymPy issue 30389); "numpy"
+    prints numpy.mod and is unaffected."""
     total = sp.zeros(6, 1)
     for wing in ("L", "R"):
         w_sym, _ = inputs(wing)

@@ -51,7 +51,11 @@ def instantaneous_wrench() -> sp.Matrix:
 @lru_cache(maxsize=None)
 def periodic_wrench() -> sp.Matrix:
     """instantaneous_wrench() at any time t: the wingbeat repeats with period T (a downstroke starts at
-    every multiple of T), so it takes t mod T."""
+    every multiple of T), so it takes t mod T.
+
+    To lambdify it with the "math" or "mpmath" modules, write Mod(a, b) out as a - b floor(a / b) first:
+    their printer drops the parentheses of a Mod inside some products (SymPy issue 30389); "numpy"
+    prints numpy.mod and is unaffected."""
     return sp.ImmutableMatrix(instantaneous_wrench().xreplace({t: sp.Mod(t, T, evaluate=False)}))
 
 
