@@ -18,6 +18,11 @@ VERDICTS = ("agrees", "erratum", "unreadable", "definition")
 # these smooth integrands, so 1e-10 leaves three digits of margin while still catching any wrong term.
 QUADRATURE_TOLERANCE = 1e-10
 
+# Quadrature errors are recorded (catalogue JSON, report) as an upper bound: round-off-level errors
+# differ from machine to machine (libm, SIMD paths), so everything below this is recorded as this, and
+# larger errors are rounded up to two significant digits. generated/ then stays the same on any machine.
+RECORDED_ERROR_FLOOR = 1e-12
+
 # A printed form is declared different from the derived one when they differ at a random admissible point
 # by more than this, relative to their size; agreement is then proven symbolically, never numerically.
 NUMERIC_SCREEN = 1e-9
@@ -41,6 +46,15 @@ class Quadrature:
     @property
     def passed(self) -> bool:
         return math.isfinite(self.max_rel_error) and self.max_rel_error <= self.tolerance
+
+    @property
+    def recorded(self) -> float:
+        """max_rel_error as recorded: at least RECORDED_ERROR_FLOOR, rounded up to two significant digits."""
+        x = self.max_rel_error
+        if not math.isfinite(x) or x <= RECORDED_ERROR_FLOOR:
+            return x if not math.isfinite(x) else RECORDED_ERROR_FLOOR
+        exponent = math.floor(math.log10(x)) - 1
+        return float(f"{math.ceil(x / 10.0**exponent - 1e-9)}e{exponent}")
 
 
 @dataclass
@@ -82,7 +96,7 @@ class Entry:
             if self.quadrature is None
             else {
                 "points": self.quadrature.points,
-                "max_rel_error": float(f"{self.quadrature.max_rel_error:.3e}"),
+                "max_rel_error_at_most": self.quadrature.recorded,
                 "tolerance": self.quadrature.tolerance,
             },
             "checks": [{"name": c.name, "passed": c.passed, "detail": c.detail} for c in self.checks],

@@ -12,12 +12,14 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 import sympy as sp
+from hypothesis import given
+from hypothesis import strategies as st
 
 from codegen import cli
 from codegen.pipeline import Context, verify
 from codegen.report import emit, equations, figures, schenato2003_figures, text, typeset
 from codegen.report import doman2009_figures as doman_figs
-from derivation.catalogue import Catalogue, Check, Entry, Quadrature
+from derivation.catalogue import RECORDED_ERROR_FLOOR, Catalogue, Check, Entry, Quadrature
 from derivation.doman2009 import symbols as s
 from conftest import require_tool
 
@@ -293,3 +295,18 @@ def test_relation_breaks_on_either_side():
     lines = equations.break_lines(sp.Eq(sp.Symbol("F"), sp.Add(*[x**2 * sp.sin(x) for x in xs])))
     assert len(lines) > 1 and lines[0].startswith("F = ")
     assert all(equations.width(ln) <= equations.LINE_BUDGET for ln in lines)
+
+
+@given(st.floats(min_value=1e-300, max_value=1e3))
+def test_a_recorded_quadrature_error_bounds_the_error_on_a_coarse_grid(x):
+    """Recorded errors are upper bounds, at most 10 % above the error or the floor, with two significant
+    digits at most, so any machine's round-off-level errors are written the same."""
+    r = Quadrature(points=1, max_rel_error=x).recorded
+    assert r >= x and r >= RECORDED_ERROR_FLOOR
+    assert r <= max(RECORDED_ERROR_FLOOR, 1.1 * x)
+    assert len(f"{r:.6e}".split("e")[0].rstrip("0").replace(".", "")) <= 2
+
+
+def test_round_off_level_errors_are_recorded_alike():
+    assert {Quadrature(points=1, max_rel_error=x).recorded for x in (6.9e-17, 4.5e-16, 1.6e-15, 8.4e-14)} == \
+        {RECORDED_ERROR_FLOOR}
