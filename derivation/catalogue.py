@@ -49,12 +49,25 @@ class Quadrature:
 
     @property
     def recorded(self) -> float:
-        """max_rel_error as recorded: at least RECORDED_ERROR_FLOOR, rounded up to two significant digits."""
-        x = self.max_rel_error
-        if not math.isfinite(x) or x <= RECORDED_ERROR_FLOOR:
-            return x if not math.isfinite(x) else RECORDED_ERROR_FLOOR
-        exponent = math.floor(math.log10(x)) - 1
-        return float(f"{math.ceil(x / 10.0**exponent - 1e-9)}e{exponent}")
+        """max_rel_error as recorded (at_most)."""
+        return at_most(self.max_rel_error)
+
+
+def at_most(x: float) -> float:
+    """|x| as recorded, an upper bound: RECORDED_ERROR_FLOOR at least, else rounded up to two significant
+    digits (NaN and the infinities as they are)."""
+    x = abs(x)
+    if not math.isfinite(x):
+        return x
+    if x <= RECORDED_ERROR_FLOOR:
+        return RECORDED_ERROR_FLOOR
+    exponent = math.floor(math.log10(x)) - 1
+    return float(f"{math.ceil(x / 10.0**exponent - 1e-9)}e{exponent}")
+
+
+def at_most_text(x: float) -> str:
+    """'at most ' and at_most(x), for a relative error or residual in a check's detail or a note."""
+    return f"at most {at_most(x):.2g}"
 
 
 @dataclass

@@ -12,7 +12,7 @@ from . import (
     sampling, thorax, triangle_wave,
 )
 from . import symbols as s
-from ..catalogue import Catalogue, Check, Entry, Quadrature, compare, define, simplifies_to_zero
+from ..catalogue import Catalogue, Check, Entry, Quadrature, at_most_text, compare, define, simplifies_to_zero
 
 SEED = 2003
 
@@ -397,7 +397,7 @@ def _pwm(cat: Catalogue, quad: dict, pwm_numbers: dict) -> None:
                                "(phidot): the square wave's coefficients fall as 1/n, F(j n omega_0) as 1/n^2.")))
     e.quadrature = quad["periodic_state"]
     e.checks.append(check("closed-form exp([[A, b u], [0, 0]] h) equals mpmath's expm at 30 digits (50 points)", quad["expm"].passed,
-                          f"{quad['expm'].max_rel_error:.1e}"))
+                          at_most_text(quad['expm'].max_rel_error)))
     monotone = all(b_ <= a for a, b_ in zip(conv["phi"], conv["phi"][1:])) and \
         all(b_ <= a for a, b_ in zip(conv["phidot"], conv["phidot"][1:]))
     e.checks.append(check("the truncated series' error decreases as N grows", monotone))
@@ -424,10 +424,10 @@ def _pwm(cat: Catalogue, quad: dict, pwm_numbers: dict) -> None:
     e = cat.add(define("pwm_mean_wrench", "Mean wrench (f_z, f_x, tau_y) of the PWM drive, numerically exact",
                        "(1/T) sum over the analytic pieces of Gauss-Legendre(48) of Eq 18's derived integrand",
                        note=("Quadrature reached: the Gauss-Legendre means against DOP853 integration carrying the same "
-                             f"integrals: {quad['mean_wrench'].max_rel_error:.1e} relative to f_z (forces) and L f_z "
+                             f"integrals: {at_most_text(quad['mean_wrench'].max_rel_error)} relative to f_z (forces) and L f_z "
                              "(torque), the ODE integrator's error in f_x (rtol 1e-13 over about 1500 steps) being the "
-                             f"limit; 48 against 96 Gauss nodes: {quad['gauss_nodes'].max_rel_error:.1e}; f_z against its "
-                             f"closed form (Lyapunov identity): {quad['mean_lift'].max_rel_error:.1e}. "
+                             f"limit; 48 against 96 Gauss nodes: {at_most_text(quad['gauss_nodes'].max_rel_error)}; f_z "
+                             f"against its closed form (Lyapunov identity): {at_most_text(quad['mean_lift'].max_rel_error)}. "
                              "The pieces are cut at the switch and at the zeros of phidot (known in closed form), so "
                              "|phidot| has no kink inside a piece and Gauss-Legendre converges geometrically. The Fourier "
                              "route of Table I cannot reach 1e-10 in practice: it converges algebraically "
@@ -436,9 +436,9 @@ def _pwm(cat: Catalogue, quad: dict, pwm_numbers: dict) -> None:
                              + ".")))
     e.quadrature = quad["mean_wrench"]
     e.checks.append(check("f_z by Gauss-Legendre equals its closed form within 1e-10", quad["mean_lift"].passed,
-                          f"{quad['mean_lift'].max_rel_error:.1e}"))
+                          at_most_text(quad['mean_lift'].max_rel_error)))
     e.checks.append(check("48 and 96 Gauss-Legendre nodes agree within 1e-10 (50 points)", quad["gauss_nodes"].passed,
-                          f"{quad['gauss_nodes'].max_rel_error:.1e}"))
+                          at_most_text(quad['gauss_nodes'].max_rel_error)))
     e.checks.append(check("Fourier route converges: f_z error falls by >= 50x per 4x harmonics",
                           all(b_[0] <= a[0] / 50 for (_, a), (_, b_) in zip(acc, acc[1:]))))
 
@@ -454,7 +454,8 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
         abs(abs(ty_area) - area) <= 1e-6 * area,
         numbers={"at": {"frequency_hz": 150.0, "duty": 0.5},
                  "printed": f"T tau_y/(2 F L) = area = {area:.6g}",
-                 "derived": f"area = {area:.6g} = T f_z/(2F) = {fz_area:.6g}; T tau_y/(2 F L) = {ty_area:.3g}"},
+                 "derived": f"area = {area:.6g} = T f_z/(2F) = {fz_area:.6g}; |T tau_y/(2 F L)| "
+                            f"{at_most_text(ty_area / area)} of the area"},
         checks=[check("the shoelace area equals int phidot^2 dt = T f_z/(2F) (relative 1e-6)",
                       abs(area - fz_area) <= 1e-6 * fz_area, f"{area:.9g} vs {fz_area:.9g}")],
         note="Since dphi = phidot dt, the loop's area int phidot dphi is int phidot^2 dt: the area over T gives f_z "
@@ -480,7 +481,7 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
         checks=[check("f_x and tau_y vanish at d = 0.5 for every frequency (half-wave symmetry)",
                       all(abs(v) <= 1e-9 for v in n["symmetric_values"]),
                       "max |f_x|/f_z, |tau_y|/(L f_z) at d = 0.5, 140-165 Hz: "
-                      f"{max(abs(v) for v in n['symmetric_values']):.1e}"),
+                      + at_most_text(max(abs(v) for v in n['symmetric_values']))),
                 check("the sign-change frequency is bracketed (slopes of opposite sign at 145 and 150 Hz)",
                       slopes[145.0][1] * slopes[150.0][1] < 0 and slopes[145.0][2] * slopes[150.0][2] < 0,
                       f"d(f_x, tau_y)/dd at 145 Hz: {slopes[145.0][1]:.3e}, {slopes[145.0][2]:.3e}; "
@@ -513,7 +514,8 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
         "fz_maximum", "f_z is at a maximum at the nominal (150 Hz, 0.5), Q = 3", holds,
         numbers={"printed": "maximum at (150 Hz, 0.5)", "derived": f"maximum at ({mx['f_star_hz']:.4f} Hz, 0.5)"},
         checks=[check("d f_z/dd = 0 at d = 0.5 (f_z is even in d - 0.5)",
-                      abs(mx["slope_duty"]) <= 1e-9 * mx["lift_at_nominal"], f"{mx['slope_duty']:.2e} N"),
+                      abs(mx["slope_duty"]) <= 1e-9 * mx["lift_at_nominal"],
+                      f"|d f_z/dd| {at_most_text(mx['slope_duty'] / mx['lift_at_nominal'])} of f_z"),
                 check("d^2 f_z/dd^2 < 0 and d^2 f_z/df^2 < 0 at the nominal point", mx["d2_duty"] < 0 and mx["d2_freq"] < 0,
                       f"{mx['d2_duty']:.4e} N, {mx['d2_freq']:.4e} N/Hz^2"),
                 check("the maximum over frequency (d = 0.5) is within 0.05 Hz of 150 Hz",
@@ -529,13 +531,16 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
     rank = int(np.sum(sv > 1e-8 * sv[0]))
     cat.add(_claim(
         "pi_local_invertibility", "Pi is locally invertible at the nominal drive (Eq 19)", rank == 3,
-        derived_form=str(np.array2string(S, precision=4)),
+        # the symmetry's zeros come out at round-off level, which differs between machines: shown as 0
+        derived_form=str(np.array2string(np.where(np.abs(S) < 1e-9 * np.abs(S).max(), 0.0, S), precision=4)),
         numbers={"at": {"V_0": pwm_map.NOMINAL["V_0"], "duty": 0.5, "frequency_hz": 150.0},
                  "printed": "rank 3 (locally invertible)",
-                 "derived": f"rank {rank}: singular values of the scaled Jacobian {', '.join(f'{v:.3e}' for v in sv)}"},
+                 "derived": f"rank {rank}: singular values of the scaled Jacobian "
+                            + ", ".join(f"{v:.3e}" if v > 1e-9 * sv[0] else f"{at_most_text(v / sv[0])} of the largest"
+                                        for v in sv)},
         checks=[check("the zero pattern of the half-wave symmetry: f_x, tau_y do not move with V_0 or omega_0, f_z "
                       "not with d", max(abs(S[1, 0]), abs(S[2, 0]), abs(S[1, 2]), abs(S[2, 2]), abs(S[0, 1])) < 1e-8,
-                      f"{max(abs(S[1, 0]), abs(S[2, 0]), abs(S[1, 2]), abs(S[2, 2]), abs(S[0, 1])):.1e}"),
+                      at_most_text(max(abs(S[1, 0]), abs(S[2, 0]), abs(S[1, 2]), abs(S[2, 2]), abs(S[0, 1])))),
                 check("d f_z/d V_0 = 2 f_z/V_0 (f_z is quadratic in V_0)", abs(S[0, 0] - 2) < 1e-6, f"{S[0, 0]:.9f}")],
         note="Jacobian d(f_z, f_x, tau_y)/d(V_0, d, omega_0) by Richardson central differences, columns scaled by "
              "(V_0, 1, omega_0) and rows by (f_z, f_z, L f_z). At d = 0.5 the symmetric drive makes f_x = tau_y = 0 "
