@@ -270,7 +270,7 @@ def _head_lines(head: Program, tail: Program, late, bp: BodyPrinter) -> _Program
     used = head.free_symbols() | tail.free_symbols()
     lines = [f"const flapsym_real {q.name} = {src};" for q, src in late if q.symbol in used]
     emitted = bp.program(head, [], level=0)
-    return _ProgramLines(lines + emitted.lines, emitted.helpers | bp.out.helpers, emitted.subroutines, 0)
+    return _ProgramLines(lines + emitted.lines, set(emitted.helpers), emitted.subroutines, 0)
 
 
 def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: str | None) -> _ProgramLines:

@@ -46,6 +46,7 @@ def periodic_wrench() -> sp.Matrix:
     return sp.ImmutableMatrix(total)
 
 
+@lru_cache(maxsize=None)
 def _wing_wrench(wing: str) -> sp.Matrix:
     """One wing's body-frame wrench at 0 <= t < 2 pi / omega_W: upstroke, then downstroke."""
     w_sym, d_sym = inputs(wing)
@@ -53,9 +54,9 @@ def _wing_wrench(wing: str) -> sp.Matrix:
     t1 = split_cycle.upstroke_end(w_sym, d_sym)
     up = forces.body_wrench(wing, "U")
     down = forces.body_wrench(wing, "D")
-    return sp.Matrix([sp.Piecewise((up[i].subs({phi: pu, phidot: ru}, simultaneous=True), t < t1),
-                                   (down[i].subs({phi: pd, phidot: rd}, simultaneous=True), True))
-                      for i in range(6)])
+    return sp.ImmutableMatrix([sp.Piecewise((up[i].subs({phi: pu, phidot: ru}, simultaneous=True), t < t1),
+                                            (down[i].subs({phi: pd, phidot: rd}, simultaneous=True), True))
+                               for i in range(6)])
 
 
 def average_wrench() -> sp.Matrix:
