@@ -87,7 +87,7 @@ class Vehicle:
 
 
 def load(path: Path) -> Vehicle:
-    label = path.name
+    label = str(path)  # errors name the file as it was given; the vehicle keeps its name only
     try:
         raw = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
@@ -100,7 +100,7 @@ def load(path: Path) -> Vehicle:
     name = raw.get("name")
     if not isinstance(name, str) or not name.strip():
         raise VehicleError(f"{label}: key 'name' must be a non-empty string, got {name!r}")
-    vehicle = Vehicle(name=name, paper=paper, file=label)
+    vehicle = Vehicle(name=name, paper=paper, file=path.name)
     schema = SCHEMAS[paper]
     unknown = sorted(set(raw) - set(schema) - {"paper", "name"})
     if unknown:

@@ -99,6 +99,12 @@ def test_toml_syntax_error_gives_the_line(tmp_path, capsys):
     assert "syntax.toml" in err and "line 8" in err
 
 
+def test_missing_vehicle_file_is_named_as_given(tmp_path, capsys):
+    missing = tmp_path / "fleet" / "absent.toml"
+    assert cli.main(["regenerate", "--vehicle", str(missing), "--quiet"]) == 2
+    assert f"{missing}: no such vehicle file" in capsys.readouterr().err
+
+
 def test_unknown_paper_is_bad_usage():
     assert cli.main(["verify", "--paper", "nosuchpaper"]) == 2
 
