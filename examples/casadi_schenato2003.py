@@ -27,7 +27,7 @@ import casadi as ca
 import numpy as np
 
 from codegen import hover_trim, vehicles
-from derivation.schenato2003.symbols import A_0, INPUTS, PARAMS, L, T
+from derivation.schenato2003.symbols import A_0, INPUTS, PARAMS, L
 
 ROOT = Path(__file__).resolve().parents[1]
 FUNCTIONS = ROOT / "generated" / "casadi"

@@ -7,7 +7,6 @@ time-dependent outputs. The scales are defined in tests/test_c_schenato2003.py's
 """
 from __future__ import annotations
 
-import math
 from functools import lru_cache
 
 import mpmath

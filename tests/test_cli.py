@@ -4,7 +4,6 @@ Tests that write run on a copy of the project, so the checkout's generated/ is n
 """
 from __future__ import annotations
 
-import filecmp
 import os
 import shutil
 import signal

@@ -16,7 +16,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from codegen import cli
-from codegen.pipeline import Context, verify
+from codegen.pipeline import Context
 from codegen.report import emit, equations, figures, schenato2003_figures, text, typeset
 from codegen.report import doman2009_figures as doman_figs
 from derivation.catalogue import RECORDED_ERROR_FLOOR, Catalogue, Check, Entry, Quadrature
