@@ -463,22 +463,15 @@ def time_c(b: Bench, tmp: Path) -> dict[str, Timing]:
     return out
 
 
-def time_lambdify(points: list[dict], quick: bool) -> dict[str, tuple[float, float]]:
-    """(ns per call with Python floats, ns per point over a vector of points) of lambdify/NumPy."""
+def time_lambdify(functions: dict, points: list[dict], env, quick: bool) -> dict[str, tuple[float, float]]:
+    """(ns per call with Python floats, ns per point over a vector of points) of lambdify/NumPy, for each
+    name -> (input groups, outputs) of `functions`; env(name, groups, point) gives every input's value."""
     out = {}
     n_vec = 2000 if quick else 20000
-    for name, (groups, outputs) in model_functions().items():
+    for name, (groups, outputs) in functions.items():
         args = [sym for g in groups for sym in g]
         f = sp.lambdify(args, outputs, modules=["numpy", "scipy"])
-        values = []
-        for pt in points:
-            env = {**{q: pt["p"][q.name] for q in model.PARAMS}, **dict(zip(model.INPUTS, pt["u"])),
-                   **{q: pt["g"][q.name] for q in GEOMETRY if q.name in ("R", "b", "c", "rho")},
-                   s.omega: pt["u"][0], s.delta: pt["u"][1], s.t: pt["t"], s.m: pt["m"], s.g: pt["grav"],
-                   s.omega_0: pt["omega_0"]}
-            if name == "params_from_geometry":
-                env.update({q: pt["g"][q.name] for q in GEOMETRY})
-            values.append([env[a] for a in args])
+        values = [[e[a] for a in args] for e in (env(name, groups, pt) for pt in points)]
         reps = 200 if quick else 2000
         t0 = time.perf_counter()
         for r in range(reps):
@@ -492,6 +485,16 @@ def time_lambdify(points: list[dict], quick: bool) -> dict[str, tuple[float, flo
             best = min(best, (time.perf_counter() - t0) / n_vec * 1e9)
         out[name] = (per_call, best)
     return out
+
+
+def doman_env(name: str, groups, pt: dict) -> dict:
+    env = {**{q: pt["p"][q.name] for q in model.PARAMS}, **dict(zip(model.INPUTS, pt["u"])),
+           **{q: pt["g"][q.name] for q in GEOMETRY if q.name in ("R", "b", "c", "rho")},
+           s.omega: pt["u"][0], s.delta: pt["u"][1], s.t: pt["t"], s.m: pt["m"], s.g: pt["grav"],
+           s.omega_0: pt["omega_0"]}
+    if name == "params_from_geometry":
+        env.update({q: pt["g"][q.name] for q in GEOMETRY})
+    return env
 
 
 # ------------------------------------------------------------------------------------ Cortex-M4 sizes
@@ -704,29 +707,12 @@ def schenato_measure(tmp: Path, points: list[dict], quick: bool) -> dict:
              "ours_total": text_size(ours_o), "ours_rodata": rodata_size(ours_o),
              "ours_unchecked_total": text_size(unchecked_o), "casadi": per_theirs,
              "casadi_total_computational": sum(per_theirs.values()), "casadi_total": text_size(cas_o)}
-    # lambdify/NumPy
-    lamb = {}
-    n_vec = 2000 if quick else 20000
-    for name, (groups, outputs) in schenato_functions().items():
-        args = [sym for g in groups for sym in g]
-        f = sp.lambdify(args, outputs, modules=["numpy", "scipy"])
-        values = []
-        for pt in points:
-            env = {**dict(zip(sm.PARAMS, pt["p"])), **dict(zip(sm.INPUTS, pt["u"])), sm.t: pt["t"]}
-            env.update(zip(groups[1] + groups[2] + groups[3] if name == "stroke" else [], pt["u"][:3]))
-            values.append([env[a] for a in args])
-        reps = 200 if quick else 2000
-        t0 = time.perf_counter()
-        for r in range(reps):
-            f(*values[r % len(values)])
-        per_call = (time.perf_counter() - t0) / reps * 1e9
-        cols = [np.resize(np.array([v[j] for v in values]), n_vec) for j in range(len(args))]
-        best = math.inf
-        for _ in range(3):
-            t0 = time.perf_counter()
-            f(*cols)
-            best = min(best, (time.perf_counter() - t0) / n_vec * 1e9)
-        lamb[name] = (per_call, best)
+    def env(name, groups, pt):
+        out = {**dict(zip(sm.PARAMS, pt["p"])), **dict(zip(sm.INPUTS, pt["u"])), sm.t: pt["t"]}
+        out.update(zip(groups[1] + groups[2] + groups[3] if name == "stroke" else [], pt["u"][:3]))
+        return out
+
+    lamb = time_lambdify(schenato_functions(), points, env, quick)
     return {"timing": timing, "ops": ops, "sizes": sizes, "lamb": lamb}
 
 
@@ -913,7 +899,7 @@ def main(argv=None) -> int:
                for n in NAMES}
         sizes = m4_sizes(tmp)
         schenato = schenato_measure(tmp, schenato_points(random.Random(2003)), args.quick)
-    lamb = time_lambdify(points, args.quick)
+    lamb = time_lambdify(model_functions(), points, doman_env, args.quick)
     text = report(timing, lamb, ops, sizes) + "\n" + "\n".join(schenato_report(schenato))
     if args.no_write:
         print(text)
