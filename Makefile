@@ -29,9 +29,11 @@ verify: setup
 report: setup system-packages
 	$(BIN)/flapsym report --pdf
 
+# A stale generated/ is reported (each file, its first differing line, the fix) but the tests still run.
 test: setup system-packages
-	$(BIN)/flapsym regenerate --check
-	$(BIN)/pytest
+	@check=0; $(BIN)/flapsym regenerate --check || check=$$?; \
+	$(BIN)/pytest || exit 1; \
+	if [ $$check != 0 ]; then echo "tests passed, but \`flapsym regenerate --check\` failed (exit $$check, see above)" >&2; exit 1; fi
 
 benchmark: setup
 	$(BIN)/python benchmarks/pipeline.py

@@ -67,6 +67,10 @@ def _print_table(cats, out) -> None:
             table.add_row(e.id, e.title, "FAILED" if e.failed else e.verdict, q)
         console = Console(file=out, width=140)
         console.print(table)
+        for e in cat.entries:  # the machine's own figures: printed here and in --json, never committed
+            for c in e.checks:
+                if c.measured:
+                    console.print(f"measured {paper}:{e.id}: {c.name}: {c.measured}", highlight=False)
         for e in cat.errata:
             ce = e.counterexample or {}
             console.print(f"erratum {paper}:{e.id} ({e.title}): printed {ce.get('printed')} vs derived "
@@ -86,7 +90,9 @@ def cmd_verify(args) -> int:
         cats = verify([args.paper] if args.paper else None, progress=steps)
     elapsed = time.perf_counter() - started
     if args.json:
-        payload = cats[args.paper].to_json() if args.paper else {"papers": [c.to_json() for c in cats.values()]}
+        # with the measured errors, which generated/catalogue/ leaves out (they differ between machines)
+        payload = (cats[args.paper].to_json(measured=True) if args.paper
+                   else {"papers": [c.to_json(measured=True) for c in cats.values()]})
         Path(args.json).write_text(json.dumps(payload, indent=2) + "\n")
     if not args.quiet:
         _print_table(cats, sys.stdout)
@@ -99,13 +105,31 @@ def cmd_verify(args) -> int:
 
 
 def cmd_regenerate(args) -> int:
+    from codegen.generated_tree import locked
+
+    with locked(project_root()):
+        return _regenerate(args)
+
+
+def _regenerate(args) -> int:
     from codegen import cache
-    from codegen.generated_tree import compare_trees, install, new_tree, recover
+    from codegen.generated_tree import compare_trees, first_difference, install, new_tree, recover
     from codegen.vehicles import VehicleError, default_files, load_all
 
     started = time.perf_counter()
     root = project_root()
     report = {"command": "regenerate", "check": bool(args.check)}
+    differences: dict[str, str] = {}
+
+    def compare(fresh: Path) -> list[str]:
+        """Stale, missing and extra files; for each stale one, where it first differs (while fresh exists)."""
+        found = compare_trees(fresh, target)
+        for problem in found:
+            kind, _, name = problem.partition(": ")
+            if kind == "stale":
+                rel = Path(name).relative_to("generated")
+                differences[name] = first_difference(fresh / rel, target / rel)
+        return found
 
     def finish(code: int, status: str, **extra) -> int:
         report.update(status=status, exit_code=code, seconds=round(time.perf_counter() - started, 3), **extra)
@@ -128,7 +152,7 @@ def cmd_regenerate(args) -> int:
     with Steps(args.quiet or args.json) as steps:
         if cached is not None:
             steps("inputs unchanged: using the cached tree")
-            problems = compare_trees(cached, target)
+            problems = compare(cached)
             if problems and not args.check:
                 steps("installing the cached tree")
                 tmp = new_tree(root)
@@ -152,7 +176,7 @@ def cmd_regenerate(args) -> int:
                         generate_into(tmp, ctx, progress=steps)
                         if not args.no_cache:
                             cache.store(root, key, tmp)
-                        problems = compare_trees(tmp, target)
+                        problems = compare(tmp)
                     finally:
                         shutil.rmtree(tmp, ignore_errors=True)
                 else:
@@ -166,8 +190,12 @@ def cmd_regenerate(args) -> int:
         if not args.json:
             for p in problems:
                 print(p)
-        print(f"generated/ is not current: {len(problems)} file(s); run `flapsym regenerate`", file=sys.stderr)
-        return finish(EXIT_FAILED, "stale", problems=problems)
+                if p.partition(": ")[2] in differences:
+                    print("    first difference at " + differences[p.partition(": ")[2]])
+        print(f"generated/ is not current: {len(problems)} file(s). To fix: run `make regenerate` (or `flapsym "
+              "regenerate`) and commit generated/. If nothing in derivation/, codegen/, templates/ or vehicles/ "
+              "changed, this machine computes a committed number differently: please report it.", file=sys.stderr)
+        return finish(EXIT_FAILED, "stale", problems=problems, differences=differences)
     if not args.quiet and not args.json:
         print("generated/ is current" if args.check else "generated/ written", file=sys.stderr)
     return finish(EXIT_OK, "ok")
@@ -176,8 +204,6 @@ def cmd_regenerate(args) -> int:
 def cmd_report(args) -> int:
     """Render the report into generated/report/ from a fresh verification; with --pdf, build the PDF in
     build/report/ (outside generated/: the PDF is a build output)."""
-    from codegen.pipeline import Context, verify
-
     log = (lambda m: None) if args.quiet else (lambda m: print(m, file=sys.stderr))
     typeset = None
     if args.pdf:  # before the slow derivation: say at once what is missing
@@ -188,8 +214,6 @@ def cmd_report(args) -> int:
         except typeset.TexMissing as exc:
             print(f"flapsym report --pdf: {exc}", file=sys.stderr)
             return EXIT_BAD_INPUT
-    from codegen.report import write_report
-
     from codegen.vehicles import VehicleError, default_files, load_all
 
     root = project_root()
@@ -198,6 +222,16 @@ def cmd_report(args) -> int:
     except VehicleError as exc:
         print(f"flapsym: bad vehicle file: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    from codegen.generated_tree import locked
+
+    with locked(root, "flapsym report"):
+        return _report(args, root, vehicles, typeset, log)
+
+
+def _report(args, root: Path, vehicles: dict, typeset, log) -> int:
+    from codegen.pipeline import Context, verify
+    from codegen.report import write_report
+
     cats = verify(None, progress=log)
     failed = [f"{p}:{e.id}" for p, c in cats.items() for e in c.failed]
     if failed:

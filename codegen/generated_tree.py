@@ -1,14 +1,19 @@
-"""The generated/ tree: atomic installation of a new tree, recovery after an interruption, comparison.
+"""The generated/ tree: atomic installation of a new tree, recovery after an interruption, comparison,
+and the lock that keeps two runs in one checkout from writing it at once.
 
 Kept free of SymPy so that a cached run can check or install a tree in well under a second.
 """
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import filecmp
 import os
 import shutil
+import sys
 import tempfile
 from pathlib import Path
+from typing import Iterator
 
 
 def _exchange(a: Path, b: Path) -> bool:
@@ -36,8 +41,11 @@ def recover(root: Path) -> None:
 
 
 def install(root: Path, tree: Path) -> None:
-    """Make `tree` (a directory beside generated/) the new generated/, atomically."""
+    """Make `tree` (a directory beside generated/) the new generated/, atomically, its directories and
+    files with the modes that mkdir and a new file get under the user's umask (a temporary tree is
+    mkdtemp's 0700, and a cached one keeps the modes of the run that filled the cache)."""
     target = root / "generated"
+    apply_umask(tree)
     if not target.exists():
         os.replace(tree, target)
         return
@@ -51,7 +59,48 @@ def install(root: Path, tree: Path) -> None:
 
 
 def new_tree(root: Path) -> Path:
+    """A private (0700) directory beside generated/; install() gives it the umask's mode."""
     return Path(tempfile.mkdtemp(prefix=".generated-new-", dir=root))
+
+
+def apply_umask(tree: Path) -> None:
+    mask = current_umask()
+    for path in [tree, *tree.rglob("*")]:
+        if not path.is_symlink():
+            path.chmod((0o777 if path.is_dir() else 0o666) & ~mask)
+
+
+def current_umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+@contextlib.contextmanager
+def locked(root: Path, what: str = "flapsym regenerate") -> Iterator[None]:
+    """Hold an advisory lock on root's cache directory for the whole run; a second run in the same
+    checkout says that it waits, then waits for the first to finish (the lock dies with its process)."""
+    lock_dir = root / ".flapsym-cache"
+    lock_dir.mkdir(parents=True, exist_ok=True)
+    with open(lock_dir / "lock", "a+") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.seek(0)
+            holder = handle.read().strip() or "another process"
+            print(f"flapsym: {holder} is writing generated/ in this checkout; waiting for it to finish",
+                  file=sys.stderr, flush=True)
+            fcntl.flock(handle, fcntl.LOCK_EX)
+        handle.seek(0)
+        handle.truncate()
+        handle.write(f"{what} (pid {os.getpid()})")
+        handle.flush()
+        try:
+            yield
+        finally:
+            handle.seek(0)
+            handle.truncate()
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def compare_trees(fresh: Path, target: Path) -> list[str]:
@@ -67,3 +116,21 @@ def compare_trees(fresh: Path, target: Path) -> list[str]:
         elif not filecmp.cmp(fresh / rel, target / rel, shallow=False):
             problems.append(f"stale: generated/{rel}")
     return problems
+
+
+def first_difference(fresh: Path, committed: Path, width: int = 110) -> str:
+    """Where a stale file first differs from the fresh one: the line of a text file (both versions
+    shown, cut to `width`), the byte offset of a binary one."""
+    new, old = fresh.read_bytes(), committed.read_bytes()
+    try:
+        new_lines, old_lines = new.decode("utf-8").splitlines(), old.decode("utf-8").splitlines()
+    except UnicodeDecodeError:
+        at = next((i for i, (a, b) in enumerate(zip(new, old)) if a != b), min(len(new), len(old)))
+        return f"binary; first differing byte at offset {at} ({len(old)} bytes committed, {len(new)} fresh)"
+    for i in range(max(len(new_lines), len(old_lines))):
+        a = new_lines[i] if i < len(new_lines) else "<end of file>"
+        b = old_lines[i] if i < len(old_lines) else "<end of file>"
+        if a != b:
+            cut = lambda s: s if len(s) <= width else s[: width - 3] + "..."  # noqa: E731
+            return f"line {i + 1}:\n      committed: {cut(b.strip())}\n      fresh:     {cut(a.strip())}"
+    return "line endings or the final newline"

@@ -18,10 +18,9 @@ VERDICTS = ("agrees", "erratum", "unreadable", "definition")
 # these smooth integrands, so 1e-10 leaves three digits of margin while still catching any wrong term.
 QUADRATURE_TOLERANCE = 1e-10
 
-# Quadrature errors are recorded (catalogue JSON, report) as an upper bound: round-off-level errors
-# differ from machine to machine (libm, SIMD paths), so everything below this is recorded as this, and
-# larger errors are rounded up to two significant digits. generated/ then stays the same on any machine.
-RECORDED_ERROR_FLOOR = 1e-12
+# What a machine measures (a quadrature's largest error, an integrator's residual) differs between
+# machines at round-off level, so it is kept apart: `measured` fields go to `verify`'s output and its
+# --json, never into the committed catalogue or report, which hold the verdicts against stated tolerances.
 
 # A printed form is declared different from the derived one when they differ at a random admissible point
 # by more than this, relative to their size; agreement is then proven symbolically, never numerically.
@@ -30,11 +29,19 @@ NUMERIC_SCREEN = 1e-9
 
 @dataclass
 class Check:
-    """One named check of an entry: what was checked, whether it held, and the numbers that decide it."""
+    """One named check of an entry: what was checked, whether it held, and the numbers that decide it.
+    `detail` holds only machine-independent figures; `measured` the machine's own (verify output only)."""
 
     name: str
     passed: bool
     detail: str = ""
+    measured: str = ""
+
+    def to_json(self, measured: bool = False) -> dict:
+        out = {"name": self.name, "passed": self.passed, "detail": self.detail}
+        if measured:
+            out["measured"] = self.measured
+        return out
 
 
 @dataclass
@@ -47,27 +54,16 @@ class Quadrature:
     def passed(self) -> bool:
         return math.isfinite(self.max_rel_error) and self.max_rel_error <= self.tolerance
 
-    @property
-    def recorded(self) -> float:
-        """max_rel_error as recorded (at_most)."""
-        return at_most(self.max_rel_error)
+    def to_json(self, measured: bool = False) -> dict:
+        out = {"points": self.points, "tolerance": self.tolerance, "passed": bool(self.passed)}
+        if measured:
+            out["max_rel_error"] = float(self.max_rel_error)
+        return out
 
 
-def at_most(x: float) -> float:
-    """|x| as recorded, an upper bound: RECORDED_ERROR_FLOOR at least, else rounded up to two significant
-    digits (NaN and the infinities as they are)."""
-    x = abs(x)
-    if not math.isfinite(x):
-        return x
-    if x <= RECORDED_ERROR_FLOOR:
-        return RECORDED_ERROR_FLOOR
-    exponent = math.floor(math.log10(x)) - 1
-    return float(f"{math.ceil(x / 10.0**exponent - 1e-9)}e{exponent}")
-
-
-def at_most_text(x: float) -> str:
-    """'at most ' and at_most(x), for a relative error or residual in a check's detail or a note."""
-    return f"at most {at_most(x):.2g}"
+def measured_text(x: float) -> str:
+    """A measured error or residual as `verify` prints it (never written into generated/)."""
+    return f"{x:.2e}"
 
 
 @dataclass
@@ -94,8 +90,9 @@ class Entry:
             return True
         return any(not c.passed for c in self.checks)
 
-    def to_json(self) -> dict:
-        return {
+    def to_json(self, measured: bool = False) -> dict:
+        """The entry as committed (machine-independent), or with measured=True as `verify --json` writes it."""
+        out = {
             "id": self.id,
             "title": self.title,
             "verdict": self.verdict,
@@ -105,17 +102,12 @@ class Entry:
             "printed_latex": _latex(self.printed),
             "derived_latex": _latex(self.derived),
             "counterexample": self.counterexample,
-            "quadrature": None
-            if self.quadrature is None
-            else {
-                "points": self.quadrature.points,
-                "max_rel_error_at_most": self.quadrature.recorded,
-                "tolerance": self.quadrature.tolerance,
-            },
-            "checks": [{"name": c.name, "passed": c.passed, "detail": c.detail} for c in self.checks],
+            "quadrature": None if self.quadrature is None else self.quadrature.to_json(measured),
+            "checks": [c.to_json(measured) for c in self.checks],
             "failed": self.failed,
             "note": self.note,
         }
+        return out
 
 
 @dataclass
@@ -147,11 +139,11 @@ class Catalogue:
     def errata(self) -> list[Entry]:
         return [e for e in self.entries if e.verdict == "erratum"]
 
-    def to_json(self) -> dict:
+    def to_json(self, measured: bool = False) -> dict:
         return {
             "paper": self.paper,
             "conventions": list(self.conventions),
-            "equations": [e.to_json() for e in self.entries],
+            "equations": [e.to_json(measured) for e in self.entries],
         }
 
 

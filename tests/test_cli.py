@@ -4,9 +4,12 @@ Tests that write run on a copy of the project, so the checkout's generated/ is n
 """
 from __future__ import annotations
 
+import json
 import os
+import platform
 import shutil
 import signal
+import stat
 import subprocess
 import sys
 import time
@@ -114,9 +117,14 @@ def test_check_names_an_edited_file_and_passes_after_regenerate(project):
     target = project / "generated" / "catalogue" / "doman2009.json"
     original = target.read_bytes()
     target.write_bytes(original.replace(b'"agrees"', b'"agreez"', 1))
+    line = original[:original.index(b'"agrees"')].count(b"\n") + 1
     stale = run(project, "regenerate", "--check")
     assert stale.returncode == 1
     assert "stale: generated/catalogue/doman2009.json" in stale.stdout
+    # where it differs, both versions, and how to fix it
+    assert f"first difference at line {line}:" in stale.stdout
+    assert 'committed: "verdict": "agreez"' in stale.stdout and 'fresh:     "verdict": "agrees"' in stale.stdout
+    assert "make regenerate" in stale.stderr
     extra = project / "generated" / "stray.txt"
     extra.write_text("not generated")
     assert "extra: generated/stray.txt" in run(project, "regenerate", "--check").stdout
@@ -126,8 +134,6 @@ def test_check_names_an_edited_file_and_passes_after_regenerate(project):
 
 
 def test_warm_run_reports_a_cache_hit(project):
-    import json
-
     out = run(project, "regenerate", "--json")
     assert out.returncode == 0
     assert json.loads(out.stdout)["cache"] == "hit"
@@ -150,6 +156,68 @@ def test_regenerate_is_byte_identical_across_runs_and_hash_seeds(project, tmp_pa
     reference = tree_files(project / "generated")
     assert tree_files(a / "generated") == reference
     assert tree_files(b / "generated") == reference
+
+
+def other_machine() -> dict[str, str]:
+    """An environment whose floating-point paths differ as another machine's would: NumPy's SIMD kernels
+    above the baseline switched off, OpenBLAS on another kernel and thread count, another hash seed."""
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", PYTHONHASHSEED="97")
+    try:
+        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+    except ImportError:  # NumPy without runtime dispatch
+        __cpu_dispatch__, __cpu_features__ = [], {}
+    disabled = [f for f in __cpu_dispatch__ if __cpu_features__.get(f)]
+    if disabled:
+        env["NPY_DISABLE_CPU_FEATURES"] = " ".join(disabled)
+    if platform.machine() in ("x86_64", "AMD64"):
+        env["OPENBLAS_CORETYPE"] = "Sandybridge"
+    env.pop("OPENBLAS_L2_SIZE", None)
+    return env
+
+
+def test_another_machines_regeneration_equals_the_committed_tree(tmp_path):
+    """A cold regeneration with other SIMD kernels, another BLAS kernel and thread count and another hash
+    seed writes exactly the committed generated/ (what differs between machines is never committed)."""
+    copy = copy_project(tmp_path / "other")
+    result = subprocess.run([sys.executable, "-m", "codegen.cli", "regenerate", "--check", "--no-cache"], cwd=copy,
+                            env=other_machine(), capture_output=True, text=True, timeout=1200)
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_two_runs_at_once_take_turns(tmp_path):
+    """Two real regenerate processes in one checkout: the second says it waits, then finds the first's
+    cached tree; generated/ and the cache end whole and no temporary tree is left."""
+    proj = copy_project(tmp_path / "two")
+    committed = tree_files(proj / "generated")
+    first = subprocess.Popen([sys.executable, "-m", "codegen.cli", "regenerate", "--quiet"], cwd=proj,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    lock = proj / ".flapsym-cache" / "lock"
+    deadline = time.monotonic() + 120
+    while not (lock.exists() and "pid" in lock.read_text()) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert first.poll() is None, "the first run ended before the second started"
+    second = subprocess.run([sys.executable, "-m", "codegen.cli", "regenerate", "--json"], cwd=proj,
+                            capture_output=True, text=True, timeout=1200)
+    assert first.wait(timeout=1200) == 0, first.stderr.read()
+    assert second.returncode == 0, second.stderr
+    assert f"(pid {first.pid}) is writing generated/ in this checkout; waiting" in second.stderr
+    assert json.loads(second.stdout)["cache"] == "hit"
+    assert tree_files(proj / "generated") == committed
+    assert not list(proj.glob(".generated-*"))
+    assert all((slot / "complete").exists() for slot in (proj / ".flapsym-cache" / "regenerate").iterdir())
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o027])
+def test_installed_tree_has_the_umask_modes(project, umask):
+    """generated/ gets what mkdir and a new file would under the user's umask, not mkdtemp's 0700."""
+    (project / "generated" / "catalogue" / "doman2009.json").write_text("{}")  # so that a tree is installed
+    result = subprocess.run([sys.executable, "-m", "codegen.cli", "regenerate", "--quiet"], cwd=project,
+                            preexec_fn=lambda: os.umask(umask), capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    tree = project / "generated"
+    for path in [tree, *tree.rglob("*")]:
+        want = (0o777 if path.is_dir() else 0o666) & ~umask
+        assert stat.S_IMODE(path.stat().st_mode) == want, (path, oct(path.stat().st_mode))
 
 
 def test_generated_files_carry_no_absolute_paths_or_machine_names(project):

@@ -12,14 +12,14 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from codegen import cli
 from codegen.pipeline import Context
 from codegen.report import emit, equations, figures, schenato2003_figures, text, typeset
 from codegen.report import doman2009_figures as doman_figs
-from derivation.catalogue import RECORDED_ERROR_FLOOR, Catalogue, Check, Entry, Quadrature
+from derivation.catalogue import Catalogue, Check, Entry, Quadrature
 from derivation.doman2009 import symbols as s
 from conftest import require_tool
 
@@ -297,16 +297,50 @@ def test_relation_breaks_on_either_side():
     assert all(equations.width(ln) <= equations.LINE_BUDGET for ln in lines)
 
 
-@given(st.floats(min_value=1e-300, max_value=1e3))
-def test_a_recorded_quadrature_error_bounds_the_error_on_a_coarse_grid(x):
-    """Recorded errors are upper bounds, at most 10 % above the error or the floor, with two significant
-    digits at most, so any machine's round-off-level errors are written the same."""
-    r = Quadrature(points=1, max_rel_error=x).recorded
-    assert r >= x and r >= RECORDED_ERROR_FLOOR
-    assert r <= max(RECORDED_ERROR_FLOOR, 1.1 * x)
-    assert len(f"{r:.6e}".split("e")[0].rstrip("0").replace(".", "")) <= 2
+def _with_other_measurements(catalogues, factor: float):
+    """A deep copy of the catalogues as another machine would measure them: every quadrature error and
+    every measured figure changed, every verdict the same."""
+    import copy
+
+    other = copy.deepcopy(catalogues)
+    for cat in other.values():
+        for e in cat.entries:
+            if e.quadrature is not None:
+                e.quadrature.max_rel_error *= factor
+            for c in e.checks:
+                if c.measured:
+                    c.measured = f"{factor:.3e} x {c.measured}"
+    return other
 
 
-def test_round_off_level_errors_are_recorded_alike():
-    assert {Quadrature(points=1, max_rel_error=x).recorded for x in (6.9e-17, 4.5e-16, 1.6e-15, 8.4e-14)} == \
-        {RECORDED_ERROR_FLOOR}
+@settings(max_examples=8, deadline=None)  # each example copies and renders both catalogues
+@given(st.floats(min_value=0.0, max_value=1.0, exclude_min=True))
+def test_committed_catalogue_and_report_hold_no_measured_figure(catalogues, factor):
+    """What a machine measures (round-off, integrator error) changes nothing committed: the catalogue JSON
+    and the report's .tex are the same for any measured errors within the tolerances."""
+    import json
+
+    other = _with_other_measurements(catalogues, factor)
+    for paper in catalogues:
+        assert json.dumps(other[paper].to_json()) == json.dumps(catalogues[paper].to_json())
+    from codegen.report import document
+
+    assert document.render(other, {}) == document.render(catalogues, {})
+
+
+def test_verify_json_carries_the_measured_errors(catalogues):
+    doc = catalogues["doman2009"].to_json(measured=True)
+    quads = [e["quadrature"] for e in doc["equations"] if e["quadrature"]]
+    assert quads and all(0.0 <= q["max_rel_error"] <= q["tolerance"] for q in quads)
+    committed = catalogues["doman2009"].to_json()
+    assert all("max_rel_error" not in e["quadrature"] for e in committed["equations"] if e["quadrature"])
+
+
+def test_plotted_data_lie_on_a_machine_independent_grid():
+    """A last-bit difference (one ulp, as another libm gives) lands on the same grid point, and the
+    symmetric zeros at round-off level become exact zeros."""
+    values = np.array([1.2345678901234e-3, -7.5e-4, 3.1e-19])
+    nudged = values * (1 + 2.2e-16)
+    assert np.array_equal(figures.on_grid(values), figures.on_grid(nudged))
+    assert figures.on_grid(values)[2] == 0.0
+    assert abs(figures.on_grid(values)[0] - values[0]) <= 1e-9

@@ -13,7 +13,7 @@ from typing import Any
 import jinja2
 import sympy as sp
 
-from derivation.catalogue import QUADRATURE_TOLERANCE, RECORDED_ERROR_FLOOR, Catalogue, Entry
+from derivation.catalogue import QUADRATURE_TOLERANCE, Catalogue, Entry
 
 from . import equations
 from .figures import ReportFigure
@@ -150,8 +150,7 @@ def entry_view(paper: str, index: int, entry: Entry) -> EntryView:
     quad = None
     if entry.quadrature is not None:
         q = entry.quadrature
-        quad = {"points": q.points, "error": r"\le " + number(q.recorded, 2), "tolerance": number(q.tolerance),
-                "passed": q.passed}
+        quad = {"points": q.points, "tolerance": number(q.tolerance), "passed": q.passed}
     return EntryView(
         id=typewriter(entry.id),
         key=label("entry", paper, index),
@@ -207,6 +206,5 @@ def render(catalogues: dict[str, Catalogue], figures: dict[str, list[ReportFigur
         errata=errata,
         verdicts=[(escape(v), VERDICT_COLOURS[v], escape(m)) for v, m in VERDICT_MEANINGS.items()],
         tolerance=number(QUADRATURE_TOLERANCE),
-        error_floor=number(RECORDED_ERROR_FLOOR),
         paper_ids=", ".join(r"\texttt{%s}" % typewriter(p) for p in sorted(catalogues)),
     )

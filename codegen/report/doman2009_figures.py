@@ -18,7 +18,7 @@ from derivation.doman2009 import allocation, cycle_average, forces, model
 from derivation.doman2009 import symbols as s
 
 from .. import hover_trim, vehicles
-from .figures import ReportFigure, new_figure, save_pdf
+from .figures import ReportFigure, new_figure, on_grid, save_pdf
 from .text import number
 
 SAMPLES = 1201  # per wingbeat: the kinks at the stroke reversals fall within one sample
@@ -76,7 +76,7 @@ def stroke_series(omega: float, delta: float, p: dict) -> tuple[np.ndarray, np.n
     model.check_wing_inputs(omega, delta)
     t = np.linspace(0.0, 2 * math.pi / omega, SAMPLES)
     phi, rate = _stroke_function()(t, omega, delta, p[s.A], p[s.eta])
-    return t, np.asarray(phi, float), np.asarray(rate, float)
+    return t, on_grid(phi), on_grid(rate)
 
 
 def wrench_series(omega: float, delta: float, p: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -89,7 +89,7 @@ def wrench_series(omega: float, delta: float, p: dict) -> tuple[np.ndarray, np.n
     for u_val, d_val in zip(up(phi, rate, *pv), down(phi, rate, *pv)):
         rows.append(np.where(upstroke, np.broadcast_to(u_val, t.shape), np.broadcast_to(d_val, t.shape)))
     mean = np.array([float(v) for v in average(omega, delta, *pv)])
-    return t, np.array(rows, float), mean
+    return t, np.array([on_grid(r) for r in rows]), np.array([on_grid(v) for v in mean])
 
 
 def _cases(vehicle: Vehicle) -> list[tuple[float, str]]:

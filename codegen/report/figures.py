@@ -9,11 +9,13 @@ list puts its own fonts before the system's, and the first of equally good match
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from importlib import import_module
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 import matplotlib.style
 from matplotlib.figure import Figure
 
@@ -65,6 +67,23 @@ def style():
 def save_pdf(fig: Figure, path: Path) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, format="pdf", metadata=PDF_METADATA)
+
+
+# Plotted data are rounded to this many significant digits of the array's largest magnitude: the models
+# are evaluated to ~1e-13 relative, and a machine's libm or SIMD kernels move the last digits, so a grid
+# 1e-6 of the scale (a millionth of the plot's height, far below what a PDF coordinate resolves) absorbs that.
+PLOT_DIGITS = 6
+
+
+def on_grid(values, digits: int = PLOT_DIGITS) -> np.ndarray:
+    """`values` rounded to a grid of 10^-digits of their largest magnitude (a power of ten), so that the
+    figure's bytes are the same on every machine; round-off zeros become exact zeros."""
+    values = np.asarray(values, float)
+    largest = float(np.max(np.abs(values))) if values.size else 0.0
+    if largest == 0.0 or not math.isfinite(largest):
+        return values
+    step = 10.0 ** (math.floor(math.log10(largest)) - digits)
+    return np.round(values / step) * step
 
 
 def figures_for(paper: str, out_dir: Path, vehicles: dict | None = None) -> list[ReportFigure]:

@@ -11,7 +11,7 @@ from types import ModuleType
 
 import numpy as np
 
-from .figures import ReportFigure, new_figure, save_pdf
+from .figures import ReportFigure, new_figure, on_grid, save_pdf
 
 MODEL = "derivation.schenato2003.model"
 NOMINAL_HZ, NOMINAL_DUTY = 150.0, 0.5  # the paper's nominal square wave (Sec. III)
@@ -36,7 +36,7 @@ def mean_wrench_maps(pwm_mean_wrench) -> np.ndarray:
     for i, duty in enumerate(DUTIES):
         for j, freq in enumerate(FREQUENCIES_HZ):
             out[:, i, j] = [float(v) for v in pwm_mean_wrench(float(freq), float(duty))]
-    return out
+    return np.array([on_grid(m) for m in out])
 
 
 _PANELS = ((r"mean $\bar f_z$ (mN)", 1e3, "Fig. 5"), (r"mean $\bar f_x$ (mN)", 1e3, "Fig. 4, left"),

@@ -221,11 +221,28 @@ def _ode_cycle(th, dr, pieces, Fv: float, Lv: float):
 
     fz_scale = 2 * Fv * scale[1] ** 2
     atol = np.r_[scale * 1e-15, [fz_scale * dr.period * 1e-16] * 2, [fz_scale * Lv * dr.period * 1e-16]]
+    def reversal(tt, y, u):  # phidot = 0: |phidot| has a kink there, so each integration stops at it
+        return y[1]
+
+    reversal.terminal = True
     y = np.r_[pieces[0].x0, 0.0, 0.0, 0.0]
     ends = []
     for t0, t1, u in dr.levels():
-        sol = integrate.solve_ivp(rhs, (t0, t1), y, method="DOP853", rtol=1e-13, atol=atol, args=(u,))
-        y = sol.y[:, -1]
+        # integrate up to each stroke reversal (located by the integrator itself, not from the closed
+        # form) and restart there: no step straddles the kink, so the error no longer depends on where
+        # the adaptive steps happen to fall (which differs between machines at round-off level)
+        while True:
+            # the next reversal crosses zero against the way phidot is heading now
+            heading = y[1] if y[1] != 0.0 else rhs(t0, y, u)[1]
+            reversal.direction = -1.0 if heading > 0 else 1.0
+            sol = integrate.solve_ivp(rhs, (t0, t1), y, method="DOP853", rtol=1e-13, atol=atol, args=(u,),
+                                      events=reversal)
+            if sol.status == 1:
+                t0, y = float(sol.t_events[0][0]), sol.y_events[0][0].copy()
+                y[1] = 0.0
+                continue
+            y = sol.y[:, -1]
+            break
         ends.append(y[:2].copy())
     return ends, y[2:] / dr.period, scale
 

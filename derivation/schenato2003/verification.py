@@ -12,7 +12,7 @@ from . import (
     sampling, thorax, triangle_wave,
 )
 from . import symbols as s
-from ..catalogue import Catalogue, Check, Entry, Quadrature, at_most_text, compare, define, simplifies_to_zero
+from ..catalogue import Catalogue, Check, Entry, Quadrature, compare, define, measured_text, simplifies_to_zero
 
 SEED = 2003
 
@@ -37,9 +37,15 @@ CONVENTIONS = [
 ]
 
 
-def check(name: str, passed, detail: str = "") -> Check:
-    """A named check; numpy booleans become plain ones (the catalogue is written as JSON)."""
-    return Check(name, bool(passed), detail)
+def check(name: str, passed, detail: str = "", measured: float | None = None) -> Check:
+    """A named check; numpy booleans become plain ones (the catalogue is written as JSON). `measured` is a
+    round-off-level or integrator figure: printed by verify, never committed."""
+    return Check(name, bool(passed), detail, "" if measured is None else measured_text(measured))
+
+
+def within(name: str, q: Quadrature) -> Check:
+    """A check decided by a quadrature-like comparison against its tolerance."""
+    return check(name, q.passed, f"relative error within {q.tolerance:.0e}", q.max_rel_error)
 
 
 def _cmp(cat: Catalogue, id: str, title: str, shown, derived, **kw) -> Entry:
@@ -396,8 +402,8 @@ def _pwm(cat: Catalogue, quad: dict, pwm_numbers: dict) -> None:
                              + f". Fitted rates N^-{conv['rate_phi']:.2f} (phi), N^-{conv['rate_phidot']:.2f} "
                                "(phidot): the square wave's coefficients fall as 1/n, F(j n omega_0) as 1/n^2.")))
     e.quadrature = quad["periodic_state"]
-    e.checks.append(check("closed-form exp([[A, b u], [0, 0]] h) equals mpmath's expm at 30 digits (50 points)", quad["expm"].passed,
-                          at_most_text(quad['expm'].max_rel_error)))
+    e.checks.append(within("closed-form exp([[A, b u], [0, 0]] h) equals mpmath's expm at 30 digits (50 points)",
+                           quad["expm"]))
     monotone = all(b_ <= a for a, b_ in zip(conv["phi"], conv["phi"][1:])) and \
         all(b_ <= a for a, b_ in zip(conv["phidot"], conv["phidot"][1:]))
     e.checks.append(check("the truncated series' error decreases as N grows", monotone))
@@ -423,11 +429,12 @@ def _pwm(cat: Catalogue, quad: dict, pwm_numbers: dict) -> None:
     acc = pwm_numbers["fourier_accuracy"]
     e = cat.add(define("pwm_mean_wrench", "Mean wrench (f_z, f_x, tau_y) of the PWM drive, numerically exact",
                        "(1/T) sum over the analytic pieces of Gauss-Legendre(48) of Eq 18's derived integrand",
-                       note=("Quadrature reached: the Gauss-Legendre means against DOP853 integration carrying the same "
-                             f"integrals: {at_most_text(quad['mean_wrench'].max_rel_error)} relative to f_z (forces) and L f_z "
-                             "(torque), the ODE integrator's error in f_x (rtol 1e-13 over about 1500 steps) being the "
-                             f"limit; 48 against 96 Gauss nodes: {at_most_text(quad['gauss_nodes'].max_rel_error)}; f_z "
-                             f"against its closed form (Lyapunov identity): {at_most_text(quad['mean_lift'].max_rel_error)}. "
+                       note=("Quadrature: the Gauss-Legendre means against DOP853 integration carrying the same "
+                             "integrals, relative to f_z (forces) and L f_z (torque), each integration stopped and "
+                             "restarted at the stroke reversals it locates itself (|phidot| has a kink there), the "
+                             "ODE integrator's error (rtol 1e-13) being the limit; 48 against 96 Gauss nodes; f_z "
+                             "against its closed form (Lyapunov identity); each within 1e-10 (the errors reached are "
+                             "machine-dependent: flapsym verify prints them). "
                              "The pieces are cut at the switch and at the zeros of phidot (known in closed form), so "
                              "|phidot| has no kink inside a piece and Gauss-Legendre converges geometrically. The Fourier "
                              "route of Table I cannot reach 1e-10 in practice: it converges algebraically "
@@ -435,10 +442,8 @@ def _pwm(cat: Catalogue, quad: dict, pwm_numbers: dict) -> None:
                              + "; ".join(f"N = {N}: {a:.1e}, {b_:.1e}, {c_:.1e}" for N, (a, b_, c_) in acc)
                              + ".")))
     e.quadrature = quad["mean_wrench"]
-    e.checks.append(check("f_z by Gauss-Legendre equals its closed form within 1e-10", quad["mean_lift"].passed,
-                          at_most_text(quad['mean_lift'].max_rel_error)))
-    e.checks.append(check("48 and 96 Gauss-Legendre nodes agree within 1e-10 (50 points)", quad["gauss_nodes"].passed,
-                          at_most_text(quad['gauss_nodes'].max_rel_error)))
+    e.checks.append(within("f_z by Gauss-Legendre equals its closed form within 1e-10", quad["mean_lift"]))
+    e.checks.append(within("48 and 96 Gauss-Legendre nodes agree within 1e-10 (50 points)", quad["gauss_nodes"]))
     e.checks.append(check("Fourier route converges: f_z error falls by >= 50x per 4x harmonics",
                           all(b_[0] <= a[0] / 50 for (_, a), (_, b_) in zip(acc, acc[1:]))))
 
@@ -455,9 +460,10 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
         numbers={"at": {"frequency_hz": 150.0, "duty": 0.5},
                  "printed": f"T tau_y/(2 F L) = area = {area:.6g}",
                  "derived": f"area = {area:.6g} = T f_z/(2F) = {fz_area:.6g}; |T tau_y/(2 F L)| "
-                            f"{at_most_text(ty_area / area)} of the area"},
+                            + ("below" if abs(ty_area) < 1e-9 * area else "not below") + " 1e-9 of the area"},
         checks=[check("the shoelace area equals int phidot^2 dt = T f_z/(2F) (relative 1e-6)",
-                      abs(area - fz_area) <= 1e-6 * fz_area, f"{area:.9g} vs {fz_area:.9g}")],
+                      abs(area - fz_area) <= 1e-6 * fz_area, f"{area:.6g} vs {fz_area:.6g}",
+                      abs(area - fz_area) / fz_area)],
         note="Since dphi = phidot dt, the loop's area int phidot dphi is int phidot^2 dt: the area over T gives f_z "
              "(times 2F), not tau_y, which vanishes at d = 0.5 while the area does not."))
 
@@ -480,8 +486,8 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
                             f"{zero_ty:.3f} Hz, not at 150 Hz"},
         checks=[check("f_x and tau_y vanish at d = 0.5 for every frequency (half-wave symmetry)",
                       all(abs(v) <= 1e-9 for v in n["symmetric_values"]),
-                      "max |f_x|/f_z, |tau_y|/(L f_z) at d = 0.5, 140-165 Hz: "
-                      + at_most_text(max(abs(v) for v in n['symmetric_values']))),
+                      "max |f_x|/f_z, |tau_y|/(L f_z) at d = 0.5, 140-165 Hz, within 1e-9",
+                      max(abs(v) for v in n['symmetric_values'])),
                 check("the sign-change frequency is bracketed (slopes of opposite sign at 145 and 150 Hz)",
                       slopes[145.0][1] * slopes[150.0][1] < 0 and slopes[145.0][2] * slopes[150.0][2] < 0,
                       f"d(f_x, tau_y)/dd at 145 Hz: {slopes[145.0][1]:.3e}, {slopes[145.0][2]:.3e}; "
@@ -489,13 +495,14 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
                 check("both slopes change sign where the symmetric drive switches at the stroke reversals "
                       "(phidot = 0 at the switch), within 1e-4 Hz",
                       abs(zero_fx - n["reversal_at_switch"]) < 1e-4 and abs(zero_ty - n["reversal_at_switch"]) < 1e-4,
-                      f"{zero_fx:.6f}, {zero_ty:.6f} and {n['reversal_at_switch']:.6f} Hz"),
+                      f"{zero_fx:.2f}, {zero_ty:.2f} and {n['reversal_at_switch']:.2f} Hz",
+                      max(abs(zero_fx - n["reversal_at_switch"]), abs(zero_ty - n["reversal_at_switch"]))),
                 check("above 150 Hz the slopes keep the signs (f_x +, tau_y -) at 151, 155, 165 and 200 Hz",
                       all(slopes[f][1] > 0 > slopes[f][2] for f in (151.0, 155.0, 165.0, 200.0)),
                       "; ".join(f"{f:.0f} Hz: {slopes[f][1]:.2e}, {slopes[f][2]:.2e}" for f in (151.0, 155.0, 165.0, 200.0))),
                 check("the sign change does not depend on the stroke amplitude (0.2 rad against 1 rad, 1e-4 Hz)",
                       abs(n["sign_change_small_stroke"] - zero_fx) < 1e-4,
-                      f"{n['sign_change_small_stroke']:.6f} Hz")],
+                      f"{n['sign_change_small_stroke']:.2f} Hz", abs(n["sign_change_small_stroke"] - zero_fx))],
         note="Derived on the exact steady state. At d = 0.5 the drive has half-wave symmetry, so f_x = tau_y = 0 at "
              "every frequency; near it (f_x, tau_y) ~ (d - 0.5) s(omega_0). Both components of s change sign at "
              f"{zero_fx:.2f} Hz, the frequency at which the switches fall exactly on the stroke reversals (phidot = 0 "
@@ -512,15 +519,16 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
     holds = mx["d2_duty"] < 0 and mx["d2_freq"] < 0 and abs(mx["f_star_hz"] - 150.0) < 0.05
     cat.add(_claim(
         "fz_maximum", "f_z is at a maximum at the nominal (150 Hz, 0.5), Q = 3", holds,
-        numbers={"printed": "maximum at (150 Hz, 0.5)", "derived": f"maximum at ({mx['f_star_hz']:.4f} Hz, 0.5)"},
+        numbers={"printed": "maximum at (150 Hz, 0.5)", "derived": f"maximum at ({mx['f_star_hz']:.3f} Hz, 0.5)"},
         checks=[check("d f_z/dd = 0 at d = 0.5 (f_z is even in d - 0.5)",
                       abs(mx["slope_duty"]) <= 1e-9 * mx["lift_at_nominal"],
-                      f"|d f_z/dd| {at_most_text(mx['slope_duty'] / mx['lift_at_nominal'])} of f_z"),
+                      "|d f_z/dd| within 1e-9 of f_z", abs(mx['slope_duty'] / mx['lift_at_nominal'])),
                 check("d^2 f_z/dd^2 < 0 and d^2 f_z/df^2 < 0 at the nominal point", mx["d2_duty"] < 0 and mx["d2_freq"] < 0,
-                      f"{mx['d2_duty']:.4e} N, {mx['d2_freq']:.4e} N/Hz^2"),
+                      f"{mx['d2_duty']:.2e} N, {mx['d2_freq']:.2e} N/Hz^2"),
                 check("the maximum over frequency (d = 0.5) is within 0.05 Hz of 150 Hz",
-                      abs(mx["f_star_hz"] - 150.0) < 0.05, f"{mx['f_star_hz']:.5f} Hz")],
-        note=(f"Holds to plotting accuracy: the exact maximum over frequency is at {mx['f_star_hz']:.4f} Hz, where f_z is "
+                      abs(mx["f_star_hz"] - 150.0) < 0.05, f"{mx['f_star_hz']:.2f} Hz",
+                      mx["f_star_hz"] - 150.0)],
+        note=(f"Holds to plotting accuracy: the exact maximum over frequency is at {mx['f_star_hz']:.3f} Hz, where f_z is "
               f"larger than at 150 Hz by {rel:.1e} (relative); the harmonics n >= 3, which peak at 150/n Hz, pull it "
               f"below the fundamental's peak at omega_n. f_z = {mx['lift_at_nominal'] * 1e3:.4f} mN at the nominal "
               "drive with the nominal F and K_DC V_0.")))
@@ -536,12 +544,13 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
         numbers={"at": {"V_0": pwm_map.NOMINAL["V_0"], "duty": 0.5, "frequency_hz": 150.0},
                  "printed": "rank 3 (locally invertible)",
                  "derived": f"rank {rank}: singular values of the scaled Jacobian "
-                            + ", ".join(f"{v:.3e}" if v > 1e-9 * sv[0] else f"{at_most_text(v / sv[0])} of the largest"
+                            + ", ".join(f"{v:.3e}" if v > 1e-9 * sv[0] else "below 1e-9 of the largest"
                                         for v in sv)},
         checks=[check("the zero pattern of the half-wave symmetry: f_x, tau_y do not move with V_0 or omega_0, f_z "
                       "not with d", max(abs(S[1, 0]), abs(S[2, 0]), abs(S[1, 2]), abs(S[2, 2]), abs(S[0, 1])) < 1e-8,
-                      at_most_text(max(abs(S[1, 0]), abs(S[2, 0]), abs(S[1, 2]), abs(S[2, 2]), abs(S[0, 1])))),
-                check("d f_z/d V_0 = 2 f_z/V_0 (f_z is quadratic in V_0)", abs(S[0, 0] - 2) < 1e-6, f"{S[0, 0]:.9f}")],
+                      "each within 1e-8", max(abs(S[1, 0]), abs(S[2, 0]), abs(S[1, 2]), abs(S[2, 2]), abs(S[0, 1]))),
+                check("d f_z/d V_0 = 2 f_z/V_0 (f_z is quadratic in V_0)", abs(S[0, 0] - 2) < 1e-6, "within 1e-6",
+                      S[0, 0] - 2)],
         note="Jacobian d(f_z, f_x, tau_y)/d(V_0, d, omega_0) by Richardson central differences, columns scaled by "
              "(V_0, 1, omega_0) and rows by (f_z, f_z, L f_z). At d = 0.5 the symmetric drive makes f_x = tau_y = 0 "
              "for every V_0 and omega_0 and f_z even in d - 0.5, so the V_0 and omega_0 columns are both along f_z: "
