@@ -14,6 +14,20 @@ PAPERS = {
 }
 
 
+# paper id -> module whose `exports()` declares the functions the paper exports to every backend
+EXPORTS = {
+    "doman2009": "derivation.doman2009.exports",
+    "schenato2003": "derivation.schenato2003.exports",
+}
+
+
+def exports(paper: str):
+    """The paper's declaration of its exported functions (a derivation.exports.PaperExports)."""
+    if paper not in EXPORTS:
+        raise ValueError(f"paper must be one of {sorted(EXPORTS)}, got {paper!r}")
+    return import_module(EXPORTS[paper]).exports()
+
+
 def available() -> list[str]:
     """Paper ids whose package is present (schenato2003 may be absent in a partial checkout)."""
     out = []

@@ -66,7 +66,7 @@ class Allocator:
         self.period = float(trim["T"])
         self.p = np.array(trim["p_hover"]).ravel()
         self.nu0 = np.array(trim["u"]).ravel()
-        maps = load("input_map")(A_0=self.p[PARAMS.index(A_0)])
+        maps = load("input_map")(p=self.p)
         self.B, self.B_pinv = np.array(maps["B"]), np.array(maps["B_pinv"])
 
         average = load("average_wrench")

@@ -42,10 +42,10 @@ def _functions():
         "params_from_geometry": _lambdify([s.TABLE[n].symbol for n in GEOMETRY_ORDER],
                                           [lumped.get(q, q) for q in P]),
         "stroke": _lambdify((s.omega, s.delta, s.t, s.A, s.eta), list(model.stroke())),
-        "wrench": _lambdify((t_L, t_R, *U, *P), list(wrench)),
+        "instantaneous_wrench": _lambdify((t_L, t_R, *U, *P), list(wrench)),
         "average_wrench": _lambdify((*U, *P), list(model.average_wrench())),
         "average_wrench_jacobian": _lambdify((*U, *P), list(model.average_wrench_jacobian())),
-        "hover_frequency": _lambdify((s.m, s.g, *P), [model.hover_frequency()]),
+        "hover_trim": _lambdify((s.m, s.g, *P), [model.hover_frequency()] * 3 + [0, 0]),
         "allocation": _lambdify((s.omega_0, *P), list(E) + list(E_inv)),
     }
 
@@ -111,7 +111,7 @@ def reference(name: str, inputs: dict) -> Reference:
             big = max(rates(om, de))
             scale = [p["A"] + abs(p["eta"]), p["A"] * big]
             kappa = max(1.0, big * (abs(t) + 2 * math.pi / om))
-        elif name == "wrench":
+        elif name == "instantaneous_wrench":
             p, u, t = inputs["p"], inputs["u"], inputs["t"]
             ref = f(reduced_time(t, u[0]), reduced_time(t, u[2]), *[mp(x) for x in u], *_pvec(p))
             big = [max(rates(u[0], u[1])), max(rates(u[2], u[3]))]
@@ -129,10 +129,11 @@ def reference(name: str, inputs: dict) -> Reference:
             per_wing = average_scale(p, u)
             dist = [u[0] - 2 * abs(u[1]), u[2] - 2 * abs(u[3])]
             scale = [per_wing[j // 2] / dist[j // 2] * (1 if i < 3 else lever(p)) for i in range(6) for j in range(4)]
-        elif name == "hover_frequency":
+        elif name == "hover_trim":
             p = inputs["p"]
-            ref = f(mp(inputs["m"]), mp(inputs["g"]), *_pvec(p))
-            scale = [float(ref[0])]
+            w0, _, _, zero, _ = f(mp(inputs["m"]), mp(inputs["g"]), *_pvec(p))
+            ref = [w0, w0, zero, w0, zero]  # omega_0, then u = {omega_0, 0, omega_0, 0}
+            scale = [float(w0)] * 5
         elif name == "allocation":
             p, omega_0 = inputs["p"], inputs["omega_0"]
             ref = f(mp(omega_0), *_pvec(p))

@@ -11,13 +11,13 @@ from doman2009_reference import as_real
 from schenato2003_reference import PARAM_NAMES
 
 PREFIX = "schenato2003_"
-FUNCTIONS = ("stroke", "wrench", "average_wrench", "average_wrench_jacobian", "input_map")
+FUNCTIONS = ("stroke", "instantaneous_wrench", "average_wrench", "average_wrench_jacobian", "input_map")
 # one bad value per kind: (argument, key, value, the function that must reject it, expected code)
 BAD = (("p", "F", math.nan, "average_wrench", "FLAPSYM_ERR_NONFINITE"),
        ("p", "A_0", 2.0, "input_map", "FLAPSYM_ERR_DOMAIN"),
        ("u", 0, 1.0, "average_wrench", "FLAPSYM_ERR_DOMAIN"),
        ("u", 1, -1.5, "stroke", "FLAPSYM_ERR_DOMAIN"),
-       ("t", None, math.inf, "wrench", "FLAPSYM_ERR_NONFINITE"),
+       ("t", None, math.inf, "instantaneous_wrench", "FLAPSYM_ERR_NONFINITE"),
        ("p", "T", 0.0, "average_wrench_jacobian", "FLAPSYM_ERR_DOMAIN"))
 
 
@@ -52,7 +52,7 @@ def points(single: bool, n_random: int = 30) -> list[dict]:
 def inputs_of(name: str, pt: dict) -> dict:
     return {
         "stroke": {"p": pt["p"], "rho": pt["u"][0], "kappa": pt["u"][1], "gamma": pt["u"][2], "t": pt["t"]},
-        "wrench": {"p": pt["p"], "u": pt["u"], "t": pt["t"]},
+        "instantaneous_wrench": {"p": pt["p"], "u": pt["u"], "t": pt["t"]},
         "average_wrench": {"p": pt["p"], "u": pt["u"]},
         "average_wrench_jacobian": {"p": pt["p"], "u": pt["u"]},
         "input_map": {"p": pt["p"]},

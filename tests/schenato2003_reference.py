@@ -35,10 +35,12 @@ def _functions():
 
     return {
         "stroke": f((s.rho, s.kappa, s.gamma, s.t, *P), list(model.stroke())),
-        "wrench": f((t_l, t_r, *U, *P), list(wrench)),
+        "instantaneous_wrench": f((t_l, t_r, *U, *P), list(wrench)),
         "average_wrench": f((*U, *P), list(model.average_wrench())),
         "average_wrench_jacobian": f((*U, *P), list(model.average_wrench_jacobian())),
         "input_map": f((s.A_0,), list(B) + list(B_pinv)),
+        "hover_trim": f((s.m, s.g, *P), [model.hover_period()] + [s.HOVER[q] for q in U]
+                        + list(sp.Matrix(P).subs(s.T, model.hover_period()))),
     }
 
 
@@ -82,7 +84,7 @@ def candidate_times(t: float, T: float, rho: float, single: bool) -> list:
 def references(name: str, inputs: dict, single: bool) -> list[Reference]:
     """reference(), and for the time-dependent functions near a half-stroke switch, the model just
     either side of the switch as well: a C result is right if it matches one of them."""
-    if name not in ("stroke", "wrench"):
+    if name not in ("stroke", "instantaneous_wrench"):
         return [reference(name, inputs)]
     p = inputs["p"]
     if name == "stroke":
@@ -108,7 +110,7 @@ def reference(name: str, inputs: dict, at: tuple | None = None) -> Reference:
             scale = [p["A_0"] * (abs(inputs["gamma"]) + 1 + kappa), big]
             # tau = t mod T is rounded to T eps; the angle moves by big * that
             kappa_ = max(1.0, big * (abs(t) + p["T"]) / (p["A_0"] * (abs(inputs["gamma"]) + 1 + kappa)))
-        elif name == "wrench":
+        elif name == "instantaneous_wrench":
             p, u, t = inputs["p"], inputs["u"], inputs["t"]
             taus = at or (reduced_time(t, p["T"]),) * 2
             ref = f(*taus, *[mp(x) for x in u], *_pvec(p))
@@ -141,6 +143,11 @@ def reference(name: str, inputs: dict, at: tuple | None = None) -> Reference:
             # dimensionless matrices whose entries are at most a few (A_0 <= pi/2): each entry against
             # the larger of 1 and its own magnitude
             scale = [max(1.0, abs(float(r))) for r in ref]
+        elif name == "hover_trim":
+            p = inputs["p"]
+            ref = f(mp(inputs["m"]), mp(inputs["g"]), *_pvec(p))
+            # T; u (numbers of order one); p at the hover period, each field against its own size
+            scale = [float(ref[0])] + [1.0] * 6 + [max(abs(float(r)), 1e-300) for r in ref[7:]]
         else:
             raise KeyError(name)
     return Reference([float(r) for r in ref], scale, kappa_)

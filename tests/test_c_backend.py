@@ -43,7 +43,7 @@ from hypothesis import strategies as st
 
 from c_library import (GENERATED, assert_null_pointers_rejected, assert_rejected, assert_unread_fields_unchecked,
                        build_both_precisions, checked_fields, log_uniform, status_codes)
-from codegen.c import doman2009 as iface
+from derivation.doman2009 import exports as declared
 from conftest import require_tool
 from derivation.doman2009 import symbols as s
 from doman2009_reference import as_real, reference, relative_errors
@@ -176,7 +176,7 @@ def test_wrench(libs, single):
         period = 2 * math.pi / min(om_L, om_R)
         t = data.draw(st.one_of(st.floats(-2 * period, 2 * period),
                                 st.sampled_from([0.0, math.pi / (om_L - de_L), 2 * math.pi / om_R])))
-        compare(libs[single], "wrench", {"p": p, "u": [om_L, de_L, om_R, de_R], "t": as_real(t, single)}, single)
+        compare(libs[single], "instantaneous_wrench", {"p": p, "u": [om_L, de_L, om_R, de_R], "t": as_real(t, single)}, single)
 
     run()
 
@@ -214,7 +214,7 @@ def test_hover_frequency(libs, single):
     @SETTINGS
     @given(params(single), log_uniform(2e-5, 2e-3), st.sampled_from([9.80665, 1.62, 24.79]))
     def run(p, m, g):
-        compare(libs[single], "hover_frequency", {"p": p, "m": as_real(m, single), "g": as_real(g, single)}, single)
+        compare(libs[single], "hover_trim", {"p": p, "m": as_real(m, single), "g": as_real(g, single)}, single)
 
     run()
 
@@ -264,10 +264,10 @@ def valid_inputs() -> dict[str, dict]:
     return {
         "params_from_geometry": {"geometry": geometry},
         "stroke": {"p": p, "omega": 700.0, "delta": 50.0, "t": 1e-3},
-        "wrench": {"p": p, "u": u, "t": 1e-3},
+        "instantaneous_wrench": {"p": p, "u": u, "t": 1e-3},
         "average_wrench": {"p": p, "u": u},
         "average_wrench_jacobian": {"p": p, "u": u},
-        "hover_frequency": {"p": p, "m": 1e-4, "g": 9.81},
+        "hover_trim": {"p": p, "m": 1e-4, "g": 9.81},
         "allocation": {"p": p, "omega_0": 990.0},
     }
 
@@ -276,23 +276,23 @@ def bad_cases(name: str, inputs: dict):
     """(description, inputs with one value replaced, expected status) for NaN, infinities and each
     domain bound of every scalar input (at the bound when it is open, and beyond it), for every struct
     field the header says the function checks."""
-    structs = {"p": iface.PARAMS, "geometry": iface.GEOMETRY}
+    structs = {"p": declared.PARAMS, "geometry": declared.GEOMETRY}
     slots = []
     for arg, value in inputs.items():
         if isinstance(value, dict):
             only = checked_fields(PAPER, name, arg)
             slots += [(arg, f.name, f) for f in structs[arg].fields if only is None or f.name in only]
         elif isinstance(value, list):
-            slots += [(arg, k, q) for k, q in enumerate(iface.U.elements)]
+            slots += [(arg, k, q) for k, q in enumerate(declared.U.quantities)]
         else:
-            slots.append((arg, None, iface.quantity(s.TABLE[arg].symbol)))
+            slots.append((arg, None, declared.quantity(s.TABLE[arg].symbol)))
     for arg, key, q in slots:
         env = {}
         for a, v in inputs.items():
             if isinstance(v, dict):
                 env.update({s.TABLE[k].symbol: x for k, x in v.items()})
             elif isinstance(v, list):
-                env.update({e.symbol: x for e, x in zip(iface.U.elements, v)})
+                env.update({e.symbol: x for e, x in zip(declared.U.quantities, v)})
             else:
                 env[s.TABLE[a].symbol] = v
         bad = [(math.nan, "FLAPSYM_ERR_NONFINITE"), (math.inf, "FLAPSYM_ERR_NONFINITE"),
@@ -326,11 +326,11 @@ def test_bad_inputs_return_their_code_and_leave_outputs_untouched(request, check
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
-@pytest.mark.parametrize("name", ["stroke", "hover_frequency"])
+@pytest.mark.parametrize("name", ["stroke", "hover_trim"])
 def test_fields_a_function_does_not_read_are_not_checked(libs, single, name):
     """As its header says: stroke reads A and eta only, so a NaN elsewhere in p does not matter."""
     assert_unread_fields_unchecked(libs[single], PAPER, name, valid_inputs()[name],
-                                   [f.name for f in iface.PARAMS.fields])
+                                   [f.name for f in declared.PARAMS.fields])
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
@@ -365,11 +365,11 @@ def test_overflow_is_reported(libs):
 def test_time_is_taken_modulo_each_wing_period(libs):
     """The wrench at t and at t plus a whole number of both periods agree (the periods commensurate)."""
     lib = libs[False]
-    p = valid_inputs()["wrench"]["p"]
+    p = valid_inputs()["instantaneous_wrench"]["p"]
     u = [600.0, 40.0, 900.0, -60.0]  # periods 2 pi/600 and 2 pi/900: both divide 2 pi/300
     t = 1.234e-3
-    a = call_ok(lib, "wrench", {"p": p, "u": u, "t": t})["wrench"]
-    b = call_ok(lib, "wrench", {"p": p, "u": u, "t": t + 7 * 2 * math.pi / 300})["wrench"]
+    a = call_ok(lib, "instantaneous_wrench", {"p": p, "u": u, "t": t})["wrench"]
+    b = call_ok(lib, "instantaneous_wrench", {"p": p, "u": u, "t": t + 7 * 2 * math.pi / 300})["wrench"]
     f = max(abs(x) for x in a[:3])
     assert max(abs(x - y) for x, y in zip(a, b)) <= 1e-9 * f
 

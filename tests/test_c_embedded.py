@@ -29,8 +29,8 @@ TOOLCHAIN = EXAMPLE / "cortex-m4.cmake"
 SANITIZE = "-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g"
 CORTEX_M4 = "-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16"
 STATUS = status_codes()
-FUNCTIONS = ("params_from_geometry", "stroke", "wrench", "average_wrench", "average_wrench_jacobian",
-             "hover_frequency", "allocation", "allocation_inverse")
+FUNCTIONS = ("params_from_geometry", "stroke", "instantaneous_wrench", "average_wrench", "average_wrench_jacobian",
+             "hover_trim", "allocation", "allocation_inverse")
 PARAM_NAMES = ("k_L", "k_D", "x_cp", "y_cp", "alpha", "w", "dx_R", "dz_R", "dx_L", "dz_L", "A", "eta")
 GEOMETRY_NAMES = ("R", "b", "c", "alpha", "rho", "w", "dx_R", "dz_R", "dx_L", "dz_L", "A", "eta")
 
@@ -134,10 +134,10 @@ def inputs_of(name: str, pt: dict) -> dict:
     return {
         "params_from_geometry": {"geometry": pt["geometry"]},
         "stroke": {"p": pt["p"], "omega": pt["u"][0], "delta": pt["u"][1], "t": pt["t"]},
-        "wrench": {"p": pt["p"], "u": pt["u"], "t": pt["t"]},
+        "instantaneous_wrench": {"p": pt["p"], "u": pt["u"], "t": pt["t"]},
         "average_wrench": {"p": pt["p"], "u": pt["u"]},
         "average_wrench_jacobian": {"p": pt["p"], "u": pt["u"]},
-        "hover_frequency": {"p": pt["p"], "m": pt["m"], "g": pt["g"]},
+        "hover_trim": {"p": pt["p"], "m": pt["m"], "g": pt["g"]},
         "allocation": {"p": pt["p"], "omega_0": pt["omega_0"]},
     }[name]
 
@@ -199,8 +199,8 @@ def test_sanitizers_find_nothing_and_results_match_the_model(tmp_path, single):
     assert results["allocation", n - 7][0] == STATUS[expected["p", "A"]]
     assert results["average_wrench", n - 6][0] == STATUS["FLAPSYM_ERR_DOMAIN"]  # delta_L = omega_L / 2
     assert results["stroke", n - 5][0] == STATUS["FLAPSYM_ERR_DOMAIN"]  # omega = -1
-    assert results["wrench", n - 4][0] == STATUS["FLAPSYM_ERR_NONFINITE"]  # t = inf
-    assert results["hover_frequency", n - 3][0] == STATUS["FLAPSYM_ERR_DOMAIN"]  # m = -1
+    assert results["instantaneous_wrench", n - 4][0] == STATUS["FLAPSYM_ERR_NONFINITE"]  # t = inf
+    assert results["hover_trim", n - 3][0] == STATUS["FLAPSYM_ERR_DOMAIN"]  # m = -1
     assert results["allocation", n - 2][0] == STATUS["FLAPSYM_ERR_DOMAIN"]  # omega_0 = 0
     assert results["params_from_geometry", n - 1][0] == STATUS["FLAPSYM_ERR_DOMAIN"]  # b > R
 

@@ -39,6 +39,7 @@ from hypothesis import strategies as st
 from c_library import (GENERATED, assert_null_pointers_rejected, assert_rejected, assert_unread_fields_unchecked,
                        build_both_precisions, checked_fields, log_uniform, status_codes)
 from codegen.c import schenato2003 as iface
+from derivation.schenato2003 import exports as declared
 from conftest import require_tool
 from derivation.schenato2003 import symbols as s
 from doman2009_reference import as_real, relative_errors
@@ -138,7 +139,7 @@ def test_wrench(libs, single):
     def run(p, left, right, data):
         T = p["T"]
         t = data.draw(st.one_of(st.floats(-2 * T, 2 * T), st.sampled_from([0.0, left[0] * T, right[0] * T, T])))
-        compare(libs[single], "wrench", {"p": p, "u": left + right, "t": as_real(t, single)}, single)
+        compare(libs[single], "instantaneous_wrench", {"p": p, "u": left + right, "t": as_real(t, single)}, single)
 
     run()
 
@@ -173,6 +174,16 @@ def test_input_map(libs, single):
     run()
 
 
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_hover_trim(libs, single):
+    @SETTINGS
+    @given(params(single), st.floats(2e-5, 2e-3), st.floats(1.0, 25.0))
+    def run(p, m, g):
+        compare(libs[single], "hover_trim", {"p": p, "m": as_real(m, single), "g": as_real(g, single)}, single)
+
+    run()
+
+
 def test_input_map_is_the_averaged_jacobian_at_hover_over_f_0_and_tau_0(libs):
     """B from input_map equals the rows (f_x, f_z, tau_x, tau_y, tau_z) of average_wrench_jacobian at
     u_hover over f_0 = 32 F A_0^2 / T^2 and tau_0 = f_0 L A_0: two C functions, one derivation, and
@@ -181,7 +192,7 @@ def test_input_map_is_the_averaged_jacobian_at_hover_over_f_0_and_tau_0(libs):
     p = valid_inputs()["input_map"]["p"]
     B = np.array(lib.call(PREFIX + "input_map", {"p": p})[1]["B"]).reshape(5, 6)
     B_pinv = np.array(lib.call(PREFIX + "input_map", {"p": p})[1]["B_pinv"]).reshape(6, 5)
-    J = np.array(lib.call(PREFIX + "average_wrench_jacobian", {"p": p, "u": [0.5, 0, 0, 0.5, 0, 0]})[1]["jacobian"])
+    J = np.array(lib.call(PREFIX + "average_wrench_jacobian", {"p": p, "u": [0.5, 0, 0, 0.5, 0, 0]})[1]["dwrench_du"])
     J = J.reshape(6, 6)
     f_0 = 32 * p["F"] * p["A_0"] ** 2 / p["T"] ** 2
     tau_0 = f_0 * p["L"] * p["A_0"]
@@ -192,10 +203,10 @@ def test_input_map_is_the_averaged_jacobian_at_hover_over_f_0_and_tau_0(libs):
 
 def test_time_is_taken_modulo_the_period(libs):
     lib = libs[False]
-    inputs = valid_inputs()["wrench"]
-    a = lib.call(PREFIX + "wrench", inputs)[1]["wrench"]
-    b = lib.call(PREFIX + "wrench", {**inputs, "t": inputs["t"] + 5 * inputs["p"]["T"]})[1]["wrench"]
-    c = lib.call(PREFIX + "wrench", {**inputs, "t": inputs["t"] - 3 * inputs["p"]["T"]})[1]["wrench"]
+    inputs = valid_inputs()["instantaneous_wrench"]
+    a = lib.call(PREFIX + "instantaneous_wrench", inputs)[1]["wrench"]
+    b = lib.call(PREFIX + "instantaneous_wrench", {**inputs, "t": inputs["t"] + 5 * inputs["p"]["T"]})[1]["wrench"]
+    c = lib.call(PREFIX + "instantaneous_wrench", {**inputs, "t": inputs["t"] - 3 * inputs["p"]["T"]})[1]["wrench"]
     f = max(abs(x) for x in a[:3])
     assert max(abs(x - y) for x, y in zip(a, b)) <= 1e-9 * f
     assert max(abs(x - y) for x, y in zip(a, c)) <= 1e-9 * f
@@ -209,10 +220,11 @@ def valid_inputs() -> dict[str, dict]:
     u = [0.55, 0.1, -0.05, 0.45, -0.1, 0.08]
     return {
         "stroke": {"p": p, "rho": 0.4, "kappa": 0.2, "gamma": 0.1, "t": 1e-3},
-        "wrench": {"p": p, "u": u, "t": 2.5e-3},
+        "instantaneous_wrench": {"p": p, "u": u, "t": 2.5e-3},
         "average_wrench": {"p": p, "u": u},
         "average_wrench_jacobian": {"p": p, "u": u},
         "input_map": {"p": p},
+        "hover_trim": {"p": p, "m": 1e-4, "g": 9.81},
     }
 
 
@@ -223,11 +235,11 @@ def bad_cases(name: str, inputs: dict):
     for arg, value in inputs.items():
         if isinstance(value, dict):
             only = checked_fields(PAPER, name, arg)
-            slots += [(arg, f.name, f) for f in iface.PARAMS.fields if only is None or f.name in only]
+            slots += [(arg, f.name, f) for f in declared.PARAMS.fields if only is None or f.name in only]
         elif isinstance(value, list):
-            slots += [(arg, k, q) for k, q in enumerate(iface.U.elements)]
+            slots += [(arg, k, q) for k, q in enumerate(declared.U.quantities)]
         else:
-            slots.append((arg, None, iface.quantity(s.TABLE[arg].symbol)))
+            slots.append((arg, None, declared.quantity(s.TABLE[arg].symbol)))
     for arg, key, q in slots:
         bad = [(math.nan, "FLAPSYM_ERR_NONFINITE"), (math.inf, "FLAPSYM_ERR_NONFINITE"),
                (-math.inf, "FLAPSYM_ERR_NONFINITE")]
@@ -265,7 +277,7 @@ def test_bad_inputs_return_their_code_and_leave_outputs_untouched(request, check
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 @pytest.mark.parametrize("checks", ["inline", "compact"])
-@pytest.mark.parametrize("name", ["wrench", "average_wrench", "average_wrench_jacobian"])
+@pytest.mark.parametrize("name", ["instantaneous_wrench", "average_wrench", "average_wrench_jacobian"])
 def test_arguments_are_checked_in_order(request, checks, single, name):
     """p before u (the header's order): a p field out of its domain gives FLAPSYM_ERR_DOMAIN even when u
     holds a NaN, and a NaN in p gives FLAPSYM_ERR_NONFINITE even when u is out of its domain."""
@@ -300,7 +312,7 @@ def test_the_domain_edges_themselves(libs, single):
 @pytest.mark.parametrize("name", ["stroke", "input_map"])
 def test_fields_a_function_does_not_read_are_not_checked(libs, single, name):
     assert_unread_fields_unchecked(libs[single], PAPER, name, valid_inputs()[name],
-                                   [f.name for f in iface.PARAMS.fields])
+                                   [f.name for f in declared.PARAMS.fields])
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])

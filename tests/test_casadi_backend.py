@@ -23,6 +23,7 @@ import sympy as sp
 from codegen import casadi_backend
 from codegen.casadi_backend import bessel, translator
 from codegen.casadi_backend.functions import Component, FunctionSpec, Input, Output, build
+from derivation.doman2009 import exports as doman_exports
 from codegen.casadi_backend.translator import Translator, UnmappedSymbol, UnsupportedNode
 from derivation.doman2009 import sampling
 from derivation.doman2009 import symbols as s
@@ -263,9 +264,12 @@ def doman2009_inputs(rng: random.Random) -> dict[str, list[float]]:
     params[s.A] = rng.uniform(0.05, bessel.X_MAX)  # the whole domain of the J1 series
     u = [*sampling.wing_inputs(rng), *sampling.wing_inputs(rng)]
     period = 2 * math.pi / min(u[0], u[2])  # t over a few wingbeats of the slower wing, before and after 0
-    return {"p": [params[sym] for sym in s.PARAMS], "u": u, "t": [rng.uniform(-2.0, 6.0) * period],
-            "m": [math.exp(rng.uniform(math.log(2e-5), math.log(2e-3)))], "g": [9.80665],
-            "omega_0": [sampling.wing_inputs(rng)[0]]}
+    values = {"p": [params[sym] for sym in s.PARAMS], "u": u, "t": [rng.uniform(-2.0, 6.0) * period],
+              "m": [math.exp(rng.uniform(math.log(2e-5), math.log(2e-3)))], "g": [9.80665],
+              "omega_0": [sampling.wing_inputs(rng)[0]], "omega": [u[0]], "delta": [u[1]]}
+    # from a generator of its own, so the other inputs' draws stay as they were
+    geo = {**sampling.geometry(random.Random(repr(u))), **params}
+    return {**values, "geometry": [geo[q.symbol] for q in doman_exports.GEOMETRY.fields]}
 
 
 def _doman2009_wings(values):
@@ -296,9 +300,10 @@ def schenato2003_inputs(rng: random.Random) -> dict[str, list[float]]:
     """An admissible value of every input of every schenato2003 function."""
     params = {**schenato_sampling.lumped(rng), **schenato_sampling.thorax(rng)}
     u = [*schenato_sampling.wing(rng), *schenato_sampling.wing(rng)]  # (rho, kappa, gamma) of each wing
+    params[sch.A_0] = rng.uniform(0.05, math.pi / 2)  # A_0's whole declared domain
     return {"p": [params[sym] for sym in sch.PARAMS], "u": u, "t": [rng.uniform(-2.0, 6.0) * params[sch.T]],
             "m": [math.exp(rng.uniform(math.log(2e-5), math.log(2e-3)))], "g": [9.80665],
-            "A_0": [rng.uniform(0.05, 2.0)]}  # where B has full rank (below 2.03 rad)
+            "rho": [u[0]], "kappa": [u[1]], "gamma": [u[2]]}
 
 
 def _schenato2003_wings(values):
@@ -394,7 +399,7 @@ def test_instantaneous_wrench_takes_each_wings_time_modulo_its_period(paper):
     for _ in range(25):
         values = random_inputs(paper, rng)
         inputs = {"p": {q.name: v for q, v in zip(names, values["p"])}, "u": values["u"], "t": values["t"][0]}
-        ref = (doman_reference if paper == "doman2009" else schenato_reference)("wrench", inputs)
+        ref = (doman_reference if paper == "doman2009" else schenato_reference)("instantaneous_wrench", inputs)
         got = np.array(fn(values["p"], values["u"], values["t"][0])).ravel()
         errors = np.abs(got - np.array(ref.values, dtype=float)) / np.array(ref.scales)
         worst = max(worst, float(np.max(errors)) / ref.kappa)
@@ -542,23 +547,30 @@ def test_schenato2003_input_map_is_the_normalised_ad_jacobian_at_hover():
         f_0 = float(average(p, hover)[2])
         tau_0 = f_0 * p[sch.PARAMS.index(sch.L)] * p[sch.PARAMS.index(sch.A_0)]
         ad = np.vstack([J[0] / f_0, J[2] / f_0, J[3:] / tau_0])
-        res = input_map(A_0=p[sch.PARAMS.index(sch.A_0)])
+        res = input_map(p=p)
         B, B_pinv = np.array(res["B"]), np.array(res["B_pinv"])
         assert relative_error(out, ad, B) <= AD_TOLERANCE
         assert np.max(np.abs(J[1])) <= 1e-15 * f_0
         assert np.max(np.abs(B @ B_pinv - np.eye(5))) <= 1e-13  # B is well conditioned for A_0 <= 1.2
 
 
-def test_schenato2003_input_map_loses_rank_where_its_docs_say():
-    """The A_0 input's documented edge: B loses rank at the first zero of A_0 cos A_0 + sin A_0."""
+def test_schenato2003_input_map_keeps_full_rank_on_its_declared_domain():
+    """A_0's declared domain (0, pi/2] ends before B loses rank, at the first zero of A_0 cos A_0 + sin A_0."""
     from scipy.optimize import brentq
 
     edge = brentq(lambda a: a * math.cos(a) + math.sin(a), 1.6, 3.0, xtol=1e-15)
-    assert f"{edge:.2f}" in SPECS["schenato2003_input_map"].inputs[0].doc
+    spec = SPECS["schenato2003_input_map"]
+    a0 = sch.PARAMS.index(sch.A_0)
+    assert spec.inputs[0].domains[a0] == "0 < A_0 <= pi/2" and math.pi / 2 < edge
     input_map = saved("schenato2003_input_map")
-    singular = np.linalg.svd(np.array(input_map(A_0=edge)["B"]), compute_uv=False)
-    assert singular[-1] <= 1e-14 * singular[0]
-    assert np.linalg.svd(np.array(input_map(A_0=2.0)["B"]), compute_uv=False)[-1] > 1e-2
+    p = [1e-5, 0.01, 1.0, 0.005, 1.0, 900.0, 3.0]
+
+    def smallest(a):
+        sv = np.linalg.svd(np.array(input_map(p=p[:a0] + [a] + p[a0 + 1:])["B"]), compute_uv=False)
+        return sv[-1] / sv[0]
+
+    assert smallest(edge) <= 1e-14
+    assert smallest(math.pi / 2) > 1e-2
 
 
 # ------------------------------------------------------------------------------ files and portability

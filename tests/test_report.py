@@ -310,3 +310,15 @@ def test_a_recorded_quadrature_error_bounds_the_error_on_a_coarse_grid(x):
 def test_round_off_level_errors_are_recorded_alike():
     assert {Quadrature(points=1, max_rel_error=x).recorded for x in (6.9e-17, 4.5e-16, 1.6e-15, 8.4e-14)} == \
         {RECORDED_ERROR_FLOOR}
+
+
+def test_report_lists_every_declared_function(rendered):
+    """The report's table of exported functions reads the same declaration as the C and CasADi backends."""
+    from derivation import papers
+
+    tex = (rendered / "flapsym-derivations.tex").read_text()
+    for paper in papers.EXPORTS:
+        section = tex.split(r"\subsection{Exported functions}")[1 + sorted(papers.EXPORTS).index(paper)]
+        section = section.split(r"\end{longtable}")[0]
+        for f in papers.exports(paper).functions:
+            assert text.typewriter(f.name) in section and text.escape(f.summary) in section, (paper, f.name)

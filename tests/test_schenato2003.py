@@ -173,12 +173,20 @@ def test_bad_wing_inputs_raise_value_error_naming_the_argument(u, name):
         model.evaluate_average_wrench(P, u)
 
 
-@pytest.mark.parametrize("index, value, name", [(0, 0.0, "F"), (3, -1.0, "T"), (6, float("nan"), "Q"), (2, "x", "A_0")])
+@pytest.mark.parametrize("index, value, name", [(0, 0.0, "F"), (3, -1.0, "T"), (1, float("nan"), "L"),
+                                               (2, "x", "A_0"), (2, 2.0, "A_0")])
 def test_bad_params_raise_value_error_naming_the_parameter(index, value, name):
     p = list(P)
     p[index] = value
     with pytest.raises(ValueError, match=name):
         model.evaluate_average_wrench(p, (0.5, 0.0, 0.0, 0.5, 0.0, 0.0))
+
+
+def test_fields_the_average_does_not_read_are_not_checked():
+    """As in the C: the thorax's K_DC, omega_n, Q do not enter the averaged wrench, so they are not read."""
+    p = list(P)
+    p[6] = float("nan")
+    assert len(model.evaluate_average_wrench(p, (0.5, 0.0, 0.0, 0.5, 0.0, 0.0))) == 6
 
 
 @pytest.mark.parametrize("kwargs, name", [

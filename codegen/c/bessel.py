@@ -14,7 +14,7 @@ from functools import lru_cache
 import mpmath
 import sympy as sp
 
-A_MAX = sp.Integer(3)  # domain 0 < x <= 3 rad; J1's first zero is at 3.8317
+from derivation.doman2009.exports import A_MAX  # the declared domain of A: 0 < A <= 3 rad
 UNIT_ROUNDOFF = {"double": sp.Rational(1, 2**53), "single": sp.Rational(1, 2**24)}
 
 

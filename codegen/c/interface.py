@@ -1,7 +1,8 @@
 """The C interface of one paper's model, as data: structs, arguments with their domains, functions.
 
-A paper's backend module (codegen/c/doman2009.py, ...) builds a `PaperInterface` from its model; the
-printer, the templates and the tests all read the same description, so a rule written once here is
+A paper's backend module (codegen/c/doman2009.py, ...) builds a `PaperInterface` from the paper's
+declaration (derivation/<paper>/exports.py, through codegen/c/declared.py) and its own programs; the
+printer, the templates and the tests all read the same description, so a domain declared once is
 checked in C, documented in the header and exercised by the bad-input tests.
 """
 from __future__ import annotations
@@ -10,48 +11,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-
-@dataclass(frozen=True)
-class Domain:
-    """lo < x < hi (or <= where closed); None means unbounded. Bounds may use other arguments' symbols
-    (delta's bounds are +-omega/2). Every value must also be finite."""
-    lo: sp.Expr | None = None
-    hi: sp.Expr | None = None
-    lo_closed: bool = False
-    hi_closed: bool = False
-    why: str = ""
-
-    def text(self, name: str) -> str:
-        if self.lo is None and self.hi is None:
-            return "finite"
-        parts = []
-        if self.lo is not None:
-            parts.append(f"{_plain(self.lo)} {'<=' if self.lo_closed else '<'}")
-        parts.append(name)
-        if self.hi is not None:
-            parts.append(f"{'<=' if self.hi_closed else '<'} {_plain(self.hi)}")
-        return " ".join(parts)
-
-
-FINITE = Domain()
-POSITIVE = Domain(lo=sp.Integer(0))
-
-
-def _plain(expr: sp.Expr) -> str:
-    return sp.sstr(expr).replace("**", "^")
-
-
-@dataclass(frozen=True)
-class Quantity:
-    """One real number of the interface: a struct field, a scalar argument or an array element."""
-    symbol: sp.Symbol
-    unit: str
-    meaning: str
-    domain: Domain = FINITE
-
-    @property
-    def name(self) -> str:
-        return self.symbol.name
+from derivation.exports import Quantity
 
 
 @dataclass(frozen=True)

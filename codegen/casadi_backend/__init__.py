@@ -1,37 +1,31 @@
 """The CasADi backend: each paper's model as casadi.Function files in generated/casadi/.
 
-A paper takes part by listing FunctionSpecs in a module named after it (doman2009.py) and by an entry
-in PAPER_SPECS; `emit` builds, saves and documents every function of every verified paper listed.
-Adding a paper: write <paper>.py with SPECS (inputs from its model's PARAMS / INPUTS with their units,
-outputs as its model's functions with component names and units), add it to PAPER_SPECS, and give
-tests/test_casadi_backend.py its Points in SAMPLERS (a sampler of admissible inputs, and the steps and
-half-stroke switch times for finite differences of its wrench); the generic tests then cover it.
+Every function a paper declares (derivation/<paper>/exports.py) becomes one, with its declared inputs,
+outputs, units and domains; `emit` builds, saves and documents every function of every verified paper
+in PAPER_SPECS. Adding a paper: its declaration, an entry in PAPER_SPECS, and its Points in
+tests/test_casadi_backend.py's SAMPLERS (a sampler of admissible inputs, and the steps and half-stroke
+switch times for finite differences of its wrench); the generic tests then cover it.
 """
 from __future__ import annotations
 
-from importlib import import_module
 from pathlib import Path
 
 import casadi as ca
 
 from codegen.pipeline import Context, emitter, write_text
+from derivation import papers
 
-from .functions import FunctionSpec, build
+from .functions import FunctionSpec, build, specs
 
 SUBDIR = "casadi"
 TEMPLATES = Path(__file__).resolve().parents[2] / "templates" / "casadi"
 
-# paper id -> module holding its SPECS
-PAPER_SPECS = {
-    "doman2009": "codegen.casadi_backend.doman2009",
-    "schenato2003": "codegen.casadi_backend.schenato2003",
-}
+# paper id -> module of its declaration (`exports()`): every declared paper
+PAPER_SPECS = papers.EXPORTS
 
 
 def specs_of(paper: str) -> tuple[FunctionSpec, ...]:
-    if paper not in PAPER_SPECS:
-        raise ValueError(f"paper must be one of {sorted(PAPER_SPECS)}, got {paper!r}")
-    return import_module(PAPER_SPECS[paper]).SPECS
+    return specs(papers.exports(paper))
 
 
 def render_readme(built: list[tuple[FunctionSpec, ca.Function]]) -> str:

@@ -14,8 +14,10 @@ from math import factorial
 import casadi as ca
 import mpmath
 
-# The stroke amplitude A is the argument in doman2009; physical amplitudes stay below pi/2.
-X_MAX = 3.0
+from derivation.doman2009.exports import A_MAX  # the declared domain of A, J1's argument
+
+# The stroke amplitude A is the argument in doman2009: the series serves its declared domain.
+X_MAX = float(A_MAX)
 HALF_ULP = 2.0**-53
 
 

@@ -1,8 +1,10 @@
-"""What a paper exports as CasADi functions: named inputs and outputs over the SymPy model.
+"""A paper's declared exports (derivation/<paper>/exports.py) as CasADi functions: named inputs and
+outputs over the SymPy model.
 
-A paper lists FunctionSpecs (see doman2009.py); build() turns one into a casadi.Function whose inputs
-are vectors of the listed symbols in order, and whose outputs are the dense translations of the model's
-expressions. Units travel with every component so that the README and the tests read them alike.
+`specs(declared)` gives a FunctionSpec per declared function; build() turns one into a casadi.Function
+whose inputs are vectors of the declared symbols in order, and whose outputs are the dense translations
+of the declared expressions. Units and domains travel with every component so that the README and the
+tests read them alike.
 """
 from __future__ import annotations
 
@@ -12,13 +14,9 @@ from typing import Callable
 import casadi as ca
 import sympy as sp
 
+from derivation.exports import Component, PaperExports
+
 from .translator import Translator
-
-
-@dataclass(frozen=True)
-class Component:
-    name: str
-    unit: str
 
 
 @dataclass(frozen=True)
@@ -29,6 +27,7 @@ class Input:
     symbols: tuple[sp.Symbol, ...]
     units: tuple[str, ...]
     doc: str
+    domains: tuple[str, ...] = ()  # each component's declared domain, as text
 
     def __post_init__(self):
         if len(self.symbols) != len(self.units):
@@ -70,6 +69,18 @@ class FunctionSpec:
     @property
     def file_name(self) -> str:
         return f"{self.function_name}.casadi"
+
+
+def specs(declared: PaperExports) -> tuple[FunctionSpec, ...]:
+    """One spec per declared function, its inputs and outputs as declared."""
+    return tuple(
+        FunctionSpec(
+            declared.paper, f.name,
+            tuple(Input(i.name, i.symbols, tuple(q.unit for q in i.quantities), i.summary,
+                        tuple(q.domain.text(q.name) for q in i.quantities)) for i in f.inputs),
+            tuple(Output(o.name, o.build, o.rows, o.summary, o.cols) for o in f.outputs),
+            " ".join((f.summary,) + f.notes), f.equations)
+        for f in declared.functions)
 
 
 def build(spec: FunctionSpec) -> ca.Function:

@@ -13,6 +13,7 @@ from typing import Any
 import jinja2
 import sympy as sp
 
+from derivation import papers
 from derivation.catalogue import QUADRATURE_TOLERANCE, RECORDED_ERROR_FLOOR, Catalogue, Entry
 
 from . import equations
@@ -74,6 +75,7 @@ class PaperView:
     conventions: list[str]
     counts: list[tuple[str, int]]
     figures: list[ReportFigure]
+    exports: list[dict] = field(default_factory=list)
     entries: list[EntryView] = field(default_factory=list)
     errata: list[EntryView] = field(default_factory=list)
 
@@ -170,6 +172,22 @@ def entry_view(paper: str, index: int, entry: Entry) -> EntryView:
     )
 
 
+def export_rows(paper: str) -> list[dict]:
+    """The functions the paper declares (derivation/<paper>/exports.py), as the C and CasADi export them."""
+    if paper not in papers.EXPORTS:
+        return []
+    rows = []
+    for f in papers.exports(paper).functions:
+        rows.append({
+            "name": typewriter(f.name),
+            "inputs": ", ".join(r"\texttt{%s}" % typewriter(i.name + ("" if i.kind == "scalar" else f"[{len(i.quantities)}]"))
+                                for i in f.inputs),
+            "outputs": ", ".join(r"\texttt{%s}" % typewriter(o.name + ("" if o.kind == "scalar" else f"[{o.size}]"))
+                                 for o in f.outputs),
+            "summary": escape(f.summary), "equations": escape(f.equations)})
+    return rows
+
+
 def paper_view(paper: str, cat: Catalogue, figures: list[ReportFigure]) -> PaperView:
     counts = [(v, sum(1 for e in cat.entries if e.verdict == v)) for v in VERDICT_COLOURS]
     view = PaperView(
@@ -180,6 +198,7 @@ def paper_view(paper: str, cat: Catalogue, figures: list[ReportFigure]) -> Paper
         counts=[(escape(v), n) for v, n in counts if n],
         figures=figures,
     )
+    view.exports = export_rows(paper)
     view.entries = [entry_view(paper, i, e) for i, e in enumerate(cat.entries)]
     view.errata = [v for v, e in zip(view.entries, cat.entries) if e.verdict == "erratum"]
     return view

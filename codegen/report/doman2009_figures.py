@@ -73,7 +73,7 @@ def _wrench_functions():
 
 def stroke_series(omega: float, delta: float, p: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(t, phi, phidot) over one wingbeat [0, 2 pi / omega]."""
-    model.check_wing_inputs(omega, delta)
+    model.check("stroke", p=[p[k] for k in s.PARAMS], omega=omega, delta=delta, t=0.0)
     t = np.linspace(0.0, 2 * math.pi / omega, SAMPLES)
     phi, rate = _stroke_function()(t, omega, delta, p[s.A], p[s.eta])
     return t, np.asarray(phi, float), np.asarray(rate, float)

@@ -99,34 +99,13 @@ __all__ = [
 
 # ------------------------------------------------------------------------- numeric evaluation, validated
 
-def check_wing_inputs(omega_value: float, delta_value: float, wing: str = "") -> None:
-    """Admissible inputs: omega > 0, -omega/2 < delta < omega/2, all finite; else a ValueError naming
-    the argument and its allowed range."""
-    import math
+def check(function: str, **values) -> None:
+    """Refuse, with a ValueError naming the field, its value and its allowed range, what the generated
+    C refuses for the declared `function` (derivation/doman2009/exports.py): values by input name."""
+    from .. import exports as declared, validation
+    from .exports import exports
 
-    suffix = f"_{wing}" if wing else ""
-    try:
-        om, de = float(omega_value), float(delta_value)
-    except (TypeError, ValueError):
-        raise ValueError(f"omega{suffix} and delta{suffix} must be real numbers, got "
-                         f"{omega_value!r}, {delta_value!r}") from None
-    if not math.isfinite(om) or om <= 0:
-        raise ValueError(f"omega{suffix} must be finite and > 0 rad/s, got {omega_value!r}")
-    if not math.isfinite(de) or not -om / 2 < de < om / 2:
-        raise ValueError(f"delta{suffix} must be finite and in (-omega{suffix}/2, omega{suffix}/2) = "
-                         f"({-om / 2:g}, {om / 2:g}) rad/s, got {delta_value!r}")
-
-
-def check_params(values) -> list[float]:
-    import math
-
-    vals = [float(v) for v in values]
-    if len(vals) != len(PARAMS):
-        raise ValueError(f"p must hold {len(PARAMS)} values ({', '.join(map(str, PARAMS))}), got {len(vals)}")
-    for sym, v in zip(PARAMS, vals):
-        if not math.isfinite(v):
-            raise ValueError(f"parameter {sym} must be finite, got {v!r}")
-    return vals
+    validation.check(function, declared.domain_table(exports().function(function)), values)
 
 
 @lru_cache(maxsize=None)
@@ -136,26 +115,5 @@ def _average_function():
 
 def evaluate_average_wrench(p, u) -> list[float]:
     """Numeric (X, Y, Z, L, M, N) for parameter vector p and inputs u = (omega_L, delta_L, omega_R, delta_R)."""
-    vals = check_params(p)
-    if len(u) != 4:
-        raise ValueError(f"u must hold (omega_L, delta_L, omega_R, delta_R), got {len(u)} values")
-    check_wing_inputs(u[0], u[1], "L")
-    check_wing_inputs(u[2], u[3], "R")
-    return [float(v) for v in _average_function()(*[float(x) for x in u], *vals)]
-
-
-def evaluate_stroke(omega_value: float, delta_value: float, time: float, A_value: float = 1.0,
-                    eta_value: float = 0.0) -> tuple[float, float]:
-    """(phi, phidot) of one wing at time t (taken modulo the period 2 pi / omega)."""
-    import math
-
-    check_wing_inputs(omega_value, delta_value)
-    if not math.isfinite(float(time)):
-        raise ValueError(f"t must be finite, got {time!r}")
-    from .symbols import A, eta
-
-    tt = math.fmod(float(time), 2 * math.pi / float(omega_value))
-    tt += 2 * math.pi / float(omega_value) if tt < 0 else 0.0
-    ph, rate = stroke()
-    vals = {omega: float(omega_value), delta: float(delta_value), t: tt, A: A_value, eta: eta_value}
-    return float(ph.subs(vals)), float(rate.subs(vals))
+    check("average_wrench", p=p, u=u)
+    return [float(v) for v in _average_function()(*[float(x) for x in u], *[float(x) for x in p])]

@@ -106,13 +106,19 @@ __all__ = [
     "PARAMS", "INPUTS", "WRENCH_NAMES", "PWM_OUTPUTS", "HOVER", "stroke", "instantaneous_wrench",
     "average_wrench", "average_wrench_jacobian", "input_map", "input_map_pinv", "hover_period",
     "rigid_body_rhs", "planar_map",
-    "pwm_mean_wrench", "evaluate_average_wrench", "evaluate_stroke", "check_params", "check_inputs",
+    "pwm_mean_wrench", "evaluate_average_wrench", "evaluate_stroke", "check",
 ]
 
 
 # ------------------------------------------------------------------------- numeric evaluation, validated
 
-POSITIVE = ("F", "L", "A_0", "T", "K_DC", "omega_n", "Q")
+def check(function: str, **values) -> None:
+    """Refuse, with a ValueError naming the field, its value and its allowed range, what the generated
+    C refuses for the declared `function` (derivation/schenato2003/exports.py): values by input name."""
+    from .. import exports as declared, validation
+    from .exports import exports
+
+    validation.check(function, declared.domain_table(exports().function(function)), values)
 
 
 def _real(name: str, value) -> float:
@@ -125,37 +131,6 @@ def _real(name: str, value) -> float:
     return v
 
 
-def check_params(values) -> list[float]:
-    """p = (F, L, A_0, T, K_DC, omega_n, Q), each finite and > 0."""
-    vals = list(values)
-    if len(vals) != len(PARAMS):
-        raise ValueError(f"p must hold {len(PARAMS)} values ({', '.join(map(str, PARAMS))}), got {len(vals)}")
-    out = []
-    for sym, v in zip(PARAMS, vals):
-        x = _real(str(sym), v)
-        if x <= 0:
-            raise ValueError(f"{sym} must be > 0, got {v!r}")
-        out.append(x)
-    return out
-
-
-def check_inputs(values) -> list[float]:
-    """u = (rho_l, kappa_l, gamma_l, rho_r, kappa_r, gamma_r): 0 < rho < 1, kappa > -1, gamma finite."""
-    vals = list(values)
-    if len(vals) != len(INPUTS):
-        raise ValueError(f"u must hold {len(INPUTS)} values ({', '.join(map(str, INPUTS))}), got {len(vals)}")
-    out = []
-    for sym, v in zip(INPUTS, vals):
-        x = _real(str(sym), v)
-        name = str(sym)
-        if name.startswith("rho") and not 0.0 < x < 1.0:
-            raise ValueError(f"{name} must be in the open interval (0, 1), got {v!r}")
-        if name.startswith("kappa") and not x > -1.0:
-            raise ValueError(f"{name} must be > -1 (the stroke amplitude A_0 (1 + kappa) > 0), got {v!r}")
-        out.append(x)
-    return out
-
-
 @lru_cache(maxsize=None)
 def _average_function():
     return sp.lambdify(tuple(INPUTS) + tuple(PARAMS), list(average_wrench()), "math")
@@ -163,8 +138,8 @@ def _average_function():
 
 def evaluate_average_wrench(p, u) -> list[float]:
     """Numeric (f_x, f_y, f_z, tau_x, tau_y, tau_z) for parameters p and wing parameters u."""
-    pv, uv = check_params(p), check_inputs(u)
-    return [float(v) for v in _average_function()(*uv, *pv)]
+    check("average_wrench", p=p, u=u)
+    return [float(v) for v in _average_function()(*[float(x) for x in u], *[float(x) for x in p])]
 
 
 @lru_cache(maxsize=None)
@@ -175,22 +150,16 @@ def _stroke_function():
 
 def evaluate_stroke(kappa_value: float, rho_value: float, gamma_value: float, time: float, A_0_value: float,
                     T_value: float) -> tuple[float, float]:
-    """(phi, phidot) of one wing at time t, taken modulo the period T."""
-    k = _real("kappa", kappa_value)
-    r = _real("rho", rho_value)
-    gm = _real("gamma", gamma_value)
-    if not 0.0 < r < 1.0:
-        raise ValueError(f"rho must be in the open interval (0, 1), got {rho_value!r}")
-    if not k > -1.0:
-        raise ValueError(f"kappa must be > -1, got {kappa_value!r}")
-    a0, period = _real("A_0", A_0_value), _real("T", T_value)
-    if a0 <= 0:
-        raise ValueError(f"A_0 must be > 0, got {A_0_value!r}")
-    if period <= 0:
-        raise ValueError(f"T must be > 0, got {T_value!r}")
-    tt = math.fmod(_real("t", time), period)
+    """(phi, phidot) of one wing at time t, taken modulo the period T. Checked as the declared `stroke`
+    checks its inputs (p's other fields, which it does not read, are not needed)."""
+    from .exports import PARAMS
+
+    p = [{"A_0": A_0_value, "T": T_value}.get(q.name, 1.0) for q in PARAMS.fields]
+    check("stroke", p=p, rho=rho_value, kappa=kappa_value, gamma=gamma_value, t=time)
+    period = float(T_value)
+    tt = math.fmod(float(time), period)
     tt += period if tt < 0 else 0.0
-    ph, rate = _stroke_function()(tt, k, r, gm, a0, period)
+    ph, rate = _stroke_function()(tt, float(kappa_value), float(rho_value), float(gamma_value), float(A_0_value), period)
     return float(ph), float(rate)
 
 

@@ -42,7 +42,7 @@ int main(void)
     int i, j;
 
     if (report("params_from_geometry", flapsym_doman2009_params_from_geometry(&GEOMETRY, &p)) ||
-        report("hover_frequency", flapsym_doman2009_hover_frequency(&p, mass, gravity, &omega_0)) ||
+        report("hover_trim", flapsym_doman2009_hover_trim(&p, mass, gravity, &omega_0, u)) ||
         report("allocation", flapsym_doman2009_allocation(&p, omega_0, E, E_inv))) {
         return 1;
     }

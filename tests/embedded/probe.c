@@ -38,7 +38,7 @@ int main(void)
         flapsym_real angle[2];
         flapsym_real w[6];
         flapsym_real jac[24];
-        flapsym_real omega_0;
+        flapsym_real trim[5];
         flapsym_real E[25];
         flapsym_real E_inv[25];
         int status = flapsym_doman2009_params_from_geometry(&probe_geometry[k], &q);
@@ -57,14 +57,14 @@ int main(void)
         print_bits("params_from_geometry", k, status, fields, 12);
         status = flapsym_doman2009_stroke(&probe_p[k], probe_u[k][0], probe_u[k][1], probe_t[k], &angle[0], &angle[1]);
         print_bits("stroke", k, status, angle, 2);
-        status = flapsym_doman2009_wrench(&probe_p[k], probe_u[k], probe_t[k], w);
-        print_bits("wrench", k, status, w, 6);
+        status = flapsym_doman2009_instantaneous_wrench(&probe_p[k], probe_u[k], probe_t[k], w);
+        print_bits("instantaneous_wrench", k, status, w, 6);
         status = flapsym_doman2009_average_wrench(&probe_p[k], probe_u[k], w);
         print_bits("average_wrench", k, status, w, 6);
         status = flapsym_doman2009_average_wrench_jacobian(&probe_p[k], probe_u[k], jac);
         print_bits("average_wrench_jacobian", k, status, jac, 24);
-        status = flapsym_doman2009_hover_frequency(&probe_p[k], probe_m[k], probe_g[k], &omega_0);
-        print_bits("hover_frequency", k, status, &omega_0, 1);
+        status = flapsym_doman2009_hover_trim(&probe_p[k], probe_m[k], probe_g[k], &trim[0], &trim[1]);
+        print_bits("hover_trim", k, status, trim, 5);
         status = flapsym_doman2009_allocation(&probe_p[k], probe_omega_0[k], E, E_inv);
         print_bits("allocation", k, status, E, 25);
         print_bits("allocation_inverse", k, status, E_inv, 25);

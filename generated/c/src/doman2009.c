@@ -452,7 +452,7 @@ int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real ome
     return FLAPSYM_OK;
 }
 
-int flapsym_doman2009_wrench(const flapsym_doman2009_params *p, const flapsym_real u[4], flapsym_real t, flapsym_real wrench[6])
+int flapsym_doman2009_instantaneous_wrench(const flapsym_doman2009_params *p, const flapsym_real u[4], flapsym_real t, flapsym_real wrench[6])
 {
     flapsym_real r[6];
     int status;
@@ -658,11 +658,11 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
     #endif
 }
 
-int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p, const flapsym_real u[4], flapsym_real jacobian[24])
+int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p, const flapsym_real u[4], flapsym_real dwrench_du[24])
 {
     flapsym_real r[24];
     int status;
-    if (p == NULL || u == NULL || jacobian == NULL) {
+    if (p == NULL || u == NULL || dwrench_du == NULL) {
         return FLAPSYM_ERR_NULL;
     }
     status = flapsym_check_params(p);
@@ -750,7 +750,7 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     if (!flapsym_all_finite(r, 24)) {
         return FLAPSYM_ERR_RANGE;
     }
-    flapsym_store(r, 24, jacobian);
+    flapsym_store(r, 24, dwrench_du);
     return FLAPSYM_OK;
     #else
     const flapsym_real omega_L = u[0];
@@ -830,38 +830,38 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     if (!(((((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0)))) + (((r[6]*FLAPSYM_REAL(0.0) + r[7]*FLAPSYM_REAL(0.0)) + (r[8]*FLAPSYM_REAL(0.0))) + ((r[9]*FLAPSYM_REAL(0.0) + r[10]*FLAPSYM_REAL(0.0)) + (r[11]*FLAPSYM_REAL(0.0))))) + ((((r[12]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0)) + (r[14]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0) + r[16]*FLAPSYM_REAL(0.0)) + (r[17]*FLAPSYM_REAL(0.0)))) + (((r[18]*FLAPSYM_REAL(0.0) + r[19]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0))) + ((r[21]*FLAPSYM_REAL(0.0) + r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
-    jacobian[0] = r[0];
-    jacobian[1] = r[1];
-    jacobian[2] = r[2];
-    jacobian[3] = r[3];
-    jacobian[4] = r[4];
-    jacobian[5] = r[5];
-    jacobian[6] = r[6];
-    jacobian[7] = r[7];
-    jacobian[8] = r[8];
-    jacobian[9] = r[9];
-    jacobian[10] = r[10];
-    jacobian[11] = r[11];
-    jacobian[12] = r[12];
-    jacobian[13] = r[13];
-    jacobian[14] = r[14];
-    jacobian[15] = r[15];
-    jacobian[16] = r[16];
-    jacobian[17] = r[17];
-    jacobian[18] = r[18];
-    jacobian[19] = r[19];
-    jacobian[20] = r[20];
-    jacobian[21] = r[21];
-    jacobian[22] = r[22];
-    jacobian[23] = r[23];
+    dwrench_du[0] = r[0];
+    dwrench_du[1] = r[1];
+    dwrench_du[2] = r[2];
+    dwrench_du[3] = r[3];
+    dwrench_du[4] = r[4];
+    dwrench_du[5] = r[5];
+    dwrench_du[6] = r[6];
+    dwrench_du[7] = r[7];
+    dwrench_du[8] = r[8];
+    dwrench_du[9] = r[9];
+    dwrench_du[10] = r[10];
+    dwrench_du[11] = r[11];
+    dwrench_du[12] = r[12];
+    dwrench_du[13] = r[13];
+    dwrench_du[14] = r[14];
+    dwrench_du[15] = r[15];
+    dwrench_du[16] = r[16];
+    dwrench_du[17] = r[17];
+    dwrench_du[18] = r[18];
+    dwrench_du[19] = r[19];
+    dwrench_du[20] = r[20];
+    dwrench_du[21] = r[21];
+    dwrench_du[22] = r[22];
+    dwrench_du[23] = r[23];
     return FLAPSYM_OK;
     #endif
 }
 
-int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym_real m, flapsym_real g, flapsym_real *omega_0)
+int flapsym_doman2009_hover_trim(const flapsym_doman2009_params *p, flapsym_real m, flapsym_real g, flapsym_real *omega_0, flapsym_real u[4])
 {
-    flapsym_real r[1];
-    if (p == NULL || omega_0 == NULL) {
+    flapsym_real r[5];
+    if (p == NULL || omega_0 == NULL || u == NULL) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real k_L = p->k_L;
@@ -884,10 +884,28 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
     }
     #endif
     r[0] = FLAPSYM_SQRT(g)*FLAPSYM_SQRT(m)/(FLAPSYM_SQRT(k_L)*A);
+    r[2] = FLAPSYM_REAL(0.0);
+    r[4] = FLAPSYM_REAL(0.0);
+    r[1] = r[0];
+    r[3] = r[0];
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    if (!flapsym_all_finite(r, 5)) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    #else
     if (!(r[0]*FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
+    #endif
     *omega_0 = r[0];
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    flapsym_store(r + 1, 4, u);
+    #else
+    u[0] = r[1];
+    u[1] = FLAPSYM_REAL(0.0);
+    u[2] = r[3];
+    u[3] = FLAPSYM_REAL(0.0);
+    #endif
     return FLAPSYM_OK;
 }
 

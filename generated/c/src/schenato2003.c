@@ -177,7 +177,7 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
     return FLAPSYM_OK;
 }
 
-int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flapsym_real u[6], flapsym_real t, flapsym_real wrench[6])
+int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params *p, const flapsym_real u[6], flapsym_real t, flapsym_real wrench[6])
 {
     flapsym_real r[6];
     int status;
@@ -404,11 +404,11 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     return FLAPSYM_OK;
 }
 
-int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_params *p, const flapsym_real u[6], flapsym_real jacobian[36])
+int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_params *p, const flapsym_real u[6], flapsym_real dwrench_du[36])
 {
     flapsym_real r[36];
     int status;
-    if (p == NULL || u == NULL || jacobian == NULL) {
+    if (p == NULL || u == NULL || dwrench_du == NULL) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real F = p->F;
@@ -575,44 +575,44 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     }
     #endif
     #ifdef FLAPSYM_COMPACT_CHECKS
-    flapsym_store(r, 36, jacobian);
+    flapsym_store(r, 36, dwrench_du);
     #else
-    jacobian[0] = r[0];
-    jacobian[1] = r[1];
-    jacobian[2] = r[2];
-    jacobian[3] = r[3];
-    jacobian[4] = r[4];
-    jacobian[5] = r[5];
-    jacobian[6] = r[6];
-    jacobian[7] = r[7];
-    jacobian[8] = r[8];
-    jacobian[9] = r[9];
-    jacobian[10] = r[10];
-    jacobian[11] = r[11];
-    jacobian[12] = r[12];
-    jacobian[13] = r[13];
-    jacobian[14] = FLAPSYM_REAL(0.0);
-    jacobian[15] = r[15];
-    jacobian[16] = r[16];
-    jacobian[17] = FLAPSYM_REAL(0.0);
-    jacobian[18] = r[18];
-    jacobian[19] = r[19];
-    jacobian[20] = r[20];
-    jacobian[21] = r[21];
-    jacobian[22] = r[22];
-    jacobian[23] = r[23];
-    jacobian[24] = r[24];
-    jacobian[25] = r[25];
-    jacobian[26] = r[26];
-    jacobian[27] = r[27];
-    jacobian[28] = r[28];
-    jacobian[29] = r[29];
-    jacobian[30] = r[30];
-    jacobian[31] = r[31];
-    jacobian[32] = FLAPSYM_REAL(0.0);
-    jacobian[33] = r[33];
-    jacobian[34] = r[34];
-    jacobian[35] = FLAPSYM_REAL(0.0);
+    dwrench_du[0] = r[0];
+    dwrench_du[1] = r[1];
+    dwrench_du[2] = r[2];
+    dwrench_du[3] = r[3];
+    dwrench_du[4] = r[4];
+    dwrench_du[5] = r[5];
+    dwrench_du[6] = r[6];
+    dwrench_du[7] = r[7];
+    dwrench_du[8] = r[8];
+    dwrench_du[9] = r[9];
+    dwrench_du[10] = r[10];
+    dwrench_du[11] = r[11];
+    dwrench_du[12] = r[12];
+    dwrench_du[13] = r[13];
+    dwrench_du[14] = FLAPSYM_REAL(0.0);
+    dwrench_du[15] = r[15];
+    dwrench_du[16] = r[16];
+    dwrench_du[17] = FLAPSYM_REAL(0.0);
+    dwrench_du[18] = r[18];
+    dwrench_du[19] = r[19];
+    dwrench_du[20] = r[20];
+    dwrench_du[21] = r[21];
+    dwrench_du[22] = r[22];
+    dwrench_du[23] = r[23];
+    dwrench_du[24] = r[24];
+    dwrench_du[25] = r[25];
+    dwrench_du[26] = r[26];
+    dwrench_du[27] = r[27];
+    dwrench_du[28] = r[28];
+    dwrench_du[29] = r[29];
+    dwrench_du[30] = r[30];
+    dwrench_du[31] = r[31];
+    dwrench_du[32] = FLAPSYM_REAL(0.0);
+    dwrench_du[33] = r[33];
+    dwrench_du[34] = r[34];
+    dwrench_du[35] = FLAPSYM_REAL(0.0);
     #endif
     return FLAPSYM_OK;
 }
@@ -773,5 +773,76 @@ int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym
     B_pinv[28] = r[58];
     B_pinv[29] = FLAPSYM_REAL(0.0);
     #endif
+    return FLAPSYM_OK;
+}
+
+int flapsym_schenato2003_hover_trim(const flapsym_schenato2003_params *p, flapsym_real m, flapsym_real g, flapsym_real *T, flapsym_real u[6], flapsym_schenato2003_params *p_hover)
+{
+    flapsym_real r[8];
+    if (p == NULL || T == NULL || u == NULL || p_hover == NULL) {
+        return FLAPSYM_ERR_NULL;
+    }
+    const flapsym_real F = p->F;
+    const flapsym_real L = p->L;
+    const flapsym_real A_0 = p->A_0;
+    const flapsym_real K_DC = p->K_DC;
+    const flapsym_real omega_n = p->omega_n;
+    const flapsym_real Q = p->Q;
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    const flapsym_real checked[8] = {F, L, A_0, K_DC, omega_n, Q, m, g};
+    static const flapsym_domain domains[8] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2*sizeof(flapsym_real), 2},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 4*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 5*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 6*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 7*sizeof(flapsym_real), 0}
+    };
+    const int status_domains = flapsym_check_domains(checked, domains, 8);
+    if (status_domains != FLAPSYM_OK) {
+        return status_domains;
+    }
+    #else
+    if (!((((F - F) + (L - L)) + ((K_DC - K_DC) + (omega_n - omega_n))) + (((Q - Q) + (m - m)) + ((g - g))) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && K_DC > FLAPSYM_REAL(0.0) && omega_n > FLAPSYM_REAL(0.0) && Q > FLAPSYM_REAL(0.0) && m > FLAPSYM_REAL(0.0) && g > FLAPSYM_REAL(0.0))) {
+        return (((F - F) + (L - L)) + ((A_0 - A_0) + (K_DC - K_DC))) + (((omega_n - omega_n) + (Q - Q)) + ((m - m) + (g - g))) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    }
+    #endif
+    r[0] = FLAPSYM_REAL(5.65685424949238019521)*A_0*FLAPSYM_SQRT(F)/(FLAPSYM_SQRT(g)*FLAPSYM_SQRT(m));
+    r[1] = FLAPSYM_REAL(0.5);
+    r[2] = FLAPSYM_REAL(0.0);
+    r[3] = FLAPSYM_REAL(0.0);
+    r[4] = FLAPSYM_REAL(0.5);
+    r[5] = FLAPSYM_REAL(0.0);
+    r[6] = FLAPSYM_REAL(0.0);
+    r[7] = r[0];
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    if (!flapsym_all_finite(r, 8)) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    #else
+    if (!(r[0]*FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    #endif
+    *T = r[0];
+    #ifdef FLAPSYM_COMPACT_CHECKS
+    flapsym_store(r + 1, 6, u);
+    #else
+    u[0] = FLAPSYM_REAL(0.5);
+    u[1] = FLAPSYM_REAL(0.0);
+    u[2] = FLAPSYM_REAL(0.0);
+    u[3] = FLAPSYM_REAL(0.5);
+    u[4] = FLAPSYM_REAL(0.0);
+    u[5] = FLAPSYM_REAL(0.0);
+    #endif
+    p_hover->F = F;
+    p_hover->L = L;
+    p_hover->A_0 = A_0;
+    p_hover->T = r[7];
+    p_hover->K_DC = K_DC;
+    p_hover->omega_n = omega_n;
+    p_hover->Q = Q;
     return FLAPSYM_OK;
 }

@@ -95,7 +95,8 @@ typedef struct {
  *   geometry: flapsym_doman2009_geometry; every field is checked against its domain (see the
  *     struct).
  * Outputs (written only when the function returns FLAPSYM_OK):
- *   p: the lumped model [as the fields].
+ *   p: the lumped model [kg m (k_L, k_D), m (x_cp, y_cp, w, dx_R, dz_R, dx_L, dz_L), rad (alpha, A,
+ *     eta)].
  * Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is NaN or
  *   infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), FLAPSYM_ERR_RANGE (a result
  *   overflowed). Arguments are checked in order, each for finiteness before its domain.
@@ -150,7 +151,7 @@ int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real ome
  *   upstroke and -1 on the downstroke (the two strokes differ in the signs of the drag and chordwise
  *   terms), proven equal to Tables 3-4 at generation.
  */
-int flapsym_doman2009_wrench(const flapsym_doman2009_params *p, const flapsym_real u[4], flapsym_real t, flapsym_real wrench[6]);
+int flapsym_doman2009_instantaneous_wrench(const flapsym_doman2009_params *p, const flapsym_real u[4], flapsym_real t, flapsym_real wrench[6]);
 
 /* Cycle-averaged body-frame forces and moments of both wings.
  *
@@ -192,19 +193,21 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
  *     u[3] = delta_R [rad/s]: right wing split-cycle parameter; -omega_R/2 < delta_R < omega_R/2 (the
  *       split cycle needs |delta| < omega/2).
  * Outputs (written only when the function returns FLAPSYM_OK):
- *   jacobian[24]: d{X, Y, Z, L, M, N}/d{omega_L, delta_L, omega_R, delta_R}, 6 x 4 row-major
+ *   dwrench_du[24]: d{X, Y, Z, L, M, N}/d{omega_L, delta_L, omega_R, delta_R}, 6 x 4 row-major
  *     [N/(rad/s) (X, Y, Z rows), N m/(rad/s) (L, M, N rows)].
  *     rows {X, Y, Z, L, M, N}, columns {omega_L, delta_L, omega_R, delta_R}.
  * Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is NaN or
  *   infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), FLAPSYM_ERR_RANGE (a result
  *   overflowed). Arguments are checked in order, each for finiteness before its domain.
- * Row i, column j at jacobian[4*i + j].
+ * Row i, column j at dwrench_du[4*i + j].
  */
-int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p, const flapsym_real u[4], flapsym_real jacobian[24]);
+int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p, const flapsym_real u[4], flapsym_real dwrench_du[24]);
 
-/* Flapping frequency at which both wings at delta = 0 lift the weight m g.
+/* Hover trim: the flapping frequency at which both wings at delta = 0 lift the weight m g, and the
+ *   trim input.
  *
- * Source: doman2009, Eqs 43-44 (averaged lift) set equal to the weight (catalogue entry hover_trim).
+ * Source: doman2009, Eqs 43-44 (averaged lift of both wings) set equal to m g (catalogue entry
+ *   hover_trim).
  *
  * Inputs:
  *   p: flapsym_doman2009_params; reads and checks k_L, A only.
@@ -212,11 +215,12 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
  *   g [m/s^2]: gravitational acceleration; 0 < g.
  * Outputs (written only when the function returns FLAPSYM_OK):
  *   omega_0: hover frequency [rad/s].
+ *   u[4]: the trim input {omega_0, 0, omega_0, 0} [rad/s].
  * Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is NaN or
  *   infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), FLAPSYM_ERR_RANGE (a result
  *   overflowed). Arguments are checked in order, each for finiteness before its domain.
  */
-int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym_real m, flapsym_real g, flapsym_real *omega_0);
+int flapsym_doman2009_hover_trim(const flapsym_doman2009_params *p, flapsym_real m, flapsym_real g, flapsym_real *omega_0, flapsym_real u[4]);
 
 /* Hover control effectiveness matrix E and its inverse.
  *
@@ -228,11 +232,13 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
  *     struct).
  *   omega_0 [rad/s]: hover frequency: total cycle-averaged lift equals weight; 0 < omega_0.
  * Outputs (written only when the function returns FLAPSYM_OK):
- *   E[25]: d{X, Z, L, M, N}/d{omega_L, delta_L, omega_R, delta_R, zeta}, 5 x 5 row-major [N/(rad/s), N
- *     m/(rad/s); the zeta column N/m, N m/m].
+ *   E[25]: d{X, Z, L, M, N}/d{omega_L, delta_L, omega_R, delta_R, zeta}, 5 x 5 row-major [row unit
+ *     over column unit; rows N (X, Z), N m (L, M, N); columns rad/s (omega_L, delta_L, omega_R,
+ *     delta_R), m (zeta)].
  *     rows {X, Z, L, M, N}, columns {omega_L, delta_L, omega_R, delta_R, zeta}.
  *   E_inv[25]: E^-1: {X, Z, L, M, N} -> {omega_L, delta_L, omega_R, delta_R, zeta}, 5 x 5 row-major
- *     [the reciprocal units of E, transposed].
+ *     [row unit over column unit; rows rad/s (omega_L, delta_L, omega_R, delta_R), m (zeta); columns N
+ *     (X, Z), N m (L, M, N)].
  *     rows {omega_L, delta_L, omega_R, delta_R, zeta}, columns {X, Z, L, M, N}.
  * Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is NaN or
  *   infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), FLAPSYM_ERR_SINGULAR (see

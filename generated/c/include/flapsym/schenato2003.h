@@ -4,7 +4,7 @@
  *   Micro Aerial Vehicles (MAVs)", IEEE CDC 2003
  * Quasi-steady delayed-stall aerodynamics of a two-winged micro aerial vehicle driven by
  *   triangle-wave strokes: instantaneous and wingbeat-averaged wrench, its Jacobian in the six
- *   wing parameters, and the hover input map with its pseudo-inverse.
+ *   wing parameters, the hover input map with its pseudo-inverse, and the hover trim.
  * Body frame: wrench order {f_x, f_y, f_z, tau_x, tau_y, tau_z}; gravity along z_f; tip positions
  *   p_l = L (sin phi_l, -cos phi_l, 0), p_r = L (sin phi_r, cos phi_r, 0).
  * Wing parameters u = {rho_l, kappa_l, gamma_l, rho_r, kappa_r, gamma_r}: downstroke fraction,
@@ -95,7 +95,7 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
  * t is reduced modulo T; each wing starts its downstroke at t = 0 and switches to the upstroke at
  *   rho_w T.
  */
-int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flapsym_real u[6], flapsym_real t, flapsym_real wrench[6]);
+int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params *p, const flapsym_real u[6], flapsym_real t, flapsym_real wrench[6]);
 
 /* Wingbeat-averaged body-frame force and torque of both wings.
  *
@@ -143,17 +143,16 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
  *       kappa) is positive).
  *     u[5] = gamma_r [1]: right relative offset; finite.
  * Outputs (written only when the function returns FLAPSYM_OK):
- *   jacobian[36]: d{f_x, f_y, f_z, tau_x, tau_y, tau_z}/d{rho_l, kappa_l, gamma_l, rho_r, kappa_r,
- *     gamma_r}, 6 x 6 row-major [N (f_x, f_y, f_z rows), N m (tau_x, tau_y, tau_z rows): the wing
- *     parameters are dimensionless].
+ *   dwrench_du[36]: d{f_x, f_y, f_z, tau_x, tau_y, tau_z}/d{rho_l, kappa_l, gamma_l, rho_r, kappa_r,
+ *     gamma_r}, 6 x 6 row-major [N (f_x, f_y, f_z rows), N m (tau_x, tau_y, tau_z rows)].
  *     rows {f_x, f_y, f_z, tau_x, tau_y, tau_z}, columns {rho_l, kappa_l, gamma_l, rho_r, kappa_r,
  *       gamma_r}.
  * Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is NaN or
  *   infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), FLAPSYM_ERR_RANGE (a result
  *   overflowed). Arguments are checked in order, each for finiteness before its domain.
- * Row i, column j at jacobian[6*i + j].
+ * Row i, column j at dwrench_du[6*i + j].
  */
-int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_params *p, const flapsym_real u[6], flapsym_real jacobian[36]);
+int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_params *p, const flapsym_real u[6], flapsym_real dwrench_du[36]);
 
 /* Input map B of the linearisation at symmetric hover, and its pseudo-inverse.
  *
@@ -175,6 +174,26 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
  * With the normalisation of Eq 12, B depends on A_0 alone; u_hover = {1/2, 0, 0, 1/2, 0, 0}.
  */
 int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym_real B[30], flapsym_real B_pinv[30]);
+
+/* Hover trim: the period at which both wings, flapping symmetrically, lift the weight m g (the entry T
+ *   of p is not read), the trim input, and p at that period.
+ *
+ * Source: schenato2003, f_0 = 32 F A_0^2 / T^2 of Eq 12 set equal to m g (catalogue entry hover_trim).
+ *
+ * Inputs:
+ *   p: flapsym_schenato2003_params; reads and checks F, L, A_0, K_DC, omega_n, Q only.
+ *   m [kg]: insect body mass; 0 < m.
+ *   g [m/s^2]: gravitational acceleration (the gravity vector is g z_f); 0 < g.
+ * Outputs (written only when the function returns FLAPSYM_OK):
+ *   T: wingbeat period at which the averaged lift f_z equals m g [s].
+ *   u[6]: the trim input {1/2, 0, 0, 1/2, 0, 0} [1].
+ *   p_hover: p with its T replaced by the hover period [kg m (F), m (L), rad (A_0), s (T), rad/V
+ *     (K_DC), rad/s (omega_n), 1 (Q)].
+ * Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is NaN or
+ *   infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), FLAPSYM_ERR_RANGE (a result
+ *   overflowed). Arguments are checked in order, each for finiteness before its domain.
+ */
+int flapsym_schenato2003_hover_trim(const flapsym_schenato2003_params *p, flapsym_real m, flapsym_real g, flapsym_real *T, flapsym_real u[6], flapsym_schenato2003_params *p_hover);
 
 #ifdef __cplusplus
 }
