@@ -344,3 +344,13 @@ def test_plotted_data_lie_on_a_machine_independent_grid():
     assert np.array_equal(figures.on_grid(values), figures.on_grid(nudged))
     assert figures.on_grid(values)[2] == 0.0
     assert abs(figures.on_grid(values)[0] - values[0]) <= 1e-9
+def test_report_lists_every_declared_function(rendered):
+    """The report's table of exported functions reads the same declaration as the C and CasADi backends."""
+    from derivation import papers
+
+    tex = (rendered / "flapsym-derivations.tex").read_text()
+    for paper in papers.EXPORTS:
+        section = tex.split(r"\subsection{Exported functions}")[1 + sorted(papers.EXPORTS).index(paper)]
+        section = section.split(r"\end{longtable}")[0]
+        for f in papers.exports(paper).functions:
+            assert text.typewriter(f.name) in section and text.escape(f.summary) in section, (paper, f.name)
