@@ -162,7 +162,20 @@ def compact_allocation() -> Program | None:
     return inverse_program(E, E_inv, "E", prelude, entries) if entries else None
 
 
-# the C's own programs, by declared function; hover_trim is computed from its expressions
+def hover_trim() -> Program:
+    """omega_0 = sqrt(m g / k_L) / A with one square root (SymPy writes three for positive symbols),
+    proven equal to the declared outputs; u = {omega_0, 0, omega_0, 0}."""
+    declared = exports.exports().function("hover_trim")
+    ratio = sp.Symbol("weight_over_k_L", positive=True)
+    program = Program((Let((ratio,), (s.m * s.g / s.k_L,), "m g / k_L, under one square root"),),
+                      (sp.sqrt(ratio) / s.A, sp.sqrt(ratio) / s.A, sp.Integer(0), sp.sqrt(ratio) / s.A, sp.Integer(0)))
+    expected = [v for out in declared.outputs for v in out.values()]
+    if any(sp.simplify(a - b) != 0 for a, b in zip(program.flatten(), expected)):
+        raise AssertionError("hover_trim's program differs from the declared outputs")
+    return program
+
+
+# the C's own programs, by declared function
 RECIPES = {
     "params_from_geometry": Recipe(params_from_geometry),
     "stroke": Recipe(stroke),
@@ -171,6 +184,7 @@ RECIPES = {
         "Computed as sum over wings of coefficients(p) times basis functions of (omega_W, delta_W), proven "
         "equal to the closed form at generation.",)),
     "average_wrench_jacobian": Recipe(average_wrench_jacobian),
+    "hover_trim": Recipe(hover_trim),
     "allocation": Recipe(allocation, compact_allocation, notes=(
         "E^-1 is computed from E's entries by Gauss-Jordan elimination on its sparsity pattern; in the "
         "size-optimised build E's entries are combinations of the averaged model's coefficients, from the "

@@ -883,7 +883,9 @@ int flapsym_doman2009_hover_trim(const flapsym_doman2009_params *p, flapsym_real
         return ((k_L - k_L) + (A - A)) + ((m - m) + (g - g)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
-    r[0] = FLAPSYM_SQRT(g)*FLAPSYM_SQRT(m)/(FLAPSYM_SQRT(k_L)*A);
+    /* m g / k_L, under one square root */
+    const flapsym_real weight_over_k_L = g*m/k_L;
+    r[0] = FLAPSYM_SQRT(weight_over_k_L)/A;
     r[2] = FLAPSYM_REAL(0.0);
     r[4] = FLAPSYM_REAL(0.0);
     r[1] = r[0];
