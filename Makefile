@@ -33,7 +33,16 @@ test: setup system-packages
 	$(BIN)/flapsym regenerate --check
 	$(BIN)/pytest
 
+# The C benchmark's C++ peers: the `bench` extra (wrenfold, SymForce), g++ and Eigen (Debian, installed as
+# root when missing; without them the peers are reported as skipped).
 benchmark: setup
+	$(BIN)/pip install --quiet -e '.[bench]'
+	@if ! command -v g++ >/dev/null 2>&1 || [ ! -f /usr/include/eigen3/Eigen/Core ]; then \
+		if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+			apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+				g++ libeigen3-dev >/dev/null || echo "warning: apt-get could not install g++ libeigen3-dev" >&2; \
+		else echo "the C++ peers need the Debian packages g++ libeigen3-dev" >&2; fi; \
+	fi
 	$(BIN)/python benchmarks/pipeline.py
 	$(BIN)/python benchmarks/schenato2003.py 3
 	$(BIN)/python benchmarks/c_backend.py
