@@ -1,23 +1,28 @@
-"""Benchmark of the generated C (generated/c) against CasADi's generated C and SymPy's lambdify/NumPy.
+"""Benchmark of the generated C (generated/c) against its peers, CasADi's C, wrenfold's and SymForce's C++, and
+SymPy's lambdify/NumPy.
 
 One run measures, for every function of doman2009 and of schenato2003:
 - ns per call on this machine: ours (double, gcc -O2 -std=c99) against CasADi's own C of the same model
   expressions (built here from the SymPy expressions, with CasADi's cse, generated with its code
-  generator and compiled with the same flags), against ours with the NULL and overflow checks removed
-  and with every check removed (what the checks cost), and against lambdify/NumPy (one call with Python
-  floats, and per point over a vector of points);
-- arithmetic operation counts of both C sources, counted the same way (count_operations below);
+  generator and compiled with the same flags) and against wrenfold's and SymForce's C++ of the same
+  expressions (peers.py; g++ -O2, each behind an extern "C" wrapper taking plain arrays, checked against
+  CasADi's outputs first), against ours with the NULL and overflow checks removed and with every check
+  removed (what the checks cost), and against lambdify/NumPy (one call with Python floats, and per
+  point over a vector of points); the targets of issue 15 against the fastest peer (peer_report.py);
+- arithmetic operation counts of every source, counted the same way (count_operations below);
 - .text bytes per function of the Cortex-M4 float build (arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb
   -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os -ffunction-sections), ours against CasADi's (casadi_real=float).
 Results go to BENCHMARKS.md under "## C backend" (the section is replaced, the rest of the file kept).
-CasADi's C is written to a temporary directory, never to generated/.
+The peers' sources are written to a temporary directory, never to generated/. A C++ peer that is not
+installed (`pip install -e '.[bench]'`) or has no g++ or Eigen here is reported as skipped.
 
-    python benchmarks/c_backend.py [--quick] [--timing-only]
+    python benchmarks/c_backend.py [--quick] [--timing-only] [--no-write]
 """
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import platform
 import random
 import re
@@ -32,6 +37,7 @@ from typing import Callable, NamedTuple
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import casadi as ca  # noqa: E402
 import numpy as np  # noqa: E402
@@ -40,6 +46,9 @@ import sympy as sp  # noqa: E402
 from codegen.c import bessel  # noqa: E402
 from derivation.doman2009 import model  # noqa: E402
 from derivation.doman2009 import symbols as s  # noqa: E402
+
+import peer_report  # noqa: E402
+import peers  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"
 CFLAGS = ["-O2", "-std=c99"]
@@ -185,7 +194,8 @@ def _preprocess(src: str) -> str:
 def function_bodies(src: str) -> dict[str, str]:
     src = _preprocess(src)
     bodies = {}
-    for m in re.finditer(r"^[A-Za-z_][\w \t\*]*?\b(\w+)\s*\(([^;{}]*)\)\s*\{", src, re.M):
+    # a definition starts a line: its return type (C, or C++ such as Eigen::Matrix<Scalar, 6, 1>), its name
+    for m in re.finditer(r"^[A-Za-z_][\w \t\*:<>,]*?\b(\w+)\s*\(([^;{}]*)\)\s*\{", src, re.M):
         depth, i = 0, m.end() - 1
         for j in range(i, len(src)):
             depth += {"{": 1, "}": -1}.get(src[j], 0)
@@ -314,7 +324,7 @@ def doman_bench(points: list[dict]) -> Bench:
                       {name: [pt[key] for pt in points]
                        for name, key in (("TV", "t"), ("MV", "m"), ("GRV", "grav"), ("W0V", "omega_0"))})
     return Bench("doman2009", NAMES, OURS, CASADI_ARGS, generate_casadi, arrays,
-                 {"P": ("params", "PV", pnames), "G": ("geometry", "GV", gnames)})
+                 {"P": ("params", "PV", pnames), "G": ("geometry", "GV", gnames)}, model_functions)
 
 
 # ------------------------------------------------------------------------------------------- timing
@@ -360,6 +370,16 @@ def input_checks_only(src: str) -> str:
     return re.sub(r"^ *if \([^\n]*\) \{\n *return FLAPSYM_ERR_(?:NULL|RANGE);\n *\}\n", "", src, flags=re.M)
 
 
+# Each function's timers run in alternation, ROUNDS rounds of at least ROUND_NS each (the count calibrated
+# on ours), and each keeps its best round. The clock is the thread's CPU time: on the shared 2-core
+# machine a round in which the thread was preempted is not charged the time it waited. Short rounds and
+# many of them give the best round a chance to fall where the other work leaves the core alone.
+CLOCK, ROUND_NS, ROUNDS = "CLOCK_THREAD_CPUTIME_ID", 2e6, 41
+# The timing program runs this many times, a process each, and each timer keeps its best: a process
+# can run one of its timers slower for its whole life (by up to half again, seen here), which no number
+# of rounds within that process undoes.
+RUNS = 3
+
 # Timed beside ours, each under its own function names: ours with some checks removed.
 VARIANTS = (("unchecked", without_checks), ("inputs", input_checks_only))
 
@@ -367,9 +387,16 @@ VARIANTS = (("unchecked", without_checks), ("inputs", input_checks_only))
 class Timing(NamedTuple):
     """ns per call."""
     ours: float
-    casadi: float
     unchecked: float  # ours, without_checks
     inputs: float  # ours, input_checks_only
+    peers: dict[str, float]  # every peer measured, by label: "casadi" and each C++ peer of peers.peers()
+    settings: dict[str, str]  # each C++ peer's fastest setting, the one timed in peers
+    variants: dict[str, float]  # ours, each of VARIANTS by label (unchecked and inputs among them)
+
+    def fastest(self) -> tuple[str, float]:
+        """(label, ns per call) of the fastest peer."""
+        label = min(self.peers, key=self.peers.__getitem__)
+        return label, self.peers[label]
 
 
 @dataclass(frozen=True)
@@ -382,16 +409,25 @@ class Bench:
     casadi: Callable[[Path, str], Path]  # writes CasADi's C of the same expressions (directory, real)
     points: str  # C: NPOINTS and the point arrays
     structs: dict[str, tuple[str, str, list[str]]]  # our struct array -> (its type, point array, fields)
+    functions: Callable[[], dict]  # name -> (input groups, outputs): the SymPy expressions the peers get
 
 
-def bench_source(b: Bench) -> str:
-    """A C program timing ours, its VARIANTS and CasADi's C of every function, printing one line each:
-    name, then ns per call of ours, CasADi's and each variant."""
+# A C++ peer agrees with CasADi when each output differs from CasADi's by at most AGREEMENT times (its size
+# plus a millionth of the function's largest output, for outputs near zero): the same expressions.
+AGREEMENT = 1e-9
+
+
+def bench_source(b: Bench, entries: list[str], functions: dict) -> str:
+    """A C program timing ours, its VARIANTS, CasADi's C and the C++ peers' `entries` (each peer under each of
+    its settings, through their wrappers) of every function, printing one line each: name, then ns per
+    call of ours, CasADi's, each variant and each entry. Before the timing it prints, for each entry and
+    function, `check <name> <entry> <largest difference>` from CasADi's outputs over every point
+    (relative, as AGREEMENT)."""
     prefix = f"flapsym_{b.paper}_"
-    lines = ["#define _POSIX_C_SOURCE 199309L", "#include <stdio.h>", "#include <time.h>",
+    lines = ["#define _POSIX_C_SOURCE 199309L", "#include <math.h>", "#include <stdio.h>", "#include <time.h>",
              f'#include "flapsym/{b.paper}.h"', '#include "casadi_double.h"', '#include "points.h"',
              "static volatile double sink;",
-             "static double now(void) { struct timespec ts; clock_gettime(CLOCK_MONOTONIC, &ts);"
+             f"static double now(void) {{ struct timespec ts; clock_gettime({CLOCK}, &ts);"
              " return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec; }",
              "static double cw[100000]; static casadi_int ciw[10000];"]
     lines += [f"static {prefix}{kind} {name}[NPOINTS];" for name, (kind, _, _) in b.structs.items()]
@@ -417,18 +453,34 @@ def bench_source(b: Bench) -> str:
                      + " ".join(f"arg[{j}] = {a};" for j, a in enumerate(args))
                      + f" {name}(arg, res, ciw, cw, 0); acc += o[0]; }}"
                      f" sink = acc; return (now() - t0) / (double)n; }}")
-    m = len(labels) + 1
+        groups, outputs = functions[name]
+        for entry in entries:
+            call = f"{entry}_{name}({', '.join(args)}, o);"
+            lines.append(peers.prototype(entry, name, groups))
+            lines.append(f"static double time_{entry}_{name}(long n) {{ long i; double acc = 0, t0; double o[64];"
+                         f" t0 = now(); for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1)); {call}"
+                         f" acc += o[0]; }} sink = acc; return (now() - t0) / (double)n; }}")
+            lines.append(f"static double check_{entry}_{name}(void) {{ double ref[64], o[64], worst = 0, scale, e;"
+                         f" const double *arg[{len(args)}]; double *res[1]; int k, j; res[0] = ref;"
+                         f" for (k = 0; k < NPOINTS; ++k) {{ "
+                         + " ".join(f"arg[{j}] = {a};" for j, a in enumerate(args))
+                         + f" {name}(arg, res, ciw, cw, 0); {call} scale = 0;"
+                         f" for (j = 0; j < {len(outputs)}; ++j) if (fabs(ref[j]) > scale) scale = fabs(ref[j]);"
+                         f" for (j = 0; j < {len(outputs)}; ++j) {{ e = fabs(o[j] - ref[j]) / (fabs(ref[j]) + 1e-6 * scale + 1e-300);"
+                         f" if (e != e) return INFINITY; if (e > worst) worst = e; }} }} return worst; }}")
+    m = len(labels) + 1 + len(entries)
     lines.append("typedef double (*timer)(long);")
-    # all in alternation, nine rounds of at least 20 ms each, the best round of each: the machine is
+    # all in alternation (ROUNDS rounds of at least ROUND_NS each), the best round of each: the machine is
     # shared, and alternation exposes every one to the same background load
     lines.append(f"static void best(timer *f, double *lo) {{ long n = 1000; double t; int r, j;"
-                 f" for (j = 0; j < {m}; ++j) lo[j] = 1e300; while ((t = f[0](n)) * (double)n < 2e7) n *= 4;"
-                 f" for (r = 0; r < 9; ++r) for (j = 0; j < {m}; ++j) {{ t = f[j](n); if (t < lo[j]) lo[j] = t; }} }}")
+                 f" for (j = 0; j < {m}; ++j) lo[j] = 1e300; while ((t = f[0](n)) * (double)n < {ROUND_NS:g}) n *= 4;"
+                 f" for (r = 0; r < {ROUNDS}; ++r) for (j = 0; j < {m}; ++j) {{ t = f[j](n); if (t < lo[j]) lo[j] = t; }} }}")
     body = [f"int main(void) {{ int k; double lo[{m}];", "for (k = 0; k < NPOINTS; ++k) {"]
     body += ["  " + " ".join(f"{name}[k].{f} = {array}[k][{j}];" for j, f in enumerate(fields))
              for name, (_, array, fields) in b.structs.items()]
     body.append("}")
-    order = ["ours", "casadi"] + [label for label, _ in VARIANTS]
+    body += [f'printf("check {name} {entry} %.3g\\n", check_{entry}_{name}());' for name in b.names for entry in entries]
+    order = ["ours", "casadi"] + [label for label, _ in VARIANTS] + entries
     for name in b.names:
         body.append(f"{{ timer f[{m}] = {{" + ", ".join(f"time_{label}_{name}" for label in order) + "}; best(f, lo);"
                     f' printf("{name}' + " %.2f" * m + '\\n", ' + ", ".join(f"lo[{j}]" for j in range(m)) + "); }")
@@ -437,29 +489,57 @@ def bench_source(b: Bench) -> str:
 
 
 def time_c(b: Bench, tmp: Path) -> dict[str, Timing]:
-    """ns per call of every function of b: ours, CasADi's and the VARIANTS, built with CFLAGS. CasADi's C
-    is left in tmp/<paper>/casadi_double.c for the operation counts."""
+    """ns per call of every function of b: ours, CasADi's, the VARIANTS (built with CFLAGS) and each C++
+    peer that is not skipped (its translation unit built by g++ with peers.CXXFLAGS) under its fastest
+    setting, after checking that every C++ entry agrees with CasADi's outputs. The timing program runs
+    RUNS times, a process each; every timer keeps its best. CasADi's C is left in
+    tmp/<paper>/casadi_double.c and each peer's C++ in tmp/<paper>/<label>.cc, for the operation counts."""
     d = tmp / b.paper
     d.mkdir(parents=True, exist_ok=True)
     ours_c = GENERATED / "src" / f"{b.paper}.c"
     b.casadi(d, "double")
     (d / "points.h").write_text(b.points)
-    (d / "bench.c").write_text(bench_source(b))
+    cxx = [peer for peer in peers.peers() if peer.skipped is None]
+    entries = [(peer, setting) for peer in cxx for setting in peer.settings]
+    functions = b.functions()
+    (d / "bench.c").write_text(bench_source(b, [peer.entry(setting) for peer, setting in entries], functions))
+    objs = []
+    for peer in cxx:
+        src, obj = d / f"{peer.label}.cc", d / f"{peer.label}.o"
+        src.write_text(peer.emit(b.paper, functions))
+        run(["g++", *peers.CXXFLAGS, "-c", str(src), "-o", str(obj)])
+        objs.append(str(obj))
     builds = [(ours_c, [])]
     for label, strip in VARIANTS:
         (d / f"{label}.c").write_text(strip(ours_c.read_text()))
         builds.append((d / f"{label}.c", [f"-Dflapsym_{b.paper}_{n}={label}_{n}" for n in b.names]))
     builds += [(d / "casadi_double.c", []), (d / "bench.c", [])]
-    objs = []
     for src, extra in builds:
         obj = d / (src.stem + ".o")
         run(["gcc", *CFLAGS, *extra, "-I", str(GENERATED / "include"), "-I", str(d), "-c", str(src), "-o", str(obj)])
         objs.append(str(obj))
-    run(["gcc", *objs, "-o", str(d / "bench"), "-lm"])
+    run(["g++" if cxx else "gcc", *objs, "-o", str(d / "bench"), "-lm"])
+    best, disagree = {}, set()
+    for _ in range(RUNS):
+        for line in run([str(d / "bench")]).splitlines():
+            if line.startswith("check "):
+                _, name, entry, worst = line.split()
+                if not float(worst) <= AGREEMENT:
+                    disagree.add(f"{entry} {name}: {worst}")
+                continue
+            name, *ns = line.split()
+            best[name] = [min(a, float(x)) for a, x in zip(best.get(name, [math.inf] * len(ns)), ns)]
+    if disagree:
+        raise RuntimeError(f"{b.paper}: C++ peers differ from CasADi's outputs by more than {AGREEMENT}: "
+                           + "; ".join(sorted(disagree)))
     out = {}
-    for line in run([str(d / "bench")]).splitlines():
-        name, *ns = line.split()
-        out[name] = Timing(*map(float, ns))
+    for name, (ours, casadi, *rest) in best.items():
+        variants = dict(zip([label for label, _ in VARIANTS], rest))
+        times, settings = {"casadi": casadi}, {}
+        for (peer, setting), t in zip(entries, rest[len(VARIANTS):]):
+            if peer.label not in times or t < times[peer.label]:
+                times[peer.label], settings[peer.label] = t, setting
+        out[name] = Timing(ours, variants["unchecked"], variants["inputs"], times, settings, variants)
     return out
 
 
@@ -678,7 +758,7 @@ def schenato_bench(points: list[dict]) -> Bench:
     arrays = c_arrays({"PV": [pt["p"] for pt in points], "UV": [pt["u"] for pt in points]},
                       {"TV": [pt["t"] for pt in points]})
     return Bench("schenato2003", S_NAMES, S_OURS, S_CASADI_ARGS, schenato_casadi, arrays,
-                 {"P": ("params", "PV", [q.name for q in sm.PARAMS])})
+                 {"P": ("params", "PV", [q.name for q in sm.PARAMS])}, schenato_functions)
 
 
 def schenato_measure(tmp: Path, points: list[dict], quick: bool) -> dict:
@@ -689,10 +769,7 @@ def schenato_measure(tmp: Path, points: list[dict], quick: bool) -> dict:
     tmp = tmp / "schenato2003"
     (tmp / "m4").mkdir(parents=True)
     ours_c = GENERATED / "src" / "schenato2003.c"
-    ours_bodies = function_bodies(ours_c.read_text())
-    cas_bodies = function_bodies((tmp / "casadi_double.c").read_text())
-    ops = {n: (count_operations(ours_bodies, f"flapsym_schenato2003_{n}"), count_operations(cas_bodies, n))
-           for n in S_NAMES}
+    ops = operation_counts("schenato2003", S_NAMES, tmp, timing)
     # Cortex-M4 float build
     ours_o, cas_o, unchecked_o = tmp / "ours_m4.o", tmp / "casadi_m4.o", tmp / "unchecked_m4.o"
     run(["arm-none-eabi-gcc", *M4, "-DFLAPSYM_SINGLE_PRECISION", "-I", str(GENERATED / "include"), "-c",
@@ -722,14 +799,11 @@ def schenato_report(m: dict) -> list[str]:
              "The same measurements (64 random admissible input sets: 0.3 <= rho <= 0.7, |kappa|, |gamma| <= 0.3, "
              "T from 1/300 to 1/50 s, 0 <= t < T). CasADi's functions are built from the same SymPy model "
              "expressions through the CasADi backend's `Translator` (`codegen/casadi_backend/`), `cse` on, with "
-             "t reduced modulo T as ours does. CasADi's `input_map` takes A_0 alone; ours reads and checks it "
-             "from the params struct.", ""]
-    lines += timing_table(S_NAMES, timing, lamb)
-    lines += ["", "Arithmetic operations (`count_operations`, as above):", "",
-              "| function | ours | CasADi | ratio | ours: in checks |", "| --- | ---: | ---: | ---: | ---: |"]
-    for n in S_NAMES:
-        (o, chk), (c, _) = ops[n]
-        lines.append(f"| `{n}` | {o} | {c} | {o / c:.2f} | {chk} |")
+             "t reduced modulo T as ours does; the C++ peers get the same expressions. The peers' `input_map` "
+             "takes A_0 alone; ours reads and checks it from the params struct.", ""]
+    lines += peer_report.timing_table(S_NAMES, timing, peers.peers())
+    lines += ["", "lambdify/NumPy, the same expressions:", ""] + lambdify_table(S_NAMES, lamb)
+    lines += ["", "Arithmetic operations (`count_operations`, as above):", ""] + ops_table(S_NAMES, ops)
     lines += ["", "Cortex-M4 float build (flags as above), `.text` bytes per function:", "",
               "| function | ours | CasADi |", "| --- | ---: | ---: |"]
     for n in S_NAMES:
@@ -741,13 +815,19 @@ def schenato_report(m: dict) -> list[str]:
               f"removed); CasADi {sizes['casadi_total_computational']} bytes of computation, {sizes['casadi_total']} "
               "bytes with its interface functions.", ""]
     more = [f"`{n}`" for n in S_NAMES if ops[n][0][0] > ops[n][1][0]]
-    lines += ["Targets for schenato2003:", "", time_target(S_NAMES, timing),
+    lines += ["Other targets for schenato2003:", "",
               "- arithmetic operations no higher than CasADi's: " + ("met for every function." if not more else
                                                                      "missed by " + ", ".join(more) + "."), ""]
     return lines
 
 
 # ------------------------------------------------------------------------------------------- report
+
+def load_average() -> str:
+    """The 1, 5 and 15 minute load averages and the number of cores."""
+    one, five, fifteen = os.getloadavg()
+    return f"{one:.2f}, {five:.2f}, {fifteen:.2f} (1, 5, 15 min) on {os.cpu_count()} cores"
+
 
 def machine() -> str:
     cpu = platform.processor() or platform.machine()
@@ -763,34 +843,43 @@ def machine() -> str:
     return f"{cpu}; gcc {gcc}, arm-none-eabi-gcc {arm}, CasADi {ca.__version__}, SymPy {sp.__version__}, NumPy {np.__version__}"
 
 
-def timing_table(names, timing: dict[str, Timing], lamb) -> list[str]:
-    """The timing table of one paper: ours, CasADi's, the ratio, the two variants, lambdify."""
-    lines = ["| function | ours ns/call | CasADi ns/call | ratio ours/CasADi | ours, input checks only | "
-             "ratio | ours, checks removed | ratio | lambdify ns/call | lambdify ns/point (vector) |",
-             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+def lambdify_table(names, lamb) -> list[str]:
+    """lambdify/NumPy: ns per call with Python floats, and ns per point over a vector of points."""
+    lines = ["| function | lambdify ns/call | lambdify ns/point (vector) |", "| --- | ---: | ---: |"]
+    return lines + [f"| `{n}` | {lamb[n][0]:,.0f} | {lamb[n][1]:,.1f} |" for n in names]
+
+
+def operation_counts(paper: str, names, directory: Path, timing: dict[str, Timing]) -> dict:
+    """name -> (ours (computation, checks), CasADi's (computation, checks), {C++ peer: operations}), each
+    counted by count_operations in the sources time_c left in directory; a C++ peer's under the setting
+    timed (its branch conditions are its computation)."""
+    ours = function_bodies((GENERATED / "src" / f"{paper}.c").read_text())
+    casadi = function_bodies((directory / "casadi_double.c").read_text())
+    cxx = {p: function_bodies((directory / f"{p.label}.cc").read_text()) for p in peers.peers() if p.skipped is None}
+    return {n: (count_operations(ours, f"flapsym_{paper}_{n}"), count_operations(casadi, n),
+                {p.label: sum(count_operations(bodies, p.function(paper, n, timing[n].settings[p.label])))
+                 for p, bodies in cxx.items()})
+            for n in names}
+
+
+def ops_table(names, ops) -> list[str]:
+    cxx = [p for p in peers.peers() if p.skipped is None]
+    lines = ["| function | ours | CasADi | " + " | ".join(peer_report.title(p.label) for p in cxx)
+             + " | ratio ours/CasADi | ours: in checks |",
+             "| --- | ---: | ---: | " + " | ".join("---:" for _ in cxx) + " | ---: | ---: |"]
     for n in names:
-        t = timing[n]
-        lines.append(f"| `{n}` | {t.ours:.1f} | {t.casadi:.1f} | {t.ours / t.casadi:.2f} | {t.inputs:.1f} | "
-                     f"{t.inputs / t.casadi:.2f} | {t.unchecked:.1f} | {t.unchecked / t.casadi:.2f} | "
-                     f"{lamb[n][0]:,.0f} | {lamb[n][1]:,.1f} |")
+        (o, chk), (c, _), theirs = ops[n]
+        lines.append(f"| `{n}` | {o} | {c} | " + " | ".join(str(theirs[p.label]) for p in cxx)
+                     + f" | {o / c:.2f} | {chk} |")
     return lines
 
 
-def time_target(names, timing: dict[str, Timing]) -> str:
-    """The time target, met or missed, with what each miss would be with fewer checks."""
-    slow = [f"`{n}` ({t.ours / t.casadi:.2f}; {t.inputs / t.casadi:.2f} with input checks only, "
-            f"{t.unchecked / t.casadi:.2f} with none)" for n in names for t in [timing[n]] if t.ours > t.casadi]
-    return ("- time at most CasADi's (ratio <= 1.0) for every function: "
-            + ("met." if not slow else f"met for {len(names) - len(slow)} of {len(names)}; missed by "
-               + ", ".join(slow) + "."))
-
-
-def targets(timing, ops, sizes) -> list[str]:
-    """The issue's targets, each stated as met or missed, with the functions that miss it."""
+def targets(ops, sizes) -> list[str]:
+    """The other targets of doman2009 (operations, Cortex-M4 size), each met or missed."""
     more = [f"`{n}`" for n in NAMES if ops[n][0][0] > ops[n][1][0]]
     total = sizes["ours_total"]
     return [
-        "Targets:", "", time_target(NAMES, timing),
+        "Other targets for doman2009:", "",
         "- arithmetic operations no higher than CasADi's: " + ("met for every function." if not more else
                                                                "missed by " + ", ".join(more) + "."),
         "- `.text` of the whole doman2009 set below 4 KiB on the Cortex-M4: "
@@ -804,32 +893,50 @@ def targets(timing, ops, sizes) -> list[str]:
     ]
 
 
-def report(timing, lamb, ops, sizes) -> str:
+def timing_method() -> str:
+    return (f"Timing: each function over {POINTS} random admissible input sets in turn, double precision; ours "
+            "and CasADi's C built by gcc `-O2 -std=c99`, the C++ peers by g++ `" + " ".join(peers.CXXFLAGS[:2])
+            + "`, each peer's functions in a translation unit of their own and called, as ours, through a "
+            "function taking and filling plain arrays (CasADi: its entry point; the C++ peers: an `extern "
+            "\"C\"` wrapper, never inlined into the loop). All of one function's timers run in alternation, "
+            f"{ROUNDS} rounds of at least {ROUND_NS / 1e6:g} ms each, on the thread's CPU-time clock (a round "
+            f"is not charged the time the thread waited for the core); the program runs {RUNS} times, a process "
+            "each, and every timer keeps its best round of all. Before the timing, every C++ peer's outputs are "
+            f"checked against CasADi's at every input set (each within {AGREEMENT:g} times its size plus a "
+            "millionth of the function's largest output). Bessel J1: ours by "
+            "Estrin's scheme, every peer by the same series (the same terms) by Horner's rule, in its own "
+            "terms.")
+
+
+def report(timing, lamb, ops, sizes, schenato: dict, loads: tuple[str, str]) -> str:
+    results = {"doman2009": timing, "schenato2003": schenato["timing"]}
     lines = ["## C backend", "",
-             "Measured by `python benchmarks/c_backend.py` (one run measures everything below) on "
-             f"{machine()}.", "",
-             "Timing: each function over 64 random admissible input sets in turn, double precision, gcc "
-             "`-O2 -std=c99` for ours and for CasADi's generated C (built from the same SymPy model "
-             "expressions, CasADi `cse` on); the two in alternation, the best of nine rounds of at least 20 ms each. lambdify: one "
-             "call with Python floats, and per point over a NumPy vector.", "",
-             "### doman2009", "",
-             "Two variants of ours show what the checks cost, measured, not estimated (CasADi's C checks "
-             "nothing): \"input checks only\" is the same source with the NULL and overflow checks deleted, "
-             "keeping what the issue asks for (each input's finiteness and domain) and the singularity tests "
-             "(`input_checks_only`); \"checks removed\" has every check deleted (`without_checks`). Ours "
-             "evaluates J1 by Estrin's scheme (CasADi's side: the same series by Horner's rule), inverts E "
-             "by Gauss-Jordan elimination on its pattern, and in this `-O2` build checks and stores each "
-             "result in line.", ""]
-    lines += timing_table(NAMES, timing, lamb)
-    lines += ["", "Arithmetic operations in the C source, counted the same way for both (`count_operations`: "
-              "+ - * / and compound assignments, negation, one per <math.h> call, callees counted per call "
-              "site, every branch counted; CasADi evaluates both sides of a branch anyway). Operations in `if` "
-              "conditions (ours: the input checks, the singularity and overflow tests) are counted apart; "
-              "CasADi's C checks nothing:", "",
-              "| function | ours | CasADi | ratio | ours: in checks |", "| --- | ---: | ---: | ---: | ---: |"]
-    for n in NAMES:
-        (o, chk), (c, _) = ops[n]
-        lines.append(f"| `{n}` | {o} | {c} | {o / c:.2f} | {chk} |")
+             "Measured by `python benchmarks/c_backend.py` (one run measures everything below; `make benchmark` "
+             f"installs the peers, the `bench` extra) on {machine()}. Load average at the start of the run "
+             f"{loads[0]}; at the end {loads[1]}.", "",
+             "Peers, each given the same SymPy model expressions as our generator (`model_functions`, "
+             "`schenato_functions` in the script):", ""]
+    lines += peer_report.peers_paragraph(peers.peers(), ca.__version__)
+    lines += ["", timing_method(), "",
+              "Variants of ours show what the checks cost, measured, not estimated (the peers check nothing): "
+              "\"input checks only\" is the same source with the NULL and overflow checks deleted, keeping each "
+              "input's finiteness and domain and the singularity tests (`input_checks_only`); \"checks removed\" "
+              "has every check deleted (`without_checks`): the arithmetic alone. \"validation costs\" is ours "
+              "validated minus ours with no check. Ratios are to the fastest peer of the same function.", "",
+              "Targets (issue 15), every function of both papers, in this run:", ""]
+    lines += peer_report.targets(results)
+    lines += ["", "### doman2009", "",
+              "Ours inverts E by Gauss-Jordan elimination on its pattern and, in this `-O2` build, checks and "
+              "stores each result in line.", ""]
+    lines += peer_report.timing_table(NAMES, timing, peers.peers())
+    lines += ["", "lambdify/NumPy, the same expressions (one call with Python floats, and per point over a "
+              "NumPy vector):", ""] + lambdify_table(NAMES, lamb)
+    lines += ["", "Arithmetic operations in the source, counted the same way for all (`count_operations`: "
+              "+ - * / and compound assignments, negation, one per <math.h> or std:: call, callees counted per "
+              "call site, every branch counted; CasADi evaluates both sides of a branch anyway). Operations in "
+              "our `if` conditions (the input checks, the singularity and overflow tests) are counted apart; "
+              "the peers check nothing (a C++ peer's branch conditions are counted in its total):", ""]
+    lines += ops_table(NAMES, ops)
     lines += ["", "Cortex-M4 float build, `arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard "
               "-mfpu=fpv4-sp-d16 -Os -ffunction-sections`, `.text` bytes per function (ours: the public "
               "function; its shared static helpers listed below. CasADi, `casadi_real=float`: the entry "
@@ -854,7 +961,8 @@ def report(timing, lamb, ops, sizes) -> str:
               f"newlib's libm included; code and read-only data, as `size` reports text): ours {sizes['linked']['ours']} bytes, CasADi "
               f"{sizes['linked']['casadi']} bytes (CasADi's float code still calls the double `sin`, `cos`, "
               "`sqrt` and `fmod`, which brings in double-precision software floating point).", ""]
-    lines += targets(timing, ops, sizes)
+    lines += targets(ops, sizes)
+    lines += schenato_report(schenato)
     return "\n".join(lines)
 
 
@@ -881,26 +989,33 @@ def main(argv=None) -> int:
         if shutil.which(tool) is None:
             print(f"{tool} not found", file=sys.stderr)
             return 2
+    for peer in peers.peers():
+        if peer.skipped is not None:
+            print(f"{peer.title}: skipped, {peer.skipped}", file=sys.stderr)
     points = sample_points(random.Random(2009))
+    start = load_average()
+    print(f"load average {start}")
     with tempfile.TemporaryDirectory(prefix="flapsym-bench-") as tmp:
         tmp = Path(tmp)
         timing = time_c(doman_bench(points), tmp)
         if args.timing_only:
             more = time_c(schenato_bench(schenato_points(random.Random(2003))), tmp)
+            print(f"load average {load_average()}")
             for paper, times in (("doman2009", timing), ("schenato2003", more)):
                 for n, t in times.items():
-                    print(f"{paper:12s} {n:24s} ours {t.ours:6.1f} ns  CasADi {t.casadi:6.1f} ns  ratio "
-                          f"{t.ours / t.casadi:.2f}  input checks only {t.inputs / t.casadi:.2f}  none "
-                          f"{t.unchecked / t.casadi:.2f}")
+                    label, fastest = t.fastest()
+                    each = "  ".join(f"{peer_report.title(k)} {v:6.1f}" + (f" ({t.settings[k]})" if k in t.settings else "")
+                                     for k, v in t.peers.items())
+                    print(f"{paper:12s} {n:24s} {each}  ours {t.ours:6.1f} ns, ratio to the fastest peer "
+                          f"({peer_report.title(label)}) {t.ours / fastest:.2f}, input checks only "
+                          f"{t.inputs / fastest:.2f}, none {t.unchecked / fastest:.2f}")
+            print("\n".join(peer_report.targets({"doman2009": timing, "schenato2003": more})))
             return 0
-        ours_bodies = function_bodies((GENERATED / "src" / "doman2009.c").read_text())
-        cas_bodies = function_bodies((tmp / "doman2009" / "casadi_double.c").read_text())
-        ops = {n: (count_operations(ours_bodies, f"flapsym_doman2009_{n}"), count_operations(cas_bodies, n))
-               for n in NAMES}
+        ops = operation_counts("doman2009", NAMES, tmp / "doman2009", timing)
         sizes = m4_sizes(tmp)
         schenato = schenato_measure(tmp, schenato_points(random.Random(2003)), args.quick)
     lamb = time_lambdify(model_functions(), points, doman_env, args.quick)
-    text = report(timing, lamb, ops, sizes) + "\n" + "\n".join(schenato_report(schenato))
+    text = report(timing, lamb, ops, sizes, schenato, (start, load_average()))
     if args.no_write:
         print(text)
     else:
