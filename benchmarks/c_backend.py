@@ -924,7 +924,7 @@ def report(timing, lamb, ops, sizes, schenato: dict, loads: tuple[str, str]) -> 
               "has every check deleted (`without_checks`): the arithmetic alone. \"validation costs\" is ours "
               "validated minus ours with no check. Ratios are to the fastest peer of the same function.", "",
               "Targets (issue 15), every function of both papers, in this run:", ""]
-    lines += peer_report.targets(results)
+    lines += peer_report.targets(results, peers.peers())
     lines += ["", "### doman2009", "",
               "Ours inverts E by Gauss-Jordan elimination on its pattern and, in this `-O2` build, checks and "
               "stores each result in line.", ""]
@@ -1009,7 +1009,7 @@ def main(argv=None) -> int:
                     print(f"{paper:12s} {n:24s} {each}  ours {t.ours:6.1f} ns, ratio to the fastest peer "
                           f"({peer_report.title(label)}) {t.ours / fastest:.2f}, input checks only "
                           f"{t.inputs / fastest:.2f}, none {t.unchecked / fastest:.2f}")
-            print("\n".join(peer_report.targets({"doman2009": timing, "schenato2003": more})))
+            print("\n".join(peer_report.targets({"doman2009": timing, "schenato2003": more}, peers.peers())))
             return 0
         ops = operation_counts("doman2009", NAMES, tmp / "doman2009", timing)
         sizes = m4_sizes(tmp)

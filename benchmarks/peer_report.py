@@ -65,9 +65,15 @@ def _verdict(items, limit: float) -> str:
     return f"met for {len(items) - len(missed)} of {len(items)}; missed by " + ", ".join(missed) + "."
 
 
-def targets(results: dict[str, dict]) -> list[str]:
+def targets(results: dict[str, dict], cxx) -> list[str]:
     """The targets over both papers (results: paper -> name -> Timing), each with its verdict and the
-    functions that miss it; then what validation costs where no time target applies."""
+    functions that miss it; then what validation costs where no time target applies. The first line says
+    against which peers: a skipped C++ peer (cxx) is named as not measured, so never counted as beaten."""
+    measured = ["CasADi"] + [title(p.label) for p in cxx if p.skipped is None]
+    skipped = [title(p.label) for p in cxx if p.skipped is not None]
+    lines = ["- the fastest peer of each function is the fastest of " + ", ".join(measured)
+             + (f"; not measured here, so not beaten: {', '.join(skipped)} (skipped, see above)" if skipped else "")
+             + "."]
     every, headline, validated, small = [], [], [], []
     for paper, timing in results.items():
         for n, t in timing.items():
@@ -80,7 +86,7 @@ def targets(results: dict[str, dict]) -> list[str]:
             else:
                 small.append(f"`{paper}` `{n}` {t.ours - t.unchecked:.1f} ns ({t.ours:.1f} validated against "
                              f"{t.unchecked:.1f} with no check; fastest peer {fastest:.1f})")
-    lines = ["- arithmetic, ours with every check removed at most "
+    lines += ["- arithmetic, ours with every check removed at most "
              f"{ARITHMETIC:.1f} times the fastest peer, every function: " + _verdict(every, ARITHMETIC),
              f"- arithmetic, the same at most {ARITHMETIC_HEADLINE:.1f} times the fastest peer, headline functions "
              "(each paper's instantaneous wrench, averaged wrench, its Jacobian, allocation or input map): "
