@@ -855,10 +855,10 @@ def operation_counts(paper: str, names, directory: Path, timing: dict[str, Timin
     timed (its branch conditions are its computation)."""
     ours = function_bodies((GENERATED / "src" / f"{paper}.c").read_text())
     casadi = function_bodies((directory / "casadi_double.c").read_text())
-    cxx = {p: function_bodies((directory / f"{p.label}.cc").read_text()) for p in peers.peers() if p.skipped is None}
+    cxx = [(p, function_bodies((directory / f"{p.label}.cc").read_text())) for p in peers.peers() if p.skipped is None]
     return {n: (count_operations(ours, f"flapsym_{paper}_{n}"), count_operations(casadi, n),
                 {p.label: sum(count_operations(bodies, p.function(paper, n, timing[n].settings[p.label])))
-                 for p, bodies in cxx.items()})
+                 for p, bodies in cxx})
             for n in names}
 
 
