@@ -28,9 +28,9 @@ def version() -> str:
 
 # wrenfold's optimisation options (OptimizationParams), each measured: none is fastest for every function
 # here (factorisation passes help the allocation, n-ary operations schenato2003's Jacobian).
-SETTINGS = {"default": "its defaults (3 factorisation passes, binary operations)",
+SETTINGS = {"default": "3 factorisation passes and binary operations, its defaults",
             "f6": "6 factorisation passes",
-            "nary": "n-ary additions and multiplications kept (`binarize_operations` off)"}
+            "nary": "n-ary additions and multiplications kept, `binarize_operations` off"}
 
 
 def optimization(setting: str) -> cg.OptimizationParams:
