@@ -54,8 +54,8 @@ GENERATED = ROOT / "generated" / "c"
 CFLAGS = ["-O2", "-std=c99"]
 M4 = ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16", "-Os", "-ffunction-sections",
       "-std=c99"]
-NAMES = ("params_from_geometry", "stroke", "wrench", "average_wrench", "average_wrench_jacobian",
-         "hover_frequency", "allocation")
+NAMES = ("params_from_geometry", "stroke", "instantaneous_wrench", "average_wrench", "average_wrench_jacobian",
+         "hover_trim", "allocation")
 GEOMETRY = (s.R, s.b, s.c, s.alpha, s.rho, s.w, s.dx_R, s.dz_R, s.dx_L, s.dz_L, s.A, s.eta)
 POINTS = 64  # input sets cycled through, so no call sees the inputs of the previous one
 
@@ -73,10 +73,10 @@ def model_functions() -> dict[str, tuple[list[list[sp.Symbol]], list[sp.Expr]]]:
     return {
         "params_from_geometry": ([list(GEOMETRY)], [lumped.get(q, q) for q in P]),
         "stroke": ([P, [s.omega], [s.delta], [s.t]], [phi.xreplace({s.t: reduced}), rate.xreplace({s.t: reduced})]),
-        "wrench": ([P, U, [s.t]], list(wrench)),
+        "instantaneous_wrench": ([P, U, [s.t]], list(wrench)),
         "average_wrench": ([P, U], list(model.average_wrench())),
         "average_wrench_jacobian": ([P, U], list(model.average_wrench_jacobian())),
-        "hover_frequency": ([P, [s.m], [s.g]], [model.hover_frequency()]),
+        "hover_trim": ([P, [s.m], [s.g]], [model.hover_frequency()] * 2 + [sp.Integer(0), model.hover_frequency(), sp.Integer(0)]),
         "allocation": ([P, [s.omega_0]], list(E) + list(E_inv)),
     }
 
@@ -332,19 +332,19 @@ def doman_bench(points: list[dict]) -> Bench:
 OURS = {  # the call of our function at point k, and the output summed into the sink
     "params_from_geometry": ("flapsym_doman2009_params_from_geometry(&G[k], &q);", "q.k_L"),
     "stroke": ("flapsym_doman2009_stroke(&P[k], UV[k][0], UV[k][1], TV[k], &o[0], &o[1]);", "o[0]"),
-    "wrench": ("flapsym_doman2009_wrench(&P[k], UV[k], TV[k], o);", "o[0]"),
+    "instantaneous_wrench": ("flapsym_doman2009_instantaneous_wrench(&P[k], UV[k], TV[k], o);", "o[0]"),
     "average_wrench": ("flapsym_doman2009_average_wrench(&P[k], UV[k], o);", "o[0]"),
     "average_wrench_jacobian": ("flapsym_doman2009_average_wrench_jacobian(&P[k], UV[k], o);", "o[0]"),
-    "hover_frequency": ("flapsym_doman2009_hover_frequency(&P[k], MV[k], GRV[k], &o[0]);", "o[0]"),
+    "hover_trim": ("flapsym_doman2009_hover_trim(&P[k], MV[k], GRV[k], &o[0], &o[1]);", "o[0]"),
     "allocation": ("flapsym_doman2009_allocation(&P[k], W0V[k], o, o + 25);", "o[0]"),
 }
 CASADI_ARGS = {
     "params_from_geometry": ["GV[k]"],
     "stroke": ["PV[k]", "&UV[k][0]", "&UV[k][1]", "&TV[k]"],
-    "wrench": ["PV[k]", "UV[k]", "&TV[k]"],
+    "instantaneous_wrench": ["PV[k]", "UV[k]", "&TV[k]"],
     "average_wrench": ["PV[k]", "UV[k]"],
     "average_wrench_jacobian": ["PV[k]", "UV[k]"],
-    "hover_frequency": ["PV[k]", "&MV[k]", "&GRV[k]"],
+    "hover_trim": ["PV[k]", "&MV[k]", "&GRV[k]"],
     "allocation": ["PV[k]", "&W0V[k]"],
 }
 
@@ -510,9 +510,12 @@ def time_c(b: Bench, tmp: Path) -> dict[str, Timing]:
         run(["g++", *peers.CXXFLAGS, "-c", str(src), "-o", str(obj)])
         objs.append(str(obj))
     builds = [(ours_c, [])]
+    # every public function of a variant is renamed, the timed ones and any other the header declares
+    header = (GENERATED / "include" / "flapsym" / f"{b.paper}.h").read_text()
+    public = re.findall(rf"^int flapsym_{b.paper}_(\w+)\(", header, re.M)
     for label, strip in VARIANTS:
         (d / f"{label}.c").write_text(strip(ours_c.read_text()))
-        builds.append((d / f"{label}.c", [f"-Dflapsym_{b.paper}_{n}={label}_{n}" for n in b.names]))
+        builds.append((d / f"{label}.c", [f"-Dflapsym_{b.paper}_{n}={label}_{n}" for n in public]))
     builds += [(d / "casadi_double.c", []), (d / "bench.c", [])]
     for src, extra in builds:
         obj = d / (src.stem + ".o")
@@ -668,10 +671,10 @@ int main(void)
     flapsym_real u[4] = {in[24], in[25], in[26], in[27]}, o[50];
     int s = flapsym_doman2009_params_from_geometry(&g, &p);
     s |= flapsym_doman2009_stroke(&p, u[0], u[1], in[28], &o[0], &o[1]);
-    s |= flapsym_doman2009_wrench(&p, u, in[28], o);
+    s |= flapsym_doman2009_instantaneous_wrench(&p, u, in[28], o);
     s |= flapsym_doman2009_average_wrench(&p, u, o);
     s |= flapsym_doman2009_average_wrench_jacobian(&p, u, o);
-    s |= flapsym_doman2009_hover_frequency(&p, in[29], in[30], &o[0]);
+    s |= flapsym_doman2009_hover_trim(&p, in[29], in[30], &o[0], &o[1]);
     s |= flapsym_doman2009_allocation(&p, in[31], o, o + 25);
     in[32] = o[0];
     return s;
@@ -692,17 +695,17 @@ def _m4_main_casadi() -> str:
 
 # ----------------------------------------------------------------------------------- schenato2003
 
-S_NAMES = ("stroke", "wrench", "average_wrench", "average_wrench_jacobian", "input_map")
+S_NAMES = ("stroke", "instantaneous_wrench", "average_wrench", "average_wrench_jacobian", "input_map")
 S_OURS = {
     "stroke": ("flapsym_schenato2003_stroke(&P[k], UV[k][0], UV[k][1], UV[k][2], TV[k], &o[0], &o[1]);", "o[0]"),
-    "wrench": ("flapsym_schenato2003_wrench(&P[k], UV[k], TV[k], o);", "o[0]"),
+    "instantaneous_wrench": ("flapsym_schenato2003_instantaneous_wrench(&P[k], UV[k], TV[k], o);", "o[0]"),
     "average_wrench": ("flapsym_schenato2003_average_wrench(&P[k], UV[k], o);", "o[0]"),
     "average_wrench_jacobian": ("flapsym_schenato2003_average_wrench_jacobian(&P[k], UV[k], o);", "o[0]"),
     "input_map": ("flapsym_schenato2003_input_map(&P[k], o, o + 30);", "o[0]"),
 }
 S_CASADI_ARGS = {
     "stroke": ["PV[k]", "&UV[k][0]", "&UV[k][1]", "&UV[k][2]", "&TV[k]"],
-    "wrench": ["PV[k]", "UV[k]", "&TV[k]"],
+    "instantaneous_wrench": ["PV[k]", "UV[k]", "&TV[k]"],
     "average_wrench": ["PV[k]", "UV[k]"],
     "average_wrench_jacobian": ["PV[k]", "UV[k]"],
     "input_map": ["&PV[k][2]"],
@@ -720,7 +723,7 @@ def schenato_functions() -> dict[str, tuple[list[list[sp.Symbol]], list[sp.Expr]
     phi, rate = sm.stroke()
     return {
         "stroke": ([P, [ss.rho], [ss.kappa], [ss.gamma], [sm.t]], [phi.xreplace(reduced), rate.xreplace(reduced)]),
-        "wrench": ([P, U, [sm.t]], list(sm.periodic_wrench())),
+        "instantaneous_wrench": ([P, U, [sm.t]], list(sm.periodic_wrench())),
         "average_wrench": ([P, U], list(sm.average_wrench())),
         "average_wrench_jacobian": ([P, U], list(sm.average_wrench_jacobian())),
         "input_map": ([[ss.A_0]], list(sm.input_map()) + list(sm.input_map_pinv())),

@@ -10,10 +10,10 @@ from __future__ import annotations
 TITLES = {"casadi": "CasADi", "wrenfold": "wrenfold", "symforce": "SymForce"}
 # The functions of the targets' headline: each paper's instantaneous wrench, averaged wrench, its
 # Jacobian, and its allocation (doman2009) or input map (schenato2003).
-HEADLINE = {"doman2009": ("wrench", "average_wrench", "average_wrench_jacobian", "allocation"),
-            "schenato2003": ("wrench", "average_wrench", "average_wrench_jacobian", "input_map")}
+HEADLINE = {"doman2009": ("instantaneous_wrench", "average_wrench", "average_wrench_jacobian", "allocation"),
+            "schenato2003": ("instantaneous_wrench", "average_wrench", "average_wrench_jacobian", "input_map")}
 # The small functions, the issue's list: what validation costs them is shown, with no time target.
-SMALL = ("params_from_geometry", "stroke", "hover_frequency", "input_map")
+SMALL = ("params_from_geometry", "stroke", "hover_trim", "input_map")
 ARITHMETIC = 1.0  # ours with every check removed, at most this times the fastest peer, every function
 ARITHMETIC_HEADLINE = 0.8  # the same, headline functions
 VALIDATED = 1.0  # ours as published (validated), headline functions not SMALL ...
