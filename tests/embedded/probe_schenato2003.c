@@ -21,7 +21,7 @@ void probe_schenato2003(void)
                                                  schenato_u[k][2], schenato_t[k], &angle[0], &angle[1]);
         print_bits("schenato2003_stroke", k, status, angle, 2);
         status = flapsym_schenato2003_instantaneous_wrench(&schenato_p[k], schenato_u[k], schenato_t[k], w);
-        print_bits("schenato2003_wrench", k, status, w, 6);
+        print_bits("schenato2003_instantaneous_wrench", k, status, w, 6);
         status = flapsym_schenato2003_average_wrench(&schenato_p[k], schenato_u[k], w);
         print_bits("schenato2003_average_wrench", k, status, w, 6);
         status = flapsym_schenato2003_average_wrench_jacobian(&schenato_p[k], schenato_u[k], jac);
