@@ -83,7 +83,7 @@ def test_builds_share_the_steps_their_programs_share():
     assert body.count("const flapsym_real q0 = ") == 1
     assert body.count("return FLAPSYM_ERR_SINGULAR;") == 3
     head = body[:body.index("const flapsym_real q0 = ")]
-    assert head.rstrip().endswith("flapsym_real guard0, scale0, guard1, scale1, guard2, scale2;")
+    assert head.rstrip().endswith("\n    ".join(f"flapsym_real {v}{k};" for k in range(3) for v in ("guard", "scale")))
     assert "flapsym_average_coefficients(p, " in head.split("#else")[0]
     assert "flapsym_average_coefficients(p, " not in head.split("#else")[1]
 

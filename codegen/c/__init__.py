@@ -16,7 +16,7 @@ from codegen.pipeline import Context, emitter, write_text
 from . import bessel, status
 from .interface import PaperInterface
 from .printer import MATH_MACROS, real_literal
-from .source import function_code, struct_documentation, subroutine_code, wrap
+from .source import domain_type, function_code, struct_documentation, subroutine_code, wrap
 
 PAPERS = {"doman2009": "codegen.c.doman2009", "schenato2003": "codegen.c.schenato2003"}
 TEMPLATES = Path(__file__).resolve().parent.parent.parent / "templates" / "c"
@@ -93,8 +93,8 @@ def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, st
             if subroutines.setdefault(sub.name, code) != code:
                 raise ValueError(f"two different subroutines named {sub.name}")
     helpers |= set().union(*[sc.helpers for sc in subroutines.values()])
-    if any("flapsym_check_domains(" in line for c in codes for line in c.body) or \
-            any(v.table for v in validators.values()):
+    if any("flapsym_check_domains(" in line for body in [*(c.body for c in codes), *(v.body for v in validators.values())]
+           for line in body):
         helpers.add("domains")
     structs = [{"c_name": st.c_name, "summary": st.summary,
                 "fields": [(f.name, wrap([d], 92)) for f, d in zip(st.fields, struct_documentation(st))]}
@@ -104,6 +104,7 @@ def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, st
     header = env.get_template("include/flapsym/paper.h.j2").render(
         **common, structs=structs, guard=f"FLAPSYM_{paper.paper.upper()}_H")
     source = env.get_template("src/paper.c.j2").render(**common, helpers=helpers, bessel=_bessel_context(),
+                                                       domain_type=domain_type(paper.paper),
                                                        validators=[validators[k] for k in sorted(validators)],
                                                        subroutines=[subroutines[k] for k in sorted(subroutines)])
     return {f"include/flapsym/{paper.paper}.h": header, f"src/{paper.paper}.c": source}

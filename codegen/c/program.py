@@ -209,7 +209,7 @@ class BodyPrinter:
                 if cond != sp.true:
                     cond = type(cond)(next(values), next(values))
                 conds.append((cond, [next(values) for _ in step.targets]))
-            self.out.lines.append(f"{pad}flapsym_real {', '.join(str(t) for t in step.targets)};")
+            self.out.lines += [f"{pad}flapsym_real {t};" for t in step.targets]  # one declaration each
             for c, (cond, case_values) in enumerate(conds):
                 last = c == len(conds) - 1
                 if last and cond != sp.true:

@@ -197,13 +197,13 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     def flush():
         if pending:
             body.extend(f"const flapsym_real {q.name} = {sources[q.name]};" for q in pending if q.name in checked_names)
-            body.extend(check_lines(list(pending), bp.expression))
+            body.extend(check_lines(list(pending), bp.expression, paper.paper))
             pending.clear()
 
     for arg in fn.args:
         if arg in checked:
             flush()
-            v = validator(arg, bp.expression)
+            v = validator(arg, bp.expression, paper.paper)
             validators.append(v)
             body += [f"status = {v.check(arg.name)};", "if (status != FLAPSYM_OK) {", INDENT + "return status;", "}"]
         elif isinstance(arg, StructIn):
@@ -305,7 +305,7 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
         guard_names.append((f"guard{k}", f"scale{k}"))
         result_names += [f"guard{k}", f"scale{k}"]
     if guard_names:
-        lines.append("flapsym_real " + ", ".join(n for pair in guard_names for n in pair) + ";")
+        lines += [f"flapsym_real {n};" for pair in guard_names for n in pair]  # one declaration each (12.3)
     terms = _bilinear_terms(program) if build == "compact" and not guard_names else None
     if terms is None:
         # a result equal to an earlier one is copied from it rather than computed again
@@ -351,7 +351,7 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
             # its literal, so that r is only ever indexed by constants and the compiler keeps it in registers
             start = mine[0][2:-1]
             each = [f"{out.name}[{k}] = {_constant(results[int(src[2:-1])]) or src};" for k, src in enumerate(mine)]
-            lines += either([f"flapsym_store({'r' if start == '0' else 'r + ' + start}, {out.size}, {out.name});"],
+            lines += either([f"flapsym_store({'r' if start == '0' else f'&r[{start}]'}, {out.size}, {out.name});"],
                             each)
             stores = stores or build != "inline"
         else:
@@ -397,7 +397,6 @@ class Validator:
     name: str
     prototype: str | None  # None: no function, the call checks the table directly
     body: tuple[str, ...]
-    table: tuple[str, ...] = ()  # the file-scope flapsym_domain table it checks from
     call: str = ""  # the expression that checks an argument `{}`
 
     def check(self, arg_name: str) -> str:
@@ -405,6 +404,20 @@ class Validator:
 
 
 TABLE_CHECK = 3  # from this many values on, their constant bounds are checked from a table by one loop
+
+
+def domain_type(paper: str) -> str:
+    """The type of one entry of a domain table in src/<paper>.c: a name of that file's own, as every
+    typedef name must be unique across the library (MISRA C:2012 5.6, 5.7)."""
+    return f"flapsym_domain_{paper}"
+
+
+def element_offset(k: int) -> str:
+    """The byte offset of element k of a flapsym_real array: unsigned like sizeof, and no operation without
+    effect (MISRA C:2012 10.4, 2.2: not `0*sizeof(..)` or `1*sizeof(..)`)."""
+    if k == 0:
+        return "0u"
+    return "sizeof(flapsym_real)" if k == 1 else f"{k}u*sizeof(flapsym_real)"
 
 
 def _numeric(bound) -> bool:
@@ -421,32 +434,31 @@ def _table_entry(q: Quantity, offset: str, code) -> str:
     return f"{{{lo}, {hi}, {offset}, {closed}}}"
 
 
-def check_lines(quantities: list[Quantity], code, values: str | None = None, offsets: list[str] | None = None) -> list[str]:
+def check_lines(quantities: list[Quantity], code, paper: str) -> list[str]:
     """Finiteness of all, then each domain (bounds may use the others, which are then finite).
 
     Many values (TABLE_CHECK or more) are checked by the shared flapsym_check_domains from a constant
-    table (data, not code: a few bytes of .rodata per value instead of a compare and branch each), at
-    `offsets` from `values`, or from a local array of them; bounds naming other values stay in line."""
+    table (data, not code: a few bytes of .rodata per value instead of a compare and branch each), from
+    a local array of them, in size-optimised builds; bounds naming other values stay in line."""
     if not quantities:
         return []
-    if len(quantities) >= TABLE_CHECK and values is None:
-        return ["#ifdef FLAPSYM_COMPACT_CHECKS", *_compact_lines(quantities, code, None, None), "#else",
-                *_inline_lines(quantities, code), "#endif"]
     if len(quantities) >= TABLE_CHECK:
-        return _compact_lines(quantities, code, values, offsets)
+        return ["#ifdef FLAPSYM_COMPACT_CHECKS", *_compact_lines(quantities, code, paper, None, None), "#else",
+                *_inline_lines(quantities, code), "#endif"]
     return _inline_lines(quantities, code)
 
 
-def _compact_lines(quantities: list[Quantity], code, values: str | None, offsets: list[str] | None) -> list[str]:
-    """The FLAPSYM_COMPACT_CHECKS form: a flapsym_domain table of the constant bounds, checked by
-    flapsym_check_domains, then the symbolic bounds in line."""
+def _compact_lines(quantities: list[Quantity], code, paper: str, values: str | None,
+                   offsets: list[str] | None) -> list[str]:
+    """The FLAPSYM_COMPACT_CHECKS form: a table of the constant bounds (block scope: only this function
+    reads it), checked by flapsym_check_domains, then the symbolic bounds in line."""
     lines = []
     if values is None:
         values = "checked"
         lines.append(f"const flapsym_real checked[{len(quantities)}] = {{{', '.join(q.name for q in quantities)}}};")
-        offsets = [f"{k}*sizeof(flapsym_real)" for k in range(len(quantities))]
+        offsets = [element_offset(k) for k in range(len(quantities))]
     entries = [_table_entry(q, off, code) for q, off in zip(quantities, offsets)]
-    lines.append(f"static const flapsym_domain domains[{len(quantities)}] = {{")
+    lines.append(f"static const {domain_type(paper)} domains[{len(quantities)}] = {{")
     lines += [INDENT + e + ("," if k + 1 < len(entries) else "") for k, e in enumerate(entries)]
     lines += ["};", f"const int status_domains = flapsym_check_domains({values}, domains, {len(quantities)});",
               "if (status_domains != FLAPSYM_OK) {", INDENT + "return status_domains;", "}"]
@@ -492,19 +504,21 @@ def _balanced_sum(terms: list[str]) -> str:
     return f"{left} + {right}" if len(terms) == 2 else f"({left}) + ({right})"
 
 
-def validator(arg, code) -> Validator:
+def validator(arg, code, paper: str) -> Validator:
+    """The static function checking a struct or array argument, named after its paper's source file as
+    well as the argument (`flapsym_check_doman2009_u`): two files' checks of a `u` differ."""
     if isinstance(arg, StructIn):
         quantities = list(arg.struct.fields)
         short = arg.struct.c_name.split("_", 2)[-1]
-        prototype = f"static int flapsym_check_{short}(const {arg.struct.c_name} *v)"
+        prototype = f"static int flapsym_check_{paper}_{short}(const {arg.struct.c_name} *v)"
         sources = [f"v->{q.name}" for q in quantities]
         offsets = [f"offsetof({arg.struct.c_name}, {q.name})" for q in quantities]
     else:
         quantities = list(arg.elements)
         short = arg.name
-        prototype = f"static int flapsym_check_{short}(const flapsym_real v[{len(quantities)}])"
+        prototype = f"static int flapsym_check_{paper}_{short}(const flapsym_real v[{len(quantities)}])"
         sources = [f"v[{k}]" for k in range(len(quantities))]
-        offsets = [f"{k}*sizeof(flapsym_real)" for k in range(len(quantities))]
+        offsets = [element_offset(k) for k in range(len(quantities))]
     own = {q.symbol for q in quantities}
     for q in quantities:
         for bound in (q.domain.lo, q.domain.hi):
@@ -512,24 +526,21 @@ def validator(arg, code) -> Validator:
                 raise ValueError(f"the domain of {q.name} refers to values outside its argument")
     all_reads = [f"const flapsym_real {q.name} = {s};" for q, s in zip(quantities, sources)]
     inline = all_reads + _inline_lines(quantities, code)
+    name = f"flapsym_check_{paper}_{short}"
     if len(quantities) < TABLE_CHECK:
-        return Validator(f"flapsym_check_{short}", prototype, tuple(inline + ["return FLAPSYM_OK;"]))
-    # FLAPSYM_COMPACT_CHECKS: the table at file scope, named after the argument; its call first, then
-    # the symbolic bounds in line, reading only the values they name
+        return Validator(name, prototype, tuple(inline + ["return FLAPSYM_OK;"]))
+    # FLAPSYM_COMPACT_CHECKS: the table and its call first, then the symbolic bounds in line, reading
+    # only the values they name
     named = set().union(*[sp.sympify(b).free_symbols for q in quantities for b in (q.domain.lo, q.domain.hi)
                           if b is not None and not _numeric(b)])
     named |= {q.symbol for q in quantities if any(b is not None and not _numeric(b)
                                                    for b in (q.domain.lo, q.domain.hi))}
     reads = [r for q, r in zip(quantities, all_reads) if q.symbol in named]
-    lines = _compact_lines(quantities, code, "v", offsets)
-    end = lines.index("};") + 1
-    table_name = f"flapsym_domains_{short}"
-    table = tuple(["#ifdef FLAPSYM_COMPACT_CHECKS",
-                   lines[0].replace("static const flapsym_domain domains", f"static const flapsym_domain {table_name}"),
-                   *lines[1:end], "#endif"])
-    compact = [lines[end].replace("(v, domains,", f"(v, {table_name},"), *lines[end + 1:end + 4], *reads, *lines[end + 4:]]
+    lines = _compact_lines(quantities, code, paper, "v", offsets)
+    end = lines.index("};") + 1  # the table, then the call and its status test (four lines)
+    compact = [*lines[:end + 4], *reads, *lines[end + 4:]]
     body = ["#ifdef FLAPSYM_COMPACT_CHECKS", *compact, "#else", *inline, "#endif", "return FLAPSYM_OK;"]
-    return Validator(f"flapsym_check_{short}", prototype, tuple(body), table)
+    return Validator(name, prototype, tuple(body))
 
 
 # ------------------------------------------------------------------------------------- header comment

@@ -40,14 +40,16 @@ static int flapsym_all_finite(const flapsym_real *v, int n)
  * bound is infinite. `offset` is in bytes from the start of the values checked. */
 #define FLAPSYM_INFINITY ((flapsym_real)INFINITY)
 typedef struct {
-    flapsym_real lo, hi;
-    unsigned char offset, closed;
-} flapsym_domain;
+    flapsym_real lo;
+    flapsym_real hi;
+    unsigned char offset;
+    unsigned char closed;
+} flapsym_domain_doman2009;
 
 /* FLAPSYM_ERR_NONFINITE when one of the n values at d[k].offset from `values` is NaN or infinite (x*0
  * is 0 for finite x and NaN otherwise), else FLAPSYM_ERR_DOMAIN when one is outside its d[k] (a finite x
  * is never equal to an infinite bound), else FLAPSYM_OK. */
-static int flapsym_check_domains(const void *values, const flapsym_domain *d, int n)
+static int flapsym_check_domains(const void *values, const flapsym_domain_doman2009 *d, int n)
 {
     const char *base = (const char *)values;
     int status = FLAPSYM_OK;
@@ -130,29 +132,25 @@ static flapsym_real flapsym_bessel_j1(flapsym_real x)
     return FLAPSYM_REAL(0.5)*x*s;
 }
 
-/* The domains of every value of the argument (see the header), for flapsym_check_domains. */
-#ifdef FLAPSYM_COMPACT_CHECKS
-static const flapsym_domain flapsym_domains_geometry[12] = {
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, R), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, b), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, c), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_doman2009_geometry, alpha), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, rho), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, w), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, dx_R), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, dz_R), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, dx_L), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, dz_L), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), offsetof(flapsym_doman2009_geometry, A), 2},
-    {-FLAPSYM_REAL(1.57079632679489661923), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_doman2009_geometry, eta), 0}
-};
-#endif
-
 /* FLAPSYM_OK when every value is finite and within its domain (see the header). */
-static int flapsym_check_geometry(const flapsym_doman2009_geometry *v)
+static int flapsym_check_doman2009_geometry(const flapsym_doman2009_geometry *v)
 {
     #ifdef FLAPSYM_COMPACT_CHECKS
-    const int status_domains = flapsym_check_domains(v, flapsym_domains_geometry, 12);
+    static const flapsym_domain_doman2009 domains[12] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, R), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, b), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, c), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_doman2009_geometry, alpha), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, rho), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, w), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, dx_R), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, dz_R), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, dx_L), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, dz_L), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), offsetof(flapsym_doman2009_geometry, A), 2},
+        {-FLAPSYM_REAL(1.57079632679489661923), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_doman2009_geometry, eta), 0}
+    };
+    const int status_domains = flapsym_check_domains(v, domains, 12);
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
     }
@@ -181,29 +179,25 @@ static int flapsym_check_geometry(const flapsym_doman2009_geometry *v)
     return FLAPSYM_OK;
 }
 
-/* The domains of every value of the argument (see the header), for flapsym_check_domains. */
-#ifdef FLAPSYM_COMPACT_CHECKS
-static const flapsym_domain flapsym_domains_params[12] = {
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, k_L), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, k_D), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, x_cp), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, y_cp), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_doman2009_params, alpha), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, w), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, dx_R), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, dz_R), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, dx_L), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, dz_L), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), offsetof(flapsym_doman2009_params, A), 2},
-    {-FLAPSYM_REAL(1.57079632679489661923), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_doman2009_params, eta), 0}
-};
-#endif
-
 /* FLAPSYM_OK when every value is finite and within its domain (see the header). */
-static int flapsym_check_params(const flapsym_doman2009_params *v)
+static int flapsym_check_doman2009_params(const flapsym_doman2009_params *v)
 {
     #ifdef FLAPSYM_COMPACT_CHECKS
-    const int status_domains = flapsym_check_domains(v, flapsym_domains_params, 12);
+    static const flapsym_domain_doman2009 domains[12] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, k_L), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, k_D), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, x_cp), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, y_cp), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_doman2009_params, alpha), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, w), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, dx_R), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, dz_R), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, dx_L), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, dz_L), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), offsetof(flapsym_doman2009_params, A), 2},
+        {-FLAPSYM_REAL(1.57079632679489661923), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_doman2009_params, eta), 0}
+    };
+    const int status_domains = flapsym_check_domains(v, domains, 12);
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
     }
@@ -227,21 +221,17 @@ static int flapsym_check_params(const flapsym_doman2009_params *v)
     return FLAPSYM_OK;
 }
 
-/* The domains of every value of the argument (see the header), for flapsym_check_domains. */
-#ifdef FLAPSYM_COMPACT_CHECKS
-static const flapsym_domain flapsym_domains_u[4] = {
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 2*sizeof(flapsym_real), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0}
-};
-#endif
-
 /* FLAPSYM_OK when every value is finite and within its domain (see the header). */
-static int flapsym_check_u(const flapsym_real v[4])
+static int flapsym_check_doman2009_u(const flapsym_real v[4])
 {
     #ifdef FLAPSYM_COMPACT_CHECKS
-    const int status_domains = flapsym_check_domains(v, flapsym_domains_u, 4);
+    static const flapsym_domain_doman2009 domains[4] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0u, 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 2u*sizeof(flapsym_real), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 3u*sizeof(flapsym_real), 0}
+    };
+    const int status_domains = flapsym_check_domains(v, domains, 4);
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
     }
@@ -337,7 +327,9 @@ static void flapsym_half_stroke(const flapsym_doman2009_params *p, flapsym_real 
     /* where the half-strokes change */
     const flapsym_real t1 = FLAPSYM_REAL(3.14159265358979323846)/x1;
     /* which half-stroke */
-    flapsym_real phi, phidot, s;
+    flapsym_real phi;
+    flapsym_real phidot;
+    flapsym_real s;
     if (tau < t1) {
         const flapsym_real x2 = tau*x1;
         phi = A*FLAPSYM_COS(x2) + eta;
@@ -364,7 +356,7 @@ int flapsym_doman2009_params_from_geometry(const flapsym_doman2009_geometry *geo
     if (geometry == NULL || p == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_geometry(geometry);
+    status = flapsym_check_doman2009_geometry(geometry);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -419,12 +411,12 @@ int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real ome
     const flapsym_real eta = p->eta;
     #ifdef FLAPSYM_COMPACT_CHECKS
     const flapsym_real checked[5] = {A, eta, omega, delta, t};
-    static const flapsym_domain domains[5] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), 0*sizeof(flapsym_real), 2},
-        {-FLAPSYM_REAL(1.57079632679489661923), FLAPSYM_REAL(1.57079632679489661923), 1*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 2*sizeof(flapsym_real), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 4*sizeof(flapsym_real), 0}
+    static const flapsym_domain_doman2009 domains[5] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), 0u, 2},
+        {-FLAPSYM_REAL(1.57079632679489661923), FLAPSYM_REAL(1.57079632679489661923), sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 2u*sizeof(flapsym_real), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 3u*sizeof(flapsym_real), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 4u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 5);
     if (status_domains != FLAPSYM_OK) {
@@ -459,11 +451,11 @@ int flapsym_doman2009_wrench(const flapsym_doman2009_params *p, const flapsym_re
     if (p == NULL || u == NULL || wrench == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_params(p);
+    status = flapsym_check_doman2009_params(p);
     if (status != FLAPSYM_OK) {
         return status;
     }
-    status = flapsym_check_u(u);
+    status = flapsym_check_doman2009_u(u);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -555,11 +547,11 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
     if (p == NULL || u == NULL || wrench == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_params(p);
+    status = flapsym_check_doman2009_params(p);
     if (status != FLAPSYM_OK) {
         return status;
     }
-    status = flapsym_check_u(u);
+    status = flapsym_check_doman2009_u(u);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -665,11 +657,11 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     if (p == NULL || u == NULL || jacobian == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_params(p);
+    status = flapsym_check_doman2009_params(p);
     if (status != FLAPSYM_OK) {
         return status;
     }
-    status = flapsym_check_u(u);
+    status = flapsym_check_doman2009_u(u);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -868,11 +860,11 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
     const flapsym_real A = p->A;
     #ifdef FLAPSYM_COMPACT_CHECKS
     const flapsym_real checked[4] = {k_L, A, m, g};
-    static const flapsym_domain domains[4] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), 1*sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 2*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0}
+    static const flapsym_domain_doman2009 domains[4] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0u, 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), sizeof(flapsym_real), 2},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 2u*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 4);
     if (status_domains != FLAPSYM_OK) {
@@ -898,7 +890,7 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     if (p == NULL || E == NULL || E_inv == NULL) {
         return FLAPSYM_ERR_NULL;
     }
-    status = flapsym_check_params(p);
+    status = flapsym_check_doman2009_params(p);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -991,7 +983,12 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     const flapsym_real e4_2 = -x17;
     const flapsym_real e4_3 = x16*x18;
     #endif
-    flapsym_real guard0, scale0, guard1, scale1, guard2, scale2;
+    flapsym_real guard0;
+    flapsym_real scale0;
+    flapsym_real guard1;
+    flapsym_real scale1;
+    flapsym_real guard2;
+    flapsym_real scale2;
     const flapsym_real q0 = FLAPSYM_REAL(1.0)/e3_4;
     const flapsym_real q1 = e3_0*q0;
     const flapsym_real q2 = e3_1*q0;
@@ -1151,7 +1148,7 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     E[24] = FLAPSYM_REAL(0.0);
     #endif
     #ifdef FLAPSYM_COMPACT_CHECKS
-    flapsym_store(r + 25, 25, E_inv);
+    flapsym_store(&r[25], 25, E_inv);
     #else
     E_inv[0] = r[25];
     E_inv[1] = r[26];

@@ -40,14 +40,16 @@ static int flapsym_all_finite(const flapsym_real *v, int n)
  * bound is infinite. `offset` is in bytes from the start of the values checked. */
 #define FLAPSYM_INFINITY ((flapsym_real)INFINITY)
 typedef struct {
-    flapsym_real lo, hi;
-    unsigned char offset, closed;
-} flapsym_domain;
+    flapsym_real lo;
+    flapsym_real hi;
+    unsigned char offset;
+    unsigned char closed;
+} flapsym_domain_schenato2003;
 
 /* FLAPSYM_ERR_NONFINITE when one of the n values at d[k].offset from `values` is NaN or infinite (x*0
  * is 0 for finite x and NaN otherwise), else FLAPSYM_ERR_DOMAIN when one is outside its d[k] (a finite x
  * is never equal to an infinite bound), else FLAPSYM_OK. */
-static int flapsym_check_domains(const void *values, const flapsym_domain *d, int n)
+static int flapsym_check_domains(const void *values, const flapsym_domain_schenato2003 *d, int n)
 {
     const char *base = (const char *)values;
     int status = FLAPSYM_OK;
@@ -90,23 +92,19 @@ static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period)
     return r;
 }
 
-/* The domains of every value of the argument (see the header), for flapsym_check_domains. */
-#ifdef FLAPSYM_COMPACT_CHECKS
-static const flapsym_domain flapsym_domains_u[6] = {
-    {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 0*sizeof(flapsym_real), 0},
-    {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 2*sizeof(flapsym_real), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 3*sizeof(flapsym_real), 0},
-    {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, 4*sizeof(flapsym_real), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 5*sizeof(flapsym_real), 0}
-};
-#endif
-
 /* FLAPSYM_OK when every value is finite and within its domain (see the header). */
-static int flapsym_check_u(const flapsym_real v[6])
+static int flapsym_check_schenato2003_u(const flapsym_real v[6])
 {
     #ifdef FLAPSYM_COMPACT_CHECKS
-    const int status_domains = flapsym_check_domains(v, flapsym_domains_u, 6);
+    static const flapsym_domain_schenato2003 domains[6] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 0u, 0},
+        {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, sizeof(flapsym_real), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 2u*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 3u*sizeof(flapsym_real), 0},
+        {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, 4u*sizeof(flapsym_real), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 5u*sizeof(flapsym_real), 0}
+    };
+    const int status_domains = flapsym_check_domains(v, domains, 6);
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
     }
@@ -134,13 +132,13 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
     const flapsym_real T = p->T;
     #ifdef FLAPSYM_COMPACT_CHECKS
     const flapsym_real checked[6] = {A_0, T, rho, kappa, gamma, t};
-    static const flapsym_domain domains[6] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 0*sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 2*sizeof(flapsym_real), 0},
-        {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 4*sizeof(flapsym_real), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 5*sizeof(flapsym_real), 0}
+    static const flapsym_domain_schenato2003 domains[6] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 0u, 2},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 2u*sizeof(flapsym_real), 0},
+        {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, 3u*sizeof(flapsym_real), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 4u*sizeof(flapsym_real), 0},
+        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 5u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 6);
     if (status_domains != FLAPSYM_OK) {
@@ -157,7 +155,8 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
     const flapsym_real x1 = A_0*(kappa + FLAPSYM_REAL(1.0));
     const flapsym_real x2 = FLAPSYM_REAL(2.0)*x1/T;
     /* downstroke, then upstroke */
-    flapsym_real phi_t, phidot_t;
+    flapsym_real phi_t;
+    flapsym_real phidot_t;
     if (tau <= x0) {
         const flapsym_real x3 = x2/rho;
         phi_t = gamma*A_0 - x3*tau + x1;
@@ -190,11 +189,11 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     const flapsym_real T = p->T;
     #ifdef FLAPSYM_COMPACT_CHECKS
     const flapsym_real checked[4] = {F, L, A_0, T};
-    static const flapsym_domain domains[4] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2*sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0}
+    static const flapsym_domain_schenato2003 domains[4] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0u, 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2u*sizeof(flapsym_real), 2},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 4);
     if (status_domains != FLAPSYM_OK) {
@@ -205,7 +204,7 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
         return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
-    status = flapsym_check_u(u);
+    status = flapsym_check_schenato2003_u(u);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -229,7 +228,12 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     const flapsym_real x7 = FLAPSYM_REAL(4.0)*F*(A_0*A_0)/(T*T);
     const flapsym_real x8 = x7*(x2*x2);
     /* left wing: downstroke, then upstroke */
-    flapsym_real f_x_l, f_y_l, f_z_l, tau_x_l, tau_y_l, tau_z_l;
+    flapsym_real f_x_l;
+    flapsym_real f_y_l;
+    flapsym_real f_z_l;
+    flapsym_real tau_x_l;
+    flapsym_real tau_y_l;
+    flapsym_real tau_z_l;
     if (tau <= x0) {
         const flapsym_real x6 = x1 - x5*tau/rho_l + x3;
         const flapsym_real x9 = x8/(rho_l*rho_l);
@@ -261,7 +265,12 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     const flapsym_real x22 = x21*x4;
     const flapsym_real x24 = x7*(x20*x20);
     /* right wing: downstroke, then upstroke */
-    flapsym_real f_x_r, f_y_r, f_z_r, tau_x_r, tau_y_r, tau_z_r;
+    flapsym_real f_x_r;
+    flapsym_real f_y_r;
+    flapsym_real f_z_r;
+    flapsym_real tau_x_r;
+    flapsym_real tau_y_r;
+    flapsym_real tau_z_r;
     if (tau <= x18) {
         const flapsym_real x23 = x19 - x22*tau/rho_r + x21;
         const flapsym_real x25 = x24/(rho_r*rho_r);
@@ -327,11 +336,11 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     const flapsym_real T = p->T;
     #ifdef FLAPSYM_COMPACT_CHECKS
     const flapsym_real checked[4] = {F, L, A_0, T};
-    static const flapsym_domain domains[4] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2*sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0}
+    static const flapsym_domain_schenato2003 domains[4] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0u, 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2u*sizeof(flapsym_real), 2},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 4);
     if (status_domains != FLAPSYM_OK) {
@@ -342,7 +351,7 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
         return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
-    status = flapsym_check_u(u);
+    status = flapsym_check_schenato2003_u(u);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -417,11 +426,11 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     const flapsym_real T = p->T;
     #ifdef FLAPSYM_COMPACT_CHECKS
     const flapsym_real checked[4] = {F, L, A_0, T};
-    static const flapsym_domain domains[4] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2*sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0}
+    static const flapsym_domain_schenato2003 domains[4] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0u, 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2u*sizeof(flapsym_real), 2},
+        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 4);
     if (status_domains != FLAPSYM_OK) {
@@ -432,7 +441,7 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
         return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
-    status = flapsym_check_u(u);
+    status = flapsym_check_schenato2003_u(u);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -740,7 +749,7 @@ int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym
     B[29] = FLAPSYM_REAL(0.0);
     #endif
     #ifdef FLAPSYM_COMPACT_CHECKS
-    flapsym_store(r + 30, 30, B_pinv);
+    flapsym_store(&r[30], 30, B_pinv);
     #else
     B_pinv[0] = r[30];
     B_pinv[1] = FLAPSYM_REAL(0.0);
