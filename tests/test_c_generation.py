@@ -78,7 +78,7 @@ def test_builds_share_the_steps_their_programs_share():
     src = (GENERATED / "src" / "doman2009.c").read_text()
     body = src[src.index("int flapsym_doman2009_allocation("):]
     body = body[:body.index("\n}\n")]
-    assert body.count("#ifdef FLAPSYM_COMPACT_CHECKS") == body.count("#endif")
+    assert body.count("#if FLAPSYM_COMPACT") == body.count("#endif")
     assert body.count("/* the nonzero entries of E */") == 2
     assert body.count("const flapsym_real q0 = ") == 1
     assert body.count("return FLAPSYM_ERR_SINGULAR;") == 3

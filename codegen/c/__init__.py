@@ -6,6 +6,7 @@ shared.
 """
 from __future__ import annotations
 
+import re
 from importlib import import_module
 from pathlib import Path
 
@@ -25,6 +26,8 @@ SUBDIR = "c"
 FUNCTIONS = tuple(sorted({**{m: n for n, m in MATH_MACROS.items() if n != "Abs"}, "FLAPSYM_FABS": "fabs",
                           "FLAPSYM_SQRT": "sqrt", "FLAPSYM_FMOD": "fmod", "FLAPSYM_POW": "pow",
                           "FLAPSYM_FMAX": "fmax"}.items()))
+# macro -> the <float.h> constant after DBL_ (double) or FLT_ (float)
+CONSTANTS = (("FLAPSYM_EPSILON", "EPSILON"), ("FLAPSYM_MIN", "MIN"))
 
 
 def _environment() -> jinja2.Environment:
@@ -112,16 +115,21 @@ def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, st
 
 def render(papers: list[PaperInterface]) -> dict[str, str]:
     env = _environment()
+    sources: dict[str, str] = {}
+    for paper in papers:
+        sources.update(render_paper(env, paper))
+    # real.h maps only the <math.h> functions some source calls: no unused macro (MISRA C:2012 2.5)
+    used = set(re.findall(r"\bFLAPSYM_[A-Z0-9_]+\b", "".join(sources.values())))
     files = {
         "include/flapsym/status.h": env.get_template("include/flapsym/status.h.j2").render(
             banner=banner(None), codes=status.CODES),
         "include/flapsym/real.h": env.get_template("include/flapsym/real.h.j2").render(
-            banner=banner(None), functions=FUNCTIONS),
+            banner=banner(None), functions=[(m, n) for m, n in FUNCTIONS if m in used],
+            constants=[(m, n) for m, n in CONSTANTS if m in used]),
         "CMakeLists.txt": env.get_template("CMakeLists.txt.j2").render(
             banner=banner(None), papers=[p.paper for p in papers]),
+        **sources,
     }
-    for paper in papers:
-        files.update(render_paper(env, paper))
     return files
 
 

@@ -18,6 +18,9 @@ from .program import BodyPrinter, Call, Let, Program
 
 INDENT = "    "
 INLINE_FINITE_CHECK = 4  # up to this many results, no call of flapsym_all_finite
+# The size-optimised build's part of a source (FLAPSYM_COMPACT is 1 there, 0 in other builds; see
+# templates/c/src/paper.c.j2)
+COMPACT = "#if FLAPSYM_COMPACT"
 
 
 @dataclass
@@ -229,12 +232,12 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
                        programs[0].guard_text)
         after = count(max(next(n) for n in numbers))
         codes = [*heads, _program_lines(fn, tail, reads, [], BodyPrinter(INDENT, after), None)]
-        body += ["#ifdef FLAPSYM_COMPACT_CHECKS", *heads[0].lines, "#else", *heads[1].lines, "#endif",
+        body += [COMPACT, *heads[0].lines, "#else", *heads[1].lines, "#endif",
                  *codes[2].lines]
     else:  # the size-optimised build has a program of its own (less code, the same results)
         codes = [_program_lines(fn, pr, reads, late, BodyPrinter(INDENT), build)
                  for pr, build in ((programs[1], "compact"), (programs[0], "inline"))]
-        body += ["#ifdef FLAPSYM_COMPACT_CHECKS", *codes[0].lines, "#else", *codes[1].lines, "#endif"]
+        body += [COMPACT, *codes[0].lines, "#else", *codes[1].lines, "#endif"]
     body[0] = f"flapsym_real r[{max(max(c.computed for c in codes), 1)}];"
     helpers = bp.out.helpers.union(*[c.helpers for c in codes])
     subroutines = [sub for c in codes for sub in c.subroutines]
@@ -285,7 +288,7 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
             return compact
         if build == "inline":
             return inline
-        return ["#ifdef FLAPSYM_COMPACT_CHECKS", *compact, "#else", *inline, "#endif"]
+        return [COMPACT, *compact, "#else", *inline, "#endif"]
 
     # an output that is a checked input (params_from_geometry's alpha) is stored from its local directly
     inputs = {q.symbol for q, _ in reads}
@@ -359,7 +362,7 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
         offset += out.size
     lines.append("return FLAPSYM_OK;")
     helpers = emitted.helpers | bp.out.helpers | ({"store"} if stores else set()) | \
-        ({"all_finite"} if shared_loops else set())
+        ({"all_finite"} if shared_loops else set()) | ({"guards"} if guard_names else set())
     return _ProgramLines(lines, helpers, emitted.subroutines, computed)
 
 
@@ -424,12 +427,15 @@ def _numeric(bound) -> bool:
     return bound is not None and not sp.sympify(bound).free_symbols
 
 
+INFINITE = "(flapsym_real)INFINITY"  # a missing bound in a domain table
+
+
 def _table_entry(q: Quantity, offset: str, code) -> str:
     """{lo, hi, offset, closed} of flapsym_domain: a missing or symbolic bound is an infinite one here
     (a symbolic bound is then tested in line)."""
     d = q.domain
-    lo = code(d.lo) if _numeric(d.lo) else "-FLAPSYM_INFINITY"
-    hi = code(d.hi) if _numeric(d.hi) else "FLAPSYM_INFINITY"
+    lo = code(d.lo) if _numeric(d.lo) else f"-{INFINITE}"
+    hi = code(d.hi) if _numeric(d.hi) else INFINITE
     closed = (1 if _numeric(d.lo) and d.lo_closed else 0) | (2 if _numeric(d.hi) and d.hi_closed else 0)
     return f"{{{lo}, {hi}, {offset}, {closed}}}"
 
@@ -443,7 +449,7 @@ def check_lines(quantities: list[Quantity], code, paper: str) -> list[str]:
     if not quantities:
         return []
     if len(quantities) >= TABLE_CHECK:
-        return ["#ifdef FLAPSYM_COMPACT_CHECKS", *_compact_lines(quantities, code, paper, None, None), "#else",
+        return [COMPACT, *_compact_lines(quantities, code, paper, None, None), "#else",
                 *_inline_lines(quantities, code), "#endif"]
     return _inline_lines(quantities, code)
 
@@ -539,7 +545,7 @@ def validator(arg, code, paper: str) -> Validator:
     lines = _compact_lines(quantities, code, paper, "v", offsets)
     end = lines.index("};") + 1  # the table, then the call and its status test (four lines)
     compact = [*lines[:end + 4], *reads, *lines[end + 4:]]
-    body = ["#ifdef FLAPSYM_COMPACT_CHECKS", *compact, "#else", *inline, "#endif", "return FLAPSYM_OK;"]
+    body = [COMPACT, *compact, "#else", *inline, "#endif", "return FLAPSYM_OK;"]
     return Validator(name, prototype, tuple(body))
 
 

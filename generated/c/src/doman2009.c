@@ -16,11 +16,13 @@
 /* Builds for size (-Os) check many values against constant bounds from a table by one shared loop (a
  * few bytes of .rodata per value instead of a compare and branch each), and many results by one shared
  * loop. Other builds check them in line, which is faster. Define FLAPSYM_COMPACT_CHECKS or
- * FLAPSYM_INLINE_CHECKS to choose. */
-#if defined(__OPTIMIZE_SIZE__) && !defined(FLAPSYM_INLINE_CHECKS) && !defined(FLAPSYM_COMPACT_CHECKS)
-#define FLAPSYM_COMPACT_CHECKS
+ * FLAPSYM_INLINE_CHECKS to choose. FLAPSYM_COMPACT is 1 in the size-optimised build, 0 in the others. */
+#if defined(FLAPSYM_COMPACT_CHECKS) || (defined(__OPTIMIZE_SIZE__) && !defined(FLAPSYM_INLINE_CHECKS))
+#define FLAPSYM_COMPACT 1
+#else
+#define FLAPSYM_COMPACT 0
 #endif
-#ifdef FLAPSYM_COMPACT_CHECKS
+#if FLAPSYM_COMPACT
 
 /* 1 when every v[0..n-1] is finite: x*0 is 0 for finite x and NaN otherwise. */
 static int flapsym_all_finite(const flapsym_real *v, int n)
@@ -34,11 +36,10 @@ static int flapsym_all_finite(const flapsym_real *v, int n)
 }
 #endif
 
-#ifdef FLAPSYM_COMPACT_CHECKS
+#if FLAPSYM_COMPACT
 
 /* The domain of one value: lo < x < hi, <= where `closed` has bit 0 (lo) or bit 1 (hi) set; a missing
  * bound is infinite. `offset` is in bytes from the start of the values checked. */
-#define FLAPSYM_INFINITY ((flapsym_real)INFINITY)
 typedef struct {
     flapsym_real lo;
     flapsym_real hi;
@@ -66,7 +67,7 @@ static int flapsym_check_domains(const void *values, const flapsym_domain_doman2
     return status;
 }
 #endif
-#ifdef FLAPSYM_COMPACT_CHECKS
+#if FLAPSYM_COMPACT
 
 /* r[0..n-1] = the sum over the nt terms t of c[t[1]] times b[t[2]] into r[t[0]]: an averaged model's
  * coefficients times its basis functions, from a table of three bytes a term (size-optimised builds). */
@@ -82,7 +83,7 @@ static void flapsym_combine(const flapsym_real *c, const flapsym_real *b, const 
     }
 }
 #endif
-#ifdef FLAPSYM_COMPACT_CHECKS
+#if FLAPSYM_COMPACT
 
 /* A size-optimised build copies results by this one loop; other builds store each in line. */
 static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
@@ -135,18 +136,18 @@ static flapsym_real flapsym_bessel_j1(flapsym_real x)
 /* FLAPSYM_OK when every value is finite and within its domain (see the header). */
 static int flapsym_check_doman2009_geometry(const flapsym_doman2009_geometry *v)
 {
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     static const flapsym_domain_doman2009 domains[12] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, R), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, b), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, c), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_doman2009_geometry, R), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_doman2009_geometry, b), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_doman2009_geometry, c), 0},
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_doman2009_geometry, alpha), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, rho), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, w), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, dx_R), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, dz_R), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, dx_L), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_geometry, dz_L), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_doman2009_geometry, rho), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_doman2009_geometry, w), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, offsetof(flapsym_doman2009_geometry, dx_R), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, offsetof(flapsym_doman2009_geometry, dz_R), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, offsetof(flapsym_doman2009_geometry, dx_L), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, offsetof(flapsym_doman2009_geometry, dz_L), 0},
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), offsetof(flapsym_doman2009_geometry, A), 2},
         {-FLAPSYM_REAL(1.57079632679489661923), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_doman2009_geometry, eta), 0}
     };
@@ -182,18 +183,18 @@ static int flapsym_check_doman2009_geometry(const flapsym_doman2009_geometry *v)
 /* FLAPSYM_OK when every value is finite and within its domain (see the header). */
 static int flapsym_check_doman2009_params(const flapsym_doman2009_params *v)
 {
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     static const flapsym_domain_doman2009 domains[12] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, k_L), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, k_D), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, x_cp), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, y_cp), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_doman2009_params, k_L), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_doman2009_params, k_D), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, offsetof(flapsym_doman2009_params, x_cp), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_doman2009_params, y_cp), 0},
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_doman2009_params, alpha), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, w), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, dx_R), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, dz_R), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, dx_L), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, offsetof(flapsym_doman2009_params, dz_L), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_doman2009_params, w), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, offsetof(flapsym_doman2009_params, dx_R), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, offsetof(flapsym_doman2009_params, dz_R), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, offsetof(flapsym_doman2009_params, dx_L), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, offsetof(flapsym_doman2009_params, dz_L), 0},
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), offsetof(flapsym_doman2009_params, A), 2},
         {-FLAPSYM_REAL(1.57079632679489661923), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_doman2009_params, eta), 0}
     };
@@ -224,12 +225,12 @@ static int flapsym_check_doman2009_params(const flapsym_doman2009_params *v)
 /* FLAPSYM_OK when every value is finite and within its domain (see the header). */
 static int flapsym_check_doman2009_u(const flapsym_real v[4])
 {
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     static const flapsym_domain_doman2009 domains[4] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0u, 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 2u*sizeof(flapsym_real), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 3u*sizeof(flapsym_real), 0}
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 0u, 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 2u*sizeof(flapsym_real), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, 3u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(v, domains, 4);
     if (status_domains != FLAPSYM_OK) {
@@ -409,14 +410,14 @@ int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real ome
     }
     const flapsym_real A = p->A;
     const flapsym_real eta = p->eta;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     const flapsym_real checked[5] = {A, eta, omega, delta, t};
     static const flapsym_domain_doman2009 domains[5] = {
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), 0u, 2},
         {-FLAPSYM_REAL(1.57079632679489661923), FLAPSYM_REAL(1.57079632679489661923), sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 2u*sizeof(flapsym_real), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 3u*sizeof(flapsym_real), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 4u*sizeof(flapsym_real), 0}
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 2u*sizeof(flapsym_real), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, 3u*sizeof(flapsym_real), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, 4u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 5);
     if (status_domains != FLAPSYM_OK) {
@@ -518,7 +519,7 @@ int flapsym_doman2009_wrench(const flapsym_doman2009_params *p, const flapsym_re
     r[3] = s_L*((-dz_L*x16) - x0*x12 - x15*x17) + s_R*(dz_R*x13 + x12*x2 + x14*x15);
     r[4] = dz_L*x1 + dz_R*x3 + s_L*((-dx_L*x17) - x10*x22 - x17*x20) + s_R*((-dx_R*x14) - x11*x23 - x14*x20) + x18*x4 + x19*x7;
     r[5] = s_L*(dx_L*x16 + x16*x20 + x22*x4) + s_R*((-dx_R*x13) - x13*x20 - x23*x7) + x1*x15 + x10*x18 - x11*x19 - x15*x3;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
@@ -527,7 +528,7 @@ int flapsym_doman2009_wrench(const flapsym_doman2009_params *p, const flapsym_re
         return FLAPSYM_ERR_RANGE;
     }
     #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     flapsym_store(r, 6, wrench);
     #else
     wrench[0] = r[0];
@@ -555,7 +556,7 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
     if (status != FLAPSYM_OK) {
         return status;
     }
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     const flapsym_real omega_L = u[0];
     const flapsym_real delta_L = u[1];
     const flapsym_real omega_R = u[2];
@@ -665,7 +666,7 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     if (status != FLAPSYM_OK) {
         return status;
     }
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     const flapsym_real omega_L = u[0];
     const flapsym_real delta_L = u[1];
     const flapsym_real omega_R = u[2];
@@ -858,13 +859,13 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
     }
     const flapsym_real k_L = p->k_L;
     const flapsym_real A = p->A;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     const flapsym_real checked[4] = {k_L, A, m, g};
     static const flapsym_domain_doman2009 domains[4] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0u, 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 0u, 0},
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(3.0), sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 2u*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3u*sizeof(flapsym_real), 0}
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 2u*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 3u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 4);
     if (status_domains != FLAPSYM_OK) {
@@ -897,7 +898,7 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     if (!((omega_0 - omega_0) == FLAPSYM_REAL(0.0) && omega_0 > FLAPSYM_REAL(0.0))) {
         return (omega_0 - omega_0) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     /* coefficients: parameters only */
     flapsym_real average_coefficients_0[18];
     flapsym_average_coefficients(p, average_coefficients_0);
@@ -1109,7 +1110,7 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     if (!(FLAPSYM_FABS(guard2) > FLAPSYM_SINGULAR_TOLERANCE*scale2 && scale2 >= FLAPSYM_GUARD_FLOOR)) {
         return FLAPSYM_ERR_SINGULAR;
     }
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 50)) {
         return FLAPSYM_ERR_RANGE;
     }
@@ -1118,7 +1119,7 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
         return FLAPSYM_ERR_RANGE;
     }
     #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     flapsym_store(r, 25, E);
     #else
     E[0] = r[0];
@@ -1147,7 +1148,7 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     E[23] = r[23];
     E[24] = FLAPSYM_REAL(0.0);
     #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     flapsym_store(&r[25], 25, E_inv);
     #else
     E_inv[0] = r[25];

@@ -8,19 +8,16 @@
 
 #include <stddef.h>
 
-/* A guard of a matrix inverse counts as zero below this fraction of the size of its terms, or when its
- * terms are so small that their products have lost digits to underflow. */
-#define FLAPSYM_SINGULAR_TOLERANCE (FLAPSYM_REAL(64.0)*FLAPSYM_EPSILON)
-#define FLAPSYM_GUARD_FLOOR (FLAPSYM_MIN/FLAPSYM_EPSILON)
-
 /* Builds for size (-Os) check many values against constant bounds from a table by one shared loop (a
  * few bytes of .rodata per value instead of a compare and branch each), and many results by one shared
  * loop. Other builds check them in line, which is faster. Define FLAPSYM_COMPACT_CHECKS or
- * FLAPSYM_INLINE_CHECKS to choose. */
-#if defined(__OPTIMIZE_SIZE__) && !defined(FLAPSYM_INLINE_CHECKS) && !defined(FLAPSYM_COMPACT_CHECKS)
-#define FLAPSYM_COMPACT_CHECKS
+ * FLAPSYM_INLINE_CHECKS to choose. FLAPSYM_COMPACT is 1 in the size-optimised build, 0 in the others. */
+#if defined(FLAPSYM_COMPACT_CHECKS) || (defined(__OPTIMIZE_SIZE__) && !defined(FLAPSYM_INLINE_CHECKS))
+#define FLAPSYM_COMPACT 1
+#else
+#define FLAPSYM_COMPACT 0
 #endif
-#ifdef FLAPSYM_COMPACT_CHECKS
+#if FLAPSYM_COMPACT
 
 /* 1 when every v[0..n-1] is finite: x*0 is 0 for finite x and NaN otherwise. */
 static int flapsym_all_finite(const flapsym_real *v, int n)
@@ -34,11 +31,10 @@ static int flapsym_all_finite(const flapsym_real *v, int n)
 }
 #endif
 
-#ifdef FLAPSYM_COMPACT_CHECKS
+#if FLAPSYM_COMPACT
 
 /* The domain of one value: lo < x < hi, <= where `closed` has bit 0 (lo) or bit 1 (hi) set; a missing
  * bound is infinite. `offset` is in bytes from the start of the values checked. */
-#define FLAPSYM_INFINITY ((flapsym_real)INFINITY)
 typedef struct {
     flapsym_real lo;
     flapsym_real hi;
@@ -66,7 +62,7 @@ static int flapsym_check_domains(const void *values, const flapsym_domain_schena
     return status;
 }
 #endif
-#ifdef FLAPSYM_COMPACT_CHECKS
+#if FLAPSYM_COMPACT
 
 /* A size-optimised build copies results by this one loop; other builds store each in line. */
 static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
@@ -95,14 +91,14 @@ static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period)
 /* FLAPSYM_OK when every value is finite and within its domain (see the header). */
 static int flapsym_check_schenato2003_u(const flapsym_real v[6])
 {
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     static const flapsym_domain_schenato2003 domains[6] = {
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 0u, 0},
-        {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, sizeof(flapsym_real), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 2u*sizeof(flapsym_real), 0},
+        {-FLAPSYM_REAL(1.0), (flapsym_real)INFINITY, sizeof(flapsym_real), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, 2u*sizeof(flapsym_real), 0},
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 3u*sizeof(flapsym_real), 0},
-        {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, 4u*sizeof(flapsym_real), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 5u*sizeof(flapsym_real), 0}
+        {-FLAPSYM_REAL(1.0), (flapsym_real)INFINITY, 4u*sizeof(flapsym_real), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, 5u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(v, domains, 6);
     if (status_domains != FLAPSYM_OK) {
@@ -130,15 +126,15 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
     }
     const flapsym_real A_0 = p->A_0;
     const flapsym_real T = p->T;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     const flapsym_real checked[6] = {A_0, T, rho, kappa, gamma, t};
     static const flapsym_domain_schenato2003 domains[6] = {
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 0u, 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, sizeof(flapsym_real), 0},
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 2u*sizeof(flapsym_real), 0},
-        {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, 3u*sizeof(flapsym_real), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 4u*sizeof(flapsym_real), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 5u*sizeof(flapsym_real), 0}
+        {-FLAPSYM_REAL(1.0), (flapsym_real)INFINITY, 3u*sizeof(flapsym_real), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, 4u*sizeof(flapsym_real), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, 5u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 6);
     if (status_domains != FLAPSYM_OK) {
@@ -187,13 +183,13 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     const flapsym_real L = p->L;
     const flapsym_real A_0 = p->A_0;
     const flapsym_real T = p->T;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     const flapsym_real checked[4] = {F, L, A_0, T};
     static const flapsym_domain_schenato2003 domains[4] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0u, 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 0u, 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, sizeof(flapsym_real), 0},
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2u*sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3u*sizeof(flapsym_real), 0}
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 3u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 4);
     if (status_domains != FLAPSYM_OK) {
@@ -301,7 +297,7 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     r[3] = tau_x_l + tau_x_r;
     r[4] = tau_y_l + tau_y_r;
     r[5] = tau_z_l + tau_z_r;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
@@ -310,7 +306,7 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
         return FLAPSYM_ERR_RANGE;
     }
     #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     flapsym_store(r, 6, wrench);
     #else
     wrench[0] = r[0];
@@ -334,13 +330,13 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     const flapsym_real L = p->L;
     const flapsym_real A_0 = p->A_0;
     const flapsym_real T = p->T;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     const flapsym_real checked[4] = {F, L, A_0, T};
     static const flapsym_domain_schenato2003 domains[4] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0u, 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 0u, 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, sizeof(flapsym_real), 0},
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2u*sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3u*sizeof(flapsym_real), 0}
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 3u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 4);
     if (status_domains != FLAPSYM_OK) {
@@ -391,7 +387,7 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     r[3] = x10*x23 - x1*x22;
     r[4] = (-x17*x22) - x18*x23;
     r[5] = x11*x21*L - x2*x20*L;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
@@ -400,7 +396,7 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
         return FLAPSYM_ERR_RANGE;
     }
     #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     flapsym_store(r, 6, wrench);
     #else
     wrench[0] = r[0];
@@ -424,13 +420,13 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     const flapsym_real L = p->L;
     const flapsym_real A_0 = p->A_0;
     const flapsym_real T = p->T;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     const flapsym_real checked[4] = {F, L, A_0, T};
     static const flapsym_domain_schenato2003 domains[4] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0u, 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 0u, 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, sizeof(flapsym_real), 0},
         {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2u*sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3u*sizeof(flapsym_real), 0}
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 3u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 4);
     if (status_domains != FLAPSYM_OK) {
@@ -574,7 +570,7 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     r[33] = x43*x71*x84 - x73*x86 + x74*x86;
     r[34] = x75*x86;
     r[35] = FLAPSYM_REAL(0.0);
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 36)) {
         return FLAPSYM_ERR_RANGE;
     }
@@ -583,7 +579,7 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
         return FLAPSYM_ERR_RANGE;
     }
     #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     flapsym_store(r, 36, jacobian);
     #else
     jacobian[0] = r[0];
@@ -705,7 +701,7 @@ int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym
     r[23] = r[20];
     r[45] = r[30];
     r[58] = r[43];
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 60)) {
         return FLAPSYM_ERR_RANGE;
     }
@@ -714,7 +710,7 @@ int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym
         return FLAPSYM_ERR_RANGE;
     }
     #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     flapsym_store(r, 30, B);
     #else
     B[0] = r[0];
@@ -748,7 +744,7 @@ int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym
     B[28] = FLAPSYM_REAL(0.0);
     B[29] = FLAPSYM_REAL(0.0);
     #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     flapsym_store(&r[30], 30, B_pinv);
     #else
     B_pinv[0] = r[30];

@@ -13,35 +13,21 @@ typedef float flapsym_real;
 #define FLAPSYM_REAL(x) x##f
 #define FLAPSYM_EPSILON FLT_EPSILON
 #define FLAPSYM_MIN FLT_MIN
-#define FLAPSYM_ATAN atanf
-#define FLAPSYM_ATAN2 atan2f
 #define FLAPSYM_COS cosf
-#define FLAPSYM_EXP expf
 #define FLAPSYM_FABS fabsf
-#define FLAPSYM_FMAX fmaxf
 #define FLAPSYM_FMOD fmodf
-#define FLAPSYM_LOG logf
-#define FLAPSYM_POW powf
 #define FLAPSYM_SIN sinf
 #define FLAPSYM_SQRT sqrtf
-#define FLAPSYM_TAN tanf
 #else
 typedef double flapsym_real;
 #define FLAPSYM_REAL(x) x
 #define FLAPSYM_EPSILON DBL_EPSILON
 #define FLAPSYM_MIN DBL_MIN
-#define FLAPSYM_ATAN atan
-#define FLAPSYM_ATAN2 atan2
 #define FLAPSYM_COS cos
-#define FLAPSYM_EXP exp
 #define FLAPSYM_FABS fabs
-#define FLAPSYM_FMAX fmax
 #define FLAPSYM_FMOD fmod
-#define FLAPSYM_LOG log
-#define FLAPSYM_POW pow
 #define FLAPSYM_SIN sin
 #define FLAPSYM_SQRT sqrt
-#define FLAPSYM_TAN tan
 #endif
 
 #endif /* FLAPSYM_REAL_H */
