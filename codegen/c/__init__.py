@@ -52,7 +52,7 @@ def _estrin(coefficients) -> tuple[list[str], str]:
     The tree is ceil(log2 N) levels deep, where Horner's chain is N multiply-adds long, so the evaluation
     waits far less on each previous rounding. Returns (the powers' declarations, the sum)."""
     def plus(a: str, b: str, power: str) -> str:
-        return f"({a} - {b[1:]}*{power})" if b.startswith("-") else f"({a} + {b}*{power})"
+        return f"({a} - ({b[1:]}*{power}))" if b.startswith("-") else f"({a} + ({b}*{power}))"
 
     terms = [plus(real_literal(a), real_literal(b), "y") for a, b in zip(coefficients[::2], coefficients[1::2])]
     if len(coefficients) % 2:

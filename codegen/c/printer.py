@@ -3,7 +3,9 @@
 Literals print as FLAPSYM_REAL(1.5) (a float literal `1.5f` under FLAPSYM_SINGLE_PRECISION), pi and
 other exact constants as 21-digit literals (strict C99 has no M_PI), functions as FLAPSYM_SIN(x) etc.
 (sinf under FLAPSYM_SINGLE_PRECISION), integer powers as products (the caller applies SymPy's
-expand-pow optimisation), and the numeric factors of a product folded into one literal.
+expand-pow optimisation), and the numeric factors of a product folded into one literal. An operand of
+a binary operator that is itself a binary operation is parenthesised (`a + (b*c)`, `(x < y)` in a
+logical operation: MISRA C:2012 rule 12.1); `operand` does the same for the generator's own C text.
 """
 from __future__ import annotations
 
@@ -23,6 +25,27 @@ HELPERS = {"Mod": "flapsym_wrap", "besselj1": "flapsym_bessel_j1"}
 
 HANDLED = ("besselj", "Mod", "Max", "Piecewise")  # printed by the methods below
 LITERAL_DIGITS = 21  # enough that the compiler's correctly rounded conversion is the nearest double
+
+
+def binary(text: str) -> bool:
+    """True when C text is a binary or conditional operation at its top level (outside every parenthesis
+    and bracket; a leading sign or `!` is unary, `->` a member access)."""
+    depth = 0
+    for k, ch in enumerate(text):
+        if ch in "([":
+            depth += 1
+        elif ch in ")]":
+            depth -= 1
+        elif depth == 0 and k > 0 and ch in "+-*/%<>=!&|^?":
+            if text.startswith("->", k) or (ch == ">" and text[k - 1] == "-"):
+                continue
+            return True
+    return False
+
+
+def operand(text: str) -> str:
+    """C text as the operand of a binary operator: parenthesised when it is a binary operation itself."""
+    return f"({text})" if binary(text) else text
 
 
 def real_literal(value: sp.Expr) -> str:
@@ -135,13 +158,22 @@ class FlapsymCPrinter(C99CodePrinter):
             terms.remove(positive[0])
             terms.insert(0, positive[0])
         prec = PRECEDENCE["Add"]
-        text = self.parenthesize(terms[0], prec)
+        text = operand(self.parenthesize(terms[0], prec))
         for t in terms[1:]:
             if t.could_extract_minus_sign():
-                text += " - " + self.parenthesize(-t, prec)
+                text += " - " + operand(self.parenthesize(-t, prec))
             else:
-                text += " + " + self.parenthesize(t, prec)
+                text += " + " + operand(self.parenthesize(t, prec))
         return text
+
+    def _print_Relational(self, expr):
+        return f"{operand(self._print(expr.lhs))} {expr.rel_op} {operand(self._print(expr.rhs))}"
+
+    def _print_And(self, expr):
+        return " && ".join(operand(self._print(a)) for a in expr.args)
+
+    def _print_Or(self, expr):
+        return " || ".join(operand(self._print(a)) for a in expr.args)
 
     def _print_UnevaluatedExpr(self, expr):
         return self.parenthesize(expr.args[0], PRECEDENCE["Mul"]) if expr.args[0].is_Add else self._print(expr.args[0])

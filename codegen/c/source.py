@@ -13,7 +13,7 @@ from itertools import count
 import sympy as sp
 
 from .interface import ArrayIn, Function, Output, PaperInterface, Quantity, ScalarIn, StructIn
-from .printer import real_literal
+from .printer import operand, real_literal
 from .program import BodyPrinter, Call, Let, Program
 
 INDENT = "    "
@@ -84,12 +84,12 @@ def _symmetric(q: Quantity) -> bool:
 def _domain_comparisons(q: Quantity, code) -> list[str]:
     d = q.domain
     if _symmetric(q):  # the values are finite here: finiteness is checked before every domain
-        return [f"FLAPSYM_FABS({q.name}) {'<=' if d.hi_closed else '<'} {code(d.hi)}"]
+        return [f"FLAPSYM_FABS({q.name}) {'<=' if d.hi_closed else '<'} {operand(code(d.hi))}"]
     parts = []
     if d.lo is not None:
-        parts.append(f"{q.name} {'>=' if d.lo_closed else '>'} {code(d.lo)}")
+        parts.append(f"{q.name} {'>=' if d.lo_closed else '>'} {operand(code(d.lo))}")
     if d.hi is not None:
-        parts.append(f"{q.name} {'<=' if d.hi_closed else '<'} {code(d.hi)}")
+        parts.append(f"{q.name} {'<=' if d.hi_closed else '<'} {operand(code(d.hi))}")
     return parts
 
 
@@ -187,7 +187,7 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     if checked:
         body.append("int status;")
     if pointers:
-        body.append("if (" + " || ".join(f"{n} == NULL" for n in pointers) + ") {")
+        body.append(f"if ({_join('||', [f'{n} == NULL' for n in pointers])}) {{")
         body.append(INDENT + "return FLAPSYM_ERR_NULL;")
         body.append("}")
     # arguments are checked in their order: a struct read whole or an array by its shared validator,
@@ -323,7 +323,7 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
         lines += emitted.lines + _table_lines(program, terms, computed)
         emitted.helpers.add("combine")
     for g, sc in guard_names:
-        lines.append(f"if (!(FLAPSYM_FABS({g}) > FLAPSYM_SINGULAR_TOLERANCE*{sc} && {sc} >= FLAPSYM_GUARD_FLOOR)) {{")
+        lines.append(f"if (!((FLAPSYM_FABS({g}) > (FLAPSYM_SINGULAR_TOLERANCE*{sc})) && ({sc} >= FLAPSYM_GUARD_FLOOR))) {{")
         lines.append(INDENT + "return FLAPSYM_ERR_SINGULAR;")
         lines.append("}")
     # results checked in line, as a balanced sum (x*0 is 0 for finite x, NaN otherwise), skipping the
@@ -334,7 +334,7 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
     shared_loops = False
     if varying:
         total = _balanced_sum([f"r[{k}]*FLAPSYM_REAL(0.0)" for k in varying])
-        inline = [f"if (!({total} == FLAPSYM_REAL(0.0))) {{", INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
+        inline = [f"if (!({operand(total)} == FLAPSYM_REAL(0.0))) {{", INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
         if computed > INLINE_FINITE_CHECK:
             lines += either([f"if (!flapsym_all_finite(r, {computed})) {{", INDENT + "return FLAPSYM_ERR_RANGE;",
                              "}"], inline)
@@ -474,11 +474,11 @@ def _compact_lines(quantities: list[Quantity], code, paper: str, values: str | N
         if _symmetric(q) and not _numeric(d.hi):
             conds.append(_domain_comparisons(q, code)[0])
         elif d.lo is not None and not _numeric(d.lo):
-            conds.append(f"{q.name} {'>=' if d.lo_closed else '>'} {code(d.lo)}")
+            conds.append(f"{q.name} {'>=' if d.lo_closed else '>'} {operand(code(d.lo))}")
         if d.hi is not None and not _numeric(d.hi) and not _symmetric(q):
-            conds.append(f"{q.name} {'<=' if d.hi_closed else '<'} {code(d.hi)}")
+            conds.append(f"{q.name} {'<=' if d.hi_closed else '<'} {operand(code(d.hi))}")
         if conds:
-            lines += [f"if (!({' && '.join(conds)})) {{", INDENT + "return FLAPSYM_ERR_DOMAIN;", "}"]
+            lines += [f"if (!({_join('&&', conds)})) {{", INDENT + "return FLAPSYM_ERR_DOMAIN;", "}"]
     return lines
 
 
@@ -494,20 +494,25 @@ def _inline_lines(quantities: list[Quantity], code) -> list[str]:
     unbounded = [q for q in quantities if q not in bounded]
     conds = [c for q in quantities for c in _domain_comparisons(q, code)]
     if unbounded:
-        conds.insert(0, f"{_balanced_sum([f'({q.name} - {q.name})' for q in unbounded])} == FLAPSYM_REAL(0.0)")
+        conds.insert(0, f"{operand(_balanced_sum([f'({q.name} - {q.name})' for q in unbounded]))} == FLAPSYM_REAL(0.0)")
     total = _balanced_sum([f"({q.name} - {q.name})" for q in quantities])
     if not bounded and len(conds) == 1:  # finiteness is the whole test
         return [f"if (!({conds[0]})) {{", INDENT + "return FLAPSYM_ERR_NONFINITE;", "}"]
-    return [f"if (!({' && '.join(conds)})) {{",
-            INDENT + f"return {total} == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;", "}"]
+    return [f"if (!({_join('&&', conds)})) {{",
+            INDENT + f"return ({operand(total)} == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;",
+            "}"]
 
 
 def _balanced_sum(terms: list[str]) -> str:
     if len(terms) == 1:
         return terms[0]
     mid = (len(terms) + 1) // 2
-    left, right = _balanced_sum(terms[:mid]), _balanced_sum(terms[mid:])
-    return f"{left} + {right}" if len(terms) == 2 else f"({left}) + ({right})"
+    return f"{operand(_balanced_sum(terms[:mid]))} + {operand(_balanced_sum(terms[mid:]))}"
+
+
+def _join(op: str, conditions: list[str]) -> str:
+    """conditions joined by a logical operator, each parenthesised where it is a binary operation."""
+    return conditions[0] if len(conditions) == 1 else f" {op} ".join(operand(c) for c in conditions)
 
 
 def validator(arg, code, paper: str) -> Validator:

@@ -56,11 +56,12 @@ static int flapsym_check_domains(const void *values, const flapsym_domain_doman2
     int status = FLAPSYM_OK;
     int i;
     for (i = 0; i < n; ++i) {
-        const flapsym_real x = *(const flapsym_real *)(const void *)(base + d[i].offset);
-        if (!(x * FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
+        const flapsym_real x = *(const flapsym_real *)(const void *)&base[d[i].offset];
+        if (!((x * FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0))) {
             return FLAPSYM_ERR_NONFINITE;
         }
-        if (x < d[i].lo || x > d[i].hi || (x == d[i].lo && !(d[i].closed & 1u)) || (x == d[i].hi && !(d[i].closed & 2u))) {
+        if ((x < d[i].lo) || (x > d[i].hi) || ((x == d[i].lo) && ((d[i].closed & 1u) == 0u)) ||
+            ((x == d[i].hi) && ((d[i].closed & 2u) == 0u))) {
             status = FLAPSYM_ERR_DOMAIN;
         }
     }
@@ -123,12 +124,12 @@ static flapsym_real flapsym_bessel_j1(flapsym_real x)
     const flapsym_real y2 = y*y;
     const flapsym_real y4 = y2*y2;
     const flapsym_real y8 = y4*y4;
-    const flapsym_real s = (((FLAPSYM_REAL(1.0) - FLAPSYM_REAL(0.5)*y) + (FLAPSYM_REAL(0.0833333333333333333333) - FLAPSYM_REAL(0.00694444444444444444444)*y)*y2) + ((FLAPSYM_REAL(3.47222222222222222222e-4) - FLAPSYM_REAL(1.15740740740740740741e-5)*y) + (FLAPSYM_REAL(2.75573192239858906526e-7) - FLAPSYM_REAL(4.92094986142605190224e-9)*y)*y2)*y4) + FLAPSYM_REAL(6.83465258531396097534e-11)*y8;
+    const flapsym_real s = (((FLAPSYM_REAL(1.0) - (FLAPSYM_REAL(0.5)*y)) + ((FLAPSYM_REAL(0.0833333333333333333333) - (FLAPSYM_REAL(0.00694444444444444444444)*y))*y2)) + (((FLAPSYM_REAL(3.47222222222222222222e-4) - (FLAPSYM_REAL(1.15740740740740740741e-5)*y)) + ((FLAPSYM_REAL(2.75573192239858906526e-7) - (FLAPSYM_REAL(4.92094986142605190224e-9)*y))*y2))*y4)) + (FLAPSYM_REAL(6.83465258531396097534e-11)*y8);
 #else
     const flapsym_real y2 = y*y;
     const flapsym_real y4 = y2*y2;
     const flapsym_real y8 = y4*y4;
-    const flapsym_real s = (((FLAPSYM_REAL(1.0) - FLAPSYM_REAL(0.5)*y) + (FLAPSYM_REAL(0.0833333333333333333333) - FLAPSYM_REAL(0.00694444444444444444444)*y)*y2) + ((FLAPSYM_REAL(3.47222222222222222222e-4) - FLAPSYM_REAL(1.15740740740740740741e-5)*y) + (FLAPSYM_REAL(2.75573192239858906526e-7) - FLAPSYM_REAL(4.92094986142605190224e-9)*y)*y2)*y4) + (((FLAPSYM_REAL(6.83465258531396097534e-11) - FLAPSYM_REAL(7.59405842812662330593e-13)*y) + (FLAPSYM_REAL(6.9036894801151120963e-15) - FLAPSYM_REAL(5.23006778796599401235e-17)*y)*y2) + (FLAPSYM_REAL(3.35260755638845770022e-19) - FLAPSYM_REAL(1.84209206394970203309e-21)*y)*y4)*y8;
+    const flapsym_real s = (((FLAPSYM_REAL(1.0) - (FLAPSYM_REAL(0.5)*y)) + ((FLAPSYM_REAL(0.0833333333333333333333) - (FLAPSYM_REAL(0.00694444444444444444444)*y))*y2)) + (((FLAPSYM_REAL(3.47222222222222222222e-4) - (FLAPSYM_REAL(1.15740740740740740741e-5)*y)) + ((FLAPSYM_REAL(2.75573192239858906526e-7) - (FLAPSYM_REAL(4.92094986142605190224e-9)*y))*y2))*y4)) + ((((FLAPSYM_REAL(6.83465258531396097534e-11) - (FLAPSYM_REAL(7.59405842812662330593e-13)*y)) + ((FLAPSYM_REAL(6.9036894801151120963e-15) - (FLAPSYM_REAL(5.23006778796599401235e-17)*y))*y2)) + ((FLAPSYM_REAL(3.35260755638845770022e-19) - (FLAPSYM_REAL(1.84209206394970203309e-21)*y))*y4))*y8);
 #endif
     return FLAPSYM_REAL(0.5)*x*s;
 }
@@ -173,8 +174,8 @@ static int flapsym_check_doman2009_geometry(const flapsym_doman2009_geometry *v)
     const flapsym_real dz_L = v->dz_L;
     const flapsym_real A = v->A;
     const flapsym_real eta = v->eta;
-    if (!(((((R - R) + (b - b)) + ((c - c))) + ((rho - rho) + (w - w))) + (((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L) + (dz_L - dz_L))) == FLAPSYM_REAL(0.0) && R > FLAPSYM_REAL(0.0) && b > FLAPSYM_REAL(0.0) && b < R && c > FLAPSYM_REAL(0.0) && alpha > FLAPSYM_REAL(0.0) && alpha < FLAPSYM_REAL(1.57079632679489661923) && rho > FLAPSYM_REAL(0.0) && w > FLAPSYM_REAL(0.0) && A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0) && FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) {
-        return ((((R - R) + (b - b)) + ((c - c))) + (((alpha - alpha) + (rho - rho)) + ((w - w)))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L))) + (((dz_L - dz_L) + (A - A)) + ((eta - eta)))) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((((R - R) + (b - b)) + (c - c)) + ((rho - rho) + (w - w))) + (((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L) + (dz_L - dz_L)))) == FLAPSYM_REAL(0.0)) && (R > FLAPSYM_REAL(0.0)) && (b > FLAPSYM_REAL(0.0)) && (b < R) && (c > FLAPSYM_REAL(0.0)) && (alpha > FLAPSYM_REAL(0.0)) && (alpha < FLAPSYM_REAL(1.57079632679489661923)) && (rho > FLAPSYM_REAL(0.0)) && (w > FLAPSYM_REAL(0.0)) && (A > FLAPSYM_REAL(0.0)) && (A <= FLAPSYM_REAL(3.0)) && (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923)))) {
+        return ((((((R - R) + (b - b)) + (c - c)) + (((alpha - alpha) + (rho - rho)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     return FLAPSYM_OK;
@@ -215,8 +216,8 @@ static int flapsym_check_doman2009_params(const flapsym_doman2009_params *v)
     const flapsym_real dz_L = v->dz_L;
     const flapsym_real A = v->A;
     const flapsym_real eta = v->eta;
-    if (!(((((k_L - k_L) + (k_D - k_D)) + ((x_cp - x_cp))) + ((y_cp - y_cp) + (w - w))) + (((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L) + (dz_L - dz_L))) == FLAPSYM_REAL(0.0) && k_L > FLAPSYM_REAL(0.0) && k_D > FLAPSYM_REAL(0.0) && y_cp > FLAPSYM_REAL(0.0) && alpha > FLAPSYM_REAL(0.0) && alpha < FLAPSYM_REAL(1.57079632679489661923) && w > FLAPSYM_REAL(0.0) && A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0) && FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) {
-        return ((((k_L - k_L) + (k_D - k_D)) + ((x_cp - x_cp))) + (((y_cp - y_cp) + (alpha - alpha)) + ((w - w)))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L))) + (((dz_L - dz_L) + (A - A)) + ((eta - eta)))) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + ((y_cp - y_cp) + (w - w))) + (((dx_R - dx_R) + (dz_R - dz_R)) + ((dx_L - dx_L) + (dz_L - dz_L)))) == FLAPSYM_REAL(0.0)) && (k_L > FLAPSYM_REAL(0.0)) && (k_D > FLAPSYM_REAL(0.0)) && (y_cp > FLAPSYM_REAL(0.0)) && (alpha > FLAPSYM_REAL(0.0)) && (alpha < FLAPSYM_REAL(1.57079632679489661923)) && (w > FLAPSYM_REAL(0.0)) && (A > FLAPSYM_REAL(0.0)) && (A <= FLAPSYM_REAL(3.0)) && (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923)))) {
+        return ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     return FLAPSYM_OK;
@@ -240,10 +241,10 @@ static int flapsym_check_doman2009_u(const flapsym_real v[4])
     const flapsym_real delta_L = v[1];
     const flapsym_real omega_R = v[2];
     const flapsym_real delta_R = v[3];
-    if (!(FLAPSYM_FABS(delta_L) < FLAPSYM_REAL(0.5)*omega_L)) {
+    if (!(FLAPSYM_FABS(delta_L) < (FLAPSYM_REAL(0.5)*omega_L))) {
         return FLAPSYM_ERR_DOMAIN;
     }
-    if (!(FLAPSYM_FABS(delta_R) < FLAPSYM_REAL(0.5)*omega_R)) {
+    if (!(FLAPSYM_FABS(delta_R) < (FLAPSYM_REAL(0.5)*omega_R))) {
         return FLAPSYM_ERR_DOMAIN;
     }
     #else
@@ -251,8 +252,8 @@ static int flapsym_check_doman2009_u(const flapsym_real v[4])
     const flapsym_real delta_L = v[1];
     const flapsym_real omega_R = v[2];
     const flapsym_real delta_R = v[3];
-    if (!(((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R)) == FLAPSYM_REAL(0.0) && omega_L > FLAPSYM_REAL(0.0) && FLAPSYM_FABS(delta_L) < FLAPSYM_REAL(0.5)*omega_L && omega_R > FLAPSYM_REAL(0.0) && FLAPSYM_FABS(delta_R) < FLAPSYM_REAL(0.5)*omega_R)) {
-        return ((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R))) == FLAPSYM_REAL(0.0)) && (omega_L > FLAPSYM_REAL(0.0)) && (FLAPSYM_FABS(delta_L) < (FLAPSYM_REAL(0.5)*omega_L)) && (omega_R > FLAPSYM_REAL(0.0)) && (FLAPSYM_FABS(delta_R) < (FLAPSYM_REAL(0.5)*omega_R)))) {
+        return ((((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     return FLAPSYM_OK;
@@ -283,7 +284,7 @@ static void flapsym_average_coefficients(const flapsym_doman2009_params *p, flap
     const flapsym_real x7 = x3*FLAPSYM_COS(eta);
     const flapsym_real x8 = x2*x7;
     const flapsym_real x9 = FLAPSYM_REAL(2.0)*x5;
-    const flapsym_real x10 = A*y_cp + x7*w;
+    const flapsym_real x10 = (A*y_cp) + (x7*w);
     const flapsym_real x11 = FLAPSYM_REAL(0.5)*A;
     const flapsym_real x12 = x11*k_D;
     const flapsym_real x13 = x9*y_cp;
@@ -291,30 +292,30 @@ static void flapsym_average_coefficients(const flapsym_doman2009_params *p, flap
     const flapsym_real x15 = x7*k_D;
     const flapsym_real x16 = x_cp*FLAPSYM_SIN(alpha);
     const flapsym_real x17 = x_cp*k_L*FLAPSYM_COS(alpha);
-    const flapsym_real x18 = x15*x16 - FLAPSYM_REAL(2.0)*x3*x4*k_L*y_cp + x17*x7;
+    const flapsym_real x18 = (x15*x16) - (FLAPSYM_REAL(2.0)*x3*x4*k_L*y_cp) + (x17*x7);
     const flapsym_real x19 = A*w;
     const flapsym_real x20 = FLAPSYM_REAL(4.0)*x7*y_cp;
     const flapsym_real x21 = FLAPSYM_REAL(0.25)*A*k_L*(x19 + x20);
     const flapsym_real x22 = x9*k_D;
-    const flapsym_real x23 = x19*k_L + x20*k_L + x16*x22 + x17*x9;
+    const flapsym_real x23 = (x19*k_L) + (x20*k_L) + (x16*x22) + (x17*x9);
     out[0] = x1;
     out[1] = x0;
     out[2] = x6;
     out[3] = x8;
-    out[4] = -x12*(dz_L*x9 + x10);
-    out[5] = -x14*(dz_L*A + x13);
-    out[6] = A*(dz_L*A*k_L - dx_L*x15 - x18);
+    out[4] = -x12*((dz_L*x9) + x10);
+    out[5] = -x14*((dz_L*A) + x13);
+    out[6] = A*((dz_L*A*k_L) - (dx_L*x15) - x18);
     out[7] = -x21;
-    out[8] = x11*(dx_L*x22 + x23);
+    out[8] = x11*((dx_L*x22) + x23);
     out[9] = x1;
     out[10] = x0;
     out[11] = -x6;
     out[12] = x8;
-    out[13] = x12*(dz_R*x9 + x10);
-    out[14] = -x14*(dz_R*A + x13);
-    out[15] = A*(dz_R*A*k_L - dx_R*x15 - x18);
+    out[13] = x12*((dz_R*x9) + x10);
+    out[14] = -x14*((dz_R*A) + x13);
+    out[15] = A*((dz_R*A*k_L) - (dx_R*x15) - x18);
     out[16] = x21;
-    out[17] = -x11*(dx_R*x22 + x23);
+    out[17] = -x11*((dx_R*x22) + x23);
 }
 
 /* phi, phidot and the stroke sign s (+1 upstroke, -1 downstroke) of one wing at time t */
@@ -333,15 +334,15 @@ static void flapsym_half_stroke(const flapsym_doman2009_params *p, flapsym_real 
     flapsym_real s;
     if (tau < t1) {
         const flapsym_real x2 = tau*x1;
-        phi = A*FLAPSYM_COS(x2) + eta;
+        phi = (A*FLAPSYM_COS(x2)) + eta;
         phidot = -x1*A*FLAPSYM_SIN(x2);
         s = FLAPSYM_REAL(1.0);
     } else {
         const flapsym_real x3 = FLAPSYM_REAL(2.0)*delta;
         const flapsym_real x4 = FLAPSYM_REAL(1.0)/(x3 - omega);
-        const flapsym_real x5 = omega - delta*x4*omega;
-        const flapsym_real x6 = tau*x5 + FLAPSYM_REAL(3.14159265358979323846)*x3*x4;
-        phi = A*FLAPSYM_COS(x6) + eta;
+        const flapsym_real x5 = omega - (delta*x4*omega);
+        const flapsym_real x6 = (tau*x5) + (FLAPSYM_REAL(3.14159265358979323846)*x3*x4);
+        phi = (A*FLAPSYM_COS(x6)) + eta;
         phidot = -x5*A*FLAPSYM_SIN(x6);
         s = -FLAPSYM_REAL(1.0);
     }
@@ -354,7 +355,7 @@ int flapsym_doman2009_params_from_geometry(const flapsym_doman2009_geometry *geo
 {
     flapsym_real r[4];
     int status;
-    if (geometry == NULL || p == NULL) {
+    if ((geometry == NULL) || (p == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     status = flapsym_check_doman2009_geometry(geometry);
@@ -380,11 +381,11 @@ int flapsym_doman2009_params_from_geometry(const flapsym_doman2009_geometry *geo
     const flapsym_real x4 = x0 + x3;
     const flapsym_real x5 = FLAPSYM_REAL(0.0416666666666666666667)*x4*R*c*rho;
     const flapsym_real x6 = FLAPSYM_REAL(1.0)/x4;
-    r[0] = x5*(FLAPSYM_REAL(1.58)*FLAPSYM_SIN(FLAPSYM_REAL(2.13)*alpha - FLAPSYM_REAL(0.125663706143591732154)) + FLAPSYM_REAL(0.225));
-    r[1] = x5*(FLAPSYM_REAL(1.92) - FLAPSYM_REAL(1.55)*FLAPSYM_COS(FLAPSYM_REAL(2.04)*alpha - FLAPSYM_REAL(0.171391332545843173774)));
-    r[2] = -FLAPSYM_REAL(0.2)*x6*c*(FLAPSYM_REAL(2.0)*x0 + x1 + FLAPSYM_REAL(3.0)*x2);
+    r[0] = x5*((FLAPSYM_REAL(1.58)*FLAPSYM_SIN((FLAPSYM_REAL(2.13)*alpha) - FLAPSYM_REAL(0.125663706143591732154))) + FLAPSYM_REAL(0.225));
+    r[1] = x5*(FLAPSYM_REAL(1.92) - (FLAPSYM_REAL(1.55)*FLAPSYM_COS((FLAPSYM_REAL(2.04)*alpha) - FLAPSYM_REAL(0.171391332545843173774))));
+    r[2] = -FLAPSYM_REAL(0.2)*x6*c*((FLAPSYM_REAL(2.0)*x0) + x1 + (FLAPSYM_REAL(3.0)*x2));
     r[3] = FLAPSYM_REAL(0.6)*x3*x6*(R + b);
-    if (!((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0) + r[3]*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0))) {
+    if (!((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + ((r[2]*FLAPSYM_REAL(0.0)) + (r[3]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     p->k_L = r[0];
@@ -405,7 +406,7 @@ int flapsym_doman2009_params_from_geometry(const flapsym_doman2009_geometry *geo
 int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real omega, flapsym_real delta, flapsym_real t, flapsym_real *phi, flapsym_real *phidot)
 {
     flapsym_real r[2];
-    if (p == NULL || phi == NULL || phidot == NULL) {
+    if ((p == NULL) || (phi == NULL) || (phidot == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real A = p->A;
@@ -423,12 +424,12 @@ int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real ome
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
     }
-    if (!(FLAPSYM_FABS(delta) < FLAPSYM_REAL(0.5)*omega)) {
+    if (!(FLAPSYM_FABS(delta) < (FLAPSYM_REAL(0.5)*omega))) {
         return FLAPSYM_ERR_DOMAIN;
     }
     #else
-    if (!(((omega - omega) + (delta - delta)) + ((t - t)) == FLAPSYM_REAL(0.0) && A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0) && FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923) && omega > FLAPSYM_REAL(0.0) && FLAPSYM_FABS(delta) < FLAPSYM_REAL(0.5)*omega)) {
-        return (((A - A) + (eta - eta)) + ((omega - omega))) + ((delta - delta) + (t - t)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((omega - omega) + (delta - delta)) + (t - t)) == FLAPSYM_REAL(0.0)) && (A > FLAPSYM_REAL(0.0)) && (A <= FLAPSYM_REAL(3.0)) && (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923)) && (omega > FLAPSYM_REAL(0.0)) && (FLAPSYM_FABS(delta) < (FLAPSYM_REAL(0.5)*omega)))) {
+        return (((((A - A) + (eta - eta)) + (omega - omega)) + ((delta - delta) + (t - t))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     flapsym_real half_stroke_0[3];
@@ -437,7 +438,7 @@ int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real ome
     const flapsym_real phidot_t = half_stroke_0[1];
     r[0] = phi_t;
     r[1] = phidot_t;
-    if (!(r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
+    if (!(((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     *phi = r[0];
@@ -449,7 +450,7 @@ int flapsym_doman2009_wrench(const flapsym_doman2009_params *p, const flapsym_re
 {
     flapsym_real r[6];
     int status;
-    if (p == NULL || u == NULL || wrench == NULL) {
+    if ((p == NULL) || (u == NULL) || (wrench == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     status = flapsym_check_doman2009_params(p);
@@ -514,17 +515,17 @@ int flapsym_doman2009_wrench(const flapsym_doman2009_params *p, const flapsym_re
     const flapsym_real x22 = x1*x21;
     const flapsym_real x23 = x21*x3;
     r[0] = x1 + x3;
-    r[1] = x4*x6 - x7*x9;
-    r[2] = x10*x6 + x11*x9;
-    r[3] = s_L*((-dz_L*x16) - x0*x12 - x15*x17) + s_R*(dz_R*x13 + x12*x2 + x14*x15);
-    r[4] = dz_L*x1 + dz_R*x3 + s_L*((-dx_L*x17) - x10*x22 - x17*x20) + s_R*((-dx_R*x14) - x11*x23 - x14*x20) + x18*x4 + x19*x7;
-    r[5] = s_L*(dx_L*x16 + x16*x20 + x22*x4) + s_R*((-dx_R*x13) - x13*x20 - x23*x7) + x1*x15 + x10*x18 - x11*x19 - x15*x3;
+    r[1] = (x4*x6) - (x7*x9);
+    r[2] = (x10*x6) + (x11*x9);
+    r[3] = (s_L*((-dz_L*x16) - (x0*x12) - (x15*x17))) + (s_R*((dz_R*x13) + (x12*x2) + (x14*x15)));
+    r[4] = (dz_L*x1) + (dz_R*x3) + (s_L*((-dx_L*x17) - (x10*x22) - (x17*x20))) + (s_R*((-dx_R*x14) - (x11*x23) - (x14*x20))) + (x18*x4) + (x19*x7);
+    r[5] = (s_L*((dx_L*x16) + (x16*x20) + (x22*x4))) + (s_R*((-dx_R*x13) - (x13*x20) - (x23*x7))) + (x1*x15) + (x10*x18) - (x11*x19) - (x15*x3);
     #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -545,7 +546,7 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
 {
     flapsym_real r[6];
     int status;
-    if (p == NULL || u == NULL || wrench == NULL) {
+    if ((p == NULL) || (u == NULL) || (wrench == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     status = flapsym_check_doman2009_params(p);
@@ -564,8 +565,8 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
     /* coefficients: parameters only */
     flapsym_real average_coefficients_0[18];
     flapsym_average_coefficients(p, average_coefficients_0);
-    const flapsym_real x1 = omega_L*(delta_L - omega_L)/(FLAPSYM_REAL(2.0)*delta_L - omega_L);
-    const flapsym_real x3 = omega_R*(delta_R - omega_R)/(FLAPSYM_REAL(2.0)*delta_R - omega_R);
+    const flapsym_real x1 = omega_L*(delta_L - omega_L)/((FLAPSYM_REAL(2.0)*delta_L) - omega_L);
+    const flapsym_real x3 = omega_R*(delta_R - omega_R)/((FLAPSYM_REAL(2.0)*delta_R) - omega_R);
     /* basis functions: inputs only */
     const flapsym_real basis0_0 = -x1*(delta_L + omega_L);
     const flapsym_real basis0_1 = -delta_L*x1;
@@ -625,20 +626,20 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
     const flapsym_real coef1_4_1 = average_coefficients_0[15];
     const flapsym_real coef1_5_0 = average_coefficients_0[16];
     const flapsym_real coef1_5_1 = average_coefficients_0[17];
-    const flapsym_real x1 = omega_L*(delta_L - omega_L)/(FLAPSYM_REAL(2.0)*delta_L - omega_L);
-    const flapsym_real x3 = omega_R*(delta_R - omega_R)/(FLAPSYM_REAL(2.0)*delta_R - omega_R);
+    const flapsym_real x1 = omega_L*(delta_L - omega_L)/((FLAPSYM_REAL(2.0)*delta_L) - omega_L);
+    const flapsym_real x3 = omega_R*(delta_R - omega_R)/((FLAPSYM_REAL(2.0)*delta_R) - omega_R);
     /* basis functions: inputs only */
     const flapsym_real basis0_0 = -x1*(delta_L + omega_L);
     const flapsym_real basis0_1 = -delta_L*x1;
     const flapsym_real basis1_0 = -x3*(delta_R + omega_R);
     const flapsym_real basis1_1 = -delta_R*x3;
-    r[0] = basis0_0*coef0_0_0 + basis0_1*coef0_0_1 + basis1_0*coef1_0_0 + basis1_1*coef1_0_1;
-    r[1] = basis0_1*coef0_1_1 + basis1_1*coef1_1_1;
-    r[2] = basis0_1*coef0_2_1 + basis1_1*coef1_2_1;
-    r[3] = basis0_1*coef0_3_1 + basis1_1*coef1_3_1;
-    r[4] = basis0_0*coef0_4_0 + basis0_1*coef0_4_1 + basis1_0*coef1_4_0 + basis1_1*coef1_4_1;
-    r[5] = basis0_0*coef0_5_0 + basis0_1*coef0_5_1 + basis1_0*coef1_5_0 + basis1_1*coef1_5_1;
-    if (!(((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
+    r[0] = (basis0_0*coef0_0_0) + (basis0_1*coef0_0_1) + (basis1_0*coef1_0_0) + (basis1_1*coef1_0_1);
+    r[1] = (basis0_1*coef0_1_1) + (basis1_1*coef1_1_1);
+    r[2] = (basis0_1*coef0_2_1) + (basis1_1*coef1_2_1);
+    r[3] = (basis0_1*coef0_3_1) + (basis1_1*coef1_3_1);
+    r[4] = (basis0_0*coef0_4_0) + (basis0_1*coef0_4_1) + (basis1_0*coef1_4_0) + (basis1_1*coef1_4_1);
+    r[5] = (basis0_0*coef0_5_0) + (basis0_1*coef0_5_1) + (basis1_0*coef1_5_0) + (basis1_1*coef1_5_1);
+    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     wrench[0] = r[0];
@@ -655,7 +656,7 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
 {
     flapsym_real r[24];
     int status;
-    if (p == NULL || u == NULL || jacobian == NULL) {
+    if ((p == NULL) || (u == NULL) || (jacobian == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     status = flapsym_check_doman2009_params(p);
@@ -681,7 +682,7 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     const flapsym_real x3 = FLAPSYM_REAL(2.0)*x2;
     const flapsym_real x4 = delta_L*delta_L;
     const flapsym_real x5 = delta_L*omega_L;
-    const flapsym_real x6 = x0 + FLAPSYM_REAL(2.0)*x4;
+    const flapsym_real x6 = x0 + (FLAPSYM_REAL(2.0)*x4);
     const flapsym_real x7 = omega_R*omega_R;
     const flapsym_real x8 = FLAPSYM_REAL(2.0)*delta_R;
     const flapsym_real x15 = x8 - omega_R;
@@ -689,16 +690,16 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     const flapsym_real x10 = FLAPSYM_REAL(2.0)*x9;
     const flapsym_real x11 = delta_R*delta_R;
     const flapsym_real x12 = delta_R*omega_R;
-    const flapsym_real x13 = FLAPSYM_REAL(2.0)*x11 + x7;
+    const flapsym_real x13 = (FLAPSYM_REAL(2.0)*x11) + x7;
     /* basis functions: inputs only */
-    const flapsym_real dbasis0_0_omega_L = -x3*(delta_L*delta_L*delta_L - FLAPSYM_REAL(3.0)*delta_L*x0 + omega_L*omega_L*omega_L);
+    const flapsym_real dbasis0_0_omega_L = -x3*((delta_L*delta_L*delta_L) - (FLAPSYM_REAL(3.0)*delta_L*x0) + (omega_L*omega_L*omega_L));
     const flapsym_real dbasis0_0_delta_L = -x3*omega_L*(x0 + x4 - x5);
-    const flapsym_real dbasis0_1_omega_L = -delta_L*x2*(x6 - FLAPSYM_REAL(4.0)*x5);
-    const flapsym_real dbasis0_1_delta_L = -x2*omega_L*(x6 - x1*omega_L);
-    const flapsym_real dbasis1_0_omega_R = -x10*(delta_R*delta_R*delta_R - FLAPSYM_REAL(3.0)*delta_R*x7 + omega_R*omega_R*omega_R);
+    const flapsym_real dbasis0_1_omega_L = -delta_L*x2*(x6 - (FLAPSYM_REAL(4.0)*x5));
+    const flapsym_real dbasis0_1_delta_L = -x2*omega_L*(x6 - (x1*omega_L));
+    const flapsym_real dbasis1_0_omega_R = -x10*((delta_R*delta_R*delta_R) - (FLAPSYM_REAL(3.0)*delta_R*x7) + (omega_R*omega_R*omega_R));
     const flapsym_real dbasis1_0_delta_R = -x10*omega_R*(x11 - x12 + x7);
-    const flapsym_real dbasis1_1_omega_R = -delta_R*x9*(x13 - FLAPSYM_REAL(4.0)*x12);
-    const flapsym_real dbasis1_1_delta_R = -x9*omega_R*(x13 - x8*omega_R);
+    const flapsym_real dbasis1_1_omega_R = -delta_R*x9*(x13 - (FLAPSYM_REAL(4.0)*x12));
+    const flapsym_real dbasis1_1_delta_R = -x9*omega_R*(x13 - (x8*omega_R));
     const flapsym_real basis[8] = {dbasis0_0_omega_L, dbasis0_0_delta_L, dbasis0_1_omega_L, dbasis0_1_delta_L, dbasis1_0_omega_R, dbasis1_0_delta_R, dbasis1_1_omega_R, dbasis1_1_delta_R};
     /* each term {i, c, b}: r[i] += average_coefficients_0[c]*basis[b] */
     static const unsigned char terms[36][3] = {
@@ -778,7 +779,7 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     const flapsym_real x3 = FLAPSYM_REAL(2.0)*x2;
     const flapsym_real x4 = delta_L*delta_L;
     const flapsym_real x5 = delta_L*omega_L;
-    const flapsym_real x6 = x0 + FLAPSYM_REAL(2.0)*x4;
+    const flapsym_real x6 = x0 + (FLAPSYM_REAL(2.0)*x4);
     const flapsym_real x7 = omega_R*omega_R;
     const flapsym_real x8 = FLAPSYM_REAL(2.0)*delta_R;
     const flapsym_real x15 = x8 - omega_R;
@@ -786,20 +787,20 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     const flapsym_real x10 = FLAPSYM_REAL(2.0)*x9;
     const flapsym_real x11 = delta_R*delta_R;
     const flapsym_real x12 = delta_R*omega_R;
-    const flapsym_real x13 = FLAPSYM_REAL(2.0)*x11 + x7;
+    const flapsym_real x13 = (FLAPSYM_REAL(2.0)*x11) + x7;
     /* basis functions: inputs only */
-    const flapsym_real dbasis0_0_omega_L = -x3*(delta_L*delta_L*delta_L - FLAPSYM_REAL(3.0)*delta_L*x0 + omega_L*omega_L*omega_L);
+    const flapsym_real dbasis0_0_omega_L = -x3*((delta_L*delta_L*delta_L) - (FLAPSYM_REAL(3.0)*delta_L*x0) + (omega_L*omega_L*omega_L));
     const flapsym_real dbasis0_0_delta_L = -x3*omega_L*(x0 + x4 - x5);
-    const flapsym_real dbasis0_1_omega_L = -delta_L*x2*(x6 - FLAPSYM_REAL(4.0)*x5);
-    const flapsym_real dbasis0_1_delta_L = -x2*omega_L*(x6 - x1*omega_L);
-    const flapsym_real dbasis1_0_omega_R = -x10*(delta_R*delta_R*delta_R - FLAPSYM_REAL(3.0)*delta_R*x7 + omega_R*omega_R*omega_R);
+    const flapsym_real dbasis0_1_omega_L = -delta_L*x2*(x6 - (FLAPSYM_REAL(4.0)*x5));
+    const flapsym_real dbasis0_1_delta_L = -x2*omega_L*(x6 - (x1*omega_L));
+    const flapsym_real dbasis1_0_omega_R = -x10*((delta_R*delta_R*delta_R) - (FLAPSYM_REAL(3.0)*delta_R*x7) + (omega_R*omega_R*omega_R));
     const flapsym_real dbasis1_0_delta_R = -x10*omega_R*(x11 - x12 + x7);
-    const flapsym_real dbasis1_1_omega_R = -delta_R*x9*(x13 - FLAPSYM_REAL(4.0)*x12);
-    const flapsym_real dbasis1_1_delta_R = -x9*omega_R*(x13 - x8*omega_R);
-    r[0] = coef0_0_0*dbasis0_0_omega_L + coef0_0_1*dbasis0_1_omega_L;
-    r[1] = coef0_0_0*dbasis0_0_delta_L + coef0_0_1*dbasis0_1_delta_L;
-    r[2] = coef1_0_0*dbasis1_0_omega_R + coef1_0_1*dbasis1_1_omega_R;
-    r[3] = coef1_0_0*dbasis1_0_delta_R + coef1_0_1*dbasis1_1_delta_R;
+    const flapsym_real dbasis1_1_omega_R = -delta_R*x9*(x13 - (FLAPSYM_REAL(4.0)*x12));
+    const flapsym_real dbasis1_1_delta_R = -x9*omega_R*(x13 - (x8*omega_R));
+    r[0] = (coef0_0_0*dbasis0_0_omega_L) + (coef0_0_1*dbasis0_1_omega_L);
+    r[1] = (coef0_0_0*dbasis0_0_delta_L) + (coef0_0_1*dbasis0_1_delta_L);
+    r[2] = (coef1_0_0*dbasis1_0_omega_R) + (coef1_0_1*dbasis1_1_omega_R);
+    r[3] = (coef1_0_0*dbasis1_0_delta_R) + (coef1_0_1*dbasis1_1_delta_R);
     r[4] = coef0_1_1*dbasis0_1_omega_L;
     r[5] = coef0_1_1*dbasis0_1_delta_L;
     r[6] = coef1_1_1*dbasis1_1_omega_R;
@@ -812,15 +813,15 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     r[13] = coef0_3_1*dbasis0_1_delta_L;
     r[14] = coef1_3_1*dbasis1_1_omega_R;
     r[15] = coef1_3_1*dbasis1_1_delta_R;
-    r[16] = coef0_4_0*dbasis0_0_omega_L + coef0_4_1*dbasis0_1_omega_L;
-    r[17] = coef0_4_0*dbasis0_0_delta_L + coef0_4_1*dbasis0_1_delta_L;
-    r[18] = coef1_4_0*dbasis1_0_omega_R + coef1_4_1*dbasis1_1_omega_R;
-    r[19] = coef1_4_0*dbasis1_0_delta_R + coef1_4_1*dbasis1_1_delta_R;
-    r[20] = coef0_5_0*dbasis0_0_omega_L + coef0_5_1*dbasis0_1_omega_L;
-    r[21] = coef0_5_0*dbasis0_0_delta_L + coef0_5_1*dbasis0_1_delta_L;
-    r[22] = coef1_5_0*dbasis1_0_omega_R + coef1_5_1*dbasis1_1_omega_R;
-    r[23] = coef1_5_0*dbasis1_0_delta_R + coef1_5_1*dbasis1_1_delta_R;
-    if (!(((((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0)))) + (((r[6]*FLAPSYM_REAL(0.0) + r[7]*FLAPSYM_REAL(0.0)) + (r[8]*FLAPSYM_REAL(0.0))) + ((r[9]*FLAPSYM_REAL(0.0) + r[10]*FLAPSYM_REAL(0.0)) + (r[11]*FLAPSYM_REAL(0.0))))) + ((((r[12]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0)) + (r[14]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0) + r[16]*FLAPSYM_REAL(0.0)) + (r[17]*FLAPSYM_REAL(0.0)))) + (((r[18]*FLAPSYM_REAL(0.0) + r[19]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0))) + ((r[21]*FLAPSYM_REAL(0.0) + r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
+    r[16] = (coef0_4_0*dbasis0_0_omega_L) + (coef0_4_1*dbasis0_1_omega_L);
+    r[17] = (coef0_4_0*dbasis0_0_delta_L) + (coef0_4_1*dbasis0_1_delta_L);
+    r[18] = (coef1_4_0*dbasis1_0_omega_R) + (coef1_4_1*dbasis1_1_omega_R);
+    r[19] = (coef1_4_0*dbasis1_0_delta_R) + (coef1_4_1*dbasis1_1_delta_R);
+    r[20] = (coef0_5_0*dbasis0_0_omega_L) + (coef0_5_1*dbasis0_1_omega_L);
+    r[21] = (coef0_5_0*dbasis0_0_delta_L) + (coef0_5_1*dbasis0_1_delta_L);
+    r[22] = (coef1_5_0*dbasis1_0_omega_R) + (coef1_5_1*dbasis1_1_omega_R);
+    r[23] = (coef1_5_0*dbasis1_0_delta_R) + (coef1_5_1*dbasis1_1_delta_R);
+    if (!(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) + ((((r[6]*FLAPSYM_REAL(0.0)) + (r[7]*FLAPSYM_REAL(0.0))) + (r[8]*FLAPSYM_REAL(0.0))) + (((r[9]*FLAPSYM_REAL(0.0)) + (r[10]*FLAPSYM_REAL(0.0))) + (r[11]*FLAPSYM_REAL(0.0))))) + (((((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + (r[14]*FLAPSYM_REAL(0.0))) + (((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0))) + (r[17]*FLAPSYM_REAL(0.0)))) + ((((r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0))) + (r[20]*FLAPSYM_REAL(0.0))) + (((r[21]*FLAPSYM_REAL(0.0)) + (r[22]*FLAPSYM_REAL(0.0))) + (r[23]*FLAPSYM_REAL(0.0)))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     jacobian[0] = r[0];
@@ -854,7 +855,7 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
 int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym_real m, flapsym_real g, flapsym_real *omega_0)
 {
     flapsym_real r[1];
-    if (p == NULL || omega_0 == NULL) {
+    if ((p == NULL) || (omega_0 == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real k_L = p->k_L;
@@ -872,12 +873,12 @@ int flapsym_doman2009_hover_frequency(const flapsym_doman2009_params *p, flapsym
         return status_domains;
     }
     #else
-    if (!(((k_L - k_L) + (m - m)) + ((g - g)) == FLAPSYM_REAL(0.0) && k_L > FLAPSYM_REAL(0.0) && A > FLAPSYM_REAL(0.0) && A <= FLAPSYM_REAL(3.0) && m > FLAPSYM_REAL(0.0) && g > FLAPSYM_REAL(0.0))) {
-        return ((k_L - k_L) + (A - A)) + ((m - m) + (g - g)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((k_L - k_L) + (m - m)) + (g - g)) == FLAPSYM_REAL(0.0)) && (k_L > FLAPSYM_REAL(0.0)) && (A > FLAPSYM_REAL(0.0)) && (A <= FLAPSYM_REAL(3.0)) && (m > FLAPSYM_REAL(0.0)) && (g > FLAPSYM_REAL(0.0)))) {
+        return ((((k_L - k_L) + (A - A)) + ((m - m) + (g - g))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     r[0] = FLAPSYM_SQRT(g)*FLAPSYM_SQRT(m)/(FLAPSYM_SQRT(k_L)*A);
-    if (!(r[0]*FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
+    if (!((r[0]*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     *omega_0 = r[0];
@@ -888,15 +889,15 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
 {
     flapsym_real r[50];
     int status;
-    if (p == NULL || E == NULL || E_inv == NULL) {
+    if ((p == NULL) || (E == NULL) || (E_inv == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     status = flapsym_check_doman2009_params(p);
     if (status != FLAPSYM_OK) {
         return status;
     }
-    if (!((omega_0 - omega_0) == FLAPSYM_REAL(0.0) && omega_0 > FLAPSYM_REAL(0.0))) {
-        return (omega_0 - omega_0) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((omega_0 - omega_0) == FLAPSYM_REAL(0.0)) && (omega_0 > FLAPSYM_REAL(0.0)))) {
+        return ((omega_0 - omega_0) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #if FLAPSYM_COMPACT
     /* coefficients: parameters only */
@@ -934,7 +935,7 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     const flapsym_real e4_0 = -x5;
     const flapsym_real e4_1 = (-coef0_5_1*omega_0) - x5;
     const flapsym_real e4_2 = x5;
-    const flapsym_real e4_3 = x5 - coef1_5_1*omega_0;
+    const flapsym_real e4_3 = x5 - (coef1_5_1*omega_0);
     #else
     const flapsym_real k_L = p->k_L;
     const flapsym_real k_D = p->k_D;
@@ -957,26 +958,26 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     const flapsym_real x6 = -x3*x5;
     const flapsym_real x7 = x2*FLAPSYM_SIN(eta);
     const flapsym_real x8 = FLAPSYM_REAL(2.0)*x7;
-    const flapsym_real x9 = A*y_cp + x3*w;
+    const flapsym_real x9 = (A*y_cp) + (x3*w);
     const flapsym_real x10 = FLAPSYM_REAL(0.5)*x5;
     const flapsym_real x11 = x8*y_cp;
     const flapsym_real x12 = x4*k_L;
-    const flapsym_real x13 = x_cp*k_D*FLAPSYM_SIN(alpha) + x_cp*k_L*FLAPSYM_COS(alpha);
-    const flapsym_real x14 = dx_L*k_D + x13;
+    const flapsym_real x13 = (x_cp*k_D*FLAPSYM_SIN(alpha)) + (x_cp*k_L*FLAPSYM_COS(alpha));
+    const flapsym_real x14 = (dx_L*k_D) + x13;
     const flapsym_real x15 = x3*x4;
-    const flapsym_real x16 = dx_R*k_D + x13;
-    const flapsym_real x17 = FLAPSYM_REAL(0.5)*x12*(A*w + FLAPSYM_REAL(4.0)*x3*y_cp);
+    const flapsym_real x16 = (dx_R*k_D) + x13;
+    const flapsym_real x17 = FLAPSYM_REAL(0.5)*x12*((A*w) + (FLAPSYM_REAL(4.0)*x3*y_cp));
     const flapsym_real x18 = x4*x7;
     /* the nonzero entries of E */
     const flapsym_real e0_0 = x1;
     const flapsym_real e0_2 = x1;
     const flapsym_real e1_1 = x6;
     const flapsym_real e1_3 = x6;
-    const flapsym_real e2_1 = x10*(dz_L*x8 + x9);
-    const flapsym_real e2_3 = -x10*(dz_R*x8 + x9);
-    const flapsym_real e3_0 = x12*(dz_L*A + x11);
+    const flapsym_real e2_1 = x10*((dz_L*x8) + x9);
+    const flapsym_real e2_3 = -x10*((dz_R*x8) + x9);
+    const flapsym_real e3_0 = x12*((dz_L*A) + x11);
     const flapsym_real e3_1 = x14*x15;
-    const flapsym_real e3_2 = x12*(dz_R*A + x11);
+    const flapsym_real e3_2 = x12*((dz_R*A) + x11);
     const flapsym_real e3_3 = x15*x16;
     const flapsym_real e3_4 = -x0*(omega_0*omega_0);
     const flapsym_real e4_0 = x17;
@@ -1000,7 +1001,7 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     const flapsym_real x20 = e4_0*x19;
     const flapsym_real x21 = e4_2 - x20;
     const flapsym_real q6 = x19;
-    const flapsym_real q7 = q3 - q1*x19;
+    const flapsym_real q7 = q3 - (q1*x19);
     const flapsym_real q8 = -q1*q5;
     const flapsym_real q9 = x21;
     const flapsym_real q10 = -e4_0*q5;
@@ -1009,11 +1010,11 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     const flapsym_real x23 = q11*q7;
     const flapsym_real q12 = -e4_1*x22;
     const flapsym_real q13 = -e4_3*x22;
-    const flapsym_real q14 = q5 - q10*x22;
+    const flapsym_real q14 = q5 - (q10*x22);
     const flapsym_real q15 = -x22;
-    const flapsym_real q16 = q2 - e4_1*x23;
-    const flapsym_real q17 = q4 - e4_3*x23;
-    const flapsym_real q18 = q8 - q10*x23;
+    const flapsym_real q16 = q2 - (e4_1*x23);
+    const flapsym_real q17 = q4 - (e4_3*x23);
+    const flapsym_real q18 = q8 - (q10*x23);
     const flapsym_real q19 = -x23;
     const flapsym_real q20 = e4_1*q11;
     const flapsym_real q21 = e4_3*q11;
@@ -1023,27 +1024,27 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     const flapsym_real x25 = e1_3*q23;
     const flapsym_real x26 = e2_1*x25;
     const flapsym_real x27 = e2_3 - x26;
-    const flapsym_real q24 = q13 - e1_3*x24;
+    const flapsym_real q24 = q13 - (e1_3*x24);
     const flapsym_real q25 = -x24;
     const flapsym_real q26 = x25;
     const flapsym_real q27 = x27;
     const flapsym_real q28 = -e2_1*q23;
-    const flapsym_real q29 = q17 - q16*x25;
+    const flapsym_real q29 = q17 - (q16*x25);
     const flapsym_real q30 = -q16*q23;
-    const flapsym_real q31 = q21 - q20*x25;
+    const flapsym_real q31 = q21 - (q20*x25);
     const flapsym_real q32 = -q20*q23;
     const flapsym_real q33 = FLAPSYM_REAL(1.0)/q27;
     const flapsym_real x28 = q24*q33;
     const flapsym_real x29 = q26*q33;
     const flapsym_real x30 = q28*q33;
-    const flapsym_real q34 = q25 - q28*x28;
+    const flapsym_real q34 = q25 - (q28*x28);
     const flapsym_real q35 = -x28;
-    const flapsym_real q36 = q23 - q28*x29;
+    const flapsym_real q36 = q23 - (q28*x29);
     const flapsym_real q37 = -x29;
     const flapsym_real q38 = x30;
-    const flapsym_real q39 = q30 - q29*x30;
+    const flapsym_real q39 = q30 - (q29*x30);
     const flapsym_real q40 = -q29*q33;
-    const flapsym_real q41 = q32 - q31*x30;
+    const flapsym_real q41 = q32 - (q31*x30);
     const flapsym_real q42 = -q31*q33;
     r[0] = e0_0;
     r[1] = FLAPSYM_REAL(0.0);
@@ -1101,13 +1102,13 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
     scale1 = FLAPSYM_FABS(e1_1);
     guard2 = x27;
     scale2 = FLAPSYM_FABS(e2_3) + FLAPSYM_FABS(x26);
-    if (!(FLAPSYM_FABS(guard0) > FLAPSYM_SINGULAR_TOLERANCE*scale0 && scale0 >= FLAPSYM_GUARD_FLOOR)) {
+    if (!((FLAPSYM_FABS(guard0) > (FLAPSYM_SINGULAR_TOLERANCE*scale0)) && (scale0 >= FLAPSYM_GUARD_FLOOR))) {
         return FLAPSYM_ERR_SINGULAR;
     }
-    if (!(FLAPSYM_FABS(guard1) > FLAPSYM_SINGULAR_TOLERANCE*scale1 && scale1 >= FLAPSYM_GUARD_FLOOR)) {
+    if (!((FLAPSYM_FABS(guard1) > (FLAPSYM_SINGULAR_TOLERANCE*scale1)) && (scale1 >= FLAPSYM_GUARD_FLOOR))) {
         return FLAPSYM_ERR_SINGULAR;
     }
-    if (!(FLAPSYM_FABS(guard2) > FLAPSYM_SINGULAR_TOLERANCE*scale2 && scale2 >= FLAPSYM_GUARD_FLOOR)) {
+    if (!((FLAPSYM_FABS(guard2) > (FLAPSYM_SINGULAR_TOLERANCE*scale2)) && (scale2 >= FLAPSYM_GUARD_FLOOR))) {
         return FLAPSYM_ERR_SINGULAR;
     }
     #if FLAPSYM_COMPACT
@@ -1115,7 +1116,7 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((r[0]*FLAPSYM_REAL(0.0) + r[2]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0) + r[8]*FLAPSYM_REAL(0.0))) + ((r[11]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0)) + (r[15]*FLAPSYM_REAL(0.0) + r[16]*FLAPSYM_REAL(0.0)))) + (((r[17]*FLAPSYM_REAL(0.0) + r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0) + r[20]*FLAPSYM_REAL(0.0))) + ((r[21]*FLAPSYM_REAL(0.0) + r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0) + r[25]*FLAPSYM_REAL(0.0))))) + ((((r[26]*FLAPSYM_REAL(0.0) + r[27]*FLAPSYM_REAL(0.0)) + (r[29]*FLAPSYM_REAL(0.0) + r[31]*FLAPSYM_REAL(0.0))) + ((r[32]*FLAPSYM_REAL(0.0) + r[35]*FLAPSYM_REAL(0.0)) + (r[36]*FLAPSYM_REAL(0.0) + r[37]*FLAPSYM_REAL(0.0)))) + (((r[39]*FLAPSYM_REAL(0.0) + r[41]*FLAPSYM_REAL(0.0)) + (r[42]*FLAPSYM_REAL(0.0) + r[45]*FLAPSYM_REAL(0.0))) + ((r[46]*FLAPSYM_REAL(0.0) + r[47]*FLAPSYM_REAL(0.0)) + (r[48]*FLAPSYM_REAL(0.0) + r[49]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[6]*FLAPSYM_REAL(0.0)) + (r[8]*FLAPSYM_REAL(0.0)))) + (((r[11]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0))))) + ((((r[17]*FLAPSYM_REAL(0.0)) + (r[18]*FLAPSYM_REAL(0.0))) + ((r[19]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0)))) + (((r[21]*FLAPSYM_REAL(0.0)) + (r[22]*FLAPSYM_REAL(0.0))) + ((r[23]*FLAPSYM_REAL(0.0)) + (r[25]*FLAPSYM_REAL(0.0)))))) + (((((r[26]*FLAPSYM_REAL(0.0)) + (r[27]*FLAPSYM_REAL(0.0))) + ((r[29]*FLAPSYM_REAL(0.0)) + (r[31]*FLAPSYM_REAL(0.0)))) + (((r[32]*FLAPSYM_REAL(0.0)) + (r[35]*FLAPSYM_REAL(0.0))) + ((r[36]*FLAPSYM_REAL(0.0)) + (r[37]*FLAPSYM_REAL(0.0))))) + ((((r[39]*FLAPSYM_REAL(0.0)) + (r[41]*FLAPSYM_REAL(0.0))) + ((r[42]*FLAPSYM_REAL(0.0)) + (r[45]*FLAPSYM_REAL(0.0)))) + (((r[46]*FLAPSYM_REAL(0.0)) + (r[47]*FLAPSYM_REAL(0.0))) + ((r[48]*FLAPSYM_REAL(0.0)) + (r[49]*FLAPSYM_REAL(0.0))))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif

@@ -51,11 +51,12 @@ static int flapsym_check_domains(const void *values, const flapsym_domain_schena
     int status = FLAPSYM_OK;
     int i;
     for (i = 0; i < n; ++i) {
-        const flapsym_real x = *(const flapsym_real *)(const void *)(base + d[i].offset);
-        if (!(x * FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
+        const flapsym_real x = *(const flapsym_real *)(const void *)&base[d[i].offset];
+        if (!((x * FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0))) {
             return FLAPSYM_ERR_NONFINITE;
         }
-        if (x < d[i].lo || x > d[i].hi || (x == d[i].lo && !(d[i].closed & 1u)) || (x == d[i].hi && !(d[i].closed & 2u))) {
+        if ((x < d[i].lo) || (x > d[i].hi) || ((x == d[i].lo) && ((d[i].closed & 1u) == 0u)) ||
+            ((x == d[i].hi) && ((d[i].closed & 2u) == 0u))) {
             status = FLAPSYM_ERR_DOMAIN;
         }
     }
@@ -111,8 +112,8 @@ static int flapsym_check_schenato2003_u(const flapsym_real v[6])
     const flapsym_real rho_r = v[3];
     const flapsym_real kappa_r = v[4];
     const flapsym_real gamma_r = v[5];
-    if (!(((kappa_l - kappa_l) + (gamma_l - gamma_l)) + ((kappa_r - kappa_r) + (gamma_r - gamma_r)) == FLAPSYM_REAL(0.0) && rho_l > FLAPSYM_REAL(0.0) && rho_l < FLAPSYM_REAL(1.0) && kappa_l > -FLAPSYM_REAL(1.0) && rho_r > FLAPSYM_REAL(0.0) && rho_r < FLAPSYM_REAL(1.0) && kappa_r > -FLAPSYM_REAL(1.0))) {
-        return (((rho_l - rho_l) + (kappa_l - kappa_l)) + ((gamma_l - gamma_l))) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + ((gamma_r - gamma_r))) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((kappa_l - kappa_l) + (gamma_l - gamma_l)) + ((kappa_r - kappa_r) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0)) && (rho_l > FLAPSYM_REAL(0.0)) && (rho_l < FLAPSYM_REAL(1.0)) && (kappa_l > -FLAPSYM_REAL(1.0)) && (rho_r > FLAPSYM_REAL(0.0)) && (rho_r < FLAPSYM_REAL(1.0)) && (kappa_r > -FLAPSYM_REAL(1.0)))) {
+        return (((((rho_l - rho_l) + (kappa_l - kappa_l)) + (gamma_l - gamma_l)) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     return FLAPSYM_OK;
@@ -121,7 +122,7 @@ static int flapsym_check_schenato2003_u(const flapsym_real v[6])
 int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_real rho, flapsym_real kappa, flapsym_real gamma, flapsym_real t, flapsym_real *phi, flapsym_real *phidot)
 {
     flapsym_real r[2];
-    if (p == NULL || phi == NULL || phidot == NULL) {
+    if ((p == NULL) || (phi == NULL) || (phidot == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real A_0 = p->A_0;
@@ -141,8 +142,8 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
         return status_domains;
     }
     #else
-    if (!(((T - T) + (kappa - kappa)) + ((gamma - gamma) + (t - t)) == FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0) && rho > FLAPSYM_REAL(0.0) && rho < FLAPSYM_REAL(1.0) && kappa > -FLAPSYM_REAL(1.0))) {
-        return (((A_0 - A_0) + (T - T)) + ((rho - rho))) + (((kappa - kappa) + (gamma - gamma)) + ((t - t))) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((T - T) + (kappa - kappa)) + ((gamma - gamma) + (t - t))) == FLAPSYM_REAL(0.0)) && (A_0 > FLAPSYM_REAL(0.0)) && (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) && (T > FLAPSYM_REAL(0.0)) && (rho > FLAPSYM_REAL(0.0)) && (rho < FLAPSYM_REAL(1.0)) && (kappa > -FLAPSYM_REAL(1.0)))) {
+        return (((((A_0 - A_0) + (T - T)) + (rho - rho)) + (((kappa - kappa) + (gamma - gamma)) + (t - t))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     /* time within the wingbeat, in [0, T) */
@@ -155,16 +156,16 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
     flapsym_real phidot_t;
     if (tau <= x0) {
         const flapsym_real x3 = x2/rho;
-        phi_t = gamma*A_0 - x3*tau + x1;
+        phi_t = (gamma*A_0) - (x3*tau) + x1;
         phidot_t = -x3;
     } else {
         const flapsym_real x4 = x2/(rho - FLAPSYM_REAL(1.0));
-        phi_t = gamma*A_0 - x1 - x4*(tau - x0);
+        phi_t = (gamma*A_0) - x1 - (x4*(tau - x0));
         phidot_t = -x4;
     }
     r[0] = phi_t;
     r[1] = phidot_t;
-    if (!(r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
+    if (!(((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     *phi = r[0];
@@ -176,7 +177,7 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
 {
     flapsym_real r[6];
     int status;
-    if (p == NULL || u == NULL || wrench == NULL) {
+    if ((p == NULL) || (u == NULL) || (wrench == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real F = p->F;
@@ -196,8 +197,8 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
         return status_domains;
     }
     #else
-    if (!(((F - F) + (L - L)) + ((T - T)) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0))) {
-        return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((F - F) + (L - L)) + (T - T)) == FLAPSYM_REAL(0.0)) && (F > FLAPSYM_REAL(0.0)) && (L > FLAPSYM_REAL(0.0)) && (A_0 > FLAPSYM_REAL(0.0)) && (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) && (T > FLAPSYM_REAL(0.0)))) {
+        return ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     status = flapsym_check_schenato2003_u(u);
@@ -231,7 +232,7 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     flapsym_real tau_y_l;
     flapsym_real tau_z_l;
     if (tau <= x0) {
-        const flapsym_real x6 = x1 - x5*tau/rho_l + x3;
+        const flapsym_real x6 = x1 - (x5*tau/rho_l) + x3;
         const flapsym_real x9 = x8/(rho_l*rho_l);
         const flapsym_real x10 = x9*FLAPSYM_COS(x6);
         const flapsym_real x11 = x9*FLAPSYM_SIN(x6);
@@ -243,7 +244,7 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
         tau_z_l = x9*L;
     } else {
         const flapsym_real x12 = rho_l - FLAPSYM_REAL(1.0);
-        const flapsym_real x14 = x3 - x1 + x5*(tau - x0)/x12;
+        const flapsym_real x14 = x3 - x1 + (x5*(tau - x0)/x12);
         const flapsym_real x15 = x8/(x12*x12);
         const flapsym_real x16 = x15*FLAPSYM_COS(x14);
         const flapsym_real x17 = x15*FLAPSYM_SIN(x14);
@@ -268,7 +269,7 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
     flapsym_real tau_y_r;
     flapsym_real tau_z_r;
     if (tau <= x18) {
-        const flapsym_real x23 = x19 - x22*tau/rho_r + x21;
+        const flapsym_real x23 = x19 - (x22*tau/rho_r) + x21;
         const flapsym_real x25 = x24/(rho_r*rho_r);
         const flapsym_real x26 = x25*FLAPSYM_COS(x23);
         const flapsym_real x27 = x25*FLAPSYM_SIN(x23);
@@ -280,7 +281,7 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
         tau_z_r = -x25*L;
     } else {
         const flapsym_real x28 = rho_r - FLAPSYM_REAL(1.0);
-        const flapsym_real x29 = x21 - x19 + x22*(tau - x18)/x28;
+        const flapsym_real x29 = x21 - x19 + (x22*(tau - x18)/x28);
         const flapsym_real x30 = x24/(x28*x28);
         const flapsym_real x31 = x30*FLAPSYM_COS(x29);
         const flapsym_real x32 = x30*FLAPSYM_SIN(x29);
@@ -302,7 +303,7 @@ int flapsym_schenato2003_wrench(const flapsym_schenato2003_params *p, const flap
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -323,7 +324,7 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
 {
     flapsym_real r[6];
     int status;
-    if (p == NULL || u == NULL || wrench == NULL) {
+    if ((p == NULL) || (u == NULL) || (wrench == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real F = p->F;
@@ -343,8 +344,8 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
         return status_domains;
     }
     #else
-    if (!(((F - F) + (L - L)) + ((T - T)) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0))) {
-        return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((F - F) + (L - L)) + (T - T)) == FLAPSYM_REAL(0.0)) && (F > FLAPSYM_REAL(0.0)) && (L > FLAPSYM_REAL(0.0)) && (A_0 > FLAPSYM_REAL(0.0)) && (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) && (T > FLAPSYM_REAL(0.0)))) {
+        return ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     status = flapsym_check_schenato2003_u(u);
@@ -359,7 +360,7 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     const flapsym_real gamma_r = u[5];
     const flapsym_real x0 = gamma_l*A_0;
     const flapsym_real x1 = FLAPSYM_COS(x0);
-    const flapsym_real x2 = FLAPSYM_REAL(2.0)*rho_l - FLAPSYM_REAL(1.0);
+    const flapsym_real x2 = (FLAPSYM_REAL(2.0)*rho_l) - FLAPSYM_REAL(1.0);
     const flapsym_real x3 = kappa_l + FLAPSYM_REAL(1.0);
     const flapsym_real x4 = x3*A_0;
     const flapsym_real x5 = FLAPSYM_REAL(4.0)*F/(T*T);
@@ -368,7 +369,7 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     const flapsym_real x8 = x2*x7;
     const flapsym_real x9 = gamma_r*A_0;
     const flapsym_real x10 = FLAPSYM_COS(x9);
-    const flapsym_real x11 = FLAPSYM_REAL(2.0)*rho_r - FLAPSYM_REAL(1.0);
+    const flapsym_real x11 = (FLAPSYM_REAL(2.0)*rho_r) - FLAPSYM_REAL(1.0);
     const flapsym_real x12 = kappa_r + FLAPSYM_REAL(1.0);
     const flapsym_real x13 = x12*A_0;
     const flapsym_real x14 = FLAPSYM_REAL(1.0)/((FLAPSYM_REAL(1.0) - rho_r)*rho_r);
@@ -381,18 +382,18 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     const flapsym_real x21 = x14*x19*(x12*x12);
     const flapsym_real x22 = x7*L;
     const flapsym_real x23 = x15*L;
-    r[0] = (-x1*x8) - x10*x16;
-    r[1] = x16*x18 - x17*x8;
+    r[0] = (-x1*x8) - (x10*x16);
+    r[1] = (x16*x18) - (x17*x8);
     r[2] = x20 + x21;
-    r[3] = x10*x23 - x1*x22;
-    r[4] = (-x17*x22) - x18*x23;
-    r[5] = x11*x21*L - x2*x20*L;
+    r[3] = (x10*x23) - (x1*x22);
+    r[4] = (-x17*x22) - (x18*x23);
+    r[5] = (x11*x21*L) - (x2*x20*L);
     #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -413,7 +414,7 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
 {
     flapsym_real r[36];
     int status;
-    if (p == NULL || u == NULL || jacobian == NULL) {
+    if ((p == NULL) || (u == NULL) || (jacobian == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real F = p->F;
@@ -433,8 +434,8 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
         return status_domains;
     }
     #else
-    if (!(((F - F) + (L - L)) + ((T - T)) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0))) {
-        return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((F - F) + (L - L)) + (T - T)) == FLAPSYM_REAL(0.0)) && (F > FLAPSYM_REAL(0.0)) && (L > FLAPSYM_REAL(0.0)) && (A_0 > FLAPSYM_REAL(0.0)) && (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) && (T > FLAPSYM_REAL(0.0)))) {
+        return ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     status = flapsym_check_schenato2003_u(u);
@@ -463,7 +464,7 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     const flapsym_real x13 = FLAPSYM_REAL(8.0)*x12;
     const flapsym_real x14 = x13*x3;
     const flapsym_real x15 = FLAPSYM_REAL(1.0)/(rho_l*rho_l);
-    const flapsym_real x16 = FLAPSYM_REAL(2.0)*rho_l - FLAPSYM_REAL(1.0);
+    const flapsym_real x16 = (FLAPSYM_REAL(2.0)*rho_l) - FLAPSYM_REAL(1.0);
     const flapsym_real x17 = x11/(x9*x9);
     const flapsym_real x18 = x16*x8;
     const flapsym_real x19 = FLAPSYM_REAL(4.0)*x3;
@@ -493,7 +494,7 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     const flapsym_real x43 = FLAPSYM_REAL(8.0)*x42;
     const flapsym_real x44 = x35*x43;
     const flapsym_real x45 = FLAPSYM_REAL(1.0)/(rho_r*rho_r);
-    const flapsym_real x46 = FLAPSYM_REAL(2.0)*rho_r - FLAPSYM_REAL(1.0);
+    const flapsym_real x46 = (FLAPSYM_REAL(2.0)*rho_r) - FLAPSYM_REAL(1.0);
     const flapsym_real x47 = x41/(x39*x39);
     const flapsym_real x48 = x38*x46;
     const flapsym_real x49 = FLAPSYM_REAL(4.0)*x35;
@@ -517,12 +518,12 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     const flapsym_real x67 = x2*x2;
     const flapsym_real x68 = x25*x67;
     const flapsym_real x69 = x17*x68;
-    const flapsym_real x70 = x26*(FLAPSYM_REAL(2.0)*kappa_l + FLAPSYM_REAL(2.0));
+    const flapsym_real x70 = x26*((FLAPSYM_REAL(2.0)*kappa_l) + FLAPSYM_REAL(2.0));
     const flapsym_real x71 = x34*x34;
     const flapsym_real x72 = x25*x71;
     const flapsym_real x73 = x62*x72;
     const flapsym_real x74 = x47*x72;
-    const flapsym_real x75 = x52*(FLAPSYM_REAL(2.0)*kappa_r + FLAPSYM_REAL(2.0));
+    const flapsym_real x75 = x52*((FLAPSYM_REAL(2.0)*kappa_r) + FLAPSYM_REAL(2.0));
     const flapsym_real x76 = x8*L;
     const flapsym_real x77 = x27*L;
     const flapsym_real x78 = x22*x77;
@@ -534,40 +535,40 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     const flapsym_real x84 = x24*L;
     const flapsym_real x85 = x16*L;
     const flapsym_real x86 = x46*L;
-    r[0] = FLAPSYM_REAL(4.0)*x1*x10*x15*x16*x2*x4*x5*A_0*F - x14*x8 - x17*x18*x19;
-    r[1] = (-x1*x29) - x18*x21;
+    r[0] = (FLAPSYM_REAL(4.0)*x1*x10*x15*x16*x2*x4*x5*A_0*F) - (x14*x8) - (x17*x18*x19);
+    r[1] = (-x1*x29) - (x18*x21);
     r[2] = x30*x31;
-    r[3] = FLAPSYM_REAL(4.0)*x33*x34*x36*x40*x45*x46*x5*A_0*F - x38*x44 - x47*x48*x49;
-    r[4] = (-x33*x55) - x48*x50;
+    r[3] = (FLAPSYM_REAL(4.0)*x33*x34*x36*x40*x45*x46*x5*A_0*F) - (x38*x44) - (x47*x48*x49);
+    r[4] = (-x33*x55) - (x48*x50);
     r[5] = x56*x57;
-    r[6] = FLAPSYM_REAL(4.0)*x10*x15*x16*x2*x30*x4*x5*A_0*F - x14*x58 - x16*x58*x59;
-    r[7] = (-x16*x60) - x29*x30;
+    r[6] = (FLAPSYM_REAL(4.0)*x10*x15*x16*x2*x30*x4*x5*A_0*F) - (x14*x58) - (x16*x58*x59);
+    r[7] = (-x16*x60) - (x29*x30);
     r[8] = -x1*x31;
-    r[9] = x44*x61 - x63*x64 + x64*x65;
-    r[10] = x46*x66 + x55*x56;
+    r[9] = (x44*x61) - (x63*x64) + (x64*x65);
+    r[10] = (x46*x66) + (x55*x56);
     r[11] = x33*x57;
-    r[12] = x69 - x10*x15*x68;
+    r[12] = x69 - (x10*x15*x68);
     r[13] = x70;
     r[14] = FLAPSYM_REAL(0.0);
     r[15] = x74 - x73;
     r[16] = x75;
     r[17] = FLAPSYM_REAL(0.0);
-    r[18] = FLAPSYM_REAL(4.0)*x1*x10*x15*x2*x4*x5*A_0*F*L - x59*x76;
-    r[19] = (-x1*x78) - x21*x76;
+    r[18] = (FLAPSYM_REAL(4.0)*x1*x10*x15*x2*x4*x5*A_0*F*L) - (x59*x76);
+    r[19] = (-x1*x78) - (x21*x76);
     r[20] = x30*x79;
-    r[21] = x65*x80 - x63*x80;
-    r[22] = x33*x82 + x50*x80;
+    r[21] = (x65*x80) - (x63*x80);
+    r[22] = (x33*x82) + (x50*x80);
     r[23] = -x56*x83;
-    r[24] = FLAPSYM_REAL(4.0)*x10*x15*x2*x30*x4*x5*A_0*F*L - x58*x59*L;
-    r[25] = (-x60*L) - x30*x78;
+    r[24] = (FLAPSYM_REAL(4.0)*x10*x15*x2*x30*x4*x5*A_0*F*L) - (x58*x59*L);
+    r[25] = (-x60*L) - (x30*x78);
     r[26] = -x1*x79;
-    r[27] = FLAPSYM_REAL(4.0)*x34*x36*x40*x45*x5*x56*A_0*F*L - x61*x65*L;
-    r[28] = (-x66*L) - x56*x82;
+    r[27] = (FLAPSYM_REAL(4.0)*x34*x36*x40*x45*x5*x56*A_0*F*L) - (x61*x65*L);
+    r[28] = (-x66*L) - (x56*x82);
     r[29] = -x33*x83;
-    r[30] = FLAPSYM_REAL(4.0)*x10*x15*x16*x23*x5*x67*F*L - x13*x67*x84 - x69*x85;
+    r[30] = (FLAPSYM_REAL(4.0)*x10*x15*x16*x23*x5*x67*F*L) - (x13*x67*x84) - (x69*x85);
     r[31] = -x70*x85;
     r[32] = FLAPSYM_REAL(0.0);
-    r[33] = x43*x71*x84 - x73*x86 + x74*x86;
+    r[33] = (x43*x71*x84) - (x73*x86) + (x74*x86);
     r[34] = x75*x86;
     r[35] = FLAPSYM_REAL(0.0);
     #if FLAPSYM_COMPACT
@@ -575,7 +576,7 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0) + r[3]*FLAPSYM_REAL(0.0))) + ((r[4]*FLAPSYM_REAL(0.0) + r[5]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0) + r[7]*FLAPSYM_REAL(0.0)))) + (((r[8]*FLAPSYM_REAL(0.0) + r[9]*FLAPSYM_REAL(0.0)) + (r[10]*FLAPSYM_REAL(0.0) + r[11]*FLAPSYM_REAL(0.0))) + ((r[12]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0)) + (r[15]*FLAPSYM_REAL(0.0) + r[16]*FLAPSYM_REAL(0.0))))) + ((((r[18]*FLAPSYM_REAL(0.0) + r[19]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0) + r[21]*FLAPSYM_REAL(0.0))) + ((r[22]*FLAPSYM_REAL(0.0) + r[23]*FLAPSYM_REAL(0.0)) + (r[24]*FLAPSYM_REAL(0.0) + r[25]*FLAPSYM_REAL(0.0)))) + (((r[26]*FLAPSYM_REAL(0.0) + r[27]*FLAPSYM_REAL(0.0)) + (r[28]*FLAPSYM_REAL(0.0) + r[29]*FLAPSYM_REAL(0.0))) + ((r[30]*FLAPSYM_REAL(0.0) + r[31]*FLAPSYM_REAL(0.0)) + (r[33]*FLAPSYM_REAL(0.0) + r[34]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + ((r[2]*FLAPSYM_REAL(0.0)) + (r[3]*FLAPSYM_REAL(0.0)))) + (((r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) + ((r[6]*FLAPSYM_REAL(0.0)) + (r[7]*FLAPSYM_REAL(0.0))))) + ((((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))) + ((r[10]*FLAPSYM_REAL(0.0)) + (r[11]*FLAPSYM_REAL(0.0)))) + (((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0)))))) + (((((r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0)) + (r[21]*FLAPSYM_REAL(0.0)))) + (((r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0))) + ((r[24]*FLAPSYM_REAL(0.0)) + (r[25]*FLAPSYM_REAL(0.0))))) + ((((r[26]*FLAPSYM_REAL(0.0)) + (r[27]*FLAPSYM_REAL(0.0))) + ((r[28]*FLAPSYM_REAL(0.0)) + (r[29]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0)) + (r[31]*FLAPSYM_REAL(0.0))) + ((r[33]*FLAPSYM_REAL(0.0)) + (r[34]*FLAPSYM_REAL(0.0))))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -625,18 +626,18 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
 int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym_real B[30], flapsym_real B_pinv[30])
 {
     flapsym_real r[60];
-    if (p == NULL || B == NULL || B_pinv == NULL) {
+    if ((p == NULL) || (B == NULL) || (B_pinv == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real A_0 = p->A_0;
-    if (!(A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923))) {
-        return (A_0 - A_0) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!((A_0 > FLAPSYM_REAL(0.0)) && (A_0 <= FLAPSYM_REAL(1.57079632679489661923)))) {
+        return ((A_0 - A_0) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     const flapsym_real x0 = FLAPSYM_SIN(A_0);
     const flapsym_real x1 = FLAPSYM_REAL(1.0)/A_0;
     const flapsym_real x2 = x0*x1;
     const flapsym_real x3 = A_0*A_0;
-    const flapsym_real x4 = A_0*FLAPSYM_COS(A_0) + x0;
+    const flapsym_real x4 = (A_0*FLAPSYM_COS(A_0)) + x0;
     const flapsym_real x5 = FLAPSYM_REAL(0.5)*x4/x3;
     const flapsym_real x6 = FLAPSYM_REAL(1.0)/x0;
     const flapsym_real x7 = FLAPSYM_REAL(0.5)*A_0;
@@ -706,7 +707,7 @@ int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((r[0]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0) + r[24]*FLAPSYM_REAL(0.0))) + ((r[30]*FLAPSYM_REAL(0.0) + r[34]*FLAPSYM_REAL(0.0)) + (r[37]*FLAPSYM_REAL(0.0) + r[43]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0)) + (r[24]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0)) + (r[34]*FLAPSYM_REAL(0.0))) + ((r[37]*FLAPSYM_REAL(0.0)) + (r[43]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
