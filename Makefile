@@ -14,8 +14,8 @@ $(STAMP): pyproject.toml
 
 setup: $(STAMP)
 
-# TeX Live, the Arm toolchain and QEMU for the report and embedded tests: installed when missing and
-# running as root, otherwise listed.
+# TeX Live, the Arm toolchain, QEMU and cppcheck for the report, embedded and MISRA tests: installed
+# when missing and running as root, otherwise listed.
 system-packages:
 	@sh scripts/system-packages.sh
 
@@ -37,6 +37,7 @@ benchmark: setup
 	$(BIN)/python benchmarks/pipeline.py
 	$(BIN)/python benchmarks/schenato2003.py 3
 	$(BIN)/python benchmarks/c_backend.py
+	$(BIN)/python benchmarks/misra.py --before 40ced4b
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .hypothesis

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Debian packages the report and embedded tests need. As root, install what is missing; otherwise say
+# Debian packages the report, embedded and MISRA tests need. As root, install what is missing; otherwise say
 # what to install. Never fails on its own: the tests that need a tool fail under CI=true when it is absent.
 set -u
 need=""
@@ -9,6 +9,7 @@ command -v arm-none-eabi-gcc >/dev/null 2>&1 || need="$need gcc-arm-none-eabi li
 command -v qemu-system-arm >/dev/null 2>&1 || need="$need qemu-system-arm"
 command -v cmake >/dev/null 2>&1 || need="$need cmake"
 command -v gcc >/dev/null 2>&1 || need="$need gcc libc6-dev"
+command -v cppcheck >/dev/null 2>&1 || need="$need cppcheck"
 [ -z "$need" ] && exit 0
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
     echo "installing Debian packages:$need"
