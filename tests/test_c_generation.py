@@ -78,12 +78,12 @@ def test_builds_share_the_steps_their_programs_share():
     src = (GENERATED / "src" / "doman2009.c").read_text()
     body = src[src.index("int flapsym_doman2009_allocation("):]
     body = body[:body.index("\n}\n")]
-    assert body.count("#ifdef FLAPSYM_COMPACT_CHECKS") == body.count("#endif")
+    assert body.count("#if FLAPSYM_COMPACT") == body.count("#endif")
     assert body.count("/* the nonzero entries of E */") == 2
     assert body.count("const flapsym_real q0 = ") == 1
     assert body.count("return FLAPSYM_ERR_SINGULAR;") == 3
     head = body[:body.index("const flapsym_real q0 = ")]
-    assert head.rstrip().endswith("flapsym_real guard0, scale0, guard1, scale1, guard2, scale2;")
+    assert head.rstrip().endswith("\n    ".join(f"flapsym_real {v}{k};" for k in range(3) for v in ("guard", "scale")))
     assert "flapsym_average_coefficients(p, " in head.split("#else")[0]
     assert "flapsym_average_coefficients(p, " not in head.split("#else")[1]
 

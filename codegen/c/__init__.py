@@ -6,6 +6,7 @@ shared.
 """
 from __future__ import annotations
 
+import re
 from importlib import import_module
 from pathlib import Path
 
@@ -16,7 +17,7 @@ from codegen.pipeline import Context, emitter, write_text
 from . import bessel, status
 from .interface import PaperInterface
 from .printer import MATH_MACROS, real_literal
-from .source import function_code, struct_documentation, subroutine_code, wrap
+from .source import domain_type, function_code, struct_documentation, subroutine_code, wrap
 
 PAPERS = {"doman2009": "codegen.c.doman2009", "schenato2003": "codegen.c.schenato2003"}
 TEMPLATES = Path(__file__).resolve().parent.parent.parent / "templates" / "c"
@@ -25,6 +26,8 @@ SUBDIR = "c"
 FUNCTIONS = tuple(sorted({**{m: n for n, m in MATH_MACROS.items() if n != "Abs"}, "FLAPSYM_FABS": "fabs",
                           "FLAPSYM_SQRT": "sqrt", "FLAPSYM_FMOD": "fmod", "FLAPSYM_POW": "pow",
                           "FLAPSYM_FMAX": "fmax"}.items()))
+# macro -> the <float.h> constant after DBL_ (double) or FLT_ (float)
+CONSTANTS = (("FLAPSYM_EPSILON", "EPSILON"), ("FLAPSYM_MIN", "MIN"))
 
 
 def _environment() -> jinja2.Environment:
@@ -49,7 +52,7 @@ def _estrin(coefficients) -> tuple[list[str], str]:
     The tree is ceil(log2 N) levels deep, where Horner's chain is N multiply-adds long, so the evaluation
     waits far less on each previous rounding. Returns (the powers' declarations, the sum)."""
     def plus(a: str, b: str, power: str) -> str:
-        return f"({a} - {b[1:]}*{power})" if b.startswith("-") else f"({a} + {b}*{power})"
+        return f"({a} - ({b[1:]}*{power}))" if b.startswith("-") else f"({a} + ({b}*{power}))"
 
     terms = [plus(real_literal(a), real_literal(b), "y") for a, b in zip(coefficients[::2], coefficients[1::2])]
     if len(coefficients) % 2:
@@ -93,8 +96,8 @@ def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, st
             if subroutines.setdefault(sub.name, code) != code:
                 raise ValueError(f"two different subroutines named {sub.name}")
     helpers |= set().union(*[sc.helpers for sc in subroutines.values()])
-    if any("flapsym_check_domains(" in line for c in codes for line in c.body) or \
-            any(v.table for v in validators.values()):
+    if any("flapsym_check_domains(" in line for body in [*(c.body for c in codes), *(v.body for v in validators.values())]
+           for line in body):
         helpers.add("domains")
     structs = [{"c_name": st.c_name, "summary": st.summary,
                 "fields": [(f.name, wrap([d], 92)) for f, d in zip(st.fields, struct_documentation(st))]}
@@ -104,6 +107,7 @@ def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, st
     header = env.get_template("include/flapsym/paper.h.j2").render(
         **common, structs=structs, guard=f"FLAPSYM_{paper.paper.upper()}_H")
     source = env.get_template("src/paper.c.j2").render(**common, helpers=helpers, bessel=_bessel_context(),
+                                                       domain_type=domain_type(paper.paper),
                                                        validators=[validators[k] for k in sorted(validators)],
                                                        subroutines=[subroutines[k] for k in sorted(subroutines)])
     return {f"include/flapsym/{paper.paper}.h": header, f"src/{paper.paper}.c": source}
@@ -111,16 +115,21 @@ def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, st
 
 def render(papers: list[PaperInterface]) -> dict[str, str]:
     env = _environment()
+    sources: dict[str, str] = {}
+    for paper in papers:
+        sources.update(render_paper(env, paper))
+    # real.h maps only the <math.h> functions some source calls: no unused macro (MISRA C:2012 2.5)
+    used = set(re.findall(r"\bFLAPSYM_[A-Z0-9_]+\b", "".join(sources.values())))
     files = {
         "include/flapsym/status.h": env.get_template("include/flapsym/status.h.j2").render(
             banner=banner(None), codes=status.CODES),
         "include/flapsym/real.h": env.get_template("include/flapsym/real.h.j2").render(
-            banner=banner(None), functions=FUNCTIONS),
+            banner=banner(None), functions=[(m, n) for m, n in FUNCTIONS if m in used],
+            constants=[(m, n) for m, n in CONSTANTS if m in used]),
         "CMakeLists.txt": env.get_template("CMakeLists.txt.j2").render(
             banner=banner(None), papers=[p.paper for p in papers]),
+        **sources,
     }
-    for paper in papers:
-        files.update(render_paper(env, paper))
     return files
 
 

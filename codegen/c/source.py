@@ -13,11 +13,14 @@ from itertools import count
 import sympy as sp
 
 from .interface import ArrayIn, Function, Output, PaperInterface, Quantity, ScalarIn, StructIn
-from .printer import real_literal
+from .printer import operand, real_literal
 from .program import BodyPrinter, Call, Let, Program
 
 INDENT = "    "
 INLINE_FINITE_CHECK = 4  # up to this many results, no call of flapsym_all_finite
+# The size-optimised build's part of a source (FLAPSYM_COMPACT is 1 there, 0 in other builds; see
+# templates/c/src/paper.c.j2)
+COMPACT = "#if FLAPSYM_COMPACT"
 
 
 @dataclass
@@ -81,12 +84,12 @@ def _symmetric(q: Quantity) -> bool:
 def _domain_comparisons(q: Quantity, code) -> list[str]:
     d = q.domain
     if _symmetric(q):  # the values are finite here: finiteness is checked before every domain
-        return [f"FLAPSYM_FABS({q.name}) {'<=' if d.hi_closed else '<'} {code(d.hi)}"]
+        return [f"FLAPSYM_FABS({q.name}) {'<=' if d.hi_closed else '<'} {operand(code(d.hi))}"]
     parts = []
     if d.lo is not None:
-        parts.append(f"{q.name} {'>=' if d.lo_closed else '>'} {code(d.lo)}")
+        parts.append(f"{q.name} {'>=' if d.lo_closed else '>'} {operand(code(d.lo))}")
     if d.hi is not None:
-        parts.append(f"{q.name} {'<=' if d.hi_closed else '<'} {code(d.hi)}")
+        parts.append(f"{q.name} {'<=' if d.hi_closed else '<'} {operand(code(d.hi))}")
     return parts
 
 
@@ -184,7 +187,7 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     if checked:
         body.append("int status;")
     if pointers:
-        body.append("if (" + " || ".join(f"{n} == NULL" for n in pointers) + ") {")
+        body.append(f"if ({_join('||', [f'{n} == NULL' for n in pointers])}) {{")
         body.append(INDENT + "return FLAPSYM_ERR_NULL;")
         body.append("}")
     # arguments are checked in their order: a struct read whole or an array by its shared validator,
@@ -197,13 +200,13 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     def flush():
         if pending:
             body.extend(f"const flapsym_real {q.name} = {sources[q.name]};" for q in pending if q.name in checked_names)
-            body.extend(check_lines(list(pending), bp.expression))
+            body.extend(check_lines(list(pending), bp.expression, paper.paper))
             pending.clear()
 
     for arg in fn.args:
         if arg in checked:
             flush()
-            v = validator(arg, bp.expression)
+            v = validator(arg, bp.expression, paper.paper)
             validators.append(v)
             body += [f"status = {v.check(arg.name)};", "if (status != FLAPSYM_OK) {", INDENT + "return status;", "}"]
         elif isinstance(arg, StructIn):
@@ -229,12 +232,12 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
                        programs[0].guard_text)
         after = count(max(next(n) for n in numbers))
         codes = [*heads, _program_lines(fn, tail, reads, [], BodyPrinter(INDENT, after), None)]
-        body += ["#ifdef FLAPSYM_COMPACT_CHECKS", *heads[0].lines, "#else", *heads[1].lines, "#endif",
+        body += [COMPACT, *heads[0].lines, "#else", *heads[1].lines, "#endif",
                  *codes[2].lines]
     else:  # the size-optimised build has a program of its own (less code, the same results)
         codes = [_program_lines(fn, pr, reads, late, BodyPrinter(INDENT), build)
                  for pr, build in ((programs[1], "compact"), (programs[0], "inline"))]
-        body += ["#ifdef FLAPSYM_COMPACT_CHECKS", *codes[0].lines, "#else", *codes[1].lines, "#endif"]
+        body += [COMPACT, *codes[0].lines, "#else", *codes[1].lines, "#endif"]
     body[0] = f"flapsym_real r[{max(max(c.computed for c in codes), 1)}];"
     helpers = bp.out.helpers.union(*[c.helpers for c in codes])
     subroutines = [sub for c in codes for sub in c.subroutines]
@@ -285,7 +288,7 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
             return compact
         if build == "inline":
             return inline
-        return ["#ifdef FLAPSYM_COMPACT_CHECKS", *compact, "#else", *inline, "#endif"]
+        return [COMPACT, *compact, "#else", *inline, "#endif"]
 
     # an output that is a checked input (params_from_geometry's alpha) is stored from its local directly
     inputs = {q.symbol for q, _ in reads}
@@ -305,7 +308,7 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
         guard_names.append((f"guard{k}", f"scale{k}"))
         result_names += [f"guard{k}", f"scale{k}"]
     if guard_names:
-        lines.append("flapsym_real " + ", ".join(n for pair in guard_names for n in pair) + ";")
+        lines += [f"flapsym_real {n};" for pair in guard_names for n in pair]  # one declaration each (12.3)
     terms = _bilinear_terms(program) if build == "compact" and not guard_names else None
     if terms is None:
         # a result equal to an earlier one is copied from it rather than computed again
@@ -320,7 +323,7 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
         lines += emitted.lines + _table_lines(program, terms, computed)
         emitted.helpers.add("combine")
     for g, sc in guard_names:
-        lines.append(f"if (!(FLAPSYM_FABS({g}) > FLAPSYM_SINGULAR_TOLERANCE*{sc} && {sc} >= FLAPSYM_GUARD_FLOOR)) {{")
+        lines.append(f"if (!((FLAPSYM_FABS({g}) > (FLAPSYM_SINGULAR_TOLERANCE*{sc})) && ({sc} >= FLAPSYM_GUARD_FLOOR))) {{")
         lines.append(INDENT + "return FLAPSYM_ERR_SINGULAR;")
         lines.append("}")
     # results checked in line, as a balanced sum (x*0 is 0 for finite x, NaN otherwise), skipping the
@@ -331,7 +334,7 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
     shared_loops = False
     if varying:
         total = _balanced_sum([f"r[{k}]*FLAPSYM_REAL(0.0)" for k in varying])
-        inline = [f"if (!({total} == FLAPSYM_REAL(0.0))) {{", INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
+        inline = [f"if (!({operand(total)} == FLAPSYM_REAL(0.0))) {{", INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
         if computed > INLINE_FINITE_CHECK:
             lines += either([f"if (!flapsym_all_finite(r, {computed})) {{", INDENT + "return FLAPSYM_ERR_RANGE;",
                              "}"], inline)
@@ -351,7 +354,7 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
             # its literal, so that r is only ever indexed by constants and the compiler keeps it in registers
             start = mine[0][2:-1]
             each = [f"{out.name}[{k}] = {_constant(results[int(src[2:-1])]) or src};" for k, src in enumerate(mine)]
-            lines += either([f"flapsym_store({'r' if start == '0' else 'r + ' + start}, {out.size}, {out.name});"],
+            lines += either([f"flapsym_store({'r' if start == '0' else f'&r[{start}]'}, {out.size}, {out.name});"],
                             each)
             stores = stores or build != "inline"
         else:
@@ -359,7 +362,7 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
         offset += out.size
     lines.append("return FLAPSYM_OK;")
     helpers = emitted.helpers | bp.out.helpers | ({"store"} if stores else set()) | \
-        ({"all_finite"} if shared_loops else set())
+        ({"all_finite"} if shared_loops else set()) | ({"guards"} if guard_names else set())
     return _ProgramLines(lines, helpers, emitted.subroutines, computed)
 
 
@@ -397,7 +400,6 @@ class Validator:
     name: str
     prototype: str | None  # None: no function, the call checks the table directly
     body: tuple[str, ...]
-    table: tuple[str, ...] = ()  # the file-scope flapsym_domain table it checks from
     call: str = ""  # the expression that checks an argument `{}`
 
     def check(self, arg_name: str) -> str:
@@ -407,46 +409,62 @@ class Validator:
 TABLE_CHECK = 3  # from this many values on, their constant bounds are checked from a table by one loop
 
 
+def domain_type(paper: str) -> str:
+    """The type of one entry of a domain table in src/<paper>.c: a name of that file's own, as every
+    typedef name must be unique across the library (MISRA C:2012 5.6, 5.7)."""
+    return f"flapsym_domain_{paper}"
+
+
+def element_offset(k: int) -> str:
+    """The byte offset of element k of a flapsym_real array: unsigned like sizeof, and no operation without
+    effect (MISRA C:2012 10.4, 2.2: not `0*sizeof(..)` or `1*sizeof(..)`)."""
+    if k == 0:
+        return "0u"
+    return "sizeof(flapsym_real)" if k == 1 else f"{k}u*sizeof(flapsym_real)"
+
+
 def _numeric(bound) -> bool:
     return bound is not None and not sp.sympify(bound).free_symbols
+
+
+INFINITE = "(flapsym_real)INFINITY"  # a missing bound in a domain table
 
 
 def _table_entry(q: Quantity, offset: str, code) -> str:
     """{lo, hi, offset, closed} of flapsym_domain: a missing or symbolic bound is an infinite one here
     (a symbolic bound is then tested in line)."""
     d = q.domain
-    lo = code(d.lo) if _numeric(d.lo) else "-FLAPSYM_INFINITY"
-    hi = code(d.hi) if _numeric(d.hi) else "FLAPSYM_INFINITY"
+    lo = code(d.lo) if _numeric(d.lo) else f"-{INFINITE}"
+    hi = code(d.hi) if _numeric(d.hi) else INFINITE
     closed = (1 if _numeric(d.lo) and d.lo_closed else 0) | (2 if _numeric(d.hi) and d.hi_closed else 0)
     return f"{{{lo}, {hi}, {offset}, {closed}}}"
 
 
-def check_lines(quantities: list[Quantity], code, values: str | None = None, offsets: list[str] | None = None) -> list[str]:
+def check_lines(quantities: list[Quantity], code, paper: str) -> list[str]:
     """Finiteness of all, then each domain (bounds may use the others, which are then finite).
 
     Many values (TABLE_CHECK or more) are checked by the shared flapsym_check_domains from a constant
-    table (data, not code: a few bytes of .rodata per value instead of a compare and branch each), at
-    `offsets` from `values`, or from a local array of them; bounds naming other values stay in line."""
+    table (data, not code: a few bytes of .rodata per value instead of a compare and branch each), from
+    a local array of them, in size-optimised builds; bounds naming other values stay in line."""
     if not quantities:
         return []
-    if len(quantities) >= TABLE_CHECK and values is None:
-        return ["#ifdef FLAPSYM_COMPACT_CHECKS", *_compact_lines(quantities, code, None, None), "#else",
-                *_inline_lines(quantities, code), "#endif"]
     if len(quantities) >= TABLE_CHECK:
-        return _compact_lines(quantities, code, values, offsets)
+        return [COMPACT, *_compact_lines(quantities, code, paper, None, None), "#else",
+                *_inline_lines(quantities, code), "#endif"]
     return _inline_lines(quantities, code)
 
 
-def _compact_lines(quantities: list[Quantity], code, values: str | None, offsets: list[str] | None) -> list[str]:
-    """The FLAPSYM_COMPACT_CHECKS form: a flapsym_domain table of the constant bounds, checked by
-    flapsym_check_domains, then the symbolic bounds in line."""
+def _compact_lines(quantities: list[Quantity], code, paper: str, values: str | None,
+                   offsets: list[str] | None) -> list[str]:
+    """The FLAPSYM_COMPACT_CHECKS form: a table of the constant bounds (block scope: only this function
+    reads it), checked by flapsym_check_domains, then the symbolic bounds in line."""
     lines = []
     if values is None:
         values = "checked"
         lines.append(f"const flapsym_real checked[{len(quantities)}] = {{{', '.join(q.name for q in quantities)}}};")
-        offsets = [f"{k}*sizeof(flapsym_real)" for k in range(len(quantities))]
+        offsets = [element_offset(k) for k in range(len(quantities))]
     entries = [_table_entry(q, off, code) for q, off in zip(quantities, offsets)]
-    lines.append(f"static const flapsym_domain domains[{len(quantities)}] = {{")
+    lines.append(f"static const {domain_type(paper)} domains[{len(quantities)}] = {{")
     lines += [INDENT + e + ("," if k + 1 < len(entries) else "") for k, e in enumerate(entries)]
     lines += ["};", f"const int status_domains = flapsym_check_domains({values}, domains, {len(quantities)});",
               "if (status_domains != FLAPSYM_OK) {", INDENT + "return status_domains;", "}"]
@@ -456,11 +474,11 @@ def _compact_lines(quantities: list[Quantity], code, values: str | None, offsets
         if _symmetric(q) and not _numeric(d.hi):
             conds.append(_domain_comparisons(q, code)[0])
         elif d.lo is not None and not _numeric(d.lo):
-            conds.append(f"{q.name} {'>=' if d.lo_closed else '>'} {code(d.lo)}")
+            conds.append(f"{q.name} {'>=' if d.lo_closed else '>'} {operand(code(d.lo))}")
         if d.hi is not None and not _numeric(d.hi) and not _symmetric(q):
-            conds.append(f"{q.name} {'<=' if d.hi_closed else '<'} {code(d.hi)}")
+            conds.append(f"{q.name} {'<=' if d.hi_closed else '<'} {operand(code(d.hi))}")
         if conds:
-            lines += [f"if (!({' && '.join(conds)})) {{", INDENT + "return FLAPSYM_ERR_DOMAIN;", "}"]
+            lines += [f"if (!({_join('&&', conds)})) {{", INDENT + "return FLAPSYM_ERR_DOMAIN;", "}"]
     return lines
 
 
@@ -476,35 +494,42 @@ def _inline_lines(quantities: list[Quantity], code) -> list[str]:
     unbounded = [q for q in quantities if q not in bounded]
     conds = [c for q in quantities for c in _domain_comparisons(q, code)]
     if unbounded:
-        conds.insert(0, f"{_balanced_sum([f'({q.name} - {q.name})' for q in unbounded])} == FLAPSYM_REAL(0.0)")
+        conds.insert(0, f"{operand(_balanced_sum([f'({q.name} - {q.name})' for q in unbounded]))} == FLAPSYM_REAL(0.0)")
     total = _balanced_sum([f"({q.name} - {q.name})" for q in quantities])
     if not bounded and len(conds) == 1:  # finiteness is the whole test
         return [f"if (!({conds[0]})) {{", INDENT + "return FLAPSYM_ERR_NONFINITE;", "}"]
-    return [f"if (!({' && '.join(conds)})) {{",
-            INDENT + f"return {total} == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;", "}"]
+    return [f"if (!({_join('&&', conds)})) {{",
+            INDENT + f"return ({operand(total)} == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;",
+            "}"]
 
 
 def _balanced_sum(terms: list[str]) -> str:
     if len(terms) == 1:
         return terms[0]
     mid = (len(terms) + 1) // 2
-    left, right = _balanced_sum(terms[:mid]), _balanced_sum(terms[mid:])
-    return f"{left} + {right}" if len(terms) == 2 else f"({left}) + ({right})"
+    return f"{operand(_balanced_sum(terms[:mid]))} + {operand(_balanced_sum(terms[mid:]))}"
 
 
-def validator(arg, code) -> Validator:
+def _join(op: str, conditions: list[str]) -> str:
+    """conditions joined by a logical operator, each parenthesised where it is a binary operation."""
+    return conditions[0] if len(conditions) == 1 else f" {op} ".join(operand(c) for c in conditions)
+
+
+def validator(arg, code, paper: str) -> Validator:
+    """The static function checking a struct or array argument, named after its paper's source file as
+    well as the argument (`flapsym_check_doman2009_u`): two files' checks of a `u` differ."""
     if isinstance(arg, StructIn):
         quantities = list(arg.struct.fields)
         short = arg.struct.c_name.split("_", 2)[-1]
-        prototype = f"static int flapsym_check_{short}(const {arg.struct.c_name} *v)"
+        prototype = f"static int flapsym_check_{paper}_{short}(const {arg.struct.c_name} *v)"
         sources = [f"v->{q.name}" for q in quantities]
         offsets = [f"offsetof({arg.struct.c_name}, {q.name})" for q in quantities]
     else:
         quantities = list(arg.elements)
         short = arg.name
-        prototype = f"static int flapsym_check_{short}(const flapsym_real v[{len(quantities)}])"
+        prototype = f"static int flapsym_check_{paper}_{short}(const flapsym_real v[{len(quantities)}])"
         sources = [f"v[{k}]" for k in range(len(quantities))]
-        offsets = [f"{k}*sizeof(flapsym_real)" for k in range(len(quantities))]
+        offsets = [element_offset(k) for k in range(len(quantities))]
     own = {q.symbol for q in quantities}
     for q in quantities:
         for bound in (q.domain.lo, q.domain.hi):
@@ -512,24 +537,21 @@ def validator(arg, code) -> Validator:
                 raise ValueError(f"the domain of {q.name} refers to values outside its argument")
     all_reads = [f"const flapsym_real {q.name} = {s};" for q, s in zip(quantities, sources)]
     inline = all_reads + _inline_lines(quantities, code)
+    name = f"flapsym_check_{paper}_{short}"
     if len(quantities) < TABLE_CHECK:
-        return Validator(f"flapsym_check_{short}", prototype, tuple(inline + ["return FLAPSYM_OK;"]))
-    # FLAPSYM_COMPACT_CHECKS: the table at file scope, named after the argument; its call first, then
-    # the symbolic bounds in line, reading only the values they name
+        return Validator(name, prototype, tuple(inline + ["return FLAPSYM_OK;"]))
+    # FLAPSYM_COMPACT_CHECKS: the table and its call first, then the symbolic bounds in line, reading
+    # only the values they name
     named = set().union(*[sp.sympify(b).free_symbols for q in quantities for b in (q.domain.lo, q.domain.hi)
                           if b is not None and not _numeric(b)])
     named |= {q.symbol for q in quantities if any(b is not None and not _numeric(b)
                                                    for b in (q.domain.lo, q.domain.hi))}
     reads = [r for q, r in zip(quantities, all_reads) if q.symbol in named]
-    lines = _compact_lines(quantities, code, "v", offsets)
-    end = lines.index("};") + 1
-    table_name = f"flapsym_domains_{short}"
-    table = tuple(["#ifdef FLAPSYM_COMPACT_CHECKS",
-                   lines[0].replace("static const flapsym_domain domains", f"static const flapsym_domain {table_name}"),
-                   *lines[1:end], "#endif"])
-    compact = [lines[end].replace("(v, domains,", f"(v, {table_name},"), *lines[end + 1:end + 4], *reads, *lines[end + 4:]]
-    body = ["#ifdef FLAPSYM_COMPACT_CHECKS", *compact, "#else", *inline, "#endif", "return FLAPSYM_OK;"]
-    return Validator(f"flapsym_check_{short}", prototype, tuple(body), table)
+    lines = _compact_lines(quantities, code, paper, "v", offsets)
+    end = lines.index("};") + 1  # the table, then the call and its status test (four lines)
+    compact = [*lines[:end + 4], *reads, *lines[end + 4:]]
+    body = [COMPACT, *compact, "#else", *inline, "#endif", "return FLAPSYM_OK;"]
+    return Validator(name, prototype, tuple(body))
 
 
 # ------------------------------------------------------------------------------------- header comment

@@ -8,19 +8,16 @@
 
 #include <stddef.h>
 
-/* A guard of a matrix inverse counts as zero below this fraction of the size of its terms, or when its
- * terms are so small that their products have lost digits to underflow. */
-#define FLAPSYM_SINGULAR_TOLERANCE (FLAPSYM_REAL(64.0)*FLAPSYM_EPSILON)
-#define FLAPSYM_GUARD_FLOOR (FLAPSYM_MIN/FLAPSYM_EPSILON)
-
 /* Builds for size (-Os) check many values against constant bounds from a table by one shared loop (a
  * few bytes of .rodata per value instead of a compare and branch each), and many results by one shared
  * loop. Other builds check them in line, which is faster. Define FLAPSYM_COMPACT_CHECKS or
- * FLAPSYM_INLINE_CHECKS to choose. */
-#if defined(__OPTIMIZE_SIZE__) && !defined(FLAPSYM_INLINE_CHECKS) && !defined(FLAPSYM_COMPACT_CHECKS)
-#define FLAPSYM_COMPACT_CHECKS
+ * FLAPSYM_INLINE_CHECKS to choose. FLAPSYM_COMPACT is 1 in the size-optimised build, 0 in the others. */
+#if defined(FLAPSYM_COMPACT_CHECKS) || (defined(__OPTIMIZE_SIZE__) && !defined(FLAPSYM_INLINE_CHECKS))
+#define FLAPSYM_COMPACT 1
+#else
+#define FLAPSYM_COMPACT 0
 #endif
-#ifdef FLAPSYM_COMPACT_CHECKS
+#if FLAPSYM_COMPACT
 
 /* 1 when every v[0..n-1] is finite: x*0 is 0 for finite x and NaN otherwise. */
 static int flapsym_all_finite(const flapsym_real *v, int n)
@@ -34,37 +31,39 @@ static int flapsym_all_finite(const flapsym_real *v, int n)
 }
 #endif
 
-#ifdef FLAPSYM_COMPACT_CHECKS
+#if FLAPSYM_COMPACT
 
 /* The domain of one value: lo < x < hi, <= where `closed` has bit 0 (lo) or bit 1 (hi) set; a missing
  * bound is infinite. `offset` is in bytes from the start of the values checked. */
-#define FLAPSYM_INFINITY ((flapsym_real)INFINITY)
 typedef struct {
-    flapsym_real lo, hi;
-    unsigned char offset, closed;
-} flapsym_domain;
+    flapsym_real lo;
+    flapsym_real hi;
+    unsigned char offset;
+    unsigned char closed;
+} flapsym_domain_schenato2003;
 
 /* FLAPSYM_ERR_NONFINITE when one of the n values at d[k].offset from `values` is NaN or infinite (x*0
  * is 0 for finite x and NaN otherwise), else FLAPSYM_ERR_DOMAIN when one is outside its d[k] (a finite x
  * is never equal to an infinite bound), else FLAPSYM_OK. */
-static int flapsym_check_domains(const void *values, const flapsym_domain *d, int n)
+static int flapsym_check_domains(const void *values, const flapsym_domain_schenato2003 *d, int n)
 {
     const char *base = (const char *)values;
     int status = FLAPSYM_OK;
     int i;
     for (i = 0; i < n; ++i) {
-        const flapsym_real x = *(const flapsym_real *)(const void *)(base + d[i].offset);
-        if (!(x * FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
+        const flapsym_real x = *(const flapsym_real *)(const void *)&base[d[i].offset];
+        if (!((x * FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0))) {
             return FLAPSYM_ERR_NONFINITE;
         }
-        if (x < d[i].lo || x > d[i].hi || (x == d[i].lo && !(d[i].closed & 1u)) || (x == d[i].hi && !(d[i].closed & 2u))) {
+        if ((x < d[i].lo) || (x > d[i].hi) || ((x == d[i].lo) && ((d[i].closed & 1u) == 0u)) ||
+            ((x == d[i].hi) && ((d[i].closed & 2u) == 0u))) {
             status = FLAPSYM_ERR_DOMAIN;
         }
     }
     return status;
 }
 #endif
-#ifdef FLAPSYM_COMPACT_CHECKS
+#if FLAPSYM_COMPACT
 
 /* A size-optimised build copies results by this one loop; other builds store each in line. */
 static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
@@ -90,23 +89,19 @@ static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period)
     return r;
 }
 
-/* The domains of every value of the argument (see the header), for flapsym_check_domains. */
-#ifdef FLAPSYM_COMPACT_CHECKS
-static const flapsym_domain flapsym_domains_u[6] = {
-    {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 0*sizeof(flapsym_real), 0},
-    {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 2*sizeof(flapsym_real), 0},
-    {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 3*sizeof(flapsym_real), 0},
-    {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, 4*sizeof(flapsym_real), 0},
-    {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 5*sizeof(flapsym_real), 0}
-};
-#endif
-
 /* FLAPSYM_OK when every value is finite and within its domain (see the header). */
-static int flapsym_check_u(const flapsym_real v[6])
+static int flapsym_check_schenato2003_u(const flapsym_real v[6])
 {
-    #ifdef FLAPSYM_COMPACT_CHECKS
-    const int status_domains = flapsym_check_domains(v, flapsym_domains_u, 6);
+    #if FLAPSYM_COMPACT
+    static const flapsym_domain_schenato2003 domains[6] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 0u, 0},
+        {-FLAPSYM_REAL(1.0), (flapsym_real)INFINITY, sizeof(flapsym_real), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, 2u*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 3u*sizeof(flapsym_real), 0},
+        {-FLAPSYM_REAL(1.0), (flapsym_real)INFINITY, 4u*sizeof(flapsym_real), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, 5u*sizeof(flapsym_real), 0}
+    };
+    const int status_domains = flapsym_check_domains(v, domains, 6);
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
     }
@@ -117,8 +112,8 @@ static int flapsym_check_u(const flapsym_real v[6])
     const flapsym_real rho_r = v[3];
     const flapsym_real kappa_r = v[4];
     const flapsym_real gamma_r = v[5];
-    if (!(((kappa_l - kappa_l) + (gamma_l - gamma_l)) + ((kappa_r - kappa_r) + (gamma_r - gamma_r)) == FLAPSYM_REAL(0.0) && rho_l > FLAPSYM_REAL(0.0) && rho_l < FLAPSYM_REAL(1.0) && kappa_l > -FLAPSYM_REAL(1.0) && rho_r > FLAPSYM_REAL(0.0) && rho_r < FLAPSYM_REAL(1.0) && kappa_r > -FLAPSYM_REAL(1.0))) {
-        return (((rho_l - rho_l) + (kappa_l - kappa_l)) + ((gamma_l - gamma_l))) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + ((gamma_r - gamma_r))) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((kappa_l - kappa_l) + (gamma_l - gamma_l)) + ((kappa_r - kappa_r) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0)) && (rho_l > FLAPSYM_REAL(0.0)) && (rho_l < FLAPSYM_REAL(1.0)) && (kappa_l > -FLAPSYM_REAL(1.0)) && (rho_r > FLAPSYM_REAL(0.0)) && (rho_r < FLAPSYM_REAL(1.0)) && (kappa_r > -FLAPSYM_REAL(1.0)))) {
+        return (((((rho_l - rho_l) + (kappa_l - kappa_l)) + (gamma_l - gamma_l)) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     return FLAPSYM_OK;
@@ -127,28 +122,28 @@ static int flapsym_check_u(const flapsym_real v[6])
 int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_real rho, flapsym_real kappa, flapsym_real gamma, flapsym_real t, flapsym_real *phi, flapsym_real *phidot)
 {
     flapsym_real r[2];
-    if (p == NULL || phi == NULL || phidot == NULL) {
+    if ((p == NULL) || (phi == NULL) || (phidot == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real A_0 = p->A_0;
     const flapsym_real T = p->T;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     const flapsym_real checked[6] = {A_0, T, rho, kappa, gamma, t};
-    static const flapsym_domain domains[6] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 0*sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 2*sizeof(flapsym_real), 0},
-        {-FLAPSYM_REAL(1.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 4*sizeof(flapsym_real), 0},
-        {-FLAPSYM_INFINITY, FLAPSYM_INFINITY, 5*sizeof(flapsym_real), 0}
+    static const flapsym_domain_schenato2003 domains[6] = {
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 0u, 2},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.0), 2u*sizeof(flapsym_real), 0},
+        {-FLAPSYM_REAL(1.0), (flapsym_real)INFINITY, 3u*sizeof(flapsym_real), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, 4u*sizeof(flapsym_real), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, 5u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 6);
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
     }
     #else
-    if (!(((T - T) + (kappa - kappa)) + ((gamma - gamma) + (t - t)) == FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0) && rho > FLAPSYM_REAL(0.0) && rho < FLAPSYM_REAL(1.0) && kappa > -FLAPSYM_REAL(1.0))) {
-        return (((A_0 - A_0) + (T - T)) + ((rho - rho))) + (((kappa - kappa) + (gamma - gamma)) + ((t - t))) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((T - T) + (kappa - kappa)) + ((gamma - gamma) + (t - t))) == FLAPSYM_REAL(0.0)) && (A_0 > FLAPSYM_REAL(0.0)) && (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) && (T > FLAPSYM_REAL(0.0)) && (rho > FLAPSYM_REAL(0.0)) && (rho < FLAPSYM_REAL(1.0)) && (kappa > -FLAPSYM_REAL(1.0)))) {
+        return (((((A_0 - A_0) + (T - T)) + (rho - rho)) + (((kappa - kappa) + (gamma - gamma)) + (t - t))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     /* time within the wingbeat, in [0, T) */
@@ -157,19 +152,20 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
     const flapsym_real x1 = A_0*(kappa + FLAPSYM_REAL(1.0));
     const flapsym_real x2 = FLAPSYM_REAL(2.0)*x1/T;
     /* downstroke, then upstroke */
-    flapsym_real phi_t, phidot_t;
+    flapsym_real phi_t;
+    flapsym_real phidot_t;
     if (tau <= x0) {
         const flapsym_real x3 = x2/rho;
-        phi_t = gamma*A_0 - x3*tau + x1;
+        phi_t = (gamma*A_0) - (x3*tau) + x1;
         phidot_t = -x3;
     } else {
         const flapsym_real x4 = x2/(rho - FLAPSYM_REAL(1.0));
-        phi_t = gamma*A_0 - x1 - x4*(tau - x0);
+        phi_t = (gamma*A_0) - x1 - (x4*(tau - x0));
         phidot_t = -x4;
     }
     r[0] = phi_t;
     r[1] = phidot_t;
-    if (!(r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
+    if (!(((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     *phi = r[0];
@@ -181,31 +177,31 @@ int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params 
 {
     flapsym_real r[6];
     int status;
-    if (p == NULL || u == NULL || wrench == NULL) {
+    if ((p == NULL) || (u == NULL) || (wrench == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real F = p->F;
     const flapsym_real L = p->L;
     const flapsym_real A_0 = p->A_0;
     const flapsym_real T = p->T;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     const flapsym_real checked[4] = {F, L, A_0, T};
-    static const flapsym_domain domains[4] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2*sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0}
+    static const flapsym_domain_schenato2003 domains[4] = {
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 0u, 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2u*sizeof(flapsym_real), 2},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 3u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 4);
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
     }
     #else
-    if (!(((F - F) + (L - L)) + ((T - T)) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0))) {
-        return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((F - F) + (L - L)) + (T - T)) == FLAPSYM_REAL(0.0)) && (F > FLAPSYM_REAL(0.0)) && (L > FLAPSYM_REAL(0.0)) && (A_0 > FLAPSYM_REAL(0.0)) && (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) && (T > FLAPSYM_REAL(0.0)))) {
+        return ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
-    status = flapsym_check_u(u);
+    status = flapsym_check_schenato2003_u(u);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -229,9 +225,14 @@ int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params 
     const flapsym_real x7 = FLAPSYM_REAL(4.0)*F*(A_0*A_0)/(T*T);
     const flapsym_real x8 = x7*(x2*x2);
     /* left wing: downstroke, then upstroke */
-    flapsym_real f_x_l, f_y_l, f_z_l, tau_x_l, tau_y_l, tau_z_l;
+    flapsym_real f_x_l;
+    flapsym_real f_y_l;
+    flapsym_real f_z_l;
+    flapsym_real tau_x_l;
+    flapsym_real tau_y_l;
+    flapsym_real tau_z_l;
     if (tau <= x0) {
-        const flapsym_real x6 = x1 - x5*tau/rho_l + x3;
+        const flapsym_real x6 = x1 - (x5*tau/rho_l) + x3;
         const flapsym_real x9 = x8/(rho_l*rho_l);
         const flapsym_real x10 = x9*FLAPSYM_COS(x6);
         const flapsym_real x11 = x9*FLAPSYM_SIN(x6);
@@ -243,7 +244,7 @@ int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params 
         tau_z_l = x9*L;
     } else {
         const flapsym_real x12 = rho_l - FLAPSYM_REAL(1.0);
-        const flapsym_real x14 = x3 - x1 + x5*(tau - x0)/x12;
+        const flapsym_real x14 = x3 - x1 + (x5*(tau - x0)/x12);
         const flapsym_real x15 = x8/(x12*x12);
         const flapsym_real x16 = x15*FLAPSYM_COS(x14);
         const flapsym_real x17 = x15*FLAPSYM_SIN(x14);
@@ -261,9 +262,14 @@ int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params 
     const flapsym_real x22 = x21*x4;
     const flapsym_real x24 = x7*(x20*x20);
     /* right wing: downstroke, then upstroke */
-    flapsym_real f_x_r, f_y_r, f_z_r, tau_x_r, tau_y_r, tau_z_r;
+    flapsym_real f_x_r;
+    flapsym_real f_y_r;
+    flapsym_real f_z_r;
+    flapsym_real tau_x_r;
+    flapsym_real tau_y_r;
+    flapsym_real tau_z_r;
     if (tau <= x18) {
-        const flapsym_real x23 = x19 - x22*tau/rho_r + x21;
+        const flapsym_real x23 = x19 - (x22*tau/rho_r) + x21;
         const flapsym_real x25 = x24/(rho_r*rho_r);
         const flapsym_real x26 = x25*FLAPSYM_COS(x23);
         const flapsym_real x27 = x25*FLAPSYM_SIN(x23);
@@ -275,7 +281,7 @@ int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params 
         tau_z_r = -x25*L;
     } else {
         const flapsym_real x28 = rho_r - FLAPSYM_REAL(1.0);
-        const flapsym_real x29 = x21 - x19 + x22*(tau - x18)/x28;
+        const flapsym_real x29 = x21 - x19 + (x22*(tau - x18)/x28);
         const flapsym_real x30 = x24/(x28*x28);
         const flapsym_real x31 = x30*FLAPSYM_COS(x29);
         const flapsym_real x32 = x30*FLAPSYM_SIN(x29);
@@ -292,16 +298,16 @@ int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params 
     r[3] = tau_x_l + tau_x_r;
     r[4] = tau_y_l + tau_y_r;
     r[5] = tau_z_l + tau_z_r;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     flapsym_store(r, 6, wrench);
     #else
     wrench[0] = r[0];
@@ -318,31 +324,31 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
 {
     flapsym_real r[6];
     int status;
-    if (p == NULL || u == NULL || wrench == NULL) {
+    if ((p == NULL) || (u == NULL) || (wrench == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real F = p->F;
     const flapsym_real L = p->L;
     const flapsym_real A_0 = p->A_0;
     const flapsym_real T = p->T;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     const flapsym_real checked[4] = {F, L, A_0, T};
-    static const flapsym_domain domains[4] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2*sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0}
+    static const flapsym_domain_schenato2003 domains[4] = {
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 0u, 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2u*sizeof(flapsym_real), 2},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 3u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 4);
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
     }
     #else
-    if (!(((F - F) + (L - L)) + ((T - T)) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0))) {
-        return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((F - F) + (L - L)) + (T - T)) == FLAPSYM_REAL(0.0)) && (F > FLAPSYM_REAL(0.0)) && (L > FLAPSYM_REAL(0.0)) && (A_0 > FLAPSYM_REAL(0.0)) && (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) && (T > FLAPSYM_REAL(0.0)))) {
+        return ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
-    status = flapsym_check_u(u);
+    status = flapsym_check_schenato2003_u(u);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -354,7 +360,7 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     const flapsym_real gamma_r = u[5];
     const flapsym_real x0 = gamma_l*A_0;
     const flapsym_real x1 = FLAPSYM_COS(x0);
-    const flapsym_real x2 = FLAPSYM_REAL(2.0)*rho_l - FLAPSYM_REAL(1.0);
+    const flapsym_real x2 = (FLAPSYM_REAL(2.0)*rho_l) - FLAPSYM_REAL(1.0);
     const flapsym_real x3 = kappa_l + FLAPSYM_REAL(1.0);
     const flapsym_real x4 = x3*A_0;
     const flapsym_real x5 = FLAPSYM_REAL(4.0)*F/(T*T);
@@ -363,7 +369,7 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     const flapsym_real x8 = x2*x7;
     const flapsym_real x9 = gamma_r*A_0;
     const flapsym_real x10 = FLAPSYM_COS(x9);
-    const flapsym_real x11 = FLAPSYM_REAL(2.0)*rho_r - FLAPSYM_REAL(1.0);
+    const flapsym_real x11 = (FLAPSYM_REAL(2.0)*rho_r) - FLAPSYM_REAL(1.0);
     const flapsym_real x12 = kappa_r + FLAPSYM_REAL(1.0);
     const flapsym_real x13 = x12*A_0;
     const flapsym_real x14 = FLAPSYM_REAL(1.0)/((FLAPSYM_REAL(1.0) - rho_r)*rho_r);
@@ -376,22 +382,22 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     const flapsym_real x21 = x14*x19*(x12*x12);
     const flapsym_real x22 = x7*L;
     const flapsym_real x23 = x15*L;
-    r[0] = (-x1*x8) - x10*x16;
-    r[1] = x16*x18 - x17*x8;
+    r[0] = (-x1*x8) - (x10*x16);
+    r[1] = (x16*x18) - (x17*x8);
     r[2] = x20 + x21;
-    r[3] = x10*x23 - x1*x22;
-    r[4] = (-x17*x22) - x18*x23;
-    r[5] = x11*x21*L - x2*x20*L;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    r[3] = (x10*x23) - (x1*x22);
+    r[4] = (-x17*x22) - (x18*x23);
+    r[5] = (x11*x21*L) - (x2*x20*L);
+    #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0) + r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     flapsym_store(r, 6, wrench);
     #else
     wrench[0] = r[0];
@@ -408,31 +414,31 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
 {
     flapsym_real r[36];
     int status;
-    if (p == NULL || u == NULL || dwrench_du == NULL) {
+    if ((p == NULL) || (u == NULL) || (dwrench_du == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real F = p->F;
     const flapsym_real L = p->L;
     const flapsym_real A_0 = p->A_0;
     const flapsym_real T = p->T;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     const flapsym_real checked[4] = {F, L, A_0, T};
-    static const flapsym_domain domains[4] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2*sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0}
+    static const flapsym_domain_schenato2003 domains[4] = {
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 0u, 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2u*sizeof(flapsym_real), 2},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 3u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 4);
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
     }
     #else
-    if (!(((F - F) + (L - L)) + ((T - T)) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && T > FLAPSYM_REAL(0.0))) {
-        return ((F - F) + (L - L)) + ((A_0 - A_0) + (T - T)) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!(((((F - F) + (L - L)) + (T - T)) == FLAPSYM_REAL(0.0)) && (F > FLAPSYM_REAL(0.0)) && (L > FLAPSYM_REAL(0.0)) && (A_0 > FLAPSYM_REAL(0.0)) && (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) && (T > FLAPSYM_REAL(0.0)))) {
+        return ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
-    status = flapsym_check_u(u);
+    status = flapsym_check_schenato2003_u(u);
     if (status != FLAPSYM_OK) {
         return status;
     }
@@ -458,7 +464,7 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     const flapsym_real x13 = FLAPSYM_REAL(8.0)*x12;
     const flapsym_real x14 = x13*x3;
     const flapsym_real x15 = FLAPSYM_REAL(1.0)/(rho_l*rho_l);
-    const flapsym_real x16 = FLAPSYM_REAL(2.0)*rho_l - FLAPSYM_REAL(1.0);
+    const flapsym_real x16 = (FLAPSYM_REAL(2.0)*rho_l) - FLAPSYM_REAL(1.0);
     const flapsym_real x17 = x11/(x9*x9);
     const flapsym_real x18 = x16*x8;
     const flapsym_real x19 = FLAPSYM_REAL(4.0)*x3;
@@ -488,7 +494,7 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     const flapsym_real x43 = FLAPSYM_REAL(8.0)*x42;
     const flapsym_real x44 = x35*x43;
     const flapsym_real x45 = FLAPSYM_REAL(1.0)/(rho_r*rho_r);
-    const flapsym_real x46 = FLAPSYM_REAL(2.0)*rho_r - FLAPSYM_REAL(1.0);
+    const flapsym_real x46 = (FLAPSYM_REAL(2.0)*rho_r) - FLAPSYM_REAL(1.0);
     const flapsym_real x47 = x41/(x39*x39);
     const flapsym_real x48 = x38*x46;
     const flapsym_real x49 = FLAPSYM_REAL(4.0)*x35;
@@ -512,12 +518,12 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     const flapsym_real x67 = x2*x2;
     const flapsym_real x68 = x25*x67;
     const flapsym_real x69 = x17*x68;
-    const flapsym_real x70 = x26*(FLAPSYM_REAL(2.0)*kappa_l + FLAPSYM_REAL(2.0));
+    const flapsym_real x70 = x26*((FLAPSYM_REAL(2.0)*kappa_l) + FLAPSYM_REAL(2.0));
     const flapsym_real x71 = x34*x34;
     const flapsym_real x72 = x25*x71;
     const flapsym_real x73 = x62*x72;
     const flapsym_real x74 = x47*x72;
-    const flapsym_real x75 = x52*(FLAPSYM_REAL(2.0)*kappa_r + FLAPSYM_REAL(2.0));
+    const flapsym_real x75 = x52*((FLAPSYM_REAL(2.0)*kappa_r) + FLAPSYM_REAL(2.0));
     const flapsym_real x76 = x8*L;
     const flapsym_real x77 = x27*L;
     const flapsym_real x78 = x22*x77;
@@ -529,52 +535,52 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     const flapsym_real x84 = x24*L;
     const flapsym_real x85 = x16*L;
     const flapsym_real x86 = x46*L;
-    r[0] = FLAPSYM_REAL(4.0)*x1*x10*x15*x16*x2*x4*x5*A_0*F - x14*x8 - x17*x18*x19;
-    r[1] = (-x1*x29) - x18*x21;
+    r[0] = (FLAPSYM_REAL(4.0)*x1*x10*x15*x16*x2*x4*x5*A_0*F) - (x14*x8) - (x17*x18*x19);
+    r[1] = (-x1*x29) - (x18*x21);
     r[2] = x30*x31;
-    r[3] = FLAPSYM_REAL(4.0)*x33*x34*x36*x40*x45*x46*x5*A_0*F - x38*x44 - x47*x48*x49;
-    r[4] = (-x33*x55) - x48*x50;
+    r[3] = (FLAPSYM_REAL(4.0)*x33*x34*x36*x40*x45*x46*x5*A_0*F) - (x38*x44) - (x47*x48*x49);
+    r[4] = (-x33*x55) - (x48*x50);
     r[5] = x56*x57;
-    r[6] = FLAPSYM_REAL(4.0)*x10*x15*x16*x2*x30*x4*x5*A_0*F - x14*x58 - x16*x58*x59;
-    r[7] = (-x16*x60) - x29*x30;
+    r[6] = (FLAPSYM_REAL(4.0)*x10*x15*x16*x2*x30*x4*x5*A_0*F) - (x14*x58) - (x16*x58*x59);
+    r[7] = (-x16*x60) - (x29*x30);
     r[8] = -x1*x31;
-    r[9] = x44*x61 - x63*x64 + x64*x65;
-    r[10] = x46*x66 + x55*x56;
+    r[9] = (x44*x61) - (x63*x64) + (x64*x65);
+    r[10] = (x46*x66) + (x55*x56);
     r[11] = x33*x57;
-    r[12] = x69 - x10*x15*x68;
+    r[12] = x69 - (x10*x15*x68);
     r[13] = x70;
     r[14] = FLAPSYM_REAL(0.0);
     r[15] = x74 - x73;
     r[16] = x75;
     r[17] = FLAPSYM_REAL(0.0);
-    r[18] = FLAPSYM_REAL(4.0)*x1*x10*x15*x2*x4*x5*A_0*F*L - x59*x76;
-    r[19] = (-x1*x78) - x21*x76;
+    r[18] = (FLAPSYM_REAL(4.0)*x1*x10*x15*x2*x4*x5*A_0*F*L) - (x59*x76);
+    r[19] = (-x1*x78) - (x21*x76);
     r[20] = x30*x79;
-    r[21] = x65*x80 - x63*x80;
-    r[22] = x33*x82 + x50*x80;
+    r[21] = (x65*x80) - (x63*x80);
+    r[22] = (x33*x82) + (x50*x80);
     r[23] = -x56*x83;
-    r[24] = FLAPSYM_REAL(4.0)*x10*x15*x2*x30*x4*x5*A_0*F*L - x58*x59*L;
-    r[25] = (-x60*L) - x30*x78;
+    r[24] = (FLAPSYM_REAL(4.0)*x10*x15*x2*x30*x4*x5*A_0*F*L) - (x58*x59*L);
+    r[25] = (-x60*L) - (x30*x78);
     r[26] = -x1*x79;
-    r[27] = FLAPSYM_REAL(4.0)*x34*x36*x40*x45*x5*x56*A_0*F*L - x61*x65*L;
-    r[28] = (-x66*L) - x56*x82;
+    r[27] = (FLAPSYM_REAL(4.0)*x34*x36*x40*x45*x5*x56*A_0*F*L) - (x61*x65*L);
+    r[28] = (-x66*L) - (x56*x82);
     r[29] = -x33*x83;
-    r[30] = FLAPSYM_REAL(4.0)*x10*x15*x16*x23*x5*x67*F*L - x13*x67*x84 - x69*x85;
+    r[30] = (FLAPSYM_REAL(4.0)*x10*x15*x16*x23*x5*x67*F*L) - (x13*x67*x84) - (x69*x85);
     r[31] = -x70*x85;
     r[32] = FLAPSYM_REAL(0.0);
-    r[33] = x43*x71*x84 - x73*x86 + x74*x86;
+    r[33] = (x43*x71*x84) - (x73*x86) + (x74*x86);
     r[34] = x75*x86;
     r[35] = FLAPSYM_REAL(0.0);
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 36)) {
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((r[0]*FLAPSYM_REAL(0.0) + r[1]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0) + r[3]*FLAPSYM_REAL(0.0))) + ((r[4]*FLAPSYM_REAL(0.0) + r[5]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0) + r[7]*FLAPSYM_REAL(0.0)))) + (((r[8]*FLAPSYM_REAL(0.0) + r[9]*FLAPSYM_REAL(0.0)) + (r[10]*FLAPSYM_REAL(0.0) + r[11]*FLAPSYM_REAL(0.0))) + ((r[12]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0)) + (r[15]*FLAPSYM_REAL(0.0) + r[16]*FLAPSYM_REAL(0.0))))) + ((((r[18]*FLAPSYM_REAL(0.0) + r[19]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0) + r[21]*FLAPSYM_REAL(0.0))) + ((r[22]*FLAPSYM_REAL(0.0) + r[23]*FLAPSYM_REAL(0.0)) + (r[24]*FLAPSYM_REAL(0.0) + r[25]*FLAPSYM_REAL(0.0)))) + (((r[26]*FLAPSYM_REAL(0.0) + r[27]*FLAPSYM_REAL(0.0)) + (r[28]*FLAPSYM_REAL(0.0) + r[29]*FLAPSYM_REAL(0.0))) + ((r[30]*FLAPSYM_REAL(0.0) + r[31]*FLAPSYM_REAL(0.0)) + (r[33]*FLAPSYM_REAL(0.0) + r[34]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + ((r[2]*FLAPSYM_REAL(0.0)) + (r[3]*FLAPSYM_REAL(0.0)))) + (((r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) + ((r[6]*FLAPSYM_REAL(0.0)) + (r[7]*FLAPSYM_REAL(0.0))))) + ((((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))) + ((r[10]*FLAPSYM_REAL(0.0)) + (r[11]*FLAPSYM_REAL(0.0)))) + (((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0)))))) + (((((r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0)) + (r[21]*FLAPSYM_REAL(0.0)))) + (((r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0))) + ((r[24]*FLAPSYM_REAL(0.0)) + (r[25]*FLAPSYM_REAL(0.0))))) + ((((r[26]*FLAPSYM_REAL(0.0)) + (r[27]*FLAPSYM_REAL(0.0))) + ((r[28]*FLAPSYM_REAL(0.0)) + (r[29]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0)) + (r[31]*FLAPSYM_REAL(0.0))) + ((r[33]*FLAPSYM_REAL(0.0)) + (r[34]*FLAPSYM_REAL(0.0))))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     flapsym_store(r, 36, dwrench_du);
     #else
     dwrench_du[0] = r[0];
@@ -620,18 +626,18 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
 int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym_real B[30], flapsym_real B_pinv[30])
 {
     flapsym_real r[60];
-    if (p == NULL || B == NULL || B_pinv == NULL) {
+    if ((p == NULL) || (B == NULL) || (B_pinv == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real A_0 = p->A_0;
-    if (!(A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923))) {
-        return (A_0 - A_0) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!((A_0 > FLAPSYM_REAL(0.0)) && (A_0 <= FLAPSYM_REAL(1.57079632679489661923)))) {
+        return ((A_0 - A_0) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     const flapsym_real x0 = FLAPSYM_SIN(A_0);
     const flapsym_real x1 = FLAPSYM_REAL(1.0)/A_0;
     const flapsym_real x2 = x0*x1;
     const flapsym_real x3 = A_0*A_0;
-    const flapsym_real x4 = A_0*FLAPSYM_COS(A_0) + x0;
+    const flapsym_real x4 = (A_0*FLAPSYM_COS(A_0)) + x0;
     const flapsym_real x5 = FLAPSYM_REAL(0.5)*x4/x3;
     const flapsym_real x6 = FLAPSYM_REAL(1.0)/x0;
     const flapsym_real x7 = FLAPSYM_REAL(0.5)*A_0;
@@ -696,16 +702,16 @@ int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym
     r[23] = r[20];
     r[45] = r[30];
     r[58] = r[43];
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 60)) {
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((r[0]*FLAPSYM_REAL(0.0) + r[13]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0) + r[24]*FLAPSYM_REAL(0.0))) + ((r[30]*FLAPSYM_REAL(0.0) + r[34]*FLAPSYM_REAL(0.0)) + (r[37]*FLAPSYM_REAL(0.0) + r[43]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0)) + (r[24]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0)) + (r[34]*FLAPSYM_REAL(0.0))) + ((r[37]*FLAPSYM_REAL(0.0)) + (r[43]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     flapsym_store(r, 30, B);
     #else
     B[0] = r[0];
@@ -739,8 +745,8 @@ int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym
     B[28] = FLAPSYM_REAL(0.0);
     B[29] = FLAPSYM_REAL(0.0);
     #endif
-    #ifdef FLAPSYM_COMPACT_CHECKS
-    flapsym_store(r + 30, 30, B_pinv);
+    #if FLAPSYM_COMPACT
+    flapsym_store(&r[30], 30, B_pinv);
     #else
     B_pinv[0] = r[30];
     B_pinv[1] = FLAPSYM_REAL(0.0);
@@ -779,7 +785,7 @@ int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym
 int flapsym_schenato2003_hover_trim(const flapsym_schenato2003_params *p, flapsym_real m, flapsym_real g, flapsym_real *T, flapsym_real u[6], flapsym_schenato2003_params *p_hover)
 {
     flapsym_real r[8];
-    if (p == NULL || T == NULL || u == NULL || p_hover == NULL) {
+    if ((p == NULL) || (T == NULL) || (u == NULL) || (p_hover == NULL)) {
         return FLAPSYM_ERR_NULL;
     }
     const flapsym_real F = p->F;
@@ -788,25 +794,25 @@ int flapsym_schenato2003_hover_trim(const flapsym_schenato2003_params *p, flapsy
     const flapsym_real K_DC = p->K_DC;
     const flapsym_real omega_n = p->omega_n;
     const flapsym_real Q = p->Q;
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     const flapsym_real checked[8] = {F, L, A_0, K_DC, omega_n, Q, m, g};
-    static const flapsym_domain domains[8] = {
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 0*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 1*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2*sizeof(flapsym_real), 2},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 3*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 4*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 5*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 6*sizeof(flapsym_real), 0},
-        {FLAPSYM_REAL(0.0), FLAPSYM_INFINITY, 7*sizeof(flapsym_real), 0}
+    static const flapsym_domain_schenato2003 domains[8] = {
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 0u, 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), 2u*sizeof(flapsym_real), 2},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 3u*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 4u*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 5u*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 6u*sizeof(flapsym_real), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, 7u*sizeof(flapsym_real), 0}
     };
     const int status_domains = flapsym_check_domains(checked, domains, 8);
     if (status_domains != FLAPSYM_OK) {
         return status_domains;
     }
     #else
-    if (!((((F - F) + (L - L)) + ((K_DC - K_DC) + (omega_n - omega_n))) + (((Q - Q) + (m - m)) + ((g - g))) == FLAPSYM_REAL(0.0) && F > FLAPSYM_REAL(0.0) && L > FLAPSYM_REAL(0.0) && A_0 > FLAPSYM_REAL(0.0) && A_0 <= FLAPSYM_REAL(1.57079632679489661923) && K_DC > FLAPSYM_REAL(0.0) && omega_n > FLAPSYM_REAL(0.0) && Q > FLAPSYM_REAL(0.0) && m > FLAPSYM_REAL(0.0) && g > FLAPSYM_REAL(0.0))) {
-        return (((F - F) + (L - L)) + ((A_0 - A_0) + (K_DC - K_DC))) + (((omega_n - omega_n) + (Q - Q)) + ((m - m) + (g - g))) == FLAPSYM_REAL(0.0) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    if (!((((((F - F) + (L - L)) + ((K_DC - K_DC) + (omega_n - omega_n))) + (((Q - Q) + (m - m)) + (g - g))) == FLAPSYM_REAL(0.0)) && (F > FLAPSYM_REAL(0.0)) && (L > FLAPSYM_REAL(0.0)) && (A_0 > FLAPSYM_REAL(0.0)) && (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) && (K_DC > FLAPSYM_REAL(0.0)) && (omega_n > FLAPSYM_REAL(0.0)) && (Q > FLAPSYM_REAL(0.0)) && (m > FLAPSYM_REAL(0.0)) && (g > FLAPSYM_REAL(0.0)))) {
+        return (((((F - F) + (L - L)) + ((A_0 - A_0) + (K_DC - K_DC))) + (((omega_n - omega_n) + (Q - Q)) + ((m - m) + (g - g)))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
     r[0] = FLAPSYM_REAL(5.65685424949238019521)*A_0*FLAPSYM_SQRT(F)/(FLAPSYM_SQRT(g)*FLAPSYM_SQRT(m));
@@ -817,18 +823,18 @@ int flapsym_schenato2003_hover_trim(const flapsym_schenato2003_params *p, flapsy
     r[5] = FLAPSYM_REAL(0.0);
     r[6] = FLAPSYM_REAL(0.0);
     r[7] = r[0];
-    #ifdef FLAPSYM_COMPACT_CHECKS
+    #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 8)) {
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(r[0]*FLAPSYM_REAL(0.0) == FLAPSYM_REAL(0.0))) {
+    if (!((r[0]*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
     *T = r[0];
-    #ifdef FLAPSYM_COMPACT_CHECKS
-    flapsym_store(r + 1, 6, u);
+    #if FLAPSYM_COMPACT
+    flapsym_store(&r[1], 6, u);
     #else
     u[0] = FLAPSYM_REAL(0.5);
     u[1] = FLAPSYM_REAL(0.0);
