@@ -63,9 +63,7 @@ def _reads(fn: Function, used: set[sp.Symbol]) -> list[tuple[Quantity, str]]:
             need = set(used)
             for f in arg.struct.fields:  # a field bounded by another field needs that one too
                 if f.symbol in need:
-                    for bound in (f.domain.lo, f.domain.hi):
-                        if bound is not None:
-                            need |= sp.sympify(bound).free_symbols
+                    need |= f.domain.depends_on
             reads += [(f, f"{arg.name}->{f.name}") for f in arg.struct.fields if f.symbol in need]
         elif isinstance(arg, ScalarIn):
             reads.append((arg.quantity, ""))
