@@ -43,9 +43,9 @@ import casadi as ca  # noqa: E402
 import numpy as np  # noqa: E402
 import sympy as sp  # noqa: E402
 
-from codegen.c import bessel  # noqa: E402
-from derivation.doman2009 import model  # noqa: E402
-from derivation.doman2009 import symbols as s  # noqa: E402
+from flapsym.codegen.c import bessel  # noqa: E402
+from flapsym.derivation.doman2009 import model  # noqa: E402
+from flapsym.derivation.doman2009 import symbols as s  # noqa: E402
 
 import peer_report  # noqa: E402
 import peers  # noqa: E402
@@ -715,8 +715,8 @@ S_CASADI_ARGS = {
 def schenato_functions() -> dict[str, tuple[list[list[sp.Symbol]], list[sp.Expr]]]:
     """name -> (input groups in the C argument order, outputs): the model expressions the C backend and
     codegen/casadi_backend/schenato2003.py both generate from; time reduced modulo T as our C does."""
-    from derivation.schenato2003 import model as sm
-    from derivation.schenato2003 import symbols as ss
+    from flapsym.derivation.schenato2003 import model as sm
+    from flapsym.derivation.schenato2003 import symbols as ss
 
     P, U = list(sm.PARAMS), list(sm.INPUTS)
     reduced = {sm.t: sp.Mod(sm.t, ss.T, evaluate=False)}
@@ -732,7 +732,7 @@ def schenato_functions() -> dict[str, tuple[list[list[sp.Symbol]], list[sp.Expr]
 
 def schenato_casadi(directory: Path, real: str) -> Path:
     """CasADi's C of the same expressions, through the CasADi backend's own Translator, cse on."""
-    from codegen.casadi_backend.translator import Translator
+    from flapsym.codegen.casadi_backend.translator import Translator
 
     cg = ca.CodeGenerator(f"casadi_{real}.c", {"with_header": True, "casadi_real": real})
     for name, (groups, outputs) in schenato_functions().items():
@@ -756,7 +756,7 @@ def schenato_points(rng: random.Random) -> list[dict]:
 
 
 def schenato_bench(points: list[dict]) -> Bench:
-    from derivation.schenato2003 import model as sm
+    from flapsym.derivation.schenato2003 import model as sm
 
     arrays = c_arrays({"PV": [pt["p"] for pt in points], "UV": [pt["u"] for pt in points]},
                       {"TV": [pt["t"] for pt in points]})
@@ -766,7 +766,7 @@ def schenato_bench(points: list[dict]) -> Bench:
 
 def schenato_measure(tmp: Path, points: list[dict], quick: bool) -> dict:
     """Timing, operation counts, lambdify and Cortex-M4 sizes of schenato2003, as for doman2009."""
-    from derivation.schenato2003 import model as sm
+    from flapsym.derivation.schenato2003 import model as sm
 
     timing = time_c(schenato_bench(points), tmp)
     tmp = tmp / "schenato2003"

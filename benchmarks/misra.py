@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from codegen.c import misra  # noqa: E402
+from flapsym.codegen.c import misra  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"
 CASADI_CONFIGURATIONS = (("double", ("casadi_real=double",)), ("float", ("casadi_real=float",)))

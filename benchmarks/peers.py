@@ -18,7 +18,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Callable
 
-from codegen.c import bessel
+from flapsym.codegen.c import bessel
 
 EIGEN = Path("/usr/include/eigen3")
 CXXFLAGS = ["-O2", "-std=c++17", "-I", str(EIGEN)]

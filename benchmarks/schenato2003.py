@@ -16,7 +16,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 
 def derive() -> None:
-    from derivation.schenato2003 import (
+    from flapsym.derivation.schenato2003 import (
         averaging, delayed_stall, linearisation, model, pwm, rigid_body, thorax, triangle_wave,
     )
 
@@ -43,7 +43,7 @@ def derive() -> None:
 
 def one_run() -> tuple[float, float, float]:
     t0 = time.perf_counter()
-    from derivation.schenato2003.verification import build_catalogue
+    from flapsym.derivation.schenato2003.verification import build_catalogue
 
     t1 = time.perf_counter()
     derive()

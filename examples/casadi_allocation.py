@@ -19,13 +19,13 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from codegen import hover_trim, vehicles
-from derivation.doman2009.symbols import PARAMS, dz_L, dz_R
+from flapsym.codegen import hover_trim, vehicles
+from flapsym.derivation.doman2009.symbols import PARAMS, dz_L, dz_R
 
 FUNCTIONS = Path(__file__).resolve().parents[1] / "generated" / "casadi"
 
 # The RoboFly-class vehicle file: every value with its unit and its source (or why it is assumed).
-VEHICLE = vehicles.load(Path(__file__).resolve().parents[1] / "vehicles" / "robofly.toml")
+VEHICLE = vehicles.load(Path(__file__).resolve().parents[1] / "flapsym" / "vehicles" / "robofly.toml")
 MASS, GRAVITY = VEHICLE.values["mass"], VEHICLE.values["gravity"]
 
 ALLOCATED_ROWS = [0, 2, 3, 4, 5]  # X, Z, L, M, N of the averaged wrench (X, Y, Z, L, M, N)

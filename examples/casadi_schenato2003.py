@@ -26,14 +26,14 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from codegen import hover_trim, vehicles
-from derivation.schenato2003.symbols import A_0, INPUTS, PARAMS, L
+from flapsym.codegen import hover_trim, vehicles
+from flapsym.derivation.schenato2003.symbols import A_0, INPUTS, PARAMS, L
 
 ROOT = Path(__file__).resolve().parents[1]
 FUNCTIONS = ROOT / "generated" / "casadi"
 
 # The MFI-class vehicle file: every value with its unit and its source (or why it is assumed).
-VEHICLE = vehicles.load(ROOT / "vehicles" / "mfi.toml")
+VEHICLE = vehicles.load(ROOT / "flapsym" / "vehicles" / "mfi.toml")
 MASS, GRAVITY = VEHICLE.values["mass"], VEHICLE.values["gravity"]
 
 ROWS = [0, 2, 3, 4, 5]  # f_x, f_z, tau_x, tau_y, tau_z of the averaged wrench, the rows of B

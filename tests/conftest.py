@@ -20,6 +20,6 @@ def require_tool(name: str, packages: str) -> str:
 @pytest.fixture(scope="session")
 def catalogues():
     """Every paper present in the checkout, derived and verified once per test session."""
-    from codegen.pipeline import verify
+    from flapsym.codegen.pipeline import verify
 
     return verify()

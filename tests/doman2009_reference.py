@@ -15,8 +15,8 @@ import mpmath
 import numpy as np
 import sympy as sp
 
-from derivation.doman2009 import model
-from derivation.doman2009 import symbols as s
+from flapsym.derivation.doman2009 import model
+from flapsym.derivation.doman2009 import symbols as s
 
 DIGITS = 40
 GEOMETRY_ORDER = ("R", "b", "c", "alpha", "rho", "w", "dx_R", "dz_R", "dx_L", "dz_L", "A", "eta")

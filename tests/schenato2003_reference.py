@@ -12,8 +12,8 @@ from functools import lru_cache
 import mpmath
 import sympy as sp
 
-from derivation.schenato2003 import model
-from derivation.schenato2003 import symbols as s
+from flapsym.derivation.schenato2003 import model
+from flapsym.derivation.schenato2003 import symbols as s
 from doman2009_reference import DIGITS, Reference, mp
 
 PARAM_NAMES = tuple(q.name for q in model.PARAMS)

@@ -43,9 +43,9 @@ from hypothesis import strategies as st
 
 from c_library import (GENERATED, assert_null_pointers_rejected, assert_rejected, assert_unread_fields_unchecked,
                        build_both_precisions, checked_fields, log_uniform, status_codes)
-from derivation.doman2009 import exports as declared
+from flapsym.derivation.doman2009 import exports as declared
 from conftest import require_tool
-from derivation.doman2009 import symbols as s
+from flapsym.derivation.doman2009 import symbols as s
 from doman2009_reference import as_real, reference, relative_errors
 
 PAPER = "doman2009"

@@ -10,10 +10,10 @@ import pytest
 import sympy as sp
 
 from c_library import GENERATED, ROOT
-from codegen.c import bessel
-from codegen.c.printer import FlapsymCPrinter, real_literal
-from codegen.c.program import BodyPrinter, Branch, Let, Program, check_equal
-from codegen.c.regressor import additive_parts, linear_in_parameters
+from flapsym.codegen.c import bessel
+from flapsym.codegen.c.printer import FlapsymCPrinter, real_literal
+from flapsym.codegen.c.program import BodyPrinter, Branch, Let, Program, check_equal
+from flapsym.codegen.c.regressor import additive_parts, linear_in_parameters
 
 x, y, z = sp.symbols("x y z", real=True)
 
@@ -127,7 +127,7 @@ def test_bessel_series_meets_its_stated_bounds():
 def test_output_is_byte_identical_under_different_hash_seeds(tmp_path):
     """Render in two fresh interpreters with different PYTHONHASHSEED values: both equal generated/c
     file for file (so generated/c is also current, as `flapsym regenerate --check` requires)."""
-    script = ("import sys; from pathlib import Path; from codegen.c import interfaces, render\n"
+    script = ("import sys; from pathlib import Path; from flapsym.codegen.c import interfaces, render\n"
               "out = Path(sys.argv[1])\n"
               "for rel, text in render(interfaces()).items():\n"
               "    (out / rel).parent.mkdir(parents=True, exist_ok=True); (out / rel).write_bytes(text.encode())\n")

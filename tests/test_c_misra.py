@@ -7,10 +7,10 @@ from __future__ import annotations
 import pytest
 
 from c_library import GENERATED, ROOT
-from codegen.c import misra
+from flapsym.codegen.c import misra
 from conftest import require_tool
 
-README = ROOT / "codegen" / "c" / "README.md"
+README = ROOT / "flapsym" / "codegen" / "c" / "README.md"
 
 
 @pytest.fixture(scope="module")

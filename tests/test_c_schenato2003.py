@@ -38,10 +38,10 @@ from hypothesis import strategies as st
 
 from c_library import (GENERATED, assert_null_pointers_rejected, assert_rejected, assert_unread_fields_unchecked,
                        build_both_precisions, checked_fields, log_uniform, status_codes)
-from codegen.c import schenato2003 as iface
-from derivation.schenato2003 import exports as declared
+from flapsym.codegen.c import schenato2003 as iface
+from flapsym.derivation.schenato2003 import exports as declared
 from conftest import require_tool
-from derivation.schenato2003 import symbols as s
+from flapsym.derivation.schenato2003 import symbols as s
 from doman2009_reference import as_real, relative_errors
 from schenato2003_reference import references
 

@@ -20,15 +20,15 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from codegen import casadi_backend
-from codegen.casadi_backend import bessel, translator
-from codegen.casadi_backend.functions import Component, FunctionSpec, Input, Output, build
-from derivation.doman2009 import exports as doman_exports
-from codegen.casadi_backend.translator import Translator, UnmappedSymbol, UnsupportedNode
-from derivation.doman2009 import sampling
-from derivation.doman2009 import symbols as s
-from derivation.schenato2003 import sampling as schenato_sampling
-from derivation.schenato2003 import symbols as sch
+from flapsym.codegen import casadi_backend
+from flapsym.codegen.casadi_backend import bessel, translator
+from flapsym.codegen.casadi_backend.functions import Component, FunctionSpec, Input, Output, build
+from flapsym.derivation.doman2009 import exports as doman_exports
+from flapsym.codegen.casadi_backend.translator import Translator, UnmappedSymbol, UnsupportedNode
+from flapsym.derivation.doman2009 import sampling
+from flapsym.derivation.doman2009 import symbols as s
+from flapsym.derivation.schenato2003 import sampling as schenato_sampling
+from flapsym.derivation.schenato2003 import symbols as sch
 from conftest import require_tool
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -578,8 +578,8 @@ def test_schenato2003_input_map_keeps_full_rank_on_its_declared_domain():
 def test_saved_files_are_deterministic_across_hash_seeds(tmp_path):
     """Emit under a fixed PYTHONHASHSEED and compare byte for byte with the committed files, which
     `flapsym regenerate` wrote (and `regenerate --check` rewrites) under Python's random seed."""
-    script = ("import sys; from pathlib import Path; from codegen.pipeline import Context; "
-              "from codegen import casadi_backend as cb; "
+    script = ("import sys; from pathlib import Path; from flapsym.codegen.pipeline import Context; "
+              "from flapsym.codegen import casadi_backend as cb; "
               f"cb.emit(Path(sys.argv[1]), Context(catalogues={dict.fromkeys(PAPERS)!r}))")
     env = dict(os.environ, PYTHONHASHSEED="4242")
     subprocess.run([sys.executable, "-c", script, str(tmp_path)], cwd=ROOT, env=env, check=True, timeout=600)
@@ -613,7 +613,7 @@ def test_functions_load_in_a_python_with_only_casadi(tmp_path):
 import importlib.util, json, sys
 sys.path.insert(0, {str(site)!r})
 import casadi
-assert importlib.util.find_spec("sympy") is None and importlib.util.find_spec("derivation") is None
+assert importlib.util.find_spec("sympy") is None and importlib.util.find_spec("flapsym") is None
 out = {{}}
 for path, values in json.loads(sys.argv[1]).items():
     fn = casadi.Function.load(path)
@@ -636,7 +636,7 @@ def test_casadi_c_compiles_and_agrees_with_the_saved_functions(tmp_path):
     """CasADi's own C (build output for the benchmark), compiled and loaded back through
     casadi.external: bit-for-bit the SX virtual machine's values up to libm differences."""
     gcc = require_tool("gcc", "gcc")
-    from codegen.casadi_backend.c_sources import generate_c
+    from flapsym.codegen.casadi_backend.c_sources import generate_c
 
     written = generate_c(tmp_path)
     assert sorted(written) == sorted(spec.function_name for spec in SPECS.values())

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from codegen import cli
+from flapsym.codegen import cli
 
 ROOT = Path(__file__).resolve().parent.parent
 IGNORED = shutil.ignore_patterns(".venv", ".git", ".flapsym-cache", "build", "__pycache__", ".hypothesis",
@@ -31,7 +31,7 @@ def copy_project(dest: Path) -> Path:
 
 def run(project: Path, *args: str, seed: str = "0", **kw) -> subprocess.CompletedProcess:
     env = dict(os.environ, PYTHONHASHSEED=seed)
-    return subprocess.run([sys.executable, "-m", "codegen.cli", *args], cwd=project, env=env,
+    return subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", *args], cwd=project, env=env,
                           capture_output=True, text=True, **kw)
 
 
@@ -51,7 +51,7 @@ def project(tmp_path_factory) -> Path:
 
 # ------------------------------------------------------------------------------------------ bad input
 
-GOOD = (ROOT / "vehicles" / "robofly.toml").read_text()
+GOOD = (ROOT / "flapsym" / "vehicles" / "robofly.toml").read_text()
 
 
 def _with(text: str, key: str, value: str) -> str:
@@ -148,7 +148,7 @@ def test_regenerate_is_byte_identical_across_runs_and_hash_seeds(project, tmp_pa
     b = copy_project(tmp_path / "b")
     for p in (a, b):
         shutil.rmtree(p / "generated")
-    procs = [subprocess.Popen([sys.executable, "-m", "codegen.cli", "regenerate", "--no-cache", "--quiet"], cwd=p,
+    procs = [subprocess.Popen([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--no-cache", "--quiet"], cwd=p,
                               env=dict(os.environ, PYTHONHASHSEED=seed), stderr=subprocess.PIPE, text=True)
              for p, seed in ((a, "1"), (b, "4242"))]
     for proc in procs:
@@ -179,7 +179,7 @@ def test_another_machines_regeneration_equals_the_committed_tree(tmp_path):
     """A cold regeneration with other SIMD kernels, another BLAS kernel and thread count and another hash
     seed writes exactly the committed generated/ (what differs between machines is never committed)."""
     copy = copy_project(tmp_path / "other")
-    result = subprocess.run([sys.executable, "-m", "codegen.cli", "regenerate", "--check", "--no-cache"], cwd=copy,
+    result = subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--check", "--no-cache"], cwd=copy,
                             env=other_machine(), capture_output=True, text=True, timeout=1200)
     assert result.returncode == 0, result.stdout + result.stderr
 
@@ -189,18 +189,18 @@ def test_two_runs_at_once_take_turns(tmp_path):
     cached tree; generated/ and the cache end whole and no temporary tree is left."""
     proj = copy_project(tmp_path / "two")
     committed = tree_files(proj / "generated")
-    first = subprocess.Popen([sys.executable, "-m", "codegen.cli", "regenerate", "--quiet"], cwd=proj,
+    first = subprocess.Popen([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--quiet"], cwd=proj,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     lock = proj / ".flapsym-cache" / "lock"
     deadline = time.monotonic() + 120
     while not (lock.exists() and "pid" in lock.read_text()) and time.monotonic() < deadline:
         time.sleep(0.05)
     assert first.poll() is None, "the first run ended before the second started"
-    second = subprocess.run([sys.executable, "-m", "codegen.cli", "regenerate", "--json"], cwd=proj,
+    second = subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--json"], cwd=proj,
                             capture_output=True, text=True, timeout=1200)
     assert first.wait(timeout=1200) == 0, first.stderr.read()
     assert second.returncode == 0, second.stderr
-    assert f"(pid {first.pid}) is writing generated/ in this checkout; waiting" in second.stderr
+    assert f"(pid {first.pid}) is writing with this cache; waiting" in second.stderr
     assert json.loads(second.stdout)["cache"] == "hit"
     assert tree_files(proj / "generated") == committed
     assert not list(proj.glob(".generated-*"))
@@ -211,7 +211,7 @@ def test_two_runs_at_once_take_turns(tmp_path):
 def test_installed_tree_has_the_umask_modes(project, umask):
     """generated/ gets what mkdir and a new file would under the user's umask, not mkdtemp's 0700."""
     (project / "generated" / "catalogue" / "doman2009.json").write_text("{}")  # so that a tree is installed
-    result = subprocess.run([sys.executable, "-m", "codegen.cli", "regenerate", "--quiet"], cwd=project,
+    result = subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--quiet"], cwd=project,
                             preexec_fn=lambda: os.umask(umask), capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     tree = project / "generated"
@@ -242,7 +242,7 @@ def test_generated_files_carry_no_absolute_paths_or_machine_names(project):
 def test_a_run_killed_mid_way_leaves_generated_as_it_was(project):
     before = tree_files(project / "generated")
     for sig in (signal.SIGTERM, signal.SIGKILL):
-        proc = subprocess.Popen([sys.executable, "-m", "codegen.cli", "regenerate", "--no-cache", "--quiet"],
+        proc = subprocess.Popen([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--no-cache", "--quiet"],
                                 cwd=project, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         deadline = time.monotonic() + 600
         # wait until the new tree is being written beside generated/, then kill
@@ -261,8 +261,8 @@ def test_a_run_killed_mid_way_leaves_generated_as_it_was(project):
 
 
 def test_failing_verification_leaves_generated_as_it_was(project):
-    from codegen.pipeline import Context, VerificationFailed, regenerate
-    from derivation.catalogue import Catalogue, Check, Entry
+    from flapsym.codegen.pipeline import Context, VerificationFailed, regenerate
+    from flapsym.derivation.catalogue import Catalogue, Check, Entry
 
     before = tree_files(project / "generated")
     cat = Catalogue("doman2009")
@@ -276,12 +276,12 @@ def test_failing_verification_leaves_generated_as_it_was(project):
 
 
 def test_recover_restores_a_tree_set_aside_by_an_interrupted_swap(tmp_path):
-    from codegen.generated_tree import recover
+    from flapsym.codegen.generated_tree import recover
 
     aside = tmp_path / ".generated-old-abc"
     (aside / "catalogue").mkdir(parents=True)
     (aside / "catalogue" / "x.json").write_text("{}")
     (tmp_path / ".generated-new-def").mkdir()
-    recover(tmp_path)
+    recover(tmp_path / "generated")
     assert (tmp_path / "generated" / "catalogue" / "x.json").read_text() == "{}"
     assert not list(tmp_path.glob(".generated-*"))

@@ -6,8 +6,8 @@ import math
 import pytest
 import sympy as sp
 
-from derivation.doman2009 import cycle_average, model, split_cycle
-from derivation.doman2009 import symbols as s
+from flapsym.derivation.doman2009 import cycle_average, model, split_cycle
+from flapsym.derivation.doman2009 import symbols as s
 
 
 @pytest.fixture(scope="session")
@@ -67,7 +67,7 @@ def test_paper_results_fall_out_at_unit_amplitude_zero_bias():
 
 
 def test_hover_derivative_of_pitch_by_bob_weight_is_minus_weight():
-    from derivation.doman2009 import allocation
+    from flapsym.derivation.doman2009 import allocation
 
     E = allocation.effectiveness()
     w0 = allocation.hover_frequency()

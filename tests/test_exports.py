@@ -14,15 +14,15 @@ import sympy as sp
 import test_c_backend
 import test_c_schenato2003
 from c_library import GENERATED, build_and_load, header_prototypes, header_structs, status_codes
-from codegen import c as c_backend
-from codegen import casadi_backend
-from codegen.c import doman2009 as c_doman2009
-from codegen.c import schenato2003 as c_schenato2003
+from flapsym.codegen import c as c_backend
+from flapsym.codegen import casadi_backend
+from flapsym.codegen.c import doman2009 as c_doman2009
+from flapsym.codegen.c import schenato2003 as c_schenato2003
 from conftest import require_tool
-from derivation import exports as ex
-from derivation import validation
-from derivation.doman2009 import exports as doman2009
-from derivation.schenato2003 import exports as schenato2003
+from flapsym.derivation import exports as ex
+from flapsym.derivation import validation
+from flapsym.derivation.doman2009 import exports as doman2009
+from flapsym.derivation.schenato2003 import exports as schenato2003
 
 DECLARED = {"doman2009": doman2009.exports(), "schenato2003": schenato2003.exports()}
 C_INTERFACES = {"doman2009": c_doman2009.interface, "schenato2003": c_schenato2003.interface}

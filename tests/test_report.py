@@ -15,12 +15,12 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from codegen import cli
-from codegen.pipeline import Context
-from codegen.report import emit, equations, figures, schenato2003_figures, text, typeset
-from codegen.report import doman2009_figures as doman_figs
-from derivation.catalogue import Catalogue, Check, Entry, Quadrature
-from derivation.doman2009 import symbols as s
+from flapsym.codegen import cli
+from flapsym.codegen.pipeline import Context
+from flapsym.codegen.report import emit, equations, figures, schenato2003_figures, text, typeset
+from flapsym.codegen.report import doman2009_figures as doman_figs
+from flapsym.derivation.catalogue import Catalogue, Check, Entry, Quadrature
+from flapsym.derivation.doman2009 import symbols as s
 from conftest import require_tool
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -106,7 +106,7 @@ def test_figures_repeat_byte_for_byte_across_processes(rendered, catalogues, tmp
     assert {"doman2009-stroke.pdf", "doman2009-wrench.pdf"} <= set(made)
     if "schenato2003" in catalogues and schenato2003_figures.model() is not None:
         assert "schenato2003-mean-wrench.pdf" in made
-    script = ("import sys; from pathlib import Path; from codegen.report.figures import figures_for; "
+    script = ("import sys; from pathlib import Path; from flapsym.codegen.report.figures import figures_for; "
               "[figures_for(p, Path(sys.argv[1])) for p in sys.argv[2:]]")
     env = dict(os.environ, PYTHONHASHSEED="12345")
     subprocess.run([sys.executable, "-c", script, str(tmp_path), *sorted(catalogues)], cwd=ROOT, env=env,
@@ -284,7 +284,7 @@ def test_report_pdf_without_tex_names_the_debian_packages(tmp_path, monkeypatch,
 
 
 def test_report_emitter_is_registered():
-    from codegen.pipeline import EMITTERS, load_backends
+    from flapsym.codegen.pipeline import EMITTERS, load_backends
 
     load_backends()
     assert "report" in [name for name, _ in EMITTERS]
@@ -323,7 +323,7 @@ def test_committed_catalogue_and_report_hold_no_measured_figure(catalogues, fact
     other = _with_other_measurements(catalogues, factor)
     for paper in catalogues:
         assert json.dumps(other[paper].to_json()) == json.dumps(catalogues[paper].to_json())
-    from codegen.report import document
+    from flapsym.codegen.report import document
 
     assert document.render(other, {}) == document.render(catalogues, {})
 
@@ -346,7 +346,7 @@ def test_plotted_data_lie_on_a_machine_independent_grid():
     assert abs(figures.on_grid(values)[0] - values[0]) <= 1e-9
 def test_report_lists_every_declared_function(rendered):
     """The report's table of exported functions reads the same declaration as the C and CasADi backends."""
-    from derivation import papers
+    from flapsym.derivation import papers
 
     tex = (rendered / "flapsym-derivations.tex").read_text()
     for paper in papers.EXPORTS:

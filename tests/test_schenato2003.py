@@ -8,8 +8,8 @@ import pytest
 import sympy as sp
 from scipy import integrate
 
-from derivation.schenato2003 import linearisation, model, periodic_state, pwm, pwm_map, rigid_body
-from derivation.schenato2003 import symbols as s
+from flapsym.derivation.schenato2003 import linearisation, model, periodic_state, pwm, pwm_map, rigid_body
+from flapsym.derivation.schenato2003 import symbols as s
 
 # Numerical comparisons below use 1e-10 relative (the catalogue's quadrature tolerance): double-precision
 # quadrature of these smooth integrands reaches ~1e-13.
@@ -20,7 +20,7 @@ NUMERIC_CLAIMS = {"fz_maximum", "time_constant", "quadrant_table", "pi_local_inv
 
 @pytest.fixture(scope="session")
 def catalogue():
-    from derivation.schenato2003.verification import build_catalogue
+    from flapsym.derivation.schenato2003.verification import build_catalogue
 
     return build_catalogue()
 
@@ -93,7 +93,7 @@ def test_B_times_its_pseudo_inverse_is_identity():
 def test_hat_is_the_cross_product_and_the_printed_one_its_negative():
     w, q = sp.Matrix(sp.symbols("w1:4", real=True)), sp.Matrix(sp.symbols("q1:4", real=True))
     assert sp.expand(rigid_body.hat(w) * q - w.cross(q)) == sp.zeros(3, 1)
-    from derivation.schenato2003 import printed
+    from flapsym.derivation.schenato2003 import printed
 
     assert sp.expand(printed.omega_hat(w) + rigid_body.hat(w)) == sp.zeros(3, 3)
 

@@ -18,8 +18,8 @@ def _num(x: float) -> float:
 
 def doman2009_parameters(v: Vehicle) -> dict:
     """The lumped parameter vector p (C struct order) of a doman2009 vehicle file."""
-    from derivation.doman2009 import model
-    from derivation.doman2009 import symbols as s
+    from flapsym.derivation.doman2009 import model
+    from flapsym.derivation.doman2009 import symbols as s
 
     geometry = {s.R: v.values["wing_length"], s.b: v.values["wing_break"], s.c: v.values["max_chord"],
                 s.alpha: math.radians(v.values["angle_of_attack"]), s.rho: v.values["air_density"]}
@@ -35,8 +35,8 @@ def doman2009_parameters(v: Vehicle) -> dict:
 
 
 def doman2009_trim(v: Vehicle) -> dict:
-    from derivation.doman2009 import model
-    from derivation.doman2009 import symbols as s
+    from flapsym.derivation.doman2009 import model
+    from flapsym.derivation.doman2009 import symbols as s
 
     p = doman2009_parameters(v)
     subs = {sym: sp.Float(p[str(sym)], 30) for sym in model.PARAMS}
@@ -70,8 +70,8 @@ def doman2009_trim(v: Vehicle) -> dict:
 def schenato2003_parameters(v: Vehicle) -> dict:
     """p = (F, L, A_0, T, K_DC, omega_n, Q) of a schenato2003 vehicle file; T at its wingbeat
     frequency, K_DC = 1 (the thorax gain is per unit of drive and does not enter the trim)."""
-    from derivation.schenato2003 import delayed_stall, model
-    from derivation.schenato2003 import symbols as s
+    from flapsym.derivation.schenato2003 import delayed_stall, model
+    from flapsym.derivation.schenato2003 import symbols as s
 
     lever = v.values["pressure_centre_fraction"] * v.values["wing_length"]
     geometry = {s.rho_a: v.values["air_density"], s.C: v.values["force_coefficient"], s.A_w: v.values["wing_area"],
@@ -83,8 +83,8 @@ def schenato2003_parameters(v: Vehicle) -> dict:
 
 
 def schenato2003_trim(v: Vehicle) -> dict:
-    from derivation.schenato2003 import model
-    from derivation.schenato2003 import symbols as s
+    from flapsym.derivation.schenato2003 import model
+    from flapsym.derivation.schenato2003 import symbols as s
 
     p = schenato2003_parameters(v)
     subs = {sym: sp.Float(p[str(sym)], 30) for sym in model.PARAMS}

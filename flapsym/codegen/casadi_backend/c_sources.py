@@ -3,7 +3,7 @@
 This is build output, not part of generated/: it is written from the committed .casadi files into
 build/casadi_c/ (one <function>.c and .h each, CasADi's calling convention: caller-provided work arrays).
 
-    python -m codegen.casadi_backend.c_sources [OUT_DIR]
+    python -m flapsym.codegen.casadi_backend.c_sources [OUT_DIR]
 """
 from __future__ import annotations
 
@@ -12,7 +12,9 @@ from pathlib import Path
 
 import casadi as ca
 
-ROOT = Path(__file__).resolve().parents[2]
+from flapsym.codegen import locations
+
+ROOT = locations.checkout() or Path.cwd()  # the benchmark runs in a checkout
 SOURCE = ROOT / "generated" / "casadi"
 BUILD = ROOT / "build" / "casadi_c"
 

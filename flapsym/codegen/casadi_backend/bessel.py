@@ -14,7 +14,7 @@ from math import factorial
 import casadi as ca
 import mpmath
 
-from derivation.doman2009.exports import A_MAX  # the declared domain of A, J1's argument
+from flapsym.derivation.doman2009.exports import A_MAX  # the declared domain of A, J1's argument
 
 # The stroke amplitude A is the argument in doman2009: the series serves its declared domain.
 X_MAX = float(A_MAX)

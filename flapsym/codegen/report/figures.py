@@ -40,8 +40,8 @@ STYLE = {
 }
 
 FIGURE_MODULES = {
-    "doman2009": "codegen.report.doman2009_figures",
-    "schenato2003": "codegen.report.schenato2003_figures",
+    "doman2009": "flapsym.codegen.report.doman2009_figures",
+    "schenato2003": "flapsym.codegen.report.schenato2003_figures",
 }
 
 

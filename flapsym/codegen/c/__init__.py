@@ -12,15 +12,16 @@ from pathlib import Path
 
 import jinja2
 
-from codegen.pipeline import Context, emitter, write_text
+from flapsym.codegen import locations
+from flapsym.codegen.pipeline import Context, emitter, write_text
 
 from . import bessel, status
 from .interface import PaperInterface
 from .printer import MATH_MACROS, real_literal
 from .source import domain_type, function_code, struct_documentation, subroutine_code, wrap
 
-PAPERS = {"doman2009": "codegen.c.doman2009", "schenato2003": "codegen.c.schenato2003"}
-TEMPLATES = Path(__file__).resolve().parent.parent.parent / "templates" / "c"
+PAPERS = {"doman2009": "flapsym.codegen.c.doman2009", "schenato2003": "flapsym.codegen.c.schenato2003"}
+TEMPLATES = locations.TEMPLATES / "c"
 SUBDIR = "c"
 # macro -> <math.h> double function; the float build appends f
 FUNCTIONS = tuple(sorted({**{m: n for n, m in MATH_MACROS.items() if n != "Abs"}, "FLAPSYM_FABS": "fabs",

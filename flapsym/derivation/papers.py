@@ -9,15 +9,15 @@ if TYPE_CHECKING:  # the CLI reads PAPERS without importing SymPy
 
 # paper id -> module with `build_catalogue() -> Catalogue`
 PAPERS = {
-    "doman2009": "derivation.doman2009.verification",
-    "schenato2003": "derivation.schenato2003.verification",
+    "doman2009": "flapsym.derivation.doman2009.verification",
+    "schenato2003": "flapsym.derivation.schenato2003.verification",
 }
 
 
 # paper id -> module whose `exports()` declares the functions the paper exports to every backend
 EXPORTS = {
-    "doman2009": "derivation.doman2009.exports",
-    "schenato2003": "derivation.schenato2003.exports",
+    "doman2009": "flapsym.derivation.doman2009.exports",
+    "schenato2003": "flapsym.derivation.schenato2003.exports",
 }
 
 

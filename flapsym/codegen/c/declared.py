@@ -7,8 +7,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
-from derivation.exports import Export, Input, PaperExports, Record
-from derivation.exports import Output as DeclaredOutput
+from flapsym.derivation.exports import Export, Input, PaperExports, Record
+from flapsym.derivation.exports import Output as DeclaredOutput
 
 from .interface import ArrayIn, Function, Output, PaperInterface, ScalarIn, Struct, StructIn
 from .program import Program

@@ -12,13 +12,14 @@ from pathlib import Path
 
 import casadi as ca
 
-from codegen.pipeline import Context, emitter, write_text
-from derivation import papers
+from flapsym.codegen import locations
+from flapsym.codegen.pipeline import Context, emitter, write_text
+from flapsym.derivation import papers
 
 from .functions import FunctionSpec, build, specs
 
 SUBDIR = "casadi"
-TEMPLATES = Path(__file__).resolve().parents[2] / "templates" / "casadi"
+TEMPLATES = locations.TEMPLATES / "casadi"
 
 # paper id -> module of its declaration (`exports()`): every declared paper
 PAPER_SPECS = papers.EXPORTS

@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from derivation import papers
-from derivation.catalogue import Catalogue
+from flapsym.derivation import papers
+from flapsym.derivation.catalogue import Catalogue
 
 from .generated_tree import install, new_tree
 
@@ -60,7 +60,8 @@ def load_backends() -> None:
     """Import the optional backends so that they register their emitters."""
     from importlib import import_module
 
-    for module in ("codegen.hover_trim", "codegen.c", "codegen.casadi_backend", "codegen.report"):
+    for module in ("flapsym.codegen.hover_trim", "flapsym.codegen.c", "flapsym.codegen.casadi_backend",
+                   "flapsym.codegen.python_api", "flapsym.codegen.report"):
         try:
             import_module(module)
         except ModuleNotFoundError as exc:
@@ -92,20 +93,20 @@ def check_verified(ctx: Context) -> None:
         raise VerificationFailed("verification failed, generated/ left as it was: " + ", ".join(failed))
 
 
-def regenerate(root: Path, ctx: Context, progress: Callable[[str], None] | None = None,
+def regenerate(target: Path, ctx: Context, progress: Callable[[str], None] | None = None,
                on_generated: Callable[[Path], None] | None = None) -> Path:
-    """Write a fresh tree beside root/generated and swap it in; on any failure the old tree stays.
+    """Write a fresh tree beside target (generated/) and swap it in; on any failure the old tree stays.
     `on_generated(tree)` sees the finished tree before it is installed (the cache copies it)."""
     check_verified(ctx)
-    tmp = new_tree(root)
+    tmp = new_tree(target)
     try:
         generate_into(tmp, ctx, progress)
         if on_generated is not None:
             on_generated(tmp)
-        install(root, tmp)
+        install(target, tmp)
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
-    return root / "generated"
+    return target
 
 

@@ -13,7 +13,7 @@ import numpy as np
 
 from .figures import ReportFigure, new_figure, on_grid, save_pdf
 
-MODEL = "derivation.schenato2003.model"
+MODEL = "flapsym.derivation.schenato2003.model"
 NOMINAL_HZ, NOMINAL_DUTY = 150.0, 0.5  # the paper's nominal square wave (Sec. III)
 # 25 x 21 evaluations of the model: smooth maps, and a bounded cost if each evaluation is slow
 FREQUENCIES_HZ = np.linspace(120.0, 180.0, 25)

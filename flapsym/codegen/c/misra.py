@@ -286,12 +286,14 @@ def compliance_table() -> list[str]:
 
 
 def main(argv=None) -> int:
-    """python -m codegen.c.misra [DIR]: the findings over DIR (default generated/c) in every build, each
+    """python -m flapsym.codegen.c.misra [DIR]: the findings over DIR (default generated/c) in every build, each
     marked when the record does not allow it; exit status 1 when one is not allowed."""
     import argparse
 
+    from flapsym.codegen import locations
+
     parser = argparse.ArgumentParser(description=main.__doc__.splitlines()[0])
-    parser.add_argument("directory", nargs="?", type=Path, default=Path(__file__).resolve().parents[2] / "generated" / "c")
+    parser.add_argument("directory", nargs="?", type=Path, default=(locations.default_output() or Path("generated")) / "c")
     args = parser.parse_args(argv)
     report = check(args.directory)
     for f in report.findings:

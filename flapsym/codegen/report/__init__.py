@@ -10,7 +10,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from codegen.pipeline import Context, emitter, write_text
+from flapsym.codegen.pipeline import Context, emitter, write_text
 
 from . import document
 from .figures import figures_for
@@ -25,10 +25,11 @@ def emit(out: Path, ctx: Context) -> None:
     write_text(root / f"{document.TEMPLATE.removesuffix('.j2')}", document.render(ctx.catalogues, figures))
 
 
-def write_report(project: Path, ctx: Context) -> Path:
-    """Render the report alone and swap it in for generated/report/ (the rest of generated/ untouched)."""
-    target = project / "generated" / SUBDIR
-    tmp = Path(tempfile.mkdtemp(prefix=".report-new-", dir=project))
+def write_report(tree: Path, ctx: Context) -> Path:
+    """Render the report alone and swap it in for tree/report/ (the rest of the tree, generated/, untouched)."""
+    target = tree / SUBDIR
+    tree.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=".report-new-", dir=tree.parent))  # beside the tree: same file system
     try:
         emit(tmp, ctx)
         target.parent.mkdir(parents=True, exist_ok=True)

@@ -13,13 +13,26 @@ import sys
 import time
 from pathlib import Path
 
-from derivation.papers import PAPERS
+import flapsym
+from flapsym.codegen import locations
+from flapsym.derivation.papers import PAPERS
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 
-def project_root() -> Path:
-    return Path(__file__).resolve().parent.parent
+class NoOutput(Exception):
+    """Outside a checkout there is no default generated/: the user names one."""
+
+
+def output_tree(args) -> Path:
+    """--output DIR, or the checkout's generated/."""
+    if getattr(args, "output", None):
+        return Path(args.output).absolute()
+    default = locations.default_output()
+    if default is None:
+        raise NoOutput(f"flapsym {args.command}: not running from a flapsym checkout, so there is no default "
+                       "generated/; give --output DIR (a directory to create or rewrite)")
+    return default
 
 
 class Steps:
@@ -83,7 +96,7 @@ def _summary(cats) -> dict:
 
 
 def cmd_verify(args) -> int:
-    from codegen.pipeline import verify
+    from flapsym.codegen.pipeline import verify
 
     started = time.perf_counter()
     with Steps(args.quiet) as steps:
@@ -105,29 +118,38 @@ def cmd_verify(args) -> int:
 
 
 def cmd_regenerate(args) -> int:
-    from codegen.generated_tree import locked
+    from flapsym.codegen.generated_tree import locked
 
-    with locked(project_root()):
-        return _regenerate(args)
+    try:
+        target = output_tree(args)
+    except NoOutput as exc:
+        print(exc, file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if target.exists() and not target.is_dir():
+        print(f"flapsym regenerate: --output {args.output} exists and is not a directory", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    with locked(locations.cache_root()):
+        return _regenerate(args, target)
 
 
-def _regenerate(args) -> int:
-    from codegen import cache
-    from codegen.generated_tree import compare_trees, first_difference, install, new_tree, recover
-    from codegen.vehicles import VehicleError, default_files, load_all
+def _regenerate(args, target: Path) -> int:
+    from flapsym.codegen import cache
+    from flapsym.codegen.generated_tree import compare_trees, first_difference, install, new_tree, recover
+    from flapsym.codegen.vehicles import VehicleError, default_files, load_all
 
     started = time.perf_counter()
-    root = project_root()
+    cache_root = locations.cache_root()
+    label = args.output.rstrip("/") if args.output else "generated"  # files are named as the user knows the tree
     report = {"command": "regenerate", "check": bool(args.check)}
     differences: dict[str, str] = {}
 
     def compare(fresh: Path) -> list[str]:
         """Stale, missing and extra files; for each stale one, where it first differs (while fresh exists)."""
-        found = compare_trees(fresh, target)
+        found = compare_trees(fresh, target, label)
         for problem in found:
             kind, _, name = problem.partition(": ")
             if kind == "stale":
-                rel = Path(name).relative_to("generated")
+                rel = Path(name).relative_to(label)
                 differences[name] = first_difference(fresh / rel, target / rel)
         return found
 
@@ -137,16 +159,15 @@ def _regenerate(args) -> int:
             print(json.dumps(report, indent=2))
         return code
 
-    recover(root)
-    files = [Path(f) for f in args.vehicle] if args.vehicle else default_files(root)
+    recover(target)
+    files = [Path(f) for f in args.vehicle] if args.vehicle else default_files()
     try:
         vehicles = load_all(files)
     except VehicleError as exc:
         print(f"flapsym: bad vehicle file: {exc}", file=sys.stderr)
         return finish(EXIT_BAD_INPUT, "bad_input", error=str(exc))
-    key = cache.input_key(root, files, {"vehicles": [f.name for f in files]})
-    target = root / "generated"
-    cached = None if args.no_cache else cache.lookup(root, key)
+    key = cache.input_key(files, {"vehicles": [f.name for f in files]})
+    cached = None if args.no_cache else cache.lookup(cache_root, key)
     report["cache"] = "off" if args.no_cache else ("hit" if cached else "miss")
 
     with Steps(args.quiet or args.json) as steps:
@@ -155,15 +176,15 @@ def _regenerate(args) -> int:
             problems = compare(cached)
             if problems and not args.check:
                 steps("installing the cached tree")
-                tmp = new_tree(root)
+                tmp = new_tree(target)
                 try:
                     shutil.copytree(cached, tmp, dirs_exist_ok=True)
-                    install(root, tmp)
+                    install(target, tmp)
                 finally:
                     shutil.rmtree(tmp, ignore_errors=True)
                 problems = []
         else:
-            from codegen.pipeline import Context, VerificationFailed, check_verified, generate_into, regenerate, verify
+            from flapsym.codegen.pipeline import Context, VerificationFailed, check_verified, generate_into, regenerate, verify
 
             cats = verify(None, progress=steps)
             report["papers"] = _summary(cats)
@@ -171,17 +192,17 @@ def _regenerate(args) -> int:
             try:
                 if args.check:
                     check_verified(ctx)
-                    tmp = new_tree(root)
+                    tmp = new_tree(target)
                     try:
                         generate_into(tmp, ctx, progress=steps)
                         if not args.no_cache:
-                            cache.store(root, key, tmp)
+                            cache.store(cache_root, key, tmp)
                         problems = compare(tmp)
                     finally:
                         shutil.rmtree(tmp, ignore_errors=True)
                 else:
-                    store = None if args.no_cache else (lambda tree: cache.store(root, key, tree))
-                    regenerate(root, ctx, progress=steps, on_generated=store)
+                    store = None if args.no_cache else (lambda tree: cache.store(cache_root, key, tree))
+                    regenerate(target, ctx, progress=steps, on_generated=store)
                     problems = []
             except VerificationFailed as exc:
                 print(str(exc), file=sys.stderr)
@@ -192,45 +213,58 @@ def _regenerate(args) -> int:
                 print(p)
                 if p.partition(": ")[2] in differences:
                     print("    first difference at " + differences[p.partition(": ")[2]])
-        print(f"generated/ is not current: {len(problems)} file(s). To fix: run `make regenerate` (or `flapsym "
-              "regenerate`) and commit generated/. If nothing in derivation/, codegen/, templates/ or vehicles/ "
-              "changed, this machine computes a committed number differently: please report it.", file=sys.stderr)
+        fix = (f"run `flapsym regenerate --output {label}`" if args.output
+               else "run `make regenerate` (or `flapsym regenerate`) and commit generated/")
+        print(f"{label}/ is not current: {len(problems)} file(s). To fix: {fix}. If nothing in flapsym/ changed, "
+              "this machine computes a committed number differently: please report it.", file=sys.stderr)
         return finish(EXIT_FAILED, "stale", problems=problems, differences=differences)
     if not args.quiet and not args.json:
-        print("generated/ is current" if args.check else "generated/ written", file=sys.stderr)
+        print(f"{label}/ is current" if args.check else f"{label}/ written", file=sys.stderr)
     return finish(EXIT_OK, "ok")
 
 
 def cmd_report(args) -> int:
-    """Render the report into generated/report/ from a fresh verification; with --pdf, build the PDF in
-    build/report/ (outside generated/: the PDF is a build output)."""
+    """Render the report into generated/report/ (or DIR/report/ with --output DIR) from a fresh
+    verification; with --pdf, build the PDF in build/report/ beside that tree (a build output)."""
     log = (lambda m: None) if args.quiet else (lambda m: print(m, file=sys.stderr))
     typeset = None
     if args.pdf:  # before the slow derivation: say at once what is missing
-        from codegen.report import typeset
+        from flapsym.codegen.report import typeset
 
         try:
             typeset.require_tex()
         except typeset.TexMissing as exc:
             print(f"flapsym report --pdf: {exc}", file=sys.stderr)
             return EXIT_BAD_INPUT
-    from codegen.vehicles import VehicleError, default_files, load_all
+    from flapsym.codegen.vehicles import VehicleError, default_files, load_all
 
-    root = project_root()
     try:
-        vehicles = load_all(default_files(root))
+        target = output_tree(args)
+    except NoOutput as exc:
+        print(exc, file=sys.stderr)
+        return EXIT_BAD_INPUT
+    try:
+        vehicles = load_all(default_files())
     except VehicleError as exc:
         print(f"flapsym: bad vehicle file: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    from codegen.generated_tree import locked
+    from flapsym.codegen.generated_tree import locked
 
-    with locked(root, "flapsym report"):
-        return _report(args, root, vehicles, typeset, log)
+    with locked(locations.cache_root(), "flapsym report"):
+        return _report(args, target, vehicles, typeset, log)
 
 
-def _report(args, root: Path, vehicles: dict, typeset, log) -> int:
-    from codegen.pipeline import Context, verify
-    from codegen.report import write_report
+def _shown(path: Path) -> Path:
+    """A path relative to the working directory when it lies below it (as the checkout's commands print)."""
+    try:
+        return path.relative_to(Path.cwd())
+    except ValueError:
+        return path
+
+
+def _report(args, target: Path, vehicles: dict, typeset, log) -> int:
+    from flapsym.codegen.pipeline import Context, verify
+    from flapsym.codegen.report import write_report
 
     cats = verify(None, progress=log)
     failed = [f"{p}:{e.id}" for p, c in cats.items() for e in c.failed]
@@ -238,25 +272,26 @@ def _report(args, root: Path, vehicles: dict, typeset, log) -> int:
         print("verification failed, report not written: " + ", ".join(failed), file=sys.stderr)
         return EXIT_FAILED
     log("rendering the report")
-    source = write_report(root, Context(catalogues=cats, vehicles=vehicles))
-    print(source.relative_to(root) / "flapsym-derivations.tex")
+    source = write_report(target, Context(catalogues=cats, vehicles=vehicles))
+    print(_shown(source / "flapsym-derivations.tex"))
     if typeset is not None:
         log("building the PDF with latexmk")
         try:
-            pdf = typeset.build_pdf(source, root / "build" / "report")
+            pdf = typeset.build_pdf(source, target.parent / "build" / "report")
         except typeset.TexFailed as exc:
             print(str(exc), file=sys.stderr)
             return EXIT_FAILED
         problems = typeset.overfull_boxes((pdf.with_suffix(".log")).read_text(errors="replace"))
         for width, line in problems:
             print(f"warning: {line}", file=sys.stderr)
-        print(pdf.relative_to(root))
+        print(_shown(pdf))
     return EXIT_OK
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="flapsym", description=__doc__.splitlines()[0],
                                      epilog="exit codes: 0 ok, 1 verification failed or generated/ stale, 2 bad input")
+    parser.add_argument("--version", action="version", version=f"flapsym {flapsym.__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
     v = sub.add_parser("verify", help="derive every equation and run every check")
@@ -270,6 +305,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--no-cache", action="store_true", help="derive everything again even if no input changed")
     r.add_argument("--vehicle", action="append", metavar="FILE",
                    help="vehicle file to use instead of vehicles/*.toml (repeatable)")
+    r.add_argument("--output", metavar="DIR",
+                   help="the tree to write or --check (default: the checkout's generated/; required elsewhere)")
     r.add_argument("--quiet", action="store_true", help="no progress or messages")
     r.add_argument("--json", action="store_true", help="print a JSON summary of the run on stdout")
     r.set_defaults(func=cmd_regenerate)
@@ -277,6 +314,8 @@ def build_parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("report", help="render the LaTeX report of the derivations into generated/report/")
     rep.add_argument("--pdf", action="store_true",
                      help="also build build/report/flapsym-derivations.pdf with latexmk (TeX Live from Debian)")
+    rep.add_argument("--output", metavar="DIR",
+                     help="write DIR/report/ (default: the checkout's generated/report/; required elsewhere)")
     rep.add_argument("--quiet", action="store_true")
     rep.set_defaults(func=cmd_report)
     return parser

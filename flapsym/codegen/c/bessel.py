@@ -14,7 +14,7 @@ from functools import lru_cache
 import mpmath
 import sympy as sp
 
-from derivation.doman2009.exports import A_MAX  # the declared domain of A: 0 < A <= 3 rad
+from flapsym.derivation.doman2009.exports import A_MAX  # the declared domain of A: 0 < A <= 3 rad
 UNIT_ROUNDOFF = {"double": sp.Rational(1, 2**53), "single": sp.Rational(1, 2**24)}
 
 

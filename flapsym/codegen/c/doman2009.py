@@ -9,8 +9,8 @@ from functools import lru_cache
 
 import sympy as sp
 
-from derivation.doman2009 import exports, forces, model, split_cycle
-from derivation.doman2009 import symbols as s
+from flapsym.derivation.doman2009 import exports, forces, model, split_cycle
+from flapsym.derivation.doman2009 import symbols as s
 
 from .declared import Recipe, interface as declared_interface, struct
 from .interface import PaperInterface

@@ -10,8 +10,8 @@ from functools import lru_cache
 
 import sympy as sp
 
-from derivation.schenato2003 import exports, model
-from derivation.schenato2003 import symbols as s
+from flapsym.derivation.schenato2003 import exports, model
+from flapsym.derivation.schenato2003 import symbols as s
 
 from .declared import Recipe, interface as declared_interface, struct
 from .interface import PaperInterface

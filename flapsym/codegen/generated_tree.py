@@ -29,22 +29,22 @@ def _exchange(a: Path, b: Path) -> bool:
     return fn(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), rename_exchange) == 0
 
 
-def recover(root: Path) -> None:
-    """Undo an interrupted two-step swap: generated/ missing but its previous tree set aside."""
-    target = root / "generated"
-    aside = sorted(root.glob(".generated-old-*"))
+def recover(target: Path) -> None:
+    """Undo an interrupted two-step swap: the output tree (generated/) missing but its previous tree set
+    aside beside it."""
+    root = target.parent
+    aside = sorted(root.glob(f".{target.name}-old-*"))
     if not target.exists() and aside:
         os.replace(aside[-1], target)
         aside = aside[:-1]
-    for d in aside + sorted(root.glob(".generated-new-*")):
+    for d in aside + sorted(root.glob(f".{target.name}-new-*")):
         shutil.rmtree(d, ignore_errors=True)
 
 
-def install(root: Path, tree: Path) -> None:
-    """Make `tree` (a directory beside generated/) the new generated/, atomically, its directories and
-    files with the modes that mkdir and a new file get under the user's umask (a temporary tree is
+def install(target: Path, tree: Path) -> None:
+    """Make `tree` (a directory beside target, from new_tree) the new target, atomically, its directories
+    and files with the modes that mkdir and a new file get under the user's umask (a temporary tree is
     mkdtemp's 0700, and a cached one keeps the modes of the run that filled the cache)."""
-    target = root / "generated"
     apply_umask(tree)
     if not target.exists():
         os.replace(tree, target)
@@ -52,15 +52,17 @@ def install(root: Path, tree: Path) -> None:
     if _exchange(tree, target):
         shutil.rmtree(tree, ignore_errors=True)  # now holds the previous tree
         return
-    old = root / (".generated-old-" + tree.name.rsplit("-", 1)[-1])
+    old = target.parent / (f".{target.name}-old-" + tree.name.rsplit("-", 1)[-1])
     os.replace(target, old)
     os.replace(tree, target)  # an interruption between the two renames is undone by recover()
     shutil.rmtree(old, ignore_errors=True)
 
 
-def new_tree(root: Path) -> Path:
-    """A private (0700) directory beside generated/; install() gives it the umask's mode."""
-    return Path(tempfile.mkdtemp(prefix=".generated-new-", dir=root))
+def new_tree(target: Path) -> Path:
+    """A private (0700) directory beside target (on its file system, so the swap is a rename);
+    install() gives it the umask's mode."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    return Path(tempfile.mkdtemp(prefix=f".{target.name}-new-", dir=target.parent))
 
 
 def apply_umask(tree: Path) -> None:
@@ -77,10 +79,9 @@ def current_umask() -> int:
 
 
 @contextlib.contextmanager
-def locked(root: Path, what: str = "flapsym regenerate") -> Iterator[None]:
-    """Hold an advisory lock on root's cache directory for the whole run; a second run in the same
-    checkout says that it waits, then waits for the first to finish (the lock dies with its process)."""
-    lock_dir = root / ".flapsym-cache"
+def locked(lock_dir: Path, what: str = "flapsym regenerate") -> Iterator[None]:
+    """Hold an advisory lock on the cache directory for the whole run; a second run sharing that cache
+    says that it waits, then waits for the first to finish (the lock dies with its process)."""
     lock_dir.mkdir(parents=True, exist_ok=True)
     with open(lock_dir / "lock", "a+") as handle:
         try:
@@ -88,7 +89,7 @@ def locked(root: Path, what: str = "flapsym regenerate") -> Iterator[None]:
         except BlockingIOError:
             handle.seek(0)
             holder = handle.read().strip() or "another process"
-            print(f"flapsym: {holder} is writing generated/ in this checkout; waiting for it to finish",
+            print(f"flapsym: {holder} is writing with this cache; waiting for it to finish",
                   file=sys.stderr, flush=True)
             fcntl.flock(handle, fcntl.LOCK_EX)
         handle.seek(0)
@@ -103,18 +104,18 @@ def locked(root: Path, what: str = "flapsym regenerate") -> Iterator[None]:
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
-def compare_trees(fresh: Path, target: Path) -> list[str]:
-    """Files that differ between a freshly generated tree and generated/, each named."""
+def compare_trees(fresh: Path, target: Path, label: str = "generated") -> list[str]:
+    """Files that differ between a freshly generated tree and the target tree, each named as label/path."""
     have = {p.relative_to(target).as_posix() for p in target.rglob("*") if p.is_file()} if target.exists() else set()
     new = {p.relative_to(fresh).as_posix() for p in fresh.rglob("*") if p.is_file()}
     problems = []
     for rel in sorted(new | have):
         if rel not in have:
-            problems.append(f"missing: generated/{rel}")
+            problems.append(f"missing: {label}/{rel}")
         elif rel not in new:
-            problems.append(f"extra: generated/{rel}")
+            problems.append(f"extra: {label}/{rel}")
         elif not filecmp.cmp(fresh / rel, target / rel, shallow=False):
-            problems.append(f"stale: generated/{rel}")
+            problems.append(f"stale: {label}/{rel}")
     return problems
 
 

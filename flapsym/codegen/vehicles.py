@@ -11,6 +11,8 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .locations import VEHICLES
+
 
 class VehicleError(ValueError):
     pass
@@ -145,5 +147,6 @@ def load_all(paths: list[Path]) -> dict[str, Vehicle]:
     return out
 
 
-def default_files(root: Path) -> list[Path]:
-    return sorted((root / "vehicles").glob("*.toml"))
+def default_files() -> list[Path]:
+    """The vehicle files shipped with flapsym (flapsym/vehicles/*.toml)."""
+    return sorted(VEHICLES.glob("*.toml"))

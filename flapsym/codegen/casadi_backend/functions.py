@@ -14,7 +14,7 @@ from typing import Callable
 import casadi as ca
 import sympy as sp
 
-from derivation.exports import Component, PaperExports
+from flapsym.derivation.exports import Component, PaperExports
 
 from .translator import Translator
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from derivation.exports import Quantity
+from flapsym.derivation.exports import Quantity
 
 
 @dataclass(frozen=True)

@@ -14,8 +14,9 @@ from pathlib import Path
 import numpy as np
 import sympy as sp
 
-from derivation.doman2009 import allocation, cycle_average, forces, model
-from derivation.doman2009 import symbols as s
+from flapsym.codegen import locations
+from flapsym.derivation.doman2009 import allocation, cycle_average, forces, model
+from flapsym.derivation.doman2009 import symbols as s
 
 from .. import hover_trim, vehicles
 from .figures import ReportFigure, new_figure, on_grid, save_pdf
@@ -50,7 +51,7 @@ class Vehicle:
                                                         s.g: self.g}))
 
 
-DEFAULT_FILE = Path(__file__).resolve().parents[2] / "vehicles" / "robofly.toml"
+DEFAULT_FILE = locations.VEHICLES / "robofly.toml"
 ROBOFLY_CLASS = Vehicle(vehicles.load(DEFAULT_FILE))
 
 

@@ -7,20 +7,20 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import jinja2
 import sympy as sp
 
-from derivation import papers
-from derivation.catalogue import QUADRATURE_TOLERANCE, Catalogue, Entry
+from flapsym.codegen import locations
+from flapsym.derivation import papers
+from flapsym.derivation.catalogue import QUADRATURE_TOLERANCE, Catalogue, Entry
 
 from . import equations
 from .figures import ReportFigure
 from .text import escape, label, number, typewriter
 
-TEMPLATES = Path(__file__).resolve().parents[2] / "templates" / "latex"
+TEMPLATES = locations.TEMPLATES / "latex"
 TEMPLATE = "flapsym-derivations.tex.j2"
 
 # How each paper is cited at the head of its part; a paper not listed goes by its id alone.

@@ -1,0 +1,15 @@
+"""flapsym: symbolic derivation, verification and code generation for flapping-wing micro air vehicles.
+
+`flapsym.doman2009` and `flapsym.schenato2003` evaluate the models on NumPy arrays through the generated
+C library; `flapsym.Vehicle` reads a vehicle file. The derivations (SymPy) are in `flapsym.derivation`,
+the backends and the command line in `flapsym.codegen`. Importing this package imports no SymPy.
+"""
+__version__ = "0.1.0"
+
+
+def __getattr__(name):  # flapsym.Vehicle without importing NumPy for `import flapsym`
+    if name == "Vehicle":
+        from flapsym.vehicle import Vehicle
+
+        return Vehicle
+    raise AttributeError(f"module 'flapsym' has no attribute {name!r}")
