@@ -17,6 +17,7 @@ from flapsym.derivation.schenato2003 import symbols as s
 from doman2009_reference import DIGITS, Reference, mp
 
 PARAM_NAMES = tuple(q.name for q in model.PARAMS)
+GEOMETRY_NAMES = ("rho_a", "C", "A_w", "L", "A_0", "T", "K_DC", "omega_n", "Q")
 
 
 @lru_cache(maxsize=None)
@@ -33,7 +34,11 @@ def _functions():
     def f(args, exprs):
         return sp.lambdify(args, exprs, modules="mpmath")
 
+    geometry = [s.TABLE[n].symbol for n in GEOMETRY_NAMES]
+    # p from the paper's own statement F = rho_a C A_w L^2 / 4 (Eq 2's constant), the rest copied
+    lumped = {s.F: s.rho_a * s.C * s.A_w * s.L**2 / 4}
     return {
+        "params_from_geometry": f(geometry, [lumped.get(q, q) for q in P]),
         "stroke": f((s.rho, s.kappa, s.gamma, s.t, *P), list(model.stroke())),
         "instantaneous_wrench": f((t_l, t_r, *U, *P), list(wrench)),
         "average_wrench": f((*U, *P), list(model.average_wrench())),
@@ -137,6 +142,10 @@ def reference(name: str, inputs: dict, at: tuple | None = None) -> Reference:
                     reach = [min(rho, 1 - rho), 1 + kappa, 1 / p["A_0"]][j % 3]
                     scale.append(wing_force(p, u, w) * (1 if i < 3 else p["L"]) *
                                  max(1.0, p["A_0"] * (1 + kappa + abs(gamma))) / reach)
+        elif name == "params_from_geometry":
+            g = inputs["geometry"]
+            ref = f(*[mp(g[n]) for n in GEOMETRY_NAMES])
+            scale = [abs(float(r)) for r in ref]  # products and copies: each field against its own size
         elif name == "input_map":
             p = inputs["p"]
             ref = f(mp(p["A_0"]))

@@ -119,6 +119,18 @@ def compare(lib, name, inputs, single):
 # ------------------------------------------------------------------------------------------ the tests
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_params_from_geometry(libs, single):
+    @SETTINGS
+    @given(params(single), log_uniform(0.1, 10.0), log_uniform(0.5, 6.0), log_uniform(1e-6, 1e-3))
+    def run(p, rho_a, c, area):
+        geometry = {"rho_a": as_real(rho_a, single), "C": as_real(c, single), "A_w": as_real(area, single),
+                    **{k: p[k] for k in ("L", "A_0", "T", "K_DC", "omega_n", "Q")}}
+        compare(libs[single], "params_from_geometry", {"geometry": geometry}, single)
+
+    run()
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
 def test_stroke(libs, single):
     @SETTINGS
     @given(params(single), wing(single), st.data())
@@ -218,7 +230,10 @@ def valid_inputs() -> dict[str, dict]:
     p = {"F": 1.2e-9, "L": 1.1e-2, "A_0": 1.0, "T": 1 / 150.0, "K_DC": 0.05, "omega_n": 2 * math.pi * 150,
          "Q": 3.0}
     u = [0.55, 0.1, -0.05, 0.45, -0.1, 0.08]
+    geometry = {"rho_a": 1.225, "C": 3.5, "A_w": 3e-5, "L": 7.15e-3, "A_0": 1.0, "T": 1 / 150.0, "K_DC": 0.05,
+                "omega_n": 2 * math.pi * 150, "Q": 3.0}
     return {
+        "params_from_geometry": {"geometry": geometry},
         "stroke": {"p": p, "rho": 0.4, "kappa": 0.2, "gamma": 0.1, "t": 1e-3},
         "instantaneous_wrench": {"p": p, "u": u, "t": 2.5e-3},
         "average_wrench": {"p": p, "u": u},
@@ -235,7 +250,8 @@ def bad_cases(name: str, inputs: dict):
     for arg, value in inputs.items():
         if isinstance(value, dict):
             only = checked_fields(PAPER, name, arg)
-            slots += [(arg, f.name, f) for f in declared.PARAMS.fields if only is None or f.name in only]
+            record = declared.GEOMETRY if arg == "geometry" else declared.PARAMS
+            slots += [(arg, f.name, f) for f in record.fields if only is None or f.name in only]
         elif isinstance(value, list):
             slots += [(arg, k, q) for k, q in enumerate(declared.U.quantities)]
         else:

@@ -27,6 +27,7 @@ from flapsym.derivation.doman2009 import exports as doman_exports
 from flapsym.codegen.casadi_backend.translator import Translator, UnmappedSymbol, UnsupportedNode
 from flapsym.derivation.doman2009 import sampling
 from flapsym.derivation.doman2009 import symbols as s
+from flapsym.derivation.schenato2003 import exports as schenato_exports
 from flapsym.derivation.schenato2003 import sampling as schenato_sampling
 from flapsym.derivation.schenato2003 import symbols as sch
 from conftest import require_tool
@@ -301,9 +302,12 @@ def schenato2003_inputs(rng: random.Random) -> dict[str, list[float]]:
     params = {**schenato_sampling.lumped(rng), **schenato_sampling.thorax(rng)}
     u = [*schenato_sampling.wing(rng), *schenato_sampling.wing(rng)]  # (rho, kappa, gamma) of each wing
     params[sch.A_0] = rng.uniform(0.05, math.pi / 2)  # A_0's whole declared domain
+    geometry = {sch.rho_a: rng.uniform(0.5, 2.0), sch.C: rng.uniform(1.0, 5.0), sch.A_w: rng.uniform(1e-5, 1e-4),
+                **params}
     return {"p": [params[sym] for sym in sch.PARAMS], "u": u, "t": [rng.uniform(-2.0, 6.0) * params[sch.T]],
             "m": [math.exp(rng.uniform(math.log(2e-5), math.log(2e-3)))], "g": [9.80665],
-            "rho": [u[0]], "kappa": [u[1]], "gamma": [u[2]]}
+            "rho": [u[0]], "kappa": [u[1]], "gamma": [u[2]],
+            "geometry": [geometry[q.symbol] for q in schenato_exports.GEOMETRY.fields]}
 
 
 def _schenato2003_wings(values):

@@ -8,6 +8,7 @@ from pathlib import Path
 import sympy as sp
 
 from .pipeline import Context, emitter, write_text
+from . import vehicles
 from .vehicles import Vehicle
 
 
@@ -19,17 +20,11 @@ def _num(x: float) -> float:
 def doman2009_parameters(v: Vehicle) -> dict:
     """The lumped parameter vector p (C struct order) of a doman2009 vehicle file."""
     from flapsym.derivation.doman2009 import model
-    from flapsym.derivation.doman2009 import symbols as s
 
-    geometry = {s.R: v.values["wing_length"], s.b: v.values["wing_break"], s.c: v.values["max_chord"],
-                s.alpha: math.radians(v.values["angle_of_attack"]), s.rho: v.values["air_density"]}
-    lumped = {k: float(e.xreplace({g: sp.Float(x, 30) for g, x in geometry.items()}).evalf(30))
+    g = vehicles.geometry(v)
+    lumped = {k: float(e.xreplace({sym: sp.Float(g[sym.name], 30) for sym in e.free_symbols}).evalf(30))
               for k, e in model.lumped_from_geometry().items()}
-    values = {
-        s.alpha: geometry[s.alpha], s.w: v.values["hinge_width"],
-        s.dx_R: v.values["dx_R"], s.dz_R: v.values["dz_R"], s.dx_L: v.values["dx_L"], s.dz_L: v.values["dz_L"],
-        s.A: v.values["stroke_amplitude"], s.eta: v.values["stroke_bias"],
-    }
+    values = {sym: g[sym.name] for sym in model.PARAMS if sym.name in g}
     values.update(lumped)
     return {str(sym): values[sym] for sym in model.PARAMS}
 
@@ -73,12 +68,10 @@ def schenato2003_parameters(v: Vehicle) -> dict:
     from flapsym.derivation.schenato2003 import delayed_stall, model
     from flapsym.derivation.schenato2003 import symbols as s
 
-    lever = v.values["pressure_centre_fraction"] * v.values["wing_length"]
-    geometry = {s.rho_a: v.values["air_density"], s.C: v.values["force_coefficient"], s.A_w: v.values["wing_area"],
-                s.L: lever, s.alpha: math.pi / 4}
-    force = float(delayed_stall.lumped_constant().xreplace({k: sp.Float(x, 30) for k, x in geometry.items()}).evalf(30))
-    values = {s.F: force, s.L: lever, s.A_0: v.values["stroke_amplitude"], s.T: 1.0 / v.values["wingbeat_frequency"],
-              s.K_DC: 1.0, s.omega_n: 2 * math.pi * v.values["thorax_resonance"], s.Q: v.values["quality_factor"]}
+    g = vehicles.geometry(v)
+    force = delayed_stall.lumped_constant()
+    values = {sym: g[sym.name] for sym in model.PARAMS if sym.name in g}
+    values[s.F] = float(force.xreplace({sym: sp.Float(g[sym.name], 30) for sym in force.free_symbols}).evalf(30))
     return {str(sym): values[sym] for sym in model.PARAMS}
 
 

@@ -136,6 +136,24 @@ def load(path: Path) -> Vehicle:
     return vehicle
 
 
+def geometry(v: Vehicle) -> dict[str, float]:
+    """The geometry record of the vehicle's model (the input of its declared params_from_geometry), by
+    field name, in SI units: doman2009 (R, b, c, alpha, rho, w, dx_R, dz_R, dx_L, dz_L, A, eta), schenato2003
+    (rho_a, C, A_w, L, A_0, T, K_DC, omega_n, Q)."""
+    x = v.values
+    if v.paper == "doman2009":
+        return {"R": x["wing_length"], "b": x["wing_break"], "c": x["max_chord"],
+                "alpha": math.radians(x["angle_of_attack"]), "rho": x["air_density"], "w": x["hinge_width"],
+                "dx_R": x["dx_R"], "dz_R": x["dz_R"], "dx_L": x["dx_L"], "dz_L": x["dz_L"],
+                "A": x["stroke_amplitude"], "eta": x["stroke_bias"]}
+    # the lever arm is the centre of pressure; K_DC = 1: the thorax gain is per unit of drive and enters
+    # no averaged wrench or trim
+    return {"rho_a": x["air_density"], "C": x["force_coefficient"], "A_w": x["wing_area"],
+            "L": x["pressure_centre_fraction"] * x["wing_length"], "A_0": x["stroke_amplitude"],
+            "T": 1.0 / x["wingbeat_frequency"], "K_DC": 1.0, "omega_n": 2 * math.pi * x["thorax_resonance"],
+            "Q": x["quality_factor"]}
+
+
 def load_all(paths: list[Path]) -> dict[str, Vehicle]:
     out: dict[str, Vehicle] = {}
     for path in paths:

@@ -10,7 +10,7 @@ from ..exports import (
     FINITE, POSITIVE, Component, Domain, Export, Output, PaperExports, Quantity, Record, record_input,
     scalar_input, vector_input,
 )
-from . import model
+from . import delayed_stall, model
 from . import symbols as s
 
 PAPER = "schenato2003"
@@ -21,7 +21,7 @@ RHO = Domain(sp.Integer(0), sp.Integer(1), why="a downstroke and an upstroke bot
 KAPPA = Domain(sp.Integer(-1), None, why="the stroke amplitude A_0 (1 + kappa) is positive")
 DOMAINS = {
     s.F: POSITIVE, s.L: POSITIVE, s.T: POSITIVE, s.K_DC: POSITIVE, s.omega_n: POSITIVE, s.Q: POSITIVE,
-    s.m: POSITIVE, s.g: POSITIVE,
+    s.m: POSITIVE, s.g: POSITIVE, s.rho_a: POSITIVE, s.C: POSITIVE, s.A_w: POSITIVE,
     # below pi/2 the nominal stroke stays within a quarter turn either side, and B keeps full rank
     # (it loses it where A_0 cos A_0 + sin A_0 = 0, near 2.03 rad)
     s.A_0: Domain(sp.Integer(0), sp.pi / 2, hi_closed=True,
@@ -42,6 +42,11 @@ def components(symbols) -> tuple[Component, ...]:
 
 PARAMS = Record("params", "the lumped model (Eqs 2-6 lumped into F and L, Eq 4's A_0 and T, the thorax of "
                 "Eqs 13-14)", tuple(quantity(q) for q in model.PARAMS))
+# what a vehicle file gives (codegen/vehicles.py turns its values into this record): the delayed-stall
+# constant F = rho_a C A_w L^2 / 4 is formed here, the other fields of p are copied
+GEOMETRY_FIELDS = (s.rho_a, s.C, s.A_w, s.L, s.A_0, s.T, s.K_DC, s.omega_n, s.Q)
+GEOMETRY = Record("geometry", "the physical wing and drive: air density, force coefficient, wing area, lever "
+                  "arm, and the stroke and thorax of p", tuple(quantity(q) for q in GEOMETRY_FIELDS))
 P = record_input("p", PARAMS)
 U = vector_input("u", (quantity(q) for q in model.INPUTS),
                  "wing parameters {rho_l, kappa_l, gamma_l, rho_r, kappa_r, gamma_r}")
@@ -51,6 +56,11 @@ WRENCH = tuple(Component(n, _UNITS[n]) for n in model.WRENCH_NAMES)
 WRENCH_SUMMARY = "{f_x, f_y, f_z, tau_x, tau_y, tau_z}, body frame, about the centre of mass"
 VIRTUAL = components(s.W)
 U_COMPONENTS = components(model.INPUTS)
+
+
+def _params_from_geometry() -> sp.Matrix:
+    values = {s.F: delayed_stall.lumped_constant()}
+    return sp.Matrix([values.get(q, q) for q in model.PARAMS])
 
 
 def _periodic_stroke() -> sp.Matrix:
@@ -76,8 +86,15 @@ def exports() -> PaperExports:
         "Quasi-steady delayed-stall aerodynamics of a two-winged micro aerial vehicle driven by triangle-wave "
         "strokes: instantaneous and wingbeat-averaged wrench, its Jacobian in the six wing parameters, the "
         "hover input map with its pseudo-inverse, and the hover trim.",
-        (PARAMS,),
+        (PARAMS, GEOMETRY),
         (
+            Export("params_from_geometry", "Lumped model from the physical wing and drive.",
+                   "Eqs 2-5 (the delayed-stall force of Eq 2 at alpha = 45 deg lumped into F = rho_a C A_w L^2 / 4; "
+                   "catalogue entry eq5)",
+                   (record_input("geometry", GEOMETRY),),
+                   (Output("p", _params_from_geometry, "the lumped model", components(model.PARAMS),
+                           kind="record", record=PARAMS),),
+                   notes=("L, A_0, T, K_DC, omega_n and Q are copied unchanged.",)),
             Export("stroke", "Wing angle and rate of one wing at time t (t taken modulo the period T).",
                    "Eq 4 (triangle-wave stroke with the split-cycle fraction rho, amplitude change kappa and "
                    "offset gamma)",

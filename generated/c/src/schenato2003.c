@@ -90,6 +90,42 @@ static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period)
 }
 
 /* FLAPSYM_OK when every value is finite and within its domain (see the header). */
+static int flapsym_check_schenato2003_geometry(const flapsym_schenato2003_geometry *v)
+{
+    #if FLAPSYM_COMPACT
+    static const flapsym_domain_schenato2003 domains[9] = {
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_schenato2003_geometry, rho_a), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_schenato2003_geometry, C), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_schenato2003_geometry, A_w), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_schenato2003_geometry, L), 0},
+        {FLAPSYM_REAL(0.0), FLAPSYM_REAL(1.57079632679489661923), offsetof(flapsym_schenato2003_geometry, A_0), 2},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_schenato2003_geometry, T), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_schenato2003_geometry, K_DC), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_schenato2003_geometry, omega_n), 0},
+        {FLAPSYM_REAL(0.0), (flapsym_real)INFINITY, offsetof(flapsym_schenato2003_geometry, Q), 0}
+    };
+    const int status_domains = flapsym_check_domains(v, domains, 9);
+    if (status_domains != FLAPSYM_OK) {
+        return status_domains;
+    }
+    #else
+    const flapsym_real rho_a = v->rho_a;
+    const flapsym_real C = v->C;
+    const flapsym_real A_w = v->A_w;
+    const flapsym_real L = v->L;
+    const flapsym_real A_0 = v->A_0;
+    const flapsym_real T = v->T;
+    const flapsym_real K_DC = v->K_DC;
+    const flapsym_real omega_n = v->omega_n;
+    const flapsym_real Q = v->Q;
+    if (!((((((rho_a - rho_a) + (C - C)) + ((A_w - A_w) + (L - L))) + (((T - T) + (K_DC - K_DC)) + ((omega_n - omega_n) + (Q - Q)))) == FLAPSYM_REAL(0.0)) && (rho_a > FLAPSYM_REAL(0.0)) && (C > FLAPSYM_REAL(0.0)) && (A_w > FLAPSYM_REAL(0.0)) && (L > FLAPSYM_REAL(0.0)) && (A_0 > FLAPSYM_REAL(0.0)) && (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) && (T > FLAPSYM_REAL(0.0)) && (K_DC > FLAPSYM_REAL(0.0)) && (omega_n > FLAPSYM_REAL(0.0)) && (Q > FLAPSYM_REAL(0.0)))) {
+        return ((((((rho_a - rho_a) + (C - C)) + (A_w - A_w)) + ((L - L) + (A_0 - A_0))) + (((T - T) + (K_DC - K_DC)) + ((omega_n - omega_n) + (Q - Q)))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    }
+    #endif
+    return FLAPSYM_OK;
+}
+
+/* FLAPSYM_OK when every value is finite and within its domain (see the header). */
 static int flapsym_check_schenato2003_u(const flapsym_real v[6])
 {
     #if FLAPSYM_COMPACT
@@ -116,6 +152,40 @@ static int flapsym_check_schenato2003_u(const flapsym_real v[6])
         return (((((rho_l - rho_l) + (kappa_l - kappa_l)) + (gamma_l - gamma_l)) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
+    return FLAPSYM_OK;
+}
+
+int flapsym_schenato2003_params_from_geometry(const flapsym_schenato2003_geometry *geometry, flapsym_schenato2003_params *p)
+{
+    flapsym_real r[1];
+    int status;
+    if ((geometry == NULL) || (p == NULL)) {
+        return FLAPSYM_ERR_NULL;
+    }
+    status = flapsym_check_schenato2003_geometry(geometry);
+    if (status != FLAPSYM_OK) {
+        return status;
+    }
+    const flapsym_real rho_a = geometry->rho_a;
+    const flapsym_real C = geometry->C;
+    const flapsym_real A_w = geometry->A_w;
+    const flapsym_real L = geometry->L;
+    const flapsym_real A_0 = geometry->A_0;
+    const flapsym_real T = geometry->T;
+    const flapsym_real K_DC = geometry->K_DC;
+    const flapsym_real omega_n = geometry->omega_n;
+    const flapsym_real Q = geometry->Q;
+    r[0] = FLAPSYM_REAL(0.25)*A_w*C*rho_a*(L*L);
+    if (!((r[0]*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    p->F = r[0];
+    p->L = L;
+    p->A_0 = A_0;
+    p->T = T;
+    p->K_DC = K_DC;
+    p->omega_n = omega_n;
+    p->Q = Q;
     return FLAPSYM_OK;
 }
 

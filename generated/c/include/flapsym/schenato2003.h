@@ -43,6 +43,46 @@ typedef struct {
     flapsym_real Q;
 } flapsym_schenato2003_params;
 
+/* the physical wing and drive: air density, force coefficient, wing area, lever arm, and the stroke and thorax of p */
+typedef struct {
+    /* rho_a [kg/m^3]: air density; 0 < rho_a. */
+    flapsym_real rho_a;
+    /* C [1]: delayed-stall force coefficient (the paper: 3.5), C_D = C sin(alpha); 0 < C. */
+    flapsym_real C;
+    /* A_w [m^2]: wing area; 0 < A_w. */
+    flapsym_real A_w;
+    /* L [m]: distance from the wing base to the centre of pressure; 0 < L. */
+    flapsym_real L;
+    /* A_0 [rad]: stroke amplitude: phi spans gamma A_0 +- A_0 (1 + kappa); 0 < A_0 <= pi/2 (the
+     *   nominal stroke spans at most a quarter turn either side; B has full rank there). */
+    flapsym_real A_0;
+    /* T [s]: wingbeat period; 0 < T. */
+    flapsym_real T;
+    /* K_DC [rad/V]: DC gain of the actuator-thorax-wing filter; 0 < K_DC. */
+    flapsym_real K_DC;
+    /* omega_n [rad/s]: resonant frequency (the paper: 2 pi 150); 0 < omega_n. */
+    flapsym_real omega_n;
+    /* Q [1]: quality factor (the paper: 3); 0 < Q. */
+    flapsym_real Q;
+} flapsym_schenato2003_geometry;
+
+/* Lumped model from the physical wing and drive.
+ *
+ * Source: schenato2003, Eqs 2-5 (the delayed-stall force of Eq 2 at alpha = 45 deg lumped into F =
+ *   rho_a C A_w L^2 / 4; catalogue entry eq5).
+ *
+ * Inputs:
+ *   geometry: flapsym_schenato2003_geometry; every field is checked against its domain (see the
+ *     struct).
+ * Outputs (written only when the function returns FLAPSYM_OK):
+ *   p: the lumped model [kg m (F), m (L), rad (A_0), s (T), rad/V (K_DC), rad/s (omega_n), 1 (Q)].
+ * Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is NaN or
+ *   infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), FLAPSYM_ERR_RANGE (a result
+ *   overflowed). Arguments are checked in order, each for finiteness before its domain.
+ * L, A_0, T, K_DC, omega_n and Q are copied unchanged.
+ */
+int flapsym_schenato2003_params_from_geometry(const flapsym_schenato2003_geometry *geometry, flapsym_schenato2003_params *p);
+
 /* Wing angle and rate of one wing at time t (t taken modulo the period T).
  *
  * Source: schenato2003, Eq 4 (triangle-wave stroke with the split-cycle fraction rho, amplitude change
