@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: setup system-packages regenerate verify test report benchmark clean
+.PHONY: setup system-packages regenerate verify test report docs benchmark clean
 
 # flapsym._native (the Python API's compiled module) is built from generated/c and generated/python:
 # after `make regenerate` changes them, the next make reinstalls.
@@ -31,6 +31,11 @@ verify: setup
 report: setup system-packages
 	$(BIN)/flapsym report --pdf
 
+# The API reference from the docstrings (warnings are errors), and its examples run.
+docs: setup
+	$(BIN)/sphinx-build -W --keep-going -q -b html docs build/docs
+	$(BIN)/sphinx-build -W -q -b doctest docs build/docs-doctest
+
 # A stale generated/ is reported (each file, its first differing line, the fix) but the tests still run.
 test: setup system-packages
 	@check=0; $(BIN)/flapsym regenerate --check || check=$$?; \
@@ -51,6 +56,7 @@ benchmark: setup
 	$(BIN)/python benchmarks/schenato2003.py 3
 	$(BIN)/python benchmarks/c_backend.py
 	$(BIN)/python benchmarks/misra.py --before 40ced4b
+	$(BIN)/python benchmarks/python_api.py
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .hypothesis

@@ -1,0 +1,122 @@
+"""flapsym as a user installs it: an sdist and a wheel built from a copy of the checkout, the wheel
+installed (not editable) into a fresh virtual environment, and every subcommand run from an empty
+directory, producing the same bytes as the checkout's generated/.
+
+The fresh environment gets flapsym from the wheel alone; its dependencies, pinned the same, are the test
+environment's own (a path entry, not an install), so the test does not download them again."""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import sysconfig
+import venv
+import zipfile
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import pytest
+
+from test_cli import tree_files
+
+ROOT = Path(__file__).resolve().parents[1]
+IGNORED_NAMES = (".venv", ".git", ".flapsym-cache", "build", "dist", "__pycache__", ".hypothesis", ".pytest_cache",
+                 ".generated-*", "*.egg-info", "_native*.so")
+
+
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory) -> dict:
+    work = tmp_path_factory.mktemp("install")
+    source = work / "source"
+    shutil.copytree(ROOT, source, ignore=shutil.ignore_patterns(*IGNORED_NAMES))
+    dist = work / "dist"
+    build = subprocess.run([sys.executable, "-m", "build", "--outdir", str(dist), str(source)],
+                           capture_output=True, text=True)
+    assert build.returncode == 0, build.stdout[-3000:] + build.stderr[-3000:]
+    wheel = next(dist.glob("flapsym-*.whl"))
+    env_dir = work / "venv"
+    venv.EnvBuilder(with_pip=True).create(env_dir)
+    python = env_dir / "bin" / "python"
+    pip = subprocess.run([str(python), "-m", "pip", "install", "--no-deps", "--no-index", "--quiet", str(wheel)],
+                         capture_output=True, text=True)
+    assert pip.returncode == 0, pip.stderr
+    site = Path(subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                               capture_output=True, text=True, check=True).stdout.strip())
+    (site / "flapsym-test-dependencies.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
+    empty = work / "empty"
+    empty.mkdir()
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
+    env.update(FLAPSYM_CACHE=str(work / "cache"), PATH=f"{env_dir / 'bin'}{os.pathsep}{env.get('PATH', '')}")
+    return {"wheel": wheel, "python": python, "bin": env_dir / "bin", "cwd": empty, "env": env, "work": work}
+
+
+
+def run(installed: dict, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([str(installed["bin"] / "flapsym"), *args], cwd=installed["cwd"], env=installed["env"],
+                          capture_output=True, text=True)
+
+
+def test_the_wheel_holds_one_import_package_and_its_data(installed):
+    names = zipfile.ZipFile(installed["wheel"]).namelist()
+    top = {n.split("/")[0] for n in names if not n.split("/")[0].endswith((".dist-info", ".data"))}
+    assert top == {"flapsym"}, top
+    for needed in ("flapsym/templates/c/src/paper.c.j2", "flapsym/templates/latex/flapsym-derivations.tex.j2",
+                   "flapsym/vehicles/robofly.toml", "flapsym/_generated/python/doman2009.json",
+                   "flapsym/codegen/c/README.md"):
+        assert needed in names, needed
+    assert any(n.startswith("flapsym/_native") and n.endswith(".so") for n in names)
+
+
+def test_version_and_python_m_flapsym(installed):
+    version = run(installed, "--version")
+    assert version.returncode == 0 and version.stdout.strip() == "flapsym 0.1.0", version.stderr
+    module = subprocess.run([str(installed["python"]), "-m", "flapsym", "--version"], cwd=installed["cwd"],
+                            env=installed["env"], capture_output=True, text=True)
+    assert module.stdout == version.stdout
+    imports = subprocess.run([str(installed["python"]), "-c", "import flapsym, importlib.util as u; "
+                              "print(flapsym.__file__, u.find_spec('derivation'), u.find_spec('codegen'))"],
+                             cwd=installed["cwd"], env=installed["env"], capture_output=True, text=True)
+    assert imports.returncode == 0, imports.stderr
+    location, derivation, codegen = imports.stdout.split()
+    assert str(installed["work"] / "venv") in location and derivation == codegen == "None"
+
+
+def test_regenerate_needs_an_output_outside_a_checkout(installed):
+    result = run(installed, "regenerate")
+    assert result.returncode == 2
+    assert "not running from a flapsym checkout" in result.stderr and "--output DIR" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_every_subcommand_from_an_empty_directory_gives_the_checkouts_bytes(installed):
+    """verify, regenerate --output (cold, then --check, a cache hit), report --output: the regenerated
+    tree and the report equal the committed generated/ byte for byte."""
+    committed = tree_files(ROOT / "generated")
+    with ThreadPoolExecutor(2) as pool:  # two cores: the verification runs beside the regeneration
+        verify = pool.submit(run, installed, "verify", "--paper", "schenato2003", "--quiet")
+        regenerate = pool.submit(run, installed, "regenerate", "--output", "out", "--quiet")
+        assert regenerate.result().returncode == 0, regenerate.result().stderr[-3000:]
+        assert verify.result().returncode == 0, verify.result().stderr[-3000:]
+    assert tree_files(installed["cwd"] / "out") == committed
+    check = run(installed, "regenerate", "--output", "out", "--check", "--json")
+    assert check.returncode == 0 and '"cache": "hit"' in check.stdout, check.stdout + check.stderr
+    (installed["cwd"] / "out" / "catalogue" / "doman2009.json").write_text("{}")
+    stale = run(installed, "regenerate", "--output", "out", "--check")
+    assert stale.returncode == 1 and "stale: out/catalogue/doman2009.json" in stale.stdout
+    assert "flapsym regenerate --output out" in stale.stderr
+    report = run(installed, "report", "--output", "report-tree", "--quiet")
+    assert report.returncode == 0, report.stderr[-3000:]
+    assert tree_files(installed["cwd"] / "report-tree") == {k: v for k, v in committed.items() if k.startswith("report/")}
+    assert sorted(p.name for p in installed["cwd"].iterdir()) == ["out", "report-tree"]
+
+
+def test_the_numeric_api_from_the_wheel(installed):
+    script = ("import sys, flapsym, flapsym.doman2009 as d\n"
+              "v = flapsym.Vehicle.shipped('robofly')\n"
+              "w0, u = d.hover_trim(v, v.mass, v.gravity)\n"
+              "print(round(float(d.average_wrench(v, u)[0]) / (v.mass * v.gravity), 12), 'sympy' in sys.modules)\n")
+    result = subprocess.run([str(installed["python"]), "-c", script], cwd=installed["cwd"], env=installed["env"],
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.split() == ["1.0", "False"]

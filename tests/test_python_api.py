@@ -1,0 +1,184 @@
+"""The numeric Python API (flapsym.doman2009, flapsym.schenato2003, flapsym.Vehicle): the generated C at
+many points against the SymPy model, the declared domains applied exactly as the C applies them,
+broadcasting, and no SymPy at numeric use."""
+from __future__ import annotations
+
+import inspect
+import json
+import math
+import random
+import subprocess
+import sys
+from pathlib import Path
+
+import mpmath
+import numpy as np
+import pytest
+
+import flapsym
+import flapsym.doman2009
+import flapsym.schenato2003
+from flapsym import points
+from flapsym.derivation.doman2009 import exports as doman2009_exports
+from flapsym.derivation.schenato2003 import exports as schenato2003_exports
+from test_casadi_backend import DIGITS, MODEL_TOLERANCE, SPECS, _mp_args, random_inputs, reference, relative_error
+from test_exports import VALID, _python_values, boundary_cases
+
+ROOT = Path(__file__).resolve().parents[1]
+DECLARED = {"doman2009": doman2009_exports.exports(), "schenato2003": schenato2003_exports.exports()}
+MODULES = {"doman2009": flapsym.doman2009, "schenato2003": flapsym.schenato2003}
+FUNCTIONS = [(paper, f.name) for paper, d in sorted(DECLARED.items()) for f in d.functions]
+POINTS = 25
+
+
+def test_every_declared_function_is_in_the_api_with_the_declared_inputs():
+    for paper, declared in DECLARED.items():
+        module = MODULES[paper]
+        for f in declared.functions:
+            fn = getattr(module, f.name)
+            assert list(inspect.signature(fn).parameters) == [i.name for i in f.inputs], f.name
+            assert "Parameters" in fn.__doc__ and "Returns" in fn.__doc__
+
+
+@pytest.mark.parametrize("paper,name", FUNCTIONS)
+def test_api_matches_the_model_at_many_points_in_one_call(paper, name):
+    """25 random admissible points stacked into arrays and evaluated in one call, against mpmath on the
+    SymPy model (the C and CasADi tests' reference, at the same tolerance and for the same reason)."""
+    spec = SPECS[f"{paper}_{name}"]
+    rng = random.Random(f"python-api-{paper}-{name}")
+    samples = [random_inputs(paper, rng) for _ in range(POINTS)]
+    stacked = {}
+    for inp in DECLARED[paper].function(name).inputs:
+        column = np.array([s[inp.name] for s in samples], dtype=float)
+        stacked[inp.name] = column[:, 0] if inp.kind == "scalar" else column
+    got = getattr(MODULES[paper], name)(**stacked)
+    got = got if isinstance(got, tuple) else (got,)
+    worst = 0.0
+    for k, values in enumerate(samples):
+        with mpmath.workdps(DIGITS):
+            refs = [np.array(r(*_mp_args(spec, values)).tolist(), dtype=float) for r in reference(spec.function_name)]
+        for out, ref, value in zip(spec.outputs, refs, got):
+            assert value.shape[0] == POINTS
+            worst = max(worst, relative_error(out, np.asarray(value[k], dtype=float).reshape(ref.shape), ref))
+    assert worst <= MODEL_TOLERANCE, f"{paper}.{name}: max relative error {worst:.2e}"
+
+
+@pytest.mark.parametrize("paper", sorted(DECLARED))
+def test_api_refuses_what_the_c_refuses_and_names_it(paper):
+    """Each quantity's NaN, infinities and the doubles at and either side of its bounds: the API raises a
+    ValueError naming the function and the field exactly when the declared domain (the C's check) refuses."""
+    checked = 0
+    for f in DECLARED[paper].functions:
+        from flapsym.derivation.exports import domain_table
+        from flapsym.derivation import validation
+
+        table = domain_table(f)
+        for what, inputs in boundary_cases(f, VALID[paper][f.name]):
+            values = _python_values(f, inputs)
+            refused = bool(validation.refused(table, values)[0].any())
+            call = getattr(MODULES[paper], f.name)
+            if refused:
+                field = what.split(" ")[0].split(".")[-1]
+                with pytest.raises(ValueError, match=rf"{paper}\.{f.name}: .*{field}"):
+                    call(**values)
+            else:
+                try:
+                    call(**values)
+                except ValueError as exc:  # a result the C refuses (an overflow, a singular matrix)
+                    assert "the C library refused" in str(exc), f"{f.name}: {what}: {exc}"
+            checked += 1
+    assert checked > 100
+
+
+def test_one_bad_point_among_many_is_named_and_nothing_is_returned():
+    p = np.array([VALID["doman2009"]["average_wrench"]["p"][q.name] for q in doman2009_exports.PARAMS.fields])
+    u = np.tile(VALID["doman2009"]["average_wrench"]["u"], (4, 3, 1))
+    u[2, 1, 3] = np.nan
+    with pytest.raises(ValueError, match=r"u\.delta_R = nan at point \(2, 1\) is not finite"):
+        flapsym.doman2009.average_wrench(p, u)
+    with pytest.raises(ValueError, match=r"u must hold 4 values \(omega_L, delta_L, omega_R, delta_R\)"):
+        flapsym.doman2009.average_wrench(p, u[..., :3])
+    with pytest.raises(ValueError, match="u must hold real numbers"):
+        flapsym.doman2009.average_wrench(p, [["a", 1, 2, 3]])
+
+
+def test_inputs_broadcast_like_numpy_operands():
+    valid = VALID["doman2009"]["instantaneous_wrench"]
+    p = np.array([valid["p"][q.name] for q in doman2009_exports.PARAMS.fields])
+    u = np.array(valid["u"]) * np.linspace(0.9, 1.1, 3)[:, None]  # (3, 4)
+    t = np.linspace(0.0, 0.02, 5)[:, None, None] + np.zeros((1, 3, 1))  # (5, 3, 1) -> points (5, 3, 1)
+    got = flapsym.doman2009.instantaneous_wrench(p, u, t[..., 0])
+    assert got.shape == (5, 3, 6)
+    for i in range(5):
+        for j in range(3):
+            one = flapsym.doman2009.instantaneous_wrench(p, u[j], float(t[i, j, 0]))
+            assert one.shape == (6,)
+            np.testing.assert_array_equal(got[i, j], one)  # the same C at the same point: bit for bit
+    phi, phidot = flapsym.doman2009.stroke(p, 700.0, 50.0, np.linspace(0, 0.01, 7))
+    assert phi.shape == phidot.shape == (7,)
+    omega_0, trim = flapsym.doman2009.hover_trim(p, 1e-4, 9.81)
+    assert np.ndim(omega_0) == 0 and trim.shape == (4,)
+
+
+def test_vehicle_gives_values_units_sources_and_the_models_records():
+    robofly = flapsym.Vehicle.shipped("robofly")
+    assert robofly.paper == "doman2009"
+    value, unit, source = robofly["mass"]
+    assert (value, unit) == (60e-6, "kg") and "Wood" in source
+    committed = json.loads((ROOT / "generated" / "vehicles" / "robofly.json").read_text())
+    names = [q.name for q in doman2009_exports.PARAMS.fields]
+    # the committed table is rounded to 12 significant digits; the C's sum of products differs by ulps
+    np.testing.assert_allclose(robofly.params(), [committed["parameters"][n] for n in names], rtol=1e-11, atol=0)
+    omega_0, u = flapsym.doman2009.hover_trim(robofly, robofly.mass, robofly.gravity)
+    assert math.isclose(omega_0, committed["hover"]["omega_0_rad_s"], rel_tol=1e-11)
+    np.testing.assert_array_equal(flapsym.doman2009.average_wrench(robofly, u),
+                                  flapsym.doman2009.average_wrench(robofly.params(), u))
+    with pytest.raises(ValueError, match="no shipped vehicle 'nope'; shipped: mfi, robofly"):
+        flapsym.Vehicle.shipped("nope")
+    with pytest.raises(ValueError, match="is a schenato2003 vehicle"):
+        flapsym.doman2009.average_wrench(flapsym.Vehicle.shipped("mfi"), u)
+
+
+def test_a_bad_vehicle_file_names_the_key_and_range(tmp_path):
+    text = (ROOT / "flapsym" / "vehicles" / "robofly.toml").read_text().replace("value = 60e-6", "value = -1.0")
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text)
+    with pytest.raises(ValueError, match=r"bad\.toml: key 'mass' = -1 kg is out of range; allowed \(0, 1\) kg"):
+        flapsym.Vehicle.load(bad)
+
+
+def test_numeric_use_imports_no_sympy():
+    script = ("import sys, flapsym, flapsym.doman2009 as d, flapsym.schenato2003 as s\n"
+              "v = flapsym.Vehicle.shipped('robofly')\n"
+              "w0, u = d.hover_trim(v, v.mass, v.gravity)\n"
+              "d.average_wrench_jacobian(v, u)\n"
+              "s.average_wrench([1e-9, 0.01, 1.0, 0.007, 1.0, 900.0, 3.0], [0.5, 0, 0, 0.5, 0, 0])\n"
+              "assert 'sympy' not in sys.modules, 'sympy imported'\n"
+              "print('ok')\n")
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=ROOT)
+    assert result.returncode == 0 and result.stdout.strip() == "ok", result.stderr
+
+
+def test_the_compiled_module_matches_the_generated_c():
+    """A module compiled from an older generated/ would be noticed at its first use (points._native)."""
+    from flapsym import _native, native_sources
+
+    built = _native.ffi.string(_native.lib.flapsym_native_digest()).decode()
+    assert built == native_sources.digest(ROOT / "generated")
+    assert points.generated_tree() == ROOT / "generated"
+
+
+def test_a_batch_split_over_threads_gives_the_same_bits_and_names_a_bad_point_in_any_part(monkeypatch):
+    valid = VALID["doman2009"]["average_wrench_jacobian"]
+    p = np.array([valid["p"][q.name] for q in doman2009_exports.PARAMS.fields])
+    n = 4 * points.MIN_POINTS_PER_THREAD + 3
+    u = np.array(valid["u"]) * np.linspace(0.8, 1.2, n)[:, None]
+    monkeypatch.setattr(points, "THREADS", 1)
+    one = flapsym.doman2009.average_wrench_jacobian(p, u)
+    monkeypatch.setattr(points, "THREADS", 3)
+    points._executor.cache_clear()
+    np.testing.assert_array_equal(flapsym.doman2009.average_wrench_jacobian(p, u), one)
+    u[n - 2, 2] = -1.0  # omega_R in the last thread's part
+    with pytest.raises(ValueError, match=rf"u\.omega_R = -1\.0 at point \({n - 2},\) is outside its domain"):
+        flapsym.doman2009.average_wrench_jacobian(p, u)
+    points._executor.cache_clear()
