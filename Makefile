@@ -9,6 +9,7 @@ STAMP  := $(VENV)/.installed
 # flapsym._native (the Python API's compiled module) is built from generated/c and generated/python:
 # after `make regenerate` changes them, the next make reinstalls.
 $(STAMP): pyproject.toml setup.py build_native.py $(wildcard generated/c/src/*.c generated/c/include/flapsym/*.h generated/python/*)
+	@sh scripts/build-tools.sh $(PYTHON)
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
 	$(BIN)/pip install --quiet -e '.[test]'
