@@ -186,6 +186,9 @@ def _regenerate(args) -> int:
             except VerificationFailed as exc:
                 print(str(exc), file=sys.stderr)
                 return finish(EXIT_FAILED, "verification_failed")
+            except VehicleError as exc:  # a vehicle value the C library folded for it cannot take
+                print(f"flapsym: bad vehicle file: {exc}", file=sys.stderr)
+                return finish(EXIT_BAD_INPUT, "bad_input", error=str(exc))
     if args.check and problems:
         if not args.json:
             for p in problems:

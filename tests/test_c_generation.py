@@ -125,11 +125,12 @@ def test_bessel_series_meets_its_stated_bounds():
 
 
 def test_output_is_byte_identical_under_different_hash_seeds(tmp_path):
-    """Render in two fresh interpreters with different PYTHONHASHSEED values: both equal generated/c
-    file for file (so generated/c is also current, as `flapsym regenerate --check` requires)."""
+    """Render in two fresh interpreters with different PYTHONHASHSEED values (the papers' libraries and
+    each vehicle's folded one): both equal generated/c file for file (so generated/c is also current, as `flapsym regenerate --check` requires)."""
     script = ("import sys; from pathlib import Path; from codegen.c import interfaces, render\n"
-              "out = Path(sys.argv[1])\n"
-              "for rel, text in render(interfaces()).items():\n"
+              "from codegen.c.folded import folded_libraries; from codegen.vehicles import default_files, load_all\n"
+              "out = Path(sys.argv[1]); papers = interfaces(); vehicles = load_all(default_files(Path.cwd()))\n"
+              "for rel, text in render(papers, folded_libraries(vehicles, papers)).items():\n"
               "    (out / rel).parent.mkdir(parents=True, exist_ok=True); (out / rel).write_bytes(text.encode())\n")
     procs = []
     for seed in ("1", "4242"):

@@ -82,8 +82,9 @@ def _bessel_context() -> dict:
     return out
 
 
-def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, str]:
-    """{relative path: text} of one paper's header and source."""
+def source_parts(paper: PaperInterface) -> dict:
+    """What templates/c/src/functions.c.j2 prints for a paper's functions: their code, the static helpers,
+    checks and subroutines they call (one copy each)."""
     codes = [function_code(paper, fn) for fn in paper.functions]
     helpers = set().union(*[c.helpers for c in codes])
     validators, subroutines = {}, {}
@@ -99,25 +100,36 @@ def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, st
     if any("flapsym_check_domains(" in line for body in [*(c.body for c in codes), *(v.body for v in validators.values())]
            for line in body):
         helpers.add("domains")
+    return {"functions": codes, "helpers": helpers, "bessel": _bessel_context(), "domain_type": domain_type(paper.paper),
+            "validators": [validators[k] for k in sorted(validators)],
+            "subroutines": [subroutines[k] for k in sorted(subroutines)]}
+
+
+def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, str]:
+    """{relative path: text} of one paper's header and source."""
+    parts = source_parts(paper)
     structs = [{"c_name": st.c_name, "summary": st.summary,
                 "fields": [(f.name, wrap([d], 92)) for f, d in zip(st.fields, struct_documentation(st))]}
                for st in paper.structs]
-    common = {"banner": banner(paper.paper), "paper": paper, "functions": codes,
+    common = {"banner": banner(paper.paper), "paper": paper, "functions": parts["functions"],
               "intro": wrap([paper.citation, paper.summary, *paper.notes], 96), "citation": wrap([paper.citation], 96)}
     header = env.get_template("include/flapsym/paper.h.j2").render(
         **common, structs=structs, guard=f"FLAPSYM_{paper.paper.upper()}_H")
-    source = env.get_template("src/paper.c.j2").render(**common, helpers=helpers, bessel=_bessel_context(),
-                                                       domain_type=domain_type(paper.paper),
-                                                       validators=[validators[k] for k in sorted(validators)],
-                                                       subroutines=[subroutines[k] for k in sorted(subroutines)])
+    source = env.get_template("src/paper.c.j2").render(**{**parts, **common})
     return {f"include/flapsym/{paper.paper}.h": header, f"src/{paper.paper}.c": source}
 
 
-def render(papers: list[PaperInterface]) -> dict[str, str]:
+def render(papers: list[PaperInterface], folded: list | None = None) -> dict[str, str]:
+    """Every file of generated/c: each paper's header and source, and each vehicle's folded library
+    (codegen.c.folded.FoldedLibrary) beside them."""
+    from .folded_source import render_folded
+
     env = _environment()
     sources: dict[str, str] = {}
     for paper in papers:
         sources.update(render_paper(env, paper))
+    for lib in folded or []:
+        sources.update(render_folded(env, lib))
     # real.h maps only the <math.h> functions some source calls: no unused macro (MISRA C:2012 2.5)
     used = set(re.findall(r"\bFLAPSYM_[A-Z0-9_]+\b", "".join(sources.values())))
     files = {
@@ -127,7 +139,8 @@ def render(papers: list[PaperInterface]) -> dict[str, str]:
             banner=banner(None), functions=[(m, n) for m, n in FUNCTIONS if m in used],
             constants=[(m, n) for m, n in CONSTANTS if m in used]),
         "CMakeLists.txt": env.get_template("CMakeLists.txt.j2").render(
-            banner=banner(None), papers=[p.paper for p in papers]),
+            banner=banner(None), papers=[p.paper for p in papers],
+            vehicles=[(lib.key, lib.vehicle.name, lib.general.paper) for lib in folded or []]),
         **sources,
     }
     return files
@@ -135,5 +148,8 @@ def render(papers: list[PaperInterface]) -> dict[str, str]:
 
 @emitter("c")
 def emit(out: Path, ctx: Context) -> None:
-    for rel, text in sorted(render(interfaces(ctx)).items()):
+    from .folded import folded_libraries
+
+    papers = interfaces(ctx)
+    for rel, text in sorted(render(papers, folded_libraries(ctx.vehicles, papers)).items()):
         write_text(out / SUBDIR / rel, text)

@@ -98,6 +98,7 @@ class PaperInterface:
     structs: tuple[Struct, ...]
     functions: tuple[Function, ...]
     notes: tuple[str, ...] = field(default_factory=tuple)
+    model: str = ""  # the paper whose model a vehicle's folded interface (codegen.c.folded) computes
 
     @property
     def prefix(self) -> str:

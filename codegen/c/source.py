@@ -555,7 +555,7 @@ def validator(arg, code, paper: str) -> Validator:
 # ------------------------------------------------------------------------------------- header comment
 
 def documentation(paper: PaperInterface, fn: Function, reads, whole: list[str]) -> list[str]:
-    lines = [fn.summary, "", f"Source: {paper.paper}, {fn.equations}."]
+    lines = [fn.summary, "", f"Source: {paper.model or paper.paper}, {fn.equations}."]
     lines.append("")
     lines.append("Inputs:")
     for arg in fn.args:

@@ -4,6 +4,12 @@
 #   add_subdirectory(path/to/generated/c flapsym)
 #   target_link_libraries(your_target PRIVATE flapsym)
 # and set FLAPSYM_SINGLE_PRECISION=ON (before add_subdirectory or with -D) for float.
+#
+# Each vehicle file's folded library (its parameters compiled in as constants, flapsym/<vehicle>.h) is
+# the target flapsym_<vehicle>, built only when linked:
+#   target_link_libraries(your_target PRIVATE flapsym_mfi)
+# or, to choose the vehicle at configure time, set FLAPSYM_VEHICLE (one of: mfi, robofly)
+# and link flapsym::vehicle.
 cmake_minimum_required(VERSION 3.13)
 project(flapsym LANGUAGES C)
 
@@ -14,11 +20,26 @@ add_library(flapsym STATIC
     src/schenato2003.c
 )
 add_library(flapsym::flapsym ALIAS flapsym)
-target_include_directories(flapsym PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-set_target_properties(flapsym PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-if(FLAPSYM_SINGLE_PRECISION)
-    target_compile_definitions(flapsym PUBLIC FLAPSYM_SINGLE_PRECISION)
-endif()
-if(NOT MSVC)
-    target_link_libraries(flapsym PUBLIC m)
+# MFI-class (schenato2003 folded for vehicles/mfi.toml)
+add_library(flapsym_mfi STATIC EXCLUDE_FROM_ALL src/mfi.c)
+# RoboFly-class (doman2009 folded for vehicles/robofly.toml)
+add_library(flapsym_robofly STATIC EXCLUDE_FROM_ALL src/robofly.c)
+foreach(target IN ITEMS flapsym flapsym_mfi flapsym_robofly)
+    target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    set_target_properties(${target} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+    if(FLAPSYM_SINGLE_PRECISION)
+        target_compile_definitions(${target} PUBLIC FLAPSYM_SINGLE_PRECISION)
+    endif()
+    if(NOT MSVC)
+        target_link_libraries(${target} PUBLIC m)
+    endif()
+endforeach()
+
+set(FLAPSYM_VEHICLE "" CACHE STRING "the vehicle whose folded library flapsym::vehicle is (empty: none)")
+set_property(CACHE FLAPSYM_VEHICLE PROPERTY STRINGS "" mfi robofly)
+if(FLAPSYM_VEHICLE)
+    if(NOT TARGET flapsym_${FLAPSYM_VEHICLE})
+        message(FATAL_ERROR "FLAPSYM_VEHICLE=${FLAPSYM_VEHICLE} names no vehicle; one of: mfi robofly")
+    endif()
+    add_library(flapsym::vehicle ALIAS flapsym_${FLAPSYM_VEHICLE})
 endif()
