@@ -1,0 +1,247 @@
+"""Benchmark of each vehicle's folded C library (generated/c/src/<vehicle>.c) against the general one.
+
+For every vehicle file, in one run:
+- ns per call on this machine (gcc -O2 -std=c99, double) of each folded function and of the general
+  function it stands for, called with the vehicle's parameter struct, at the same admissible inputs
+  (checked to agree first), and their ratio; the target of issue 15 is at most 0.7 for the averaged
+  wrench and its Jacobian;
+- the Cortex-M4 float build's `.text` bytes (arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard
+  -mfpu=fpv4-sp-d16 -Os -ffunction-sections, the size-optimised build), the whole folded source against
+  the whole general source of its paper, and their ratio (target: at most 0.5), with `.rodata` beside.
+
+    .venv/bin/python benchmarks/folded.py [--json FILE]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import random
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from codegen import hover_trim  # noqa: E402
+from codegen.vehicles import default_files, load  # noqa: E402
+
+GENERATED = ROOT / "generated" / "c"
+CFLAGS = ["-O2", "-std=c99"]
+M4 = ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16", "-Os", "-ffunction-sections",
+      "-std=c99", "-DFLAPSYM_SINGLE_PRECISION"]
+POINTS = 64  # input sets cycled through, so no call sees the inputs of the previous one
+ROUNDS, ROUND_CALLS, RUNS = 41, 4000, 3  # best of ROUNDS rounds per process, best of RUNS processes
+PARAMETERS = {"doman2009": hover_trim.doman2009_parameters, "schenato2003": hover_trim.schenato2003_parameters}
+TARGETS = {"average_wrench": 0.7, "average_wrench_jacobian": 0.7}  # folded / general time, at most
+
+
+def run(cmd: list[str], **kw) -> str:
+    done = subprocess.run(cmd, capture_output=True, text=True, **kw)
+    if done.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed:\n{done.stdout}\n{done.stderr}")
+    return done.stdout
+
+
+def prototypes(header: Path) -> dict[str, list[tuple[str, str, int | None]]]:
+    """{function: [(kind, name, length)]}: kind "in" (scalar), "array" (const array), "out" (output)."""
+    out = {}
+    for m in re.finditer(r"^int (flapsym_\w+)\((.*)\);$", header.read_text(), re.M):
+        params = []
+        for p in m.group(2).split(", "):
+            if (a := re.fullmatch(r"const flapsym_real (\w+)\[(\d+)\]", p)):
+                params.append(("array", a.group(1), int(a.group(2))))
+            elif (a := re.fullmatch(r"flapsym_real (\w+)\[(\d+)\]", p)):
+                params.append(("out", a.group(1), int(a.group(2))))
+            elif (a := re.fullmatch(r"flapsym_real \*(\w+)", p)):
+                params.append(("out", a.group(1), 1))
+            elif (a := re.fullmatch(r"const \w+ \*(\w+)", p)):
+                params.append(("struct", a.group(1), None))
+            elif (a := re.fullmatch(r"\w+ \*(\w+)", p)):  # a struct output (not timed here)
+                params.append(("struct_out", a.group(1), None))
+            elif (a := re.fullmatch(r"flapsym_real (\w+)", p)):
+                params.append(("in", a.group(1), None))
+            else:
+                raise ValueError(f"unparsed parameter {p!r}")
+        out[m.group(1)] = params
+    return out
+
+
+def points(paper: str, p: dict, rng: random.Random) -> list[dict]:
+    """Admissible wing inputs about hover, and times over a few wingbeats."""
+    out = []
+    for _ in range(POINTS):
+        if paper == "doman2009":
+            u = []
+            for _ in range(2):
+                om = 2 * math.pi * 120 * rng.uniform(0.6, 1.4)
+                u += [om, rng.uniform(-0.9, 0.9) * om / 2]
+            out.append({"u": u, "t": rng.uniform(-2, 2) * 2 * math.pi / u[0],
+                        "scalars": {"omega": u[0], "delta": u[1]}})
+        else:
+            u = [rng.uniform(0.2, 0.8), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)] * 2
+            u[3:] = [rng.uniform(0.2, 0.8), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)]
+            out.append({"u": u, "t": rng.uniform(-2, 2) * p["T"],
+                        "scalars": {"rho": u[0], "kappa": u[1], "gamma": u[2]}})
+    return out
+
+
+def _call(name: str, params, struct: str | None) -> tuple[str, int]:
+    """C call at point k writing outputs to o (after each other); returns (call, number of outputs)."""
+    args, offset = [], 0
+    for kind, pname, n in params:
+        if kind == "struct":
+            args.append(f"&{struct}")
+        elif kind == "array":
+            args.append(f"U[k]")
+        elif kind == "in":
+            args.append("TV[k]" if pname == "t" else f"S_{pname}[k]")
+        else:
+            args.append(f"&o[{offset}]")
+            offset += n
+    return f"{name}({', '.join(args)})", offset
+
+
+def timing_source(key: str, paper: str, p: dict, pts: list[dict], general: dict, folded: dict) -> tuple[str, list[str]]:
+    struct_type = f"flapsym_{paper}_params"
+    fields = re.search(r"typedef struct \{\n(.*?)\n\} " + struct_type + ";",
+                       (GENERATED / "include" / "flapsym" / f"{paper}.h").read_text(), re.S).group(1)
+    names = re.findall(r"flapsym_real (\w+);", fields)
+    lit = lambda x: repr(float(x))  # noqa: E731  the shortest decimal that round-trips the double
+    n_u = len(pts[0]["u"])
+    scalars = sorted(pts[0]["scalars"])
+    lines = ["#define _POSIX_C_SOURCE 199309L", "#include <math.h>", "#include <stdio.h>", "#include <time.h>",
+             f'#include "flapsym/{paper}.h"', f'#include "flapsym/{key}.h"', f"#define NPOINTS {POINTS}",
+             "static volatile double sink;",
+             "static double now(void) { struct timespec ts; clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);"
+             " return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec; }",
+             f"static const {struct_type} P = {{{', '.join(lit(p[n]) for n in names)}}};",
+             f"static const double U[NPOINTS][{n_u}] = {{"
+             + ", ".join("{" + ", ".join(lit(v) for v in pt["u"]) + "}" for pt in pts) + "};",
+             "static const double TV[NPOINTS] = {" + ", ".join(lit(pt["t"]) for pt in pts) + "};"]
+    lines += [f"static const double S_{s}[NPOINTS] = {{" + ", ".join(lit(pt["scalars"][s]) for pt in pts) + "};"
+              for s in scalars]
+    timed = []
+    for short in folded:
+        g_call, n_out = _call(f"flapsym_{paper}_{short}", general[short], "P")
+        f_call, _ = _call(f"flapsym_{key}_{short}", folded[short], None)
+        for label, call in (("general", g_call), ("folded", f_call)):
+            lines.append(f"static double time_{label}_{short}(long n) {{ long i; double acc = 0, t0; double o[64];"
+                         f" int status = 0; t0 = now(); for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1));"
+                         f" status |= {call}; acc += o[0]; }} sink = acc + status; return (now() - t0) / (double)n; }}")
+        lines.append(f"static double check_{short}(void) {{ double o[64], g[64], worst = 0, scale, e; int k, j;"
+                     f" for (k = 0; k < NPOINTS; ++k) {{ if ({g_call} != 0) return INFINITY;"
+                     f" for (j = 0; j < {n_out}; ++j) g[j] = o[j]; if ({f_call} != 0) return INFINITY; scale = 0;"
+                     f" for (j = 0; j < {n_out}; ++j) if (fabs(g[j]) > scale) scale = fabs(g[j]);"
+                     f" for (j = 0; j < {n_out}; ++j) {{ e = fabs(o[j] - g[j]) / (fabs(g[j]) + 1e-6 * scale + 1e-300);"
+                     f" if (e > worst) worst = e; }} }} return worst; }}")
+        timed.append(short)
+    body = ["int main(void) { int r; double best;"]
+    for short in timed:
+        body.append(f' printf("check {short} %.3e\\n", check_{short}());')
+    for short in timed:
+        for label in ("general", "folded"):
+            body.append(f" best = INFINITY; for (r = 0; r < {ROUNDS}; ++r) {{ double t = time_{label}_{short}"
+                        f"({ROUND_CALLS}); if (t < best) best = t; }}"
+                        f' printf("time {label} {short} %.3f\\n", best);')
+    body.append(" return 0; }")
+    return "\n".join(lines + body) + "\n", timed
+
+
+def time_vehicle(key: str, paper: str, tmp: Path) -> dict:
+    vehicle = load(ROOT / "vehicles" / f"{key}.toml")
+    p = PARAMETERS[paper](vehicle)
+    general = {n.removeprefix(f"flapsym_{paper}_"): v
+               for n, v in prototypes(GENERATED / "include" / "flapsym" / f"{paper}.h").items()}
+    folded = {n.removeprefix(f"flapsym_{key}_"): v
+              for n, v in prototypes(GENERATED / "include" / "flapsym" / f"{key}.h").items()}
+    src, timed = timing_source(key, paper, p, points(paper, p, random.Random(20261216)), general, folded)
+    c = tmp / f"time_{key}.c"
+    c.write_text(src)
+    exe = tmp / f"time_{key}"
+    run(["gcc", *CFLAGS, "-I", str(GENERATED / "include"), str(c), str(GENERATED / "src" / f"{paper}.c"),
+         str(GENERATED / "src" / f"{key}.c"), "-o", str(exe), "-lm"])
+    best: dict[tuple[str, str], float] = {}
+    checks = {}
+    for _ in range(RUNS):
+        for line in run([str(exe)]).splitlines():
+            kind, *rest = line.split()
+            if kind == "check":
+                checks[rest[0]] = float(rest[1])
+            else:
+                label, short, ns = rest
+                best[label, short] = min(best.get((label, short), math.inf), float(ns))
+    out = {}
+    for short in timed:
+        if not checks[short] <= 1e-12:
+            raise AssertionError(f"{key}_{short} differs from {paper}_{short} by {checks[short]:.3e} (relative)")
+        g, f = best["general", short], best["folded", short]
+        out[short] = {"general_ns": round(g, 2), "folded_ns": round(f, 2), "ratio": round(f / g, 3),
+                      "agreement": checks[short], "target": TARGETS.get(short)}
+    return out
+
+
+def m4_sizes(key: str, paper: str, tmp: Path) -> dict:
+    def sections(src: Path) -> tuple[int, int]:
+        obj = tmp / f"{src.stem}_m4.o"
+        run(["arm-none-eabi-gcc", *M4, "-I", str(GENERATED / "include"), "-c", str(src), "-o", str(obj)])
+        text = rodata = 0
+        for line in run(["arm-none-eabi-size", "-A", str(obj)]).splitlines():
+            parts = line.split()
+            if parts and (parts[0] == ".text" or parts[0].startswith(".text.")):
+                text += int(parts[1])
+            elif parts and parts[0].startswith(".rodata"):
+                rodata += int(parts[1])
+        return text, rodata
+
+    gt, gr = sections(GENERATED / "src" / f"{paper}.c")
+    ft, fr = sections(GENERATED / "src" / f"{key}.c")
+    return {"general_text": gt, "general_rodata": gr, "folded_text": ft, "folded_rodata": fr,
+            "ratio": round(ft / gt, 3), "target": 0.5}
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", type=Path, help="also write the results to this file")
+    args = parser.parse_args(argv)
+    results = {}
+    with tempfile.TemporaryDirectory() as d:
+        tmp = Path(d)
+        for path in default_files(ROOT):
+            key, paper = path.stem, load(path).paper
+            entry = {"paper": paper, "timing": time_vehicle(key, paper, tmp)}
+            if shutil.which("arm-none-eabi-gcc"):
+                entry["cortex_m4"] = m4_sizes(key, paper, tmp)
+            else:
+                entry["cortex_m4"] = "skipped: arm-none-eabi-gcc not installed"
+            results[key] = entry
+    met = True
+    for key, entry in results.items():
+        print(f"\n{key} ({entry['paper']} folded), gcc {' '.join(CFLAGS)}, ns per call (best of {RUNS} runs x "
+              f"{ROUNDS} rounds):")
+        print(f"{'function':28} {'general':>10} {'folded':>10} {'ratio':>7}  target")
+        for short, t in entry["timing"].items():
+            ok = t["target"] is None or t["ratio"] <= t["target"]
+            met &= ok
+            target = "" if t["target"] is None else f"<= {t['target']} {'met' if ok else 'MISSED'}"
+            print(f"{short:28} {t['general_ns']:10.2f} {t['folded_ns']:10.2f} {t['ratio']:7.3f}  {target}")
+        m4 = entry["cortex_m4"]
+        if isinstance(m4, str):
+            print(f"Cortex-M4 .text: {m4}")
+        else:
+            ok = m4["ratio"] <= m4["target"]
+            met &= ok
+            print(f"Cortex-M4 -Os float .text: general {m4['general_text']} B, folded {m4['folded_text']} B, ratio "
+                  f"{m4['ratio']:.3f} (<= 0.5 {'met' if ok else 'MISSED'}); .rodata general {m4['general_rodata']} B, "
+                  f"folded {m4['folded_rodata']} B")
+    if args.json:
+        args.json.write_text(json.dumps(results, indent=2))
+    return 0 if met else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
