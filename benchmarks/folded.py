@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import random
 import re
 import shutil
@@ -219,6 +220,7 @@ def main(argv=None) -> int:
             else:
                 entry["cortex_m4"] = "skipped: arm-none-eabi-gcc not installed"
             results[key] = entry
+    print(f"load average {os.getloadavg()[0]:.2f} (1 min) on {os.cpu_count()} cores")
     met = True
     for key, entry in results.items():
         print(f"\n{key} ({entry['paper']} folded), gcc {' '.join(CFLAGS)}, ns per call (best of {RUNS} runs x "
