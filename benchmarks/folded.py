@@ -98,7 +98,7 @@ def _call(name: str, params, struct: str | None) -> tuple[str, int]:
         if kind == "struct":
             args.append(f"&{struct}")
         elif kind == "array":
-            args.append(f"U[k]")
+            args.append("U[k]")
         elif kind == "in":
             args.append("TV[k]" if pname == "t" else f"S_{pname}[k]")
         else:

@@ -149,7 +149,7 @@ def probe_source(key: str, pts: list[dict]) -> str:
     lines += ["    }", *nulls]
     for cname, n in constants(key).items():
         lines.append(f'    print_bits("const:{cname}", 0, 0, {"&" if n == 1 and "[" not in cname else ""}{cname}, {n});')
-    lines += [f'    printf("done %d\\n", PROBE_N);', "    return 0;", "}"]
+    lines += ['    printf("done %d\\n", PROBE_N);', "    return 0;", "}"]
     return "\n".join(lines) + "\n"
 
 

@@ -7,7 +7,8 @@ parameters alone becomes one constant: a function keeps only the inputs the vehi
 wing inputs, the time) and checks only those; a function of fixed inputs only becomes constants.
 
 The numbers are reproducible on every machine: each parameter is the double the vehicle file gives (or
-codegen.hover_trim derives from it), held exactly; SymPy evaluates every constant subexpression in
+codegen.hover_trim derives from it, as in generated/vehicles/), held as its exact rational, so arithmetic
+among parameters is exact; SymPy evaluates each irrational constant (a sine, a square root, J1) in
 software at DIGITS digits (mpmath: no libm, no platform round-off), and the printer writes each constant
 as the shortest decimal of the double nearest that value.
 """
@@ -15,13 +16,12 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, replace
-from functools import lru_cache
 
 import sympy as sp
 
 from codegen.vehicles import Vehicle, VehicleError
 
-from .interface import ArrayIn, Function, Output, PaperInterface, ScalarIn, StructIn
+from .interface import Function, PaperInterface, ScalarIn, StructIn
 from .program import Branch, Call, Let, Program, Subroutine
 
 DIGITS = 40  # working precision of the folded constants, far beyond the double they are printed as
@@ -43,6 +43,7 @@ class Constant:
     row_names: tuple[str, ...] = ()
     col_names: tuple[str, ...] = ()
     source: str = ""  # the general function it stands for
+    output: str = ""  # which of that function's outputs
 
 
 @dataclass(frozen=True)
@@ -73,7 +74,7 @@ def fold(expr, env: dict | None = None) -> sp.Expr:
     if expr in env:
         return env[expr]
     if isinstance(expr, sp.Expr) and expr.is_number:
-        return _value(expr)
+        return evaluated(expr)
     if not expr.args:
         return expr
     args = [fold(a, env) for a in expr.args]
@@ -83,7 +84,7 @@ def fold(expr, env: dict | None = None) -> sp.Expr:
         a, b = args                  # by 1/T and T as Floats, which need not multiply to 1
         return sp.Mod(a, sp.Rational(b) if b.is_Float else b, evaluate=False)
     new = expr.func(*args)
-    return _value(new) if isinstance(new, sp.Expr) and new.is_number else new
+    return evaluated(new) if isinstance(new, sp.Expr) and new.is_number else new
 
 
 def printed(expr):
@@ -101,7 +102,7 @@ def printed(expr):
     return expr if all(a is b for a, b in zip(args, expr.args)) else expr.func(*args)
 
 
-def _value(expr: sp.Expr) -> sp.Expr:
+def evaluated(expr: sp.Expr) -> sp.Expr:
     """A constant as one number: exact rationals kept, anything else (pi, J1(1), sin of a Float) as a
     Float of DIGITS digits."""
     if expr.is_Rational or expr.is_Float:
@@ -142,18 +143,23 @@ def schenato2003_values(v: Vehicle) -> dict:
 VALUES = {"doman2009": doman2009_values, "schenato2003": schenato2003_values}
 
 
-def check_domains(general: PaperInterface, values: dict, vehicle: Vehicle) -> None:
-    """Every folded value within the domain the declaration gives its quantity, as the general library
-    would check it at run time: a FoldError naming the vehicle file, the quantity and the range."""
-    seen = set()
-    quantities = []
+def fixed_quantities(general: PaperInterface, values: dict) -> list:
+    """Every declared quantity (struct field or scalar argument) the vehicle fixes, once each, in the
+    declaration's order."""
+    seen, out = set(), []
     for fn in general.functions:
         for arg in fn.args:
             qs = arg.struct.fields if isinstance(arg, StructIn) else \
                 (arg.quantity,) if isinstance(arg, ScalarIn) else arg.elements
-            quantities += [q for q in qs if q.symbol in values and q.symbol not in seen]
+            out += [q for q in qs if q.symbol in values and q.symbol not in seen]
             seen |= {q.symbol for q in qs}
-    for q in quantities:
+    return out
+
+
+def check_domains(general: PaperInterface, values: dict, vehicle: Vehicle) -> None:
+    """Every folded value within the domain the declaration gives its quantity, as the general library
+    would check it at run time: a FoldError naming the vehicle file, the quantity and the range."""
+    for q in fixed_quantities(general, values):
         x = values[q.symbol]
         d = q.domain
         ok = x.is_finite
@@ -244,12 +250,12 @@ def _constants(fn: Function, values: dict, key: str) -> list[Constant]:
     at DIGITS digits: an entry that is zero at this vehicle is an exact zero."""
     out = []
     for o in fn.outputs:
-        vals = tuple(printed(_value(sp.sympify(v).xreplace(values))) for v in o.values)
+        vals = tuple(printed(evaluated(sp.sympify(v).xreplace(values))) for v in o.values)
         if not all(v.is_number and v.is_finite for v in vals):
             raise FoldError(f"{key}: {fn.name}'s {o.name} does not fold to finite numbers")
         rows = o.row_names if o.kind == "array" else tuple(f.name for f in o.struct.fields) if o.struct else ()
         out.append(Constant(f"flapsym_{key}_{fn.name}_{o.name}", o.summary, o.unit, vals, o.kind == "scalar",
-                            rows, o.col_names, fn.name))
+                            rows, o.col_names, fn.name, o.name))
     return out
 
 
@@ -273,9 +279,9 @@ def folded_library(key: str, vehicle: Vehicle, general: PaperInterface) -> Folde
     from . import PAPERS
 
     reserved = {"real", "status", *PAPERS}  # the other headers of generated/c
-    if not re.fullmatch(r"[a-z][a-z0-9]*", key) or key in reserved:
+    if not re.fullmatch(r"[a-z][a-z0-9_]*", key) or key in reserved:
         raise FoldError(f"vehicles/{vehicle.file}: the file's stem {key!r} names its C library (flapsym_{key}_*, "
-                        f"flapsym/{key}.h): it must be lower-case letters and digits, starting with a letter, "
+                        f"flapsym/{key}.h): it must be lower-case letters, digits and underscores, starting with a letter, "
                         f"and none of {', '.join(sorted(reserved))}")
     values = VALUES[vehicle.paper](vehicle)
     check_domains(general, values, vehicle)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import jinja2
 
-from .folded import Constant, FoldedLibrary
+from .folded import Constant, FoldedLibrary, evaluated, fixed_quantities, printed
 from .printer import real_literal
 from .source import wrap
 
@@ -24,7 +24,7 @@ def _declaration(c: Constant) -> str:
 
 def _doc(c: Constant, paper: str) -> list[str]:
     shape = "" if c.scalar else f"[{len(c.values)}]"
-    lines = [f"{c.summary} [{c.unit}]: flapsym_{paper}_{c.source}'s {c.c_name.rsplit(c.source + '_', 1)[1]}{shape} "
+    lines = [f"{c.summary} [{c.unit}]: flapsym_{paper}_{c.source}'s {c.output}{shape} "
              "at this vehicle."]
     if c.col_names:
         lines.append(f"Rows {{{', '.join(c.row_names)}}}, columns {{{', '.join(c.col_names)}}}, row-major.")
@@ -45,16 +45,8 @@ def _initialiser(c: Constant) -> list[str]:
 
 def folded_values(lib: FoldedLibrary) -> list[str]:
     """`name = value unit` of every declared quantity the vehicle fixes, in the declaration's order."""
-    seen, out = set(), []
-    for fn in lib.general.functions:
-        for arg in fn.args:
-            quantities = getattr(arg, "struct", None) and arg.struct.fields or \
-                ((arg.quantity,) if hasattr(arg, "quantity") else arg.elements)
-            for q in quantities:
-                if q.symbol in lib.values and q.symbol not in seen:
-                    seen.add(q.symbol)
-                    out.append(f"{q.name} = {repr(float(lib.values[q.symbol]))} {q.unit}")
-    return out
+    return [f"{q.name} = {float(printed(evaluated(lib.values[q.symbol])))!r} {q.unit}"
+            for q in fixed_quantities(lib.general, lib.values)]
 
 
 def render_folded(env: jinja2.Environment, lib: FoldedLibrary) -> dict[str, str]:
