@@ -45,7 +45,7 @@ def _initialiser(c: Constant) -> list[str]:
 
 def folded_values(lib: FoldedLibrary) -> list[str]:
     """`name = value unit` of every declared quantity the vehicle fixes, in the declaration's order."""
-    return [f"{q.name} = {float(printed(evaluated(lib.values[q.symbol])))!r} {q.unit}"
+    return [f"{q.name} = {float(printed(evaluated(lib.values[q.symbol])))!r} [{q.unit}]"
             for q in fixed_quantities(lib.general, lib.values)]
 
 

@@ -5,9 +5,9 @@
  *   the code was optimised, so each function reads and checks only the inputs the vehicle does not
  *   fix; the outputs of functions of fixed inputs only are constants.
  *
- * Folded in: F = 1.6439078906250002e-09 kg m; L = 0.00715 m; A_0 = 1.05 rad; T =
- *   0.006666666666666667 s; K_DC = 1.0 rad/V; omega_n = 942.4777960769379 rad/s; Q = 3.0 1; m =
- *   0.0001 kg; g = 9.80665 m/s^2.
+ * Folded in: F = 1.6439078906250002e-09 [kg m]; L = 0.00715 [m]; A_0 = 1.05 [rad]; T =
+ *   0.006666666666666667 [s]; K_DC = 1.0 [rad/V]; omega_n = 942.4777960769379 [rad/s]; Q = 3.0
+ *   [1]; m = 0.0001 [kg]; g = 9.80665 [m/s^2].
  *
  * L. Schenato, D. Campolo, S. Sastry, "Controllability Issues in Flapping Flight for Biomimetic
  *   Micro Aerial Vehicles (MAVs)", IEEE CDC 2003

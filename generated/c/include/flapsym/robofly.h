@@ -5,11 +5,12 @@
  *   substituted before the code was optimised, so each function reads and checks only the inputs
  *   the vehicle does not fix; the outputs of functions of fixed inputs only are constants.
  *
- * Folded in: R = 0.015 m; b = 0.0075 m; c = 0.007333333333333333 m; alpha = 0.7853981633974483
- *   rad; rho = 1.225 kg/m^3; w = 0.003 m; dx_R = 0.0 m; dz_R = 0.0 m; dx_L = 0.0 m; dz_L = 0.0 m;
- *   A = 1.0 rad; eta = 0.0 rad; k_L = 3.989420104778775e-09 kg m; k_D = 3.7665429822985556e-09 kg
- *   m; x_cp = -0.0023047619047619045 m; y_cp = 0.009642857142857142 m; m = 6e-05 kg; g = 9.80665
- *   m/s^2; omega_0 = 384.0440818549415 rad/s.
+ * Folded in: R = 0.015 [m]; b = 0.0075 [m]; c = 0.007333333333333333 [m]; alpha =
+ *   0.7853981633974483 [rad]; rho = 1.225 [kg/m^3]; w = 0.003 [m]; dx_R = 0.0 [m]; dz_R = 0.0 [m];
+ *   dx_L = 0.0 [m]; dz_L = 0.0 [m]; A = 1.0 [rad]; eta = 0.0 [rad]; k_L = 3.989420104778775e-09
+ *   [kg m]; k_D = 3.7665429822985556e-09 [kg m]; x_cp = -0.0023047619047619045 [m]; y_cp =
+ *   0.009642857142857142 [m]; m = 6e-05 [kg]; g = 9.80665 [m/s^2]; omega_0 = 384.0440818549415
+ *   [rad/s].
  *
  * D. B. Doman, M. W. Oppenheimer, D. O. Sigthorsson, "Dynamics and Control of a Minimally Actuated
  *   Biomimetic Vehicle: Part I - Aerodynamic Model", AIAA GNC 2009
