@@ -40,6 +40,11 @@ class Field:
 
 LENGTH = Field("m", 0.0, 1.0, meaning="a length")
 OFFSET = Field("m", -1.0, 1.0, meaning="a hinge offset")
+# the body inertia about the centre of mass, body axes (the flight dynamics); positive definite, see load()
+MOMENT = Field("kg m^2", 0.0, 1.0, meaning="a principal moment of inertia")
+PRODUCT = Field("kg m^2", -1.0, 1.0, meaning="a product of inertia")
+INERTIA = {"inertia_xx": MOMENT, "inertia_yy": MOMENT, "inertia_zz": MOMENT,
+           "inertia_xy": PRODUCT, "inertia_xz": PRODUCT, "inertia_yz": PRODUCT}
 
 SCHEMAS: dict[str, dict[str, Field]] = {
     "doman2009": {
@@ -55,6 +60,7 @@ SCHEMAS: dict[str, dict[str, Field]] = {
         "stroke_amplitude": Field("rad", 0.0, 3.8317),
         "stroke_bias": Field("rad", -math.pi / 2, math.pi / 2),
         "gravity": Field("m/s^2", 0.0, 100.0),
+        **INERTIA,
     },
     "schenato2003": {
         "mass": Field("kg", 0.0, 1.0),
@@ -69,6 +75,7 @@ SCHEMAS: dict[str, dict[str, Field]] = {
         "force_coefficient": Field("1", 0.0, 10.0),
         # the triangle wave keeps |phi| < pi/2 on each side of the offset
         "stroke_amplitude": Field("rad", 0.0, math.pi / 2),
+        **INERTIA,
     },
 }
 
@@ -131,7 +138,32 @@ def load(path: Path) -> Vehicle:
             raise VehicleError(
                 f"{label}: key '{low_key}' = {vehicle.values[low_key]:g} must be below "
                 f"{high_key} = {vehicle.values[high_key]:g}; allowed (0, {vehicle.values[high_key]:g}) m")
+    _check_inertia(label, vehicle.values)
     return vehicle
+
+
+def inertia_matrix(values: dict[str, float]) -> list[list[float]]:
+    """The symmetric 3x3 inertia tensor (kg m^2, body axes) of a vehicle's values."""
+    xx, yy, zz = (values[f"inertia_{k}"] for k in ("xx", "yy", "zz"))
+    xy, xz, yz = (values[f"inertia_{k}"] for k in ("xy", "xz", "yz"))
+    return [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]
+
+
+def _check_inertia(label: str, values: dict[str, float]) -> None:
+    """A rigid body's inertia is positive definite (leading minors > 0) and its principal moments obey the
+    triangle inequality J_a + J_b >= J_c (mass lies at non-negative squared distances)."""
+    J = inertia_matrix(values)
+    minors = (J[0][0], J[0][0] * J[1][1] - J[0][1] ** 2,
+              J[0][0] * (J[1][1] * J[2][2] - J[1][2] ** 2) - J[0][1] * (J[0][1] * J[2][2] - J[1][2] * J[0][2])
+              + J[0][2] * (J[0][1] * J[1][2] - J[1][1] * J[0][2]))
+    if not all(mn > 0 for mn in minors):
+        raise VehicleError(f"{label}: keys 'inertia_xx' ... 'inertia_yz' give an inertia tensor that is not "
+                           "positive definite; allowed: leading minors > 0")
+    xx, yy, zz = J[0][0], J[1][1], J[2][2]
+    for a, b, c, name in ((yy, zz, xx, "xx"), (xx, zz, yy, "yy"), (xx, yy, zz, "zz")):
+        if a + b < c:
+            raise VehicleError(f"{label}: key 'inertia_{name}' = {c:g} kg m^2 exceeds the sum of the other two "
+                               f"principal moments ({a + b:g}); allowed (0, {a + b:g}] kg m^2")
 
 
 def load_all(paths: list[Path]) -> dict[str, Vehicle]:

@@ -5,7 +5,7 @@ import warnings
 
 import sympy as sp
 
-from . import allocation, cycle_average, forces, frames, planform, printed, quadrature, sampling, split_cycle
+from . import allocation, cycle_average, flight, forces, frames, planform, printed, quadrature, sampling, split_cycle
 from . import symbols as s
 from ..catalogue import Catalogue, Check, Entry, compare, define
 
@@ -305,7 +305,10 @@ def build_catalogue() -> Catalogue:
     _averaging(cat, quad)
     _averages(cat, quad)
     _hover_and_allocation(cat, quad)
+    for entry in flight.catalogue_entries():
+        cat.add(entry)
     order = {f"eq{i}": i for i in range(1, 69)}
-    order.update({"table1": 10.5, "table2": 10.6, "table3": 11.5, "table4": 13.5})
+    order.update({"table1": 10.5, "table2": 10.6, "table3": 11.5, "table4": 13.5, "flight_dynamics": 2000,
+                  "averaged_flight_dynamics": 2001})
     cat.entries.sort(key=lambda e: order.get(e.id, 1000))
     return cat

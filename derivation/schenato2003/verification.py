@@ -8,7 +8,7 @@ import numpy as np
 import sympy as sp
 
 from . import (
-    averaging, delayed_stall, linearisation, periodic_state, printed, pwm, pwm_map, quadrature, rigid_body,
+    averaging, delayed_stall, flight, linearisation, periodic_state, printed, pwm, pwm_map, quadrature, rigid_body,
     sampling, thorax, triangle_wave,
 )
 from . import symbols as s
@@ -658,13 +658,15 @@ def build_catalogue() -> Catalogue:
     _thorax(cat, quad)
     _pwm(cat, quad, numbers)
     _pwm_claims(cat, numbers)
+    for entry in flight.catalogue_entries():
+        cat.add(entry)
     order = {f"eq{i}": float(i) for i in range(1, 22)}
     order.update({"eq4_rotation": 4.1, "tip_positions": 2.5, "eq5_F": 5.1, "eq9_fz": 9.1, "eq10_tz": 10.1, "jacobian": 10.2,
                   "input_map": 12.1, "input_map_pinv": 12.2, "pseudo_inverse": 12.3, "hover_trim": 12.4,
                   "eq13_input": 13.1, "table1": 17.1, "steady_state": 17.2, "pwm_mean_wrench": 18.1,
                   "phase_plane_area": 18.2, "quadrant_table": 18.3, "fz_maximum": 18.4,
                   "pi_local_invertibility": 19.1, "time_constant": 21.1, "settling_within_a_cycle": 21.2,
-                  "lift_quality_factor": 21.3})
+                  "lift_quality_factor": 21.3, "flight_dynamics": 1.1, "averaged_flight_dynamics": 1.2})
     for i, name in enumerate(s.WRENCH_NAMES):
         order[f"eq6_{name}"] = 6.1 + i / 100
     cat.entries.sort(key=lambda e: order.get(e.id, 1000.0))
