@@ -175,6 +175,9 @@ class Export:
     inputs: tuple[Input, ...]
     outputs: tuple[Output, ...]
     notes: tuple[str, ...] = ()
+    # the group of functions compiled together ("" the paper's own set; "flight" the flight dynamics, a
+    # C source and header of their own so that an application links only the set it uses)
+    unit: str = ""
 
     def input(self, name: str) -> Input:
         return next(i for i in self.inputs if i.name == name)

@@ -68,6 +68,16 @@ def state_names() -> tuple[str, ...]:
     return tuple(s.name for s in STATE)
 
 
+_RATE_UNITS = {"m": "m/s", "m/s": "m/s^2", "1": "1/s", "rad/s": "rad/s^2"}
+
+
+def state_rate_components():
+    """The rows of dx/dt, named after the state with a leading d, with their units."""
+    from .exports import Component
+
+    return tuple(Component(f"d{q.name}", _RATE_UNITS[q.unit]) for q in STATE_QUANTITIES)
+
+
 # ------------------------------------------------------------------------------------------ quaternions
 
 def quaternion_product(a, b) -> sp.Matrix:

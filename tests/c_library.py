@@ -80,7 +80,12 @@ class Library:
         self.dll = ctypes.CDLL(str(path))
         header = GENERATED / "include" / "flapsym" / f"{paper}.h"
         self.prototypes = header_prototypes(header)
-        self.struct_fields = header_structs(header)
+        # a unit's header (doman2009_flight.h) includes its paper's for the structs defined there
+        self.struct_fields = {}
+        for included in re.findall(r'^#include "flapsym/(\w+)\.h"$', header.read_text(), re.M):
+            if included not in ("real", "status"):
+                self.struct_fields.update(header_structs(GENERATED / "include" / "flapsym" / f"{included}.h"))
+        self.struct_fields.update(header_structs(header))
         self.structs = {
             name: type(name, (ctypes.Structure,), {"_fields_": [(f, self.real) for f in fields]})
             for name, fields in self.struct_fields.items()

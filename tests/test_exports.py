@@ -11,7 +11,10 @@ import numpy as np
 import pytest
 import sympy as sp
 
+import random
+
 import test_c_backend
+import test_c_flight
 import test_c_schenato2003
 from c_library import GENERATED, build_and_load, header_prototypes, header_structs, status_codes
 from codegen import c as c_backend
@@ -28,6 +31,11 @@ DECLARED = {"doman2009": doman2009.exports(), "schenato2003": schenato2003.expor
 C_INTERFACES = {"doman2009": c_doman2009.interface, "schenato2003": c_schenato2003.interface}
 # an admissible value of every input of every function, as the C tests call them
 VALID = {"doman2009": test_c_backend.valid_inputs(), "schenato2003": test_c_schenato2003.valid_inputs()}
+for _paper, _valid in VALID.items():  # the flight dynamics, as tests/test_c_flight.py calls them
+    for _f in ("flight_dynamics", "averaged_flight_dynamics"):
+        _export = (doman2009 if _paper == "doman2009" else schenato2003).exports().function(_f)
+        _valid[_f] = test_c_flight._call_inputs(_export, test_c_flight._point(
+            _paper, random.Random("valid"), False, _f == "flight_dynamics"))
 CASADI = GENERATED.parent / "casadi"
 PAPERS = sorted(DECLARED)
 
@@ -49,11 +57,22 @@ def test_a_declaration_without_a_builder_for_an_output_fails_loudly():
 
 # ------------------------------------------------------------------------------------------------ C
 
+UNITS = {"doman2009": c_doman2009.unit_interfaces, "schenato2003": c_schenato2003.unit_interfaces}
+
+
+def header_stem(paper: str, f: ex.Export) -> str:
+    """The header declaring f: the paper's own, or its unit's (doman2009_flight.h)."""
+    return f"{paper}_{f.unit}" if f.unit else paper
+
+
 @pytest.mark.parametrize("paper", PAPERS)
 def test_c_interface_is_the_declaration(paper):
-    declared, iface = DECLARED[paper], C_INTERFACES[paper]()
-    assert [f.name for f in iface.functions] == [f.name for f in declared.functions]
-    for fn, f in zip(iface.functions, declared.functions):
+    declared = DECLARED[paper]
+    interfaces = [C_INTERFACES[paper](), *UNITS[paper]()]
+    functions = [fn for iface in interfaces for fn in iface.functions]
+    assert [f.name for f in functions] == [f.name for f in declared.functions]
+    assert [i.stem for i in interfaces for _ in i.functions] == [header_stem(paper, f) for f in declared.functions]
+    for fn, f in zip(functions, declared.functions):
         assert fn.summary == f.summary and fn.equations == f.equations
         assert [a.name for a in fn.args] == [i.name for i in f.inputs]
         for arg, inp in zip(fn.args, f.inputs):
@@ -67,12 +86,18 @@ def test_c_interface_is_the_declaration(paper):
 @pytest.mark.parametrize("paper", PAPERS)
 def test_c_header_prototypes_units_and_domains_follow_the_declaration(paper):
     declared = DECLARED[paper]
-    header = GENERATED / "include" / "flapsym" / f"{paper}.h"
-    protos, structs, text = header_prototypes(header), header_structs(header), prose(header)
-    assert list(protos) == [f"flapsym_{paper}_{f.name}" for f in declared.functions]
+    stems = sorted({header_stem(paper, f) for f in declared.functions})
+    headers = {stem: GENERATED / "include" / "flapsym" / f"{stem}.h" for stem in stems}
+    structs = {k: v for h in headers.values() for k, v in header_structs(h).items()}
+    for stem, header in headers.items():
+        assert list(header_prototypes(header)) == [f"flapsym_{paper}_{f.name}" for f in declared.functions
+                                                   if header_stem(paper, f) == stem]
     for rec in declared.records:
         assert structs[f"flapsym_{paper}_{rec.name}"] == [q.name for q in rec.fields]
     for f in declared.functions:
+        header = headers[header_stem(paper, f)]
+        # a unit's header documents its functions; its structs' fields are documented where they are defined
+        protos, text = header_prototypes(header), " ".join(prose(h) for h in headers.values())
         params = protos[f"flapsym_{paper}_{f.name}"].params
         assert [name for _, name, _ in params] == [i.name for i in f.inputs] + [o.name for o in f.outputs]
         for (ctype, _, size), inp in zip(params, f.inputs):
@@ -120,7 +145,12 @@ def test_casadi_files_and_readme_follow_the_declaration(paper):
 def c_libraries(tmp_path_factory):
     require_tool("cmake", "cmake")
     require_tool("gcc", "gcc")
-    return {paper: build_and_load(tmp_path_factory.mktemp(f"exports-{paper}"), paper, False) for paper in PAPERS}
+    out = {}
+    for paper in PAPERS:
+        build = tmp_path_factory.mktemp(f"exports-{paper}")
+        out[paper] = build_and_load(build, paper, False)
+        out[f"{paper}_flight"] = build_and_load(build, f"{paper}_flight", False)  # the same build, its header
+    return out
 
 
 def _python_values(f: ex.Export, inputs: dict) -> dict:
@@ -170,8 +200,9 @@ def test_python_checks_refuse_exactly_what_the_c_refuses(c_libraries, paper):
     codes = status_codes()
     ok, input_errors = codes["FLAPSYM_OK"], {codes["FLAPSYM_ERR_NONFINITE"], codes["FLAPSYM_ERR_DOMAIN"]}
     result_errors = {ok, codes["FLAPSYM_ERR_RANGE"], codes["FLAPSYM_ERR_SINGULAR"]}
-    lib, checked = c_libraries[paper], 0
+    checked = 0
     for f in DECLARED[paper].functions:
+        lib = c_libraries[header_stem(paper, f)]
         table = ex.domain_table(f)
         valid = VALID[paper][f.name]
         assert lib.call(f"flapsym_{paper}_{f.name}", valid)[0] == ok

@@ -44,7 +44,12 @@ def banner(paper: str | None) -> str:
 def interfaces(ctx: Context | None = None) -> list[PaperInterface]:
     """The C interfaces of the papers that were verified in this run (all known ones without ctx)."""
     selected = [p for p in PAPERS if ctx is None or p in ctx.catalogues]
-    return [import_module(PAPERS[p]).interface() for p in selected]
+    out = []
+    for p in selected:
+        module = import_module(PAPERS[p])
+        out.append(module.interface())
+        out.extend(module.unit_interfaces())
+    return out
 
 
 def _estrin(coefficients) -> tuple[list[str], str]:
@@ -105,12 +110,12 @@ def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, st
     common = {"banner": banner(paper.paper), "paper": paper, "functions": codes,
               "intro": wrap([paper.citation, paper.summary, *paper.notes], 96), "citation": wrap([paper.citation], 96)}
     header = env.get_template("include/flapsym/paper.h.j2").render(
-        **common, structs=structs, guard=f"FLAPSYM_{paper.paper.upper()}_H")
+        **common, structs=structs, guard=f"FLAPSYM_{paper.stem.upper()}_H", includes=paper.includes)
     source = env.get_template("src/paper.c.j2").render(**common, helpers=helpers, bessel=_bessel_context(),
-                                                       domain_type=domain_type(paper.paper),
+                                                       domain_type=domain_type(paper.stem),
                                                        validators=[validators[k] for k in sorted(validators)],
                                                        subroutines=[subroutines[k] for k in sorted(subroutines)])
-    return {f"include/flapsym/{paper.paper}.h": header, f"src/{paper.paper}.c": source}
+    return {f"include/flapsym/{paper.stem}.h": header, f"src/{paper.stem}.c": source}
 
 
 def render(papers: list[PaperInterface]) -> dict[str, str]:
@@ -127,7 +132,7 @@ def render(papers: list[PaperInterface]) -> dict[str, str]:
             banner=banner(None), functions=[(m, n) for m, n in FUNCTIONS if m in used],
             constants=[(m, n) for m, n in CONSTANTS if m in used]),
         "CMakeLists.txt": env.get_template("CMakeLists.txt.j2").render(
-            banner=banner(None), papers=[p.paper for p in papers]),
+            banner=banner(None), papers=[p.stem for p in papers]),
         **sources,
     }
     return files

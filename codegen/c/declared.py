@@ -57,12 +57,42 @@ def function(paper: str, export: Export, recipe: Recipe | None) -> Function:
                     notes=export.notes + (recipe.notes if recipe else ()), compact_program=compact)
 
 
-def interface(declared: PaperExports, recipes: dict[str, Recipe]) -> PaperInterface:
+def _records(functions) -> list[Record]:
+    used = []
+    for f in functions:
+        for r in [i.record for i in f.inputs] + [o.record for o in f.outputs]:
+            if r is not None and r not in used:
+                used.append(r)
+    return used
+
+
+def units(declared: PaperExports) -> list[str]:
+    """The paper's groups of functions, its own ("") first."""
+    out = [""]
+    for f in declared.functions:
+        if f.unit not in out:
+            out.append(f.unit)
+    return out
+
+
+def interface(declared: PaperExports, recipes: dict[str, Recipe], unit: str = "") -> PaperInterface:
+    """The C interface of one group of a paper's functions. The paper's own group defines every record
+    that no other group alone uses; another group's header includes the paper's and defines the rest."""
     unknown = set(recipes) - {f.name for f in declared.functions}
     if unknown:
         raise ValueError(f"{declared.paper}: C recipes for undeclared functions {sorted(unknown)}")
+    mine = [f for f in declared.functions if f.unit == unit]
+    others = [f for f in declared.functions if f.unit != unit]
+    if unit:
+        own = set(map(id, _records([f for f in declared.functions if not f.unit])))
+        records = [r for r in _records(mine) if id(r) not in own]
+        includes = (f"flapsym/{declared.paper}.h",)
+    else:
+        elsewhere = set(map(id, _records(others))) - set(map(id, _records(mine)))
+        records = [r for r in declared.records if id(r) not in elsewhere]
+        includes = ()
     return PaperInterface(declared.paper, declared.citation, declared.summary,
-                          tuple(struct(declared.paper, r) for r in declared.records),
-                          tuple(function(declared.paper, f, recipes.get(f.name)) for f in declared.functions),
-                          notes=declared.notes)
+                          tuple(struct(declared.paper, r) for r in records),
+                          tuple(function(declared.paper, f, recipes.get(f.name)) for f in mine),
+                          notes=declared.notes, unit=unit, includes=includes)
 

@@ -9,8 +9,11 @@ from functools import lru_cache
 
 import sympy as sp
 
+from derivation import flight as rigid
 from derivation.doman2009 import exports, forces, model, split_cycle
+from derivation.doman2009 import flight as doman_flight
 from derivation.doman2009 import symbols as s
+from derivation.schenato2003 import symbols as s_
 
 from .declared import Recipe, interface as declared_interface, struct
 from .interface import PaperInterface
@@ -192,6 +195,41 @@ RECIPES = {
 }
 
 
+# ------------------------------------------------------------------------------ flight dynamics (own unit)
+
+def flight_dynamics() -> Program:
+    return rigid_body_program(wrench())
+
+
+def averaged_flight_dynamics() -> Program:
+    return rigid_body_program(_average_program())
+
+
+def rigid_body_program(wrench_program: Program) -> Program:
+    """The wrench program's steps, its results moved to the bob-weight's centre of gravity as (f, tau),
+    then the rigid body's dx/dt (derivation/flight.py), guarded against a singular inertia or q = 0."""
+    wrench_ = doman_flight.about_displaced_centre(wrench_program.results)
+    let = Let(rigid.FORCE + rigid.TORQUE, tuple(wrench_), "the wrench about the centre of gravity moved by zeta")
+    return Program(wrench_program.steps + (let,), tuple(rigid.rigid_body_rhs()), *rigid_body_guards())
+
+
+def rigid_body_guards() -> tuple[tuple[sp.Expr, ...], tuple[str, ...]]:
+    J = sp.Matrix([[s_.J_xx, s_.J_xy, s_.J_xz], [s_.J_xy, s_.J_yy, s_.J_yz], [s_.J_xz, s_.J_yz, s_.J_zz]])
+    return ((sp.expand(J.det()), sum(c**2 for c in rigid.QUATERNION)),
+            ("det J (the inertia tensor is singular)", "|q|^2 (the attitude quaternion is zero)"))
+
+
+FLIGHT_RECIPES = {"flight_dynamics": Recipe(flight_dynamics, notes=WRENCH_NOTES),
+                  "averaged_flight_dynamics": Recipe(averaged_flight_dynamics)}
+
+
 @lru_cache(maxsize=None)
 def interface() -> PaperInterface:
     return declared_interface(exports.exports(), RECIPES)
+
+
+@lru_cache(maxsize=None)
+def unit_interfaces() -> tuple[PaperInterface, ...]:
+    """The flight dynamics, in flapsym/doman2009_flight.h and src/doman2009_flight.c: the general set's
+    Cortex-M4 size budget covers the aerodynamics an autopilot links, not a simulator's dynamics."""
+    return (declared_interface(exports.exports(), FLIGHT_RECIPES, unit="flight"),)

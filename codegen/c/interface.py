@@ -91,14 +91,23 @@ class Function:
 
 @dataclass
 class PaperInterface:
-    """Everything generated for one paper: `include/flapsym/<paper>.h` and `src/<paper>.c`."""
+    """Everything generated for one paper, or one unit of it: `include/flapsym/<stem>.h` and `src/<stem>.c`."""
     paper: str
     citation: str
     summary: str
     structs: tuple[Struct, ...]
     functions: tuple[Function, ...]
     notes: tuple[str, ...] = field(default_factory=tuple)
+    # a group of the paper's functions with a header and source of its own (`<paper>_<unit>`), which
+    # includes the paper's header for the structs defined there
+    unit: str = ""
+    includes: tuple[str, ...] = ()
 
     @property
     def prefix(self) -> str:
         return f"flapsym_{self.paper}"
+
+    @property
+    def stem(self) -> str:
+        """The file name of its header and source, and the tag of its file-local names."""
+        return f"{self.paper}_{self.unit}" if self.unit else self.paper

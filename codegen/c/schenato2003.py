@@ -10,6 +10,7 @@ from functools import lru_cache
 
 import sympy as sp
 
+from derivation import flight as rigid
 from derivation.schenato2003 import exports, model
 from derivation.schenato2003 import symbols as s
 
@@ -88,6 +89,35 @@ def wrench() -> Program:
 RECIPES = {"stroke": Recipe(stroke), "instantaneous_wrench": Recipe(wrench)}
 
 
+# ------------------------------------------------------------------------------ flight dynamics (own unit)
+
+def rigid_body_program(steps: tuple, wrench_: tuple) -> Program:
+    """steps, the wrench as (f, tau), then the rigid body's dx/dt (derivation/flight.py), guarded against a
+    singular inertia or q = 0."""
+    from .doman2009 import rigid_body_guards
+
+    let = Let(rigid.FORCE + rigid.TORQUE, tuple(wrench_), "the wrench")
+    return Program(tuple(steps) + (let,), tuple(rigid.rigid_body_rhs()), *rigid_body_guards())
+
+
+def flight_dynamics() -> Program:
+    w = wrench()
+    return rigid_body_program(w.steps, w.results)
+
+
+def averaged_flight_dynamics() -> Program:
+    return rigid_body_program((), tuple(model.average_wrench()))
+
+
+FLIGHT_RECIPES = {"flight_dynamics": Recipe(flight_dynamics), "averaged_flight_dynamics": Recipe(averaged_flight_dynamics)}
+
+
 @lru_cache(maxsize=None)
 def interface() -> PaperInterface:
     return declared_interface(exports.exports(), RECIPES)
+
+
+@lru_cache(maxsize=None)
+def unit_interfaces() -> tuple[PaperInterface, ...]:
+    """The flight dynamics, in flapsym/schenato2003_flight.h and src/schenato2003_flight.c."""
+    return (declared_interface(exports.exports(), FLIGHT_RECIPES, unit="flight"),)

@@ -198,13 +198,13 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     def flush():
         if pending:
             body.extend(f"const flapsym_real {q.name} = {sources[q.name]};" for q in pending if q.name in checked_names)
-            body.extend(check_lines(list(pending), bp.expression, paper.paper))
+            body.extend(check_lines(list(pending), bp.expression, paper.stem))
             pending.clear()
 
     for arg in fn.args:
         if arg in checked:
             flush()
-            v = validator(arg, bp.expression, paper.paper)
+            v = validator(arg, bp.expression, paper.stem)
             validators.append(v)
             body += [f"status = {v.check(arg.name)};", "if (status != FLAPSYM_OK) {", INDENT + "return status;", "}"]
         elif isinstance(arg, StructIn):

@@ -10,7 +10,8 @@ from ..exports import (
     FINITE, POSITIVE, Component, Domain, Export, Output, PaperExports, Quantity, Record, record_input,
     scalar_input, vector_input,
 )
-from . import allocation, model
+from .. import flight as rigid
+from . import allocation, flight, model
 from . import symbols as s
 
 PAPER = "doman2009"
@@ -63,6 +64,19 @@ U_COMPONENTS = components(model.INPUTS)
 ALLOCATION_INPUTS = components(allocation.ALLOCATION_INPUTS)
 
 
+FLIGHT_U = vector_input("u", (quantity(q) for q in flight.FLIGHT_INPUTS),
+                        "wing inputs and bob-weight {omega_L, delta_L, omega_R, delta_R, zeta}")
+BODY = record_input("body", rigid.BODY)
+STATE = vector_input("x", rigid.STATE_QUANTITIES, "state {p_x, p_y, p_z, v_x, v_y, v_z, q_w, q_x, q_y, q_z, "
+                     "omega_x, omega_y, omega_z}")
+XDOT = rigid.state_rate_components()
+FLIGHT_NOTES = ("State: position and velocity of the centre of gravity in a fixed frame with z_f up, the attitude "
+                "quaternion (body to fixed; any q != 0, R(q) is normalised by |q|^2) and the body rates. Hover "
+                "attitude q = (cos(pi/4), 0, -sin(pi/4), 0): x_B, the lift, up.",
+                "The wrench is taken about the centre of gravity moved by zeta along z_B: (X, Y, Z, L + zeta Y, "
+                "M - zeta X, N).")
+
+
 def _params_from_geometry() -> sp.Matrix:
     lumped = model.lumped_from_geometry()
     return sp.Matrix([lumped.get(q, q) for q in model.PARAMS])
@@ -85,7 +99,7 @@ def exports() -> PaperExports:
         PAPER, CITATION,
         "Blade-element aerodynamics of a flapping-wing vehicle with split-cycle frequency modulation: "
         "instantaneous and cycle-averaged wrench, control derivatives and hover allocation.",
-        (PARAMS, GEOMETRY),
+        (PARAMS, GEOMETRY, rigid.BODY),
         (
             Export("params_from_geometry", "Lumped model from the physical wing geometry.",
                    "Eqs 3-5 (k_L, k_D, with the planform's I_A), Eq 7 (Sane & Dickinson C_L, C_D; alpha in "
@@ -142,6 +156,20 @@ def exports() -> PaperExports:
                            "E^-1: {X, Z, L, M, N} -> {omega_L, delta_L, omega_R, delta_R, zeta}, 5 x 5 row-major",
                            ALLOCATION_INPUTS, ALLOCATED)),
                    notes=("zeta is the bob-weight shift of the centre of gravity along z_B (ventral positive).",)),
+            Export("flight_dynamics", "State derivative of the flapping vehicle in flight at time t.",
+                   "Schenato 2003 Eq 1 with a quaternion attitude (catalogue entry flight_dynamics), driven by "
+                   "the instantaneous wrench (Eqs 11-27) about the bob-weight's centre of gravity",
+                   (P, BODY, FLIGHT_U, T, STATE),
+                   (Output("xdot", flight.instantaneous, "d/dt of the state", XDOT),),
+                   notes=FLIGHT_NOTES + ("t is reduced modulo each wing's own period 2 pi / omega_W. At a stroke "
+                                         "reversal the right-hand side is continuous but not smooth: integrate "
+                                         "between reversals.",), unit="flight"),
+            Export("averaged_flight_dynamics", "State derivative of the averaged vehicle.",
+                   "Schenato 2003 Eq 1 with a quaternion attitude (catalogue entry averaged_flight_dynamics), "
+                   "driven by the cycle-averaged wrench (Eqs 40-68) about the bob-weight's centre of gravity",
+                   (P, BODY, FLIGHT_U, STATE),
+                   (Output("xdot", flight.averaged, "d/dt of the state", XDOT),),
+                   notes=FLIGHT_NOTES, unit="flight"),
         ),
         notes=("Body axes: x_B anterior, normal to the stroke plane (vertical at hover, so X is the lift), "
                "y_B towards the right wing, z_B ventral; wrench order {X, Y, Z, L, M, N}.",

@@ -10,7 +10,8 @@ from ..exports import (
     FINITE, POSITIVE, Component, Domain, Export, Output, PaperExports, Quantity, Record, record_input,
     scalar_input, vector_input,
 )
-from . import model
+from .. import flight as rigid
+from . import flight, model
 from . import symbols as s
 
 PAPER = "schenato2003"
@@ -53,6 +54,15 @@ VIRTUAL = components(s.W)
 U_COMPONENTS = components(model.INPUTS)
 
 
+BODY = record_input("body", rigid.BODY)
+STATE = vector_input("x", rigid.STATE_QUANTITIES, "state {p_x, p_y, p_z, v_x, v_y, v_z, q_w, q_x, q_y, q_z, "
+                     "omega_x, omega_y, omega_z}")
+XDOT = rigid.state_rate_components()
+FLIGHT_NOTES = ("State: position and velocity of the centre of mass in a fixed frame with z_f up, the attitude "
+                "quaternion (body to fixed; any q != 0, R(q) is normalised by |q|^2) and the body rates. Hover "
+                "attitude: the identity. No body damping (Eq 1's c = 0).",)
+
+
 def _periodic_stroke() -> sp.Matrix:
     """(phi, phidot) at any t: the stroke repeats with the period T."""
     reduced = sp.Mod(s.t, s.T, evaluate=False)
@@ -76,7 +86,7 @@ def exports() -> PaperExports:
         "Quasi-steady delayed-stall aerodynamics of a two-winged micro aerial vehicle driven by triangle-wave "
         "strokes: instantaneous and wingbeat-averaged wrench, its Jacobian in the six wing parameters, the "
         "hover input map with its pseudo-inverse, and the hover trim.",
-        (PARAMS,),
+        (PARAMS, rigid.BODY),
         (
             Export("stroke", "Wing angle and rate of one wing at time t (t taken modulo the period T).",
                    "Eq 4 (triangle-wave stroke with the split-cycle fraction rho, amplitude change kappa and "
@@ -133,6 +143,19 @@ def exports() -> PaperExports:
                     Output("u", _hover_inputs, "the trim input {1/2, 0, 0, 1/2, 0, 0}", U_COMPONENTS),
                     Output("p_hover", _hover_params, "p with its T replaced by the hover period",
                            components(model.PARAMS), kind="record", record=PARAMS))),
+            Export("flight_dynamics", "State derivative of the flapping vehicle in flight at time t.",
+                   "Eq 1 with a quaternion attitude (catalogue entry flight_dynamics), driven by the "
+                   "instantaneous wrench of Eqs 2-6 along the strokes of Eq 4",
+                   (P, BODY, U, T, STATE),
+                   (Output("xdot", flight.instantaneous, "d/dt of the state", XDOT),),
+                   notes=FLIGHT_NOTES + ("t is reduced modulo T. The right-hand side jumps where a wing reverses "
+                                         "(t = rho_w T and t = T): integrate between reversals.",), unit="flight"),
+            Export("averaged_flight_dynamics", "State derivative of the averaged vehicle.",
+                   "Eq 1 with a quaternion attitude (catalogue entry averaged_flight_dynamics), driven by the "
+                   "wingbeat-averaged wrench (Eqs 9-10 derived)",
+                   (P, BODY, U, STATE),
+                   (Output("xdot", flight.averaged, "d/dt of the state", XDOT),),
+                   notes=FLIGHT_NOTES, unit="flight"),
         ),
         notes=("Body frame: wrench order {f_x, f_y, f_z, tau_x, tau_y, tau_z}; gravity along z_f; tip "
                "positions p_l = L (sin phi_l, -cos phi_l, 0), p_r = L (sin phi_r, cos phi_r, 0).",

@@ -11,7 +11,9 @@ option(FLAPSYM_SINGLE_PRECISION "flapsym_real is float: float literals and float
 
 add_library(flapsym STATIC
     src/doman2009.c
+    src/doman2009_flight.c
     src/schenato2003.c
+    src/schenato2003_flight.c
 )
 add_library(flapsym::flapsym ALIAS flapsym)
 target_include_directories(flapsym PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
