@@ -279,6 +279,10 @@ def build_parser() -> argparse.ArgumentParser:
                      help="also build build/report/flapsym-derivations.pdf with latexmk (TeX Live from Debian)")
     rep.add_argument("--quiet", action="store_true")
     rep.set_defaults(func=cmd_report)
+
+    from .flight.command import add_parser as add_simulate
+
+    add_simulate(sub)
     return parser
 
 

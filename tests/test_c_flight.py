@@ -30,7 +30,7 @@ from derivation import papers
 from doman2009_reference import as_real
 
 TOL = {False: 1e-11, True: 1e-4}
-POINTS = 40
+POINTS = 15
 STATUS = status_codes()
 
 

@@ -1,0 +1,178 @@
+"""Benchmark of the flight simulator: wingbeats per second of the instantaneous 6-DOF model on the generated
+functions (codegen/flight: CasADi's CVODES on generated/casadi/<paper>_flight_dynamics.casadi, interval by
+interval between kinks) against the approach a user takes without flapsym: SciPy's solve_ivp (DOP853) on a
+lambdify-ed right-hand side of the same SymPy model (derivation/<paper>/flight.py, lambdify with cse,
+NumPy), at the same tolerance, given the same help (split at the same kinks, the same evaluation inside
+each interval, the same quaternion projection at its end), from the same state and inputs. Both answers
+are compared; then the time of `flapsym simulate` for each scenario, a fresh process each.
+
+Results go to BENCHMARKS.md under "## Flight simulation" (the section is replaced, the rest kept).
+
+    python benchmarks/flight.py [--no-write] [--wingbeats N]
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+import numpy as np  # noqa: E402
+import sympy as sp  # noqa: E402
+from scipy.integrate import solve_ivp  # noqa: E402
+
+from codegen.flight import integrate  # noqa: E402
+from codegen.flight.open_loop import OFFSETS  # noqa: E402
+from codegen.flight.vehicle import DEFAULT_VEHICLES, craft  # noqa: E402
+from codegen.vehicles import load  # noqa: E402
+from derivation import papers  # noqa: E402
+
+PAPERS = ("doman2009", "schenato2003")
+TARGET = 20.0  # the issue's: at least 20 times the peer's wingbeats per second
+
+
+def peer_rhs(paper: str):
+    """The SymPy model's dx/dt lambdify-ed as a user would: f(t, x, p, body, u) -> 13 values."""
+    export = papers.exports(paper).function("flight_dynamics")
+    groups = [list(i.symbols) for i in export.inputs]  # p, body, u, t, x
+    fn = sp.lambdify([groups[3][0], groups[4], groups[0], groups[1], groups[2]],
+                     list(export.output("xdot").values()), "numpy", cse=True)
+    return fn
+
+
+def fly_peer(c, fn, x0, u, t_end: float, tol: float) -> tuple[np.ndarray, int]:
+    """solve_ivp (DOP853, rtol = atol = tol) from kink to kink; the ends evaluated just inside."""
+    edges = integrate.kinks(c, u, 0.0, t_end)
+    x, evaluations = np.asarray(x0, float), 0
+    p, body, uu = list(c.p), list(c.body), list(u)
+    for a, b in zip(edges[:-1], edges[1:]):
+        lo, hi = a + integrate.INSIDE * (b - a), b - integrate.INSIDE * (b - a)
+
+        def rhs(t, y):
+            return np.array(fn(min(max(t, lo), hi), y, p, body, uu), dtype=float)
+
+        sol = solve_ivp(rhs, (a, b), x, method="DOP853", rtol=tol, atol=tol)
+        if not sol.success:
+            raise RuntimeError(sol.message)
+        evaluations += sol.nfev
+        x = integrate.normalised(sol.y[:, -1])
+    return x, evaluations
+
+
+def measure(paper: str, wingbeats: int, peer_wingbeats: int, tol: float) -> dict:
+    c = craft(paper, load(DEFAULT_VEHICLES[paper]))
+    u = c.inputs(OFFSETS[paper])
+    ours = integrate.dynamics(paper, averaged=False, tol=tol)
+    integrate.fly(c, ours, c.x_hover, u, c.period)  # warm
+    start = time.perf_counter()
+    _, xs = integrate.fly(c, ours, c.x_hover, u, wingbeats * c.period)
+    ours_rate = wingbeats / (time.perf_counter() - start)
+    _, xs_short = integrate.fly(c, ours, c.x_hover, u, peer_wingbeats * c.period)
+    t0 = time.perf_counter()
+    fn = peer_rhs(paper)
+    lambdify_s = time.perf_counter() - t0
+    start = time.perf_counter()
+    x_peer, nfev = fly_peer(c, fn, c.x_hover, u, peer_wingbeats * c.period, tol)
+    peer_rate = peer_wingbeats / (time.perf_counter() - start)
+    x_ours = xs_short[-1]
+    blocks = {"position": slice(0, 3), "velocity": slice(3, 6), "quaternion": slice(6, 10), "rate": slice(10, 13)}
+    agreement = {k: float(np.linalg.norm(x_ours[r] - x_peer[r]) / max(np.linalg.norm(x_peer[r]), 1e-300))
+                 for k, r in blocks.items()}
+    return {"paper": paper, "vehicle": c.name, "period_ms": c.period * 1e3, "ours": ours_rate, "peer": peer_rate,
+            "ratio": ours_rate / peer_rate, "wingbeats": wingbeats, "peer_wingbeats": peer_wingbeats,
+            "peer_evaluations_per_wingbeat": nfev / peer_wingbeats, "lambdify_s": lambdify_s,
+            "agreement": agreement, "tol": tol}
+
+
+def simulate_time(paper: str, scenario: str) -> float:
+    start = time.perf_counter()
+    done = subprocess.run([sys.executable, "-m", "codegen.cli", "simulate", "--paper", paper, "--scenario", scenario,
+                           "--quiet"], cwd=ROOT, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(done.stderr)
+    return time.perf_counter() - start
+
+
+def machine() -> str:
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    import casadi
+    import scipy
+
+    return f"{cpu}; CasADi {casadi.__version__}, SciPy {scipy.__version__}, SymPy {sp.__version__}, NumPy {np.__version__}"
+
+
+def report(results: list[dict], sims: dict, loads) -> str:
+    lines = ["## Flight simulation", "",
+             f"Measured by `python benchmarks/flight.py` on {machine()}. Load average at the start "
+             f"{loads[0]}; at the end {loads[1]}.", "",
+             "Wingbeats of the instantaneous 6-DOF model simulated per second (the vehicle files' vehicles at "
+             "their hover trim plus the open-loop input offset, from rest at the hover attitude). Ours: "
+             "`codegen.flight` with CasADi's CVODES (Adams) on the generated "
+             "`<paper>_flight_dynamics.casadi`, one integration per interval between kinks. Peer: SciPy "
+             "`solve_ivp` (DOP853) on the same SymPy model lambdify-ed (NumPy, cse), given the same kinks, "
+             "the same evaluation of each interval's ends just inside it, the same quaternion projection. "
+             "Both at absolute and relative tolerance "
+             f"{results[0]['tol']:g}; agreement is the relative difference of the two final states after the "
+             "peer's run, per block of the state.", "",
+             "| paper | T [ms] | ours [wingbeats/s] | peer [wingbeats/s] | ratio | target (>= 20) | peer's "
+             "evaluations per wingbeat | agreement (position, velocity, quaternion, rate) |",
+             "| --- | ---: | ---: | ---: | ---: | --- | ---: | --- |"]
+    for r in results:
+        agree = ", ".join(f"{r['agreement'][k]:.1e}" for k in ("position", "velocity", "quaternion", "rate"))
+        lines.append(f"| {r['paper']} | {r['period_ms']:.3g} | {r['ours']:.0f} | {r['peer']:.2f} | {r['ratio']:.0f} | "
+                     f"{'met' if r['ratio'] >= TARGET else 'missed'} | {r['peer_evaluations_per_wingbeat']:.0f} | "
+                     f"{agree} |")
+    lines += ["", "Ours over " + ", ".join(f"{r['wingbeats']}" for r in results) + " wingbeats, the peer over "
+              + ", ".join(f"{r['peer_wingbeats']}" for r in results) + " (the peer's lambdify took "
+              + ", ".join(f"{r['lambdify_s']:.1f} s" for r in results) + ", not counted).", "",
+              "`flapsym simulate` (a fresh process each, loading the generated functions, all four periods of "
+              "the open-loop measurement; target under a minute):", "",
+              "| paper | scenario | seconds |", "| --- | --- | ---: |"]
+    for (paper, scenario), s in sims.items():
+        lines.append(f"| {paper} | {scenario} | {s:.1f} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_section(text: str) -> Path:
+    path = ROOT / "BENCHMARKS.md"
+    old = path.read_text()
+    pattern = re.compile(r"^## Flight simulation\n.*?(?=^## |\Z)", re.S | re.M)
+    new = pattern.sub(text.rstrip() + "\n\n", old) if pattern.search(old) else old.rstrip() + "\n\n" + text
+    path.write_text(new.rstrip() + "\n")
+    return path
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--no-write", action="store_true", help="print the section instead of writing it")
+    parser.add_argument("--wingbeats", type=int, default=50, help="wingbeats of our run (the peer runs a tenth)")
+    args = parser.parse_args(argv)
+    loads = [" ".join(f"{x:.2f}" for x in os.getloadavg())]
+    results = [measure(p, args.wingbeats, max(args.wingbeats // 10, 2), integrate.TOLERANCE) for p in PAPERS]
+    from codegen.flight.command import SCENARIOS
+
+    sims = {(p, s): simulate_time(p, s) for p in PAPERS for s in SCENARIOS}
+    loads.append(" ".join(f"{x:.2f}" for x in os.getloadavg()))
+    text = report(results, sims, loads)
+    print(text)
+    if not args.no_write:
+        print(f"written to {write_section(text)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

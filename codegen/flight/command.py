@@ -1,0 +1,127 @@
+"""`flapsym simulate`: fly a vehicle on the generated functions and report what averaging predicts.
+
+Exit codes: 0 ok; 1 the run diverged (a state left its envelope or became non-finite: it says when and
+why, and writes no figure); 2 bad input (paper, scenario, vehicle file, a non-positive wingbeat count).
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+SCENARIOS = ("open-loop",)
+
+
+def _positive_int(text: str) -> int:
+    import argparse
+
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--wingbeats must be a whole number, got {text!r}; allowed 1 to 10000") from None
+    if not 1 <= n <= 10000:
+        raise argparse.ArgumentTypeError(f"--wingbeats must be between 1 and 10000, got {n}")
+    return n
+
+
+def add_parser(sub) -> None:
+    s = sub.add_parser("simulate", help="fly a vehicle on the generated dynamics: instantaneous against averaged")
+    s.add_argument("--paper", required=True, choices=("doman2009", "schenato2003"))
+    s.add_argument("--scenario", required=True, choices=SCENARIOS)
+    s.add_argument("--vehicle", metavar="FILE", help="vehicle file (default: vehicles/robofly.toml or mfi.toml)")
+    s.add_argument("--wingbeats", type=_positive_int, default=20, metavar="N",
+                   help="run length in wingbeats at the nominal period (default 20)")
+    s.add_argument("--json", metavar="FILE", help="write the figures as JSON")
+    s.add_argument("--plots", metavar="DIR", help="write the figures' plots (PNG) into DIR")
+    s.add_argument("--quiet", action="store_true")
+    s.set_defaults(func=cmd_simulate)
+
+
+def cmd_simulate(args) -> int:
+    from ..vehicles import VehicleError, load
+    from .vehicle import DEFAULT_VEHICLES, FlightError, craft
+
+    path = Path(args.vehicle) if args.vehicle else DEFAULT_VEHICLES[args.paper]
+    try:
+        vehicle = load(path)
+    except VehicleError as exc:
+        print(f"flapsym simulate: {exc}", file=sys.stderr)
+        return 2
+    if vehicle.paper != args.paper:
+        print(f"flapsym simulate: {path}: key 'paper' is {vehicle.paper!r}, but --paper is {args.paper!r}",
+              file=sys.stderr)
+        return 2
+    started = time.perf_counter()
+    try:
+        result = _open_loop(craft(args.paper, vehicle), args)
+    except FlightError as exc:
+        print(f"flapsym simulate: the run diverged: {exc}", file=sys.stderr)
+        return 1
+    result["elapsed_s"] = round(time.perf_counter() - started, 2)
+    if not args.quiet:
+        _print(result)
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+    return 0
+
+
+def _open_loop(c, args) -> dict:
+    from .integrate import TOLERANCE
+    from .open_loop import FACTORS, measure
+
+    def progress_factory():
+        if args.quiet:
+            return None, None
+        from rich.console import Console
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+        bar = Progress(TextColumn("open loop, T x {task.fields[k]}"), BarColumn(), TimeElapsedColumn(),
+                       console=Console(stderr=True))
+        task = bar.add_task("", total=len(FACTORS), k=FACTORS[0])
+        return bar, lambda k: bar.update(task, advance=1, k=k)
+
+    bar, step = progress_factory()
+    if bar:
+        bar.start()
+    try:
+        m = measure(c, wingbeats=args.wingbeats, progress=step)
+    finally:
+        if bar:
+            bar.stop()
+    if args.plots:
+        from .plots import open_loop_plots
+
+        open_loop_plots(Path(args.plots), c, m)
+    return {
+        "paper": c.paper, "vehicle": c.name, "scenario": "open-loop",
+        "integrator": {"method": "CasADi CVODES (Adams) between consecutive kinks", "tolerance": TOLERANCE},
+        "periods_s": m["periods_s"], "duration_s": m["duration_s"], "wingbeats_at_nominal": m["wingbeats_at_nominal"],
+        "inputs_offset": m["inputs_offset"],
+        "measures": {k: {**v, "within_0_2": abs(v["fitted_order"] - v["predicted_order"]) <= 0.2}
+                     for k, v in m["measures"].items()},
+    }
+
+
+def _print(result: dict) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    periods = result["periods_s"]
+    table = Table(title=f"{result['paper']} ({result['vehicle']}), open loop over {result['duration_s'] * 1e3:.1f} ms: "
+                        "instantaneous against averaged")
+    table.add_column("deviation")
+    for T in periods:
+        table.add_column(f"T = {T * 1e3:.3g} ms", justify="right")
+    table.add_column("order (fitted)", justify="right")
+    table.add_column("order (predicted)", justify="right")
+    units = {"position": "m", "velocity": "m/s", "attitude": "rad", "rate": "rad/s"}
+    for name, v in result["measures"].items():
+        q = name.split("_")[0]
+        table.add_row(f"{name.replace('_', ' ')} [{units[q]}]", *[f"{x:.3e}" for x in v["values"]],
+                      f"{v['fitted_order']:.2f}", str(v["predicted_order"]))
+    console = Console(width=140)
+    console.print(table)
+    console.print(f"integrator: {result['integrator']['method']}, tolerance {result['integrator']['tolerance']:g}; "
+                  f"{result['elapsed_s']} s", highlight=False)

@@ -1,0 +1,129 @@
+"""Integration of the generated dynamics between kinks.
+
+The instantaneous right-hand side is smooth only between the wings' stroke reversals and wingbeat ends
+(doman2009: continuous there but its rate's slope jumps; schenato2003: the stroke rate itself jumps), so
+each integration runs from one kink to the next, with CasADi's CVODES (Adams, absolute and relative
+tolerance `tol`) on that interval in the reduced time s = (t - a) / h in [0, 1]. Inside an interval the
+generated function picks its branch from t; at the interval's own ends it is evaluated a millionth of a
+millionth of the interval inside (t = a + clamp(s h, 1e-12 h, (1 - 1e-12) h)), so that an end never selects
+the neighbouring half-stroke.
+
+Where a C compiler is found, CasADi compiles the interval's right-hand side (its `jit` with the shell
+compiler, -O2) before the first interval: about ten times faster per evaluation than CasADi's virtual
+machine, the same arithmetic.
+"""
+from __future__ import annotations
+
+import math
+import shutil
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from .vehicle import Craft, FlightError, load_function
+
+TOLERANCE = 1e-10  # CVODES abstol and reltol
+GRID = (0.25, 0.5, 0.75, 1.0)  # sample points within each interval (fractions of it)
+INSIDE = 1e-12  # how far inside its interval an end is evaluated, as a fraction of the interval
+ENVELOPE = {"position": 10.0, "speed": 100.0, "rate": 1e4}  # m, m/s, rad/s: beyond, the run has diverged
+
+
+def kinks(craft: Craft, u: np.ndarray, t0: float, t1: float) -> list[float]:
+    """The times in (t0, t1) where either wing reverses or starts a wingbeat, sorted, with t0 and t1.
+
+    doman2009: wing W's wingbeat lasts 2 pi / omega_W and its upstroke pi / (omega_W - delta_W)
+    (split_cycle.upstroke_end); schenato2003: the wingbeat lasts T and wing w's downstroke rho_w T."""
+    if craft.paper == "doman2009":
+        wings = [(2 * math.pi / u[0], math.pi / (u[0] - u[1])), (2 * math.pi / u[2], math.pi / (u[2] - u[3]))]
+        marks = [(P, (0.0, d)) for P, d in wings]
+    else:
+        T = craft.p[3]
+        marks = [(T, (0.0, u[0] * T, u[3] * T))]
+    times = {t0, t1}
+    for period, offsets in marks:
+        k = math.floor(t0 / period)
+        while k * period < t1:
+            for d in offsets:
+                t = k * period + d
+                if t0 < t < t1:
+                    times.add(t)
+            k += 1
+    out = sorted(times)
+    # drop slivers that round-off makes of coincident kinks
+    return [t for i, t in enumerate(out) if i == 0 or t - out[i - 1] > 1e-12 * (t1 - t0 + abs(t))]
+
+
+@dataclass
+class Integrator:
+    """dx/dt of one generated function, integrated over one smooth interval and sampled on GRID."""
+    function: ca.Function
+    timed: bool
+    tol: float = TOLERANCE
+    compiled: bool = shutil.which("gcc") is not None or shutil.which("cc") is not None
+
+    def __post_init__(self):
+        f = self.function
+        sizes = [f.size1_in(i) for i in range(f.n_in())]
+        x = ca.SX.sym("x", 13)
+        a, h, s = ca.SX.sym("a"), ca.SX.sym("h"), ca.SX.sym("s")
+        args = [ca.SX.sym(f.name_in(i), sizes[i]) for i in range(f.n_in() - 1 - int(self.timed))]
+        if self.timed:
+            t = a + ca.fmin(ca.fmax(s * h, INSIDE * h), (1 - INSIDE) * h)
+            rhs = f(*args, t, x)
+        else:
+            rhs = f(*args, x)
+        params = ca.vertcat(*args, a, h)
+        opts = {"abstol": self.tol, "reltol": self.tol, "linear_multistep_method": "adams",
+                "nonlinear_solver_iteration": "functional", "max_num_steps": 100000}
+        if self.compiled:
+            opts.update({"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O2"], "verbose": False}})
+        self._solver = ca.integrator(f"{f.name()}_interval", "cvodes",
+                                     {"x": x, "p": params, "ode": h * rhs, "t": s}, 0.0, list(GRID), opts)
+
+    def interval(self, x, inputs, a: float, b: float) -> np.ndarray:
+        """13 x len(GRID): the state at a + GRID (b - a), from x at a."""
+        params = np.concatenate([np.asarray(v, float).ravel() for v in inputs] + [[a, b - a]])
+        return np.array(self._solver(x0=x, p=params)["xf"])
+
+
+def dynamics(paper: str, averaged: bool, tol: float = TOLERANCE) -> Integrator:
+    name = "averaged_flight_dynamics" if averaged else "flight_dynamics"
+    return Integrator(load_function(paper, name), timed=not averaged, tol=tol)
+
+
+def normalised(x: np.ndarray) -> np.ndarray:
+    """The state with its quaternion projected back onto |q| = 1 (round-off drift only; R(q) in the
+    generated functions is normalised anyway)."""
+    y = np.array(x, float)
+    y[6:10] /= np.linalg.norm(y[6:10])
+    return y
+
+
+def check_envelope(x: np.ndarray, t: float, t_start: float = 0.0) -> None:
+    if not np.all(np.isfinite(x)):
+        raise FlightError(f"the state became non-finite at t = {t:.6g} s")
+    for what, rows, limit in (("position", slice(0, 3), ENVELOPE["position"]),
+                              ("speed", slice(3, 6), ENVELOPE["speed"]), ("rate", slice(10, 13), ENVELOPE["rate"])):
+        size = float(np.linalg.norm(x[rows]))
+        if size > limit:
+            raise FlightError(f"the {what} left its envelope at t = {t:.6g} s: |{what}| = {size:.3g} > {limit:g}")
+
+
+def fly(craft: Craft, integrator: Integrator, x0, u, t_end: float, progress=None):
+    """Integrate from x0 at t = 0 to t_end with constant inputs u, interval by interval between kinks.
+    Returns (times, states) at every GRID point of every interval (t = 0 first)."""
+    inputs = (craft.p, craft.body, u)
+    edges = kinks(craft, u, 0.0, t_end)
+    times, states = [0.0], [np.asarray(x0, float)]
+    x = states[0]
+    for i, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+        xs = integrator.interval(x, inputs, a, b)
+        times.extend(a + g * (b - a) for g in GRID)
+        states.extend(xs.T)
+        x = normalised(xs[:, -1])
+        states[-1] = x
+        check_envelope(x, b)
+        if progress is not None:
+            progress(b)
+    return np.array(times), np.array(states)

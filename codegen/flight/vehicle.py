@@ -1,0 +1,94 @@
+"""A vehicle in flight: the generated functions of its paper and their inputs from its vehicle file.
+
+Everything numeric comes from generated/casadi/: the lumped parameters (doman2009: params_from_geometry;
+schenato2003: the delayed-stall constant of the hover tables), the hover trim (hover_trim) and the
+dynamics. The body record is (m, g, J_xx, J_yy, J_zz, J_xy, J_xz, J_yz) from the file.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from ..vehicles import Vehicle
+
+ROOT = Path(__file__).resolve().parent.parent.parent
+CASADI = ROOT / "generated" / "casadi"
+PAPERS = ("doman2009", "schenato2003")
+DEFAULT_VEHICLES = {"doman2009": ROOT / "vehicles" / "robofly.toml", "schenato2003": ROOT / "vehicles" / "mfi.toml"}
+# hover attitude (body to fixed, z_f up): doman2009's lift is along x_B, schenato2003's along z_b
+HOVER_QUATERNION = {"doman2009": (math.sqrt(0.5), 0.0, -math.sqrt(0.5), 0.0), "schenato2003": (1.0, 0.0, 0.0, 0.0)}
+
+
+class FlightError(RuntimeError):
+    """The run diverged (a state left its envelope or became non-finite): it stops, says when and why."""
+
+
+def load_function(paper: str, name: str) -> ca.Function:
+    path = CASADI / f"{paper}_{name}.casadi"
+    if not path.exists():
+        raise FileNotFoundError(f"{path} is missing: run `flapsym regenerate`")
+    return ca.Function.load(str(path))
+
+
+@dataclass
+class Craft:
+    """One paper's vehicle: p (the lumped parameters), body, the nominal inputs and the wingbeat period."""
+    paper: str
+    name: str
+    p: np.ndarray
+    body: np.ndarray
+    u_hover: np.ndarray
+    period: float  # the nominal wingbeat period at hover, s
+    x_hover: np.ndarray = field(default_factory=lambda: np.zeros(13))
+
+    def scaled(self, factor: float) -> "Craft":
+        """The same averaged wrench at the wingbeat period `factor` times the nominal: the force constants
+        scale with the period squared, the frequencies (doman2009: omega, delta) inversely."""
+        p, u = self.p.copy(), self.u_hover.copy()
+        if self.paper == "doman2009":
+            p[0:2] *= factor**2  # k_L, k_D
+            u[0:4] /= factor  # omega_L, delta_L, omega_R, delta_R
+        else:
+            p[0] *= factor**2  # F
+            p[3] *= factor  # T
+        return replace(self, p=p, u_hover=u, period=self.period * factor)
+
+    def inputs(self, offset) -> np.ndarray:
+        """Hover inputs plus an offset; doman2009's split-cycle offsets are fractions of the frequency."""
+        u = self.u_hover + np.asarray(offset, float)
+        if self.paper == "doman2009":
+            u = self.u_hover.copy()
+            off = np.asarray(offset, float)
+            u[0] *= 1 + off[0]
+            u[2] *= 1 + off[2]
+            u[1] = off[1] * u[0]
+            u[3] = off[3] * u[2]
+            u[4] = off[4]
+        return u
+
+
+def craft(paper: str, vehicle: Vehicle) -> Craft:
+    v = vehicle.values
+    body = np.array([v["mass"], v["gravity"], v["inertia_xx"], v["inertia_yy"], v["inertia_zz"],
+                     v["inertia_xy"], v["inertia_xz"], v["inertia_yz"]], float)
+    if paper == "doman2009":
+        geometry = [v["wing_length"], v["wing_break"], v["max_chord"], math.radians(v["angle_of_attack"]),
+                    v["air_density"], v["hinge_width"], v["dx_R"], v["dz_R"], v["dx_L"], v["dz_L"],
+                    v["stroke_amplitude"], v["stroke_bias"]]
+        p = np.array(load_function(paper, "params_from_geometry")(geometry)).ravel()
+        omega_0, u = load_function(paper, "hover_trim")(p, v["mass"], v["gravity"])
+        u_hover = np.r_[np.array(u).ravel(), 0.0]  # and no bob-weight shift
+        period = 2 * math.pi / float(omega_0)
+    else:
+        from ..hover_trim import schenato2003_parameters
+
+        p0 = np.array(list(schenato2003_parameters(vehicle).values()), float)
+        T, u, p_hover = load_function(paper, "hover_trim")(p0, v["mass"], v["gravity"])
+        p, u_hover, period = np.array(p_hover).ravel(), np.array(u).ravel(), float(T)
+    x_hover = np.zeros(13)
+    x_hover[6:10] = HOVER_QUATERNION[paper]
+    return Craft(paper, vehicle.name, p, body, u_hover, period, x_hover)

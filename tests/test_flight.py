@@ -1,0 +1,128 @@
+"""The simulator on the generated functions: averaging measured in open loop, and `flapsym simulate`'s
+handling of bad input and of a run that diverges.
+
+The open-loop orders are fitted over T, T/2, T/4, T/8 (20 nominal wingbeats, the averaged wrench held
+fixed) and each must lie within 0.2 of the order derived in codegen/flight/open_loop.py: 1 for the
+largest deviation and the drift of every quantity, 1 for the oscillation of velocity and rate, 2 for
+that of position and attitude. The integrator's tolerance (1e-10) is far below the smallest deviation
+measured (1e-7 m), so the fit sees the model, not the integrator.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from codegen import cli
+from codegen.flight import integrate, open_loop
+from codegen.flight.vehicle import DEFAULT_VEHICLES, craft
+from codegen.vehicles import load
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture(scope="module", params=["doman2009", "schenato2003"])
+def measured(request):
+    c = craft(request.param, load(DEFAULT_VEHICLES[request.param]))
+    return c, open_loop.measure(c, wingbeats=20)
+
+
+def test_every_open_loop_order_is_the_predicted_one(measured):
+    _, m = measured
+    wrong = {k: (round(v["fitted_order"], 2), v["predicted_order"]) for k, v in m["measures"].items()
+             if abs(v["fitted_order"] - v["predicted_order"]) > 0.2}
+    assert not wrong, wrong
+    assert len(m["measures"]) == 12
+
+
+def test_deviations_shrink_with_the_period_and_the_averaged_model_stays_on_its_path(measured):
+    c, m = measured
+    for v in m["measures"].values():
+        assert all(a > b for a, b in zip(v["values"], v["values"][1:]))
+    # the averaged model flown from hover at the trim inputs stays at rest (hover is its equilibrium)
+    t, x = integrate.fly(c, integrate.dynamics(c.paper, averaged=True), c.x_hover, c.u_hover, 5 * c.period)
+    assert np.abs(x[:, 0:6]).max() < 1e-9 and np.abs(x[:, 10:13]).max() < 1e-6
+
+
+def test_kinks_are_every_reversal_and_wingbeat_start_of_either_wing():
+    c = craft("doman2009", load(DEFAULT_VEHICLES["doman2009"]))
+    u = c.inputs((0.1, 0.2, 0.0, -0.1, 0.0))  # different frequencies and split cycles
+    ks = integrate.kinks(c, u, 0.0, 3 * c.period)
+    for om, de in ((u[0], u[1]), (u[2], u[3])):
+        beat, up = 2 * np.pi / om, np.pi / (om - de)
+        for k in range(3):
+            for t in (k * beat, k * beat + up):
+                if t < 3 * c.period:
+                    assert min(abs(np.array(ks) - t)) < 1e-15
+    assert ks == sorted(ks) and ks[0] == 0.0 and ks[-1] == 3 * c.period
+
+
+def _run(capsys, *argv):
+    code = cli.main(["simulate", *argv])
+    return code, capsys.readouterr()
+
+
+def test_simulate_writes_the_named_figures(tmp_path, capsys):
+    out = tmp_path / "run.json"
+    code, _ = _run(capsys, "--paper", "schenato2003", "--scenario", "open-loop", "--wingbeats", "4",
+                   "--json", str(out), "--quiet")
+    assert code == 0
+    data = json.loads(out.read_text())
+    assert {"paper", "vehicle", "scenario", "integrator", "periods_s", "duration_s", "measures"} <= set(data)
+    assert set(data["measures"]["rate_oscillation"]) == {"values", "fitted_order", "predicted_order", "within_0_2"}
+
+
+@pytest.mark.parametrize("argv, expect", [
+    (["--paper", "nobody2000", "--scenario", "open-loop"], "invalid choice"),
+    (["--paper", "doman2009", "--scenario", "loop-the-loop"], "invalid choice"),
+    (["--paper", "doman2009", "--scenario", "open-loop", "--wingbeats", "0"], "between 1 and 10000"),
+    (["--paper", "doman2009", "--scenario", "open-loop", "--vehicle", str(ROOT / "vehicles" / "mfi.toml")],
+     "key 'paper'"),
+])
+def test_bad_usage_exits_2(capsys, argv, expect):
+    code, out = _run(capsys, *argv)
+    assert code == 2 and expect in out.err
+
+
+def _mfi_with(tmp_path, **values) -> Path:
+    lines = (ROOT / "vehicles" / "mfi.toml").read_text().splitlines()
+    for key, value in values.items():
+        i = lines.index(f"[{key}]")
+        lines[i + 1] = f"value = {value}"
+    path = tmp_path / "edited.toml"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_a_vehicle_without_the_inertia_exits_2_naming_file_and_key(tmp_path, capsys):
+    text = (ROOT / "vehicles" / "mfi.toml").read_text()
+    start = text.index("[inertia_zz]")
+    cut = text[:start] + text[text.index("[inertia_xy]"):]
+    path = tmp_path / "no_inertia.toml"
+    path.write_text(cut)
+    code, out = _run(capsys, "--paper", "schenato2003", "--scenario", "open-loop", "--vehicle", str(path))
+    assert code == 2 and "no_inertia.toml" in out.err and "'inertia_zz'" in out.err and "kg m^2" in out.err
+
+
+@pytest.mark.parametrize("values, expect", [
+    ({"inertia_xx": "-1e-9"}, "out of range"),
+    ({"inertia_yy": "nan"}, "must be finite"),
+    ({"inertia_xy": "2e-9"}, "not positive definite"),
+    ({"inertia_zz": "3e-9"}, "exceeds the sum of the other two"),
+])
+def test_a_bad_inertia_exits_2(tmp_path, capsys, values, expect):
+    code, out = _run(capsys, "--paper", "schenato2003", "--scenario", "open-loop",
+                     "--vehicle", str(_mfi_with(tmp_path, **values)))
+    assert code == 2 and "edited.toml" in out.err and expect in out.err
+
+
+def test_a_diverging_run_stops_exits_1_and_writes_no_figure(tmp_path, capsys):
+    # an inertia a million times too small: the body rates leave their envelope within a few wingbeats
+    path = _mfi_with(tmp_path, inertia_xx="1e-15", inertia_yy="1e-15", inertia_zz="0.34e-15")
+    plots, out_json = tmp_path / "plots", tmp_path / "run.json"
+    code, out = _run(capsys, "--paper", "schenato2003", "--scenario", "open-loop", "--vehicle", str(path),
+                     "--plots", str(plots), "--json", str(out_json), "--quiet")
+    assert code == 1 and "diverged" in out.err and "t = " in out.err and "envelope" in out.err
+    assert not plots.exists() and not out_json.exists()
