@@ -198,11 +198,24 @@ RECIPES = {
 # ------------------------------------------------------------------------------ flight dynamics (own unit)
 
 def flight_dynamics() -> Program:
-    return rigid_body_program(wrench())
+    return rigid_body_program(own_subroutines(wrench()))
 
 
 def averaged_flight_dynamics() -> Program:
-    return rigid_body_program(_average_program())
+    return rigid_body_program(own_subroutines(_average_program()))
+
+
+def own_subroutines(program: Program, unit: str = "flight") -> Program:
+    """The program with each subroutine it calls renamed after the unit's file (flapsym_half_stroke_flight):
+    a static function of one name in one file only (MISRA C:2012 5.9)."""
+    def rename(step):
+        if isinstance(step, Call):
+            sub = step.sub
+            sub = Subroutine(f"{sub.name}_{unit}", sub.struct, sub.struct_name, sub.inputs,
+                             own_subroutines(sub.program, unit) if sub.program.steps else sub.program, sub.comment)
+            return Call(sub, step.args, step.targets, step.comment)
+        return step
+    return Program(tuple(rename(st) for st in program.steps), program.results, program.guards, program.guard_text)
 
 
 def rigid_body_program(wrench_program: Program) -> Program:

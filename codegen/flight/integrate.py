@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 import shutil
 from dataclasses import dataclass
+from functools import lru_cache
 
 import casadi as ca
 import numpy as np
@@ -87,7 +88,9 @@ class Integrator:
         return np.array(self._solver(x0=x, p=params)["xf"])
 
 
+@lru_cache(maxsize=None)
 def dynamics(paper: str, averaged: bool, tol: float = TOLERANCE) -> Integrator:
+    """The integrator of a paper's generated dynamics, built (and compiled) once per process."""
     name = "averaged_flight_dynamics" if averaged else "flight_dynamics"
     return Integrator(load_function(paper, name), timed=not averaged, tol=tol)
 

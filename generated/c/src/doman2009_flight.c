@@ -266,7 +266,7 @@ static int flapsym_check_doman2009_flight_x(const flapsym_real v[13])
 }
 
 /* coefficients of the averaged model: parameters only */
-static void flapsym_average_coefficients(const flapsym_doman2009_params *p, flapsym_real out[18])
+static void flapsym_average_coefficients_flight(const flapsym_doman2009_params *p, flapsym_real out[18])
 {
     const flapsym_real k_L = p->k_L;
     const flapsym_real k_D = p->k_D;
@@ -325,7 +325,7 @@ static void flapsym_average_coefficients(const flapsym_doman2009_params *p, flap
 }
 
 /* phi, phidot and the stroke sign s (+1 upstroke, -1 downstroke) of one wing at time t */
-static void flapsym_half_stroke(const flapsym_doman2009_params *p, flapsym_real omega, flapsym_real delta, flapsym_real t, flapsym_real out[3])
+static void flapsym_half_stroke_flight(const flapsym_doman2009_params *p, flapsym_real omega, flapsym_real delta, flapsym_real t, flapsym_real out[3])
 {
     const flapsym_real A = p->A;
     const flapsym_real eta = p->eta;
@@ -421,17 +421,17 @@ int flapsym_doman2009_flight_dynamics(const flapsym_doman2009_params *p, const f
     flapsym_real guard1;
     flapsym_real scale1;
     /* left wing */
-    flapsym_real half_stroke_0[3];
-    flapsym_half_stroke(p, omega_L, delta_L, t, half_stroke_0);
-    const flapsym_real phi_L = half_stroke_0[0];
-    const flapsym_real phidot_L = half_stroke_0[1];
-    const flapsym_real s_L = half_stroke_0[2];
+    flapsym_real half_stroke_flight_0[3];
+    flapsym_half_stroke_flight(p, omega_L, delta_L, t, half_stroke_flight_0);
+    const flapsym_real phi_L = half_stroke_flight_0[0];
+    const flapsym_real phidot_L = half_stroke_flight_0[1];
+    const flapsym_real s_L = half_stroke_flight_0[2];
     /* right wing */
-    flapsym_real half_stroke_1[3];
-    flapsym_half_stroke(p, omega_R, delta_R, t, half_stroke_1);
-    const flapsym_real phi_R = half_stroke_1[0];
-    const flapsym_real phidot_R = half_stroke_1[1];
-    const flapsym_real s_R = half_stroke_1[2];
+    flapsym_real half_stroke_flight_1[3];
+    flapsym_half_stroke_flight(p, omega_R, delta_R, t, half_stroke_flight_1);
+    const flapsym_real phi_R = half_stroke_flight_1[0];
+    const flapsym_real phidot_R = half_stroke_flight_1[1];
+    const flapsym_real s_R = half_stroke_flight_1[2];
     const flapsym_real x0 = phidot_L*phidot_L;
     const flapsym_real x1 = x0*k_L;
     const flapsym_real x2 = phidot_R*phidot_R;
@@ -600,26 +600,26 @@ int flapsym_doman2009_averaged_flight_dynamics(const flapsym_doman2009_params *p
     flapsym_real guard1;
     flapsym_real scale1;
     /* coefficients: parameters only */
-    flapsym_real average_coefficients_0[18];
-    flapsym_average_coefficients(p, average_coefficients_0);
-    const flapsym_real coef0_0_0 = average_coefficients_0[0];
-    const flapsym_real coef0_0_1 = average_coefficients_0[1];
-    const flapsym_real coef0_1_1 = average_coefficients_0[2];
-    const flapsym_real coef0_2_1 = average_coefficients_0[3];
-    const flapsym_real coef0_3_1 = average_coefficients_0[4];
-    const flapsym_real coef0_4_0 = average_coefficients_0[5];
-    const flapsym_real coef0_4_1 = average_coefficients_0[6];
-    const flapsym_real coef0_5_0 = average_coefficients_0[7];
-    const flapsym_real coef0_5_1 = average_coefficients_0[8];
-    const flapsym_real coef1_0_0 = average_coefficients_0[9];
-    const flapsym_real coef1_0_1 = average_coefficients_0[10];
-    const flapsym_real coef1_1_1 = average_coefficients_0[11];
-    const flapsym_real coef1_2_1 = average_coefficients_0[12];
-    const flapsym_real coef1_3_1 = average_coefficients_0[13];
-    const flapsym_real coef1_4_0 = average_coefficients_0[14];
-    const flapsym_real coef1_4_1 = average_coefficients_0[15];
-    const flapsym_real coef1_5_0 = average_coefficients_0[16];
-    const flapsym_real coef1_5_1 = average_coefficients_0[17];
+    flapsym_real average_coefficients_flight_0[18];
+    flapsym_average_coefficients_flight(p, average_coefficients_flight_0);
+    const flapsym_real coef0_0_0 = average_coefficients_flight_0[0];
+    const flapsym_real coef0_0_1 = average_coefficients_flight_0[1];
+    const flapsym_real coef0_1_1 = average_coefficients_flight_0[2];
+    const flapsym_real coef0_2_1 = average_coefficients_flight_0[3];
+    const flapsym_real coef0_3_1 = average_coefficients_flight_0[4];
+    const flapsym_real coef0_4_0 = average_coefficients_flight_0[5];
+    const flapsym_real coef0_4_1 = average_coefficients_flight_0[6];
+    const flapsym_real coef0_5_0 = average_coefficients_flight_0[7];
+    const flapsym_real coef0_5_1 = average_coefficients_flight_0[8];
+    const flapsym_real coef1_0_0 = average_coefficients_flight_0[9];
+    const flapsym_real coef1_0_1 = average_coefficients_flight_0[10];
+    const flapsym_real coef1_1_1 = average_coefficients_flight_0[11];
+    const flapsym_real coef1_2_1 = average_coefficients_flight_0[12];
+    const flapsym_real coef1_3_1 = average_coefficients_flight_0[13];
+    const flapsym_real coef1_4_0 = average_coefficients_flight_0[14];
+    const flapsym_real coef1_4_1 = average_coefficients_flight_0[15];
+    const flapsym_real coef1_5_0 = average_coefficients_flight_0[16];
+    const flapsym_real coef1_5_1 = average_coefficients_flight_0[17];
     const flapsym_real x1 = omega_L*(delta_L - omega_L)/((FLAPSYM_REAL(2.0)*delta_L) - omega_L);
     const flapsym_real x3 = omega_R*(delta_R - omega_R)/((FLAPSYM_REAL(2.0)*delta_R) - omega_R);
     /* basis functions: inputs only */
