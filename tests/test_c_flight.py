@@ -50,8 +50,8 @@ def _mpmath(expr):
 
 def _reference(export, wrench_of):
     inputs = [sym for inp in export.inputs for sym in inp.symbols]
-    xdot = sp.lambdify(inputs, _mpmath(export.output("xdot").values()), "mpmath")
-    wrench = sp.lambdify(inputs, _mpmath(wrench_of), "mpmath")
+    xdot = sp.lambdify(inputs, _mpmath(export.output("xdot").values()), "mpmath", cse=True)
+    wrench = sp.lambdify(inputs, _mpmath(wrench_of), "mpmath", cse=True)
     return inputs, xdot, wrench
 
 

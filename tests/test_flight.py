@@ -126,3 +126,21 @@ def test_a_diverging_run_stops_exits_1_and_writes_no_figure(tmp_path, capsys):
                      "--plots", str(plots), "--json", str(out_json), "--quiet")
     assert code == 1 and "diverged" in out.err and "t = " in out.err and "envelope" in out.err
     assert not plots.exists() and not out_json.exists()
+
+
+def test_hover_converges_and_its_limit_cycle_shrinks_at_the_predicted_order():
+    from codegen.flight import hover
+
+    c = craft("schenato2003", load(DEFAULT_VEHICLES["schenato2003"]))
+    m = hover.measure(c, batch=3, batch_wingbeats=40, perturbations=hover.PERTURBATIONS[:1])
+    assert m["controllability_rank"] == 12 and m["uncontrollable_directions"] == []
+    (n,) = m["nominal"]
+    assert all(r["converged"] for r in n["runs"])
+    wrong = {k: v for k, v in n["orders"].items() if abs(v["fitted_order"] - v["predicted_order"]) > 0.2}
+    assert not wrong, wrong
+    assert m["batch"]["converged"] == 3
+
+
+def test_hover_of_doman2009_is_refused_with_the_reason(capsys):
+    code, out = _run(capsys, "--paper", "doman2009", "--scenario", "hover")
+    assert code == 2 and "schenato2003 only" in out.err

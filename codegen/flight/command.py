@@ -11,7 +11,7 @@ import sys
 import time
 from pathlib import Path
 
-SCENARIOS = ("open-loop",)
+SCENARIOS = ("open-loop", "hover")
 
 
 def _positive_int(text: str) -> int:
@@ -31,8 +31,10 @@ def add_parser(sub) -> None:
     s.add_argument("--paper", required=True, choices=("doman2009", "schenato2003"))
     s.add_argument("--scenario", required=True, choices=SCENARIOS)
     s.add_argument("--vehicle", metavar="FILE", help="vehicle file (default: vehicles/robofly.toml or mfi.toml)")
-    s.add_argument("--wingbeats", type=_positive_int, default=20, metavar="N",
-                   help="run length in wingbeats at the nominal period (default 20)")
+    s.add_argument("--wingbeats", type=_positive_int, default=None, metavar="N",
+                   help="run length in wingbeats at the nominal period (default: open loop 20, hover 150)")
+    s.add_argument("--batch", type=_positive_int, default=100, metavar="N",
+                   help="hover: random perturbations with +-10 %% force-constant errors (default 100)")
     s.add_argument("--json", metavar="FILE", help="write the figures as JSON")
     s.add_argument("--plots", metavar="DIR", help="write the figures' plots (PNG) into DIR")
     s.add_argument("--quiet", action="store_true")
@@ -53,15 +55,21 @@ def cmd_simulate(args) -> int:
         print(f"flapsym simulate: {path}: key 'paper' is {vehicle.paper!r}, but --paper is {args.paper!r}",
               file=sys.stderr)
         return 2
+    if args.scenario == "hover" and args.paper != "schenato2003":
+        print("flapsym simulate: --scenario hover is flown for --paper schenato2003 only: doman2009's wings "
+              "start their wingbeats at their own times, which its generated flight_dynamics (one time t, "
+              "each wing reduced modulo its own period from t = 0) cannot express yet", file=sys.stderr)
+        return 2
     started = time.perf_counter()
     try:
-        result = _open_loop(craft(args.paper, vehicle), args)
+        c = craft(args.paper, vehicle)
+        result = _open_loop(c, args) if args.scenario == "open-loop" else _hover(c, args)
     except FlightError as exc:
         print(f"flapsym simulate: the run diverged: {exc}", file=sys.stderr)
         return 1
     result["elapsed_s"] = round(time.perf_counter() - started, 2)
     if not args.quiet:
-        _print(result)
+        (_print if args.scenario == "open-loop" else _print_hover)(result)
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
     return 0
@@ -86,7 +94,7 @@ def _open_loop(c, args) -> dict:
     if bar:
         bar.start()
     try:
-        m = measure(c, wingbeats=args.wingbeats, progress=step)
+        m = measure(c, wingbeats=args.wingbeats or 20, progress=step)
     finally:
         if bar:
             bar.stop()
@@ -125,3 +133,52 @@ def _print(result: dict) -> None:
     console.print(table)
     console.print(f"integrator: {result['integrator']['method']}, tolerance {result['integrator']['tolerance']:g}; "
                   f"{result['elapsed_s']} s", highlight=False)
+
+
+def _hover(c, args) -> dict:
+    from .hover import measure
+    from .integrate import TOLERANCE
+
+    progress = None if args.quiet else (lambda text: print(f"  hover: {text}", file=sys.stderr))
+    m = measure(c, wingbeats=args.wingbeats or 150, batch=args.batch, progress=progress)
+    for n in m["nominal"]:
+        for v in n["orders"].values():
+            v["within_0_2"] = abs(v["fitted_order"] - v["predicted_order"]) <= 0.2
+    if args.plots:
+        from .plots import hover_plots
+
+        hover_plots(Path(args.plots), c)
+    return {"paper": c.paper, "vehicle": c.name, "scenario": "hover",
+            "integrator": {"method": "CasADi CVODES (Adams) between consecutive kinks", "tolerance": TOLERANCE},
+            **m}
+
+
+def _print_hover(result: dict) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console(width=140)
+    console.print(f"{result['paper']} ({result['vehicle']}), hover: LQR on the averaged model at hover through "
+                  f"B^+; controllability rank {result['controllability_rank']} of {result['states']} "
+                  f"({result['virtual_inputs']} virtual inputs, input matrix rank {result['input_rank']}); "
+                  f"uncontrollable directions: {result['uncontrollable_directions'] or 'none'}; closed-loop poles "
+                  f"{result['closed_loop_poles_rad_s'][0]:.1f} to {result['closed_loop_poles_rad_s'][-1]:.1f} rad/s",
+                  highlight=False)
+    for k, n in enumerate(result["nominal"]):
+        table = Table(title=f"perturbation {k + 1}: residual limit cycle (last 20 wingbeats)")
+        table.add_column("T (ms)")
+        table.add_column("converged")
+        table.add_column("settling (s)", justify="right")
+        for name in n["orders"]:
+            table.add_column(name, justify="right")
+        for r in n["runs"]:
+            table.add_row(f"{r['period_s'] * 1e3:.3g}", str(r["converged"]), f"{r['settling_s']:.3f}",
+                          *[f"{r['residual'][q]:.3e}" for q in n["orders"]])
+        table.add_row("order", "", "", *[f"{v['fitted_order']:.2f} (predicted {v['predicted_order']})"
+                                         for v in n["orders"].values()])
+        console.print(table)
+    b = result["batch"]
+    console.print(f"batch: {b['converged']} of {b['runs']} converged ({b['wingbeats']} wingbeats, force constants "
+                  f"+-{b['force_constant_error'] * 100:.0f} %); worst residual "
+                  + ", ".join(f"{k} {v:.3e}" for k, v in (b["worst_residual"] or {}).items())
+                  + f"; {result['elapsed_s']} s", highlight=False)

@@ -15,7 +15,9 @@ machine, the same arithmetic.
 from __future__ import annotations
 
 import math
+import os
 import shutil
+import tempfile
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -79,8 +81,14 @@ class Integrator:
                 "nonlinear_solver_iteration": "functional", "max_num_steps": 100000}
         if self.compiled:
             opts.update({"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O2"], "verbose": False}})
-        self._solver = ca.integrator(f"{f.name()}_interval", "cvodes",
-                                     {"x": x, "p": params, "ode": h * rhs, "t": s}, 0.0, list(GRID), opts)
+        # CasADi writes the JIT's C source and objects into the working directory: build in a temporary one
+        here, work = os.getcwd(), tempfile.mkdtemp(prefix="flapsym-flight-")
+        os.chdir(work)
+        try:
+            self._solver = ca.integrator(f"{f.name()}_interval", "cvodes",
+                                         {"x": x, "p": params, "ode": h * rhs, "t": s}, 0.0, list(GRID), opts)
+        finally:
+            os.chdir(here)
 
     def interval(self, x, inputs, a: float, b: float) -> np.ndarray:
         """13 x len(GRID): the state at a + GRID (b - a), from x at a."""

@@ -51,3 +51,32 @@ def open_loop_plots(directory: Path, craft, m: dict) -> list[Path]:
     fig.savefig(paths[1], dpi=120)
     plt.close(fig)
     return paths
+
+
+def hover_plots(directory: Path, craft) -> list[Path]:
+    """hover.png: the first nominal perturbation flown at T, T/2, T/4: the error blocks against time."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .hover import BLOCKS, FACTORS, PERTURBATIONS, design, fly_hover
+
+    directory.mkdir(parents=True, exist_ok=True)
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+    for k in FACTORS:
+        ck = craft.scaled(k)
+        t, e, _ = fly_hover(ck, design(ck), PERTURBATIONS[0], int(round(150 / k)))
+        for ax, (name, rows) in zip(axes.flat, BLOCKS.items()):
+            ax.semilogy(t, np.linalg.norm(e[:, rows], axis=1), lw=0.7, label=f"T = {ck.period * 1e3:.3g} ms")
+            ax.set_ylabel(f"|{name} error|")
+            ax.grid(alpha=0.3, which="both")
+    axes[0, 0].legend(fontsize=8)
+    for ax in axes[1]:
+        ax.set_xlabel("t [s]")
+    fig.suptitle(f"{craft.paper} ({craft.name}): hover from a perturbed state, LQR on the averaged model")
+    fig.tight_layout()
+    path = directory / "hover.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return [path]
