@@ -139,8 +139,9 @@ def report(results: list[dict], sims: dict, loads) -> str:
     lines += ["", "Ours over " + ", ".join(f"{r['wingbeats']}" for r in results) + " wingbeats, the peer over "
               + ", ".join(f"{r['peer_wingbeats']}" for r in results) + " (the peer's lambdify took "
               + ", ".join(f"{r['lambdify_s']:.1f} s" for r in results) + ", not counted).", "",
-              "`flapsym simulate` (a fresh process each, loading the generated functions, all four periods of "
-              "the open-loop measurement; target under a minute):", "",
+              "`flapsym simulate` (a fresh process each, loading and compiling the generated functions; open "
+              "loop: all four periods; hover: two perturbations at three periods and the batch of 100; target "
+              "under a minute each):", "",
               "| paper | scenario | seconds |", "| --- | --- | ---: |"]
     for (paper, scenario), s in sims.items():
         lines.append(f"| {paper} | {scenario} | {s:.1f} |")
@@ -165,7 +166,8 @@ def main(argv=None) -> int:
     results = [measure(p, args.wingbeats, max(args.wingbeats // 10, 2), integrate.TOLERANCE) for p in PAPERS]
     from codegen.flight.command import SCENARIOS
 
-    sims = {(p, s): simulate_time(p, s) for p in PAPERS for s in SCENARIOS}
+    # hover is flown for schenato2003 only (doman2009's is refused, see codegen/flight/hover.py)
+    sims = {(p, s): simulate_time(p, s) for p in PAPERS for s in SCENARIOS if s != "hover" or p == "schenato2003"}
     loads.append(" ".join(f"{x:.2f}" for x in os.getloadavg()))
     text = report(results, sims, loads)
     print(text)

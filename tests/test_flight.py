@@ -132,7 +132,7 @@ def test_hover_converges_and_its_limit_cycle_shrinks_at_the_predicted_order():
     from codegen.flight import hover
 
     c = craft("schenato2003", load(DEFAULT_VEHICLES["schenato2003"]))
-    m = hover.measure(c, batch=3, batch_wingbeats=40, perturbations=hover.PERTURBATIONS[:1])
+    m = hover.measure(c, batch=3, batch_wingbeats=60, perturbations=hover.PERTURBATIONS[:1])
     assert m["controllability_rank"] == 12 and m["uncontrollable_directions"] == []
     (n,) = m["nominal"]
     assert all(r["converged"] for r in n["runs"])

@@ -80,10 +80,11 @@ class Integrator:
         opts = {"abstol": self.tol, "reltol": self.tol, "linear_multistep_method": "adams",
                 "nonlinear_solver_iteration": "functional", "max_num_steps": 100000}
         if self.compiled:
-            opts.update({"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O2"], "verbose": False}})
+            opts.update({"jit": True, "compiler": "shell", "jit_cleanup": False,
+                         "jit_options": {"flags": ["-O2"], "verbose": False, "cleanup": False}})
         # CasADi writes the JIT's C source and objects into the working directory: build in a temporary one
-        here, work = os.getcwd(), tempfile.mkdtemp(prefix="flapsym-flight-")
-        os.chdir(work)
+        here = os.getcwd()
+        os.chdir(_scratch())
         try:
             self._solver = ca.integrator(f"{f.name()}_interval", "cvodes",
                                          {"x": x, "p": params, "ode": h * rhs, "t": s}, 0.0, list(GRID), opts)
@@ -94,6 +95,17 @@ class Integrator:
         """13 x len(GRID): the state at a + GRID (b - a), from x at a."""
         params = np.concatenate([np.asarray(v, float).ravel() for v in inputs] + [[a, b - a]])
         return np.array(self._solver(x0=x, p=params)["xf"])
+
+
+@lru_cache(maxsize=None)
+def _scratch() -> str:
+    """One temporary directory per process for the JIT's files, removed at exit (CasADi's own cleanup is off:
+    it would run after this directory is gone)."""
+    import atexit
+
+    path = tempfile.mkdtemp(prefix="flapsym-flight-")
+    atexit.register(shutil.rmtree, path, True)
+    return path
 
 
 @lru_cache(maxsize=None)
