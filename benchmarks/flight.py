@@ -36,6 +36,7 @@ from derivation import papers  # noqa: E402
 
 PAPERS = ("doman2009", "schenato2003")
 TARGET = 20.0  # the issue's: at least 20 times the peer's wingbeats per second
+ROUNDS = 3
 
 
 def peer_rhs(paper: str):
@@ -71,16 +72,21 @@ def measure(paper: str, wingbeats: int, peer_wingbeats: int, tol: float) -> dict
     u = c.inputs(OFFSETS[paper])
     ours = integrate.dynamics(paper, averaged=False, tol=tol)
     integrate.fly(c, ours, c.x_hover, u, c.period)  # warm
-    start = time.perf_counter()
-    _, xs = integrate.fly(c, ours, c.x_hover, u, wingbeats * c.period)
-    ours_rate = wingbeats / (time.perf_counter() - start)
-    _, xs_short = integrate.fly(c, ours, c.x_hover, u, peer_wingbeats * c.period)
     t0 = time.perf_counter()
     fn = peer_rhs(paper)
     lambdify_s = time.perf_counter() - t0
-    start = time.perf_counter()
-    x_peer, nfev = fly_peer(c, fn, c.x_hover, u, peer_wingbeats * c.period, tol)
-    peer_rate = peer_wingbeats / (time.perf_counter() - start)
+    # the process's CPU time (the machine is shared: wall time would count other processes' work), each
+    # side's best of ROUNDS rounds, the two sides in alternation
+    ours_s, peer_s = [], []
+    for _ in range(ROUNDS):
+        start = time.process_time()
+        integrate.fly(c, ours, c.x_hover, u, wingbeats * c.period)
+        ours_s.append(time.process_time() - start)
+        start = time.process_time()
+        x_peer, nfev = fly_peer(c, fn, c.x_hover, u, peer_wingbeats * c.period, tol)
+        peer_s.append(time.process_time() - start)
+    ours_rate, peer_rate = wingbeats / min(ours_s), peer_wingbeats / min(peer_s)
+    _, xs_short = integrate.fly(c, ours, c.x_hover, u, peer_wingbeats * c.period)
     x_ours = xs_short[-1]
     blocks = {"position": slice(0, 3), "velocity": slice(3, 6), "quaternion": slice(6, 10), "rate": slice(10, 13)}
     agreement = {k: float(np.linalg.norm(x_ours[r] - x_peer[r]) / max(np.linalg.norm(x_peer[r]), 1e-300))
@@ -92,7 +98,7 @@ def measure(paper: str, wingbeats: int, peer_wingbeats: int, tol: float) -> dict
 
 
 def simulate_time(paper: str, scenario: str) -> float:
-    start = time.perf_counter()
+    start = time.perf_counter()  # wall time: the command as a user waits for it
     done = subprocess.run([sys.executable, "-m", "codegen.cli", "simulate", "--paper", paper, "--scenario", scenario,
                            "--quiet"], cwd=ROOT, capture_output=True, text=True)
     if done.returncode != 0:
@@ -119,7 +125,8 @@ def report(results: list[dict], sims: dict, loads) -> str:
     lines = ["## Flight simulation", "",
              f"Measured by `python benchmarks/flight.py` on {machine()}. Load average at the start "
              f"{loads[0]}; at the end {loads[1]}.", "",
-             "Wingbeats of the instantaneous 6-DOF model simulated per second (the vehicle files' vehicles at "
+             "Wingbeats of the instantaneous 6-DOF model simulated per second of the process's CPU time (each "
+             f"side's best of {ROUNDS} rounds, the two in alternation; the vehicle files' vehicles at "
              "their hover trim plus the open-loop input offset, from rest at the hover attitude). Ours: "
              "`codegen.flight` with CasADi's CVODES (Adams) on the generated "
              "`<paper>_flight_dynamics.casadi`, one integration per interval between kinks. Peer: SciPy "
@@ -139,7 +146,7 @@ def report(results: list[dict], sims: dict, loads) -> str:
     lines += ["", "Ours over " + ", ".join(f"{r['wingbeats']}" for r in results) + " wingbeats, the peer over "
               + ", ".join(f"{r['peer_wingbeats']}" for r in results) + " (the peer's lambdify took "
               + ", ".join(f"{r['lambdify_s']:.1f} s" for r in results) + ", not counted).", "",
-              "`flapsym simulate` (a fresh process each, loading and compiling the generated functions; open "
+              "`flapsym simulate`, wall time (a fresh process each, loading and compiling the generated functions; open "
               "loop: all four periods; hover: two perturbations at three periods and the batch of 100; target "
               "under a minute each):", "",
               "| paper | scenario | seconds |", "| --- | --- | ---: |"]

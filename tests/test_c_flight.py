@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 import random
+from functools import lru_cache
 
 import mpmath
 import numpy as np
@@ -48,10 +49,34 @@ def _mpmath(expr):
     return expr.replace(lambda e: isinstance(e, sp.Mod), lambda e: e.args[0] - e.args[1] * sp.floor(e.args[0] / e.args[1]))
 
 
+@lru_cache(maxsize=None)
+def _reference_of(paper: str, name: str):
+    """(inputs, dx/dt, wrench) of the declared function, lambdify-ed once for both precisions."""
+    export = papers.exports(paper).function(name)
+    if paper == "doman2009":
+        from derivation.doman2009 import flight as doman_flight
+        from derivation.doman2009 import model as m
+
+        source = m.periodic_wrench() if name == "flight_dynamics" else m.average_wrench()
+        wrench_of = doman_flight.about_displaced_centre(source)
+    else:
+        from derivation.schenato2003 import model as m
+
+        wrench_of = m.periodic_wrench() if name == "flight_dynamics" else m.average_wrench()
+    return _reference(export, wrench_of)
+
+
 def _reference(export, wrench_of):
+    """The declared dx/dt is derivation.flight.driven_by(wrench): the rigid body's right-hand side with the
+    wrench substituted. It is evaluated as that composition, the wrench and the rigid body each lambdify-ed
+    for mpmath (the substituted expression is the same, and far slower to lambdify whole)."""
     inputs = [sym for inp in export.inputs for sym in inp.symbols]
-    xdot = sp.lambdify(inputs, _mpmath(export.output("xdot").values()), "mpmath", cse=True)
+    assert sp.Matrix(export.output("xdot").values()) == rigid.driven_by(wrench_of)
     wrench = sp.lambdify(inputs, _mpmath(wrench_of), "mpmath", cse=True)
+    body = sp.lambdify([*rigid.FORCE, *rigid.TORQUE, *inputs], rigid.rigid_body_rhs(), "mpmath")
+
+    def xdot(*args):
+        return body(*list(wrench(*args)), *args)
     return inputs, xdot, wrench
 
 
@@ -118,17 +143,7 @@ def test_flight_dynamics_match_the_model(case, name, single):
     paper, libs = case
     declared = papers.exports(paper)
     export = declared.function(name)
-    model = __import__(f"derivation.{paper}.flight", fromlist=["flight"])
-    if paper == "doman2009":
-        from derivation.doman2009 import model as m
-
-        source = m.periodic_wrench() if name == "flight_dynamics" else m.average_wrench()
-        wrench_of = model.about_displaced_centre(source)
-    else:
-        from derivation.schenato2003 import model as m
-
-        wrench_of = m.periodic_wrench() if name == "flight_dynamics" else m.average_wrench()
-    inputs, xdot, wrench = _reference(export, wrench_of)
+    inputs, xdot, wrench = _reference_of(paper, name)
     rng = random.Random(f"{paper}:{name}:{single}")
     worst = 0.0
     mpmath.mp.dps = 30
