@@ -33,8 +33,7 @@ STATUS = {-1: "a pointer argument is NULL", -2: "an input is NaN or infinite",
 
 def generated_tree() -> Path:
     """The checkout's generated/, or the copy of its declarations installed with the package."""
-    tree = locations.default_output()
-    return tree if tree is not None else locations.PACKAGE / "_generated"
+    return locations.generated_data()
 
 
 @functools.lru_cache(maxsize=None)

@@ -321,6 +321,10 @@ def build_parser() -> argparse.ArgumentParser:
                      help="write DIR/report/ (default: the checkout's generated/report/; required elsewhere)")
     rep.add_argument("--quiet", action="store_true")
     rep.set_defaults(func=cmd_report)
+
+    from .flight.command import add_parser as add_simulate
+
+    add_simulate(sub)
     return parser
 
 

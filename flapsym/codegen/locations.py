@@ -36,3 +36,9 @@ def cache_root() -> Path:
     if root is not None:
         return root / ".flapsym-cache"
     return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "flapsym"
+
+
+def generated_data() -> Path:
+    """What the Python API and the simulator read of generated/ (the declarations, the CasADi functions):
+    the checkout's generated/, or the copy installed with the package."""
+    return default_output() or PACKAGE / "_generated"

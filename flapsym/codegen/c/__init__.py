@@ -43,9 +43,15 @@ def banner(paper: str | None) -> str:
 
 
 def interfaces(ctx: Context | None = None) -> list[PaperInterface]:
-    """The C interfaces of the papers that were verified in this run (all known ones without ctx)."""
+    """The C interfaces of the papers that were verified in this run (all known ones without ctx): each
+    paper's own, then its units (a group of functions in files of their own, such as the flight dynamics)."""
     selected = [p for p in PAPERS if ctx is None or p in ctx.catalogues]
-    return [import_module(PAPERS[p]).interface() for p in selected]
+    out = []
+    for p in selected:
+        module = import_module(PAPERS[p])
+        out.append(module.interface())
+        out.extend(module.unit_interfaces())
+    return out
 
 
 def _estrin(coefficients) -> tuple[list[str], str]:
@@ -101,7 +107,7 @@ def source_parts(paper: PaperInterface) -> dict:
     if any("flapsym_check_domains(" in line for body in [*(c.body for c in codes), *(v.body for v in validators.values())]
            for line in body):
         helpers.add("domains")
-    return {"functions": codes, "helpers": helpers, "bessel": _bessel_context(), "domain_type": domain_type(paper.paper),
+    return {"functions": codes, "helpers": helpers, "bessel": _bessel_context(), "domain_type": domain_type(paper.stem),
             "validators": [validators[k] for k in sorted(validators)],
             "subroutines": [subroutines[k] for k in sorted(subroutines)]}
 
@@ -115,9 +121,9 @@ def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, st
     common = {"banner": banner(paper.paper), "paper": paper, "functions": parts["functions"],
               "intro": wrap([paper.citation, paper.summary, *paper.notes], 96), "citation": wrap([paper.citation], 96)}
     header = env.get_template("include/flapsym/paper.h.j2").render(
-        **common, structs=structs, guard=f"FLAPSYM_{paper.paper.upper()}_H")
+        **common, structs=structs, guard=f"FLAPSYM_{paper.stem.upper()}_H", includes=paper.includes)
     source = env.get_template("src/paper.c.j2").render(**{**parts, **common})
-    return {f"include/flapsym/{paper.paper}.h": header, f"src/{paper.paper}.c": source}
+    return {f"include/flapsym/{paper.stem}.h": header, f"src/{paper.stem}.c": source}
 
 
 def render(papers: list[PaperInterface], folded: list | None = None) -> dict[str, str]:
@@ -140,7 +146,7 @@ def render(papers: list[PaperInterface], folded: list | None = None) -> dict[str
             banner=banner(None), functions=[(m, n) for m, n in FUNCTIONS if m in used],
             constants=[(m, n) for m, n in CONSTANTS if m in used]),
         "CMakeLists.txt": env.get_template("CMakeLists.txt.j2").render(
-            banner=banner(None), papers=[p.paper for p in papers],
+            banner=banner(None), papers=[p.stem for p in papers],
             vehicles=[(lib.key, lib.vehicle.name, lib.general.paper) for lib in folded or []]),
         **sources,
     }
