@@ -3,8 +3,12 @@
 #include <stddef.h>
 
 #include "flapsym/doman2009.h"
+#include "flapsym/doman2009_flight.h"
+#include "flapsym/mfi.h"
 #include "flapsym/real.h"
+#include "flapsym/robofly.h"
 #include "flapsym/schenato2003.h"
+#include "flapsym/schenato2003_flight.h"
 #include "flapsym/status.h"
 #include "points.h"
 
@@ -213,6 +217,80 @@ int flapsym_doman2009_allocation_points(size_t n, const double *const in[], cons
     return refused;
 }
 
+int flapsym_doman2009_flight_dynamics_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
+{
+    size_t i;
+    int refused = 0;
+    for (i = 0u; i < n; ++i) {
+        const double *p_in = in[0] + ((ptrdiff_t)i * stride[0]);
+        flapsym_doman2009_params p;
+        p.k_L = p_in[0];
+        p.k_D = p_in[1];
+        p.x_cp = p_in[2];
+        p.y_cp = p_in[3];
+        p.alpha = p_in[4];
+        p.w = p_in[5];
+        p.dx_R = p_in[6];
+        p.dz_R = p_in[7];
+        p.dx_L = p_in[8];
+        p.dz_L = p_in[9];
+        p.A = p_in[10];
+        p.eta = p_in[11];
+        const double *body_in = in[1] + ((ptrdiff_t)i * stride[1]);
+        flapsym_doman2009_body body;
+        body.m = body_in[0];
+        body.g = body_in[1];
+        body.J_xx = body_in[2];
+        body.J_yy = body_in[3];
+        body.J_zz = body_in[4];
+        body.J_xy = body_in[5];
+        body.J_xz = body_in[6];
+        body.J_yz = body_in[7];
+        status[i] = flapsym_doman2009_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3][(ptrdiff_t)i * stride[3]], in[4] + ((ptrdiff_t)i * stride[4]), out[0] + (i * 13u));
+        if (status[i] != FLAPSYM_OK) {
+            ++refused;
+        }
+    }
+    return refused;
+}
+
+int flapsym_doman2009_averaged_flight_dynamics_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
+{
+    size_t i;
+    int refused = 0;
+    for (i = 0u; i < n; ++i) {
+        const double *p_in = in[0] + ((ptrdiff_t)i * stride[0]);
+        flapsym_doman2009_params p;
+        p.k_L = p_in[0];
+        p.k_D = p_in[1];
+        p.x_cp = p_in[2];
+        p.y_cp = p_in[3];
+        p.alpha = p_in[4];
+        p.w = p_in[5];
+        p.dx_R = p_in[6];
+        p.dz_R = p_in[7];
+        p.dx_L = p_in[8];
+        p.dz_L = p_in[9];
+        p.A = p_in[10];
+        p.eta = p_in[11];
+        const double *body_in = in[1] + ((ptrdiff_t)i * stride[1]);
+        flapsym_doman2009_body body;
+        body.m = body_in[0];
+        body.g = body_in[1];
+        body.J_xx = body_in[2];
+        body.J_yy = body_in[3];
+        body.J_zz = body_in[4];
+        body.J_xy = body_in[5];
+        body.J_xz = body_in[6];
+        body.J_yz = body_in[7];
+        status[i] = flapsym_doman2009_averaged_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3] + ((ptrdiff_t)i * stride[3]), out[0] + (i * 13u));
+        if (status[i] != FLAPSYM_OK) {
+            ++refused;
+        }
+    }
+    return refused;
+}
+
 int flapsym_schenato2003_params_from_geometry_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
 {
     size_t i;
@@ -386,6 +464,70 @@ int flapsym_schenato2003_hover_trim_points(size_t n, const double *const in[], c
             p_hover_out_at[4] = p_hover_out.K_DC;
             p_hover_out_at[5] = p_hover_out.omega_n;
             p_hover_out_at[6] = p_hover_out.Q;
+        }
+    }
+    return refused;
+}
+
+int flapsym_schenato2003_flight_dynamics_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
+{
+    size_t i;
+    int refused = 0;
+    for (i = 0u; i < n; ++i) {
+        const double *p_in = in[0] + ((ptrdiff_t)i * stride[0]);
+        flapsym_schenato2003_params p;
+        p.F = p_in[0];
+        p.L = p_in[1];
+        p.A_0 = p_in[2];
+        p.T = p_in[3];
+        p.K_DC = p_in[4];
+        p.omega_n = p_in[5];
+        p.Q = p_in[6];
+        const double *body_in = in[1] + ((ptrdiff_t)i * stride[1]);
+        flapsym_schenato2003_body body;
+        body.m = body_in[0];
+        body.g = body_in[1];
+        body.J_xx = body_in[2];
+        body.J_yy = body_in[3];
+        body.J_zz = body_in[4];
+        body.J_xy = body_in[5];
+        body.J_xz = body_in[6];
+        body.J_yz = body_in[7];
+        status[i] = flapsym_schenato2003_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3][(ptrdiff_t)i * stride[3]], in[4] + ((ptrdiff_t)i * stride[4]), out[0] + (i * 13u));
+        if (status[i] != FLAPSYM_OK) {
+            ++refused;
+        }
+    }
+    return refused;
+}
+
+int flapsym_schenato2003_averaged_flight_dynamics_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
+{
+    size_t i;
+    int refused = 0;
+    for (i = 0u; i < n; ++i) {
+        const double *p_in = in[0] + ((ptrdiff_t)i * stride[0]);
+        flapsym_schenato2003_params p;
+        p.F = p_in[0];
+        p.L = p_in[1];
+        p.A_0 = p_in[2];
+        p.T = p_in[3];
+        p.K_DC = p_in[4];
+        p.omega_n = p_in[5];
+        p.Q = p_in[6];
+        const double *body_in = in[1] + ((ptrdiff_t)i * stride[1]);
+        flapsym_schenato2003_body body;
+        body.m = body_in[0];
+        body.g = body_in[1];
+        body.J_xx = body_in[2];
+        body.J_yy = body_in[3];
+        body.J_zz = body_in[4];
+        body.J_xy = body_in[5];
+        body.J_xz = body_in[6];
+        body.J_yz = body_in[7];
+        status[i] = flapsym_schenato2003_averaged_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3] + ((ptrdiff_t)i * stride[3]), out[0] + (i * 13u));
+        if (status[i] != FLAPSYM_OK) {
+            ++refused;
         }
     }
     return refused;

@@ -9,6 +9,8 @@ int flapsym_doman2009_average_wrench_points(size_t n, const double *const in[], 
 int flapsym_doman2009_average_wrench_jacobian_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_doman2009_hover_trim_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_doman2009_allocation_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
+int flapsym_doman2009_flight_dynamics_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
+int flapsym_doman2009_averaged_flight_dynamics_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_schenato2003_params_from_geometry_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_schenato2003_stroke_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_schenato2003_instantaneous_wrench_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
@@ -16,3 +18,5 @@ int flapsym_schenato2003_average_wrench_points(size_t n, const double *const in[
 int flapsym_schenato2003_average_wrench_jacobian_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_schenato2003_input_map_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_schenato2003_hover_trim_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
+int flapsym_schenato2003_flight_dynamics_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
+int flapsym_schenato2003_averaged_flight_dynamics_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);

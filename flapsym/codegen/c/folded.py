@@ -134,8 +134,12 @@ def schenato2003_values(v: Vehicle) -> dict:
 
     from flapsym.codegen.hover_trim import schenato2003_parameters
 
+    from flapsym.codegen.vehicles import geometry
+
     p = schenato2003_parameters(v)
     values = {sym: _number(p[str(sym)]) for sym in model.PARAMS}
+    g = geometry(v)  # the physical values behind F: params_from_geometry folds to the constant p
+    values.update({sym: _number(g[sym.name]) for sym in (s.rho_a, s.C, s.A_w)})
     values.update({s.m: _number(v.values["mass"]), s.g: _number(v.values["gravity"])})
     return values
 
@@ -294,5 +298,5 @@ def folded_library(key: str, vehicle: Vehicle, general: PaperInterface) -> Folde
 
 def folded_libraries(vehicles: dict, papers: list[PaperInterface]) -> list[FoldedLibrary]:
     """One folded library per vehicle file (by its stem) whose paper is among `papers`."""
-    general = {p.paper: p for p in papers}
+    general = {p.paper: p for p in papers if not p.unit}  # the paper's own functions, not its units (flight)
     return [folded_library(key, v, general[v.paper]) for key, v in sorted(vehicles.items()) if v.paper in general]

@@ -5,9 +5,9 @@
  *   the code was optimised, so each function reads and checks only the inputs the vehicle does not
  *   fix; the outputs of functions of fixed inputs only are constants.
  *
- * Folded in: F = 1.6439078906250002e-09 [kg m]; L = 0.00715 [m]; A_0 = 1.05 [rad]; T =
- *   0.006666666666666667 [s]; K_DC = 1.0 [rad/V]; omega_n = 942.4777960769379 [rad/s]; Q = 3.0
- *   [1]; m = 0.0001 [kg]; g = 9.80665 [m/s^2].
+ * Folded in: rho_a = 1.225 [kg/m^3]; C = 3.5 [1]; A_w = 3e-05 [m^2]; L = 0.00715 [m]; A_0 = 1.05
+ *   [rad]; T = 0.006666666666666667 [s]; K_DC = 1.0 [rad/V]; omega_n = 942.4777960769379 [rad/s];
+ *   Q = 3.0 [1]; F = 1.6439078906250002e-09 [kg m]; m = 0.0001 [kg]; g = 9.80665 [m/s^2].
  *
  * L. Schenato, D. Campolo, S. Sastry, "Controllability Issues in Flapping Flight for Biomimetic
  *   Micro Aerial Vehicles (MAVs)", IEEE CDC 2003
@@ -24,6 +24,11 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* the lumped model [kg m (F), m (L), rad (A_0), s (T), rad/V (K_DC), rad/s (omega_n), 1 (Q)]:
+ *   flapsym_schenato2003_params_from_geometry's p[7] at this vehicle.
+ * Elements {F, L, A_0, T, K_DC, omega_n, Q}. */
+extern const flapsym_real flapsym_mfi_params_from_geometry_p[7];
 
 /* w = B (u - u_hover) to first order, w = {f_x / f_0, (f_z - f_0) / f_0, tau_x / tau_0, tau_y /
  *   tau_0, tau_z / tau_0}, 5 x 6 row-major [1]: flapsym_schenato2003_input_map's B[30] at this
