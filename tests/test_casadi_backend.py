@@ -366,7 +366,11 @@ def _mp_args(spec, values):
     return [mpmath.mpf(v) for port in spec.inputs for v in values[port.name]]
 
 
-@pytest.mark.parametrize("name", sorted(SPECS))
+# the flight dynamics take a state and a body: tests/test_flight.py checks them against the model
+FLIGHT = {f"{p}_{n}" for p in PAPERS for n in ("flight_dynamics", "averaged_flight_dynamics")}
+
+
+@pytest.mark.parametrize("name", sorted(set(SPECS) - FLIGHT))
 def test_saved_function_matches_model(name):
     spec, fn = SPECS[name], saved(name)
     assert fn.name_in() == [p.name for p in spec.inputs]

@@ -144,3 +144,33 @@ def test_hover_converges_and_its_limit_cycle_shrinks_at_the_predicted_order():
 def test_hover_of_doman2009_is_refused_with_the_reason(capsys):
     code, out = _run(capsys, "--paper", "doman2009", "--scenario", "hover")
     assert code == 2 and "schenato2003 only" in out.err
+
+
+@pytest.mark.parametrize("paper", ["doman2009", "schenato2003"])
+@pytest.mark.parametrize("name", ["flight_dynamics", "averaged_flight_dynamics"])
+def test_saved_casadi_dynamics_match_the_model(paper, name):
+    """generated/casadi/<paper>_<name>.casadi against the SymPy model at 30 digits, at the C tests' points
+    (tests/test_c_flight.py: away from reversals, random state and body), each row against its natural
+    scale within 1e-11 (as the double C)."""
+    import random
+
+    import casadi as ca
+    import mpmath
+
+    import test_c_flight as cf
+    from derivation import papers
+
+    export = papers.exports(paper).function(name)
+    fn = ca.Function.load(str(ROOT / "generated" / "casadi" / f"{paper}_{name}.casadi"))
+    inputs, xdot, wrench = cf._reference_of(paper, name)
+    rng = random.Random(f"casadi:{paper}:{name}")
+    mpmath.mp.dps = 30
+    for _ in range(8):
+        values = cf._point(paper, rng, False, name == "flight_dynamics")
+        call = cf._call_inputs(export, values)
+        got = np.array(fn(*[np.atleast_1d(np.array(list(v.values()) if isinstance(v, dict) else v, float))
+                            for v in call.values()])).ravel()
+        args = [mpmath.mpf(values[sym.name]) for sym in inputs]
+        ref = np.array([float(v) for v in xdot(*args)], dtype=float).ravel()
+        scale = cf._scales(values, np.array([float(v) for v in wrench(*args)], dtype=float).ravel())
+        assert np.max(np.abs(got - ref) / scale) <= cf.TOL[False]
