@@ -6,7 +6,6 @@ why, and writes no figure); 2 bad input (paper, scenario, vehicle file, a non-po
 from __future__ import annotations
 
 import json
-import math
 import sys
 import time
 from pathlib import Path

@@ -18,7 +18,6 @@ zero-mean part ftilde forcing only the velocity and rate rows, with a size indep
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
