@@ -6,6 +6,7 @@ The fresh environment gets flapsym from the wheel alone; its dependencies, pinne
 environment's own (a path entry, not an install), so the test does not download them again."""
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import subprocess
@@ -63,7 +64,7 @@ def test_the_wheel_holds_one_import_package_and_its_data(installed):
     assert top == {"flapsym"}, top
     for needed in ("flapsym/templates/c/src/paper.c.j2", "flapsym/templates/latex/flapsym-derivations.tex.j2",
                    "flapsym/vehicles/robofly.toml", "flapsym/_generated/python/doman2009.json",
-                   "flapsym/codegen/c/README.md"):
+                   "flapsym/codegen/c/README.md", "flapsym/_generated/casadi/schenato2003_flight_dynamics.casadi"):
         assert needed in names, needed
     assert any(n.startswith("flapsym/_native") and n.endswith(".so") for n in names)
 
@@ -109,6 +110,16 @@ def test_every_subcommand_from_an_empty_directory_gives_the_checkouts_bytes(inst
     assert report.returncode == 0, report.stderr[-3000:]
     assert tree_files(installed["cwd"] / "report-tree") == {k: v for k, v in committed.items() if k.startswith("report/")}
     assert sorted(p.name for p in installed["cwd"].iterdir()) == ["out", "report-tree"]
+
+
+def test_simulate_from_an_empty_directory(installed):
+    """The simulator reads the generated CasADi functions the wheel ships, not a checkout's generated/."""
+    result = run(installed, "simulate", "--paper", "schenato2003", "--scenario", "open-loop", "--wingbeats", "4",
+                 "--json", "flight.json", "--quiet")
+    assert result.returncode == 0, result.stderr[-3000:]
+    figures = json.loads((installed["cwd"] / "flight.json").read_text())
+    assert figures and "Traceback" not in result.stderr
+    (installed["cwd"] / "flight.json").unlink()
 
 
 def test_the_numeric_api_from_the_wheel(installed):
