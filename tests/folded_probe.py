@@ -185,4 +185,6 @@ def constant_references(key: str) -> dict[str, tuple[list[float], list[float]]]:
         out[f"flapsym_{key}_hover_trim_T"] = (trim.values[:1], trim.scales[:1])
         out[f"flapsym_{key}_hover_trim_u"] = (trim.values[1:7], trim.scales[1:7])
         out[f"flapsym_{key}_hover_trim_p_hover"] = (trim.values[7:], trim.scales[7:])
+        names = [q.name for q in schenato2003_reference.model.PARAMS]
+        out[f"flapsym_{key}_params_from_geometry_p"] = ([p[n] for n in names], [max(abs(p[n]), 1e-300) for n in names])
     return out
