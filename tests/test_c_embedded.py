@@ -214,13 +214,13 @@ def cortex_m4(tmp_path_factory):
 
 def test_float_build_for_cortex_m4_uses_no_double_arithmetic(cortex_m4):
     """The float library calls float functions only: no double helpers (__aeabi_d*, __aeabi_f2d) and
-    no double sin/cos/sqrt/fmod."""
+    no double sin/cos/sqrt/floor/fmod."""
     done = run(["arm-none-eabi-nm", "-u", str(cortex_m4 / "flapsym" / "libflapsym.a")])
     assert done.returncode == 0, done.stderr
     undefined = {line.split()[-1] for line in done.stdout.splitlines() if line.strip().startswith("U")}
     assert undefined, done.stdout
     assert not {u for u in undefined if u.startswith("__aeabi_d") or u == "__aeabi_f2d"}, undefined
-    assert not undefined & {"sin", "cos", "sqrt", "fmod", "fabs", "fmax"}, undefined
+    assert not undefined & {"sin", "cos", "sqrt", "floor", "fmod", "fabs", "fmax"}, undefined
     assert {"sinf", "cosf"} <= undefined
 
 

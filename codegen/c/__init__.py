@@ -24,7 +24,7 @@ TEMPLATES = Path(__file__).resolve().parent.parent.parent / "templates" / "c"
 SUBDIR = "c"
 # macro -> <math.h> double function; the float build appends f
 FUNCTIONS = tuple(sorted({**{m: n for n, m in MATH_MACROS.items() if n != "Abs"}, "FLAPSYM_FABS": "fabs",
-                          "FLAPSYM_SQRT": "sqrt", "FLAPSYM_FMOD": "fmod", "FLAPSYM_POW": "pow",
+                          "FLAPSYM_SQRT": "sqrt", "FLAPSYM_FLOOR": "floor", "FLAPSYM_FMOD": "fmod", "FLAPSYM_POW": "pow",
                           "FLAPSYM_FMAX": "fmax"}.items()))
 # macro -> the <float.h> constant after DBL_ (double) or FLT_ (float)
 CONSTANTS = (("FLAPSYM_EPSILON", "EPSILON"), ("FLAPSYM_MIN", "MIN"))
@@ -96,6 +96,10 @@ def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, st
             if subroutines.setdefault(sub.name, code) != code:
                 raise ValueError(f"two different subroutines named {sub.name}")
     helpers |= set().union(*[sc.helpers for sc in subroutines.values()])
+    # a subroutine that only the size-optimised build calls (the others have its code in line) is compiled
+    # in that build only: no unused static function elsewhere
+    compact_only = {name for name in subroutines
+                    if all(name in c.compact_only for c in codes if any(s.name == name for s in c.subroutines))}
     if any("flapsym_check_domains(" in line for body in [*(c.body for c in codes), *(v.body for v in validators.values())]
            for line in body):
         helpers.add("domains")
@@ -109,7 +113,8 @@ def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, st
     source = env.get_template("src/paper.c.j2").render(**common, helpers=helpers, bessel=_bessel_context(),
                                                        domain_type=domain_type(paper.paper),
                                                        validators=[validators[k] for k in sorted(validators)],
-                                                       subroutines=[subroutines[k] for k in sorted(subroutines)])
+                                                       subroutines=[subroutines[k] for k in sorted(subroutines)],
+                                                       compact_only=compact_only)
     return {f"include/flapsym/{paper.paper}.h": header, f"src/{paper.paper}.c": source}
 
 

@@ -7,6 +7,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+import sympy as sp
+
 from derivation.exports import Export, Input, PaperExports, Record
 from derivation.exports import Output as DeclaredOutput
 
@@ -44,8 +46,11 @@ def output(paper: str, out: DeclaredOutput) -> Output:
 
 
 def generic_program(export: Export) -> Program:
-    """Every output's expressions in order, printed with CSE."""
-    return Program((), tuple(v for out in export.outputs for v in out.values()))
+    """Every output's expressions in order, printed with CSE, each with the factors common to its terms
+    taken out first (`factor_terms`): CSE shares whole subexpressions, never part of a product, so a sum
+    of long products that share most of their factors (a Jacobian's entries) costs far fewer
+    multiplications factored."""
+    return Program((), tuple(sp.factor_terms(v) for out in export.outputs for v in out.values()))
 
 
 def function(paper: str, export: Export, recipe: Recipe | None) -> Function:

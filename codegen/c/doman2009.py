@@ -15,7 +15,7 @@ from derivation.doman2009 import symbols as s
 from .declared import Recipe, interface as declared_interface, struct
 from .interface import PaperInterface
 from .inverse import inverse_program
-from .program import Branch, Call, Let, Program, Subroutine
+from .program import Branch, Call, Let, Program, Subroutine, inline_calls
 from .regressor import averaged_program, in_terms_of
 
 PARAMS = struct(exports.PAPER, exports.PARAMS)
@@ -178,9 +178,10 @@ def hover_trim() -> Program:
 # the C's own programs, by declared function
 RECIPES = {
     "params_from_geometry": Recipe(params_from_geometry),
-    "stroke": Recipe(stroke),
-    "instantaneous_wrench": Recipe(wrench, notes=WRENCH_NOTES),
-    "average_wrench": Recipe(_average_program, notes=(
+    # the half-stroke in line (faster), called as one shared subroutine in the size-optimised build
+    "stroke": Recipe(lambda: inline_calls(stroke()), stroke),
+    "instantaneous_wrench": Recipe(lambda: inline_calls(wrench()), wrench, notes=WRENCH_NOTES),
+    "average_wrench": Recipe(lambda: inline_calls(_average_program()), _average_program, notes=(
         "Computed as sum over wings of coefficients(p) times basis functions of (omega_W, delta_W), proven "
         "equal to the closed form at generation.",)),
     "average_wrench_jacobian": Recipe(average_wrench_jacobian),

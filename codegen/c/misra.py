@@ -79,9 +79,14 @@ RECORD: tuple[Guideline, ...] = (
     Guideline("2.2", "compliant", "no operation without effect: the byte offsets of a size-optimised build's "
               "checked values print as `0u`, `sizeof(flapsym_real)`, `2u*sizeof(flapsym_real)`, ..., not as "
               "`0*sizeof(..)` and `1*sizeof(..)`."),
-    Guideline("2.5", "compliant", "`real.h` defines only the <math.h> and <float.h> macros some generated "
+    Guideline("2.5", "deviation", "`real.h` defines only the <math.h> and <float.h> macros some generated "
               "source uses, a source the singularity tolerance only when it has guards; the build's choice is "
-              "`FLAPSYM_COMPACT`, defined 1 or 0 (a macro defined in an excluded block counts as unused)."),
+              "`FLAPSYM_COMPACT`, defined 1 or 0 (a macro defined in an excluded block counts as unused). "
+              "One macro of `real.h`, shared by both builds, is used by one build only: `FLAPSYM_FLOOR`, the "
+              "-O2 build's wingbeat phase t - P floor(t/P) in line, which the size-optimised build leaves "
+              "to fmod alone: on the Cortex-M4 (no rounding instruction: floorf is a library call) the "
+              "floor form takes the doman2009 set's `.text` from 4066 to 4122 bytes, over its 4 KiB.",
+              ("FLAPSYM_FLOOR",)),
     Guideline("5.6", "compliant", "the type of a size-optimised build's domain tables is named after its "
               "source file (`flapsym_domain_doman2009`): no typedef name is defined in two files."),
     Guideline("5.7", "compliant", "as 5.6 (cppcheck takes a typedef's name for its anonymous struct's tag)."),

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import mpmath
 import sympy as sp
+from sympy.codegen.rewriting import create_expand_pow_optimization, optimize
 from sympy.printing.c import C99CodePrinter
 from sympy.printing.precedence import PRECEDENCE
 
@@ -67,6 +68,11 @@ def real_literal(value: sp.Expr) -> str:
     if text in ("inf", "nan") or not text[0].isdigit():
         raise ValueError(f"not a finite real literal: {value}")
     return f"FLAPSYM_REAL({text})"
+
+
+def optimize_reciprocal(expr: sp.Expr) -> sp.Expr:
+    """An expression formed here (a quotient) as a program's are printed: integer powers as products."""
+    return optimize(expr, [create_expand_pow_optimization(16)])
 
 
 class FlapsymCPrinter(C99CodePrinter):
@@ -180,9 +186,12 @@ class FlapsymCPrinter(C99CodePrinter):
 
     # -- helpers and functions
     def _print_Mod(self, expr):
+        # the helper takes the quotient a/b as well, simplified: (omega/(2 pi)) t is a product where
+        # t/(2 pi/omega) would wait for a division
         self.helpers_used.add("Mod")
-        a, b = expr.args
-        return f"{HELPERS['Mod']}({self._print(a)}, {self._print(b)})"
+        a, b = (e.replace(lambda x: isinstance(x, sp.UnevaluatedExpr), lambda x: x.args[0]) for e in expr.args)
+        quotient = optimize_reciprocal(a / b)  # without expand-pow's unevaluated products
+        return f"{HELPERS['Mod']}({self._print(expr.args[0])}, {self._print(expr.args[1])}, {self._print(quotient)})"
 
     def _print_besselj(self, expr):
         order, arg = expr.args

@@ -174,6 +174,7 @@ class BodyPrinter:
         exprs = [sp.sympify(e) for _, e in slots]
         repl, reduced = sp.cse(exprs, symbols=_Numbered(self._temp), order="canonical", list=True)
         repl, reduced = _inline_numbers(repl, reduced)
+        repl, reduced = _hoist_reciprocals(repl, reduced, self._temp)
         repl, reduced = _hoist_power_bases(repl, reduced, self._temp)
         where = _placement(repl, [(loc, e) for (loc, _), e in zip(slots, reduced)])
         values = iter(reduced)
@@ -283,6 +284,39 @@ class _Numbered:
         return self.make()
 
 
+def _hoist_reciprocals(repl, reduced, make_temp):
+    """Give a base that is divided by in two or more places (1/b and 1/b^2, or a/b and c/b in different
+    expressions) a temporary 1/b, so that those are products of it: one division instead of several
+    (a division takes several times a multiplication's latency and throughput)."""
+    exprs = [v for _, v in repl] + list(reduced)
+    uses: dict[sp.Expr, list[int]] = {}
+    for k, e in enumerate(exprs):
+        for p in e.atoms(sp.Pow):
+            if p.exp.is_Integer and p.exp < 0 and not p.base.is_number:
+                uses.setdefault(p.base, []).append(k)
+    hoisted = {b: ks for b, ks in uses.items() if len(ks) >= 2}
+    if not hoisted:
+        return repl, reduced
+    inverse = {}
+    inserts: dict[int, list] = {}
+    for base in sorted(hoisted, key=lambda b: (min(hoisted[b]), sp.default_sort_key(b))):
+        sym = make_temp()
+        inverse[base] = sym
+        inserts.setdefault(min(min(hoisted[base]), len(repl)), []).append((sym, 1 / base))
+
+    def fix(expr):
+        pows = {p: inverse[p.base] ** -p.exp for p in expr.atoms(sp.Pow)
+                if p.base in inverse and p.exp.is_Integer and p.exp < 0}
+        return expr.xreplace(pows)
+
+    out = []
+    for k, (sym, val) in enumerate(repl):
+        out += inserts.get(k, [])
+        out.append((sym, fix(val)))
+    out += inserts.get(len(repl), [])
+    return out, [fix(e) for e in reduced]
+
+
 def _hoist_power_bases(repl, reduced, make_temp):
     """Give each non-symbol base of an integer power its own temporary, so that expand-pow turns every
     power into a product of symbols (x0*x0) rather than repeating the base's arithmetic."""
@@ -307,3 +341,64 @@ def _hoist_power_bases(repl, reduced, make_temp):
         out.append((sym, val))
     reduced = [fix(v) for v in reduced]
     return out, reduced
+
+
+# ------------------------------------------------------------------------------------------- in line
+
+def inline_calls(program: Program) -> Program:
+    """The program with each Call replaced by its subroutine's steps, in line: a subroutine's internal
+    names get the suffix _<step>, its results become the call's targets, and the struct fields it reads
+    are the caller's own symbols. A call costs the caller its live values in registers (no SSE register
+    survives a call on x86-64) and returns its results through memory; in line, the compiler schedules
+    the subroutine's arithmetic with the caller's. Targets nothing reads are dropped."""
+    steps = []
+    for k, step in enumerate(program.steps):
+        if not isinstance(step, Call):
+            steps.append(step)
+            continue
+        sub = step.sub.program
+        if any(isinstance(st, Call) for st in sub.steps):
+            raise ValueError(f"{step.sub.name}: subroutines do not call subroutines")
+        rename = dict(zip(step.sub.inputs, step.args))
+        outputs = dict(zip(sub.results, step.targets))
+        for st in sub.steps:
+            for target in st.targets:
+                rename[target] = outputs.get(target, sp.Symbol(f"{target.name}_{k}", real=True))
+        comment = step.comment
+        for st in sub.steps:
+            if isinstance(st, Let):
+                steps.append(Let(tuple(rename[t] for t in st.targets),
+                                 tuple(sp.sympify(v).xreplace(rename) for v in st.values), st.comment or comment))
+            else:
+                steps.append(Branch(tuple(rename[t] for t in st.targets),
+                                    tuple((c.xreplace(rename), tuple(sp.sympify(v).xreplace(rename) for v in vals))
+                                          for c, vals in st.cases), st.comment or comment))
+            comment = ""
+        for result, target in zip(sub.results, step.targets):
+            if not (result.is_Symbol and result in outputs):  # a result that is an expression of the steps
+                steps.append(Let((target,), (sp.sympify(result).xreplace(rename),)))
+    return _prune(Program(tuple(steps), program.results, program.guards, program.guard_text))
+
+
+def _prune(program: Program) -> Program:
+    """Drop the targets of Let and Branch steps that no later step, result or guard reads."""
+    needed: set[sp.Symbol] = set()
+    for e in (*program.results, *program.guards):
+        needed |= sp.sympify(e).free_symbols
+    kept = []
+    for step in reversed(program.steps):
+        if isinstance(step, Let):
+            pairs = [(t, v) for t, v in zip(step.targets, step.values) if t in needed]
+            if not pairs:
+                continue
+            step = Let(tuple(t for t, _ in pairs), tuple(v for _, v in pairs), step.comment)
+        elif isinstance(step, Branch):
+            keep = [j for j, t in enumerate(step.targets) if t in needed]
+            if not keep:
+                continue
+            step = Branch(tuple(step.targets[j] for j in keep),
+                          tuple((c, tuple(vals[j] for j in keep)) for c, vals in step.cases), step.comment)
+        kept.append(step)
+        for e in step_expressions(step):
+            needed |= sp.sympify(e).free_symbols
+    return Program(tuple(reversed(kept)), program.results, program.guards, program.guard_text)

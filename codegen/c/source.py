@@ -32,6 +32,7 @@ class FunctionCode:
     helpers: set[str]
     validators: list = None
     subroutines: list = None
+    compact_only: frozenset = frozenset()  # names of the subroutines only the size-optimised build calls
 
     @property
     def prototype(self) -> str:
@@ -215,11 +216,14 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
     late = [(q, src) for q, src in reads if src and q.name not in checked_names]
     if len(programs) == 1 and _bilinear_terms(programs[0]) is not None:
         programs.append(programs[0])  # the size-optimised build sums its terms from a table
-    shared = _common_tail(*programs) if len(programs) == 2 and programs[1] is not programs[0] else 0
+    # (a size-optimised program that sums its terms from a table shares no steps with the other build's)
+    shared = _common_tail(*programs) if len(programs) == 2 and programs[1] is not programs[0] and \
+        _bilinear_terms(programs[1]) is None else 0
     if len(programs) == 1:
         code = _program_lines(fn, programs[0], reads, late, BodyPrinter(INDENT), None)
         body += code.lines
         codes = [code]
+        compact_codes = []
     elif shared:
         # the builds' programs differ only in their first steps (allocation: where E's entries come
         # from): those per build, the rest (the elimination, checks and stores) once
@@ -232,10 +236,12 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
         codes = [*heads, _program_lines(fn, tail, reads, [], BodyPrinter(INDENT, after), None)]
         body += [COMPACT, *heads[0].lines, "#else", *heads[1].lines, "#endif",
                  *codes[2].lines]
+        compact_codes = [heads[0]]
     else:  # the size-optimised build has a program of its own (less code, the same results)
         codes = [_program_lines(fn, pr, reads, late, BodyPrinter(INDENT), build)
                  for pr, build in ((programs[1], "compact"), (programs[0], "inline"))]
         body += [COMPACT, *codes[0].lines, "#else", *codes[1].lines, "#endif"]
+        compact_codes = [codes[0]]
     body[0] = f"flapsym_real r[{max(max(c.computed for c in codes), 1)}];"
     helpers = bp.out.helpers.union(*[c.helpers for c in codes])
     subroutines = [sub for c in codes for sub in c.subroutines]
@@ -243,9 +249,11 @@ def function_code(paper: PaperInterface, fn: Function) -> FunctionCode:
         if not any(isinstance(a, StructIn) and a.name == sub.struct_name and a.struct == sub.struct
                    for a in fn.args) and sub.struct is not None:
             raise ValueError(f"{c_name} calls {sub.name} without its struct argument {sub.struct_name}")
+    either_build = {sub.name for c in codes if all(c is not k for k in compact_codes) for sub in c.subroutines}
+    compact_only = frozenset(sub.name for c in compact_codes for sub in c.subroutines) - either_build
     return FunctionCode(c_name, [_input_parameter(a) for a in fn.args] + [_output_parameter(o) for o in fn.outputs],
                         documentation(paper, fn, reads, [a.name for a in whole]), body, helpers, validators,
-                        subroutines)
+                        subroutines, compact_only)
 
 
 @dataclass
@@ -333,6 +341,12 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
     if varying:
         total = _balanced_sum([f"r[{k}]*FLAPSYM_REAL(0.0)" for k in varying])
         inline = [f"if (!({operand(total)} == FLAPSYM_REAL(0.0))) {{", INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
+        if len(varying) > INLINE_FINITE_CHECK:
+            # the sum of the results first, half the operations: it is finite when they all are, and
+            # when it is not (one is not, or finite ones overflowed in the sum) the exact test decides
+            inline = [f"const flapsym_real results_sum = {_balanced_sum([f'r[{k}]' for k in varying])};",
+                      f"if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !({operand(total)} == "
+                      "FLAPSYM_REAL(0.0))) {", INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
         if computed > INLINE_FINITE_CHECK:
             lines += either([f"if (!flapsym_all_finite(r, {computed})) {{", INDENT + "return FLAPSYM_ERR_RANGE;",
                              "}"], inline)

@@ -96,11 +96,22 @@ static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
 }
 #endif
 
-/* t reduced to [0, period) for period > 0. fmod is exact; a negative remainder is shifted up by one
- * period, and if that rounds up to the period itself the phase is the start of the next wingbeat. */
-static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period)
+/* t reduced to [0, period) for period > 0, given quotient = t/period: t - period floor(quotient), a
+ * few instructions in line where fmod is a library call. When the rounded quotient fell on the wrong
+ * side of an integer (the result is outside [0, period)), the exact remainder by fmod instead: a
+ * negative one is shifted up by one period, and if that rounds up to the period itself the phase is
+ * the start of the next wingbeat. The size-optimised build takes fmod's remainder alone (less code). */
+static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period, flapsym_real quotient)
 {
+#if FLAPSYM_COMPACT
     flapsym_real r = FLAPSYM_FMOD(t, period);
+    (void)quotient;
+#else
+    flapsym_real r = t - (period*FLAPSYM_FLOOR(quotient));
+    if (!((r >= FLAPSYM_REAL(0.0)) && (r < period))) {
+        r = FLAPSYM_FMOD(t, period);
+    }
+#endif
     if (r < FLAPSYM_REAL(0.0)) {
         r += period;
         if (r >= period) {
@@ -317,6 +328,7 @@ static void flapsym_average_coefficients(const flapsym_doman2009_params *p, flap
     out[16] = x21;
     out[17] = -x11*((dx_R*x22) + x23);
 }
+#if FLAPSYM_COMPACT
 
 /* phi, phidot and the stroke sign s (+1 upstroke, -1 downstroke) of one wing at time t */
 static void flapsym_half_stroke(const flapsym_doman2009_params *p, flapsym_real omega, flapsym_real delta, flapsym_real t, flapsym_real out[3])
@@ -324,7 +336,7 @@ static void flapsym_half_stroke(const flapsym_doman2009_params *p, flapsym_real 
     const flapsym_real A = p->A;
     const flapsym_real eta = p->eta;
     /* time within each wing's own wingbeat, in [0, 2 pi / omega) */
-    const flapsym_real tau = flapsym_wrap(t, FLAPSYM_REAL(6.28318530717958647693)/omega);
+    const flapsym_real tau = flapsym_wrap(t, FLAPSYM_REAL(6.28318530717958647693)/omega, FLAPSYM_REAL(0.159154943091895335769)*t*omega);
     const flapsym_real x1 = omega - delta;
     /* where the half-strokes change */
     const flapsym_real t1 = FLAPSYM_REAL(3.14159265358979323846)/x1;
@@ -350,6 +362,7 @@ static void flapsym_half_stroke(const flapsym_doman2009_params *p, flapsym_real 
     out[1] = phidot;
     out[2] = s;
 }
+#endif
 
 int flapsym_doman2009_params_from_geometry(const flapsym_doman2009_geometry *geometry, flapsym_doman2009_params *p)
 {
@@ -432,6 +445,7 @@ int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real ome
         return (((((A - A) + (eta - eta)) + (omega - omega)) + ((delta - delta) + (t - t))) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
+    #if FLAPSYM_COMPACT
     flapsym_real half_stroke_0[3];
     flapsym_half_stroke(p, omega, delta, t, half_stroke_0);
     const flapsym_real phi_t = half_stroke_0[0];
@@ -444,6 +458,36 @@ int flapsym_doman2009_stroke(const flapsym_doman2009_params *p, flapsym_real ome
     *phi = r[0];
     *phidot = r[1];
     return FLAPSYM_OK;
+    #else
+    /* time within each wing's own wingbeat, in [0, 2 pi / omega) */
+    const flapsym_real tau_0 = flapsym_wrap(t, FLAPSYM_REAL(6.28318530717958647693)/omega, FLAPSYM_REAL(0.159154943091895335769)*t*omega);
+    const flapsym_real x1 = omega - delta;
+    /* where the half-strokes change */
+    const flapsym_real t1_0 = FLAPSYM_REAL(3.14159265358979323846)/x1;
+    /* which half-stroke */
+    flapsym_real phi_t;
+    flapsym_real phidot_t;
+    if (tau_0 < t1_0) {
+        const flapsym_real x2 = tau_0*x1;
+        phi_t = (A*FLAPSYM_COS(x2)) + eta;
+        phidot_t = -x1*A*FLAPSYM_SIN(x2);
+    } else {
+        const flapsym_real x3 = FLAPSYM_REAL(2.0)*delta;
+        const flapsym_real x4 = FLAPSYM_REAL(1.0)/(x3 - omega);
+        const flapsym_real x5 = omega - (delta*x4*omega);
+        const flapsym_real x6 = (tau_0*x5) + (FLAPSYM_REAL(3.14159265358979323846)*x3*x4);
+        phi_t = (A*FLAPSYM_COS(x6)) + eta;
+        phidot_t = -x5*A*FLAPSYM_SIN(x6);
+    }
+    r[0] = phi_t;
+    r[1] = phidot_t;
+    if (!(((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    *phi = r[0];
+    *phidot = r[1];
+    return FLAPSYM_OK;
+    #endif
 }
 
 int flapsym_doman2009_instantaneous_wrench(const flapsym_doman2009_params *p, const flapsym_real u[4], flapsym_real t, flapsym_real wrench[6])
@@ -464,6 +508,7 @@ int flapsym_doman2009_instantaneous_wrench(const flapsym_doman2009_params *p, co
     if (!((t - t) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_NONFINITE;
     }
+    #if FLAPSYM_COMPACT
     const flapsym_real k_L = p->k_L;
     const flapsym_real k_D = p->k_D;
     const flapsym_real x_cp = p->x_cp;
@@ -520,26 +565,116 @@ int flapsym_doman2009_instantaneous_wrench(const flapsym_doman2009_params *p, co
     r[3] = (s_L*((-dz_L*x16) - (x0*x12) - (x15*x17))) + (s_R*((dz_R*x13) + (x12*x2) + (x14*x15)));
     r[4] = (dz_L*x1) + (dz_R*x3) + (s_L*((-dx_L*x17) - (x10*x22) - (x17*x20))) + (s_R*((-dx_R*x14) - (x11*x23) - (x14*x20))) + (x18*x4) + (x19*x7);
     r[5] = (s_L*((dx_L*x16) + (x16*x20) + (x22*x4))) + (s_R*((-dx_R*x13) - (x13*x20) - (x23*x7))) + (x1*x15) + (x10*x18) - (x11*x19) - (x15*x3);
-    #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
+    flapsym_store(r, 6, wrench);
+    return FLAPSYM_OK;
     #else
-    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
+    const flapsym_real k_L = p->k_L;
+    const flapsym_real k_D = p->k_D;
+    const flapsym_real x_cp = p->x_cp;
+    const flapsym_real y_cp = p->y_cp;
+    const flapsym_real alpha = p->alpha;
+    const flapsym_real w = p->w;
+    const flapsym_real dx_R = p->dx_R;
+    const flapsym_real dz_R = p->dz_R;
+    const flapsym_real dx_L = p->dx_L;
+    const flapsym_real dz_L = p->dz_L;
+    const flapsym_real A = p->A;
+    const flapsym_real eta = p->eta;
+    const flapsym_real omega_L = u[0];
+    const flapsym_real delta_L = u[1];
+    const flapsym_real omega_R = u[2];
+    const flapsym_real delta_R = u[3];
+    /* time within each wing's own wingbeat, in [0, 2 pi / omega) */
+    const flapsym_real tau_0 = flapsym_wrap(t, FLAPSYM_REAL(6.28318530717958647693)/omega_L, FLAPSYM_REAL(0.159154943091895335769)*t*omega_L);
+    const flapsym_real x2 = omega_L - delta_L;
+    /* where the half-strokes change */
+    const flapsym_real t1_0 = FLAPSYM_REAL(3.14159265358979323846)/x2;
+    /* which half-stroke */
+    flapsym_real phi_L;
+    flapsym_real phidot_L;
+    flapsym_real s_L;
+    if (tau_0 < t1_0) {
+        const flapsym_real x3 = tau_0*x2;
+        phi_L = (A*FLAPSYM_COS(x3)) + eta;
+        phidot_L = -x2*A*FLAPSYM_SIN(x3);
+        s_L = FLAPSYM_REAL(1.0);
+    } else {
+        const flapsym_real x4 = FLAPSYM_REAL(2.0)*delta_L;
+        const flapsym_real x5 = FLAPSYM_REAL(1.0)/(x4 - omega_L);
+        const flapsym_real x6 = omega_L - (delta_L*x5*omega_L);
+        const flapsym_real x7 = (tau_0*x6) + (FLAPSYM_REAL(3.14159265358979323846)*x4*x5);
+        phi_L = (A*FLAPSYM_COS(x7)) + eta;
+        phidot_L = -x6*A*FLAPSYM_SIN(x7);
+        s_L = -FLAPSYM_REAL(1.0);
+    }
+    /* time within each wing's own wingbeat, in [0, 2 pi / omega) */
+    const flapsym_real tau_1 = flapsym_wrap(t, FLAPSYM_REAL(6.28318530717958647693)/omega_R, FLAPSYM_REAL(0.159154943091895335769)*t*omega_R);
+    const flapsym_real x9 = omega_R - delta_R;
+    /* where the half-strokes change */
+    const flapsym_real t1_1 = FLAPSYM_REAL(3.14159265358979323846)/x9;
+    /* which half-stroke */
+    flapsym_real phi_R;
+    flapsym_real phidot_R;
+    flapsym_real s_R;
+    if (tau_1 < t1_1) {
+        const flapsym_real x10 = tau_1*x9;
+        phi_R = (A*FLAPSYM_COS(x10)) + eta;
+        phidot_R = -x9*A*FLAPSYM_SIN(x10);
+        s_R = FLAPSYM_REAL(1.0);
+    } else {
+        const flapsym_real x11 = FLAPSYM_REAL(2.0)*delta_R;
+        const flapsym_real x12 = FLAPSYM_REAL(1.0)/(x11 - omega_R);
+        const flapsym_real x13 = omega_R - (delta_R*x12*omega_R);
+        const flapsym_real x14 = (tau_1*x13) + (FLAPSYM_REAL(3.14159265358979323846)*x11*x12);
+        phi_R = (A*FLAPSYM_COS(x14)) + eta;
+        phidot_R = -x13*A*FLAPSYM_SIN(x14);
+        s_R = -FLAPSYM_REAL(1.0);
+    }
+    const flapsym_real x15 = phidot_L*phidot_L;
+    const flapsym_real x16 = x15*k_L;
+    const flapsym_real x17 = phidot_R*phidot_R;
+    const flapsym_real x18 = x17*k_L;
+    const flapsym_real x19 = FLAPSYM_SIN(phi_L);
+    const flapsym_real x20 = x15*k_D;
+    const flapsym_real x21 = s_L*x20;
+    const flapsym_real x22 = FLAPSYM_SIN(phi_R);
+    const flapsym_real x23 = x17*k_D;
+    const flapsym_real x24 = s_R*x23;
+    const flapsym_real x25 = FLAPSYM_COS(phi_L);
+    const flapsym_real x26 = FLAPSYM_COS(phi_R);
+    const flapsym_real x27 = k_D*y_cp;
+    const flapsym_real x28 = x22*x23;
+    const flapsym_real x29 = x23*x26;
+    const flapsym_real x30 = FLAPSYM_REAL(0.5)*w;
+    const flapsym_real x31 = x19*x20;
+    const flapsym_real x32 = x20*x25;
+    const flapsym_real x33 = x16*y_cp;
+    const flapsym_real x34 = x18*y_cp;
+    const flapsym_real x35 = x_cp*FLAPSYM_SIN(alpha);
+    const flapsym_real x36 = x_cp*FLAPSYM_COS(alpha);
+    const flapsym_real x37 = x16*x36;
+    const flapsym_real x38 = x18*x36;
+    r[0] = x16 + x18;
+    r[1] = (x19*x21) - (x22*x24);
+    r[2] = (x21*x25) + (x24*x26);
+    r[3] = (s_L*((-dz_L*x31) - (x15*x27) - (x30*x32))) + (s_R*((dz_R*x28) + (x17*x27) + (x29*x30)));
+    r[4] = (dz_L*x16) + (dz_R*x18) + (s_L*((-dx_L*x32) - (x25*x37) - (x32*x35))) + (s_R*((-dx_R*x29) - (x26*x38) - (x29*x35))) + (x19*x33) + (x22*x34);
+    r[5] = (s_L*((dx_L*x31) + (x19*x37) + (x31*x35))) + (s_R*((-dx_R*x28) - (x22*x38) - (x28*x35))) + (x16*x30) - (x18*x30) + (x25*x33) - (x26*x34);
+    const flapsym_real results_sum = ((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]);
+    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
-    #endif
-    #if FLAPSYM_COMPACT
-    flapsym_store(r, 6, wrench);
-    #else
     wrench[0] = r[0];
     wrench[1] = r[1];
     wrench[2] = r[2];
     wrench[3] = r[3];
     wrench[4] = r[4];
     wrench[5] = r[5];
-    #endif
     return FLAPSYM_OK;
+    #endif
 }
 
 int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const flapsym_real u[4], flapsym_real wrench[6])
@@ -601,45 +736,79 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
     flapsym_store(r, 6, wrench);
     return FLAPSYM_OK;
     #else
+    const flapsym_real k_L = p->k_L;
+    const flapsym_real k_D = p->k_D;
+    const flapsym_real x_cp = p->x_cp;
+    const flapsym_real y_cp = p->y_cp;
+    const flapsym_real alpha = p->alpha;
+    const flapsym_real w = p->w;
+    const flapsym_real dx_R = p->dx_R;
+    const flapsym_real dz_R = p->dz_R;
+    const flapsym_real dx_L = p->dx_L;
+    const flapsym_real dz_L = p->dz_L;
+    const flapsym_real A = p->A;
+    const flapsym_real eta = p->eta;
     const flapsym_real omega_L = u[0];
     const flapsym_real delta_L = u[1];
     const flapsym_real omega_R = u[2];
     const flapsym_real delta_R = u[3];
-    /* coefficients: parameters only */
-    flapsym_real average_coefficients_0[18];
-    flapsym_average_coefficients(p, average_coefficients_0);
-    const flapsym_real coef0_0_0 = average_coefficients_0[0];
-    const flapsym_real coef0_0_1 = average_coefficients_0[1];
-    const flapsym_real coef0_1_1 = average_coefficients_0[2];
-    const flapsym_real coef0_2_1 = average_coefficients_0[3];
-    const flapsym_real coef0_3_1 = average_coefficients_0[4];
-    const flapsym_real coef0_4_0 = average_coefficients_0[5];
-    const flapsym_real coef0_4_1 = average_coefficients_0[6];
-    const flapsym_real coef0_5_0 = average_coefficients_0[7];
-    const flapsym_real coef0_5_1 = average_coefficients_0[8];
-    const flapsym_real coef1_0_0 = average_coefficients_0[9];
-    const flapsym_real coef1_0_1 = average_coefficients_0[10];
-    const flapsym_real coef1_1_1 = average_coefficients_0[11];
-    const flapsym_real coef1_2_1 = average_coefficients_0[12];
-    const flapsym_real coef1_3_1 = average_coefficients_0[13];
-    const flapsym_real coef1_4_0 = average_coefficients_0[14];
-    const flapsym_real coef1_4_1 = average_coefficients_0[15];
-    const flapsym_real coef1_5_0 = average_coefficients_0[16];
-    const flapsym_real coef1_5_1 = average_coefficients_0[17];
-    const flapsym_real x1 = omega_L*(delta_L - omega_L)/((FLAPSYM_REAL(2.0)*delta_L) - omega_L);
-    const flapsym_real x3 = omega_R*(delta_R - omega_R)/((FLAPSYM_REAL(2.0)*delta_R) - omega_R);
+    const flapsym_real x0 = k_L*(A*A);
+    const flapsym_real x1 = -FLAPSYM_REAL(0.5)*x0;
+    const flapsym_real coef0_0_0 = x1;
+    const flapsym_real coef0_0_1 = x0;
+    const flapsym_real x2 = A*k_D;
+    const flapsym_real x3 = flapsym_bessel_j1(A);
+    const flapsym_real x4 = FLAPSYM_SIN(eta);
+    const flapsym_real x5 = x3*x4;
+    const flapsym_real x6 = x2*x5;
+    const flapsym_real coef0_1_1 = x6;
+    const flapsym_real x7 = x3*FLAPSYM_COS(eta);
+    const flapsym_real x8 = x2*x7;
+    const flapsym_real coef0_2_1 = x8;
+    const flapsym_real x9 = FLAPSYM_REAL(2.0)*x5;
+    const flapsym_real x10 = (A*y_cp) + (x7*w);
+    const flapsym_real x11 = FLAPSYM_REAL(0.5)*A;
+    const flapsym_real x12 = x11*k_D;
+    const flapsym_real coef0_3_1 = -x12*((dz_L*x9) + x10);
+    const flapsym_real x13 = x9*y_cp;
+    const flapsym_real x14 = x11*k_L;
+    const flapsym_real coef0_4_0 = -x14*((dz_L*A) + x13);
+    const flapsym_real x15 = x7*k_D;
+    const flapsym_real x16 = x_cp*FLAPSYM_SIN(alpha);
+    const flapsym_real x17 = x_cp*k_L*FLAPSYM_COS(alpha);
+    const flapsym_real x18 = (x15*x16) - (FLAPSYM_REAL(2.0)*x3*x4*k_L*y_cp) + (x17*x7);
+    const flapsym_real coef0_4_1 = A*((dz_L*A*k_L) - (dx_L*x15) - x18);
+    const flapsym_real x19 = A*w;
+    const flapsym_real x20 = FLAPSYM_REAL(4.0)*x7*y_cp;
+    const flapsym_real x21 = FLAPSYM_REAL(0.25)*A*k_L*(x19 + x20);
+    const flapsym_real coef0_5_0 = -x21;
+    const flapsym_real x22 = x9*k_D;
+    const flapsym_real x23 = (x19*k_L) + (x20*k_L) + (x16*x22) + (x17*x9);
+    const flapsym_real coef0_5_1 = x11*((dx_L*x22) + x23);
+    const flapsym_real coef1_0_0 = x1;
+    const flapsym_real coef1_0_1 = x0;
+    const flapsym_real coef1_1_1 = -x6;
+    const flapsym_real coef1_2_1 = x8;
+    const flapsym_real coef1_3_1 = x12*((dz_R*x9) + x10);
+    const flapsym_real coef1_4_0 = -x14*((dz_R*A) + x13);
+    const flapsym_real coef1_4_1 = A*((dz_R*A*k_L) - (dx_R*x15) - x18);
+    const flapsym_real coef1_5_0 = x21;
+    const flapsym_real coef1_5_1 = -x11*((dx_R*x22) + x23);
+    const flapsym_real x25 = omega_L*(delta_L - omega_L)/((FLAPSYM_REAL(2.0)*delta_L) - omega_L);
+    const flapsym_real x27 = omega_R*(delta_R - omega_R)/((FLAPSYM_REAL(2.0)*delta_R) - omega_R);
     /* basis functions: inputs only */
-    const flapsym_real basis0_0 = -x1*(delta_L + omega_L);
-    const flapsym_real basis0_1 = -delta_L*x1;
-    const flapsym_real basis1_0 = -x3*(delta_R + omega_R);
-    const flapsym_real basis1_1 = -delta_R*x3;
+    const flapsym_real basis0_0 = -x25*(delta_L + omega_L);
+    const flapsym_real basis0_1 = -delta_L*x25;
+    const flapsym_real basis1_0 = -x27*(delta_R + omega_R);
+    const flapsym_real basis1_1 = -delta_R*x27;
     r[0] = (basis0_0*coef0_0_0) + (basis0_1*coef0_0_1) + (basis1_0*coef1_0_0) + (basis1_1*coef1_0_1);
     r[1] = (basis0_1*coef0_1_1) + (basis1_1*coef1_1_1);
     r[2] = (basis0_1*coef0_2_1) + (basis1_1*coef1_2_1);
     r[3] = (basis0_1*coef0_3_1) + (basis1_1*coef1_3_1);
     r[4] = (basis0_0*coef0_4_0) + (basis0_1*coef0_4_1) + (basis1_0*coef1_4_0) + (basis1_1*coef1_4_1);
     r[5] = (basis0_0*coef0_5_0) + (basis0_1*coef0_5_1) + (basis1_0*coef1_5_0) + (basis1_1*coef1_5_1);
-    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
+    const flapsym_real results_sum = ((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]);
+    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     wrench[0] = r[0];
@@ -821,7 +990,8 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     r[21] = (coef0_5_0*dbasis0_0_delta_L) + (coef0_5_1*dbasis0_1_delta_L);
     r[22] = (coef1_5_0*dbasis1_0_omega_R) + (coef1_5_1*dbasis1_1_omega_R);
     r[23] = (coef1_5_0*dbasis1_0_delta_R) + (coef1_5_1*dbasis1_1_delta_R);
-    if (!(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) + ((((r[6]*FLAPSYM_REAL(0.0)) + (r[7]*FLAPSYM_REAL(0.0))) + (r[8]*FLAPSYM_REAL(0.0))) + (((r[9]*FLAPSYM_REAL(0.0)) + (r[10]*FLAPSYM_REAL(0.0))) + (r[11]*FLAPSYM_REAL(0.0))))) + (((((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + (r[14]*FLAPSYM_REAL(0.0))) + (((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0))) + (r[17]*FLAPSYM_REAL(0.0)))) + ((((r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0))) + (r[20]*FLAPSYM_REAL(0.0))) + (((r[21]*FLAPSYM_REAL(0.0)) + (r[22]*FLAPSYM_REAL(0.0))) + (r[23]*FLAPSYM_REAL(0.0)))))) == FLAPSYM_REAL(0.0))) {
+    const flapsym_real results_sum = ((((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5])) + (((r[6] + r[7]) + r[8]) + ((r[9] + r[10]) + r[11]))) + ((((r[12] + r[13]) + r[14]) + ((r[15] + r[16]) + r[17])) + (((r[18] + r[19]) + r[20]) + ((r[21] + r[22]) + r[23])));
+    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) + ((((r[6]*FLAPSYM_REAL(0.0)) + (r[7]*FLAPSYM_REAL(0.0))) + (r[8]*FLAPSYM_REAL(0.0))) + (((r[9]*FLAPSYM_REAL(0.0)) + (r[10]*FLAPSYM_REAL(0.0))) + (r[11]*FLAPSYM_REAL(0.0))))) + (((((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + (r[14]*FLAPSYM_REAL(0.0))) + (((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0))) + (r[17]*FLAPSYM_REAL(0.0)))) + ((((r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0))) + (r[20]*FLAPSYM_REAL(0.0))) + (((r[21]*FLAPSYM_REAL(0.0)) + (r[22]*FLAPSYM_REAL(0.0))) + (r[23]*FLAPSYM_REAL(0.0)))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     dwrench_du[0] = r[0];
@@ -1136,7 +1306,8 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[6]*FLAPSYM_REAL(0.0)) + (r[8]*FLAPSYM_REAL(0.0)))) + (((r[11]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0))))) + ((((r[17]*FLAPSYM_REAL(0.0)) + (r[18]*FLAPSYM_REAL(0.0))) + ((r[19]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0)))) + (((r[21]*FLAPSYM_REAL(0.0)) + (r[22]*FLAPSYM_REAL(0.0))) + ((r[23]*FLAPSYM_REAL(0.0)) + (r[25]*FLAPSYM_REAL(0.0)))))) + (((((r[26]*FLAPSYM_REAL(0.0)) + (r[27]*FLAPSYM_REAL(0.0))) + ((r[29]*FLAPSYM_REAL(0.0)) + (r[31]*FLAPSYM_REAL(0.0)))) + (((r[32]*FLAPSYM_REAL(0.0)) + (r[35]*FLAPSYM_REAL(0.0))) + ((r[36]*FLAPSYM_REAL(0.0)) + (r[37]*FLAPSYM_REAL(0.0))))) + ((((r[39]*FLAPSYM_REAL(0.0)) + (r[41]*FLAPSYM_REAL(0.0))) + ((r[42]*FLAPSYM_REAL(0.0)) + (r[45]*FLAPSYM_REAL(0.0)))) + (((r[46]*FLAPSYM_REAL(0.0)) + (r[47]*FLAPSYM_REAL(0.0))) + ((r[48]*FLAPSYM_REAL(0.0)) + (r[49]*FLAPSYM_REAL(0.0))))))) == FLAPSYM_REAL(0.0))) {
+    const flapsym_real results_sum = ((((r[0] + r[2]) + (r[6] + r[8])) + ((r[11] + r[13]) + (r[15] + r[16]))) + (((r[17] + r[18]) + (r[19] + r[20])) + ((r[21] + r[22]) + (r[23] + r[25])))) + ((((r[26] + r[27]) + (r[29] + r[31])) + ((r[32] + r[35]) + (r[36] + r[37]))) + (((r[39] + r[41]) + (r[42] + r[45])) + ((r[46] + r[47]) + (r[48] + r[49]))));
+    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[6]*FLAPSYM_REAL(0.0)) + (r[8]*FLAPSYM_REAL(0.0)))) + (((r[11]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0))))) + ((((r[17]*FLAPSYM_REAL(0.0)) + (r[18]*FLAPSYM_REAL(0.0))) + ((r[19]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0)))) + (((r[21]*FLAPSYM_REAL(0.0)) + (r[22]*FLAPSYM_REAL(0.0))) + ((r[23]*FLAPSYM_REAL(0.0)) + (r[25]*FLAPSYM_REAL(0.0)))))) + (((((r[26]*FLAPSYM_REAL(0.0)) + (r[27]*FLAPSYM_REAL(0.0))) + ((r[29]*FLAPSYM_REAL(0.0)) + (r[31]*FLAPSYM_REAL(0.0)))) + (((r[32]*FLAPSYM_REAL(0.0)) + (r[35]*FLAPSYM_REAL(0.0))) + ((r[36]*FLAPSYM_REAL(0.0)) + (r[37]*FLAPSYM_REAL(0.0))))) + ((((r[39]*FLAPSYM_REAL(0.0)) + (r[41]*FLAPSYM_REAL(0.0))) + ((r[42]*FLAPSYM_REAL(0.0)) + (r[45]*FLAPSYM_REAL(0.0)))) + (((r[46]*FLAPSYM_REAL(0.0)) + (r[47]*FLAPSYM_REAL(0.0))) + ((r[48]*FLAPSYM_REAL(0.0)) + (r[49]*FLAPSYM_REAL(0.0))))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif

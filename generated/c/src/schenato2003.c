@@ -75,11 +75,22 @@ static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
 }
 #endif
 
-/* t reduced to [0, period) for period > 0. fmod is exact; a negative remainder is shifted up by one
- * period, and if that rounds up to the period itself the phase is the start of the next wingbeat. */
-static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period)
+/* t reduced to [0, period) for period > 0, given quotient = t/period: t - period floor(quotient), a
+ * few instructions in line where fmod is a library call. When the rounded quotient fell on the wrong
+ * side of an integer (the result is outside [0, period)), the exact remainder by fmod instead: a
+ * negative one is shifted up by one period, and if that rounds up to the period itself the phase is
+ * the start of the next wingbeat. The size-optimised build takes fmod's remainder alone (less code). */
+static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period, flapsym_real quotient)
 {
+#if FLAPSYM_COMPACT
     flapsym_real r = FLAPSYM_FMOD(t, period);
+    (void)quotient;
+#else
+    flapsym_real r = t - (period*FLAPSYM_FLOOR(quotient));
+    if (!((r >= FLAPSYM_REAL(0.0)) && (r < period))) {
+        r = FLAPSYM_FMOD(t, period);
+    }
+#endif
     if (r < FLAPSYM_REAL(0.0)) {
         r += period;
         if (r >= period) {
@@ -147,7 +158,7 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
     }
     #endif
     /* time within the wingbeat, in [0, T) */
-    const flapsym_real tau = flapsym_wrap(t, T);
+    const flapsym_real tau = flapsym_wrap(t, T, t/T);
     const flapsym_real x0 = T*rho;
     const flapsym_real x1 = A_0*(kappa + FLAPSYM_REAL(1.0));
     const flapsym_real x2 = FLAPSYM_REAL(2.0)*x1/T;
@@ -215,14 +226,15 @@ int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params 
     const flapsym_real kappa_r = u[4];
     const flapsym_real gamma_r = u[5];
     /* time within the wingbeat, in [0, T) */
-    const flapsym_real tau = flapsym_wrap(t, T);
+    const flapsym_real tau = flapsym_wrap(t, T, t/T);
     const flapsym_real x0 = T*rho_l;
     const flapsym_real x1 = gamma_l*A_0;
     const flapsym_real x2 = kappa_l + FLAPSYM_REAL(1.0);
     const flapsym_real x3 = x2*A_0;
-    const flapsym_real x4 = FLAPSYM_REAL(2.0)/T;
+    const flapsym_real x33 = FLAPSYM_REAL(1.0)/T;
+    const flapsym_real x4 = FLAPSYM_REAL(2.0)*x33;
     const flapsym_real x5 = x3*x4;
-    const flapsym_real x7 = FLAPSYM_REAL(4.0)*F*(A_0*A_0)/(T*T);
+    const flapsym_real x7 = FLAPSYM_REAL(4.0)*F*(x33*x33)*(A_0*A_0);
     const flapsym_real x8 = x7*(x2*x2);
     /* left wing: downstroke, then upstroke */
     flapsym_real f_x_l;
@@ -232,8 +244,9 @@ int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params 
     flapsym_real tau_y_l;
     flapsym_real tau_z_l;
     if (tau <= x0) {
-        const flapsym_real x6 = x1 - (x5*tau/rho_l) + x3;
-        const flapsym_real x9 = x8/(rho_l*rho_l);
+        const flapsym_real x34 = FLAPSYM_REAL(1.0)/rho_l;
+        const flapsym_real x6 = x1 - (x34*x5*tau) + x3;
+        const flapsym_real x9 = x8*(x34*x34);
         const flapsym_real x10 = x9*FLAPSYM_COS(x6);
         const flapsym_real x11 = x9*FLAPSYM_SIN(x6);
         f_x_l = x10;
@@ -244,8 +257,9 @@ int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params 
         tau_z_l = x9*L;
     } else {
         const flapsym_real x12 = rho_l - FLAPSYM_REAL(1.0);
-        const flapsym_real x14 = x3 - x1 + (x5*(tau - x0)/x12);
-        const flapsym_real x15 = x8/(x12*x12);
+        const flapsym_real x35 = FLAPSYM_REAL(1.0)/x12;
+        const flapsym_real x14 = x3 - x1 + (x35*x5*(tau - x0));
+        const flapsym_real x15 = x8*(x35*x35);
         const flapsym_real x16 = x15*FLAPSYM_COS(x14);
         const flapsym_real x17 = x15*FLAPSYM_SIN(x14);
         f_x_l = -x16;
@@ -269,8 +283,9 @@ int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params 
     flapsym_real tau_y_r;
     flapsym_real tau_z_r;
     if (tau <= x18) {
-        const flapsym_real x23 = x19 - (x22*tau/rho_r) + x21;
-        const flapsym_real x25 = x24/(rho_r*rho_r);
+        const flapsym_real x36 = FLAPSYM_REAL(1.0)/rho_r;
+        const flapsym_real x23 = x19 - (x22*x36*tau) + x21;
+        const flapsym_real x25 = x24*(x36*x36);
         const flapsym_real x26 = x25*FLAPSYM_COS(x23);
         const flapsym_real x27 = x25*FLAPSYM_SIN(x23);
         f_x_r = x26;
@@ -281,8 +296,9 @@ int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params 
         tau_z_r = -x25*L;
     } else {
         const flapsym_real x28 = rho_r - FLAPSYM_REAL(1.0);
-        const flapsym_real x29 = x21 - x19 + (x22*(tau - x18)/x28);
-        const flapsym_real x30 = x24/(x28*x28);
+        const flapsym_real x37 = FLAPSYM_REAL(1.0)/x28;
+        const flapsym_real x29 = x21 - x19 + (x22*x37*(tau - x18));
+        const flapsym_real x30 = x24*(x37*x37);
         const flapsym_real x31 = x30*FLAPSYM_COS(x29);
         const flapsym_real x32 = x30*FLAPSYM_SIN(x29);
         f_x_r = -x31;
@@ -303,7 +319,8 @@ int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params 
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
+    const flapsym_real results_sum = ((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]);
+    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -358,42 +375,39 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
     const flapsym_real rho_r = u[3];
     const flapsym_real kappa_r = u[4];
     const flapsym_real gamma_r = u[5];
-    const flapsym_real x0 = gamma_l*A_0;
-    const flapsym_real x1 = FLAPSYM_COS(x0);
-    const flapsym_real x2 = (FLAPSYM_REAL(2.0)*rho_l) - FLAPSYM_REAL(1.0);
-    const flapsym_real x3 = kappa_l + FLAPSYM_REAL(1.0);
-    const flapsym_real x4 = x3*A_0;
-    const flapsym_real x5 = FLAPSYM_REAL(4.0)*F/(T*T);
-    const flapsym_real x6 = FLAPSYM_REAL(1.0)/((FLAPSYM_REAL(1.0) - rho_l)*rho_l);
-    const flapsym_real x7 = x4*x5*x6*FLAPSYM_SIN(x4);
-    const flapsym_real x8 = x2*x7;
-    const flapsym_real x9 = gamma_r*A_0;
-    const flapsym_real x10 = FLAPSYM_COS(x9);
-    const flapsym_real x11 = (FLAPSYM_REAL(2.0)*rho_r) - FLAPSYM_REAL(1.0);
-    const flapsym_real x12 = kappa_r + FLAPSYM_REAL(1.0);
+    const flapsym_real x0 = (FLAPSYM_REAL(2.0)*rho_l) - FLAPSYM_REAL(1.0);
+    const flapsym_real x1 = gamma_l*A_0;
+    const flapsym_real x2 = kappa_l + FLAPSYM_REAL(1.0);
+    const flapsym_real x3 = FLAPSYM_REAL(1.0)/((FLAPSYM_REAL(1.0) - rho_l)*rho_l);
+    const flapsym_real x4 = x2*x3*FLAPSYM_SIN(x2*A_0);
+    const flapsym_real x5 = x4*FLAPSYM_COS(x1);
+    const flapsym_real x6 = (FLAPSYM_REAL(2.0)*rho_r) - FLAPSYM_REAL(1.0);
+    const flapsym_real x7 = gamma_r*A_0;
+    const flapsym_real x8 = kappa_r + FLAPSYM_REAL(1.0);
+    const flapsym_real x9 = FLAPSYM_REAL(1.0)/((FLAPSYM_REAL(1.0) - rho_r)*rho_r);
+    const flapsym_real x10 = x8*x9*FLAPSYM_SIN(x8*A_0);
+    const flapsym_real x11 = x10*FLAPSYM_COS(x7);
+    const flapsym_real x12 = FLAPSYM_REAL(4.0)*F/(T*T);
     const flapsym_real x13 = x12*A_0;
-    const flapsym_real x14 = FLAPSYM_REAL(1.0)/((FLAPSYM_REAL(1.0) - rho_r)*rho_r);
-    const flapsym_real x15 = x13*x14*x5*FLAPSYM_SIN(x13);
-    const flapsym_real x16 = x11*x15;
-    const flapsym_real x17 = FLAPSYM_SIN(x0);
-    const flapsym_real x18 = FLAPSYM_SIN(x9);
-    const flapsym_real x19 = x5*(A_0*A_0);
-    const flapsym_real x20 = x19*x6*(x3*x3);
-    const flapsym_real x21 = x14*x19*(x12*x12);
-    const flapsym_real x22 = x7*L;
-    const flapsym_real x23 = x15*L;
-    r[0] = (-x1*x8) - (x10*x16);
-    r[1] = (x16*x18) - (x17*x8);
-    r[2] = x20 + x21;
-    r[3] = (x10*x23) - (x1*x22);
-    r[4] = (-x17*x22) - (x18*x23);
-    r[5] = (x11*x21*L) - (x2*x20*L);
+    const flapsym_real x14 = x10*FLAPSYM_SIN(x7);
+    const flapsym_real x15 = x4*FLAPSYM_SIN(x1);
+    const flapsym_real x16 = x3*(x2*x2);
+    const flapsym_real x17 = x9*(x8*x8);
+    const flapsym_real x18 = x12*(A_0*A_0);
+    const flapsym_real x19 = x13*L;
+    r[0] = -x13*((x0*x5) + (x11*x6));
+    r[1] = x13*((x14*x6) - (x0*x15));
+    r[2] = x18*(x16 + x17);
+    r[3] = x19*(x11 - x5);
+    r[4] = -x19*(x14 + x15);
+    r[5] = x18*L*((x17*x6) - (x0*x16));
     #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
+    const flapsym_real results_sum = ((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]);
+    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -453,130 +467,105 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
     const flapsym_real x2 = kappa_l + FLAPSYM_REAL(1.0);
     const flapsym_real x3 = x2*A_0;
     const flapsym_real x4 = FLAPSYM_SIN(x3);
-    const flapsym_real x5 = FLAPSYM_REAL(1.0)/(T*T);
-    const flapsym_real x6 = x5*F;
-    const flapsym_real x7 = x4*x6;
-    const flapsym_real x8 = x1*x7;
-    const flapsym_real x9 = FLAPSYM_REAL(1.0) - rho_l;
-    const flapsym_real x10 = FLAPSYM_REAL(1.0)/x9;
-    const flapsym_real x11 = FLAPSYM_REAL(1.0)/rho_l;
-    const flapsym_real x12 = x10*x11;
-    const flapsym_real x13 = FLAPSYM_REAL(8.0)*x12;
-    const flapsym_real x14 = x13*x3;
-    const flapsym_real x15 = FLAPSYM_REAL(1.0)/(rho_l*rho_l);
-    const flapsym_real x16 = (FLAPSYM_REAL(2.0)*rho_l) - FLAPSYM_REAL(1.0);
-    const flapsym_real x17 = x11/(x9*x9);
-    const flapsym_real x18 = x16*x8;
-    const flapsym_real x19 = FLAPSYM_REAL(4.0)*x3;
-    const flapsym_real x20 = FLAPSYM_REAL(4.0)*A_0;
-    const flapsym_real x21 = x12*x20;
-    const flapsym_real x22 = FLAPSYM_COS(x3);
-    const flapsym_real x23 = A_0*A_0;
-    const flapsym_real x24 = x23*x6;
-    const flapsym_real x25 = FLAPSYM_REAL(4.0)*x24;
-    const flapsym_real x26 = x12*x25;
-    const flapsym_real x27 = x2*x26;
-    const flapsym_real x28 = x16*x27;
-    const flapsym_real x29 = x22*x28;
-    const flapsym_real x30 = FLAPSYM_SIN(x0);
-    const flapsym_real x31 = x28*x4;
-    const flapsym_real x32 = gamma_r*A_0;
-    const flapsym_real x33 = FLAPSYM_COS(x32);
-    const flapsym_real x34 = kappa_r + FLAPSYM_REAL(1.0);
-    const flapsym_real x35 = x34*A_0;
-    const flapsym_real x36 = FLAPSYM_SIN(x35);
-    const flapsym_real x37 = x36*x6;
-    const flapsym_real x38 = x33*x37;
-    const flapsym_real x39 = FLAPSYM_REAL(1.0) - rho_r;
-    const flapsym_real x40 = FLAPSYM_REAL(1.0)/x39;
-    const flapsym_real x41 = FLAPSYM_REAL(1.0)/rho_r;
-    const flapsym_real x42 = x40*x41;
-    const flapsym_real x43 = FLAPSYM_REAL(8.0)*x42;
-    const flapsym_real x44 = x35*x43;
-    const flapsym_real x45 = FLAPSYM_REAL(1.0)/(rho_r*rho_r);
-    const flapsym_real x46 = (FLAPSYM_REAL(2.0)*rho_r) - FLAPSYM_REAL(1.0);
-    const flapsym_real x47 = x41/(x39*x39);
-    const flapsym_real x48 = x38*x46;
-    const flapsym_real x49 = FLAPSYM_REAL(4.0)*x35;
-    const flapsym_real x50 = x20*x42;
-    const flapsym_real x51 = FLAPSYM_COS(x35);
-    const flapsym_real x52 = x25*x42;
-    const flapsym_real x53 = x34*x52;
-    const flapsym_real x54 = x46*x53;
-    const flapsym_real x55 = x51*x54;
-    const flapsym_real x56 = FLAPSYM_SIN(x32);
-    const flapsym_real x57 = x36*x54;
-    const flapsym_real x58 = x30*x7;
-    const flapsym_real x59 = x17*x19;
-    const flapsym_real x60 = x21*x58;
-    const flapsym_real x61 = x37*x56;
-    const flapsym_real x62 = x40*x45;
-    const flapsym_real x63 = x49*x62;
-    const flapsym_real x64 = x46*x61;
-    const flapsym_real x65 = x47*x49;
-    const flapsym_real x66 = x50*x61;
-    const flapsym_real x67 = x2*x2;
-    const flapsym_real x68 = x25*x67;
-    const flapsym_real x69 = x17*x68;
-    const flapsym_real x70 = x26*((FLAPSYM_REAL(2.0)*kappa_l) + FLAPSYM_REAL(2.0));
-    const flapsym_real x71 = x34*x34;
-    const flapsym_real x72 = x25*x71;
-    const flapsym_real x73 = x62*x72;
-    const flapsym_real x74 = x47*x72;
-    const flapsym_real x75 = x52*((FLAPSYM_REAL(2.0)*kappa_r) + FLAPSYM_REAL(2.0));
-    const flapsym_real x76 = x8*L;
-    const flapsym_real x77 = x27*L;
-    const flapsym_real x78 = x22*x77;
-    const flapsym_real x79 = x4*x77;
-    const flapsym_real x80 = x38*L;
-    const flapsym_real x81 = x53*L;
-    const flapsym_real x82 = x51*x81;
-    const flapsym_real x83 = x36*x81;
-    const flapsym_real x84 = x24*L;
-    const flapsym_real x85 = x16*L;
-    const flapsym_real x86 = x46*L;
-    r[0] = (FLAPSYM_REAL(4.0)*x1*x10*x15*x16*x2*x4*x5*A_0*F) - (x14*x8) - (x17*x18*x19);
-    r[1] = (-x1*x29) - (x18*x21);
-    r[2] = x30*x31;
-    r[3] = (FLAPSYM_REAL(4.0)*x33*x34*x36*x40*x45*x46*x5*A_0*F) - (x38*x44) - (x47*x48*x49);
-    r[4] = (-x33*x55) - (x48*x50);
-    r[5] = x56*x57;
-    r[6] = (FLAPSYM_REAL(4.0)*x10*x15*x16*x2*x30*x4*x5*A_0*F) - (x14*x58) - (x16*x58*x59);
-    r[7] = (-x16*x60) - (x29*x30);
-    r[8] = -x1*x31;
-    r[9] = (x44*x61) - (x63*x64) + (x64*x65);
-    r[10] = (x46*x66) + (x55*x56);
-    r[11] = x33*x57;
-    r[12] = x69 - (x10*x15*x68);
-    r[13] = x70;
+    const flapsym_real x5 = x1*x4;
+    const flapsym_real x6 = FLAPSYM_REAL(1.0)/rho_l;
+    const flapsym_real x7 = (FLAPSYM_REAL(2.0)*rho_l) - FLAPSYM_REAL(1.0);
+    const flapsym_real x8 = FLAPSYM_REAL(1.0)/(FLAPSYM_REAL(1.0) - rho_l);
+    const flapsym_real x9 = (x6*x7) - (x7*x8) - FLAPSYM_REAL(2.0);
+    const flapsym_real x10 = x6*x8;
+    const flapsym_real x11 = F/(T*T);
+    const flapsym_real x12 = FLAPSYM_REAL(4.0)*x11;
+    const flapsym_real x13 = x12*x3;
+    const flapsym_real x14 = x10*x13*x9;
+    const flapsym_real x15 = x6*x7*x8;
+    const flapsym_real x16 = x1*x15;
+    const flapsym_real x17 = x12*A_0;
+    const flapsym_real x18 = x17*((x3*FLAPSYM_COS(x3)) + x4);
+    const flapsym_real x19 = FLAPSYM_SIN(x0);
+    const flapsym_real x20 = x19*x4;
+    const flapsym_real x21 = x11*(A_0*A_0);
+    const flapsym_real x22 = FLAPSYM_REAL(4.0)*x21;
+    const flapsym_real x23 = x2*x22;
+    const flapsym_real x24 = FLAPSYM_REAL(1.0)/rho_r;
+    const flapsym_real x25 = (FLAPSYM_REAL(2.0)*rho_r) - FLAPSYM_REAL(1.0);
+    const flapsym_real x26 = FLAPSYM_REAL(1.0)/(FLAPSYM_REAL(1.0) - rho_r);
+    const flapsym_real x27 = (x25*x26) - (x24*x25) + FLAPSYM_REAL(2.0);
+    const flapsym_real x28 = gamma_r*A_0;
+    const flapsym_real x29 = FLAPSYM_COS(x28);
+    const flapsym_real x30 = kappa_r + FLAPSYM_REAL(1.0);
+    const flapsym_real x31 = x30*A_0;
+    const flapsym_real x32 = FLAPSYM_SIN(x31);
+    const flapsym_real x33 = x29*x32;
+    const flapsym_real x34 = x24*x26;
+    const flapsym_real x35 = x12*x31;
+    const flapsym_real x36 = x34*x35;
+    const flapsym_real x37 = x24*x25*x26;
+    const flapsym_real x38 = x17*((x31*FLAPSYM_COS(x31)) + x32);
+    const flapsym_real x39 = x29*x38;
+    const flapsym_real x40 = FLAPSYM_SIN(x28);
+    const flapsym_real x41 = x32*x40;
+    const flapsym_real x42 = x22*x30*x37;
+    const flapsym_real x43 = x18*x19;
+    const flapsym_real x44 = x38*x40;
+    const flapsym_real x45 = x8 - x6;
+    const flapsym_real x46 = x10*x22;
+    const flapsym_real x47 = x46*(x2*x2);
+    const flapsym_real x48 = FLAPSYM_REAL(8.0)*x21;
+    const flapsym_real x49 = x2*x48;
+    const flapsym_real x50 = x26 - x24;
+    const flapsym_real x51 = x22*x34;
+    const flapsym_real x52 = x51*(x30*x30);
+    const flapsym_real x53 = x30*x48;
+    const flapsym_real x54 = x10*L;
+    const flapsym_real x55 = x1*x54;
+    const flapsym_real x56 = -x13*x45;
+    const flapsym_real x57 = x2*x46*L;
+    const flapsym_real x58 = x34*L;
+    const flapsym_real x59 = x35*x58;
+    const flapsym_real x60 = x30*x51*L;
+    r[0] = x14*x5;
+    r[1] = -x16*x18;
+    r[2] = x15*x20*x23;
+    r[3] = -x27*x33*x36;
+    r[4] = -x37*x39;
+    r[5] = x41*x42;
+    r[6] = x14*x20;
+    r[7] = -x15*x43;
+    r[8] = -x16*x23*x4;
+    r[9] = x27*x36*x41;
+    r[10] = x37*x44;
+    r[11] = x33*x42;
+    r[12] = x45*x47;
+    r[13] = x10*x49;
     r[14] = FLAPSYM_REAL(0.0);
-    r[15] = x74 - x73;
-    r[16] = x75;
+    r[15] = x50*x52;
+    r[16] = x34*x53;
     r[17] = FLAPSYM_REAL(0.0);
-    r[18] = (FLAPSYM_REAL(4.0)*x1*x10*x15*x2*x4*x5*A_0*F*L) - (x59*x76);
-    r[19] = (-x1*x78) - (x21*x76);
-    r[20] = x30*x79;
-    r[21] = (x65*x80) - (x63*x80);
-    r[22] = (x33*x82) + (x50*x80);
-    r[23] = -x56*x83;
-    r[24] = (FLAPSYM_REAL(4.0)*x10*x15*x2*x30*x4*x5*A_0*F*L) - (x58*x59*L);
-    r[25] = (-x60*L) - (x30*x78);
-    r[26] = -x1*x79;
-    r[27] = (FLAPSYM_REAL(4.0)*x34*x36*x40*x45*x5*x56*A_0*F*L) - (x61*x65*L);
-    r[28] = (-x66*L) - (x56*x82);
-    r[29] = -x33*x83;
-    r[30] = (FLAPSYM_REAL(4.0)*x10*x15*x16*x23*x5*x67*F*L) - (x13*x67*x84) - (x69*x85);
-    r[31] = -x70*x85;
+    r[18] = x4*x55*x56;
+    r[19] = -x18*x55;
+    r[20] = x20*x57;
+    r[21] = x33*x50*x59;
+    r[22] = x39*x58;
+    r[23] = -x41*x60;
+    r[24] = x20*x54*x56;
+    r[25] = -x43*x54;
+    r[26] = -x5*x57;
+    r[27] = -x41*x50*x59;
+    r[28] = -x44*x58;
+    r[29] = -x33*x60;
+    r[30] = x47*x9*L;
+    r[31] = -x15*x49*L;
     r[32] = FLAPSYM_REAL(0.0);
-    r[33] = (x43*x71*x84) - (x73*x86) + (x74*x86);
-    r[34] = x75*x86;
+    r[33] = x27*x52*L;
+    r[34] = x37*x53*L;
     r[35] = FLAPSYM_REAL(0.0);
     #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 36)) {
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + ((r[2]*FLAPSYM_REAL(0.0)) + (r[3]*FLAPSYM_REAL(0.0)))) + (((r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) + ((r[6]*FLAPSYM_REAL(0.0)) + (r[7]*FLAPSYM_REAL(0.0))))) + ((((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))) + ((r[10]*FLAPSYM_REAL(0.0)) + (r[11]*FLAPSYM_REAL(0.0)))) + (((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0)))))) + (((((r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0)) + (r[21]*FLAPSYM_REAL(0.0)))) + (((r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0))) + ((r[24]*FLAPSYM_REAL(0.0)) + (r[25]*FLAPSYM_REAL(0.0))))) + ((((r[26]*FLAPSYM_REAL(0.0)) + (r[27]*FLAPSYM_REAL(0.0))) + ((r[28]*FLAPSYM_REAL(0.0)) + (r[29]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0)) + (r[31]*FLAPSYM_REAL(0.0))) + ((r[33]*FLAPSYM_REAL(0.0)) + (r[34]*FLAPSYM_REAL(0.0))))))) == FLAPSYM_REAL(0.0))) {
+    const flapsym_real results_sum = ((((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))) + (((r[8] + r[9]) + (r[10] + r[11])) + ((r[12] + r[13]) + (r[15] + r[16])))) + ((((r[18] + r[19]) + (r[20] + r[21])) + ((r[22] + r[23]) + (r[24] + r[25]))) + (((r[26] + r[27]) + (r[28] + r[29])) + ((r[30] + r[31]) + (r[33] + r[34]))));
+    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + ((r[2]*FLAPSYM_REAL(0.0)) + (r[3]*FLAPSYM_REAL(0.0)))) + (((r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) + ((r[6]*FLAPSYM_REAL(0.0)) + (r[7]*FLAPSYM_REAL(0.0))))) + ((((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))) + ((r[10]*FLAPSYM_REAL(0.0)) + (r[11]*FLAPSYM_REAL(0.0)))) + (((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0)))))) + (((((r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0)) + (r[21]*FLAPSYM_REAL(0.0)))) + (((r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0))) + ((r[24]*FLAPSYM_REAL(0.0)) + (r[25]*FLAPSYM_REAL(0.0))))) + ((((r[26]*FLAPSYM_REAL(0.0)) + (r[27]*FLAPSYM_REAL(0.0))) + ((r[28]*FLAPSYM_REAL(0.0)) + (r[29]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0)) + (r[31]*FLAPSYM_REAL(0.0))) + ((r[33]*FLAPSYM_REAL(0.0)) + (r[34]*FLAPSYM_REAL(0.0))))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -707,7 +696,8 @@ int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0)) + (r[24]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0)) + (r[34]*FLAPSYM_REAL(0.0))) + ((r[37]*FLAPSYM_REAL(0.0)) + (r[43]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
+    const flapsym_real results_sum = ((r[0] + r[13]) + (r[20] + r[24])) + ((r[30] + r[34]) + (r[37] + r[43]));
+    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0)) + (r[24]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0)) + (r[34]*FLAPSYM_REAL(0.0))) + ((r[37]*FLAPSYM_REAL(0.0)) + (r[43]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif

@@ -15,6 +15,7 @@ typedef float flapsym_real;
 #define FLAPSYM_MIN FLT_MIN
 #define FLAPSYM_COS cosf
 #define FLAPSYM_FABS fabsf
+#define FLAPSYM_FLOOR floorf
 #define FLAPSYM_FMOD fmodf
 #define FLAPSYM_SIN sinf
 #define FLAPSYM_SQRT sqrtf
@@ -25,6 +26,7 @@ typedef double flapsym_real;
 #define FLAPSYM_MIN DBL_MIN
 #define FLAPSYM_COS cos
 #define FLAPSYM_FABS fabs
+#define FLAPSYM_FLOOR floor
 #define FLAPSYM_FMOD fmod
 #define FLAPSYM_SIN sin
 #define FLAPSYM_SQRT sqrt
