@@ -342,11 +342,11 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
         total = _balanced_sum([f"r[{k}]*FLAPSYM_REAL(0.0)" for k in varying])
         inline = [f"if (!({operand(total)} == FLAPSYM_REAL(0.0))) {{", INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
         if len(varying) > INLINE_FINITE_CHECK:
-            # the sum of the results first, half the operations: it is finite when they all are, and
-            # when it is not (one is not, or finite ones overflowed in the sum) the exact test decides
-            inline = [f"const flapsym_real results_sum = {_balanced_sum([f'r[{k}]' for k in varying])};",
-                      f"if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !({operand(total)} == "
-                      "FLAPSYM_REAL(0.0))) {", INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
+            # the sum of the results first, about half the operations: it is finite when they all are,
+            # and when it is not (one is not, or finite ones overflowed in the sum) the exact test decides
+            fast = f"({operand(_balanced_sum([f'r[{k}]' for k in varying]))}*FLAPSYM_REAL(0.0))"
+            inline = [f"if (!({fast} == FLAPSYM_REAL(0.0)) && !({operand(total)} == FLAPSYM_REAL(0.0))) {{",
+                      INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
         if computed > INLINE_FINITE_CHECK:
             lines += either([f"if (!flapsym_all_finite(r, {computed})) {{", INDENT + "return FLAPSYM_ERR_RANGE;",
                              "}"], inline)

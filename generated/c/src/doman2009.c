@@ -106,18 +106,24 @@ static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period, flapsym_re
 #if FLAPSYM_COMPACT
     flapsym_real r = FLAPSYM_FMOD(t, period);
     (void)quotient;
-#else
-    flapsym_real r = t - (period*FLAPSYM_FLOOR(quotient));
-    if (!((r >= FLAPSYM_REAL(0.0)) && (r < period))) {
-        r = FLAPSYM_FMOD(t, period);
-    }
-#endif
     if (r < FLAPSYM_REAL(0.0)) {
         r += period;
         if (r >= period) {
             r = FLAPSYM_REAL(0.0);
         }
     }
+#else
+    flapsym_real r = t - (period*FLAPSYM_FLOOR(quotient));
+    if (!((r >= FLAPSYM_REAL(0.0)) && (r < period))) {
+        r = FLAPSYM_FMOD(t, period);
+        if (r < FLAPSYM_REAL(0.0)) {
+            r += period;
+            if (r >= period) {
+                r = FLAPSYM_REAL(0.0);
+            }
+        }
+    }
+#endif
     return r;
 }
 
@@ -663,8 +669,7 @@ int flapsym_doman2009_instantaneous_wrench(const flapsym_doman2009_params *p, co
     r[3] = (s_L*((-dz_L*x31) - (x15*x27) - (x30*x32))) + (s_R*((dz_R*x28) + (x17*x27) + (x29*x30)));
     r[4] = (dz_L*x16) + (dz_R*x18) + (s_L*((-dx_L*x32) - (x25*x37) - (x32*x35))) + (s_R*((-dx_R*x29) - (x26*x38) - (x29*x35))) + (x19*x33) + (x22*x34);
     r[5] = (s_L*((dx_L*x31) + (x19*x37) + (x31*x35))) + (s_R*((-dx_R*x28) - (x22*x38) - (x28*x35))) + (x16*x30) - (x18*x30) + (x25*x33) - (x26*x34);
-    const flapsym_real results_sum = ((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]);
-    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     wrench[0] = r[0];
@@ -807,8 +812,7 @@ int flapsym_doman2009_average_wrench(const flapsym_doman2009_params *p, const fl
     r[3] = (basis0_1*coef0_3_1) + (basis1_1*coef1_3_1);
     r[4] = (basis0_0*coef0_4_0) + (basis0_1*coef0_4_1) + (basis1_0*coef1_4_0) + (basis1_1*coef1_4_1);
     r[5] = (basis0_0*coef0_5_0) + (basis0_1*coef0_5_1) + (basis1_0*coef1_5_0) + (basis1_1*coef1_5_1);
-    const flapsym_real results_sum = ((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]);
-    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     wrench[0] = r[0];
@@ -990,8 +994,7 @@ int flapsym_doman2009_average_wrench_jacobian(const flapsym_doman2009_params *p,
     r[21] = (coef0_5_0*dbasis0_0_delta_L) + (coef0_5_1*dbasis0_1_delta_L);
     r[22] = (coef1_5_0*dbasis1_0_omega_R) + (coef1_5_1*dbasis1_1_omega_R);
     r[23] = (coef1_5_0*dbasis1_0_delta_R) + (coef1_5_1*dbasis1_1_delta_R);
-    const flapsym_real results_sum = ((((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5])) + (((r[6] + r[7]) + r[8]) + ((r[9] + r[10]) + r[11]))) + ((((r[12] + r[13]) + r[14]) + ((r[15] + r[16]) + r[17])) + (((r[18] + r[19]) + r[20]) + ((r[21] + r[22]) + r[23])));
-    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) + ((((r[6]*FLAPSYM_REAL(0.0)) + (r[7]*FLAPSYM_REAL(0.0))) + (r[8]*FLAPSYM_REAL(0.0))) + (((r[9]*FLAPSYM_REAL(0.0)) + (r[10]*FLAPSYM_REAL(0.0))) + (r[11]*FLAPSYM_REAL(0.0))))) + (((((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + (r[14]*FLAPSYM_REAL(0.0))) + (((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0))) + (r[17]*FLAPSYM_REAL(0.0)))) + ((((r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0))) + (r[20]*FLAPSYM_REAL(0.0))) + (((r[21]*FLAPSYM_REAL(0.0)) + (r[22]*FLAPSYM_REAL(0.0))) + (r[23]*FLAPSYM_REAL(0.0)))))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5])) + (((r[6] + r[7]) + r[8]) + ((r[9] + r[10]) + r[11]))) + ((((r[12] + r[13]) + r[14]) + ((r[15] + r[16]) + r[17])) + (((r[18] + r[19]) + r[20]) + ((r[21] + r[22]) + r[23]))))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) + ((((r[6]*FLAPSYM_REAL(0.0)) + (r[7]*FLAPSYM_REAL(0.0))) + (r[8]*FLAPSYM_REAL(0.0))) + (((r[9]*FLAPSYM_REAL(0.0)) + (r[10]*FLAPSYM_REAL(0.0))) + (r[11]*FLAPSYM_REAL(0.0))))) + (((((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + (r[14]*FLAPSYM_REAL(0.0))) + (((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0))) + (r[17]*FLAPSYM_REAL(0.0)))) + ((((r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0))) + (r[20]*FLAPSYM_REAL(0.0))) + (((r[21]*FLAPSYM_REAL(0.0)) + (r[22]*FLAPSYM_REAL(0.0))) + (r[23]*FLAPSYM_REAL(0.0)))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     dwrench_du[0] = r[0];
@@ -1306,8 +1309,7 @@ int flapsym_doman2009_allocation(const flapsym_doman2009_params *p, flapsym_real
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    const flapsym_real results_sum = ((((r[0] + r[2]) + (r[6] + r[8])) + ((r[11] + r[13]) + (r[15] + r[16]))) + (((r[17] + r[18]) + (r[19] + r[20])) + ((r[21] + r[22]) + (r[23] + r[25])))) + ((((r[26] + r[27]) + (r[29] + r[31])) + ((r[32] + r[35]) + (r[36] + r[37]))) + (((r[39] + r[41]) + (r[42] + r[45])) + ((r[46] + r[47]) + (r[48] + r[49]))));
-    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[6]*FLAPSYM_REAL(0.0)) + (r[8]*FLAPSYM_REAL(0.0)))) + (((r[11]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0))))) + ((((r[17]*FLAPSYM_REAL(0.0)) + (r[18]*FLAPSYM_REAL(0.0))) + ((r[19]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0)))) + (((r[21]*FLAPSYM_REAL(0.0)) + (r[22]*FLAPSYM_REAL(0.0))) + ((r[23]*FLAPSYM_REAL(0.0)) + (r[25]*FLAPSYM_REAL(0.0)))))) + (((((r[26]*FLAPSYM_REAL(0.0)) + (r[27]*FLAPSYM_REAL(0.0))) + ((r[29]*FLAPSYM_REAL(0.0)) + (r[31]*FLAPSYM_REAL(0.0)))) + (((r[32]*FLAPSYM_REAL(0.0)) + (r[35]*FLAPSYM_REAL(0.0))) + ((r[36]*FLAPSYM_REAL(0.0)) + (r[37]*FLAPSYM_REAL(0.0))))) + ((((r[39]*FLAPSYM_REAL(0.0)) + (r[41]*FLAPSYM_REAL(0.0))) + ((r[42]*FLAPSYM_REAL(0.0)) + (r[45]*FLAPSYM_REAL(0.0)))) + (((r[46]*FLAPSYM_REAL(0.0)) + (r[47]*FLAPSYM_REAL(0.0))) + ((r[48]*FLAPSYM_REAL(0.0)) + (r[49]*FLAPSYM_REAL(0.0))))))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((((r[0] + r[2]) + (r[6] + r[8])) + ((r[11] + r[13]) + (r[15] + r[16]))) + (((r[17] + r[18]) + (r[19] + r[20])) + ((r[21] + r[22]) + (r[23] + r[25])))) + ((((r[26] + r[27]) + (r[29] + r[31])) + ((r[32] + r[35]) + (r[36] + r[37]))) + (((r[39] + r[41]) + (r[42] + r[45])) + ((r[46] + r[47]) + (r[48] + r[49])))))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[6]*FLAPSYM_REAL(0.0)) + (r[8]*FLAPSYM_REAL(0.0)))) + (((r[11]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0))))) + ((((r[17]*FLAPSYM_REAL(0.0)) + (r[18]*FLAPSYM_REAL(0.0))) + ((r[19]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0)))) + (((r[21]*FLAPSYM_REAL(0.0)) + (r[22]*FLAPSYM_REAL(0.0))) + ((r[23]*FLAPSYM_REAL(0.0)) + (r[25]*FLAPSYM_REAL(0.0)))))) + (((((r[26]*FLAPSYM_REAL(0.0)) + (r[27]*FLAPSYM_REAL(0.0))) + ((r[29]*FLAPSYM_REAL(0.0)) + (r[31]*FLAPSYM_REAL(0.0)))) + (((r[32]*FLAPSYM_REAL(0.0)) + (r[35]*FLAPSYM_REAL(0.0))) + ((r[36]*FLAPSYM_REAL(0.0)) + (r[37]*FLAPSYM_REAL(0.0))))) + ((((r[39]*FLAPSYM_REAL(0.0)) + (r[41]*FLAPSYM_REAL(0.0))) + ((r[42]*FLAPSYM_REAL(0.0)) + (r[45]*FLAPSYM_REAL(0.0)))) + (((r[46]*FLAPSYM_REAL(0.0)) + (r[47]*FLAPSYM_REAL(0.0))) + ((r[48]*FLAPSYM_REAL(0.0)) + (r[49]*FLAPSYM_REAL(0.0))))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif

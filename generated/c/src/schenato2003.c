@@ -85,18 +85,24 @@ static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period, flapsym_re
 #if FLAPSYM_COMPACT
     flapsym_real r = FLAPSYM_FMOD(t, period);
     (void)quotient;
-#else
-    flapsym_real r = t - (period*FLAPSYM_FLOOR(quotient));
-    if (!((r >= FLAPSYM_REAL(0.0)) && (r < period))) {
-        r = FLAPSYM_FMOD(t, period);
-    }
-#endif
     if (r < FLAPSYM_REAL(0.0)) {
         r += period;
         if (r >= period) {
             r = FLAPSYM_REAL(0.0);
         }
     }
+#else
+    flapsym_real r = t - (period*FLAPSYM_FLOOR(quotient));
+    if (!((r >= FLAPSYM_REAL(0.0)) && (r < period))) {
+        r = FLAPSYM_FMOD(t, period);
+        if (r < FLAPSYM_REAL(0.0)) {
+            r += period;
+            if (r >= period) {
+                r = FLAPSYM_REAL(0.0);
+            }
+        }
+    }
+#endif
     return r;
 }
 
@@ -319,8 +325,7 @@ int flapsym_schenato2003_instantaneous_wrench(const flapsym_schenato2003_params 
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    const flapsym_real results_sum = ((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]);
-    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -406,8 +411,7 @@ int flapsym_schenato2003_average_wrench(const flapsym_schenato2003_params *p, co
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    const flapsym_real results_sum = ((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]);
-    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -564,8 +568,7 @@ int flapsym_schenato2003_average_wrench_jacobian(const flapsym_schenato2003_para
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    const flapsym_real results_sum = ((((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))) + (((r[8] + r[9]) + (r[10] + r[11])) + ((r[12] + r[13]) + (r[15] + r[16])))) + ((((r[18] + r[19]) + (r[20] + r[21])) + ((r[22] + r[23]) + (r[24] + r[25]))) + (((r[26] + r[27]) + (r[28] + r[29])) + ((r[30] + r[31]) + (r[33] + r[34]))));
-    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + ((r[2]*FLAPSYM_REAL(0.0)) + (r[3]*FLAPSYM_REAL(0.0)))) + (((r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) + ((r[6]*FLAPSYM_REAL(0.0)) + (r[7]*FLAPSYM_REAL(0.0))))) + ((((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))) + ((r[10]*FLAPSYM_REAL(0.0)) + (r[11]*FLAPSYM_REAL(0.0)))) + (((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0)))))) + (((((r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0)) + (r[21]*FLAPSYM_REAL(0.0)))) + (((r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0))) + ((r[24]*FLAPSYM_REAL(0.0)) + (r[25]*FLAPSYM_REAL(0.0))))) + ((((r[26]*FLAPSYM_REAL(0.0)) + (r[27]*FLAPSYM_REAL(0.0))) + ((r[28]*FLAPSYM_REAL(0.0)) + (r[29]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0)) + (r[31]*FLAPSYM_REAL(0.0))) + ((r[33]*FLAPSYM_REAL(0.0)) + (r[34]*FLAPSYM_REAL(0.0))))))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))) + (((r[8] + r[9]) + (r[10] + r[11])) + ((r[12] + r[13]) + (r[15] + r[16])))) + ((((r[18] + r[19]) + (r[20] + r[21])) + ((r[22] + r[23]) + (r[24] + r[25]))) + (((r[26] + r[27]) + (r[28] + r[29])) + ((r[30] + r[31]) + (r[33] + r[34])))))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + ((r[2]*FLAPSYM_REAL(0.0)) + (r[3]*FLAPSYM_REAL(0.0)))) + (((r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) + ((r[6]*FLAPSYM_REAL(0.0)) + (r[7]*FLAPSYM_REAL(0.0))))) + ((((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))) + ((r[10]*FLAPSYM_REAL(0.0)) + (r[11]*FLAPSYM_REAL(0.0)))) + (((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0)))))) + (((((r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0)) + (r[21]*FLAPSYM_REAL(0.0)))) + (((r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0))) + ((r[24]*FLAPSYM_REAL(0.0)) + (r[25]*FLAPSYM_REAL(0.0))))) + ((((r[26]*FLAPSYM_REAL(0.0)) + (r[27]*FLAPSYM_REAL(0.0))) + ((r[28]*FLAPSYM_REAL(0.0)) + (r[29]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0)) + (r[31]*FLAPSYM_REAL(0.0))) + ((r[33]*FLAPSYM_REAL(0.0)) + (r[34]*FLAPSYM_REAL(0.0))))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -696,8 +699,7 @@ int flapsym_schenato2003_input_map(const flapsym_schenato2003_params *p, flapsym
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    const flapsym_real results_sum = ((r[0] + r[13]) + (r[20] + r[24])) + ((r[30] + r[34]) + (r[37] + r[43]));
-    if (!((results_sum - results_sum) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0)) + (r[24]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0)) + (r[34]*FLAPSYM_REAL(0.0))) + ((r[37]*FLAPSYM_REAL(0.0)) + (r[43]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0] + r[13]) + (r[20] + r[24])) + ((r[30] + r[34]) + (r[37] + r[43])))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0)) + (r[24]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0)) + (r[34]*FLAPSYM_REAL(0.0))) + ((r[37]*FLAPSYM_REAL(0.0)) + (r[43]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
