@@ -158,7 +158,7 @@ def test_saved_casadi_dynamics_match_the_model(paper, name):
     import mpmath
 
     import test_c_flight as cf
-    from derivation import papers
+    from flapsym.derivation import papers
 
     export = papers.exports(paper).function(name)
     fn = ca.Function.load(str(ROOT / "generated" / "casadi" / f"{paper}_{name}.casadi"))
