@@ -69,17 +69,34 @@ static int flapsym_check_domains(const void *values, const flapsym_domain_doman2
 }
 #endif
 
-/* t reduced to [0, period) for period > 0. fmod is exact; a negative remainder is shifted up by one
- * period, and if that rounds up to the period itself the phase is the start of the next wingbeat. */
-static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period)
+/* t reduced to [0, period) for period > 0, given quotient = t/period: t - period floor(quotient), a
+ * few instructions in line where fmod is a library call. When the rounded quotient fell on the wrong
+ * side of an integer (the result is outside [0, period)), the exact remainder by fmod instead: a
+ * negative one is shifted up by one period, and if that rounds up to the period itself the phase is
+ * the start of the next wingbeat. The size-optimised build takes fmod's remainder alone (less code). */
+static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period, flapsym_real quotient)
 {
+#if FLAPSYM_COMPACT
     flapsym_real r = FLAPSYM_FMOD(t, period);
+    (void)quotient;
     if (r < FLAPSYM_REAL(0.0)) {
         r += period;
         if (r >= period) {
             r = FLAPSYM_REAL(0.0);
         }
     }
+#else
+    flapsym_real r = t - (period*FLAPSYM_FLOOR(quotient));
+    if (!((r >= FLAPSYM_REAL(0.0)) && (r < period))) {
+        r = FLAPSYM_FMOD(t, period);
+        if (r < FLAPSYM_REAL(0.0)) {
+            r += period;
+            if (r >= period) {
+                r = FLAPSYM_REAL(0.0);
+            }
+        }
+    }
+#endif
     return r;
 }
 
@@ -330,7 +347,7 @@ static void flapsym_half_stroke_flight(const flapsym_doman2009_params *p, flapsy
     const flapsym_real A = p->A;
     const flapsym_real eta = p->eta;
     /* time within each wing's own wingbeat, in [0, 2 pi / omega) */
-    const flapsym_real tau = flapsym_wrap(t, FLAPSYM_REAL(6.28318530717958647693)/omega);
+    const flapsym_real tau = flapsym_wrap(t, FLAPSYM_REAL(6.28318530717958647693)/omega, FLAPSYM_REAL(0.159154943091895335769)*t*omega);
     const flapsym_real x1 = omega - delta;
     /* where the half-strokes change */
     const flapsym_real t1 = FLAPSYM_REAL(3.14159265358979323846)/x1;
@@ -529,7 +546,7 @@ int flapsym_doman2009_flight_dynamics(const flapsym_doman2009_params *p, const f
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0)))) + ((((r[5]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0))) + (r[7]*FLAPSYM_REAL(0.0))) + ((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
+    if (!((((((r[0] + r[1]) + r[2]) + (r[3] + r[4])) + (((r[5] + r[6]) + r[7]) + (r[8] + r[9])))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0)))) + ((((r[5]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0))) + (r[7]*FLAPSYM_REAL(0.0))) + ((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -700,7 +717,7 @@ int flapsym_doman2009_averaged_flight_dynamics(const flapsym_doman2009_params *p
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0)))) + ((((r[5]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0))) + (r[7]*FLAPSYM_REAL(0.0))) + ((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
+    if (!((((((r[0] + r[1]) + r[2]) + (r[3] + r[4])) + (((r[5] + r[6]) + r[7]) + (r[8] + r[9])))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0)))) + ((((r[5]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0))) + (r[7]*FLAPSYM_REAL(0.0))) + ((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif

@@ -111,17 +111,34 @@ static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
 }
 #endif
 
-/* t reduced to [0, period) for period > 0. fmod is exact; a negative remainder is shifted up by one
- * period, and if that rounds up to the period itself the phase is the start of the next wingbeat. */
-static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period)
+/* t reduced to [0, period) for period > 0, given quotient = t/period: t - period floor(quotient), a
+ * few instructions in line where fmod is a library call. When the rounded quotient fell on the wrong
+ * side of an integer (the result is outside [0, period)), the exact remainder by fmod instead: a
+ * negative one is shifted up by one period, and if that rounds up to the period itself the phase is
+ * the start of the next wingbeat. The size-optimised build takes fmod's remainder alone (less code). */
+static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period, flapsym_real quotient)
 {
+#if FLAPSYM_COMPACT
     flapsym_real r = FLAPSYM_FMOD(t, period);
+    (void)quotient;
     if (r < FLAPSYM_REAL(0.0)) {
         r += period;
         if (r >= period) {
             r = FLAPSYM_REAL(0.0);
         }
     }
+#else
+    flapsym_real r = t - (period*FLAPSYM_FLOOR(quotient));
+    if (!((r >= FLAPSYM_REAL(0.0)) && (r < period))) {
+        r = FLAPSYM_FMOD(t, period);
+        if (r < FLAPSYM_REAL(0.0)) {
+            r += period;
+            if (r >= period) {
+                r = FLAPSYM_REAL(0.0);
+            }
+        }
+    }
+#endif
     return r;
 }
 
@@ -179,7 +196,7 @@ int flapsym_mfi_stroke(flapsym_real rho, flapsym_real kappa, flapsym_real gamma,
     }
     #endif
     /* time within the wingbeat, in [0, T) */
-    const flapsym_real tau = flapsym_wrap(t, FLAPSYM_REAL(0.00666666666666666709457));
+    const flapsym_real tau = flapsym_wrap(t, FLAPSYM_REAL(0.00666666666666666709457), FLAPSYM_REAL(149.999999999999990372)*t);
     const flapsym_real x0 = FLAPSYM_REAL(0.006666666666666667)*rho;
     const flapsym_real x1 = (FLAPSYM_REAL(315.0)*kappa) + FLAPSYM_REAL(315.0);
     const flapsym_real x3 = (FLAPSYM_REAL(1.05)*kappa) + FLAPSYM_REAL(1.05);
@@ -226,7 +243,7 @@ int flapsym_mfi_instantaneous_wrench(const flapsym_real u[6], flapsym_real t, fl
     const flapsym_real kappa_r = u[4];
     const flapsym_real gamma_r = u[5];
     /* time within the wingbeat, in [0, T) */
-    const flapsym_real tau = flapsym_wrap(t, FLAPSYM_REAL(0.00666666666666666709457));
+    const flapsym_real tau = flapsym_wrap(t, FLAPSYM_REAL(0.00666666666666666709457), FLAPSYM_REAL(149.999999999999990372)*t);
     const flapsym_real x0 = FLAPSYM_REAL(0.006666666666666667)*rho_l;
     const flapsym_real x1 = FLAPSYM_REAL(1.05)*gamma_l;
     const flapsym_real x2 = kappa_l + FLAPSYM_REAL(1.0);
@@ -241,9 +258,10 @@ int flapsym_mfi_instantaneous_wrench(const flapsym_real u[6], flapsym_real t, fl
     flapsym_real tau_y_l;
     flapsym_real tau_z_l;
     if (tau <= x0) {
-        const flapsym_real x5 = x1 - (x3*tau/rho_l) + x4;
+        const flapsym_real x39 = FLAPSYM_REAL(1.0)/rho_l;
+        const flapsym_real x5 = x1 - (x3*x39*tau) + x4;
         const flapsym_real x6 = FLAPSYM_COS(x5);
-        const flapsym_real x8 = x7/(rho_l*rho_l);
+        const flapsym_real x8 = x7*(x39*x39);
         const flapsym_real x9 = FLAPSYM_REAL(0.00016311676044726564)*x8;
         const flapsym_real x10 = FLAPSYM_SIN(x5);
         const flapsym_real x11 = FLAPSYM_REAL(1.1662848371979494e-06)*x8;
@@ -255,9 +273,10 @@ int flapsym_mfi_instantaneous_wrench(const flapsym_real u[6], flapsym_real t, fl
         tau_z_l = x11;
     } else {
         const flapsym_real x12 = rho_l - FLAPSYM_REAL(1.0);
-        const flapsym_real x14 = (x3*(tau - x0)/x12) - x1 + x4;
+        const flapsym_real x40 = FLAPSYM_REAL(1.0)/x12;
+        const flapsym_real x14 = (x3*x40*(tau - x0)) - x1 + x4;
         const flapsym_real x15 = FLAPSYM_COS(x14);
-        const flapsym_real x16 = x7/(x12*x12);
+        const flapsym_real x16 = x7*(x40*x40);
         const flapsym_real x17 = FLAPSYM_REAL(0.00016311676044726564)*x16;
         const flapsym_real x18 = FLAPSYM_SIN(x14);
         const flapsym_real x19 = FLAPSYM_REAL(1.1662848371979494e-06)*x16;
@@ -282,9 +301,10 @@ int flapsym_mfi_instantaneous_wrench(const flapsym_real u[6], flapsym_real t, fl
     flapsym_real tau_y_r;
     flapsym_real tau_z_r;
     if (tau <= x20) {
-        const flapsym_real x25 = x21 - (x23*tau/rho_r) + x24;
+        const flapsym_real x41 = FLAPSYM_REAL(1.0)/rho_r;
+        const flapsym_real x25 = x21 - (x23*x41*tau) + x24;
         const flapsym_real x26 = FLAPSYM_COS(x25);
-        const flapsym_real x28 = x27/(rho_r*rho_r);
+        const flapsym_real x28 = x27*(x41*x41);
         const flapsym_real x29 = FLAPSYM_REAL(0.00016311676044726564)*x28;
         const flapsym_real x30 = FLAPSYM_SIN(x25);
         const flapsym_real x31 = FLAPSYM_REAL(1.1662848371979494e-06)*x28;
@@ -296,9 +316,10 @@ int flapsym_mfi_instantaneous_wrench(const flapsym_real u[6], flapsym_real t, fl
         tau_z_r = -x31;
     } else {
         const flapsym_real x32 = rho_r - FLAPSYM_REAL(1.0);
-        const flapsym_real x33 = (x23*(tau - x20)/x32) - x21 + x24;
+        const flapsym_real x42 = FLAPSYM_REAL(1.0)/x32;
+        const flapsym_real x33 = (x23*x42*(tau - x20)) - x21 + x24;
         const flapsym_real x34 = FLAPSYM_COS(x33);
-        const flapsym_real x35 = x27/(x32*x32);
+        const flapsym_real x35 = x27*(x42*x42);
         const flapsym_real x36 = FLAPSYM_REAL(0.00016311676044726564)*x35;
         const flapsym_real x37 = FLAPSYM_SIN(x33);
         const flapsym_real x38 = FLAPSYM_REAL(1.1662848371979494e-06)*x35;
@@ -320,7 +341,7 @@ int flapsym_mfi_instantaneous_wrench(const flapsym_real u[6], flapsym_real t, fl
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -385,7 +406,7 @@ int flapsym_mfi_average_wrench(const flapsym_real u[6], flapsym_real wrench[6])
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -423,114 +444,98 @@ int flapsym_mfi_average_wrench_jacobian(const flapsym_real u[6], flapsym_real dw
     const flapsym_real x1 = FLAPSYM_COS(x0);
     const flapsym_real x2 = (FLAPSYM_REAL(1.05)*kappa_l) + FLAPSYM_REAL(1.05);
     const flapsym_real x3 = FLAPSYM_SIN(x2);
-    const flapsym_real x4 = FLAPSYM_REAL(1.0)/rho_l;
-    const flapsym_real x5 = FLAPSYM_REAL(1.0) - rho_l;
-    const flapsym_real x6 = FLAPSYM_REAL(1.0)/x5;
-    const flapsym_real x7 = x4*x6;
-    const flapsym_real x8 = x3*x7;
-    const flapsym_real x9 = x1*x8;
-    const flapsym_real x10 = kappa_l + FLAPSYM_REAL(1.0);
-    const flapsym_real x11 = FLAPSYM_REAL(0.000310698591328125)*x10;
-    const flapsym_real x12 = FLAPSYM_REAL(1.0)/(rho_l*rho_l);
-    const flapsym_real x13 = (FLAPSYM_REAL(2.0)*rho_l) - FLAPSYM_REAL(1.0);
-    const flapsym_real x14 = x4/(x5*x5);
-    const flapsym_real x15 = x1*x10;
-    const flapsym_real x16 = FLAPSYM_REAL(0.0001553492956640625)*x13;
-    const flapsym_real x17 = x16*x3;
-    const flapsym_real x18 = x7*FLAPSYM_COS(x2);
-    const flapsym_real x19 = FLAPSYM_REAL(0.00016311676044726564)*x13;
-    const flapsym_real x20 = x18*x19;
-    const flapsym_real x21 = FLAPSYM_SIN(x0);
-    const flapsym_real x22 = x21*x8;
-    const flapsym_real x23 = x10*x19;
-    const flapsym_real x24 = FLAPSYM_REAL(1.05)*gamma_r;
-    const flapsym_real x25 = FLAPSYM_COS(x24);
-    const flapsym_real x26 = (FLAPSYM_REAL(1.05)*kappa_r) + FLAPSYM_REAL(1.05);
-    const flapsym_real x27 = FLAPSYM_SIN(x26);
-    const flapsym_real x28 = FLAPSYM_REAL(1.0)/rho_r;
-    const flapsym_real x29 = FLAPSYM_REAL(1.0) - rho_r;
-    const flapsym_real x30 = FLAPSYM_REAL(1.0)/x29;
-    const flapsym_real x31 = x28*x30;
-    const flapsym_real x32 = x27*x31;
-    const flapsym_real x33 = x25*x32;
-    const flapsym_real x34 = kappa_r + FLAPSYM_REAL(1.0);
-    const flapsym_real x35 = FLAPSYM_REAL(0.000310698591328125)*x34;
-    const flapsym_real x36 = FLAPSYM_REAL(1.0)/(rho_r*rho_r);
-    const flapsym_real x37 = (FLAPSYM_REAL(2.0)*rho_r) - FLAPSYM_REAL(1.0);
-    const flapsym_real x38 = x28/(x29*x29);
-    const flapsym_real x39 = x25*x34;
-    const flapsym_real x40 = FLAPSYM_REAL(0.0001553492956640625)*x37;
-    const flapsym_real x41 = x27*x40;
-    const flapsym_real x42 = x31*FLAPSYM_COS(x26);
-    const flapsym_real x43 = FLAPSYM_REAL(0.00016311676044726564)*x37;
-    const flapsym_real x44 = x42*x43;
-    const flapsym_real x45 = FLAPSYM_SIN(x24);
-    const flapsym_real x46 = x32*x45;
-    const flapsym_real x47 = x34*x43;
-    const flapsym_real x48 = x10*x21;
-    const flapsym_real x49 = x30*x36;
-    const flapsym_real x50 = x34*x45;
-    const flapsym_real x51 = x41*x50;
-    const flapsym_real x52 = x10*x10;
-    const flapsym_real x53 = FLAPSYM_REAL(0.00016311676044726564)*x52;
-    const flapsym_real x54 = x7*((FLAPSYM_REAL(2.0)*kappa_l) + FLAPSYM_REAL(2.0));
-    const flapsym_real x55 = x34*x34;
-    const flapsym_real x56 = FLAPSYM_REAL(0.00016311676044726564)*x55;
-    const flapsym_real x57 = x31*((FLAPSYM_REAL(2.0)*kappa_r) + FLAPSYM_REAL(2.0));
-    const flapsym_real x58 = FLAPSYM_REAL(1.110747463998047e-06)*x3;
-    const flapsym_real x59 = FLAPSYM_REAL(1.110747463998047e-06)*x8;
-    const flapsym_real x60 = FLAPSYM_REAL(1.1662848371979494e-06)*x18;
-    const flapsym_real x61 = FLAPSYM_REAL(1.1662848371979494e-06)*x10;
-    const flapsym_real x62 = FLAPSYM_REAL(1.110747463998047e-06)*x27;
-    const flapsym_real x63 = x39*x62;
-    const flapsym_real x64 = FLAPSYM_REAL(1.110747463998047e-06)*x32;
-    const flapsym_real x65 = FLAPSYM_REAL(1.1662848371979494e-06)*x42;
-    const flapsym_real x66 = FLAPSYM_REAL(1.1662848371979494e-06)*x34;
-    const flapsym_real x67 = FLAPSYM_REAL(1.1662848371979494e-06)*x13;
-    const flapsym_real x68 = FLAPSYM_REAL(1.1662848371979494e-06)*x37;
-    const flapsym_real x69 = x55*x68;
-    r[0] = (FLAPSYM_REAL(0.0001553492956640625)*x1*x10*x12*x13*x3*x6) - (x11*x9) - (x14*x15*x17);
-    r[1] = (-x15*x20) - (x16*x9);
-    r[2] = x22*x23;
-    r[3] = (FLAPSYM_REAL(0.0001553492956640625)*x25*x27*x30*x34*x36*x37) - (x33*x35) - (x38*x39*x41);
-    r[4] = (-x33*x40) - (x39*x44);
-    r[5] = x46*x47;
-    r[6] = (FLAPSYM_REAL(0.0001553492956640625)*x10*x12*x13*x21*x3*x6) - (x11*x22) - (x14*x17*x48);
-    r[7] = (-x16*x22) - (x20*x48);
-    r[8] = -x23*x9;
-    r[9] = (x35*x46) + (x38*x51) - (x49*x51);
-    r[10] = (x40*x46) + (x44*x50);
-    r[11] = x33*x47;
-    r[12] = (x14*x53) - (x12*x53*x6);
-    r[13] = FLAPSYM_REAL(0.00016311676044726564)*x54;
+    const flapsym_real x4 = kappa_l + FLAPSYM_REAL(1.0);
+    const flapsym_real x5 = FLAPSYM_REAL(1.0)/rho_l;
+    const flapsym_real x6 = FLAPSYM_REAL(1.0)/(FLAPSYM_REAL(1.0) - rho_l);
+    const flapsym_real x7 = x5*x6;
+    const flapsym_real x8 = x4*x7;
+    const flapsym_real x9 = x3*x8;
+    const flapsym_real x10 = x1*x9;
+    const flapsym_real x11 = (FLAPSYM_REAL(2.0)*rho_l) - FLAPSYM_REAL(1.0);
+    const flapsym_real x12 = (x11*x5) - (x11*x6) - FLAPSYM_REAL(2.0);
+    const flapsym_real x13 = FLAPSYM_REAL(0.0001553492956640625)*x12;
+    const flapsym_real x14 = x3 + (FLAPSYM_REAL(1.05)*x4*FLAPSYM_COS(x2));
+    const flapsym_real x15 = x1*x14;
+    const flapsym_real x16 = x11*x5*x6;
+    const flapsym_real x17 = FLAPSYM_REAL(0.0001553492956640625)*x16;
+    const flapsym_real x18 = FLAPSYM_SIN(x0);
+    const flapsym_real x19 = x16*x4;
+    const flapsym_real x20 = FLAPSYM_REAL(0.00016311676044726564)*x19*x3;
+    const flapsym_real x21 = FLAPSYM_REAL(1.05)*gamma_r;
+    const flapsym_real x22 = FLAPSYM_COS(x21);
+    const flapsym_real x23 = FLAPSYM_REAL(1.0)/rho_r;
+    const flapsym_real x24 = (FLAPSYM_REAL(2.0)*rho_r) - FLAPSYM_REAL(1.0);
+    const flapsym_real x25 = FLAPSYM_REAL(1.0)/(FLAPSYM_REAL(1.0) - rho_r);
+    const flapsym_real x26 = (x24*x25) - (x23*x24) + FLAPSYM_REAL(2.0);
+    const flapsym_real x27 = (FLAPSYM_REAL(1.05)*kappa_r) + FLAPSYM_REAL(1.05);
+    const flapsym_real x28 = FLAPSYM_SIN(x27);
+    const flapsym_real x29 = kappa_r + FLAPSYM_REAL(1.0);
+    const flapsym_real x30 = x23*x25;
+    const flapsym_real x31 = x29*x30;
+    const flapsym_real x32 = x28*x31;
+    const flapsym_real x33 = FLAPSYM_REAL(0.0001553492956640625)*x32;
+    const flapsym_real x34 = x28 + (FLAPSYM_REAL(1.05)*x29*FLAPSYM_COS(x27));
+    const flapsym_real x35 = x22*x34;
+    const flapsym_real x36 = x23*x24*x25;
+    const flapsym_real x37 = FLAPSYM_REAL(0.0001553492956640625)*x36;
+    const flapsym_real x38 = FLAPSYM_SIN(x21);
+    const flapsym_real x39 = x29*x36;
+    const flapsym_real x40 = FLAPSYM_REAL(0.00016311676044726564)*x28*x39;
+    const flapsym_real x41 = x18*x9;
+    const flapsym_real x42 = x14*x18;
+    const flapsym_real x43 = x34*x38;
+    const flapsym_real x44 = x6 - x5;
+    const flapsym_real x45 = x7*(x4*x4);
+    const flapsym_real x46 = x25 - x23;
+    const flapsym_real x47 = x30*(x29*x29);
+    const flapsym_real x48 = -FLAPSYM_REAL(1.110747463998047e-06)*x44;
+    const flapsym_real x49 = FLAPSYM_REAL(1.110747463998047e-06)*x7;
+    const flapsym_real x50 = FLAPSYM_REAL(1.1662848371979494e-06)*x9;
+    const flapsym_real x51 = FLAPSYM_REAL(1.110747463998047e-06)*x32;
+    const flapsym_real x52 = FLAPSYM_REAL(1.110747463998047e-06)*x30;
+    const flapsym_real x53 = FLAPSYM_REAL(1.1662848371979494e-06)*x32;
+    r[0] = x10*x13;
+    r[1] = -x15*x17;
+    r[2] = x18*x20;
+    r[3] = -x22*x26*x33;
+    r[4] = -x35*x37;
+    r[5] = x38*x40;
+    r[6] = x13*x41;
+    r[7] = -x17*x42;
+    r[8] = -x1*x20;
+    r[9] = x26*x33*x38;
+    r[10] = x37*x43;
+    r[11] = x22*x40;
+    r[12] = FLAPSYM_REAL(0.00016311676044726564)*x44*x45;
+    r[13] = FLAPSYM_REAL(0.0003262335208945313)*x8;
     r[14] = FLAPSYM_REAL(0.0);
-    r[15] = (x38*x56) - (x49*x56);
-    r[16] = FLAPSYM_REAL(0.00016311676044726564)*x57;
+    r[15] = FLAPSYM_REAL(0.00016311676044726564)*x46*x47;
+    r[16] = FLAPSYM_REAL(0.0003262335208945313)*x31;
     r[17] = FLAPSYM_REAL(0.0);
-    r[18] = (FLAPSYM_REAL(1.110747463998047e-06)*x1*x10*x12*x3*x6) - (x14*x15*x58);
-    r[19] = (-x1*x59) - (x15*x60);
-    r[20] = x22*x61;
-    r[21] = (x38*x63) - (x49*x63);
-    r[22] = (x25*x64) + (x39*x65);
-    r[23] = -x46*x66;
-    r[24] = (FLAPSYM_REAL(1.110747463998047e-06)*x10*x12*x21*x3*x6) - (x14*x48*x58);
-    r[25] = (-x21*x59) - (x48*x60);
-    r[26] = -x61*x9;
-    r[27] = (FLAPSYM_REAL(1.110747463998047e-06)*x27*x30*x34*x36*x45) - (x38*x50*x62);
-    r[28] = (-x45*x64) - (x50*x65);
-    r[29] = -x33*x66;
-    r[30] = (FLAPSYM_REAL(1.1662848371979494e-06)*x12*x13*x52*x6) - (x14*x52*x67) - (FLAPSYM_REAL(2.3325696743958988e-06)*x52*x7);
-    r[31] = -x54*x67;
+    r[18] = x10*x48;
+    r[19] = -x15*x49;
+    r[20] = x18*x50;
+    r[21] = x22*x46*x51;
+    r[22] = x35*x52;
+    r[23] = -x38*x53;
+    r[24] = x41*x48;
+    r[25] = -x42*x49;
+    r[26] = -x1*x50;
+    r[27] = -x38*x46*x51;
+    r[28] = -x43*x52;
+    r[29] = -x22*x53;
+    r[30] = FLAPSYM_REAL(1.1662848371979494e-06)*x12*x45;
+    r[31] = -FLAPSYM_REAL(2.3325696743958988e-06)*x19;
     r[32] = FLAPSYM_REAL(0.0);
-    r[33] = (FLAPSYM_REAL(2.3325696743958988e-06)*x31*x55) + (x38*x69) - (x49*x69);
-    r[34] = x57*x68;
+    r[33] = FLAPSYM_REAL(1.1662848371979494e-06)*x26*x47;
+    r[34] = FLAPSYM_REAL(2.3325696743958988e-06)*x39;
     r[35] = FLAPSYM_REAL(0.0);
     #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 36)) {
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + ((r[2]*FLAPSYM_REAL(0.0)) + (r[3]*FLAPSYM_REAL(0.0)))) + (((r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) + ((r[6]*FLAPSYM_REAL(0.0)) + (r[7]*FLAPSYM_REAL(0.0))))) + ((((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))) + ((r[10]*FLAPSYM_REAL(0.0)) + (r[11]*FLAPSYM_REAL(0.0)))) + (((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0)))))) + (((((r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0)) + (r[21]*FLAPSYM_REAL(0.0)))) + (((r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0))) + ((r[24]*FLAPSYM_REAL(0.0)) + (r[25]*FLAPSYM_REAL(0.0))))) + ((((r[26]*FLAPSYM_REAL(0.0)) + (r[27]*FLAPSYM_REAL(0.0))) + ((r[28]*FLAPSYM_REAL(0.0)) + (r[29]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0)) + (r[31]*FLAPSYM_REAL(0.0))) + ((r[33]*FLAPSYM_REAL(0.0)) + (r[34]*FLAPSYM_REAL(0.0))))))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))) + (((r[8] + r[9]) + (r[10] + r[11])) + ((r[12] + r[13]) + (r[15] + r[16])))) + ((((r[18] + r[19]) + (r[20] + r[21])) + ((r[22] + r[23]) + (r[24] + r[25]))) + (((r[26] + r[27]) + (r[28] + r[29])) + ((r[30] + r[31]) + (r[33] + r[34])))))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + ((r[2]*FLAPSYM_REAL(0.0)) + (r[3]*FLAPSYM_REAL(0.0)))) + (((r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0))) + ((r[6]*FLAPSYM_REAL(0.0)) + (r[7]*FLAPSYM_REAL(0.0))))) + ((((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))) + ((r[10]*FLAPSYM_REAL(0.0)) + (r[11]*FLAPSYM_REAL(0.0)))) + (((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))) + ((r[15]*FLAPSYM_REAL(0.0)) + (r[16]*FLAPSYM_REAL(0.0)))))) + (((((r[18]*FLAPSYM_REAL(0.0)) + (r[19]*FLAPSYM_REAL(0.0))) + ((r[20]*FLAPSYM_REAL(0.0)) + (r[21]*FLAPSYM_REAL(0.0)))) + (((r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0))) + ((r[24]*FLAPSYM_REAL(0.0)) + (r[25]*FLAPSYM_REAL(0.0))))) + ((((r[26]*FLAPSYM_REAL(0.0)) + (r[27]*FLAPSYM_REAL(0.0))) + ((r[28]*FLAPSYM_REAL(0.0)) + (r[29]*FLAPSYM_REAL(0.0)))) + (((r[30]*FLAPSYM_REAL(0.0)) + (r[31]*FLAPSYM_REAL(0.0))) + ((r[33]*FLAPSYM_REAL(0.0)) + (r[34]*FLAPSYM_REAL(0.0))))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif

@@ -105,17 +105,34 @@ static void flapsym_store(const flapsym_real *from, int n, flapsym_real *to)
 }
 #endif
 
-/* t reduced to [0, period) for period > 0. fmod is exact; a negative remainder is shifted up by one
- * period, and if that rounds up to the period itself the phase is the start of the next wingbeat. */
-static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period)
+/* t reduced to [0, period) for period > 0, given quotient = t/period: t - period floor(quotient), a
+ * few instructions in line where fmod is a library call. When the rounded quotient fell on the wrong
+ * side of an integer (the result is outside [0, period)), the exact remainder by fmod instead: a
+ * negative one is shifted up by one period, and if that rounds up to the period itself the phase is
+ * the start of the next wingbeat. The size-optimised build takes fmod's remainder alone (less code). */
+static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period, flapsym_real quotient)
 {
+#if FLAPSYM_COMPACT
     flapsym_real r = FLAPSYM_FMOD(t, period);
+    (void)quotient;
     if (r < FLAPSYM_REAL(0.0)) {
         r += period;
         if (r >= period) {
             r = FLAPSYM_REAL(0.0);
         }
     }
+#else
+    flapsym_real r = t - (period*FLAPSYM_FLOOR(quotient));
+    if (!((r >= FLAPSYM_REAL(0.0)) && (r < period))) {
+        r = FLAPSYM_FMOD(t, period);
+        if (r < FLAPSYM_REAL(0.0)) {
+            r += period;
+            if (r >= period) {
+                r = FLAPSYM_REAL(0.0);
+            }
+        }
+    }
+#endif
     return r;
 }
 
@@ -155,36 +172,6 @@ static int flapsym_check_robofly_u(const flapsym_real v[4])
     return FLAPSYM_OK;
 }
 
-/* phi, phidot and the stroke sign s (+1 upstroke, -1 downstroke) of one wing at time t */
-static void flapsym_robofly_half_stroke(flapsym_real omega, flapsym_real delta, flapsym_real t, flapsym_real out[3])
-{
-    /* time within each wing's own wingbeat, in [0, 2 pi / omega) */
-    const flapsym_real tau = flapsym_wrap(FLAPSYM_REAL(1.0)*t, FLAPSYM_REAL(6.283185307179586)/omega);
-    const flapsym_real x1 = omega - delta;
-    /* where the half-strokes change */
-    const flapsym_real t1 = FLAPSYM_REAL(3.141592653589793)/x1;
-    /* which half-stroke */
-    flapsym_real phi;
-    flapsym_real phidot;
-    flapsym_real s;
-    if (tau < t1) {
-        const flapsym_real x2 = tau*x1;
-        phi = FLAPSYM_COS(x2);
-        phidot = -x1*FLAPSYM_SIN(x2);
-        s = FLAPSYM_REAL(1.0);
-    } else {
-        const flapsym_real x3 = delta/((FLAPSYM_REAL(2.0)*delta) - omega);
-        const flapsym_real x4 = omega - (x3*omega);
-        const flapsym_real x5 = (tau*x4) + (FLAPSYM_REAL(6.283185307179586)*x3);
-        phi = FLAPSYM_COS(x5);
-        phidot = -x4*FLAPSYM_SIN(x5);
-        s = -FLAPSYM_REAL(1.0);
-    }
-    out[0] = phi;
-    out[1] = phidot;
-    out[2] = s;
-}
-
 int flapsym_robofly_stroke(flapsym_real omega, flapsym_real delta, flapsym_real t, flapsym_real *phi, flapsym_real *phidot)
 {
     flapsym_real r[2];
@@ -210,10 +197,25 @@ int flapsym_robofly_stroke(flapsym_real omega, flapsym_real delta, flapsym_real 
         return ((((omega - omega) + (delta - delta)) + (t - t)) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
-    flapsym_real robofly_half_stroke_0[3];
-    flapsym_robofly_half_stroke(omega, delta, t, robofly_half_stroke_0);
-    const flapsym_real phi_t = robofly_half_stroke_0[0];
-    const flapsym_real phidot_t = robofly_half_stroke_0[1];
+    /* time within each wing's own wingbeat, in [0, 2 pi / omega) */
+    const flapsym_real tau_0 = flapsym_wrap(FLAPSYM_REAL(1.0)*t, FLAPSYM_REAL(6.283185307179586)/omega, FLAPSYM_REAL(0.15915494309189535)*t*omega);
+    const flapsym_real x1 = omega - delta;
+    /* where the half-strokes change */
+    const flapsym_real t1_0 = FLAPSYM_REAL(3.141592653589793)/x1;
+    /* which half-stroke */
+    flapsym_real phi_t;
+    flapsym_real phidot_t;
+    if (tau_0 < t1_0) {
+        const flapsym_real x2 = tau_0*x1;
+        phi_t = FLAPSYM_COS(x2);
+        phidot_t = -x1*FLAPSYM_SIN(x2);
+    } else {
+        const flapsym_real x3 = delta/((FLAPSYM_REAL(2.0)*delta) - omega);
+        const flapsym_real x4 = omega - (x3*omega);
+        const flapsym_real x5 = (tau_0*x4) + (FLAPSYM_REAL(6.283185307179586)*x3);
+        phi_t = FLAPSYM_COS(x5);
+        phidot_t = -x4*FLAPSYM_SIN(x5);
+    }
     r[0] = phi_t;
     r[1] = phidot_t;
     if (!(((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
@@ -242,41 +244,73 @@ int flapsym_robofly_instantaneous_wrench(const flapsym_real u[4], flapsym_real t
     const flapsym_real delta_L = u[1];
     const flapsym_real omega_R = u[2];
     const flapsym_real delta_R = u[3];
-    /* left wing */
-    flapsym_real robofly_half_stroke_0[3];
-    flapsym_robofly_half_stroke(omega_L, delta_L, t, robofly_half_stroke_0);
-    const flapsym_real phi_L = robofly_half_stroke_0[0];
-    const flapsym_real phidot_L = robofly_half_stroke_0[1];
-    const flapsym_real s_L = robofly_half_stroke_0[2];
-    /* right wing */
-    flapsym_real robofly_half_stroke_1[3];
-    flapsym_robofly_half_stroke(omega_R, delta_R, t, robofly_half_stroke_1);
-    const flapsym_real phi_R = robofly_half_stroke_1[0];
-    const flapsym_real phidot_R = robofly_half_stroke_1[1];
-    const flapsym_real s_R = robofly_half_stroke_1[2];
-    const flapsym_real x0 = phidot_L*phidot_L;
-    const flapsym_real x1 = phidot_R*phidot_R;
-    const flapsym_real x2 = x0*FLAPSYM_SIN(phi_L);
-    const flapsym_real x3 = FLAPSYM_REAL(3.7665429822985556e-09)*s_L;
-    const flapsym_real x4 = FLAPSYM_SIN(phi_R);
-    const flapsym_real x5 = x1*x4;
-    const flapsym_real x6 = FLAPSYM_REAL(3.7665429822985556e-09)*s_R;
-    const flapsym_real x7 = FLAPSYM_COS(phi_L);
-    const flapsym_real x8 = x0*x7;
-    const flapsym_real x9 = x1*FLAPSYM_COS(phi_R);
-    const flapsym_real x10 = FLAPSYM_REAL(1.2639992101220883e-11)*s_L;
-    r[0] = (FLAPSYM_REAL(3.989420104778775e-09)*x0) + (FLAPSYM_REAL(3.989420104778775e-09)*x1);
-    r[1] = (x2*x3) - (x5*x6);
-    r[2] = (x3*x8) + (x6*x9);
-    r[3] = (s_L*((-FLAPSYM_REAL(3.632023590073607e-11)*x0) - (FLAPSYM_REAL(5.6498144734478334e-12)*x8))) + (s_R*((FLAPSYM_REAL(3.632023590073607e-11)*x1) + (FLAPSYM_REAL(5.6498144734478334e-12)*x9)));
-    r[4] = (FLAPSYM_REAL(1.2639992101220883e-11)*s_R*x9) + (x10*x8) + (FLAPSYM_REAL(3.84694081532239e-11)*x2) + (FLAPSYM_REAL(3.84694081532239e-11)*x5);
-    r[5] = (FLAPSYM_REAL(1.2639992101220883e-11)*s_R*x1*x4) + (FLAPSYM_REAL(3.84694081532239e-11)*x0*x7) + (FLAPSYM_REAL(5.9841301571681626e-12)*x0) - (FLAPSYM_REAL(5.9841301571681626e-12)*x1) - (x10*x2) - (FLAPSYM_REAL(3.84694081532239e-11)*x9);
+    /* time within each wing's own wingbeat, in [0, 2 pi / omega) */
+    const flapsym_real tau_0 = flapsym_wrap(FLAPSYM_REAL(1.0)*t, FLAPSYM_REAL(6.283185307179586)/omega_L, FLAPSYM_REAL(0.15915494309189535)*t*omega_L);
+    const flapsym_real x1 = omega_L - delta_L;
+    /* where the half-strokes change */
+    const flapsym_real t1_0 = FLAPSYM_REAL(3.141592653589793)/x1;
+    /* which half-stroke */
+    flapsym_real phi_L;
+    flapsym_real phidot_L;
+    flapsym_real s_L;
+    if (tau_0 < t1_0) {
+        const flapsym_real x2 = tau_0*x1;
+        phi_L = FLAPSYM_COS(x2);
+        phidot_L = -x1*FLAPSYM_SIN(x2);
+        s_L = FLAPSYM_REAL(1.0);
+    } else {
+        const flapsym_real x3 = delta_L/((FLAPSYM_REAL(2.0)*delta_L) - omega_L);
+        const flapsym_real x4 = omega_L - (x3*omega_L);
+        const flapsym_real x5 = (tau_0*x4) + (FLAPSYM_REAL(6.283185307179586)*x3);
+        phi_L = FLAPSYM_COS(x5);
+        phidot_L = -x4*FLAPSYM_SIN(x5);
+        s_L = -FLAPSYM_REAL(1.0);
+    }
+    /* time within each wing's own wingbeat, in [0, 2 pi / omega) */
+    const flapsym_real tau_1 = flapsym_wrap(FLAPSYM_REAL(1.0)*t, FLAPSYM_REAL(6.283185307179586)/omega_R, FLAPSYM_REAL(0.15915494309189535)*t*omega_R);
+    const flapsym_real x7 = omega_R - delta_R;
+    /* where the half-strokes change */
+    const flapsym_real t1_1 = FLAPSYM_REAL(3.141592653589793)/x7;
+    /* which half-stroke */
+    flapsym_real phi_R;
+    flapsym_real phidot_R;
+    flapsym_real s_R;
+    if (tau_1 < t1_1) {
+        const flapsym_real x8 = tau_1*x7;
+        phi_R = FLAPSYM_COS(x8);
+        phidot_R = -x7*FLAPSYM_SIN(x8);
+        s_R = FLAPSYM_REAL(1.0);
+    } else {
+        const flapsym_real x9 = delta_R/((FLAPSYM_REAL(2.0)*delta_R) - omega_R);
+        const flapsym_real x10 = omega_R - (x9*omega_R);
+        const flapsym_real x11 = (tau_1*x10) + (FLAPSYM_REAL(6.283185307179586)*x9);
+        phi_R = FLAPSYM_COS(x11);
+        phidot_R = -x10*FLAPSYM_SIN(x11);
+        s_R = -FLAPSYM_REAL(1.0);
+    }
+    const flapsym_real x12 = phidot_L*phidot_L;
+    const flapsym_real x13 = phidot_R*phidot_R;
+    const flapsym_real x14 = x12*FLAPSYM_SIN(phi_L);
+    const flapsym_real x15 = FLAPSYM_REAL(3.7665429822985556e-09)*s_L;
+    const flapsym_real x16 = FLAPSYM_SIN(phi_R);
+    const flapsym_real x17 = x13*x16;
+    const flapsym_real x18 = FLAPSYM_REAL(3.7665429822985556e-09)*s_R;
+    const flapsym_real x19 = FLAPSYM_COS(phi_L);
+    const flapsym_real x20 = x12*x19;
+    const flapsym_real x21 = x13*FLAPSYM_COS(phi_R);
+    const flapsym_real x22 = FLAPSYM_REAL(1.2639992101220883e-11)*s_L;
+    r[0] = (FLAPSYM_REAL(3.989420104778775e-09)*x12) + (FLAPSYM_REAL(3.989420104778775e-09)*x13);
+    r[1] = (x14*x15) - (x17*x18);
+    r[2] = (x15*x20) + (x18*x21);
+    r[3] = (s_L*((-FLAPSYM_REAL(3.632023590073607e-11)*x12) - (FLAPSYM_REAL(5.6498144734478334e-12)*x20))) + (s_R*((FLAPSYM_REAL(3.632023590073607e-11)*x13) + (FLAPSYM_REAL(5.6498144734478334e-12)*x21)));
+    r[4] = (FLAPSYM_REAL(1.2639992101220883e-11)*s_R*x21) + (FLAPSYM_REAL(3.84694081532239e-11)*x14) + (FLAPSYM_REAL(3.84694081532239e-11)*x17) + (x20*x22);
+    r[5] = (FLAPSYM_REAL(1.2639992101220883e-11)*s_R*x13*x16) + (FLAPSYM_REAL(3.84694081532239e-11)*x12*x19) + (FLAPSYM_REAL(5.9841301571681626e-12)*x12) - (FLAPSYM_REAL(5.9841301571681626e-12)*x13) - (x14*x22) - (FLAPSYM_REAL(3.84694081532239e-11)*x21);
     #if FLAPSYM_COMPACT
     if (!flapsym_all_finite(r, 6)) {
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -326,7 +360,7 @@ int flapsym_robofly_average_wrench(const flapsym_real u[4], flapsym_real wrench[
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((r[0]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + (r[3]*FLAPSYM_REAL(0.0))) + ((r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((r[0] + r[2]) + r[3]) + (r[4] + r[5]))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[2]*FLAPSYM_REAL(0.0))) + (r[3]*FLAPSYM_REAL(0.0))) + ((r[4]*FLAPSYM_REAL(0.0)) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -412,7 +446,7 @@ int flapsym_robofly_average_wrench_jacobian(const flapsym_real u[4], flapsym_rea
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0)) + (r[8]*FLAPSYM_REAL(0.0)))) + ((((r[9]*FLAPSYM_REAL(0.0)) + (r[10]*FLAPSYM_REAL(0.0))) + (r[11]*FLAPSYM_REAL(0.0))) + ((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))))) + (((((r[14]*FLAPSYM_REAL(0.0)) + (r[15]*FLAPSYM_REAL(0.0))) + (r[16]*FLAPSYM_REAL(0.0))) + ((r[17]*FLAPSYM_REAL(0.0)) + (r[18]*FLAPSYM_REAL(0.0)))) + ((((r[19]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0))) + (r[21]*FLAPSYM_REAL(0.0))) + ((r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0)))))) == FLAPSYM_REAL(0.0))) {
+    if (!(((((((r[0] + r[1]) + r[2]) + (r[3] + r[8])) + (((r[9] + r[10]) + r[11]) + (r[12] + r[13]))) + ((((r[14] + r[15]) + r[16]) + (r[17] + r[18])) + (((r[19] + r[20]) + r[21]) + (r[22] + r[23]))))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0)) + (r[8]*FLAPSYM_REAL(0.0)))) + ((((r[9]*FLAPSYM_REAL(0.0)) + (r[10]*FLAPSYM_REAL(0.0))) + (r[11]*FLAPSYM_REAL(0.0))) + ((r[12]*FLAPSYM_REAL(0.0)) + (r[13]*FLAPSYM_REAL(0.0))))) + (((((r[14]*FLAPSYM_REAL(0.0)) + (r[15]*FLAPSYM_REAL(0.0))) + (r[16]*FLAPSYM_REAL(0.0))) + ((r[17]*FLAPSYM_REAL(0.0)) + (r[18]*FLAPSYM_REAL(0.0)))) + ((((r[19]*FLAPSYM_REAL(0.0)) + (r[20]*FLAPSYM_REAL(0.0))) + (r[21]*FLAPSYM_REAL(0.0))) + ((r[22]*FLAPSYM_REAL(0.0)) + (r[23]*FLAPSYM_REAL(0.0)))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif

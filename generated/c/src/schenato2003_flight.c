@@ -69,17 +69,34 @@ static int flapsym_check_domains(const void *values, const flapsym_domain_schena
 }
 #endif
 
-/* t reduced to [0, period) for period > 0. fmod is exact; a negative remainder is shifted up by one
- * period, and if that rounds up to the period itself the phase is the start of the next wingbeat. */
-static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period)
+/* t reduced to [0, period) for period > 0, given quotient = t/period: t - period floor(quotient), a
+ * few instructions in line where fmod is a library call. When the rounded quotient fell on the wrong
+ * side of an integer (the result is outside [0, period)), the exact remainder by fmod instead: a
+ * negative one is shifted up by one period, and if that rounds up to the period itself the phase is
+ * the start of the next wingbeat. The size-optimised build takes fmod's remainder alone (less code). */
+static flapsym_real flapsym_wrap(flapsym_real t, flapsym_real period, flapsym_real quotient)
 {
+#if FLAPSYM_COMPACT
     flapsym_real r = FLAPSYM_FMOD(t, period);
+    (void)quotient;
     if (r < FLAPSYM_REAL(0.0)) {
         r += period;
         if (r >= period) {
             r = FLAPSYM_REAL(0.0);
         }
     }
+#else
+    flapsym_real r = t - (period*FLAPSYM_FLOOR(quotient));
+    if (!((r >= FLAPSYM_REAL(0.0)) && (r < period))) {
+        r = FLAPSYM_FMOD(t, period);
+        if (r < FLAPSYM_REAL(0.0)) {
+            r += period;
+            if (r >= period) {
+                r = FLAPSYM_REAL(0.0);
+            }
+        }
+    }
+#endif
     return r;
 }
 
@@ -263,14 +280,15 @@ int flapsym_schenato2003_flight_dynamics(const flapsym_schenato2003_params *p, c
     flapsym_real guard1;
     flapsym_real scale1;
     /* time within the wingbeat, in [0, T) */
-    const flapsym_real tau = flapsym_wrap(t, T);
+    const flapsym_real tau = flapsym_wrap(t, T, t/T);
     const flapsym_real x0 = T*rho_l;
     const flapsym_real x1 = gamma_l*A_0;
     const flapsym_real x2 = kappa_l + FLAPSYM_REAL(1.0);
     const flapsym_real x3 = x2*A_0;
-    const flapsym_real x4 = FLAPSYM_REAL(2.0)/T;
+    const flapsym_real x74 = FLAPSYM_REAL(1.0)/T;
+    const flapsym_real x4 = FLAPSYM_REAL(2.0)*x74;
     const flapsym_real x5 = x3*x4;
-    const flapsym_real x7 = FLAPSYM_REAL(4.0)*F*(A_0*A_0)/(T*T);
+    const flapsym_real x7 = FLAPSYM_REAL(4.0)*F*(x74*x74)*(A_0*A_0);
     const flapsym_real x8 = x7*(x2*x2);
     /* left wing: downstroke, then upstroke */
     flapsym_real f_x_l;
@@ -280,8 +298,9 @@ int flapsym_schenato2003_flight_dynamics(const flapsym_schenato2003_params *p, c
     flapsym_real tau_y_l;
     flapsym_real tau_z_l;
     if (tau <= x0) {
-        const flapsym_real x6 = x1 - (x5*tau/rho_l) + x3;
-        const flapsym_real x9 = x8/(rho_l*rho_l);
+        const flapsym_real x75 = FLAPSYM_REAL(1.0)/rho_l;
+        const flapsym_real x6 = x1 - (x5*x75*tau) + x3;
+        const flapsym_real x9 = x8*(x75*x75);
         const flapsym_real x10 = x9*FLAPSYM_COS(x6);
         const flapsym_real x11 = x9*FLAPSYM_SIN(x6);
         f_x_l = x10;
@@ -292,8 +311,9 @@ int flapsym_schenato2003_flight_dynamics(const flapsym_schenato2003_params *p, c
         tau_z_l = x9*L;
     } else {
         const flapsym_real x12 = rho_l - FLAPSYM_REAL(1.0);
-        const flapsym_real x14 = x3 - x1 + (x5*(tau - x0)/x12);
-        const flapsym_real x15 = x8/(x12*x12);
+        const flapsym_real x76 = FLAPSYM_REAL(1.0)/x12;
+        const flapsym_real x14 = x3 - x1 + (x5*x76*(tau - x0));
+        const flapsym_real x15 = x8*(x76*x76);
         const flapsym_real x16 = x15*FLAPSYM_COS(x14);
         const flapsym_real x17 = x15*FLAPSYM_SIN(x14);
         f_x_l = -x16;
@@ -317,8 +337,9 @@ int flapsym_schenato2003_flight_dynamics(const flapsym_schenato2003_params *p, c
     flapsym_real tau_y_r;
     flapsym_real tau_z_r;
     if (tau <= x18) {
-        const flapsym_real x23 = x19 - (x22*tau/rho_r) + x21;
-        const flapsym_real x25 = x24/(rho_r*rho_r);
+        const flapsym_real x77 = FLAPSYM_REAL(1.0)/rho_r;
+        const flapsym_real x23 = x19 - (x22*x77*tau) + x21;
+        const flapsym_real x25 = x24*(x77*x77);
         const flapsym_real x26 = x25*FLAPSYM_COS(x23);
         const flapsym_real x27 = x25*FLAPSYM_SIN(x23);
         f_x_r = x26;
@@ -329,8 +350,9 @@ int flapsym_schenato2003_flight_dynamics(const flapsym_schenato2003_params *p, c
         tau_z_r = -x25*L;
     } else {
         const flapsym_real x28 = rho_r - FLAPSYM_REAL(1.0);
-        const flapsym_real x29 = x21 - x19 + (x22*(tau - x18)/x28);
-        const flapsym_real x30 = x24/(x28*x28);
+        const flapsym_real x78 = FLAPSYM_REAL(1.0)/x28;
+        const flapsym_real x29 = x21 - x19 + (x22*x78*(tau - x18));
+        const flapsym_real x30 = x24*(x78*x78);
         const flapsym_real x31 = x30*FLAPSYM_COS(x29);
         const flapsym_real x32 = x30*FLAPSYM_SIN(x29);
         f_x_r = -x31;
@@ -411,7 +433,7 @@ int flapsym_schenato2003_flight_dynamics(const flapsym_schenato2003_params *p, c
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0)))) + ((((r[5]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0))) + (r[7]*FLAPSYM_REAL(0.0))) + ((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
+    if (!((((((r[0] + r[1]) + r[2]) + (r[3] + r[4])) + (((r[5] + r[6]) + r[7]) + (r[8] + r[9])))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0)))) + ((((r[5]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0))) + (r[7]*FLAPSYM_REAL(0.0))) + ((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
@@ -594,7 +616,7 @@ int flapsym_schenato2003_averaged_flight_dynamics(const flapsym_schenato2003_par
         return FLAPSYM_ERR_RANGE;
     }
     #else
-    if (!((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0)))) + ((((r[5]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0))) + (r[7]*FLAPSYM_REAL(0.0))) + ((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
+    if (!((((((r[0] + r[1]) + r[2]) + (r[3] + r[4])) + (((r[5] + r[6]) + r[7]) + (r[8] + r[9])))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !((((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + ((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0)))) + ((((r[5]*FLAPSYM_REAL(0.0)) + (r[6]*FLAPSYM_REAL(0.0))) + (r[7]*FLAPSYM_REAL(0.0))) + ((r[8]*FLAPSYM_REAL(0.0)) + (r[9]*FLAPSYM_REAL(0.0))))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
     #endif
