@@ -125,15 +125,17 @@ def test_bessel_series_meets_its_stated_bounds():
 
 
 def test_output_is_byte_identical_under_different_hash_seeds(tmp_path):
-    """Render in two fresh interpreters with different PYTHONHASHSEED values (the papers' libraries and
-    each vehicle's folded one): both equal generated/c file for file (so generated/c is also current, as `flapsym regenerate --check` requires)."""
+    """Render in a fresh interpreter with another PYTHONHASHSEED than the regeneration's (the papers'
+    libraries, their units and each vehicle's folded one): it equals generated/c file for file (so
+    generated/c is also current, as `flapsym regenerate --check` requires). One seed here: test_cli's
+    other-machine test regenerates everything under a third."""
     script = ("import sys; from pathlib import Path; from flapsym.codegen.c import interfaces, render\n"
               "from flapsym.codegen.c.folded import folded_libraries; from flapsym.codegen.vehicles import default_files, load_all\n"
               "out = Path(sys.argv[1]); papers = interfaces(); vehicles = load_all(default_files())\n"
               "for rel, text in render(papers, folded_libraries(vehicles, papers)).items():\n"
               "    (out / rel).parent.mkdir(parents=True, exist_ok=True); (out / rel).write_bytes(text.encode())\n")
     procs = []
-    for seed in ("1", "4242"):
+    for seed in ("4242",):
         out = tmp_path / seed
         env = dict(os.environ, PYTHONHASHSEED=seed, PYTHONPATH=str(ROOT))
         procs.append((out, subprocess.Popen([sys.executable, "-c", script, str(out)], cwd=ROOT, env=env,

@@ -53,8 +53,9 @@ def installed(tmp_path_factory) -> dict:
 
 
 
-def run(installed: dict, *args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([str(installed["bin"] / "flapsym"), *args], cwd=installed["cwd"], env=installed["env"],
+def run(installed: dict, *args: str, cache: str = "cache") -> subprocess.CompletedProcess:
+    env = dict(installed["env"], FLAPSYM_CACHE=str(installed["work"] / cache))
+    return subprocess.run([str(installed["bin"] / "flapsym"), *args], cwd=installed["cwd"], env=env,
                           capture_output=True, text=True)
 
 
@@ -94,11 +95,14 @@ def test_every_subcommand_from_an_empty_directory_gives_the_checkouts_bytes(inst
     """verify, regenerate --output (cold, then --check, a cache hit), report --output: the regenerated
     tree and the report equal the committed generated/ byte for byte."""
     committed = tree_files(ROOT / "generated")
-    with ThreadPoolExecutor(2) as pool:  # two cores: the verification runs beside the regeneration
+    with ThreadPoolExecutor(3) as pool:  # the three derivations at once, to keep the test short
         verify = pool.submit(run, installed, "verify", "--paper", "schenato2003", "--quiet")
         regenerate = pool.submit(run, installed, "regenerate", "--output", "out", "--quiet")
+        # a cache of its own: runs sharing one take turns (its lock), and the report needs no cache
+        report = pool.submit(run, installed, "report", "--output", "report-tree", "--quiet", cache="cache-report")
         assert regenerate.result().returncode == 0, regenerate.result().stderr[-3000:]
         assert verify.result().returncode == 0, verify.result().stderr[-3000:]
+        assert report.result().returncode == 0, report.result().stderr[-3000:]
     assert tree_files(installed["cwd"] / "out") == committed
     check = run(installed, "regenerate", "--output", "out", "--check", "--json")
     assert check.returncode == 0 and '"cache": "hit"' in check.stdout, check.stdout + check.stderr
@@ -106,8 +110,6 @@ def test_every_subcommand_from_an_empty_directory_gives_the_checkouts_bytes(inst
     stale = run(installed, "regenerate", "--output", "out", "--check")
     assert stale.returncode == 1 and "stale: out/catalogue/doman2009.json" in stale.stdout
     assert "flapsym regenerate --output out" in stale.stderr
-    report = run(installed, "report", "--output", "report-tree", "--quiet")
-    assert report.returncode == 0, report.stderr[-3000:]
     assert tree_files(installed["cwd"] / "report-tree") == {k: v for k, v in committed.items() if k.startswith("report/")}
     assert sorted(p.name for p in installed["cwd"].iterdir()) == ["out", "report-tree"]
 
