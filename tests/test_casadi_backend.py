@@ -370,6 +370,20 @@ def _mp_args(spec, values):
 FLIGHT = {f"{p}_{n}" for p in PAPERS for n in ("flight_dynamics", "averaged_flight_dynamics")}
 
 
+def spec_inputs(spec, values: dict, seed: str) -> dict[str, list[float]]:
+    """Every input of spec by name: the paper's sample, or for the flight dynamics tests/test_c_flight.py's."""
+    if spec.function_name not in FLIGHT:
+        return values[spec.paper]
+    import test_c_flight
+    from derivation import papers
+
+    export = papers.exports(spec.paper).function(spec.name)
+    point = test_c_flight._point(spec.paper, random.Random(seed), False, spec.name == "flight_dynamics")
+    call = test_c_flight._call_inputs(export, point)
+    return {k: list(v.values()) if isinstance(v, dict) else (list(v) if isinstance(v, list) else [v])
+            for k, v in call.items()}
+
+
 @pytest.mark.parametrize("name", sorted(set(SPECS) - FLIGHT))
 def test_saved_function_matches_model(name):
     spec, fn = SPECS[name], saved(name)
@@ -625,13 +639,14 @@ for path, values in json.loads(sys.argv[1]).items():
     out[fn.name()] = {{k: casadi.DM(v).full().ravel().tolist() for k, v in res.items()}}
 print(json.dumps(out))
 """
-    jobs = {str(GENERATED / spec.file_name): values[spec.paper] for spec in SPECS.values()}
+    per_spec = {name: spec_inputs(spec, values, "casadi-isolated") for name, spec in SPECS.items()}
+    jobs = {str(GENERATED / spec.file_name): per_spec[name] for name, spec in SPECS.items()}
     proc = subprocess.run([sys.executable, "-I", "-S", "-c", script, json.dumps(jobs)],
                           cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     isolated = json.loads(proc.stdout)
-    for spec in SPECS.values():
-        here = saved(spec.function_name)(**{p.name: values[spec.paper][p.name] for p in spec.inputs})
+    for name, spec in SPECS.items():
+        here = saved(spec.function_name)(**{p.name: per_spec[name][p.name] for p in spec.inputs})
         for out in spec.outputs:
             assert isolated[spec.function_name][out.name] == np.array(here[out.name]).ravel().tolist()
 
@@ -652,7 +667,8 @@ def test_casadi_c_compiles_and_agrees_with_the_saved_functions(tmp_path):
         subprocess.run([gcc, "-std=c99", "-O2", "-fPIC", "-shared", str(c_file), "-o", str(library), "-lm"],
                        check=True, capture_output=True)
         compiled = ca.external(spec.function_name, str(library))
-        args = {p.name: values[spec.paper][p.name] for p in spec.inputs}
+        given = spec_inputs(spec, values, "casadi-c")
+        args = {p.name: given[p.name] for p in spec.inputs}
         c_out, vm_out = compiled(**args), saved(spec.function_name)(**args)
         for out in spec.outputs:
             ref = np.array(vm_out[out.name])

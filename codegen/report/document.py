@@ -178,7 +178,8 @@ def export_rows(paper: str) -> list[dict]:
     rows = []
     for f in papers.exports(paper).functions:
         rows.append({
-            "name": typewriter(f.name),
+            # a long name may break after an underscore (averaged_flight_dynamics in its narrow column)
+            "name": typewriter(f.name).replace("{\\char95}", "{\\char95}\\allowbreak{}"),
             "inputs": ", ".join(r"\texttt{%s}" % typewriter(i.name + ("" if i.kind == "scalar" else f"[{len(i.quantities)}]"))
                                 for i in f.inputs),
             "outputs": ", ".join(r"\texttt{%s}" % typewriter(o.name + ("" if o.kind == "scalar" else f"[{o.size}]"))
