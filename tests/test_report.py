@@ -351,6 +351,7 @@ def test_report_lists_every_declared_function(rendered):
     tex = (rendered / "flapsym-derivations.tex").read_text()
     for paper in papers.EXPORTS:
         section = tex.split(r"\subsection{Exported functions}")[1 + sorted(papers.EXPORTS).index(paper)]
-        section = section.split(r"\end{longtable}")[0]
+        # a name may break after an underscore: the break points do not count
+        section = section.split(r"\end{longtable}")[0].replace(r"{\char95}\allowbreak{}", r"{\char95}")
         for f in papers.exports(paper).functions:
             assert text.typewriter(f.name) in section and text.escape(f.summary) in section, (paper, f.name)
