@@ -54,3 +54,14 @@ def hover_trim(p, m, g):
 def allocation(p, omega_0):
     """The hover control effectiveness matrix E (5 x 5, with the bob-weight column) and its inverse:
     returns (E, E_inv)."""
+
+
+@_PAPER.wrap
+def flight_dynamics(p, body, u, t, x):
+    """State derivative of the flapping vehicle in flight at times t: x = (position, velocity, attitude
+    quaternion body to fixed, body rates), driven by the instantaneous wrench."""
+
+
+@_PAPER.wrap
+def averaged_flight_dynamics(p, body, u, x):
+    """State derivative of the averaged vehicle: the same rigid body driven by the cycle-averaged wrench."""

@@ -47,3 +47,14 @@ def input_map(p):
 def hover_trim(p, m, g):
     """The hover period T at which symmetric flapping lifts m g, the trim input u and p at that period:
     returns (T, u, p_hover)."""
+
+
+@_PAPER.wrap
+def flight_dynamics(p, body, u, t, x):
+    """State derivative of the flapping vehicle in flight at times t: x = (position, velocity, attitude
+    quaternion body to fixed, body rates), driven by the instantaneous wrench."""
+
+
+@_PAPER.wrap
+def averaged_flight_dynamics(p, body, u, x):
+    """State derivative of the averaged vehicle: the same rigid body driven by the cycle-averaged wrench."""

@@ -78,13 +78,20 @@ class Vehicle:
             from flapsym import schenato2003 as model
         return model.params_from_geometry(self.geometry())
 
+    def body(self) -> np.ndarray:
+        """The rigid body of the flight dynamics: (m, g, J_xx, J_yy, J_zz, J_xy, J_xz, J_yz), SI units."""
+        v = self._v.values
+        return np.array([v["mass"], v["gravity"], *(v[f"inertia_{k}"] for k in ("xx", "yy", "zz", "xy", "xz", "yz"))])
+
     def record(self, name: str) -> np.ndarray:
-        """The record a declared function's input `name` takes: ``p`` or ``geometry``."""
+        """The record a declared function's input `name` takes: ``p``, ``geometry`` or ``body``."""
         if name == "p":
             return self.params()
         if name == "geometry":
             return self.geometry()
-        raise ValueError(f"a vehicle gives the records p and geometry, not {name!r}")
+        if name == "body":
+            return self.body()
+        raise ValueError(f"a vehicle gives the records p, geometry and body, not {name!r}")
 
     @property
     def mass(self) -> float:

@@ -379,7 +379,7 @@ def spec_inputs(spec, values: dict, seed: str) -> dict[str, list[float]]:
     if spec.function_name not in FLIGHT:
         return values[spec.paper]
     import test_c_flight
-    from derivation import papers
+    from flapsym.derivation import papers
 
     export = papers.exports(spec.paper).function(spec.name)
     point = test_c_flight._point(spec.paper, random.Random(seed), False, spec.name == "flight_dynamics")

@@ -21,13 +21,17 @@ import flapsym.schenato2003
 from flapsym import points
 from flapsym.derivation.doman2009 import exports as doman2009_exports
 from flapsym.derivation.schenato2003 import exports as schenato2003_exports
-from test_casadi_backend import DIGITS, MODEL_TOLERANCE, SPECS, _mp_args, random_inputs, reference, relative_error
+from test_casadi_backend import (DIGITS, FLIGHT, MODEL_TOLERANCE, SPECS, _mp_args, random_inputs, reference,
+                                 relative_error, saved, spec_inputs)
 from test_exports import VALID, _python_values, boundary_cases
 
 ROOT = Path(__file__).resolve().parents[1]
 DECLARED = {"doman2009": doman2009_exports.exports(), "schenato2003": schenato2003_exports.exports()}
 MODULES = {"doman2009": flapsym.doman2009, "schenato2003": flapsym.schenato2003}
 FUNCTIONS = [(paper, f.name) for paper, d in sorted(DECLARED.items()) for f in d.functions]
+# the flight dynamics take a body and a state: their C is checked against the model in tests/test_c_flight.py,
+# and here against the saved CasADi functions (checked against the model in tests/test_flight.py)
+MODEL_FUNCTIONS = [(p, n) for p, n in FUNCTIONS if f"{p}_{n}" not in FLIGHT]
 POINTS = 25
 
 
@@ -40,7 +44,23 @@ def test_every_declared_function_is_in_the_api_with_the_declared_inputs():
             assert "Parameters" in fn.__doc__ and "Returns" in fn.__doc__
 
 
-@pytest.mark.parametrize("paper,name", FUNCTIONS)
+@pytest.mark.parametrize("paper,name", [(p, n) for p, n in FUNCTIONS if f"{p}_{n}" in FLIGHT])
+def test_flight_dynamics_match_the_saved_casadi_functions(paper, name):
+    spec = SPECS[f"{paper}_{name}"]
+    fn = saved(spec.function_name)
+    samples = [spec_inputs(spec, {}, f"python-api-{name}-{k}") for k in range(POINTS)]
+    stacked = {}
+    for inp in DECLARED[paper].function(name).inputs:
+        column = np.array([s[inp.name] for s in samples], dtype=float)
+        stacked[inp.name] = column[:, 0] if inp.kind == "scalar" else column
+    got = getattr(MODULES[paper], name)(**stacked)
+    for k, values in enumerate(samples):
+        want = np.array(fn(**{port.name: values[port.name] for port in spec.inputs})["xdot"]).ravel()
+        scale = np.maximum(np.abs(want), np.max(np.abs(want)) * 1e-3)
+        assert np.max(np.abs(got[k] - want) / scale) <= 1e-10, (name, k)  # two double programs of one model
+
+
+@pytest.mark.parametrize("paper,name", MODEL_FUNCTIONS)
 def test_api_matches_the_model_at_many_points_in_one_call(paper, name):
     """25 random admissible points stacked into arrays and evaluated in one call, against mpmath on the
     SymPy model (the C and CasADi tests' reference, at the same tolerance and for the same reason)."""
