@@ -142,20 +142,16 @@ def test_warm_run_reports_a_cache_hit(project):
 # ---------------------------------------------------------------------------------------- determinism
 
 def test_regenerate_is_byte_identical_across_runs_and_hash_seeds(project, tmp_path):
-    """Two cold runs under different PYTHONHASHSEED values, in two copies, give the same bytes as the
-    first run (SymPy's CSE and set iteration order depend on the seed)."""
-    a = copy_project(tmp_path / "a")
-    b = copy_project(tmp_path / "b")
-    for p in (a, b):
-        shutil.rmtree(p / "generated")
-    procs = [subprocess.Popen([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--no-cache", "--quiet"], cwd=p,
-                              env=dict(os.environ, PYTHONHASHSEED=seed), stderr=subprocess.PIPE, text=True)
-             for p, seed in ((a, "1"), (b, "4242"))]
-    for proc in procs:
-        assert proc.wait(timeout=900) == 0, proc.stderr.read()
-    reference = tree_files(project / "generated")
-    assert tree_files(a / "generated") == reference
-    assert tree_files(b / "generated") == reference
+    """A second cold run, in another copy and under another PYTHONHASHSEED, gives the same bytes as the
+    first run (SymPy's CSE and set iteration order depend on the seed; the other-machine test below runs
+    a third seed)."""
+    copy = copy_project(tmp_path / "copy")
+    shutil.rmtree(copy / "generated")
+    proc = subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--no-cache", "--quiet"],
+                          cwd=copy, env=dict(os.environ, PYTHONHASHSEED="4242"), capture_output=True, text=True,
+                          timeout=900)
+    assert proc.returncode == 0, proc.stderr
+    assert tree_files(copy / "generated") == tree_files(project / "generated")
 
 
 def other_machine() -> dict[str, str]:
