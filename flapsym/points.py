@@ -168,11 +168,12 @@ class Paper:
         signature (its parameters must be the declared inputs, in order), the docstring's first lines and
         how its outputs are returned (`python(**outputs)` after the call)."""
         name = python.__name__
-        params = list(inspect.signature(python).parameters)
+        signature = inspect.signature(python)
+        params = list(signature.parameters)
 
         @functools.wraps(python)
         def call(*args, **kwargs):
-            bound = inspect.signature(python).bind(*args, **kwargs)
+            bound = signature.bind(*args, **kwargs)
             function = self.functions[name]
             if params != function.input_names:
                 raise TypeError(f"{self.paper}.{name}: declared inputs {function.input_names}, "

@@ -10,13 +10,7 @@ command -v qemu-system-arm >/dev/null 2>&1 || need="$need qemu-system-arm"
 command -v cmake >/dev/null 2>&1 || need="$need cmake"
 command -v gcc >/dev/null 2>&1 || need="$need gcc libc6-dev"
 command -v cppcheck >/dev/null 2>&1 || need="$need cppcheck"
-[ -z "$need" ] && exit 0
-if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
-    echo "installing Debian packages:$need"
-    export DEBIAN_FRONTEND=noninteractive
-    apt-get update -qq && apt-get install -y -qq --no-install-recommends $need >/dev/null || \
-        echo "warning: apt-get could not install:$need" >&2
-else
-    echo "missing tools; install the Debian packages:$need" >&2
-fi
+. "$(dirname "$0")/debian-packages.sh"
+# shellcheck disable=SC2086  # one word per package
+install_missing "missing tools" $need
 exit 0
