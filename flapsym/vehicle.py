@@ -80,8 +80,7 @@ class Vehicle:
 
     def body(self) -> np.ndarray:
         """The rigid body of the flight dynamics: (m, g, J_xx, J_yy, J_zz, J_xy, J_xz, J_yz), SI units."""
-        v = self._v.values
-        return np.array([v["mass"], v["gravity"], *(v[f"inertia_{k}"] for k in ("xx", "yy", "zz", "xy", "xz", "yz"))])
+        return np.array(vehicles.body(self._v))
 
     def record(self, name: str) -> np.ndarray:
         """The record a declared function's input `name` takes: ``p``, ``geometry`` or ``body``."""

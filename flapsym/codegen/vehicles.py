@@ -162,6 +162,12 @@ def geometry(v: Vehicle) -> dict[str, float]:
             "Q": x["quality_factor"]}
 
 
+def body(v: Vehicle) -> list[float]:
+    """The rigid body of the flight dynamics: (m, g, J_xx, J_yy, J_zz, J_xy, J_xz, J_yz), SI units."""
+    x = v.values
+    return [x["mass"], x["gravity"], *(x[f"inertia_{k}"] for k in ("xx", "yy", "zz", "xy", "xz", "yz"))]
+
+
 def inertia_matrix(values: dict[str, float]) -> list[list[float]]:
     """The symmetric 3x3 inertia tensor (kg m^2, body axes) of a vehicle's values."""
     xx, yy, zz = (values[f"inertia_{k}"] for k in ("xx", "yy", "zz"))

@@ -1,7 +1,7 @@
 """A vehicle in flight: the generated functions of its paper and their inputs from its vehicle file.
 
-Everything numeric comes from generated/casadi/: the lumped parameters (doman2009: params_from_geometry;
-schenato2003: the delayed-stall constant of the hover tables), the hover trim (hover_trim) and the
+Everything numeric comes from generated/casadi/: the lumped parameters (params_from_geometry of the
+vehicle's geometry record, codegen.vehicles.geometry), the hover trim (hover_trim) and the
 dynamics. The body record is (m, g, J_xx, J_yy, J_zz, J_xy, J_xz, J_yz) from the file.
 """
 from __future__ import annotations
@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 import casadi as ca
 import numpy as np
 
-from .. import locations
+from .. import locations, vehicles
 from ..vehicles import Vehicle
 
 CASADI = locations.generated_data() / "casadi"
@@ -72,21 +72,14 @@ class Craft:
 
 def craft(paper: str, vehicle: Vehicle) -> Craft:
     v = vehicle.values
-    body = np.array([v["mass"], v["gravity"], v["inertia_xx"], v["inertia_yy"], v["inertia_zz"],
-                     v["inertia_xy"], v["inertia_xz"], v["inertia_yz"]], float)
+    body = np.array(vehicles.body(vehicle), float)
+    p = np.array(load_function(paper, "params_from_geometry")(list(vehicles.geometry(vehicle).values()))).ravel()
     if paper == "doman2009":
-        geometry = [v["wing_length"], v["wing_break"], v["max_chord"], math.radians(v["angle_of_attack"]),
-                    v["air_density"], v["hinge_width"], v["dx_R"], v["dz_R"], v["dx_L"], v["dz_L"],
-                    v["stroke_amplitude"], v["stroke_bias"]]
-        p = np.array(load_function(paper, "params_from_geometry")(geometry)).ravel()
         omega_0, u = load_function(paper, "hover_trim")(p, v["mass"], v["gravity"])
         u_hover = np.r_[np.array(u).ravel(), 0.0]  # and no bob-weight shift
         period = 2 * math.pi / float(omega_0)
     else:
-        from ..hover_trim import schenato2003_parameters
-
-        p0 = np.array(list(schenato2003_parameters(vehicle).values()), float)
-        T, u, p_hover = load_function(paper, "hover_trim")(p0, v["mass"], v["gravity"])
+        T, u, p_hover = load_function(paper, "hover_trim")(p, v["mass"], v["gravity"])
         p, u_hover, period = np.array(p_hover).ravel(), np.array(u).ravel(), float(T)
     x_hover = np.zeros(13)
     x_hover[6:10] = HOVER_QUATERNION[paper]
