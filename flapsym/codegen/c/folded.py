@@ -118,12 +118,13 @@ def doman2009_values(v: Vehicle) -> dict:
     from flapsym.derivation.doman2009 import symbols as s
 
     from flapsym.codegen.hover_trim import doman2009_parameters
+    from flapsym.codegen.vehicles import geometry
 
     p = doman2009_parameters(v)
     values = {sym: _number(p[str(sym)]) for sym in model.PARAMS}
-    values.update({s.R: _number(v.values["wing_length"]), s.b: _number(v.values["wing_break"]),
-                   s.c: _number(v.values["max_chord"]), s.rho: _number(v.values["air_density"]),
-                   s.m: _number(v.values["mass"]), s.g: _number(v.values["gravity"])})
+    g = geometry(v)  # the physical values behind p: params_from_geometry folds to the constant p
+    values.update({sym: _number(g[sym.name]) for sym in (s.R, s.b, s.c, s.rho)})
+    values.update({s.m: _number(v.values["mass"]), s.g: _number(v.values["gravity"])})
     values[s.omega_0] = model.hover_frequency().xreplace(values)  # exact: sqrt(m g / k_L) / A
     return values
 
