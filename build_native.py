@@ -1,8 +1,16 @@
 """cffi builder of flapsym._native: the generated C library and its point loops, compiled for the Python
-API (double precision, -O2). setup.py runs it (cffi_modules); it reads only generated/."""
+API (double precision, -O2). setup.py runs it (cffi_modules); it reads only generated/.
+
+generated/python/kernels.c (the vectorised loops) is compiled on its own, into an object linked into the
+module, because its flags must not reach the library: where glibc's libmvec is there (x86-64 Linux),
+-fopenmp-simd and sin and cos as plain functions let the compiler call their vector variants, and the
+library keeps GCC's sin/cos builtins (it pairs sin and cos of one angle into one sincos call)."""
 from __future__ import annotations
 
+import ctypes.util
+import platform
 import sys
+import sysconfig
 from pathlib import Path
 
 from cffi import FFI
@@ -12,6 +20,8 @@ sys.path.insert(0, str(ROOT))
 from flapsym import native_sources  # noqa: E402  (the package is not installed while it is being built)
 
 GENERATED = ROOT / "generated"
+FLAGS = ["-O2", "-std=c99"]
+VECTOR_FLAGS = ["-DFLAPSYM_POINTS_SIMD", "-fopenmp-simd", "-fno-builtin-sin", "-fno-builtin-cos", "-fno-math-errno"]
 
 
 def _cdef() -> str:
@@ -21,17 +31,43 @@ def _cdef() -> str:
     return body + "\nconst char *flapsym_native_digest(void);\n"
 
 
+def vector_math() -> bool:
+    """glibc's vector math library on x86-64 Linux (the vector variants the kernels' `declare simd` names)."""
+    return sys.platform == "linux" and platform.machine() in ("x86_64", "AMD64") and bool(ctypes.util.find_library("mvec"))
+
+
+def _kernels_object() -> tuple[str, bool]:
+    """generated/python/kernels.c compiled with its own flags into build/native/; whether with vector math."""
+    import setuptools  # noqa: F401  (its distutils, also where the standard library has none)
+    from distutils.ccompiler import new_compiler
+    from distutils.sysconfig import customize_compiler
+
+    compiler = new_compiler()
+    customize_compiler(compiler)
+    vector = vector_math()
+    flags = FLAGS + (VECTOR_FLAGS if vector else [])
+    (obj,) = compiler.compile([str(GENERATED / native_sources.KERNELS)], output_dir=str(ROOT / "build" / "native"),
+                              include_dirs=[str(GENERATED / d) for d in native_sources.INCLUDE_DIRS],
+                              extra_postargs=flags)
+    return obj, vector
+
+
 ffibuilder = FFI()
 ffibuilder.cdef(_cdef())
+_object, _vector = _kernels_object()
 ffibuilder.set_source(
     "flapsym._native",
     '#include <stddef.h>\n#include "points.h"\n'
     f'const char *flapsym_native_digest(void) {{ return "{native_sources.digest(GENERATED)}"; }}\n',
     sources=[f"generated/{s}" for s in native_sources.c_sources(GENERATED)],  # relative: setuptools runs in ROOT
     include_dirs=[f"generated/{d}" for d in native_sources.INCLUDE_DIRS],
-    extra_compile_args=["-O2", "-std=c99"],
-    libraries=["m"],
+    extra_compile_args=FLAGS,
+    extra_objects=[_object],
+    libraries=(["mvec"] if _vector else []) + ["m"],
 )
 
-if __name__ == "__main__":
-    ffibuilder.compile(verbose=True)
+if __name__ == "__main__":  # an in-place build without pip: objects under build/native, the module into flapsym/
+    import shutil
+
+    built = Path(ffibuilder.compile(tmpdir=str(ROOT / "build" / "native"), verbose=True))
+    shutil.copy2(built, ROOT / "flapsym" / built.name)

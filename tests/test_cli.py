@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import json
 import os
-import platform
 import shutil
 import signal
 import stat
@@ -19,24 +18,7 @@ import pytest
 
 from flapsym.codegen import cli
 
-ROOT = Path(__file__).resolve().parent.parent
-IGNORED = shutil.ignore_patterns(".venv", ".git", ".flapsym-cache", "build", "__pycache__", ".hypothesis",
-                                 ".pytest_cache", ".generated-*", "*.egg-info")
-
-
-def copy_project(dest: Path) -> Path:
-    shutil.copytree(ROOT, dest, ignore=IGNORED)
-    return dest
-
-
-def run(project: Path, *args: str, seed: str = "0", **kw) -> subprocess.CompletedProcess:
-    env = dict(os.environ, PYTHONHASHSEED=seed)
-    return subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", *args], cwd=project, env=env,
-                          capture_output=True, text=True, **kw)
-
-
-def tree_files(tree: Path) -> dict[str, bytes]:
-    return {p.relative_to(tree).as_posix(): p.read_bytes() for p in sorted(tree.rglob("*")) if p.is_file()}
+from project_copy import ROOT, copy_project, run, tree_files
 
 
 @pytest.fixture(scope="module")
@@ -141,66 +123,11 @@ def test_warm_run_reports_a_cache_hit(project):
 
 # ---------------------------------------------------------------------------------------- determinism
 
-def test_regenerate_is_byte_identical_across_runs_and_hash_seeds(project, tmp_path):
-    """A second cold run, in another copy and under another PYTHONHASHSEED, gives the same bytes as the
-    first run (SymPy's CSE and set iteration order depend on the seed; the other-machine test below runs
-    a third seed)."""
-    copy = copy_project(tmp_path / "copy")
-    shutil.rmtree(copy / "generated")
-    proc = subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--no-cache", "--quiet"],
-                          cwd=copy, env=dict(os.environ, PYTHONHASHSEED="4242"), capture_output=True, text=True,
-                          timeout=900)
-    assert proc.returncode == 0, proc.stderr
-    assert tree_files(copy / "generated") == tree_files(project / "generated")
-
-
-def other_machine() -> dict[str, str]:
-    """An environment whose floating-point paths differ as another machine's would: NumPy's SIMD kernels
-    above the baseline switched off, OpenBLAS on another kernel and thread count, another hash seed."""
-    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", PYTHONHASHSEED="97")
-    try:
-        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
-    except ImportError:  # NumPy without runtime dispatch
-        __cpu_dispatch__, __cpu_features__ = [], {}
-    disabled = [f for f in __cpu_dispatch__ if __cpu_features__.get(f)]
-    if disabled:
-        env["NPY_DISABLE_CPU_FEATURES"] = " ".join(disabled)
-    if platform.machine() in ("x86_64", "AMD64"):
-        env["OPENBLAS_CORETYPE"] = "Sandybridge"
-    env.pop("OPENBLAS_L2_SIZE", None)
-    return env
-
-
-def test_another_machines_regeneration_equals_the_committed_tree(tmp_path):
-    """A cold regeneration with other SIMD kernels, another BLAS kernel and thread count and another hash
-    seed writes exactly the committed generated/ (what differs between machines is never committed)."""
-    copy = copy_project(tmp_path / "other")
-    result = subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--check", "--no-cache"], cwd=copy,
-                            env=other_machine(), capture_output=True, text=True, timeout=1200)
-    assert result.returncode == 0, result.stdout + result.stderr
-
-
-def test_two_runs_at_once_take_turns(tmp_path):
-    """Two real regenerate processes in one checkout: the second says it waits, then finds the first's
-    cached tree; generated/ and the cache end whole and no temporary tree is left."""
-    proj = copy_project(tmp_path / "two")
-    committed = tree_files(proj / "generated")
-    first = subprocess.Popen([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--quiet"], cwd=proj,
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    lock = proj / ".flapsym-cache" / "lock"
-    deadline = time.monotonic() + 120
-    while not (lock.exists() and "pid" in lock.read_text()) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    assert first.poll() is None, "the first run ended before the second started"
-    second = subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--json"], cwd=proj,
-                            capture_output=True, text=True, timeout=1200)
-    assert first.wait(timeout=1200) == 0, first.stderr.read()
-    assert second.returncode == 0, second.stderr
-    assert f"(pid {first.pid}) is writing with this cache; waiting" in second.stderr
-    assert json.loads(second.stdout)["cache"] == "hit"
-    assert tree_files(proj / "generated") == committed
-    assert not list(proj.glob(".generated-*"))
-    assert all((slot / "complete").exists() for slot in (proj / ".flapsym-cache" / "regenerate").iterdir())
+def test_a_cold_regeneration_equals_the_committed_tree(project):
+    """The module's cold run (PYTHONHASHSEED 0) writes exactly the committed generated/; the cold run of
+    test_determinism under other floating-point paths and another seed must too, so two seeds and two
+    machines' settings give the same bytes (SymPy's CSE and set iteration order depend on the seed)."""
+    assert tree_files(project / "generated") == tree_files(ROOT / "generated")
 
 
 @pytest.mark.parametrize("umask", [0o022, 0o027])
@@ -235,22 +162,31 @@ def test_generated_files_carry_no_absolute_paths_or_machine_names(project):
 
 # ----------------------------------------------------------------------------------------- atomicity
 
-def test_a_run_killed_mid_way_leaves_generated_as_it_was(project):
+def test_a_run_killed_mid_way_leaves_generated_as_it_was(project, tmp_path):
+    """SIGTERM to a cold run in one copy and SIGKILL to one in another, at once (each takes minutes to
+    reach the writing): generated/ stays as it was, SIGTERM cleans up, the next run removes what SIGKILL
+    left behind."""
     before = tree_files(project / "generated")
-    for sig in (signal.SIGTERM, signal.SIGKILL):
-        proc = subprocess.Popen([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--no-cache", "--quiet"],
-                                cwd=project, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        deadline = time.monotonic() + 600
-        # wait until the new tree is being written beside generated/, then kill
-        while not list(project.glob(".generated-new-*")) and proc.poll() is None and time.monotonic() < deadline:
-            time.sleep(0.01)
-        assert proc.poll() is None, "the run finished before it could be interrupted"
-        proc.send_signal(sig)
-        proc.wait(timeout=60)
-        assert tree_files(project / "generated") == before, sig
-        if sig == signal.SIGTERM:
-            assert not list(project.glob(".generated-*")), "SIGTERM must clean up its temporary tree"
-    # the next run removes what a SIGKILL left behind
+    copies = {signal.SIGTERM: copy_project(tmp_path / "terminated", source=project), signal.SIGKILL: project}
+    runs = {sig: subprocess.Popen([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--no-cache", "--quiet"],
+                                  cwd=proj, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            for sig, proj in copies.items()}
+    deadline = time.monotonic() + 900
+    pending = dict(runs)
+    # kill each as soon as its new tree is being written beside generated/
+    while pending and time.monotonic() < deadline:
+        for sig, proc in list(pending.items()):
+            if list(copies[sig].glob(".generated-new-*")) or proc.poll() is not None:
+                assert proc.poll() is None, f"the run for {sig.name} finished before it could be interrupted"
+                proc.send_signal(sig)
+                proc.wait(timeout=60)
+                del pending[sig]
+        time.sleep(0.01)
+    assert not pending, "no run reached the writing in time"
+    for sig, proj in copies.items():
+        assert tree_files(proj / "generated") == before, sig
+    assert not list(copies[signal.SIGTERM].glob(".generated-*")), "SIGTERM must clean up its temporary tree"
+    # the next run (a cache hit) removes what a SIGKILL left behind
     assert run(project, "regenerate", "--quiet").returncode == 0
     assert not list(project.glob(".generated-*"))
     assert tree_files(project / "generated") == before

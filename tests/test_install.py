@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pytest
 
-from test_cli import tree_files
+from project_copy import tree_files
 
 ROOT = Path(__file__).resolve().parents[1]
 IGNORED_NAMES = (".venv", ".git", ".flapsym-cache", "build", "dist", "__pycache__", ".hypothesis", ".pytest_cache",

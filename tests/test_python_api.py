@@ -3,10 +3,12 @@ many points against the SymPy model, the declared domains applied exactly as the
 broadcasting, and no SymPy at numeric use."""
 from __future__ import annotations
 
+import ctypes.util
 import inspect
 import json
 import math
 import random
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -202,3 +204,53 @@ def test_a_batch_split_over_threads_gives_the_same_bits_and_names_a_bad_point_in
     with pytest.raises(ValueError, match=rf"u\.omega_R = -1\.0 at point \({n - 2},\) is outside its domain"):
         flapsym.doman2009.average_wrench_jacobian(p, u)
     points._executor.cache_clear()
+
+
+VECTORISED = re.findall(r"^int flapsym_(\w+?)_points\(", (ROOT / "generated" / "python" / "kernels.c").read_text(), re.M)
+
+
+def test_the_averaged_models_have_vectorised_point_loops():
+    """The functions a design sweep calls (each paper's averaged wrench and its Jacobian) take the
+    vectorised loops of kernels.c, and no function has two loops."""
+    assert {f"{p}_{n}" for p in DECLARED for n in ("average_wrench", "average_wrench_jacobian")} <= set(VECTORISED)
+    scalar = re.findall(r"^int flapsym_(\w+?)_points\(", (ROOT / "generated" / "python" / "points.c").read_text(), re.M)
+    assert not set(scalar) & set(VECTORISED)
+    assert sorted(scalar + VECTORISED) == sorted(f"{p}_{n}" for p, n in FUNCTIONS)
+
+
+@pytest.mark.skipif(not (sys.platform == "linux" and ctypes.util.find_library("mvec")), reason="no glibc libmvec")
+def test_the_vectorised_loops_call_glibcs_vector_math():
+    """Where libmvec is there the module links it (its vector sin and cos are what makes the loops fast)."""
+    from flapsym import _native  # noqa: F401
+
+    assert "libmvec" in Path("/proc/self/maps").read_text()
+
+
+@pytest.mark.parametrize("function", VECTORISED)
+def test_a_vectorised_point_has_the_same_bits_alone_and_anywhere_in_a_batch(function):
+    """21 points (two whole blocks and a short one) in one call, each equal bit for bit to the same point
+    called alone (a short block repeats its last point, so every point takes one vector path), and the
+    reversed batch gives the reversed results."""
+    paper = next(p for p in DECLARED if function.startswith(p + "_"))
+    name = function[len(paper) + 1:]
+    rng = random.Random(f"vectorised-{function}")
+    samples = [random_inputs(paper, rng) for _ in range(21)]
+    fn = getattr(MODULES[paper], name)
+
+    def stacked(rows):
+        out = {}
+        for inp in DECLARED[paper].function(name).inputs:
+            column = np.array([s[inp.name] for s in rows], dtype=float)
+            out[inp.name] = column[:, 0] if inp.kind == "scalar" else column
+        return out
+
+    def outputs(result):
+        return result if isinstance(result, tuple) else (result,)
+
+    batch = outputs(fn(**stacked(samples)))
+    backwards = outputs(fn(**stacked(samples[::-1])))
+    for k, s in enumerate(samples):
+        alone = outputs(fn(**stacked([s])))
+        for whole, reverse, one in zip(batch, backwards, alone):
+            np.testing.assert_array_equal(whole[k], one[0])
+            np.testing.assert_array_equal(reverse[len(samples) - 1 - k], one[0])

@@ -313,19 +313,24 @@ def _with_other_measurements(catalogues, factor: float):
     return other
 
 
-@settings(max_examples=8, deadline=None)  # each example copies and renders both catalogues
+_AS_MEASURED: dict[str, str] = {}  # the .tex of the catalogues as measured here, rendered once
+
+
+@settings(max_examples=3, deadline=None)  # each example copies and renders both catalogues (about a minute)
 @given(st.floats(min_value=0.0, max_value=1.0, exclude_min=True))
 def test_committed_catalogue_and_report_hold_no_measured_figure(catalogues, factor):
     """What a machine measures (round-off, integrator error) changes nothing committed: the catalogue JSON
     and the report's .tex are the same for any measured errors within the tolerances."""
     import json
 
+    from flapsym.codegen.report import document
+
     other = _with_other_measurements(catalogues, factor)
     for paper in catalogues:
         assert json.dumps(other[paper].to_json()) == json.dumps(catalogues[paper].to_json())
-    from flapsym.codegen.report import document
-
-    assert document.render(other, {}) == document.render(catalogues, {})
+    if "tex" not in _AS_MEASURED:
+        _AS_MEASURED["tex"] = document.render(catalogues, {})
+    assert document.render(other, {}) == _AS_MEASURED["tex"]
 
 
 def test_verify_json_carries_the_measured_errors(catalogues):

@@ -5,6 +5,8 @@ to evaluate the generated C at many points without SymPy.
   status)`, a loop calling the C function at n points. Input k of point i starts at in[k] + i*stride[k]
   (stride 0 broadcasts one value to every point); output k of point i is out[k][i*size .. ]; status[i]
   is the C function's status. The header is plain enough for cffi's cdef.
+- `kernels.c`: the same loops, vectorised across points, for the functions codegen/python_kernels.py
+  can print that way (compiled with flags of their own: see build_native.py).
 - `<paper>.json`: the declaration as data: per function its inputs (kind, size, field names, units,
   the domains as `exports.domain_table` gives them) and its outputs (shape, units, row and column names).
 """
@@ -15,7 +17,8 @@ from pathlib import Path
 
 import jinja2
 
-from flapsym.codegen import locations
+from flapsym.codegen import c as c_backend
+from flapsym.codegen import locations, python_kernels
 from flapsym.codegen.pipeline import Context, emitter, write_text
 from flapsym.derivation import papers
 from flapsym.derivation.exports import PaperExports, domain_table
@@ -56,10 +59,15 @@ def _shape(out) -> list[int]:
     return [len(out.rows), len(out.cols)] if out.cols else [len(out.rows)]
 
 
-def _loops(declared: PaperExports) -> list[dict]:
-    """What the template needs of each function: its C arguments, built from in[]/out[] pointers."""
+def _loops(declared: PaperExports, c_functions: dict) -> list[dict]:
+    """What the templates need of each function: its C arguments, built from in[]/out[] pointers, or
+    its vectorised loop (`kernel`) where python_kernels can print one."""
     loops = []
     for export in declared.functions:
+        name = f"flapsym_{declared.paper}_{export.name}"
+        if python_kernels.vectorisable(export, c_functions[name]):
+            loops.append({"name": name, "kernel": python_kernels.kernel(export)})
+            continue
         args, before, after = [], [], []
         for k, inp in enumerate(export.inputs):
             base = f"in[{k}] + ((ptrdiff_t)i * stride[{k}])"
@@ -80,8 +88,7 @@ def _loops(declared: PaperExports) -> list[dict]:
                 args.append(f"&{out.name}_out")
             else:
                 args.append(place)
-        loops.append({"name": f"flapsym_{declared.paper}_{export.name}", "args": args, "records_in": before,
-                      "records_out": after})
+        loops.append({"name": name, "kernel": None, "args": args, "records_in": before, "records_out": after})
     return loops
 
 
@@ -89,11 +96,14 @@ def _loops(declared: PaperExports) -> list[dict]:
 def emit(out: Path, ctx: Context) -> None:
     declared = [papers.exports(p) for p in sorted(ctx.catalogues) if p in papers.EXPORTS]
     env = _environment()
-    paper_loops = [(d.paper, _loops(d)) for d in declared]
+    c_functions = {f"{i.prefix}_{f.name}": f for i in c_backend.interfaces(ctx) for f in i.functions}
+    paper_loops = [(d.paper, _loops(d, c_functions)) for d in declared]
     target = out / SUBDIR
     # every header of the C library, emitted before this backend: a paper's functions may span several
     headers = sorted(p.name for p in (out / "c" / "include" / "flapsym").glob("*.h"))
     write_text(target / "points.h", env.get_template("points.h.j2").render(papers=paper_loops))
     write_text(target / "points.c", env.get_template("points.c.j2").render(papers=paper_loops, headers=headers))
+    write_text(target / "kernels.c", env.get_template("kernels.c.j2").render(
+        papers=paper_loops, block=python_kernels.BLOCK, bessel=c_backend.bessel_context()))
     for d in declared:
         write_text(target / f"{d.paper}.json", json.dumps(declaration(d), indent=2))

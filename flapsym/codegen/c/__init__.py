@@ -75,7 +75,7 @@ def _estrin(coefficients) -> tuple[list[str], str]:
     return powers, text[1:-1] if text.startswith("(") and text.endswith(")") else text
 
 
-def _bessel_context() -> dict:
+def bessel_context() -> dict:
     out = {"x_max": int(bessel.A_MAX)}
     for precision, key in (("double", "double"), ("single", "single")):
         sr = bessel.series(precision)
@@ -111,7 +111,7 @@ def source_parts(paper: PaperInterface) -> dict:
     if any("flapsym_check_domains(" in line for body in [*(c.body for c in codes), *(v.body for v in validators.values())]
            for line in body):
         helpers.add("domains")
-    return {"functions": codes, "helpers": helpers, "bessel": _bessel_context(), "domain_type": domain_type(paper.stem),
+    return {"functions": codes, "helpers": helpers, "bessel": bessel_context(), "domain_type": domain_type(paper.stem),
             "validators": [validators[k] for k in sorted(validators)],
             "subroutines": [subroutines[k] for k in sorted(subroutines)], "compact_only": compact_only}
 

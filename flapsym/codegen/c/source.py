@@ -80,7 +80,7 @@ def _symmetric(q: Quantity) -> bool:
             and sp.simplify(sp.sympify(d.lo) + sp.sympify(d.hi)) == 0)
 
 
-def _domain_comparisons(q: Quantity, code) -> list[str]:
+def domain_comparisons(q: Quantity, code) -> list[str]:
     d = q.domain
     if _symmetric(q):  # the values are finite here: finiteness is checked before every domain
         return [f"FLAPSYM_FABS({q.name}) {'<=' if d.hi_closed else '<'} {operand(code(d.hi))}"]
@@ -339,12 +339,12 @@ def _program_lines(fn: Function, program, reads, late, bp: BodyPrinter, build: s
     varying = [k for k, v in enumerate(results[:computed]) if not v.is_number and k not in repeats]
     shared_loops = False
     if varying:
-        total = _balanced_sum([f"r[{k}]*FLAPSYM_REAL(0.0)" for k in varying])
+        total = balanced_sum([f"r[{k}]*FLAPSYM_REAL(0.0)" for k in varying])
         inline = [f"if (!({operand(total)} == FLAPSYM_REAL(0.0))) {{", INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
         if len(varying) > INLINE_FINITE_CHECK:
             # the sum of the results first, about half the operations: it is finite when they all are,
             # and when it is not (one is not, or finite ones overflowed in the sum) the exact test decides
-            fast = f"({operand(_balanced_sum([f'r[{k}]' for k in varying]))}*FLAPSYM_REAL(0.0))"
+            fast = f"({operand(balanced_sum([f'r[{k}]' for k in varying]))}*FLAPSYM_REAL(0.0))"
             inline = [f"if (!({fast} == FLAPSYM_REAL(0.0)) && !({operand(total)} == FLAPSYM_REAL(0.0))) {{",
                       INDENT + "return FLAPSYM_ERR_RANGE;", "}"]
         if computed > INLINE_FINITE_CHECK:
@@ -484,7 +484,7 @@ def _compact_lines(quantities: list[Quantity], code, paper: str, values: str | N
         d = q.domain
         conds = []
         if _symmetric(q) and not _numeric(d.hi):
-            conds.append(_domain_comparisons(q, code)[0])
+            conds.append(domain_comparisons(q, code)[0])
         elif d.lo is not None and not _numeric(d.lo):
             conds.append(f"{q.name} {'>=' if d.lo_closed else '>'} {operand(code(d.lo))}")
         if d.hi is not None and not _numeric(d.hi) and not _symmetric(q):
@@ -504,10 +504,10 @@ def _inline_lines(quantities: list[Quantity], code) -> list[str]:
     checking every value's finiteness before any domain would."""
     bounded = [q for q in quantities if _numeric(q.domain.lo) and _numeric(q.domain.hi)]
     unbounded = [q for q in quantities if q not in bounded]
-    conds = [c for q in quantities for c in _domain_comparisons(q, code)]
+    conds = [c for q in quantities for c in domain_comparisons(q, code)]
     if unbounded:
-        conds.insert(0, f"{operand(_balanced_sum([f'({q.name} - {q.name})' for q in unbounded]))} == FLAPSYM_REAL(0.0)")
-    total = _balanced_sum([f"({q.name} - {q.name})" for q in quantities])
+        conds.insert(0, f"{operand(balanced_sum([f'({q.name} - {q.name})' for q in unbounded]))} == FLAPSYM_REAL(0.0)")
+    total = balanced_sum([f"({q.name} - {q.name})" for q in quantities])
     if not bounded and len(conds) == 1:  # finiteness is the whole test
         return [f"if (!({conds[0]})) {{", INDENT + "return FLAPSYM_ERR_NONFINITE;", "}"]
     return [f"if (!({_join('&&', conds)})) {{",
@@ -515,11 +515,11 @@ def _inline_lines(quantities: list[Quantity], code) -> list[str]:
             "}"]
 
 
-def _balanced_sum(terms: list[str]) -> str:
+def balanced_sum(terms: list[str]) -> str:
     if len(terms) == 1:
         return terms[0]
     mid = (len(terms) + 1) // 2
-    return f"{operand(_balanced_sum(terms[:mid]))} + {operand(_balanced_sum(terms[mid:]))}"
+    return f"{operand(balanced_sum(terms[:mid]))} + {operand(balanced_sum(terms[mid:]))}"
 
 
 def _join(op: str, conditions: list[str]) -> str:
