@@ -19,7 +19,7 @@ from flapsym.codegen import cli
 from flapsym.codegen.pipeline import Context
 from flapsym.codegen.report import emit, equations, figures, schenato2003_figures, text, typeset
 from flapsym.codegen.report import doman2009_figures as doman_figs
-from flapsym.derivation.catalogue import Catalogue, Check, Entry, Quadrature
+from flapsym.derivation.catalogue import Catalogue, Check, Entry, Quadrature, Table
 from flapsym.derivation.doman2009 import symbols as s
 from conftest import require_tool
 
@@ -132,7 +132,9 @@ def _awkward_catalogue() -> Catalogue:
                   counterexample={"at": {"x_cp": 0.5, "odd{name}%": 2.0}, "printed": [1.25], "derived": [0.25]},
                   quadrature=Quadrature(points=50, max_rel_error=1.5e-16),
                   checks=[Check("a_b {c} & d%", True, "detail #1 ~ ^ \\")],
-                  note="note_with_underscores {and} 10% & more"))
+                  note="note_with_underscores {and} 10% & more",
+                  tables=[Table("cells_{x} & 5%", ["f_x/f_z", "a long heading # of many words"],
+                                [["0.03575", "omega_0 > 2 pi 150, d < 0.5 " * 4], ["-1e-3", "~^\\ $ <a|b>"]])]))
     cat.add(Entry(id="plain_text_form", title="A printed form given as text", verdict="unreadable",
                   printed="garbled_text {x} & 5%", derived=sp.Integer(0)))
     return cat
@@ -144,6 +146,7 @@ def test_latex_breaking_catalogue_text_is_escaped_and_compiles(tmp_path):
     source = tmp_path / "generated" / "report"
     tex = (source / "flapsym-derivations.tex").read_text()
     assert "100\\% \\& more" in tex and "{braces}" not in tex
+    assert "cells\\_\\allowbreak{}\\{x\\} \\& 5\\%" in tex and tex.count("\\begin{longtable}") == 3
     assert not (source / "figures").exists()  # a paper without a figure module draws none
     _require_tex()
     pdf = typeset.build_pdf(source, tmp_path / "build")
@@ -156,6 +159,7 @@ def test_latex_breaking_catalogue_text_is_escaped_and_compiles(tmp_path):
     assert "plain_text_form" in words
     assert "100% & more" in words
     assert "{braces}" in words
+    assert "a long heading # of many words" in words.replace("\n", " ")
 
 
 def test_escape_leaves_no_tex_special_unescaped():

@@ -61,6 +61,23 @@ class Quadrature:
         return out
 
 
+@dataclass
+class Table:
+    """Figures an entry is decided on, set as a table in the report: a caption, the column heads and rows
+    of text (rounded or worded so that every machine writes the same)."""
+
+    caption: str
+    header: list[str]
+    rows: list[list[str]]
+
+    def __post_init__(self) -> None:
+        if any(len(r) != len(self.header) for r in self.rows):
+            raise ValueError(f"table {self.caption!r}: every row needs {len(self.header)} cells")
+
+    def to_json(self) -> dict:
+        return {"caption": self.caption, "header": list(self.header), "rows": [list(r) for r in self.rows]}
+
+
 def measured_text(x: float) -> str:
     """A measured error or residual as `verify` prints it (never written into generated/)."""
     return f"{x:.2e}"
@@ -78,6 +95,7 @@ class Entry:
     quadrature: Quadrature | None = None
     checks: list[Check] = field(default_factory=list)
     note: str = ""
+    tables: list[Table] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         if self.verdict not in VERDICTS:
@@ -107,6 +125,8 @@ class Entry:
             "failed": self.failed,
             "note": self.note,
         }
+        if self.tables:  # only entries that have tables carry the key
+            out["tables"] = [t.to_json() for t in self.tables]
         return out
 
 

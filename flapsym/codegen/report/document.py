@@ -65,6 +65,7 @@ class EntryView:
     checks: list[dict]
     counterexample: Counterexample | None
     note: str
+    tables: list[dict] = field(default_factory=list)
 
 
 @dataclass
@@ -146,6 +147,33 @@ def _symbolic(entry: Entry) -> str:
     return ""
 
 
+def table_view(table) -> dict:
+    """An entry's table for the template: escaped cells and a column spec of ragged-right paragraph
+    columns (long cells wrap, never run off the page). Columns whose longest cell fits in a fair share of
+    the line get that width; the others share what is left in proportion to their need."""
+    n = len(table.header)
+    cols = [[table.header[j]] + [r[j] for r in table.rows] for j in range(n)]
+    per_char = 0.0105  # of the line, in small type (about 4.7 pt a character against the 455 pt line)
+    # a column needs its longest cell (capped) and its heading's longest word: headings wrap
+    need = [per_char * max([4, min(max([len(c) for c in col[1:]] + [0]), 40)] + [len(w) for w in col[0].split()])
+            for col in cols]
+    budget = 0.96 - 0.012 * n  # 0.012: each column's gaps (2 x 3 pt)
+    share: dict = {}
+    while len(share) < n:
+        rest = [j for j in range(n) if j not in share]
+        fits = [j for j in rest if need[j] <= budget / len(rest)]
+        if not fits:
+            for j in rest:
+                share[j] = budget * need[j] / sum(need[k] for k in rest)
+            break
+        for j in fits:
+            share[j], budget = need[j], budget - need[j]
+    share = [share[j] for j in range(n)]
+    spec = "@{}" + "".join(r">{\raggedright\arraybackslash}p{%.3f\linewidth}" % w for w in share) + "@{}"
+    return {"caption": escape(table.caption), "spec": spec, "columns": n, "header": [escape(h) for h in table.header],
+            "rows": [[escape(c) for c in row] for row in table.rows]}
+
+
 def entry_view(paper: str, index: int, entry: Entry) -> EntryView:
     printed, printed_text = _form(entry.printed)
     derived, derived_text = _form(entry.derived)
@@ -168,6 +196,7 @@ def entry_view(paper: str, index: int, entry: Entry) -> EntryView:
         checks=[{"name": escape(c.name), "passed": c.passed, "detail": escape(c.detail)} for c in entry.checks],
         counterexample=counterexample(entry),
         note=escape(entry.note),
+        tables=[table_view(t) for t in entry.tables],
     )
 
 
