@@ -100,6 +100,17 @@ def test_report_sets_every_printed_and_derived_form(rendered, catalogues):
             assert text.escape(convention) in tex
 
 
+def test_report_sets_every_entry_table(rendered, catalogues):
+    """Each entry's tables (schenato2003's operating points, for one) as longtables with every cell."""
+    tex = (rendered / "flapsym-derivations.tex").read_text()
+    tables = [t for c in catalogues.values() for e in c.entries for t in e.tables]
+    assert tables
+    for t in tables:
+        assert tex.count("{\\normalsize\\textbf{%s}} \\\\\n\\toprule" % text.escape(t.caption)) == 1
+        for row in t.rows:
+            assert " & ".join(text.escape(c) for c in row) + " \\\\" in tex
+
+
 def test_figures_repeat_byte_for_byte_across_processes(rendered, catalogues, tmp_path):
     """The session's figures against the same figures drawn in a fresh interpreter with another hash seed."""
     made = sorted(p.name for p in (rendered / "figures").glob("*.pdf"))

@@ -14,7 +14,8 @@ from flapsym.derivation.schenato2003 import symbols as s
 # Numerical comparisons below use 1e-10 relative (the catalogue's quadrature tolerance): double-precision
 # quadrature of these smooth integrands reaches ~1e-13.
 TOL = 1e-10
-NUMERIC_CLAIMS = {"fz_maximum", "time_constant", "quadrant_table", "pi_local_invertibility", "phase_plane_area",
+NUMERIC_CLAIMS = {"fz_maximum", "time_constant", "quadrant_table", "operating_quadrants",
+                  "pi_local_invertibility", "phase_plane_area",
                   "settling_within_a_cycle", "lift_quality_factor"}
 
 
@@ -48,8 +49,8 @@ def test_quadrature_checks_within_tolerance(catalogue):
 def test_errata_have_counterexamples(catalogue):
     errata = {e.id: e for e in catalogue.errata}
     expected = {"eq1", "eq5", "eq6_f_x", "eq6_f_y", "eq6_tau_x", "eq11", "eq12", "eq13_input", "eq15", "table1",
-                "eq18", "pseudo_inverse", "quadrant_table", "pi_local_invertibility", "phase_plane_area",
-                "settling_within_a_cycle", "lift_quality_factor"}
+                "eq18", "pseudo_inverse", "quadrant_table", "operating_quadrants", "pi_local_invertibility",
+                "phase_plane_area", "settling_within_a_cycle", "lift_quality_factor"}
     assert sorted(expected - set(errata)) == []
     for e in errata.values():
         ce = e.counterexample
@@ -217,3 +218,163 @@ def test_stroke_spans_the_stated_extremes():
     assert top[0] == pytest.approx(0.1 + 1.2, rel=1e-14)
     assert bottom[0] == pytest.approx(0.1 - 1.2, rel=1e-14)
     assert top[1] == pytest.approx(-2 * 1.2 / 0.004, rel=1e-14)  # downstroke rate
+
+
+# ------------------------------------------------------------------- Section IV at the paper's operating points
+
+def _wrench_by_ode(frequency_hz: float, cycles_from: list[tuple[float, int]], params: dict | None = None):
+    """The thorax ODE (Eq 13 derived: phi'' + omega_n/Q phi' + omega_n^2 phi = K_DC omega_n^2 v) integrated by
+    DOP853 from rest through `cycles_from` [(duty, number of cycles), ...], each piece of the square wave on
+    its own (v jumps at the switches); returns the mean (f_z, f_x, tau_y) of each wingbeat of the last stage.
+    Independent of periodic_state: no matrix exponential, no periodic solve, no Gauss-Legendre."""
+    p = pwm_map.checked_params(params)
+    wn, Q, K, V0, F, L = p["omega_n"], p["Q"], p["K_DC"], p["V_0"], p["F"], p["L"]
+    T = 1.0 / frequency_hz
+
+    def rhs(t, y, v):
+        ph, q = y[0], y[1]
+        # Eq 6 with phi_l = phi_r (two wings): f_z = 2F q^2, f_x = -2F q|q| cos(phi), tau_y = -2FL q^2 sin(phi)
+        return [q, -wn / Q * q - wn**2 * ph + K * wn**2 * v,
+                2 * F * q * q, -2 * F * q * abs(q) * math.cos(ph), -2 * F * L * q * q * math.sin(ph)]
+
+    y = np.zeros(5)
+    t = 0.0
+    means = []
+    for duty, n in cycles_from:
+        means = []
+        for _ in range(n):
+            y[2:] = 0.0
+            for v, length in ((V0, duty * T), (-V0, (1 - duty) * T)):
+                sol = integrate.solve_ivp(rhs, (t, t + length), y, method="DOP853", args=(v,), rtol=1e-12,
+                                          atol=[1e-14, 1e-11, 1e-20, 1e-20, 1e-22])
+                y, t = sol.y[:, -1].copy(), t + length
+            means.append(y[2:] / T)
+    return means
+
+
+def test_ode_wrench_integrand_is_the_derived_one():
+    kept, _ = pwm.symmetric_wrench()
+    q, ph = s.phidot, s.phi
+    typed = sp.Matrix([2 * s.F * q**2, -2 * s.F * q * sp.Abs(q) * sp.cos(ph), -2 * s.F * s.L * q**2 * sp.sin(ph)])
+    assert sp.simplify(kept - typed) == sp.zeros(3, 1)
+
+
+@pytest.fixture(scope="module")
+def ode_grid():
+    """The mean wrench at the 3x3 operating points by the ODE from rest (40 wingbeats: the transient is
+    below 1e-18 of its start at 140 Hz), then one wingbeat integrated."""
+    from flapsym.derivation.schenato2003 import operating_points as op
+
+    return {(f, d): _wrench_by_ode(f, [(d, 41)])[-1] for f in op.FREQUENCIES_HZ for d in op.DUTIES}
+
+
+def test_operating_point_signs_match_an_independent_ode_quadrature(ode_grid, catalogue):
+    """The 3x3 grid's signs, from pwm_map and as the entry's grid table shows them, against the ODE's."""
+    from flapsym.derivation.schenato2003 import operating_points as op
+
+    L = pwm_map.NOMINAL["L"]
+    exact = op.grid()
+    shown = {r[0]: r[1:] for r in catalogue["operating_quadrants"].tables[0].rows}
+    for (f, d), w in ode_grid.items():
+        ode = np.array([w[1] / w[0], w[2] / (L * w[0])])
+        mine = np.array(op.normalised(exact[(f, d)]))
+        assert abs(w[0] - exact[(f, d)][0]) <= 1e-8 * w[0], (f, d)
+        assert np.max(np.abs(ode - mine)) <= 1e-8, (f, d, ode, mine)
+        ode_signs = (0, 0) if d == 0.5 else tuple(int(x) for x in np.sign(ode))
+        if d != 0.5:  # the signs, decided far above both routes' errors
+            assert np.min(np.abs(ode)) > 1e-3
+            assert ode_signs == op.signs(exact[(f, d)]), (f, d)
+        text = "(" + ", ".join("0" if v == 0 else f"{v:+d}" for v in ode_signs) + ")"
+        assert shown[f"{f:.0f} Hz"][op.DUTIES.index(d)].startswith(text + "; printed "), (f, d)
+
+
+def test_symmetric_duty_column_is_zero(ode_grid, catalogue):
+    """d = 0.5: f_x = tau_y = 0 at every frequency by half-wave symmetry, within 1e-12 of f_z (exact route)
+    and 1e-8 (the ODE's); the entry shows it as 0 and gives no printed entry there."""
+    from flapsym.derivation.schenato2003 import operating_points as op
+
+    L = pwm_map.NOMINAL["L"]
+    for f in op.FREQUENCIES_HZ:
+        w = pwm_map.mean_wrench(f, 0.5)
+        assert abs(w[1]) <= 1e-12 * w[0] and abs(w[2]) <= 1e-12 * L * w[0]
+        assert op.signs(w) == (0, 0)
+        o = ode_grid[(f, 0.5)]
+        assert abs(o[1]) <= 1e-8 * o[0] and abs(o[2]) <= 1e-8 * L * o[0]
+    rows = catalogue["operating_quadrants"].tables[1].rows
+    half = [r for r in rows if r[1] == "0.5"]
+    assert len(half) == 3 and all(r[4:8] == ["0", "0", "(0, 0)", "no entry"] for r in half)
+
+
+def _printed_key(f, d, ref):
+    if f == ref or d == 0.5:
+        return None
+    return (">" if f > ref else "<", ">" if d > 0.5 else "<")
+
+
+def test_operating_point_verdict_and_convention_counts_are_consistent(ode_grid, catalogue):
+    """The counts of the entry's convention table recomputed here from the ODE's wrench, each convention
+    applied as what it means physically (axes reversed, the duty of the other half-cycle)."""
+    from flapsym.derivation.schenato2003 import printed
+
+    e = catalogue["operating_quadrants"]
+    L = pwm_map.NOMINAL["L"]
+
+    def sg(w):
+        return tuple(int(x) for x in np.sign([w[1] / w[0], w[2] / (L * w[0])]))
+
+    outputs = {"as stated": (1, 1), "f_x opposite": (-1, 1), "tau_y opposite": (1, -1),
+               "f_x and tau_y opposite": (-1, -1)}
+    switch = pwm_map.reversal_at_switch_frequency()
+    rows = {(r[0], r[1]): r for r in e.tables[2].rows}
+    assert len(rows) == 10
+    any_reproduces = {k: False for k in printed.QUADRANTS}
+    for (name, ref_name), row in rows.items():
+        assert ref_name in ("150 Hz", f"{switch:.2f} Hz")
+        ref = 150.0 if ref_name == "150 Hz" else switch
+        if name.startswith("d the fraction"):
+            signs = lambda f, d: sg(ode_grid[(f, round(1 - d, 12))])  # noqa: E731
+        else:
+            flip = next(v for k, v in sorted(outputs.items(), key=lambda kv: -len(kv[0])) if name.startswith(k))
+            signs = lambda f, d, flip=flip: tuple(a * b for a, b in zip(flip, sg(ode_grid[(f, d)])))  # noqa: E731
+        count = 0
+        for j, (key, pr) in enumerate(printed.QUADRANTS.items()):
+            pts = [(f, d) for f, d in ode_grid if _printed_key(f, d, ref) == key]
+            ok = bool(pts) and all(signs(f, d) == pr for f, d in pts)
+            assert row[2 + j].startswith("yes" if ok else "no"), (name, key)
+            count += ok
+            any_reproduces[key] |= ok
+        assert row[-1] == f"{count} of 4", name
+    stated = rows[("as stated", "150 Hz")][-1]
+    assert e.verdict == ("agrees" if stated == "4 of 4" else "erratum")
+    if e.verdict == "erratum":
+        ce = e.counterexample
+        assert ce and set(ce["at"]) == {"frequency_hz", "duty"} and ce["printed"] != ce["derived"]
+    missing = [k for k, ok in any_reproduces.items() if not ok]
+    assert ("no convention reproduces (errata whatever the convention): none" in e.note) == (missing == [])
+
+
+def test_duty_of_the_other_half_cycle_reverses_f_x_and_tau_y():
+    """Half-wave symmetry: v(t; 1 - d) = -v(t + d T; d), so phi -> -phi and f_x, tau_y reverse, f_z stays."""
+    rng = np.random.default_rng(14)
+    for f, d in zip(rng.uniform(120.0, 190.0, 4), rng.uniform(0.2, 0.8, 4)):
+        a, b = pwm_map.mean_wrench(f, d), pwm_map.mean_wrench(f, 1 - d)
+        assert np.max(np.abs(a * np.array([1, -1, -1]) - b)) <= 1e-10 * a[0], (f, d)
+
+
+def test_settling_wingbeats_match_an_ode_from_rest(catalogue):
+    """150 Hz, d 0.5 -> 0.4: the first three wingbeats after the step by the ODE (the old periodic state
+    reached from rest) against settling(); the entry's row follows from the residuals it shows."""
+    from flapsym.derivation.schenato2003 import operating_points as op
+
+    ode = _wrench_by_ode(150.0, [(0.5, 40), (0.4, 3)])
+    exact = pwm_map.settling(150.0, 0.5, 0.4, 3)
+    for o, x in zip(ode, exact):
+        assert np.max(np.abs(o - x)) <= 1e-8 * x[0]
+    e = catalogue["settling_within_a_cycle"]
+    rows = {(r[0], r[1]): r for r in e.tables[0].rows}
+    assert len(rows) == len(op.FREQUENCIES_HZ) * len(op.DUTY_STEPS)
+    res = op.wingbeats_to_settle(150.0, 0.5, 0.4)
+    row = rows[("150", "0.5 -> 0.4")]
+    assert row[2] == ", ".join(f"{x:.2f}" for x in res[1][0][:3]) and row[3] == str(res[1][1])
+    assert all(r[6] == ("yes" if r[3] == r[5] == "1" else "no") for r in rows.values())
+    assert e.verdict == ("agrees" if all(r[6] == "yes" for r in rows.values()) else "erratum")

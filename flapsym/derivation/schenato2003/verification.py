@@ -8,11 +8,11 @@ import numpy as np
 import sympy as sp
 
 from . import (
-    averaging, delayed_stall, flight, linearisation, periodic_state, printed, pwm, pwm_map, quadrature, rigid_body,
-    sampling, thorax, triangle_wave,
+    averaging, delayed_stall, flight, linearisation, operating_points, periodic_state, printed, pwm, pwm_map, quadrature,
+    rigid_body, sampling, thorax, triangle_wave,
 )
 from . import symbols as s
-from ..catalogue import Catalogue, Check, Entry, Quadrature, compare, define, measured_text, simplifies_to_zero
+from ..catalogue import Catalogue, Check, Entry, Quadrature, Table, compare, define, measured_text, simplifies_to_zero
 
 SEED = 2003
 
@@ -65,7 +65,7 @@ def _worst(quads) -> Quadrature:
 
 
 def _claim(id: str, title: str, holds: bool, *, printed_form=None, derived_form=None, numbers: dict,
-           checks: list[Check], note: str) -> Entry:
+           checks: list[Check], note: str, tables: list[Table] | None = None) -> Entry:
     """A claim of the paper decided by computed numbers: agrees when it holds, erratum (with the numbers
     as the counterexample) when it does not. Without explicit forms the numbers stand for them."""
     return Entry(id=id, title=title, verdict="agrees" if holds else "erratum",
@@ -73,7 +73,7 @@ def _claim(id: str, title: str, holds: bool, *, printed_form=None, derived_form=
                  derived=numbers["derived"] if derived_form is None else derived_form, symbolic_match=None,
                  counterexample=None if holds else {"at": numbers.get("at", {}), "printed": numbers["printed"],
                                                     "derived": numbers["derived"]},
-                 checks=checks, note=note)
+                 checks=checks, note=note, tables=list(tables or []))
 
 
 # ------------------------------------------------------------------------------------ Section II
@@ -557,28 +557,51 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
              "rank 2, and the inverse function theorem does not apply. To first order (f_x, tau_y) moves along the "
              "single direction of d(f_x, tau_y)/dd; other directions need the frequency to move by a few Hz."))
 
-    # settling (Fig. 6)
-    band = 0.05
-    rows, worst = [], 0
-    for (f_hz, d0, d1), means in n["settling"].items():
-        final = pwm_map.mean_wrench(f_hz, d1)
-        start = pwm_map.mean_wrench(f_hz, d0)
-        for comp, name in ((1, "f_x"), (2, "tau_y")):
-            step = abs(final[comp] - start[comp])
-            res = [abs(m[comp] - final[comp]) / step for m in means]
-            first_in = next((k + 1 for k, r in enumerate(res) if all(x <= band for x in res[k:])), None)
-            worst = max(worst, first_in or 99)
-            rows.append(f"{f_hz:.0f} Hz, d {d0} -> {d1}, {name}: residual after cycles 1-3 "
-                        f"{res[0]:.2f}, {res[1]:.2f}, {res[2]:.2f}; within 5 % from cycle {first_in}")
+    _operating_points(cat, n)
+
+    # settling (Fig. 6), at every step among the paper's duties at each of its frequencies
+    steps = n["settling"]
+    counts = {key: (r[1][1], r[2][1]) for key, r in steps.items()}
+    worst = max(c or 99 for pair in counts.values() for c in pair)
+    holds_at = [key for key, pair in counts.items() if all(c is not None and c <= 1 for c in pair)]
+    last = max(r[comp][0][-1] for r in steps.values() for comp in (1, 2))
+    spare = all(c is not None and c <= operating_points.SETTLING_CYCLES - 3 for pair in counts.values() for c in pair)
+    res_150 = steps[(150.0, 0.5, 0.6)][1][0]
+    ratio, expected = res_150[3] / res_150[2], math.exp(-math.pi / 3)
+
+    def settled(c):
+        return "never" if c is None else str(c)
+
+    rows = [[f"{f:.0f}", f"{d0:g} -> {d1:g}", ", ".join(f"{x:.2f}" for x in r[1][0][:3]), settled(r[1][1]),
+             ", ".join(f"{x:.2f}" for x in r[2][0][:3]), settled(r[2][1]),
+             "yes" if (f, d0, d1) in holds_at else "no"] for (f, d0, d1), r in steps.items()]
     cat.add(_claim(
         "settling_within_a_cycle", "Mean forces and torque settle within a cycle (Fig. 6)", worst <= 1,
-        numbers={"printed": "steady after 1 cycle", "derived": "; ".join(rows)},
-        checks=[check("the transient decays by exp(-pi/Q) per cycle (cycle 3 to 4 residual ratio of f_x at 150 Hz "
-                      "within 20 % of it)", n["settling_ratio_ok"], n["settling_ratio_detail"])],
+        numbers={"printed": "steady after 1 cycle",
+                 "derived": "wingbeat from which (f_x, tau_y) stay within 5 %: " + "; ".join(
+                     f"{f:.0f} Hz: " + ", ".join(f"d {d0:g} -> {d1:g} ({settled(a)}, {settled(b)})"
+                                                 for (f_, d0, d1), (a, b) in counts.items() if f_ == f)
+                     for f in operating_points.FREQUENCIES_HZ)},
+        checks=[check("the transient decays by exp(-pi/Q) per cycle (cycle 3 to 4 residual ratio of f_x at 150 Hz, "
+                      "d 0.5 -> 0.6, within 20 % of it)", abs(ratio / expected - 1) < 0.2,
+                      f"ratio {ratio:.3f}, exp(-pi/Q) = {expected:.3f}"),
+                check(f"every step settles within the {operating_points.SETTLING_CYCLES} wingbeats computed, with at "
+                      "least 3 later ones inside the band", spare),
+                check(f"the last wingbeat's mean is within 1e-3 of the step from the new steady mean (the transient "
+                      "propagated exactly reaches the periodic state of pwm_map.mean_wrench)", last <= 1e-3,
+                      "largest residual over every step and component, within 1e-3", last)],
         note="Each wingbeat's mean wrench after the duty cycle switches at t = 0 (the old periodic state propagated "
              "exactly under the new drive), residual relative to the size of the step; settled = within 5 % from "
-             "then on. The transient's envelope falls by exp(-pi/Q) = 0.35 per period at Q = 3, so one cycle "
-             "cannot settle it; f_x even has the wrong sign during the first wingbeat at 150 Hz."))
+             f"then on (over {operating_points.SETTLING_CYCLES} wingbeats). The paper's operating points: every step "
+             "among d = 0.4, 0.5, 0.6 at 140, 150 and 165 Hz. The claim holds at "
+             + (", ".join(f"{f:.0f} Hz, d {d0:g} -> {d1:g}" for f, d0, d1 in holds_at) if holds_at else "none of them")
+             + f"; the slowest component settles from wingbeat {worst}. The transient's envelope falls by "
+             "exp(-pi/Q) = 0.35 per period at Q = 3, so one cycle cannot settle it; f_x even has the wrong sign "
+             "during the first wingbeat at 150 Hz.",
+        tables=[Table("Wingbeat means after the duty step: residual over the step's size after "
+                                       "wingbeats 1-3, and the wingbeat from which the mean stays within 5 %",
+                      ["frequency (Hz)", "duty step", "f_x residual 1-3", "f_x settled from",
+                      "tau_y residual 1-3", "tau_y settled from", "within one cycle"], rows)]))
 
     # f_0 against Q
     qs = n["lift_vs_q"]
@@ -592,6 +615,137 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
         note="At resonance |Fdot(j omega_n)| = K_DC Q omega_n, so the fundamental's contribution to the mean of "
              "phidot^2 grows as Q^2: the lift grows with Q, as the paper's own sentence ('a high Q system would be "
              "capable of generating higher forces') says. Only the drive needed for a given lift falls as 1/Q."))
+
+
+def _sign_text(pair) -> str:
+    return "(" + ", ".join("0" if v == 0 else f"{v:+d}" for v in pair) + ")"
+
+
+def _ratio_text(v: float) -> str:
+    # zeros of the half-wave symmetry come out at round-off level, which differs between machines
+    return "0" if abs(v) <= operating_points.ZERO else f"{v:.4g}"
+
+
+def _quadrant_text(key, reference: str = "150") -> str:
+    return f"omega_0 {key[0]} 2 pi {reference}, d {key[1]} 0.5"
+
+
+def _operating_points(cat: Catalogue, n: dict) -> None:
+    """The quadrant table at the paper's own operating points (3x3 grid), under candidate conventions."""
+    op, table = operating_points, printed.QUADRANTS
+    g, switch = n["operating_grid"], n["reversal_at_switch"]
+    readings = [op.read(c, g, table) for c in op.conventions(switch)]
+    stated = readings[0]  # as stated, quadrants measured from 150 Hz (the catalogue's conventions)
+    unreproduced = [k for k in table if not any(r.reproduces(k, table) for r in readings)]
+    holds = len(stated.reproduced(table)) == len(table)
+
+    grid_rows = []
+    for (f, d), w in g.items():
+        key = op.quadrant(f, d, pwm_map.NOMINAL_HZ)
+        fx, ty = op.normalised(w)
+        where = ("on the line d = 0.5" if d == pwm_map.NOMINAL_DUTY else "on the line 150 Hz") if key is None \
+            else _quadrant_text(key)
+        grid_rows.append([f"{f:.0f}", f"{d:g}", where, f"{w[0] * 1e3:.4g}", _ratio_text(fx), _ratio_text(ty),
+                          _sign_text(op.signs(w)), "no entry" if key is None else _sign_text(table[key])])
+
+    def cell(reading, key):
+        pts = reading.points[key]
+        if not pts:
+            return "no point"
+        return ("yes: " if reading.reproduces(key, table) else "no: ") + ", ".join(
+            f"{f:.0f} Hz, {d:g} {_sign_text(sg)}" for (f, d), sg in pts)
+
+    conv_rows = [[r.convention.sign_name, r.convention.reference_name] + [cell(r, k) for k in table]
+                 + [f"{len(r.reproduced(table))} of {len(table)}"] for r in readings]
+    square = [[f"{f:.0f} Hz"] + [_sign_text(op.signs(g[(f, d)])) + "; printed " + (
+        "no entry" if op.quadrant(f, d, pwm_map.NOMINAL_HZ) is None
+        else _sign_text(table[op.quadrant(f, d, pwm_map.NOMINAL_HZ)])) for d in op.DUTIES] for f in op.FREQUENCIES_HZ]
+    full: dict = {}  # sign convention -> the frequencies from which it reproduces the whole table
+    for r in readings:
+        if len(r.reproduced(table)) == len(table):
+            full.setdefault(r.convention.sign_name, []).append(r.convention.reference_name)
+    best = max(len(r.reproduced(table)) for r in readings)
+    both_and_mirror = {op.SIGN_CONVENTIONS[3][0], op.SIGN_CONVENTIONS[4][0]}
+
+    # the counterexample: an entry no convention reproduces, else one the stated conventions do not
+    bad = unreproduced or [k for k in table if not stated.reproduces(k, table)]
+    ce = None
+    if bad:
+        (f, d), sg = stated.points[bad[0]][0]
+        fx, ty = op.normalised(g[(f, d)])
+        ce = {"at": {"frequency_hz": f, "duty": d},
+              "printed": f"(sign f_x, sign tau_y) = {_sign_text(table[bad[0]])} for {_quadrant_text(bad[0])}",
+              "derived": f"{_sign_text(sg)}: f_x/f_z = {_ratio_text(fx)}, tau_y/(L f_z) = {_ratio_text(ty)}"}
+
+    sym = [abs(v) for f in op.FREQUENCIES_HZ for v in op.normalised(g[(f, pwm_map.NOMINAL_DUTY)])]
+    mirror = max(float(np.max(np.abs(g[(f, round(1 - d, 12))] * np.array([1, -1, -1]) - g[(f, d)]) / g[(f, d)][0]))
+                 for f, d in g)
+    clear = min(abs(v) for (f, d), w in g.items() if d != pwm_map.NOMINAL_DUTY for v in op.normalised(w))
+    s140, s145 = n["slopes_140"], n["slopes"][145.0]
+    second = n["tau_y_second_change"]
+    row = {f: [op.signs(g[(f, d)]) for d in op.DUTIES] for f in op.FREQUENCIES_HZ}
+    like_165 = row[150.0] == row[165.0]
+    differ_140 = [name for i, name in enumerate(("f_x", "tau_y"))
+                  if any(a[i] != b[i] for a, b in zip(row[140.0], row[150.0]))]
+    probes = sorted({pwm_map.NOMINAL_HZ + sg * r[0] for r in n["quadrants"] for sg in (-1, 1)})
+
+    def below(freqs):
+        return [f"{f:g} Hz" for f in freqs if f < switch]
+
+    e = Entry(
+        id="operating_quadrants",
+        title="Signs of f_x and tau_y at the paper's operating points (140, 150, 165 Hz; d = 0.4, 0.5, 0.6)",
+        verdict="agrees" if holds else "erratum",
+        printed=str({_quadrant_text(k): v for k, v in table.items()}),
+        derived="; ".join(f"{f:.0f} Hz, d = {d:g}: {_sign_text(op.signs(w))}" for (f, d), w in g.items()),
+        counterexample=None if holds else ce,
+        checks=[
+            check("f_x and tau_y vanish at d = 0.5 at 140, 150 and 165 Hz (half-wave symmetry), within 1e-12 of f_z "
+                  "and L f_z", max(sym) <= op.ZERO, "", max(sym)),
+            check("d -> 1 - d reverses f_x and tau_y and keeps f_z at every operating point (half-wave symmetry: "
+                  "the d -> 1 - d convention is the one reversing both outputs), within 1e-10 of f_z",
+                  mirror <= 1e-10, "", mirror),
+            check("off the line d = 0.5, |f_x|/f_z and |tau_y|/(L f_z) are at least 1e-3: every derived sign is "
+                  "decided far above round-off", clear >= 1e-3, f"smallest {clear:.3g}"),
+            check("d(tau_y)/dd at d = 0.5 changes sign again between 140 and 145 Hz, so at 140 Hz tau_y has the "
+                  f"sign it has above the {switch:.2f} Hz change",
+                  s140[2] * s145[2] < 0 < s140[2] * n["slopes"][150.0][2], f"at {second:.2f} Hz")],
+        note=("The mean wrench on the exact steady state at each of the paper's operating points (the text after "
+              "Fig 6 names them), f_z in mN. The lines d = 0.5 and 150 Hz are the printed table's boundaries: it has "
+              "no entry there. On d = 0.5 the derivation gives f_x = tau_y = 0 (half-wave symmetry) at every "
+              f"frequency; at 150 Hz the signs {'equal' if like_165 else 'differ from'} those at 165 Hz, and those "
+              f"at 140 Hz differ from them in {' and '.join(differ_140) or 'nothing'} (tau_y's duty slope changes "
+              f"sign at {switch:.2f} Hz and again at {second:.2f} Hz). Each candidate convention is derived "
+              "by transforming the model's outputs (the sense of x_b, of the pitch torque) or its input (d -> 1 - d), "
+              f"with the quadrants measured from 150 Hz or from {switch:.2f} Hz (where the symmetric drive switches "
+              "at the stroke reversals and the duty slopes change sign, see quadrant_table); the last table "
+              "gives the entries each reproduces. "
+              + (f"All {len(table)} are reproduced by " + "; by ".join(
+                  f"'{k}' (quadrants measured from {' or '.join(v)})" for k, v in full.items())
+                 + (" (one reading: by the half-wave symmetry d -> 1 - d reverses both outputs, see the checks)."
+                    if both_and_mirror <= full.keys() and mirror <= 1e-10 else ".")
+                 if full else f"No convention reproduces the whole table (at most {best} entries).")
+              + " Printed entries no convention reproduces (errata whatever the convention): "
+              + (", ".join(_quadrant_text(k) for k in unreproduced) if unreproduced else "none")
+              + f". The verdict is that of the catalogue's stated conventions ({len(stated.reproduced(table))} of "
+              f"{len(table)} reproduced); as in eq5 and eq15, a convention that reconciles the printed form is named, "
+              "not adopted: the derivation's signs stand and the report shows both. Of the frequencies "
+              f"quadrant_table probes ({', '.join(f'{f:g}' for f in probes)} Hz) {' and '.join(below(probes)) or 'none'} "
+              f"lie below the sign change; of the operating points, {' and '.join(below(op.FREQUENCIES_HZ)) or 'none'}."),
+        tables=[Table("Derived (sign f_x, sign tau_y) on the 3x3 grid, and the printed entry of the point's quadrant "
+                      "(omega_0 against 2 pi 150, d against 0.5)",
+                      ["frequency"] + [f"d = {d:g}" for d in op.DUTIES], square),
+                Table("Mean wrench at the operating points: derived signs (0 below 1e-12) and the printed entry of "
+                      "the point's quadrant",
+                      ["frequency (Hz)", "duty d", "quadrant", "f_z (mN)", "f_x/f_z", "tau_y/(L f_z)",
+                       "derived (sign f_x, sign tau_y)", "printed"], grid_rows),
+                Table("The printed entries under each candidate convention: the operating points in the entry's "
+                      "quadrant (ref the frequency the convention measures quadrants from) and the signs the "
+                      "convention gives there",
+                      ["convention", "ref"] + [f"omega_0 {k[0]} ref, d {k[1]} 0.5: printed {_sign_text(v)}"
+                                               for k, v in table.items()]
+                      + ["entries reproduced"], conv_rows)])
+    cat.add(e)
 
 
 def pwm_numbers() -> dict:
@@ -616,13 +770,11 @@ def pwm_numbers() -> dict:
     out["symmetric_values"] = sym
     out["lift_max"] = pwm_map.lift_maximum()
     out["pi_jacobian"] = pwm_map.pi_jacobian()
-    out["settling"] = {(f, 0.5, 0.6): pwm_map.settling(f, 0.5, 0.6) for f in (140.0, 150.0, 165.0)}
-    m = out["settling"][(150.0, 0.5, 0.6)]
-    final = pwm_map.mean_wrench(150.0, 0.6)
-    ratio = abs(m[3][1] - final[1]) / abs(m[2][1] - final[1])
-    expected = math.exp(-math.pi / 3)
-    out["settling_ratio_ok"] = abs(ratio / expected - 1) < 0.2
-    out["settling_ratio_detail"] = f"ratio {ratio:.3f}, exp(-pi/Q) = {expected:.3f}"
+    out["settling"] = {(f, d0, d1): operating_points.wingbeats_to_settle(f, d0, d1)
+                       for f in operating_points.FREQUENCIES_HZ for d0, d1 in operating_points.DUTY_STEPS}
+    out["operating_grid"] = operating_points.grid()
+    out["tau_y_second_change"] = pwm_map.sign_change_frequency(2, 140.0, 145.0)
+    out["slopes_140"] = pwm_map.duty_slopes(140.0)
     qv = [(q, pwm_map.mean_lift_exact(150.0, 0.5, {"Q": q})) for q in (1.0, 2.0, 3.0, 5.0, 10.0)]
     h = 1e-4
     up = pwm_map.mean_lift_exact(150.0, 0.5, {"Q": 3 * (1 + h)})
@@ -664,7 +816,8 @@ def build_catalogue() -> Catalogue:
     order.update({"eq4_rotation": 4.1, "tip_positions": 2.5, "eq5_F": 5.1, "eq9_fz": 9.1, "eq10_tz": 10.1, "jacobian": 10.2,
                   "input_map": 12.1, "input_map_pinv": 12.2, "pseudo_inverse": 12.3, "hover_trim": 12.4,
                   "eq13_input": 13.1, "table1": 17.1, "steady_state": 17.2, "pwm_mean_wrench": 18.1,
-                  "phase_plane_area": 18.2, "quadrant_table": 18.3, "fz_maximum": 18.4,
+                  "phase_plane_area": 18.2, "quadrant_table": 18.3,
+                  "operating_quadrants": 18.35, "fz_maximum": 18.4,
                   "pi_local_invertibility": 19.1, "time_constant": 21.1, "settling_within_a_cycle": 21.2,
                   "lift_quality_factor": 21.3, "flight_dynamics": 1.1, "averaged_flight_dynamics": 1.2})
     for i, name in enumerate(s.WRENCH_NAMES):
