@@ -587,7 +587,7 @@ def _pwm_claims(cat: Catalogue, n: dict) -> None:
                       f"ratio {ratio:.3f}, exp(-pi/Q) = {expected:.3f}"),
                 check(f"every step settles within the {operating_points.SETTLING_CYCLES} wingbeats computed, with at "
                       "least 3 later ones inside the band", spare),
-                check(f"the last wingbeat's mean is within 1e-3 of the step from the new steady mean (the transient "
+                check("the last wingbeat's mean is within 1e-3 of the step from the new steady mean (the transient "
                       "propagated exactly reaches the periodic state of pwm_map.mean_wrench)", last <= 1e-3,
                       "largest residual over every step and component, within 1e-3", last)],
         note="Each wingbeat's mean wrench after the duty cycle switches at t = 0 (the old periodic state propagated "
