@@ -57,9 +57,10 @@ def allocation(p, omega_0):
 
 
 @_PAPER.wrap
-def flight_dynamics(p, body, u, t, x):
+def flight_dynamics(p, body, u, t0_L, t0_R, t, x):
     """State derivative of the flapping vehicle in flight at times t: x = (position, velocity, attitude
-    quaternion body to fixed, body rates), driven by the instantaneous wrench."""
+    quaternion body to fixed, body rates), driven by the instantaneous wrench, each wing's phase counted
+    from the start t0_L, t0_R <= t of its current wingbeat."""
 
 
 @_PAPER.wrap

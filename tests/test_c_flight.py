@@ -57,7 +57,7 @@ def _reference_of(paper: str, name: str):
         from flapsym.derivation.doman2009 import flight as doman_flight
         from flapsym.derivation.doman2009 import model as m
 
-        source = m.periodic_wrench() if name == "flight_dynamics" else m.average_wrench()
+        source = m.wingbeat_wrench() if name == "flight_dynamics" else m.average_wrench()
         wrench_of = doman_flight.about_displaced_centre(source)
     else:
         from flapsym.derivation.schenato2003 import model as m
@@ -95,7 +95,12 @@ def _point(paper: str, rng: random.Random, single: bool, with_time: bool) -> dic
         periods = [(2 * math.pi / values[om], float(split_cycle.upstroke_end(om, de).xreplace(
             {om: values[om], de: values[de]}))) for om, de in (s.inputs("L"), s.inputs("R"))]
         T = periods[0][0]
-        switches = [k * P + d for P, t1 in periods for k in range(int(3 * T / P) + 2) for d in (0.0, t1)]
+        # each wing's wingbeat origin somewhere in its last wingbeat before t = 0 (the domain is t0_W <= t)
+        origins = [rng.uniform(-P, 0.0) for P, _ in periods]
+        for wing, t0 in zip("LR", origins):
+            values[s.wingbeat_origin(wing)] = t0
+        switches = [t0 + k * P + d for (P, t1), t0 in zip(periods, origins) for k in range(int(3 * T / P) + 3)
+                    for d in (0.0, t1)]
     else:
         from flapsym.derivation.schenato2003 import sampling
         from flapsym.derivation.schenato2003 import symbols as s
@@ -173,10 +178,15 @@ def test_bad_inputs_and_singular_bodies_are_refused(case, name):
     bad_mass = dict(valid, body={**valid["body"], "m": -1.0})
     flat_body = dict(valid, body={**valid["body"], "J_xx": 1.0, "J_yy": 1.0, "J_zz": 1.0, "J_xy": 1.0,
                                   "J_xz": 1.0, "J_yz": 1.0})
-    assert_rejected(lib, fn, valid, [
+    cases = [
         ("NaN in the state", nan_state, "FLAPSYM_ERR_NONFINITE"),
         ("zero quaternion", zero_q, "FLAPSYM_ERR_SINGULAR"),
         ("negative mass", bad_mass, "FLAPSYM_ERR_DOMAIN"),
         ("singular inertia", flat_body, "FLAPSYM_ERR_SINGULAR"),
-    ])
+    ]
+    if "t0_L" in valid:  # a wing's wingbeat origin after t: its phase would be negative
+        cases += [("left wingbeat origin after t", dict(valid, t0_L=valid["t"] + 1e-4), "FLAPSYM_ERR_DOMAIN"),
+                  ("right wingbeat origin after t", dict(valid, t0_R=valid["t"] + 1e-4), "FLAPSYM_ERR_DOMAIN"),
+                  ("NaN origin", dict(valid, t0_R=float("nan")), "FLAPSYM_ERR_NONFINITE")]
+    assert_rejected(lib, fn, valid, cases)
     assert_null_pointers_rejected(lib, fn, valid)

@@ -246,7 +246,7 @@ int flapsym_doman2009_flight_dynamics_points(size_t n, const double *const in[],
         body.J_xy = body_in[5];
         body.J_xz = body_in[6];
         body.J_yz = body_in[7];
-        status[i] = flapsym_doman2009_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3][(ptrdiff_t)i * stride[3]], in[4] + ((ptrdiff_t)i * stride[4]), out[0] + (i * 13u));
+        status[i] = flapsym_doman2009_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3][(ptrdiff_t)i * stride[3]], in[4][(ptrdiff_t)i * stride[4]], in[5][(ptrdiff_t)i * stride[5]], in[6] + ((ptrdiff_t)i * stride[6]), out[0] + (i * 13u));
         if (status[i] != FLAPSYM_OK) {
             ++refused;
         }

@@ -89,16 +89,18 @@ WRENCH_NOTES = ("Each wing's wrench is evaluated once, as A(phi, phidot) + s B(p
                 "chordwise terms), proven equal to Tables 3-4 at generation.",)
 
 
-def stroke_sign_program(reference: sp.Matrix, wings: dict) -> Program:
-    """Per wing: the half-stroke subroutine gives (phi, phidot, s), then one evaluation of
-    (W_U + W_D)/2 + s (W_U - W_D)/2 at that (phi, phidot). Checked against the model's Piecewise."""
+def stroke_sign_program(reference: sp.Matrix, wings: dict, times: dict | None = None) -> Program:
+    """Per wing: the half-stroke subroutine gives (phi, phidot, s) at the wing's time (`times`, default t),
+    then one evaluation of (W_U + W_D)/2 + s (W_U - W_D)/2 at that (phi, phidot). Checked against the
+    model's Piecewise."""
+    times = times or {wing: s.t for wing in wings}
     calls = []
     total = sp.zeros(6, 1)
     pieces: dict[str, dict[str, sp.Matrix]] = {}
     taus = {wing: sp.Symbol(f"tau_{wing}", real=True) for wing in wings}
     for wing, (om, de) in wings.items():
         ph, rate, sign = (sp.Symbol(f"{n}_{wing}", real=True) for n in ("phi", "phidot", "s"))
-        calls.append(Call(half_stroke(), (om, de, s.t), (ph, rate, sign),
+        calls.append(Call(half_stroke(), (om, de, times[wing]), (ph, rate, sign),
                           f"{'left' if wing == 'L' else 'right'} wing"))
         up, down = forces.body_wrench(wing, "U"), forces.body_wrench(wing, "D")
         at = {s.phi: ph, s.phidot: rate}
@@ -199,7 +201,10 @@ RECIPES = {
 # ------------------------------------------------------------------------------ flight dynamics (own unit)
 
 def flight_dynamics() -> Program:
-    return rigid_body_program(own_subroutines(wrench()))
+    """Each wing's half-stroke at its time since its own wingbeat origin, t - t0_W (model.wingbeat_wrench)."""
+    wings = {"L": s.inputs("L"), "R": s.inputs("R")}
+    since = {w: s.t - s.wingbeat_origin(w) for w in wings}
+    return rigid_body_program(own_subroutines(stroke_sign_program(model.instantaneous_wrench(), wings, since)))
 
 
 def averaged_flight_dynamics() -> Program:

@@ -32,23 +32,24 @@ INSIDE = 1e-12  # how far inside its interval an end is evaluated, as a fraction
 ENVELOPE = {"position": 10.0, "speed": 100.0, "rate": 1e4}  # m, m/s, rad/s: beyond, the run has diverged
 
 
-def kinks(craft: Craft, u: np.ndarray, t0: float, t1: float) -> list[float]:
+def kinks(craft: Craft, u: np.ndarray, t0: float, t1: float, origins=(0.0, 0.0)) -> list[float]:
     """The times in (t0, t1) where either wing reverses or starts a wingbeat, sorted, with t0 and t1.
 
-    doman2009: wing W's wingbeat lasts 2 pi / omega_W and its upstroke pi / (omega_W - delta_W)
-    (split_cycle.upstroke_end); schenato2003: the wingbeat lasts T and wing w's downstroke rho_w T."""
+    doman2009: wing W's wingbeats start at origins[W] + k 2 pi / omega_W and its upstroke lasts
+    pi / (omega_W - delta_W) (split_cycle.upstroke_end); schenato2003: the wingbeat lasts T from t = 0
+    and wing w's downstroke rho_w T."""
     if craft.paper == "doman2009":
         wings = [(2 * math.pi / u[0], math.pi / (u[0] - u[1])), (2 * math.pi / u[2], math.pi / (u[2] - u[3]))]
-        marks = [(P, (0.0, d)) for P, d in wings]
+        marks = [(P, o, (0.0, d)) for (P, d), o in zip(wings, origins)]
     else:
         T = craft.p[3]
-        marks = [(T, (0.0, u[0] * T, u[3] * T))]
+        marks = [(T, 0.0, (0.0, u[0] * T, u[3] * T))]
     times = {t0, t1}
-    for period, offsets in marks:
-        k = math.floor(t0 / period)
-        while k * period < t1:
+    for period, origin, offsets in marks:
+        k = math.floor((t0 - origin) / period)
+        while origin + k * period < t1:
             for d in offsets:
-                t = k * period + d
+                t = origin + k * period + d
                 if t0 < t < t1:
                     times.add(t)
             k += 1
@@ -134,9 +135,10 @@ def check_envelope(x: np.ndarray, t: float, t_start: float = 0.0) -> None:
 
 
 def fly(craft: Craft, integrator: Integrator, x0, u, t_end: float, progress=None):
-    """Integrate from x0 at t = 0 to t_end with constant inputs u, interval by interval between kinks.
-    Returns (times, states) at every GRID point of every interval (t = 0 first)."""
-    inputs = (craft.p, craft.body, u)
+    """Integrate from x0 at t = 0 to t_end with constant inputs u (both wings' wingbeats from t = 0),
+    interval by interval between kinks. Returns (times, states) at every GRID point of every interval
+    (t = 0 first)."""
+    inputs = craft.timed_inputs(craft.p, u, (0.0, 0.0)) if integrator.timed else (craft.p, craft.body, u)
     edges = kinks(craft, u, 0.0, t_end)
     times, states = [0.0], [np.asarray(x0, float)]
     x = states[0]

@@ -19,6 +19,8 @@ CASADI = locations.generated_data() / "casadi"
 PAPERS = ("doman2009", "schenato2003")
 DEFAULT_VEHICLES = {"doman2009": locations.VEHICLES / "robofly.toml", "schenato2003": locations.VEHICLES / "mfi.toml"}
 # hover attitude (body to fixed, z_f up): doman2009's lift is along x_B, schenato2003's along z_b
+# the lumped constants the aerodynamic forces scale with (the batch's parameter errors)
+FORCE_CONSTANTS = {"doman2009": (0, 1), "schenato2003": (0,)}
 HOVER_QUATERNION = {"doman2009": (math.sqrt(0.5), 0.0, -math.sqrt(0.5), 0.0), "schenato2003": (1.0, 0.0, 0.0, 0.0)}
 
 
@@ -55,6 +57,49 @@ class Craft:
             p[0] *= factor**2  # F
             p[3] *= factor  # T
         return replace(self, p=p, u_hover=u, period=self.period * factor)
+
+    @property
+    def wings(self) -> tuple[tuple[int, ...], ...]:
+        """Which inputs each wingbeat sets, one entry per wing with its own wingbeat starts: doman2009's
+        wings run at their own frequencies (omega_W, delta_W); schenato2003's share the period T, so
+        both wings' six parameters change together at kT."""
+        return ((0, 1), (2, 3)) if self.paper == "doman2009" else ((0, 1, 2, 3, 4, 5),)
+
+    @property
+    def shared_inputs(self) -> tuple[int, ...]:
+        """Inputs that are not a wing's wingbeat parameter (doman2009's bob-weight): set at every start."""
+        return (4,) if self.paper == "doman2009" else ()
+
+    def wingbeat(self, u: np.ndarray) -> tuple[float, ...]:
+        """Each wing's wingbeat length at the inputs u, s."""
+        if self.paper == "doman2009":
+            return 2 * math.pi / u[0], 2 * math.pi / u[2]
+        return (float(self.p[3]),)
+
+    def timed_inputs(self, p: np.ndarray, u: np.ndarray, origins) -> tuple:
+        """The generated flight_dynamics' inputs before (t, x): doman2009's also each wing's wingbeat
+        origin t0_L, t0_R (the phase each wing counts from)."""
+        if self.paper == "doman2009":
+            return p, self.body, u, [origins[0]], [origins[1]]
+        return p, self.body, u
+
+    def with_force_error(self, scales) -> np.ndarray:
+        """p with its force constants (doman2009: k_L, k_D; schenato2003: F) multiplied by `scales`."""
+        p = self.p.copy()
+        p[list(FORCE_CONSTANTS[self.paper])] *= np.asarray(scales, float)
+        return p
+
+    def saturated(self, u: np.ndarray) -> np.ndarray:
+        """u clipped to the generated functions' domain, with room (the actuator's saturation)."""
+        u = np.array(u, float)
+        if self.paper == "doman2009":
+            for w, d in ((0, 1), (2, 3)):
+                u[w] = max(u[w], 0.5 * self.u_hover[w])
+                u[d] = np.clip(u[d], -0.4 * u[w], 0.4 * u[w])  # |delta| < omega / 2
+        else:
+            u[[0, 3]] = np.clip(u[[0, 3]], 0.05, 0.95)  # the domain of rho
+            u[[1, 4]] = np.maximum(u[[1, 4]], -0.9)
+        return u
 
     def inputs(self, offset) -> np.ndarray:
         """Hover inputs plus an offset; doman2009's split-cycle offsets are fractions of the frequency."""

@@ -70,6 +70,11 @@ BODY = record_input("body", rigid.BODY)
 STATE = vector_input("x", rigid.STATE_QUANTITIES, "state {p_x, p_y, p_z, v_x, v_y, v_z, q_w, q_x, q_y, q_z, "
                      "omega_x, omega_y, omega_z}")
 XDOT = rigid.state_rate_components()
+# each wing's phase origin: the start of its current wingbeat, at or before t (the simulator passes the
+# latest start, so each wing's phase stays within one wingbeat)
+_ORIGIN = Domain(hi=s.t, hi_closed=True, why="a wing's current wingbeat starts at or before t")
+WINGBEAT_ORIGINS = tuple(scalar_input(Quantity(q, "s", s.TABLE[q.name].meaning, _ORIGIN)) for q in (s.t0_L, s.t0_R))
+FLIGHT_T = scalar_input(Quantity(s.t, "s", "time; each wing's phase is (t - t0_W) mod 2 pi / omega_W"))
 FLIGHT_NOTES = ("State: position and velocity of the centre of gravity in a fixed frame with z_f up, the attitude "
                 "quaternion (body to fixed; any q != 0, R(q) is normalised by |q|^2) and the body rates. Hover "
                 "attitude q = (cos(pi/4), 0, -sin(pi/4), 0): x_B, the lift, up.",
@@ -159,11 +164,13 @@ def exports() -> PaperExports:
             Export("flight_dynamics", "State derivative of the flapping vehicle in flight at time t.",
                    "Schenato 2003 Eq 1 with a quaternion attitude (catalogue entry flight_dynamics), driven by "
                    "the instantaneous wrench (Eqs 11-27) about the bob-weight's centre of gravity",
-                   (P, BODY, FLIGHT_U, T, STATE),
+                   (P, BODY, FLIGHT_U, *WINGBEAT_ORIGINS, FLIGHT_T, STATE),
                    (Output("xdot", flight.instantaneous, "d/dt of the state", XDOT),),
-                   notes=FLIGHT_NOTES + ("t is reduced modulo each wing's own period 2 pi / omega_W. At a stroke "
-                                         "reversal the right-hand side is continuous but not smooth: integrate "
-                                         "between reversals.",), unit="flight"),
+                   notes=FLIGHT_NOTES + ("Each wing's phase is (t - t0_W) mod its own period 2 pi / omega_W, "
+                                         "t0_W <= t the start of its current wingbeat: the wings run at their own "
+                                         "frequencies, so each starts its wingbeats (where its inputs change) at "
+                                         "its own times. At a stroke reversal the right-hand side is continuous "
+                                         "but not smooth: integrate between reversals.",), unit="flight"),
             Export("averaged_flight_dynamics", "State derivative of the averaged vehicle.",
                    "Schenato 2003 Eq 1 with a quaternion attitude (catalogue entry averaged_flight_dynamics), "
                    "driven by the cycle-averaged wrench (Eqs 40-68) about the bob-weight's centre of gravity",

@@ -46,8 +46,9 @@ def bob_weight_residuals() -> tuple[sp.Matrix, sp.Matrix]:
 
 @lru_cache(maxsize=None)
 def instantaneous() -> sp.Matrix:
-    """dx/dt of the flapping vehicle at time t (each wing's wrench at t mod its own period)."""
-    return flight.driven_by(about_displaced_centre(model.periodic_wrench()))
+    """dx/dt of the flapping vehicle at time t: each wing's wrench at (t - t0_W) mod its own period, its
+    phase counted from the start t0_W of its current wingbeat."""
+    return flight.driven_by(about_displaced_centre(model.wingbeat_wrench()))
 
 
 @lru_cache(maxsize=None)
@@ -65,13 +66,14 @@ def bob_weight_wrench_average() -> sp.Matrix:
 
 def frozen_state_point(seed: str = "doman2009-flight"):
     """A random admissible point with the wings at commensurate frequencies (omega_R = 4/3 omega_L, so the
-    common period is 3 of the left wing's wingbeats), a random state, body and bob-weight shift; and the
-    kinks within that period (each wing's reversals and wingbeat ends)."""
+    common period is 3 of the left wing's wingbeats), each wing's wingbeat origin a random fraction of its
+    wingbeat before t = 0, a random state, body and bob-weight shift; and the kinks within that period
+    (each wing's reversals and wingbeat ends)."""
     import math
     import random
 
     from . import sampling, split_cycle
-    from .symbols import R, delta_L, delta_R, inputs, m, omega_L, omega_R
+    from .symbols import R, delta_L, delta_R, inputs, m, omega_L, omega_R, wingbeat_origin
 
     rng = random.Random(seed)
     pt = sampling.point(rng)
@@ -85,8 +87,9 @@ def frozen_state_point(seed: str = "doman2009-flight"):
     for wing in ("L", "R"):
         om, de = inputs(wing)
         beat = 2 * math.pi / pt[om]
+        origin = pt[wingbeat_origin(wing)] = -rng.uniform(0.0, 1.0) * beat
         t1 = float(split_cycle.upstroke_end(om, de).xreplace({om: pt[om], de: pt[de]}))
-        breaks += [k * beat + d for k in range(round(period / beat) + 1) for d in (0.0, t1)]
+        breaks += [origin + k * beat + d for k in range(round(period / beat) + 2) for d in (0.0, t1)]
     return pt, period, breaks
 
 
@@ -104,7 +107,8 @@ def catalogue_entries() -> list:
                  note="Not in the paper (its Part II holds the dynamics). Schenato 2003's Eq 1 with a unit "
                       "quaternion (body to fixed, Hamilton) for R, no damping, fixed z_f up; state (p, v, q, "
                       "omega^b); (f_x, ..., tau_z) = (X, Y, Z, L + zeta Y, M - zeta X, N) of the instantaneous "
-                      "wrench of both wings, each at t mod its own period 2 pi / omega_W. The bob-weight's zeta "
+                      "wrench of both wings, each at (t - t0_W) mod its own period 2 pi / omega_W, t0_W the "
+                      "start of its current wingbeat (a wing's inputs change there). The bob-weight's zeta "
                       "is the fifth input; the inertia is taken about the centre of gravity.")
     pt, period, breaks = frozen_state_point()
     err = flight.frozen_state_average_error(instantaneous(), averaged(), t, pt, period, breaks)
@@ -117,7 +121,7 @@ def catalogue_entries() -> list:
                 derived=generic, quadrature=quad,
                 checks=[Check("at a frozen state and inputs (omega_R = 4/3 omega_L, random split cycles, zeta), the "
                               "averaged dx/dt equals the time average of the instantaneous dx/dt over the common "
-                              "period (3 left wingbeats)",
+                              "period (3 left wingbeats), each wing's wingbeat origin t0_W at random",
                               quad.passed, f"Gauss-Legendre, 24 nodes per smooth piece between kinks; relative "
                                            f"to each row's largest instantaneous value, within {QUADRATURE_TOLERANCE:.0e}",
                               measured_text(err)),

@@ -13,6 +13,7 @@ import sympy as sp
 from . import allocation, cycle_average, forces, planform, split_cycle
 from .symbols import (
     INPUTS, PARAMS, C_D, C_L, R, b, c, alpha, delta, g, inputs, m, omega, omega_0, phi, phidot, rho, t,
+    wingbeat_origin,
 )
 
 
@@ -39,10 +40,22 @@ def periodic_wrench() -> sp.Matrix:
     To lambdify it with the "math" or "mpmath" modules, write Mod(a, b) out as a - b floor(a / b) first:
     their printer drops the parentheses of a Mod inside some products (SymPy issue 30389); "numpy"
     prints numpy.mod and is unaffected."""
+    return _wrench_from_origins({"L": 0, "R": 0})
+
+
+@lru_cache(maxsize=None)
+def wingbeat_wrench() -> sp.Matrix:
+    """periodic_wrench() with each wing's phase counted from its own wingbeat origin t0_W <= t: wing W
+    is at (t - t0_W) mod 2 pi / omega_W. In flight a wing's inputs change at its own wingbeat starts,
+    which the two wings (at their own frequencies) reach at different times."""
+    return _wrench_from_origins({w: wingbeat_origin(w) for w in ("L", "R")})
+
+
+def _wrench_from_origins(origins: dict) -> sp.ImmutableMatrix:
     total = sp.zeros(6, 1)
     for wing in ("L", "R"):
         w_sym, _ = inputs(wing)
-        total += _wing_wrench(wing).xreplace({t: sp.Mod(t, 2 * sp.pi / w_sym, evaluate=False)})
+        total += _wing_wrench(wing).xreplace({t: sp.Mod(t - origins[wing], 2 * sp.pi / w_sym, evaluate=False)})
     return sp.ImmutableMatrix(total)
 
 

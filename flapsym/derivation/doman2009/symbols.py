@@ -53,6 +53,9 @@ omega_L = _q("omega_L", "rad/s", "left wing fundamental frequency", positive=Tru
 delta_L = _q("delta_L", "rad/s", "left wing split-cycle parameter")
 omega_R = _q("omega_R", "rad/s", "right wing fundamental frequency", positive=True)
 delta_R = _q("delta_R", "rad/s", "right wing split-cycle parameter")
+# In flight each wing starts its wingbeats at its own times (its frequency changes only there)
+t0_L = _q("t0_L", "s", "start of the left wing's current wingbeat (its phase origin), t0_L <= t")
+t0_R = _q("t0_R", "s", "start of the right wing's current wingbeat (its phase origin), t0_R <= t")
 
 # Hover and allocation
 m = _q("m", "kg", "vehicle mass", positive=True)
@@ -65,6 +68,11 @@ INPUTS = (omega_L, delta_L, omega_R, delta_R)
 WRENCH_NAMES = ("X", "Y", "Z", "L", "M", "N")
 WINGS = ("R", "L")
 STROKES = ("U", "D")
+
+
+def wingbeat_origin(wing: str) -> sp.Symbol:
+    """The time the wing's current wingbeat started (flight: each wing's own phase origin)."""
+    return {"L": t0_L, "R": t0_R}[wing]
 
 
 def offsets(wing: str) -> tuple[sp.Symbol, sp.Symbol]:

@@ -374,7 +374,7 @@ static void flapsym_half_stroke_flight(const flapsym_doman2009_params *p, flapsy
     out[2] = s;
 }
 
-int flapsym_doman2009_flight_dynamics(const flapsym_doman2009_params *p, const flapsym_doman2009_body *body, const flapsym_real u[5], flapsym_real t, const flapsym_real x[13], flapsym_real xdot[13])
+int flapsym_doman2009_flight_dynamics(const flapsym_doman2009_params *p, const flapsym_doman2009_body *body, const flapsym_real u[5], flapsym_real t0_L, flapsym_real t0_R, flapsym_real t, const flapsym_real x[13], flapsym_real xdot[13])
 {
     flapsym_real r[10];
     int status;
@@ -393,9 +393,28 @@ int flapsym_doman2009_flight_dynamics(const flapsym_doman2009_params *p, const f
     if (status != FLAPSYM_OK) {
         return status;
     }
-    if (!((t - t) == FLAPSYM_REAL(0.0))) {
-        return FLAPSYM_ERR_NONFINITE;
+    #if FLAPSYM_COMPACT
+    const flapsym_real checked[3] = {t0_L, t0_R, t};
+    static const flapsym_domain_doman2009_flight domains[3] = {
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, 0u, 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, sizeof(flapsym_real), 0},
+        {-(flapsym_real)INFINITY, (flapsym_real)INFINITY, 2u*sizeof(flapsym_real), 0}
+    };
+    const int status_domains = flapsym_check_domains(checked, domains, 3);
+    if (status_domains != FLAPSYM_OK) {
+        return status_domains;
     }
+    if (!(t0_L <= t)) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    if (!(t0_R <= t)) {
+        return FLAPSYM_ERR_DOMAIN;
+    }
+    #else
+    if (!(((((t0_L - t0_L) + (t0_R - t0_R)) + (t - t)) == FLAPSYM_REAL(0.0)) && (t0_L <= t) && (t0_R <= t))) {
+        return ((((t0_L - t0_L) + (t0_R - t0_R)) + (t - t)) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
+    }
+    #endif
     status = flapsym_check_doman2009_flight_x(x);
     if (status != FLAPSYM_OK) {
         return status;
@@ -439,13 +458,13 @@ int flapsym_doman2009_flight_dynamics(const flapsym_doman2009_params *p, const f
     flapsym_real scale1;
     /* left wing */
     flapsym_real half_stroke_flight_0[3];
-    flapsym_half_stroke_flight(p, omega_L, delta_L, t, half_stroke_flight_0);
+    flapsym_half_stroke_flight(p, omega_L, delta_L, t - t0_L, half_stroke_flight_0);
     const flapsym_real phi_L = half_stroke_flight_0[0];
     const flapsym_real phidot_L = half_stroke_flight_0[1];
     const flapsym_real s_L = half_stroke_flight_0[2];
     /* right wing */
     flapsym_real half_stroke_flight_1[3];
-    flapsym_half_stroke_flight(p, omega_R, delta_R, t, half_stroke_flight_1);
+    flapsym_half_stroke_flight(p, omega_R, delta_R, t - t0_R, half_stroke_flight_1);
     const flapsym_real phi_R = half_stroke_flight_1[0];
     const flapsym_real phidot_R = half_stroke_flight_1[1];
     const flapsym_real s_R = half_stroke_flight_1[2];

@@ -61,7 +61,11 @@ typedef struct {
  *     u[3] = delta_R [rad/s]: right wing split-cycle parameter; -omega_R/2 < delta_R < omega_R/2 (the
  *       split cycle needs |delta| < omega/2).
  *     u[4] = zeta [m]: bob-weight shift of the centre of gravity along z_B (ventral positive); finite.
- *   t [s]: time; reduced modulo each wing's period 2 pi / omega; finite.
+ *   t0_L [s]: start of the left wing's current wingbeat (its phase origin), t0_L <= t (a wing's
+ *     current wingbeat starts at or before t).
+ *   t0_R [s]: start of the right wing's current wingbeat (its phase origin), t0_R <= t (a wing's
+ *     current wingbeat starts at or before t).
+ *   t [s]: time; each wing's phase is (t - t0_W) mod 2 pi / omega_W; finite.
  *   x[13]: state {p_x, p_y, p_z, v_x, v_y, v_z, q_w, q_x, q_y, q_z, omega_x, omega_y, omega_z}:
  *     x[0] = p_x [m]: position of the centre of mass, x_f (fixed frame, z_f up); finite.
  *     x[1] = p_y [m]: position of the centre of mass, y_f; finite.
@@ -88,8 +92,10 @@ typedef struct {
  *   attitude q = (cos(pi/4), 0, -sin(pi/4), 0): x_B, the lift, up.
  * The wrench is taken about the centre of gravity moved by zeta along z_B: (X, Y, Z, L + zeta Y, M -
  *   zeta X, N).
- * t is reduced modulo each wing's own period 2 pi / omega_W. At a stroke reversal the right-hand side
- *   is continuous but not smooth: integrate between reversals.
+ * Each wing's phase is (t - t0_W) mod its own period 2 pi / omega_W, t0_W <= t the start of its
+ *   current wingbeat: the wings run at their own frequencies, so each starts its wingbeats (where its
+ *   inputs change) at its own times. At a stroke reversal the right-hand side is continuous but not
+ *   smooth: integrate between reversals.
  * Each wing's wrench is evaluated once, as A(phi, phidot) + s B(phi, phidot) with s = +1 on the
  *   upstroke and -1 on the downstroke (the two strokes differ in the signs of the drag and chordwise
  *   terms), proven equal to Tables 3-4 at generation.
@@ -98,7 +104,7 @@ typedef struct {
  *   taken its digits): det J (the inertia tensor is singular); |q|^2 (the attitude quaternion is
  *   zero).
  */
-int flapsym_doman2009_flight_dynamics(const flapsym_doman2009_params *p, const flapsym_doman2009_body *body, const flapsym_real u[5], flapsym_real t, const flapsym_real x[13], flapsym_real xdot[13]);
+int flapsym_doman2009_flight_dynamics(const flapsym_doman2009_params *p, const flapsym_doman2009_body *body, const flapsym_real u[5], flapsym_real t0_L, flapsym_real t0_R, flapsym_real t, const flapsym_real x[13], flapsym_real xdot[13]);
 
 /* State derivative of the averaged vehicle.
  *
