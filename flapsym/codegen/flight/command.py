@@ -54,11 +54,6 @@ def cmd_simulate(args) -> int:
         print(f"flapsym simulate: {path}: key 'paper' is {vehicle.paper!r}, but --paper is {args.paper!r}",
               file=sys.stderr)
         return 2
-    if args.scenario == "hover" and args.paper != "schenato2003":
-        print("flapsym simulate: --scenario hover is flown for --paper schenato2003 only: doman2009's wings "
-              "start their wingbeats at their own times, which its generated flight_dynamics (one time t, "
-              "each wing reduced modulo its own period from t = 0) cannot express yet", file=sys.stderr)
-        return 2
     started = time.perf_counter()
     try:
         c = craft(args.paper, vehicle)
@@ -157,10 +152,12 @@ def _print_hover(result: dict) -> None:
     from rich.table import Table
 
     console = Console(width=140)
+    allocation = "E^-1 (with the bob-weight)" if result["paper"] == "doman2009" else "B^+"
     console.print(f"{result['paper']} ({result['vehicle']}), hover: LQR on the averaged model at hover through "
-                  f"B^+; controllability rank {result['controllability_rank']} of {result['states']} "
+                  f"{allocation}; controllability rank {result['controllability_rank']} of {result['states']} "
                   f"({result['virtual_inputs']} virtual inputs, input matrix rank {result['input_rank']}); "
-                  f"uncontrollable directions: {result['uncontrollable_directions'] or 'none'}; closed-loop poles "
+                  f"uncontrollable directions: {result['uncontrollable_directions'] or 'none'} (held: "
+                  f"{', '.join(result['held_states']) or 'none'}); closed-loop poles "
                   f"{result['closed_loop_poles_rad_s'][0]:.1f} to {result['closed_loop_poles_rad_s'][-1]:.1f} rad/s",
                   highlight=False)
     for k, n in enumerate(result["nominal"]):

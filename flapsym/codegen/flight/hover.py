@@ -1,40 +1,48 @@
 """Closed loop: hover held by a linear feedback designed on the averaged model, through the allocation.
 
-schenato2003 only. The feedback is an LQR on the averaged dynamics linearised at hover (the Jacobians by
-CasADi's AD of the generated averaged_flight_dynamics), in the error state e = (dp, dv, dtheta, domega)
-with q = q_hover (1, dtheta / 2), commanding the virtual input w of Eq 11, mapped to the wing parameters
-by the generated pseudo-inverse: u = u_hover + B^+ w. Both wings share the period T, so the inputs
-change at each wingbeat start kT, the start of both wings' wingbeats. The feedback reads the averaged
-model's state there, estimated from the last wingbeat: its mean (Simpson's rule on every smooth
-interval), where the wingbeat's own oscillation averages out, carried half a wingbeat on by the
-generated averaged dynamics. Fed the instantaneous state at kT instead, the feedback would hold the
-phase of the oscillation there, an O(T) offset, as an error to remove.
+The feedback is an LQR on the averaged dynamics linearised at hover (the Jacobians by CasADi's AD of the
+generated averaged_flight_dynamics), in the error state e = (dp, dv, dtheta, domega) with
+q = q_hover (1, dtheta / 2), commanding a virtual input w mapped to the wing parameters by the generated
+allocation: u = u_hover + M w. schenato2003: w of Eq 11 (per f_0, tau_0), M = B^+ (input_map).
+doman2009: w = (dX, dZ, L, M, N) per the weight m g and m g y_cp, M = E^-1 (allocation, with the
+bob-weight) times those scales; Y has no input of its own.
 
-doman2009 is not flown here: its wings run at their own frequencies, so each starts its wingbeats at
-its own times, and the generated flight_dynamics takes one time t that each wing reduces modulo its own
-period from t = 0; a wing whose frequency changes at its own wingbeat start would need its own phase
-origin as an input of the generated function.
+The inputs are wingbeat parameters, so each wing's change only at the start of its own wingbeat
+(Craft.wings): schenato2003's wings share the period T, so all six at kT; doman2009's wings run at their
+own frequencies, so each wing's (omega_W, delta_W) at its own starts, counted in the generated
+flight_dynamics from its own wingbeat origin t0_W; the bob-weight zeta at either wing's start. At each
+start the feedback reads the averaged model's state, estimated from the starting wing's last wingbeat:
+its mean (Simpson's rule on every smooth interval), where that wingbeat's oscillation averages out,
+carried half a wingbeat on by the generated averaged dynamics. Fed the instantaneous state instead, the
+feedback would hold the phase of the oscillation there, an O(T) offset, as an error to remove.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
 from .integrate import GRID, Integrator, check_envelope, dynamics, kinks, normalised
-from .vehicle import Craft, load_function
+from .vehicle import FORCE_CONSTANTS, Craft, FlightError, load_function
 
-# Bryson's rule: the error each state may have, and the size of each virtual input (w is per f_0, tau_0)
+# Bryson's rule: the error each state may have (m, m/s, rad, rad/s), of the integral of the position error
+# (m s), and the size of each virtual input (w per weight and weight times length)
 STATE_SCALE = (1e-4,) * 3 + (1e-2,) * 3 + (0.1,) * 3 + (5.0,) * 3
-INTEGRAL_SCALE = 5e-6  # m s, the integral of the position error (its poles near 10 rad/s)
-INPUT_SCALE = 0.002  # closed-loop poles below 35 rad/s, far below the wingbeat (800 rad/s)
+SCALES = {
+    # closed-loop poles below 35 rad/s, far below the wingbeat (800 rad/s); the integral's near 10 rad/s
+    "schenato2003": {"state": STATE_SCALE, "integral": 5e-6, "input": 0.002},
+    # closed-loop poles below DOMAN_POLES rad/s, far below the wingbeat (384 rad/s)
+    "doman2009": {"state": STATE_SCALE, "integral": 2e-6, "input": (1e-4, 1e-4, 1e-3, 1e-4, 1e-4)},
+}
 PERTURBATIONS = ((3e-3, -2e-3, 2e-3, 0, 0, 0, math.radians(5), math.radians(-3), math.radians(4), 2.0, -1.0, 1.0),
                  (-2e-3, 1e-3, -3e-3, 0.02, 0, -0.01, math.radians(-4), math.radians(2), math.radians(-5), -1.0, 2.0, 0.5))
 BLOCKS = {"position": slice(0, 3), "velocity": slice(3, 6), "attitude": slice(6, 9), "rate": slice(9, 12)}
 FACTORS = (1.0, 0.5, 0.25)
+# the batch's run length: a few settling times (schenato2003 settles in ~0.3 s, doman2009 in ~0.9 s)
+BATCH_WINGBEATS = {"schenato2003": 60, "doman2009": 90}
 # The residual limit cycle's predicted order in T (derived). The aerodynamic wrench depends on time only,
 # not on the state, so its zero-mean part ftilde(q, t / T) = (0, R(q) f~(t) / m, 0, J^-1 tau~(t)) depends
 # on the state through q alone, and the first-order near-identity term T W(t / T) has v and omega rows
@@ -79,17 +87,44 @@ def state_of(e: np.ndarray, q_hover) -> np.ndarray:
 @dataclass
 class Design:
     A: np.ndarray  # 12 x 12, error state
-    B: np.ndarray  # 12 x 5, virtual input w
+    B: np.ndarray  # 12 x n_w, virtual input w
     K: np.ndarray  # w = -K (e, z): z the time integral of the position error
+    M: np.ndarray  # u = u_hover + M w: the generated allocation
     rank: int
     uncontrollable: list
     poles: np.ndarray
+    held: list  # states the LQR cannot move (outside the controllable subspace): held where they are
+
+
+def allocation_map(craft: Craft) -> np.ndarray:
+    """M of u = u_hover + M w, from the generated allocation of the craft's paper."""
+    if craft.paper == "doman2009":
+        _, E_inv = load_function(craft.paper, "allocation")(craft.p, craft.u_hover[0])
+        weight = craft.body[0] * craft.body[1]
+        scale = np.diag([weight, weight] + [weight * craft.p[3]] * 3)  # X, Z per m g; L, M, N per m g y_cp
+        return np.array(E_inv).reshape(5, 5) @ scale
+    _, B_pinv = load_function(craft.paper, "input_map")(craft.p)
+    return np.array(B_pinv)
+
+
+def controllable_subspace(A: np.ndarray, B: np.ndarray) -> tuple[int, np.ndarray, np.ndarray]:
+    """(rank, orthonormal basis of the controllable subspace, of its complement) from the SVD of the
+    controllability matrix [B, AB, ..., A^(n-1) B]; a singular value below 1e-9 of the largest is zero.
+    Columns are scaled first (A^k B grows like |A|^k)."""
+    n = A.shape[0]
+    blocks = [np.linalg.matrix_power(A, k) @ B for k in range(n)]
+    C = np.hstack([b / max(np.linalg.norm(b), 1e-300) for b in blocks])
+    U, sv, _ = np.linalg.svd(C)
+    rank = int(np.sum(sv > sv[0] * 1e-9))
+    return rank, U[:, :rank], U[:, rank:]
 
 
 def design(craft: Craft) -> Design:
-    """The LQR of the averaged model linearised at hover, commanding w through u = u_hover + B^+ w."""
+    """The LQR of the averaged model linearised at hover, commanding w through u = u_hover + M w, on the
+    controllable subspace of the model with integral action on position."""
+    scales = SCALES[craft.paper]
     f = load_function(craft.paper, "averaged_flight_dynamics")
-    x, u = ca.SX.sym("x", 13), ca.SX.sym("u", 6)
+    x, u = ca.SX.sym("x", 13), ca.SX.sym("u", len(craft.u_hover))
     rhs = f(craft.p, craft.body, u, x)
     jac = ca.Function("hover_jacobians", [x, u], [ca.jacobian(rhs, x), ca.jacobian(rhs, u)])
     Ax, Bu = (np.array(m) for m in jac(craft.x_hover, craft.u_hover))
@@ -98,79 +133,170 @@ def design(craft: Craft) -> Design:
     G = np.column_stack([(state_of(d, qh) - state_of(-d, qh)) / 2e-7 for d in np.eye(12) * 1e-7])
     H = np.column_stack([(error_state(craft.x_hover + d, qh) - error_state(craft.x_hover - d, qh)) / 2e-7
                          for d in np.eye(13) * 1e-7])
-    _, B_pinv = load_function(craft.paper, "input_map")(craft.p)
-    B_pinv = np.array(B_pinv)
-    A, B = H @ Ax @ G, H @ Bu @ B_pinv
-    C = np.hstack([np.linalg.matrix_power(A, k) @ B for k in range(12)])
-    sv = np.linalg.svd(C, compute_uv=True)
-    rank = int(np.sum(sv[1] > sv[1][0] * 1e-9))
-    uncontrollable = [sv[0][:, k] for k in range(rank, 12)]
+    M = allocation_map(craft)
+    A, B = H @ Ax @ G, H @ Bu @ M
+    rank, _, V_unc = controllable_subspace(A, B)
     # integral action on position: a constant force error (the batch's +-10 %) leaves no offset
     Aa = np.block([[A, np.zeros((12, 3))], [np.eye(3, 12), np.zeros((3, 3))]])
     Ba = np.vstack([B, np.zeros((3, B.shape[1]))])
-    Q = np.diag(np.r_[1 / np.square(STATE_SCALE), [1 / INTEGRAL_SCALE**2] * 3])
-    R = np.eye(B.shape[1]) / INPUT_SCALE**2
-    P = solve_continuous_are(Aa, Ba, Q, R)
-    K = np.linalg.solve(R, Ba.T @ P)
-    return Design(A, B, K, rank, uncontrollable, np.linalg.eigvals(Aa - Ba @ K))
+    Q = np.diag(np.r_[1 / np.square(scales["state"]), [1 / scales["integral"]**2] * 3])
+    R = np.diag(1 / np.square(np.broadcast_to(scales["input"], B.shape[1])))
+    _, Vc, _ = controllable_subspace(Aa, Ba)
+    # the Riccati equation on the controllable subspace (the rest cannot be moved: held)
+    Ac, Bc, Qc = Vc.T @ Aa @ Vc, Vc.T @ Ba, Vc.T @ Q @ Vc
+    P = solve_continuous_are(Ac, Bc, Qc, R)
+    K = np.linalg.solve(R, Bc.T @ P) @ Vc.T
+    held = sorted({STATE_NAMES[i] for v in V_unc.T for i in np.nonzero(np.abs(v) > 1e-3)[0]})
+    return Design(A, B, K, M, rank, list(V_unc.T), np.linalg.eigvals(Ac - Bc @ K @ Vc), held)
+
+
+@dataclass
+class Flight:
+    """One hover flight: its vehicle, design, initial error, length and parameter error, and what it flew:
+    the samples (every GRID point), the averaged state's error estimated at each wingbeat start, the times
+    of those starts, and why it stopped if it diverged."""
+    craft: Craft
+    design: Design
+    e0: np.ndarray
+    wingbeats: int
+    force_scale: object = 1.0
+    failure: str | None = None
+
+    def __post_init__(self):
+        c = self.craft
+        self.p = c.with_force_error(np.broadcast_to(self.force_scale, len(FORCE_CONSTANTS[c.paper])))
+        self.qh = c.x_hover[6:10]
+        self.x = state_of(np.asarray(self.e0, float), self.qh)
+        self.t = 0.0
+        self.t_end = self.wingbeats * c.period
+        self.z = np.zeros(3)
+        self.samples, self.sample_times = [self.x[:, None]], [np.zeros(1)]
+        self.estimates, self.starts = [error_state(self.x, self.qh)], [0.0]
+        self.intervals = []  # (a, the Simpson integral of x over [a, b]) since the oldest wing's origin
+        self.origins = [0.0] * len(c.wings)
+        self.u = _command(c, self.design, c.u_hover, self.estimates[0], self.z, range(len(c.wings)))
+        self.done = False
+        self._segment()
+
+    def _segment(self) -> None:
+        """The kinks up to the next wingbeat start of either wing (or the end of the run)."""
+        self.lengths = self.craft.wingbeat(self.u)
+        self.next_start = min(o + n for o, n in zip(self.origins, self.lengths))
+        self.edges = kinks(self.craft, self.u, self.t, min(self.next_start, self.t_end), self.origins)[1:]
+
+    def parameters(self) -> np.ndarray:
+        """The integrator's parameters for the next smooth interval (inputs, its start and length)."""
+        b = self.edges[0]
+        inputs = self.craft.timed_inputs(self.p, self.u, self.origins)
+        return np.concatenate([np.asarray(v, float).ravel() for v in inputs] + [[self.t, b - self.t]])
+
+    def advance(self, xs: np.ndarray, averaged: ca.Function) -> None:
+        """Take the integrated interval (13 x len(GRID)); at a wingbeat start, set the starting wings' inputs."""
+        a, b = self.t, self.edges.pop(0)
+        self.samples.append(xs)
+        self.sample_times.append(a + (b - a) * np.asarray(GRID))
+        # Simpson's rule on the interval's five points (its start and GRID), where x is smooth
+        self.intervals.append((a, (b - a) / 12 * (self.x + 4 * xs[:, 0] + 2 * xs[:, 1] + 4 * xs[:, 2] + xs[:, 3])))
+        self.x = normalised(xs[:, -1])
+        self.t = b
+        check_envelope(self.x, b)
+        if self.edges:
+            return
+        if b >= self.t_end * (1 - 1e-12):
+            self.done = True
+            return
+        c, nxt = self.craft, b
+        starting = [w for w, (o, n) in enumerate(zip(self.origins, self.lengths)) if o + n <= nxt * (1 + 1e-12)]
+        # the averaged model's state at this start: the starting wing's last wingbeat's mean (its
+        # oscillation averages out, to O(T^2)) carried half a wingbeat on by the averaged dynamics
+        t0 = self.origins[starting[0]]
+        mean = sum(i for a_, i in self.intervals if a_ >= t0 - 1e-12 * nxt) / (nxt - t0)
+        estimate = mean + (nxt - t0) / 2 * np.array(averaged(c.p, c.body, self.u, mean)).ravel()
+        e_hat = error_state(estimate, self.qh)
+        self.z = self.z + (nxt - self.starts[-1]) * self.estimates[-1][0:3]  # the integral, forward Euler
+        self.u = _command(c, self.design, self.u, e_hat, self.z, starting)
+        for w in starting:
+            self.origins[w] = nxt
+        oldest = min(self.origins)
+        self.intervals = [i for i in self.intervals if i[0] >= oldest - 1e-12 * nxt]
+        self.estimates.append(e_hat)
+        self.starts.append(nxt)
+        self._segment()
+
+    def record(self):
+        """(times, error states, the averaged state's error estimated at each wingbeat start, the starts)."""
+        xs = np.hstack(self.samples)
+        return (np.concatenate(self.sample_times), error_states(xs, self.qh), np.array(self.estimates),
+                np.array(self.starts))
+
+
+def fly_all(flights: list[Flight], integrator: Integrator | None = None) -> list[Flight]:
+    """Fly every flight at once: each step integrates each unfinished flight's next smooth interval, all
+    in one call of the integrator mapped over the flights (each between its own kinks; a finished one
+    idles on an interval of length zero). A flight that diverges stops and keeps its reason."""
+    if not flights:
+        return flights
+    integrator = integrator or dynamics(flights[0].craft.paper, averaged=False)
+    averaged = load_function(flights[0].craft.paper, "averaged_flight_dynamics")
+    while True:
+        active = [k for k, f in enumerate(flights) if not f.done]
+        if not active:
+            return flights
+        X = np.column_stack([f.x for f in flights])
+        P = np.column_stack([_idle_parameters(f) if f.done else f.parameters() for f in flights])
+        xs = integrator.many(X, P)
+        n = len(GRID)
+        for k in active:
+            f = flights[k]
+            try:
+                f.advance(xs[:, k * n:(k + 1) * n], averaged)
+            except FlightError as exc:
+                f.failure, f.done = str(exc), True
+
+
+def _idle_parameters(f: Flight) -> np.ndarray:
+    inputs = f.craft.timed_inputs(f.p, f.u, f.origins)
+    return np.concatenate([np.asarray(v, float).ravel() for v in inputs] + [[f.t, 0.0]])
 
 
 def fly_hover(craft: Craft, d: Design, e0, wingbeats: int, integrator: Integrator | None = None,
-              force_scale: float = 1.0):
-    """The instantaneous model from x = state_of(e0), the inputs set at each wingbeat start from the
-    sampled error; force_scale multiplies the force constant F (a parameter error the design ignores).
-    Returns (times, error states, the averaged state's error estimated at each wingbeat start)."""
-    integrator = integrator or dynamics(craft.paper, averaged=False)
-    _, B_pinv = load_function(craft.paper, "input_map")(craft.p)
-    B_pinv = np.array(B_pinv)
-    p = craft.p.copy()
-    p[0] *= force_scale
-    qh = craft.x_hover[6:10]
-    x = state_of(np.asarray(e0, float), qh)
-    T = craft.period
-    times, errors = [0.0], [error_state(x, qh)]
-    averaged = load_function(craft.paper, "averaged_flight_dynamics")
-    estimate, u = x, craft.u_hover
-    estimates = [error_state(x, qh)]
-    z = np.zeros(3)
-    for k in range(wingbeats):
-        e_hat = error_state(estimate, qh)
-        w = -d.K @ np.r_[e_hat, z]
-        z = z + T * e_hat[0:3]
-        u = craft.u_hover + B_pinv @ w
-        u[[0, 3]] = np.clip(u[[0, 3]], 0.05, 0.95)  # the domain of rho, with room: saturation
-        u[[1, 4]] = np.maximum(u[[1, 4]], -0.9)
-        edges = kinks(craft, u, k * T, (k + 1) * T)
-        integral = np.zeros(13)
-        for a, b in zip(edges[:-1], edges[1:]):
-            xs = integrator.interval(x, (p, craft.body, u), a, b)
-            times.extend(a + g * (b - a) for g in GRID)
-            errors.extend(error_states(xs, qh))
-            # Simpson's rule on the interval's five points (its start and GRID), where x is smooth
-            integral += (b - a) / 12 * (x + 4 * xs[:, 0] + 2 * xs[:, 1] + 4 * xs[:, 2] + xs[:, 3])
-            x = normalised(xs[:, -1])
-            check_envelope(x, b)
-        # what the averaged model's state is at the next wingbeat start: the wingbeat's mean (the
-        # oscillation averages out, to O(T^2)) carried half a wingbeat on by the averaged dynamics
-        mean = integral / T
-        estimate = mean + T / 2 * np.array(averaged(craft.p, craft.body, u, mean)).ravel()
-        estimates.append(error_state(estimate, qh))
-    return np.array(times), np.array(errors), np.array(estimates)
+              force_scale=1.0):
+    """One hover flight from x = state_of(e0) for `wingbeats` nominal wingbeats, each wing's inputs set at
+    its own wingbeat starts from the estimated averaged state; force_scale multiplies the force constants
+    (a parameter error the design ignores). Returns Flight.record(); raises FlightError if it diverges."""
+    (f,) = fly_all([Flight(craft, d, np.asarray(e0, float), wingbeats, force_scale)], integrator)
+    if f.failure:
+        raise FlightError(f.failure)
+    return f.record()
 
 
-def summary(times, errors, estimates, period: float, tail_wingbeats: int = 20) -> dict:
+def _command(craft: Craft, d: Design, u: np.ndarray, e_hat: np.ndarray, z: np.ndarray, starting) -> np.ndarray:
+    """The inputs after the wings `starting` begin a wingbeat: theirs (and the shared ones) from the
+    feedback through the allocation, the other wing's kept until its own start."""
+    w = -d.K @ np.r_[e_hat, z]
+    new = craft.saturated(craft.u_hover + d.M @ w)
+    out = np.array(u, float)
+    for k in [i for wing in starting for i in craft.wings[wing]] + list(craft.shared_inputs):
+        out[k] = new[k]
+    return craft.saturated(out)
+
+
+def summary(times, errors, estimates, starts, period: float, tail_wingbeats: int = 20,
+            state_scale=STATE_SCALE) -> dict:
     """Per block, the residual limit-cycle amplitude (the largest error over the last `tail_wingbeats`);
-    convergence (the averaged state's error at the wingbeat starts, weighted by STATE_SCALE, ends below a
-    fifth of its initial size); the settling time (after which that weighted error stays below 5 % of its
-    initial size, or twice its final level if that is larger)."""
-    late = times >= times[-1] - tail_wingbeats * period
-    weighted = np.linalg.norm(estimates / np.asarray(STATE_SCALE), axis=1)
-    level = float(weighted[-tail_wingbeats:].max())
+    convergence (the averaged state's error at the wingbeat starts, weighted by the state scales, ends
+    below a fifth of its initial size); the settling time (after which that weighted error stays below
+    5 % of its initial size, or twice its final level if that is larger)."""
+    tail = times[-1] - tail_wingbeats * period
+    late = times >= tail
+    weighted = np.linalg.norm(estimates / np.asarray(state_scale), axis=1)
+    level = float(weighted[starts >= tail].max())
     bound = max(0.05 * weighted[0], 2 * level)
     outside = np.nonzero(weighted > bound)[0]
+    settled = float(starts[outside[-1] + 1]) if len(outside) and outside[-1] + 1 < len(starts) else 0.0
     return {"residual": {n: float(np.linalg.norm(errors[late][:, rows], axis=1).max()) for n, rows in BLOCKS.items()},
             "converged": bool(level < 0.2 * weighted[0]),
-            "settling_s": float(outside[-1] + 1) * period if len(outside) else 0.0,
+            "settling_s": settled if len(outside) else 0.0,
             "final_weighted_error": level, "initial_weighted_error": float(weighted[0])}
 
 
@@ -178,49 +304,63 @@ def _order(periods, values) -> float:
     return float(np.polyfit(np.log(periods), np.log(values), 1)[0])
 
 
-def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 100, batch_wingbeats: int = 60,
+def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 100, batch_wingbeats: int | None = None,
             seed: int = 2003, progress=None, perturbations=PERTURBATIONS) -> dict:
     """The design, the nominal perturbations flown at each period of `factors` (the averaged wrench held
     fixed) with each block's residual and its fitted order, and a batch of random perturbations with
-    force-constant errors of +-10 % at the nominal period."""
+    force-constant errors of +-10 % at the nominal period. The nominal flights are flown together, then
+    the batch together (fly_all)."""
     d = design(craft)
+    scales = SCALES[craft.paper]["state"]
+    batch_wingbeats = batch_wingbeats or BATCH_WINGBEATS[craft.paper]
     input_rank = int(np.linalg.matrix_rank(d.B))
+    scaled = [craft.scaled(k) for k in factors]
+    designs = [design(ck) for ck in scaled]
+    flights = fly_all([Flight(ck, dk, np.asarray(e0, float), int(round(wingbeats / k)))
+                       for e0 in perturbations for k, ck, dk in zip(factors, scaled, designs)])
+    failed = [f.failure for f in flights if f.failure]
+    if failed:
+        raise FlightError(f"a nominal hover flight diverged: {failed[0]}")
+    if progress:
+        progress(f"{len(flights)} nominal flights")
     nominal = []
     for i, e0 in enumerate(perturbations):
-        runs = []
-        for k in factors:
-            ck = craft.scaled(k)
-            t, e, est = fly_hover(ck, design(ck), e0, int(round(wingbeats / k)))
-            runs.append({"period_s": ck.period, **summary(t, e, est, ck.period)})
-            if progress:
-                progress(f"perturbation {i + 1}, T x {k}")
+        runs = [{"period_s": f.craft.period, **summary(*f.record(), f.craft.period, state_scale=scales)}
+                for f in flights[i * len(factors):(i + 1) * len(factors)]]
         periods = [r["period_s"] for r in runs]
         orders = {n: {"fitted_order": _order(periods, [r["residual"][n] for r in runs]),
                       "predicted_order": PREDICTED[n]} for n in BLOCKS}
         nominal.append({"initial_error": list(map(float, e0)), "runs": runs, "orders": orders})
     rng = np.random.default_rng(seed)
     scale = np.r_[[3e-3] * 3, [0.02] * 3, [math.radians(5)] * 3, [2.0] * 3]
-    outcomes = []
-    for j in range(batch):
+    members = []
+    for _ in range(batch):
         e0 = rng.uniform(-1, 1, 12) * scale
-        force = float(rng.uniform(0.9, 1.1))
-        try:
-            t, e, est = fly_hover(craft, d, e0, batch_wingbeats, force_scale=force)
-            outcomes.append({"force_scale": force, **summary(t, e, est, craft.period)})
-        except Exception as exc:  # a diverged member of the batch is counted, not fatal
-            outcomes.append({"force_scale": force, "converged": False, "diverged": str(exc)})
-        if progress and (j + 1) % 10 == 0:
-            progress(f"batch {j + 1}/{batch}")
+        # each force constant off by up to 10 % (doman2009: k_L and k_D independently)
+        draw = rng.uniform(0.9, 1.1, len(FORCE_CONSTANTS[craft.paper]))
+        members.append(Flight(craft, d, e0, batch_wingbeats, draw))
+    fly_all(members)
+    if progress:
+        progress(f"batch of {batch}")
+    outcomes = []
+    for f in members:
+        force = float(f.force_scale[0]) if len(f.force_scale) == 1 else list(map(float, f.force_scale))
+        if f.failure:  # a diverged member of the batch is counted, not fatal
+            outcomes.append({"force_scale": force, "converged": False, "diverged": f.failure})
+        else:
+            outcomes.append({"force_scale": force, **summary(*f.record(), craft.period, state_scale=scales)})
     done = [o for o in outcomes if "residual" in o]
     return {
         "controllability_rank": d.rank, "states": 12, "virtual_inputs": int(d.B.shape[1]), "input_rank": input_rank,
         "uncontrollable_directions": [{n: round(float(v), 3) for n, v in zip(STATE_NAMES, u) if abs(v) > 1e-3}
                                       for u in d.uncontrollable],
+        "held_states": d.held,
         "closed_loop_poles_rad_s": sorted(float(abs(p)) for p in d.poles),
         "gain": d.K.tolist(),
         "nominal": nominal,
         "batch": {"runs": batch, "wingbeats": batch_wingbeats, "force_constant_error": 0.1,
                   "converged": sum(bool(o["converged"]) for o in outcomes),
+                  "diverged": sum("diverged" in o for o in outcomes),
                   "worst_final_weighted_error": max(o["final_weighted_error"] for o in done) if done else None,
                   "worst_residual": {n: max(o["residual"][n] for o in done) for n in BLOCKS} if done else None,
                   "worst_settling_s": max(o["settling_s"] for o in done) if done else None},

@@ -83,6 +83,7 @@ class Integrator:
         if self.compiled:
             opts.update({"jit": True, "compiler": "shell", "jit_cleanup": False,
                          "jit_options": {"flags": ["-O2"], "verbose": False, "cleanup": False}})
+        self._mapped = {}
         # CasADi writes the JIT's C source and objects into the working directory: build in a temporary one
         here = os.getcwd()
         os.chdir(_scratch())
@@ -96,6 +97,15 @@ class Integrator:
         """13 x len(GRID): the state at a + GRID (b - a), from x at a."""
         params = np.concatenate([np.asarray(v, float).ravel() for v in inputs] + [[a, b - a]])
         return np.array(self._solver(x0=x, p=params)["xf"])
+
+    def many(self, X: np.ndarray, P: np.ndarray) -> np.ndarray:
+        """interval() of each column of X (13 x n) with the parameters of that column of P (the inputs,
+        then a and b - a), in one call of the integrator mapped over the n columns: 13 x n len(GRID),
+        column block k the states of column k."""
+        n = X.shape[1]
+        if n not in self._mapped:
+            self._mapped[n] = self._solver.map(n)
+        return np.array(self._mapped[n](x0=X, p=P)["xf"])
 
 
 @lru_cache(maxsize=None)
