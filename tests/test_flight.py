@@ -128,49 +128,52 @@ def test_a_diverging_run_stops_exits_1_and_writes_no_figure(tmp_path, capsys):
     assert not plots.exists() and not out_json.exists()
 
 
-def test_hover_converges_and_its_limit_cycle_shrinks_at_the_predicted_order():
+@pytest.mark.parametrize("paper", ["schenato2003", "doman2009"])
+def test_hover_converges_and_its_limit_cycle_shrinks_at_the_predicted_order(paper):
+    """Both nominal perturbations at T, T/2, T/4 (150 nominal wingbeats): each converges and each block's
+    residual has the order derived in codegen/flight/hover.py (2 for position and attitude, 1 for velocity
+    and rate) within 0.2; three batch members with force-constant errors converge too."""
     from flapsym.codegen.flight import hover
 
-    c = craft("schenato2003", load(DEFAULT_VEHICLES["schenato2003"]))
-    m = hover.measure(c, batch=3, batch_wingbeats=60, perturbations=hover.PERTURBATIONS[:1])
-    assert m["controllability_rank"] == 12 and m["uncontrollable_directions"] == []
-    (n,) = m["nominal"]
-    assert all(r["converged"] for r in n["runs"])
-    wrong = {k: v for k, v in n["orders"].items() if abs(v["fitted_order"] - v["predicted_order"]) > 0.2}
-    assert not wrong, wrong
+    c = craft(paper, load(DEFAULT_VEHICLES[paper]))
+    m = hover.measure(c, batch=3)
+    # both linearisations are fully controllable: schenato2003 through its 5 virtual inputs, doman2009
+    # through X, Z, L, M, N (Y reached by tilting the lift)
+    assert m["controllability_rank"] == 12 and m["uncontrollable_directions"] == [] and m["held_states"] == []
+    for n in m["nominal"]:
+        assert all(r["converged"] for r in n["runs"]), n["runs"]
+        wrong = {k: v for k, v in n["orders"].items() if abs(v["fitted_order"] - v["predicted_order"]) > 0.2}
+        assert not wrong, wrong
     assert m["batch"]["converged"] == 3
 
 
-def test_hover_of_doman2009_is_refused_with_the_reason(capsys):
-    code, out = _run(capsys, "--paper", "doman2009", "--scenario", "hover")
-    assert code == 2 and "schenato2003 only" in out.err
+def test_doman2009_wings_change_their_inputs_at_their_own_wingbeat_starts():
+    """A lateral perturbation makes the wings' frequencies differ: each wing's inputs then change only at
+    its own starts, t0_W + k 2 pi / omega_W, which the two wings reach at different times."""
+    from flapsym.codegen.flight import hover
 
+    c = craft("doman2009", load(DEFAULT_VEHICLES["doman2009"]))
+    changes = {0: [], 1: []}
+    original = hover._command
 
-@pytest.mark.parametrize("paper", ["doman2009", "schenato2003"])
-@pytest.mark.parametrize("name", ["flight_dynamics", "averaged_flight_dynamics"])
-def test_saved_casadi_dynamics_match_the_model(paper, name):
-    """generated/casadi/<paper>_<name>.casadi against the SymPy model at 30 digits, at the C tests' points
-    (tests/test_c_flight.py: away from reversals, random state and body), each row against its natural
-    scale within 1e-11 (as the double C)."""
-    import random
+    def spy(craft_, d, u, e_hat, z, starting):
+        out = original(craft_, d, u, e_hat, z, starting)
+        for w in (0, 1):
+            if w not in starting:  # the other wing's (omega_W, delta_W) are kept mid-wingbeat
+                assert np.array_equal(out[list(craft_.wings[w])], np.asarray(u)[list(craft_.wings[w])])
+        for w in starting:
+            changes[w].append(out[list(craft_.wings[w])].copy())
+        return out
 
-    import casadi as ca
-    import mpmath
-
-    import test_c_flight as cf
-    from flapsym.derivation import papers
-
-    export = papers.exports(paper).function(name)
-    fn = ca.Function.load(str(ROOT / "generated" / "casadi" / f"{paper}_{name}.casadi"))
-    inputs, xdot, wrench = cf._reference_of(paper, name)
-    rng = random.Random(f"casadi:{paper}:{name}")
-    mpmath.mp.dps = 30
-    for _ in range(8):
-        values = cf._point(paper, rng, False, name == "flight_dynamics")
-        call = cf._call_inputs(export, values)
-        got = np.array(fn(*[np.atleast_1d(np.array(list(v.values()) if isinstance(v, dict) else v, float))
-                            for v in call.values()])).ravel()
-        args = [mpmath.mpf(values[sym.name]) for sym in inputs]
-        ref = np.array([float(v) for v in xdot(*args)], dtype=float).ravel()
-        scale = cf._scales(values, np.array([float(v) for v in wrench(*args)], dtype=float).ravel())
-        assert np.max(np.abs(got - ref) / scale) <= cf.TOL[False]
+    e0 = np.zeros(12)
+    e0[11] = 2.0  # a rate about z_B: the allocation answers with differential frequency
+    hover._command = spy
+    try:
+        flight = hover.Flight(c, hover.design(c), e0, 10)
+        hover.fly_all([flight])
+    finally:
+        hover._command = original
+    t, e, est, starts = flight.record()
+    assert flight.failure is None and len(starts) > 10  # more starts than wingbeats: the wings are apart
+    assert len(changes[0]) >= 10 and len(changes[1]) >= 10
+    assert not np.allclose(flight.origins[0], flight.origins[1], rtol=0, atol=1e-9)

@@ -62,10 +62,7 @@ def _qmul(a, b):
 
 def error_state(x: np.ndarray, q_hover) -> np.ndarray:
     """(dp, dv, dtheta, domega): dtheta = 2 vec(q_hover* q), the scalar part made positive."""
-    conj = np.r_[q_hover[0], -np.asarray(q_hover[1:])]
-    dq = _qmul(conj, x[6:10] / np.linalg.norm(x[6:10]))
-    dq = dq if dq[0] >= 0 else -dq
-    return np.r_[x[0:6], 2 * dq[1:], x[10:13]]
+    return error_states(np.asarray(x, float)[:, None], q_hover)[0]
 
 
 def error_states(xs: np.ndarray, q_hover) -> np.ndarray:
@@ -73,7 +70,9 @@ def error_states(xs: np.ndarray, q_hover) -> np.ndarray:
     q = xs[6:10] / np.linalg.norm(xs[6:10], axis=0)
     w0, v0 = q_hover[0], -np.asarray(q_hover[1:], float)[:, None]
     w = w0 * q[0] - (v0 * q[1:]).sum(axis=0)
-    v = w0 * q[1:] + q[0] * v0 + np.cross(v0, q[1:], axis=0)
+    a, b = v0[:, 0], q[1:]
+    cross = np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+    v = w0 * q[1:] + q[0] * v0 + cross
     v = v * np.where(w >= 0, 1.0, -1.0)
     return np.vstack([xs[0:6], 2 * v, xs[10:13]]).T
 
@@ -231,9 +230,9 @@ class Flight:
 
 
 def fly_all(flights: list[Flight], integrator: Integrator | None = None) -> list[Flight]:
-    """Fly every flight at once: each step integrates each unfinished flight's next smooth interval, all
-    in one call of the integrator mapped over the flights (each between its own kinks; a finished one
-    idles on an interval of length zero). A flight that diverges stops and keeps its reason."""
+    """Fly every flight at once: each step integrates each unfinished flight's next smooth interval (each
+    between its own kinks), all in one call of the integrator mapped over them. A flight that diverges
+    stops and keeps its reason."""
     if not flights:
         return flights
     integrator = integrator or dynamics(flights[0].craft.paper, averaged=False)
@@ -242,21 +241,16 @@ def fly_all(flights: list[Flight], integrator: Integrator | None = None) -> list
         active = [k for k, f in enumerate(flights) if not f.done]
         if not active:
             return flights
-        X = np.column_stack([f.x for f in flights])
-        P = np.column_stack([_idle_parameters(f) if f.done else f.parameters() for f in flights])
+        X = np.column_stack([flights[k].x for k in active])
+        P = np.column_stack([flights[k].parameters() for k in active])
         xs = integrator.many(X, P)
         n = len(GRID)
-        for k in active:
+        for j, k in enumerate(active):
             f = flights[k]
             try:
-                f.advance(xs[:, k * n:(k + 1) * n], averaged)
+                f.advance(xs[:, j * n:(j + 1) * n], averaged)
             except FlightError as exc:
                 f.failure, f.done = str(exc), True
-
-
-def _idle_parameters(f: Flight) -> np.ndarray:
-    inputs = f.craft.timed_inputs(f.p, f.u, f.origins)
-    return np.concatenate([np.asarray(v, float).ravel() for v in inputs] + [[f.t, 0.0]])
 
 
 def fly_hover(craft: Craft, d: Design, e0, wingbeats: int, integrator: Integrator | None = None,
@@ -273,8 +267,8 @@ def fly_hover(craft: Craft, d: Design, e0, wingbeats: int, integrator: Integrato
 def _command(craft: Craft, d: Design, u: np.ndarray, e_hat: np.ndarray, z: np.ndarray, starting) -> np.ndarray:
     """The inputs after the wings `starting` begin a wingbeat: theirs (and the shared ones) from the
     feedback through the allocation, the other wing's kept until its own start."""
-    w = -d.K @ np.r_[e_hat, z]
-    new = craft.saturated(craft.u_hover + d.M @ w)
+    w = -d.K @ np.concatenate([e_hat, z])
+    new = craft.u_hover + d.M @ w
     out = np.array(u, float)
     for k in [i for wing in starting for i in craft.wings[wing]] + list(craft.shared_inputs):
         out[k] = new[k]

@@ -130,16 +130,19 @@ def normalised(x: np.ndarray) -> np.ndarray:
     """The state with its quaternion projected back onto |q| = 1 (round-off drift only; R(q) in the
     generated functions is normalised anyway)."""
     y = np.array(x, float)
-    y[6:10] /= np.linalg.norm(y[6:10])
+    y[6:10] /= math.sqrt(float(y[6:10] @ y[6:10]))
     return y
 
 
+_LIMITS = (("position", slice(0, 3), ENVELOPE["position"]), ("speed", slice(3, 6), ENVELOPE["speed"]),
+           ("rate", slice(10, 13), ENVELOPE["rate"]))
+
+
 def check_envelope(x: np.ndarray, t: float, t_start: float = 0.0) -> None:
-    if not np.all(np.isfinite(x)):
+    if not math.isfinite(float(x.sum())):
         raise FlightError(f"the state became non-finite at t = {t:.6g} s")
-    for what, rows, limit in (("position", slice(0, 3), ENVELOPE["position"]),
-                              ("speed", slice(3, 6), ENVELOPE["speed"]), ("rate", slice(10, 13), ENVELOPE["rate"])):
-        size = float(np.linalg.norm(x[rows]))
+    for what, rows, limit in _LIMITS:
+        size = math.sqrt(float(x[rows] @ x[rows]))
         if size > limit:
             raise FlightError(f"the {what} left its envelope at t = {t:.6g} s: |{what}| = {size:.3g} > {limit:g}")
 

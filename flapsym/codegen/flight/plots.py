@@ -66,7 +66,7 @@ def hover_plots(directory: Path, craft) -> list[Path]:
     fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
     for k in FACTORS:
         ck = craft.scaled(k)
-        t, e, _ = fly_hover(ck, design(ck), PERTURBATIONS[0], int(round(150 / k)))
+        t, e, _, _ = fly_hover(ck, design(ck), PERTURBATIONS[0], int(round(150 / k)))
         for ax, (name, rows) in zip(axes.flat, BLOCKS.items()):
             ax.semilogy(t, np.linalg.norm(e[:, rows], axis=1), lw=0.7, label=f"T = {ck.period * 1e3:.3g} ms")
             ax.set_ylabel(f"|{name} error|")
