@@ -40,10 +40,11 @@ ROUNDS = 3
 
 
 def peer_rhs(paper: str):
-    """The SymPy model's dx/dt lambdify-ed as a user would: f(t, x, p, body, u) -> 13 values."""
+    """The SymPy model's dx/dt lambdify-ed as a user would: f(t, x, p, body, u[, t0_L, t0_R]) -> 13
+    values (doman2009's wings also take their wingbeat origins)."""
     export = papers.exports(paper).function("flight_dynamics")
-    groups = [list(i.symbols) for i in export.inputs]  # p, body, u, t, x
-    fn = sp.lambdify([groups[3][0], groups[4], groups[0], groups[1], groups[2]],
+    groups = [list(i.symbols) for i in export.inputs]  # p, body, u, [t0_L, t0_R,] t, x
+    fn = sp.lambdify([groups[-2][0], groups[-1], *groups[:-2]],
                      list(export.output("xdot").values()), "numpy", cse=True)
     return fn
 
@@ -52,12 +53,12 @@ def fly_peer(c, fn, x0, u, t_end: float, tol: float) -> tuple[np.ndarray, int]:
     """solve_ivp (DOP853, rtol = atol = tol) from kink to kink; the ends evaluated just inside."""
     edges = integrate.kinks(c, u, 0.0, t_end)
     x, evaluations = np.asarray(x0, float), 0
-    p, body, uu = list(c.p), list(c.body), list(u)
+    rest = [list(np.asarray(v, float).ravel()) for v in c.timed_inputs(c.p, u, (0.0, 0.0))]
     for a, b in zip(edges[:-1], edges[1:]):
         lo, hi = a + integrate.INSIDE * (b - a), b - integrate.INSIDE * (b - a)
 
         def rhs(t, y):
-            return np.array(fn(min(max(t, lo), hi), y, p, body, uu), dtype=float)
+            return np.array(fn(min(max(t, lo), hi), y, *rest), dtype=float)
 
         sol = solve_ivp(rhs, (a, b), x, method="DOP853", rtol=tol, atol=tol)
         if not sol.success:
@@ -97,13 +98,20 @@ def measure(paper: str, wingbeats: int, peer_wingbeats: int, tol: float) -> dict
             "agreement": agreement, "tol": tol}
 
 
-def simulate_time(paper: str, scenario: str) -> float:
-    start = time.perf_counter()  # wall time: the command as a user waits for it
+def simulate_time(paper: str, scenario: str) -> tuple[float, float]:
+    """(wall, CPU) seconds of one `flapsym simulate`: the wall time as a user waits for it, the CPU time
+    (user + system of the child) as it would be on an otherwise idle core."""
+    import resource
+
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
     done = subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", "simulate", "--paper", paper, "--scenario", scenario,
                            "--quiet"], cwd=ROOT, capture_output=True, text=True)
+    wall = time.perf_counter() - start
     if done.returncode != 0:
         raise RuntimeError(done.stderr)
-    return time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def machine() -> str:
@@ -146,12 +154,13 @@ def report(results: list[dict], sims: dict, loads) -> str:
     lines += ["", "Ours over " + ", ".join(f"{r['wingbeats']}" for r in results) + " wingbeats, the peer over "
               + ", ".join(f"{r['peer_wingbeats']}" for r in results) + " (the peer's lambdify took "
               + ", ".join(f"{r['lambdify_s']:.1f} s" for r in results) + ", not counted).", "",
-              "`flapsym simulate`, wall time (a fresh process each, loading and compiling the generated functions; open "
-              "loop: all four periods; hover: two perturbations at three periods and the batch of 100; target "
-              "under a minute each):", "",
-              "| paper | scenario | seconds |", "| --- | --- | ---: |"]
-    for (paper, scenario), s in sims.items():
-        lines.append(f"| {paper} | {scenario} | {s:.1f} |")
+              "`flapsym simulate`, wall and CPU time (a fresh process each, loading and compiling the generated "
+              "functions; open loop: all four periods; hover: two perturbations at three periods and the batch "
+              "of 100; target under a minute each; on a shared machine the wall time also counts other "
+              "processes' work):", "",
+              "| paper | scenario | wall [s] | CPU [s] |", "| --- | --- | ---: | ---: |"]
+    for (paper, scenario), (wall, cpu) in sims.items():
+        lines.append(f"| {paper} | {scenario} | {wall:.1f} | {cpu:.1f} |")
     return "\n".join(lines) + "\n"
 
 
@@ -173,8 +182,7 @@ def main(argv=None) -> int:
     results = [measure(p, args.wingbeats, max(args.wingbeats // 10, 2), integrate.TOLERANCE) for p in PAPERS]
     from flapsym.codegen.flight.command import SCENARIOS
 
-    # hover is flown for schenato2003 only (doman2009's is refused, see codegen/flight/hover.py)
-    sims = {(p, s): simulate_time(p, s) for p in PAPERS for s in SCENARIOS if s != "hover" or p == "schenato2003"}
+    sims = {(p, s): simulate_time(p, s) for p in PAPERS for s in SCENARIOS}
     loads.append(" ".join(f"{x:.2f}" for x in os.getloadavg()))
     text = report(results, sims, loads)
     print(text)

@@ -61,8 +61,19 @@ def _qmul(a, b):
 
 
 def error_state(x: np.ndarray, q_hover) -> np.ndarray:
-    """(dp, dv, dtheta, domega): dtheta = 2 vec(q_hover* q), the scalar part made positive."""
-    return error_states(np.asarray(x, float)[:, None], q_hover)[0]
+    """(dp, dv, dtheta, domega): dtheta = 2 vec(q_hover* q), the scalar part made positive (one state,
+    in floats: it runs at every wingbeat start of every flight)."""
+    x = np.asarray(x, float)
+    qw, qx, qy, qz = x[6:10] / math.sqrt(float(x[6:10] @ x[6:10]))
+    hw, hx, hy, hz = (float(c) for c in q_hover)
+    # conj(q_hover) q, Hamilton's product
+    w = hw * qw + hx * qx + hy * qy + hz * qz
+    v = (hw * qx - qw * hx - (hy * qz - hz * qy), hw * qy - qw * hy - (hz * qx - hx * qz),
+         hw * qz - qw * hz - (hx * qy - hy * qx))
+    sign = 2.0 if w >= 0 else -2.0
+    out = np.empty(12)
+    out[0:6], out[6:9], out[9:12] = x[0:6], (sign * v[0], sign * v[1], sign * v[2]), x[10:13]
+    return out
 
 
 def error_states(xs: np.ndarray, q_hover) -> np.ndarray:

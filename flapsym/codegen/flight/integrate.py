@@ -100,8 +100,8 @@ class Integrator:
 
     def many(self, X: np.ndarray, P: np.ndarray) -> np.ndarray:
         """interval() of each column of X (13 x n) with the parameters of that column of P (the inputs,
-        then a and b - a), in one call of the integrator mapped over the n columns: 13 x n len(GRID),
-        column block k the states of column k."""
+        then a and b - a), in one call of the integrator mapped over the n columns (serially: the Python
+        round trip per interval is what it saves): 13 x n len(GRID), column block k the states of column k."""
         n = X.shape[1]
         if n not in self._mapped:
             self._mapped[n] = self._solver.map(n)
@@ -119,9 +119,14 @@ def _scratch() -> str:
     return path
 
 
-@lru_cache(maxsize=None)
 def dynamics(paper: str, averaged: bool, tol: float = TOLERANCE) -> Integrator:
-    """The integrator of a paper's generated dynamics, built (and compiled) once per process."""
+    """The integrator of a paper's generated dynamics, built (and compiled) once per process (however
+    the arguments are spelled: lru_cache alone tells dynamics(p, False) from dynamics(p, averaged=False))."""
+    return _dynamics(paper, bool(averaged), float(tol))
+
+
+@lru_cache(maxsize=None)
+def _dynamics(paper: str, averaged: bool, tol: float) -> Integrator:
     name = "averaged_flight_dynamics" if averaged else "flight_dynamics"
     return Integrator(load_function(paper, name), timed=not averaged, tol=tol)
 

@@ -95,10 +95,12 @@ class Craft:
         if self.paper == "doman2009":
             for w, d in ((0, 1), (2, 3)):
                 u[w] = max(u[w], 0.5 * self.u_hover[w])
-                u[d] = np.clip(u[d], -0.4 * u[w], 0.4 * u[w])  # |delta| < omega / 2
+                u[d] = min(max(u[d], -0.4 * u[w]), 0.4 * u[w])  # |delta| < omega / 2
         else:
-            u[[0, 3]] = np.clip(u[[0, 3]], 0.05, 0.95)  # the domain of rho
-            u[[1, 4]] = np.maximum(u[[1, 4]], -0.9)
+            for k in (0, 3):
+                u[k] = min(max(u[k], 0.05), 0.95)  # the domain of rho
+            for k in (1, 4):
+                u[k] = max(u[k], -0.9)
         return u
 
     def inputs(self, offset) -> np.ndarray:
