@@ -133,8 +133,21 @@ def _hover(c, args) -> dict:
     from .hover import measure
     from .integrate import TOLERANCE
 
-    progress = None if args.quiet else (lambda text: print(f"  hover: {text}", file=sys.stderr))
-    m = measure(c, wingbeats=args.wingbeats or 150, batch=args.batch, progress=progress)
+    bar = None
+    if not args.quiet:
+        from rich.console import Console
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+        bar = Progress(TextColumn("hover: {task.fields[what]}"), BarColumn(), TimeElapsedColumn(),
+                       console=Console(stderr=True))
+        task = bar.add_task("", total=1.0, what="")
+        bar.start()
+    try:
+        progress = None if bar is None else (lambda what, done: bar.update(task, completed=done, what=what))
+        m = measure(c, wingbeats=args.wingbeats or 150, batch=args.batch, progress=progress)
+    finally:
+        if bar:
+            bar.stop()
     for n in m["nominal"]:
         for v in n["orders"].values():
             v["within_0_2"] = abs(v["fitted_order"] - v["predicted_order"]) <= 0.2

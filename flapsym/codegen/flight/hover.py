@@ -25,7 +25,7 @@ import casadi as ca
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
-from .integrate import GRID, Integrator, check_envelope, dynamics, kinks, normalised
+from .integrate import GRID, Integrator, check_envelope, dynamics, kinks, outside_envelope
 from .vehicle import FORCE_CONSTANTS, Craft, FlightError, load_function
 
 # Bryson's rule: the error each state may have (m, m/s, rad, rad/s), of the integral of the position error
@@ -34,7 +34,9 @@ STATE_SCALE = (1e-4,) * 3 + (1e-2,) * 3 + (0.1,) * 3 + (5.0,) * 3
 SCALES = {
     # closed-loop poles below 35 rad/s, far below the wingbeat (800 rad/s); the integral's near 10 rad/s
     "schenato2003": {"state": STATE_SCALE, "integral": 5e-6, "input": 0.002},
-    # closed-loop poles below DOMAN_POLES rad/s, far below the wingbeat (384 rad/s)
+    # poles 8 to 18 rad/s, far below the wingbeat (384 rad/s): twice that and the wings' inputs, each
+    # changed at its own start, feed the O(T) rate oscillation back into a growing limit cycle; the yaw
+    # torque L (differential split cycle) gets ten times the authority, or yaw settles last and slowly
     "doman2009": {"state": STATE_SCALE, "integral": 2e-6, "input": (1e-4, 1e-4, 1e-3, 1e-4, 1e-4)},
 }
 PERTURBATIONS = ((3e-3, -2e-3, 2e-3, 0, 0, 0, math.radians(5), math.radians(-3), math.radians(4), 2.0, -1.0, 1.0),
@@ -49,7 +51,9 @@ BATCH_WINGBEATS = {"schenato2003": 60, "doman2009": 90}
 # only: the second-order correction of the averaged dynamics, the mean of (d ftilde / dx) W, vanishes, and
 # the averaged closed loop's equilibrium moves by O(T^2). About it the flapping vehicle oscillates by
 # O(T) in v and omega and by O(T^2) in p and q (as in open loop); the feedback reads the averaged state
-# (its estimate is O(T^2) off), so it adds no O(T) offset.
+# (its estimate is O(T^2) off), so it adds no O(T) offset. doman2009 alike: its wrench too depends on
+# time and the inputs only, and with the wings at their own periods ftilde is the sum of two zero-mean
+# periodic terms, each of the same orders; their relative phase sets the constant, not the order.
 PREDICTED = {"position": 2, "velocity": 1, "attitude": 2, "rate": 1}
 STATE_NAMES = ("p_x", "p_y", "p_z", "v_x", "v_y", "v_z", "theta_x", "theta_y", "theta_z", "omega_x", "omega_y",
                "omega_z")
@@ -193,23 +197,19 @@ class Flight:
         self.lengths = self.craft.wingbeat(self.u)
         self.next_start = min(o + n for o, n in zip(self.origins, self.lengths))
         self.edges = kinks(self.craft, self.u, self.t, min(self.next_start, self.t_end), self.origins)[1:]
-
-    def parameters(self) -> np.ndarray:
-        """The integrator's parameters for the next smooth interval (inputs, its start and length)."""
-        b = self.edges[0]
+        # the integrator's parameters but the interval's start and length: fixed until the next start
         inputs = self.craft.timed_inputs(self.p, self.u, self.origins)
-        return np.concatenate([np.asarray(v, float).ravel() for v in inputs] + [[self.t, b - self.t]])
+        self.inputs = np.concatenate([np.asarray(v, float).ravel() for v in inputs])
 
-    def advance(self, xs: np.ndarray, averaged: ca.Function) -> None:
-        """Take the integrated interval (13 x len(GRID)); at a wingbeat start, set the starting wings' inputs."""
+    def take(self, xs: np.ndarray, times: np.ndarray, integral: np.ndarray, x_end: np.ndarray,
+             averaged: ca.Function) -> None:
+        """Take the integrated interval: its samples (13 x len(GRID)) at `times`, the Simpson integral of x
+        over it, its normalised end state; at a wingbeat start, set the starting wings' inputs."""
         a, b = self.t, self.edges.pop(0)
         self.samples.append(xs)
-        self.sample_times.append(a + (b - a) * np.asarray(GRID))
-        # Simpson's rule on the interval's five points (its start and GRID), where x is smooth
-        self.intervals.append((a, (b - a) / 12 * (self.x + 4 * xs[:, 0] + 2 * xs[:, 1] + 4 * xs[:, 2] + xs[:, 3])))
-        self.x = normalised(xs[:, -1])
-        self.t = b
-        check_envelope(self.x, b)
+        self.sample_times.append(times)
+        self.intervals.append((a, integral))
+        self.x, self.t = x_end, b
         if self.edges:
             return
         if b >= self.t_end * (1 - 1e-12):
@@ -240,28 +240,42 @@ class Flight:
                 np.array(self.starts))
 
 
-def fly_all(flights: list[Flight], integrator: Integrator | None = None) -> list[Flight]:
+def fly_all(flights: list[Flight], integrator: Integrator | None = None, progress=None) -> list[Flight]:
     """Fly every flight at once: each step integrates each unfinished flight's next smooth interval (each
     between its own kinks), all in one call of the integrator mapped over them. A flight that diverges
-    stops and keeps its reason."""
+    stops and keeps its reason. progress(fraction of the flights' total time flown), now and then."""
     if not flights:
         return flights
     integrator = integrator or dynamics(flights[0].craft.paper, averaged=False)
     averaged = load_function(flights[0].craft.paper, "averaged_flight_dynamics")
+    total, step = sum(f.t_end for f in flights), 0
     while True:
         active = [k for k, f in enumerate(flights) if not f.done]
         if not active:
             return flights
+        step += 1
+        if progress is not None and step % 50 == 0:
+            progress(sum(f.t_end if f.done else f.t for f in flights) / total)
         X = np.column_stack([flights[k].x for k in active])
-        P = np.column_stack([flights[k].parameters() for k in active])
-        xs = integrator.many(X, P)
-        n = len(GRID)
+        a = np.array([flights[k].t for k in active])
+        h = np.array([flights[k].edges[0] for k in active]) - a
+        P = np.vstack([np.column_stack([flights[k].inputs for k in active]), a, h])
+        xs = integrator.many(X, P).reshape(13, len(active), len(GRID))
+        # Simpson's rule on each interval's five points (its start and GRID), where x is smooth
+        integrals = h / 12 * (X + 4 * xs[:, :, 0] + 2 * xs[:, :, 1] + 4 * xs[:, :, 2] + xs[:, :, 3])
+        ends = xs[:, :, -1].copy()
+        ends[6:10] /= np.sqrt(np.sum(ends[6:10] ** 2, axis=0))  # normalised(): round-off drift of |q|
+        times = a[:, None] + h[:, None] * np.asarray(GRID)
+        outside = outside_envelope(ends)
         for j, k in enumerate(active):
             f = flights[k]
-            try:
-                f.advance(xs[:, j * n:(j + 1) * n], averaged)
-            except FlightError as exc:
-                f.failure, f.done = str(exc), True
+            if outside[j]:
+                try:
+                    check_envelope(ends[:, j], a[j] + h[j])
+                except FlightError as exc:
+                    f.failure, f.done = str(exc), True
+                    continue
+            f.take(xs[:, j, :], times[j], integrals[:, j], ends[:, j], averaged)
 
 
 def fly_hover(craft: Craft, d: Design, e0, wingbeats: int, integrator: Integrator | None = None,
@@ -291,17 +305,24 @@ def summary(times, errors, estimates, starts, period: float, tail_wingbeats: int
     """Per block, the residual limit-cycle amplitude (the largest error over the last `tail_wingbeats`);
     convergence (the averaged state's error at the wingbeat starts, weighted by the state scales, ends
     below a fifth of its initial size); the settling time (after which that weighted error stays below
-    5 % of its initial size, or twice its final level if that is larger)."""
+    5 % of its initial size, or twice its final level if that is larger; the run's length if it did not
+    converge)."""
     tail = times[-1] - tail_wingbeats * period
     late = times >= tail
     weighted = np.linalg.norm(estimates / np.asarray(state_scale), axis=1)
     level = float(weighted[starts >= tail].max())
     bound = max(0.05 * weighted[0], 2 * level)
     outside = np.nonzero(weighted > bound)[0]
-    settled = float(starts[outside[-1] + 1]) if len(outside) and outside[-1] + 1 < len(starts) else 0.0
+    converged = bool(level < 0.2 * weighted[0])
+    if not converged:  # not settled within the run
+        settled = float(times[-1])
+    elif not len(outside):
+        settled = 0.0
+    else:  # the start after the last one outside the bound; the run's end if it never came back inside
+        settled = float(starts[outside[-1] + 1]) if outside[-1] + 1 < len(starts) else float(times[-1])
     return {"residual": {n: float(np.linalg.norm(errors[late][:, rows], axis=1).max()) for n, rows in BLOCKS.items()},
-            "converged": bool(level < 0.2 * weighted[0]),
-            "settling_s": settled if len(outside) else 0.0,
+            "converged": converged,
+            "settling_s": settled,
             "final_weighted_error": level, "initial_weighted_error": float(weighted[0])}
 
 
@@ -321,13 +342,16 @@ def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 10
     input_rank = int(np.linalg.matrix_rank(d.B))
     scaled = [craft.scaled(k) for k in factors]
     designs = [design(ck) for ck in scaled]
+    # the progress: the nominal flights' share of the work, then the batch's (as wingbeats flown)
+    nominal_work = sum(int(round(wingbeats / k)) for k in factors) * len(perturbations)
+    share = nominal_work / (nominal_work + batch * batch_wingbeats)
+    report = (lambda what, lo, hi: (lambda x: progress(what, lo + (hi - lo) * x))) if progress else None
     flights = fly_all([Flight(ck, dk, np.asarray(e0, float), int(round(wingbeats / k)))
-                       for e0 in perturbations for k, ck, dk in zip(factors, scaled, designs)])
+                       for e0 in perturbations for k, ck, dk in zip(factors, scaled, designs)],
+                      progress=report and report("nominal perturbations at T, T/2, T/4", 0.0, share))
     failed = [f.failure for f in flights if f.failure]
     if failed:
         raise FlightError(f"a nominal hover flight diverged: {failed[0]}")
-    if progress:
-        progress(f"{len(flights)} nominal flights")
     nominal = []
     for i, e0 in enumerate(perturbations):
         runs = [{"period_s": f.craft.period, **summary(*f.record(), f.craft.period, state_scale=scales)}
@@ -344,9 +368,7 @@ def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 10
         # each force constant off by up to 10 % (doman2009: k_L and k_D independently)
         draw = rng.uniform(0.9, 1.1, len(FORCE_CONSTANTS[craft.paper]))
         members.append(Flight(craft, d, e0, batch_wingbeats, draw))
-    fly_all(members)
-    if progress:
-        progress(f"batch of {batch}")
+    fly_all(members, progress=report and report(f"batch of {batch}", share, 1.0))
     outcomes = []
     for f in members:
         force = float(f.force_scale[0]) if len(f.force_scale) == 1 else list(map(float, f.force_scale))

@@ -143,6 +143,15 @@ _LIMITS = (("position", slice(0, 3), ENVELOPE["position"]), ("speed", slice(3, 6
            ("rate", slice(10, 13), ENVELOPE["rate"]))
 
 
+def outside_envelope(xs: np.ndarray) -> np.ndarray:
+    """For each column of xs (13 x n): whether check_envelope would stop it (non-finite or outside)."""
+    bad = ~np.all(np.isfinite(xs), axis=0)
+    with np.errstate(invalid="ignore", over="ignore"):
+        for _, rows, limit in _LIMITS:
+            bad |= np.sum(xs[rows] ** 2, axis=0) > limit**2
+    return bad
+
+
 def check_envelope(x: np.ndarray, t: float, t_start: float = 0.0) -> None:
     if not math.isfinite(float(x.sum())):
         raise FlightError(f"the state became non-finite at t = {t:.6g} s")
