@@ -154,7 +154,9 @@ def test_doman2009_wings_change_their_inputs_at_their_own_wingbeat_starts():
 
     c = craft("doman2009", load(DEFAULT_VEHICLES["doman2009"]))
     changes = {0: [], 1: []}
-    original = hover._command
+    from flapsym.codegen.flight import flights
+
+    original = flights._command
 
     def spy(craft_, d, u, e_hat, z, starting):
         out = original(craft_, d, u, e_hat, z, starting)
@@ -167,12 +169,12 @@ def test_doman2009_wings_change_their_inputs_at_their_own_wingbeat_starts():
 
     e0 = np.zeros(12)
     e0[11] = 2.0  # a rate about z_B: the allocation answers with differential frequency
-    hover._command = spy
+    flights._command = spy
     try:
-        flight = hover.Flight(c, hover.design(c), e0, 10)
-        hover.fly_all([flight])
+        flight = flights.Flight(c, hover.design(c), e0, 10)
+        flights.fly_all([flight])
     finally:
-        hover._command = original
+        flights._command = original
     t, e, est, starts = flight.record()
     assert flight.failure is None and len(starts) > 10  # more starts than wingbeats: the wings are apart
     assert len(changes[0]) >= 10 and len(changes[1]) >= 10

@@ -19,13 +19,13 @@ feedback would hold the phase of the oscillation there, an O(T) offset, as an er
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
-from .integrate import GRID, Integrator, check_envelope, dynamics, kinks, outside_envelope
+from .flights import Flight, error_state, fly_all, state_of
 from .vehicle import FORCE_CONSTANTS, Craft, FlightError, load_function
 
 # Bryson's rule: the error each state may have (m, m/s, rad, rad/s), of the integral of the position error
@@ -57,46 +57,6 @@ BATCH_WINGBEATS = {"schenato2003": 60, "doman2009": 90}
 PREDICTED = {"position": 2, "velocity": 1, "attitude": 2, "rate": 1}
 STATE_NAMES = ("p_x", "p_y", "p_z", "v_x", "v_y", "v_z", "theta_x", "theta_y", "theta_z", "omega_x", "omega_y",
                "omega_z")
-
-
-def _qmul(a, b):
-    aw, av, bw, bv = a[0], np.asarray(a[1:]), b[0], np.asarray(b[1:])
-    return np.r_[aw * bw - av @ bv, aw * bv + bw * av + np.cross(av, bv)]
-
-
-def error_state(x: np.ndarray, q_hover) -> np.ndarray:
-    """(dp, dv, dtheta, domega): dtheta = 2 vec(q_hover* q), the scalar part made positive (one state,
-    in floats: it runs at every wingbeat start of every flight)."""
-    x = np.asarray(x, float)
-    qw, qx, qy, qz = x[6:10] / math.sqrt(float(x[6:10] @ x[6:10]))
-    hw, hx, hy, hz = (float(c) for c in q_hover)
-    # conj(q_hover) q, Hamilton's product
-    w = hw * qw + hx * qx + hy * qy + hz * qz
-    v = (hw * qx - qw * hx - (hy * qz - hz * qy), hw * qy - qw * hy - (hz * qx - hx * qz),
-         hw * qz - qw * hz - (hx * qy - hy * qx))
-    sign = 2.0 if w >= 0 else -2.0
-    out = np.empty(12)
-    out[0:6], out[6:9], out[9:12] = x[0:6], (sign * v[0], sign * v[1], sign * v[2]), x[10:13]
-    return out
-
-
-def error_states(xs: np.ndarray, q_hover) -> np.ndarray:
-    """error_state of each column of xs (13 x n), at once."""
-    q = xs[6:10] / np.linalg.norm(xs[6:10], axis=0)
-    w0, v0 = q_hover[0], -np.asarray(q_hover[1:], float)[:, None]
-    w = w0 * q[0] - (v0 * q[1:]).sum(axis=0)
-    a, b = v0[:, 0], q[1:]
-    cross = np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-    v = w0 * q[1:] + q[0] * v0 + cross
-    v = v * np.where(w >= 0, 1.0, -1.0)
-    return np.vstack([xs[0:6], 2 * v, xs[10:13]]).T
-
-
-def state_of(e: np.ndarray, q_hover) -> np.ndarray:
-    dq = np.r_[1.0, e[6:9] / 2]
-    q = _qmul(q_hover, dq / np.linalg.norm(dq))
-    return np.r_[e[0:6], q, e[9:12]]
-
 
 @dataclass
 class Design:
@@ -162,142 +122,6 @@ def design(craft: Craft) -> Design:
     K = np.linalg.solve(R, Bc.T @ P) @ Vc.T
     held = sorted({STATE_NAMES[i] for v in V_unc.T for i in np.nonzero(np.abs(v) > 1e-3)[0]})
     return Design(A, B, K, M, rank, list(V_unc.T), np.linalg.eigvals(Ac - Bc @ K @ Vc), held)
-
-
-@dataclass
-class Flight:
-    """One hover flight: its vehicle, design, initial error, length and parameter error, and what it flew:
-    the samples (every GRID point), the averaged state's error estimated at each wingbeat start, the times
-    of those starts, and why it stopped if it diverged."""
-    craft: Craft
-    design: Design
-    e0: np.ndarray
-    wingbeats: int
-    force_scale: object = 1.0
-    failure: str | None = None
-
-    def __post_init__(self):
-        c = self.craft
-        self.p = c.with_force_error(np.broadcast_to(self.force_scale, len(FORCE_CONSTANTS[c.paper])))
-        self.qh = c.x_hover[6:10]
-        self.x = state_of(np.asarray(self.e0, float), self.qh)
-        self.t = 0.0
-        self.t_end = self.wingbeats * c.period
-        self.z = np.zeros(3)
-        self.samples, self.sample_times = [self.x[:, None]], [np.zeros(1)]
-        self.estimates, self.starts = [error_state(self.x, self.qh)], [0.0]
-        self.intervals = []  # (a, the Simpson integral of x over [a, b]) since the oldest wing's origin
-        self.origins = [0.0] * len(c.wings)
-        self.u = _command(c, self.design, c.u_hover, self.estimates[0], self.z, range(len(c.wings)))
-        self.done = False
-        self._segment()
-
-    def _segment(self) -> None:
-        """The kinks up to the next wingbeat start of either wing (or the end of the run)."""
-        self.lengths = self.craft.wingbeat(self.u)
-        self.next_start = min(o + n for o, n in zip(self.origins, self.lengths))
-        self.edges = kinks(self.craft, self.u, self.t, min(self.next_start, self.t_end), self.origins)[1:]
-        # the integrator's parameters but the interval's start and length: fixed until the next start
-        inputs = self.craft.timed_inputs(self.p, self.u, self.origins)
-        self.inputs = np.concatenate([np.asarray(v, float).ravel() for v in inputs])
-
-    def take(self, xs: np.ndarray, times: np.ndarray, integral: np.ndarray, x_end: np.ndarray,
-             averaged: ca.Function) -> None:
-        """Take the integrated interval: its samples (13 x len(GRID)) at `times`, the Simpson integral of x
-        over it, its normalised end state; at a wingbeat start, set the starting wings' inputs."""
-        a, b = self.t, self.edges.pop(0)
-        self.samples.append(xs)
-        self.sample_times.append(times)
-        self.intervals.append((a, integral))
-        self.x, self.t = x_end, b
-        if self.edges:
-            return
-        if b >= self.t_end * (1 - 1e-12):
-            self.done = True
-            return
-        c, nxt = self.craft, b
-        starting = [w for w, (o, n) in enumerate(zip(self.origins, self.lengths)) if o + n <= nxt * (1 + 1e-12)]
-        # the averaged model's state at this start: the starting wing's last wingbeat's mean (its
-        # oscillation averages out, to O(T^2)) carried half a wingbeat on by the averaged dynamics
-        t0 = self.origins[starting[0]]
-        mean = sum(i for a_, i in self.intervals if a_ >= t0 - 1e-12 * nxt) / (nxt - t0)
-        estimate = mean + (nxt - t0) / 2 * np.array(averaged(c.p, c.body, self.u, mean)).ravel()
-        e_hat = error_state(estimate, self.qh)
-        self.z = self.z + (nxt - self.starts[-1]) * self.estimates[-1][0:3]  # the integral, forward Euler
-        self.u = _command(c, self.design, self.u, e_hat, self.z, starting)
-        for w in starting:
-            self.origins[w] = nxt
-        oldest = min(self.origins)
-        self.intervals = [i for i in self.intervals if i[0] >= oldest - 1e-12 * nxt]
-        self.estimates.append(e_hat)
-        self.starts.append(nxt)
-        self._segment()
-
-    def record(self):
-        """(times, error states, the averaged state's error estimated at each wingbeat start, the starts)."""
-        xs = np.hstack(self.samples)
-        return (np.concatenate(self.sample_times), error_states(xs, self.qh), np.array(self.estimates),
-                np.array(self.starts))
-
-
-def fly_all(flights: list[Flight], integrator: Integrator | None = None, progress=None) -> list[Flight]:
-    """Fly every flight at once: each step integrates each unfinished flight's next smooth interval (each
-    between its own kinks), all in one call of the integrator mapped over them. A flight that diverges
-    stops and keeps its reason. progress(fraction of the flights' total time flown), now and then."""
-    if not flights:
-        return flights
-    integrator = integrator or dynamics(flights[0].craft.paper, averaged=False)
-    averaged = load_function(flights[0].craft.paper, "averaged_flight_dynamics")
-    total, step = sum(f.t_end for f in flights), 0
-    while True:
-        active = [k for k, f in enumerate(flights) if not f.done]
-        if not active:
-            return flights
-        step += 1
-        if progress is not None and step % 50 == 0:
-            progress(sum(f.t_end if f.done else f.t for f in flights) / total)
-        X = np.column_stack([flights[k].x for k in active])
-        a = np.array([flights[k].t for k in active])
-        h = np.array([flights[k].edges[0] for k in active]) - a
-        P = np.vstack([np.column_stack([flights[k].inputs for k in active]), a, h])
-        xs = integrator.many(X, P).reshape(13, len(active), len(GRID))
-        # Simpson's rule on each interval's five points (its start and GRID), where x is smooth
-        integrals = h / 12 * (X + 4 * xs[:, :, 0] + 2 * xs[:, :, 1] + 4 * xs[:, :, 2] + xs[:, :, 3])
-        ends = xs[:, :, -1].copy()
-        ends[6:10] /= np.sqrt(np.sum(ends[6:10] ** 2, axis=0))  # normalised(): round-off drift of |q|
-        times = a[:, None] + h[:, None] * np.asarray(GRID)
-        outside = outside_envelope(ends)
-        for j, k in enumerate(active):
-            f = flights[k]
-            if outside[j]:
-                try:
-                    check_envelope(ends[:, j], a[j] + h[j])
-                except FlightError as exc:
-                    f.failure, f.done = str(exc), True
-                    continue
-            f.take(xs[:, j, :], times[j], integrals[:, j], ends[:, j], averaged)
-
-
-def fly_hover(craft: Craft, d: Design, e0, wingbeats: int, integrator: Integrator | None = None,
-              force_scale=1.0):
-    """One hover flight from x = state_of(e0) for `wingbeats` nominal wingbeats, each wing's inputs set at
-    its own wingbeat starts from the estimated averaged state; force_scale multiplies the force constants
-    (a parameter error the design ignores). Returns Flight.record(); raises FlightError if it diverges."""
-    (f,) = fly_all([Flight(craft, d, np.asarray(e0, float), wingbeats, force_scale)], integrator)
-    if f.failure:
-        raise FlightError(f.failure)
-    return f.record()
-
-
-def _command(craft: Craft, d: Design, u: np.ndarray, e_hat: np.ndarray, z: np.ndarray, starting) -> np.ndarray:
-    """The inputs after the wings `starting` begin a wingbeat: theirs (and the shared ones) from the
-    feedback through the allocation, the other wing's kept until its own start."""
-    w = -d.K @ np.concatenate([e_hat, z])
-    new = craft.u_hover + d.M @ w
-    out = np.array(u, float)
-    for k in [i for wing in starting for i in craft.wings[wing]] + list(craft.shared_inputs):
-        out[k] = new[k]
-    return craft.saturated(out)
 
 
 def summary(times, errors, estimates, starts, period: float, tail_wingbeats: int = 20,

@@ -60,7 +60,8 @@ def hover_plots(directory: Path, craft) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .hover import BLOCKS, FACTORS, PERTURBATIONS, design, fly_hover
+    from .flights import fly_hover
+    from .hover import BLOCKS, FACTORS, PERTURBATIONS, design
 
     directory.mkdir(parents=True, exist_ok=True)
     fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
