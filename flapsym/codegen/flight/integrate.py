@@ -32,23 +32,24 @@ INSIDE = 1e-12  # how far inside its interval an end is evaluated, as a fraction
 ENVELOPE = {"position": 10.0, "speed": 100.0, "rate": 1e4}  # m, m/s, rad/s: beyond, the run has diverged
 
 
-def kinks(craft: Craft, u: np.ndarray, t0: float, t1: float) -> list[float]:
+def kinks(craft: Craft, u: np.ndarray, t0: float, t1: float, origins=(0.0, 0.0)) -> list[float]:
     """The times in (t0, t1) where either wing reverses or starts a wingbeat, sorted, with t0 and t1.
 
-    doman2009: wing W's wingbeat lasts 2 pi / omega_W and its upstroke pi / (omega_W - delta_W)
-    (split_cycle.upstroke_end); schenato2003: the wingbeat lasts T and wing w's downstroke rho_w T."""
+    doman2009: wing W's wingbeats start at origins[W] + k 2 pi / omega_W and its upstroke lasts
+    pi / (omega_W - delta_W) (split_cycle.upstroke_end); schenato2003: the wingbeat lasts T from t = 0
+    and wing w's downstroke rho_w T."""
     if craft.paper == "doman2009":
         wings = [(2 * math.pi / u[0], math.pi / (u[0] - u[1])), (2 * math.pi / u[2], math.pi / (u[2] - u[3]))]
-        marks = [(P, (0.0, d)) for P, d in wings]
+        marks = [(P, o, (0.0, d)) for (P, d), o in zip(wings, origins)]
     else:
         T = craft.p[3]
-        marks = [(T, (0.0, u[0] * T, u[3] * T))]
+        marks = [(T, 0.0, (0.0, u[0] * T, u[3] * T))]
     times = {t0, t1}
-    for period, offsets in marks:
-        k = math.floor(t0 / period)
-        while k * period < t1:
+    for period, origin, offsets in marks:
+        k = math.floor((t0 - origin) / period)
+        while origin + k * period < t1:
             for d in offsets:
-                t = k * period + d
+                t = origin + k * period + d
                 if t0 < t < t1:
                     times.add(t)
             k += 1
@@ -82,6 +83,7 @@ class Integrator:
         if self.compiled:
             opts.update({"jit": True, "compiler": "shell", "jit_cleanup": False,
                          "jit_options": {"flags": ["-O2"], "verbose": False, "cleanup": False}})
+        self._mapped = {}
         # CasADi writes the JIT's C source and objects into the working directory: build in a temporary one
         here = os.getcwd()
         os.chdir(_scratch())
@@ -96,6 +98,15 @@ class Integrator:
         params = np.concatenate([np.asarray(v, float).ravel() for v in inputs] + [[a, b - a]])
         return np.array(self._solver(x0=x, p=params)["xf"])
 
+    def many(self, X: np.ndarray, P: np.ndarray) -> np.ndarray:
+        """interval() of each column of X (13 x n) with the parameters of that column of P (the inputs,
+        then a and b - a), in one call of the integrator mapped over the n columns (serially: the Python
+        round trip per interval is what it saves): 13 x n len(GRID), column block k the states of column k."""
+        n = X.shape[1]
+        if n not in self._mapped:
+            self._mapped[n] = self._solver.map(n)
+        return np.array(self._mapped[n](x0=X, p=P)["xf"])
+
 
 @lru_cache(maxsize=None)
 def _scratch() -> str:
@@ -108,9 +119,14 @@ def _scratch() -> str:
     return path
 
 
-@lru_cache(maxsize=None)
 def dynamics(paper: str, averaged: bool, tol: float = TOLERANCE) -> Integrator:
-    """The integrator of a paper's generated dynamics, built (and compiled) once per process."""
+    """The integrator of a paper's generated dynamics, built (and compiled) once per process (however
+    the arguments are spelled: lru_cache alone tells dynamics(p, False) from dynamics(p, averaged=False))."""
+    return _dynamics(paper, bool(averaged), float(tol))
+
+
+@lru_cache(maxsize=None)
+def _dynamics(paper: str, averaged: bool, tol: float) -> Integrator:
     name = "averaged_flight_dynamics" if averaged else "flight_dynamics"
     return Integrator(load_function(paper, name), timed=not averaged, tol=tol)
 
@@ -119,24 +135,37 @@ def normalised(x: np.ndarray) -> np.ndarray:
     """The state with its quaternion projected back onto |q| = 1 (round-off drift only; R(q) in the
     generated functions is normalised anyway)."""
     y = np.array(x, float)
-    y[6:10] /= np.linalg.norm(y[6:10])
+    y[6:10] /= math.sqrt(float(y[6:10] @ y[6:10]))
     return y
 
 
+_LIMITS = (("position", slice(0, 3), ENVELOPE["position"]), ("speed", slice(3, 6), ENVELOPE["speed"]),
+           ("rate", slice(10, 13), ENVELOPE["rate"]))
+
+
+def outside_envelope(xs: np.ndarray) -> np.ndarray:
+    """For each column of xs (13 x n): whether check_envelope would stop it (non-finite or outside)."""
+    bad = ~np.all(np.isfinite(xs), axis=0)
+    with np.errstate(invalid="ignore", over="ignore"):
+        for _, rows, limit in _LIMITS:
+            bad |= np.sum(xs[rows] ** 2, axis=0) > limit**2
+    return bad
+
+
 def check_envelope(x: np.ndarray, t: float, t_start: float = 0.0) -> None:
-    if not np.all(np.isfinite(x)):
+    if not math.isfinite(float(x.sum())):
         raise FlightError(f"the state became non-finite at t = {t:.6g} s")
-    for what, rows, limit in (("position", slice(0, 3), ENVELOPE["position"]),
-                              ("speed", slice(3, 6), ENVELOPE["speed"]), ("rate", slice(10, 13), ENVELOPE["rate"])):
-        size = float(np.linalg.norm(x[rows]))
+    for what, rows, limit in _LIMITS:
+        size = math.sqrt(float(x[rows] @ x[rows]))
         if size > limit:
             raise FlightError(f"the {what} left its envelope at t = {t:.6g} s: |{what}| = {size:.3g} > {limit:g}")
 
 
 def fly(craft: Craft, integrator: Integrator, x0, u, t_end: float, progress=None):
-    """Integrate from x0 at t = 0 to t_end with constant inputs u, interval by interval between kinks.
-    Returns (times, states) at every GRID point of every interval (t = 0 first)."""
-    inputs = (craft.p, craft.body, u)
+    """Integrate from x0 at t = 0 to t_end with constant inputs u (both wings' wingbeats from t = 0),
+    interval by interval between kinks. Returns (times, states) at every GRID point of every interval
+    (t = 0 first)."""
+    inputs = craft.timed_inputs(craft.p, u, (0.0, 0.0)) if integrator.timed else (craft.p, craft.body, u)
     edges = kinks(craft, u, 0.0, t_end)
     times, states = [0.0], [np.asarray(x0, float)]
     x = states[0]
