@@ -254,3 +254,21 @@ def test_a_vectorised_point_has_the_same_bits_alone_and_anywhere_in_a_batch(func
         for whole, reverse, one in zip(batch, backwards, alone):
             np.testing.assert_array_equal(whole[k], one[0])
             np.testing.assert_array_equal(reverse[len(samples) - 1 - k], one[0])
+
+
+def test_parameters_shared_or_per_point_are_checked_alike():
+    """Parameters shared by every point are checked once, per-point parameters at each point: a bad
+    field is named either way, and nothing is returned."""
+    valid = VALID["doman2009"]["average_wrench"]
+    p = np.array([valid["p"][q.name] for q in doman2009_exports.PARAMS.fields])
+    u = np.tile(valid["u"], (5, 1))
+    bad = p.copy()
+    bad[0] = -1.0  # k_L
+    with pytest.raises(ValueError, match=r"p\.k_L = -1\.0 .*outside its domain"):
+        flapsym.doman2009.average_wrench(bad, u)
+    per_point = np.tile(p, (5, 1))
+    per_point[3, 0] = np.nan
+    with pytest.raises(ValueError, match=r"p\.k_L = nan at point \(3,\) is not finite"):
+        flapsym.doman2009.average_wrench(per_point, u)
+    np.testing.assert_array_equal(flapsym.doman2009.average_wrench(np.tile(p, (5, 1)), u),
+                                  flapsym.doman2009.average_wrench(p, u))

@@ -43,10 +43,33 @@ static double flapsym_bessel_j1(double x)
     return 0.5*x*s;
 }
 
+/* The subexpressions of flapsym_doman2009_params_from_geometry that depend on the parameters alone (see flapsym_doman2009_params_from_geometry_points). */
+static void flapsym_doman2009_params_from_geometry_shared(const double *p_in, double shared[4])
+{
+    const double R = p_in[0];
+    const double b = p_in[1];
+    const double c = p_in[2];
+    const double alpha = p_in[3];
+    const double rho = p_in[4];
+    const flapsym_real x0 = FLAPSYM_REAL(0.318309886183790671538)*alpha;
+    const flapsym_real x1 = R*b;
+    const flapsym_real x2 = R*R;
+    const flapsym_real x3 = b*b;
+    const flapsym_real x4 = x2 + x3;
+    const flapsym_real x5 = x1 + x4;
+    const flapsym_real x6 = FLAPSYM_REAL(0.0416666666666666666667)*x5*R*c*rho;
+    const flapsym_real x7 = FLAPSYM_REAL(1.0)/x5;
+    shared[0] = x6*((FLAPSYM_REAL(1.58)*FLAPSYM_SIN(FLAPSYM_REAL(3.14159265358979323846)*((FLAPSYM_REAL(2.13)*x0) - FLAPSYM_REAL(0.04)))) + FLAPSYM_REAL(0.225));
+    shared[1] = x6*(FLAPSYM_REAL(1.92) - (FLAPSYM_REAL(1.55)*FLAPSYM_COS(FLAPSYM_REAL(3.14159265358979323846)*((FLAPSYM_REAL(2.04)*x0) - FLAPSYM_REAL(0.05455555555555556)))));
+    shared[2] = -FLAPSYM_REAL(0.2)*x7*c*((FLAPSYM_REAL(2.0)*x1) + x2 + (FLAPSYM_REAL(3.0)*x3));
+    shared[3] = FLAPSYM_REAL(0.6)*x4*x7*(R + b);
+}
+
 /* flapsym_doman2009_params_from_geometry at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
 FLAPSYM_POINTS_CLONES
 static void flapsym_doman2009_params_from_geometry_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
-    double *const out[], int status[])
+    double *const out[], int status[], const double shared[4u*FLAPSYM_POINTS_BLOCK],
+    int per_point)
 {
     double points_R[FLAPSYM_POINTS_BLOCK];
     double points_b[FLAPSYM_POINTS_BLOCK];
@@ -64,11 +87,7 @@ static void flapsym_doman2009_params_from_geometry_block(size_t first, size_t co
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
-        points_R[lane] = in[0][(point*stride[0]) + 0];
-        points_b[lane] = in[0][(point*stride[0]) + 1];
-        points_c[lane] = in[0][(point*stride[0]) + 2];
         points_alpha[lane] = in[0][(point*stride[0]) + 3];
-        points_rho[lane] = in[0][(point*stride[0]) + 4];
         points_w[lane] = in[0][(point*stride[0]) + 5];
         points_dx_R[lane] = in[0][(point*stride[0]) + 6];
         points_dz_R[lane] = in[0][(point*stride[0]) + 7];
@@ -76,14 +95,16 @@ static void flapsym_doman2009_params_from_geometry_block(size_t first, size_t co
         points_dz_L[lane] = in[0][(point*stride[0]) + 9];
         points_A[lane] = in[0][(point*stride[0]) + 10];
         points_eta[lane] = in[0][(point*stride[0]) + 11];
+        if (per_point != 0) {
+            points_R[lane] = in[0][(point*stride[0]) + 0];
+            points_b[lane] = in[0][(point*stride[0]) + 1];
+            points_c[lane] = in[0][(point*stride[0]) + 2];
+            points_rho[lane] = in[0][(point*stride[0]) + 4];
+        }
     }
     FLAPSYM_POINTS_LOOP
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const double R = points_R[lane];
-        const double b = points_b[lane];
-        const double c = points_c[lane];
         const double alpha = points_alpha[lane];
-        const double rho = points_rho[lane];
         const double w = points_w[lane];
         const double dx_R = points_dx_R[lane];
         const double dz_R = points_dz_R[lane];
@@ -91,19 +112,15 @@ static void flapsym_doman2009_params_from_geometry_block(size_t first, size_t co
         const double dz_L = points_dz_L[lane];
         const double A = points_A[lane];
         const double eta = points_eta[lane];
+        const double shared_0 = shared[(0u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_1 = shared[(1u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_2 = shared[(2u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_3 = shared[(3u*FLAPSYM_POINTS_BLOCK) + lane];
         double result[12];
-        const flapsym_real x0 = FLAPSYM_REAL(0.318309886183790671538)*alpha;
-        const flapsym_real x1 = R*b;
-        const flapsym_real x2 = R*R;
-        const flapsym_real x3 = b*b;
-        const flapsym_real x4 = x2 + x3;
-        const flapsym_real x5 = x1 + x4;
-        const flapsym_real x6 = FLAPSYM_REAL(0.0416666666666666666667)*x5*R*c*rho;
-        const flapsym_real x7 = FLAPSYM_REAL(1.0)/x5;
-        result[0] = x6*((FLAPSYM_REAL(1.58)*FLAPSYM_SIN(FLAPSYM_REAL(3.14159265358979323846)*((FLAPSYM_REAL(2.13)*x0) - FLAPSYM_REAL(0.04)))) + FLAPSYM_REAL(0.225));
-        result[1] = x6*(FLAPSYM_REAL(1.92) - (FLAPSYM_REAL(1.55)*FLAPSYM_COS(FLAPSYM_REAL(3.14159265358979323846)*((FLAPSYM_REAL(2.04)*x0) - FLAPSYM_REAL(0.05455555555555556)))));
-        result[2] = -FLAPSYM_REAL(0.2)*x7*c*((FLAPSYM_REAL(2.0)*x1) + x2 + (FLAPSYM_REAL(3.0)*x3));
-        result[3] = FLAPSYM_REAL(0.6)*x4*x7*(R + b);
+        result[0] = shared_0;
+        result[1] = shared_1;
+        result[2] = shared_2;
+        result[3] = shared_3;
         result[4] = alpha;
         result[5] = w;
         result[6] = dx_R;
@@ -126,20 +143,22 @@ static void flapsym_doman2009_params_from_geometry_block(size_t first, size_t co
         block[(11u*FLAPSYM_POINTS_BLOCK) + lane] = result[11];
     }
     for (lane = 0u; lane < count; ++lane) {
-        const double R = points_R[lane];
-        const double b = points_b[lane];
-        const double c = points_c[lane];
-        const double alpha = points_alpha[lane];
-        const double rho = points_rho[lane];
-        const double w = points_w[lane];
-        const double dx_R = points_dx_R[lane];
-        const double dz_R = points_dz_R[lane];
-        const double dx_L = points_dx_L[lane];
-        const double dz_L = points_dz_L[lane];
-        const double A = points_A[lane];
-        const double eta = points_eta[lane];
         int code = FLAPSYM_OK;
-        code = ((((((R - R) + (b - b)) + (c - c)) + (((alpha - alpha) + (rho - rho)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((R > FLAPSYM_REAL(0.0)) & (b > FLAPSYM_REAL(0.0)) & (b < R) & (c > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (rho > FLAPSYM_REAL(0.0)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+if (per_point != 0) {
+            const double R = points_R[lane];
+            const double b = points_b[lane];
+            const double c = points_c[lane];
+            const double alpha = points_alpha[lane];
+            const double rho = points_rho[lane];
+            const double w = points_w[lane];
+            const double dx_R = points_dx_R[lane];
+            const double dz_R = points_dz_R[lane];
+            const double dx_L = points_dx_L[lane];
+            const double dz_L = points_dz_L[lane];
+            const double A = points_A[lane];
+            const double eta = points_eta[lane];
+            code = ((((((R - R) + (b - b)) + (c - c)) + (((alpha - alpha) + (rho - rho)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((R > FLAPSYM_REAL(0.0)) & (b > FLAPSYM_REAL(0.0)) & (b < R) & (c > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (rho > FLAPSYM_REAL(0.0)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
         if ((code == FLAPSYM_OK) && !((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane])))) == FLAPSYM_REAL(0.0))) {
             code = FLAPSYM_ERR_RANGE;
         }
@@ -163,9 +182,49 @@ int flapsym_doman2009_params_from_geometry_points(size_t n, const double *const 
 {
     size_t first;
     int refused = 0;
+    /* the parameters' subexpressions of each point, by lane: computed once when every point shares them */
+    double shared[4u*FLAPSYM_POINTS_BLOCK];
+    double one[4];
+    size_t lane, j;
+    if (stride[0] == 0) {
+        /* the parameters, checked once: the C checks them first, so a refusal is every point's */
+        const double R = in[0][0];
+        const double b = in[0][1];
+        const double c = in[0][2];
+        const double alpha = in[0][3];
+        const double rho = in[0][4];
+        const double w = in[0][5];
+        const double dx_R = in[0][6];
+        const double dz_R = in[0][7];
+        const double dx_L = in[0][8];
+        const double dz_L = in[0][9];
+        const double A = in[0][10];
+        const double eta = in[0][11];
+        const int code = ((((((R - R) + (b - b)) + (c - c)) + (((alpha - alpha) + (rho - rho)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((R > FLAPSYM_REAL(0.0)) & (b > FLAPSYM_REAL(0.0)) & (b < R) & (c > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (rho > FLAPSYM_REAL(0.0)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        if (code != FLAPSYM_OK) {
+            for (first = 0u; first < n; ++first) {
+                status[first] = code;
+            }
+            return (int)n;
+        }
+        flapsym_doman2009_params_from_geometry_shared(in[0], one);
+        for (j = 0u; j < 4u; ++j) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+            }
+        }
+    }
     for (first = 0u; first < n; first += FLAPSYM_POINTS_BLOCK) {
-        flapsym_doman2009_params_from_geometry_block(first, ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK, in, stride,
-            out, status);
+        const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
+        if (stride[0] != 0) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                flapsym_doman2009_params_from_geometry_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                for (j = 0u; j < 4u; ++j) {
+                    shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+                }
+            }
+        }
+        flapsym_doman2009_params_from_geometry_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     for (first = 0u; first < n; ++first) {
         if (status[first] != FLAPSYM_OK) {
@@ -175,10 +234,59 @@ int flapsym_doman2009_params_from_geometry_points(size_t n, const double *const 
     return refused;
 }
 
+/* The subexpressions of flapsym_doman2009_average_wrench that depend on the parameters alone (see flapsym_doman2009_average_wrench_points). */
+static void flapsym_doman2009_average_wrench_shared(const double *p_in, double shared[19])
+{
+    const double k_L = p_in[0];
+    const double k_D = p_in[1];
+    const double x_cp = p_in[2];
+    const double y_cp = p_in[3];
+    const double alpha = p_in[4];
+    const double w = p_in[5];
+    const double dx_R = p_in[6];
+    const double dz_R = p_in[7];
+    const double dx_L = p_in[8];
+    const double dz_L = p_in[9];
+    const double A = p_in[10];
+    const double eta = p_in[11];
+    const flapsym_real x0 = A*k_D;
+    const flapsym_real x1 = flapsym_bessel_j1(A);
+    const flapsym_real x2 = x1*FLAPSYM_SIN(eta);
+    const flapsym_real x3 = x1*FLAPSYM_COS(eta);
+    const flapsym_real x4 = FLAPSYM_REAL(2.0)*x2;
+    const flapsym_real x5 = (A*y_cp) + (x3*w);
+    const flapsym_real x6 = A*k_L;
+    const flapsym_real x7 = x3*k_D;
+    const flapsym_real x8 = k_L*y_cp;
+    const flapsym_real x9 = x_cp*FLAPSYM_SIN(alpha);
+    const flapsym_real x10 = x_cp*k_L*FLAPSYM_COS(alpha);
+    const flapsym_real x11 = x2*k_D;
+    shared[0] = k_L*(A*A);
+    shared[1] = x0*x2;
+    shared[2] = x0*x3;
+    shared[3] = (dz_L*x4) + x5;
+    shared[4] = (dz_R*x4) + x5;
+    shared[5] = x0;
+    shared[6] = dz_L*x6;
+    shared[7] = dx_L*x7;
+    shared[8] = x2*x8;
+    shared[9] = x7*x9;
+    shared[10] = x10*x3;
+    shared[11] = dz_R*x6;
+    shared[12] = dx_R*x7;
+    shared[13] = x6*w;
+    shared[14] = x3*x8;
+    shared[15] = dx_R*x11;
+    shared[16] = x11*x9;
+    shared[17] = x10*x2;
+    shared[18] = dx_L*x11;
+}
+
 /* flapsym_doman2009_average_wrench at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
 FLAPSYM_POINTS_CLONES
 static void flapsym_doman2009_average_wrench_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
-    double *const out[], int status[])
+    double *const out[], int status[], const double shared[19u*FLAPSYM_POINTS_BLOCK],
+    int per_point)
 {
     double points_k_L[FLAPSYM_POINTS_BLOCK];
     double points_k_D[FLAPSYM_POINTS_BLOCK];
@@ -200,83 +308,67 @@ static void flapsym_doman2009_average_wrench_block(size_t first, size_t count, c
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
-        points_k_L[lane] = in[0][(point*stride[0]) + 0];
-        points_k_D[lane] = in[0][(point*stride[0]) + 1];
-        points_x_cp[lane] = in[0][(point*stride[0]) + 2];
-        points_y_cp[lane] = in[0][(point*stride[0]) + 3];
-        points_alpha[lane] = in[0][(point*stride[0]) + 4];
-        points_w[lane] = in[0][(point*stride[0]) + 5];
-        points_dx_R[lane] = in[0][(point*stride[0]) + 6];
-        points_dz_R[lane] = in[0][(point*stride[0]) + 7];
-        points_dx_L[lane] = in[0][(point*stride[0]) + 8];
-        points_dz_L[lane] = in[0][(point*stride[0]) + 9];
         points_A[lane] = in[0][(point*stride[0]) + 10];
-        points_eta[lane] = in[0][(point*stride[0]) + 11];
         points_omega_L[lane] = in[1][(point*stride[1]) + 0];
         points_delta_L[lane] = in[1][(point*stride[1]) + 1];
         points_omega_R[lane] = in[1][(point*stride[1]) + 2];
         points_delta_R[lane] = in[1][(point*stride[1]) + 3];
+        if (per_point != 0) {
+            points_k_L[lane] = in[0][(point*stride[0]) + 0];
+            points_k_D[lane] = in[0][(point*stride[0]) + 1];
+            points_x_cp[lane] = in[0][(point*stride[0]) + 2];
+            points_y_cp[lane] = in[0][(point*stride[0]) + 3];
+            points_alpha[lane] = in[0][(point*stride[0]) + 4];
+            points_w[lane] = in[0][(point*stride[0]) + 5];
+            points_dx_R[lane] = in[0][(point*stride[0]) + 6];
+            points_dz_R[lane] = in[0][(point*stride[0]) + 7];
+            points_dx_L[lane] = in[0][(point*stride[0]) + 8];
+            points_dz_L[lane] = in[0][(point*stride[0]) + 9];
+            points_eta[lane] = in[0][(point*stride[0]) + 11];
+        }
     }
     FLAPSYM_POINTS_LOOP
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const double k_L = points_k_L[lane];
-        const double k_D = points_k_D[lane];
-        const double x_cp = points_x_cp[lane];
-        const double y_cp = points_y_cp[lane];
-        const double alpha = points_alpha[lane];
-        const double w = points_w[lane];
-        const double dx_R = points_dx_R[lane];
-        const double dz_R = points_dz_R[lane];
-        const double dx_L = points_dx_L[lane];
-        const double dz_L = points_dz_L[lane];
         const double A = points_A[lane];
-        const double eta = points_eta[lane];
         const double omega_L = points_omega_L[lane];
         const double delta_L = points_delta_L[lane];
         const double omega_R = points_omega_R[lane];
         const double delta_R = points_delta_R[lane];
+        const double shared_0 = shared[(0u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_1 = shared[(1u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_2 = shared[(2u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_3 = shared[(3u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_4 = shared[(4u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_5 = shared[(5u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_6 = shared[(6u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_7 = shared[(7u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_8 = shared[(8u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_9 = shared[(9u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_10 = shared[(10u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_11 = shared[(11u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_12 = shared[(12u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_13 = shared[(13u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_14 = shared[(14u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_15 = shared[(15u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_16 = shared[(16u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_17 = shared[(17u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_18 = shared[(18u*FLAPSYM_POINTS_BLOCK) + lane];
         double result[6];
         const flapsym_real x1 = delta_L - omega_L;
-        const flapsym_real x2 = FLAPSYM_REAL(2.0)*delta_L;
-        const flapsym_real x3 = omega_L/(x2 - omega_L);
+        const flapsym_real x2 = FLAPSYM_REAL(1.0)/((FLAPSYM_REAL(2.0)*delta_L) - omega_L);
+        const flapsym_real x3 = x2*omega_L;
         const flapsym_real x5 = delta_R - omega_R;
-        const flapsym_real x6 = FLAPSYM_REAL(2.0)*delta_R;
-        const flapsym_real x7 = FLAPSYM_REAL(1.0)/(x6 - omega_R);
-        const flapsym_real x8 = x7*omega_R;
-        const flapsym_real x9 = x1*x3;
-        const flapsym_real x10 = delta_L*x9;
-        const flapsym_real x11 = flapsym_bessel_j1(A);
-        const flapsym_real x12 = FLAPSYM_SIN(eta);
-        const flapsym_real x13 = x11*x12;
-        const flapsym_real x14 = A*k_D;
-        const flapsym_real x15 = x5*x8;
-        const flapsym_real x16 = delta_R*x15;
-        const flapsym_real x17 = x11*FLAPSYM_COS(eta);
-        const flapsym_real x18 = FLAPSYM_REAL(2.0)*x13;
-        const flapsym_real x19 = (A*y_cp) + (x17*w);
-        const flapsym_real x20 = FLAPSYM_REAL(0.5)*A;
-        const flapsym_real x21 = A*k_L;
-        const flapsym_real x22 = x17*k_D;
-        const flapsym_real x23 = x2*x22;
-        const flapsym_real x24 = k_L*y_cp;
-        const flapsym_real x25 = x18*x24;
-        const flapsym_real x26 = x_cp*FLAPSYM_SIN(alpha);
-        const flapsym_real x27 = x_cp*k_L*FLAPSYM_COS(alpha);
-        const flapsym_real x28 = x17*x27;
-        const flapsym_real x29 = x22*x6;
-        const flapsym_real x30 = x21*w;
-        const flapsym_real x31 = FLAPSYM_REAL(4.0)*x13;
-        const flapsym_real x32 = x31*k_D;
-        const flapsym_real x33 = delta_L*x32;
-        const flapsym_real x34 = FLAPSYM_REAL(4.0)*x17*x24;
-        const flapsym_real x35 = x27*x31;
-        const flapsym_real x36 = delta_R*x32;
-        result[0] = -FLAPSYM_REAL(0.5)*k_L*(A*A)*((x3*(x1*x1)) + (x8*(x5*x5)));
-        result[1] = x13*x14*((delta_R*x5*x7*omega_R) - x10);
-        result[2] = -x14*x17*(x10 + x16);
-        result[3] = x20*k_D*((x10*((dz_L*x18) + x19)) - (x16*((dz_R*x18) + x19)));
-        result[4] = -x20*((x15*((delta_R*dz_R*A*k_L) + (FLAPSYM_REAL(2.0)*delta_R*x11*x12*k_L*y_cp) - (dx_R*x29) - (dz_R*x21*omega_R) - (x25*omega_R) - (x26*x29) - (x28*x6))) + (x9*((delta_L*dz_L*A*k_L) + (FLAPSYM_REAL(2.0)*delta_L*x11*x12*k_L*y_cp) - (dx_L*x23) - (dz_L*x21*omega_L) - (x25*omega_L) - (x2*x28) - (x23*x26))));
-        result[5] = FLAPSYM_REAL(0.25)*A*((x5*x7*omega_R*((delta_R*x30) + (delta_R*x34) + (delta_R*x35) + (dx_R*x36) - (x30*omega_R) - (x34*omega_R) + (x26*x36))) - (x9*((delta_L*x30) + (delta_L*x34) + (delta_L*x35) + (dx_L*x33) - (x30*omega_L) - (x34*omega_L) + (x26*x33))));
+        const flapsym_real x6 = FLAPSYM_REAL(1.0)/((FLAPSYM_REAL(2.0)*delta_R) - omega_R);
+        const flapsym_real x7 = x6*omega_R;
+        const flapsym_real x8 = x1*x3;
+        const flapsym_real x9 = delta_L*x8;
+        const flapsym_real x10 = x5*x7;
+        result[0] = -FLAPSYM_REAL(0.5)*shared_0*((x3*(x1*x1)) + (x7*(x5*x5)));
+        result[1] = shared_1*((delta_R*x5*x6*omega_R) - x9);
+        result[2] = -shared_2*((delta_R*x10) + x9);
+        result[3] = FLAPSYM_REAL(0.5)*shared_5*((delta_L*shared_3*x1*x2*omega_L) - (delta_R*shared_4*x5*x6*omega_R));
+        result[4] = -FLAPSYM_REAL(0.5)*A*((x10*((-FLAPSYM_REAL(2.0)*shared_10*delta_R) + (shared_11*delta_R) + (-FLAPSYM_REAL(2.0)*shared_12*delta_R) + (FLAPSYM_REAL(2.0)*shared_8*delta_R) + (-FLAPSYM_REAL(2.0)*shared_9*delta_R) + (-shared_11*omega_R) + (-FLAPSYM_REAL(2.0)*shared_8*omega_R))) + (x8*((-FLAPSYM_REAL(2.0)*shared_10*delta_L) + (shared_6*delta_L) + (-FLAPSYM_REAL(2.0)*shared_7*delta_L) + (FLAPSYM_REAL(2.0)*shared_8*delta_L) + (-FLAPSYM_REAL(2.0)*shared_9*delta_L) + (-shared_6*omega_L) + (-FLAPSYM_REAL(2.0)*shared_8*omega_L))));
+        result[5] = FLAPSYM_REAL(0.25)*A*((x5*x6*omega_R*((shared_13*delta_R) + (FLAPSYM_REAL(4.0)*shared_14*delta_R) + (FLAPSYM_REAL(4.0)*shared_15*delta_R) + (FLAPSYM_REAL(4.0)*shared_16*delta_R) + (FLAPSYM_REAL(4.0)*shared_17*delta_R) + (-shared_13*omega_R) + (-FLAPSYM_REAL(4.0)*shared_14*omega_R))) - (x8*((shared_13*delta_L) + (FLAPSYM_REAL(4.0)*shared_14*delta_L) + (FLAPSYM_REAL(4.0)*shared_16*delta_L) + (FLAPSYM_REAL(4.0)*shared_17*delta_L) + (FLAPSYM_REAL(4.0)*shared_18*delta_L) + (-shared_13*omega_L) + (-FLAPSYM_REAL(4.0)*shared_14*omega_L))));
         block[(0u*FLAPSYM_POINTS_BLOCK) + lane] = result[0];
         block[(1u*FLAPSYM_POINTS_BLOCK) + lane] = result[1];
         block[(2u*FLAPSYM_POINTS_BLOCK) + lane] = result[2];
@@ -285,25 +377,29 @@ static void flapsym_doman2009_average_wrench_block(size_t first, size_t count, c
         block[(5u*FLAPSYM_POINTS_BLOCK) + lane] = result[5];
     }
     for (lane = 0u; lane < count; ++lane) {
-        const double k_L = points_k_L[lane];
-        const double k_D = points_k_D[lane];
-        const double x_cp = points_x_cp[lane];
-        const double y_cp = points_y_cp[lane];
-        const double alpha = points_alpha[lane];
-        const double w = points_w[lane];
-        const double dx_R = points_dx_R[lane];
-        const double dz_R = points_dz_R[lane];
-        const double dx_L = points_dx_L[lane];
-        const double dz_L = points_dz_L[lane];
-        const double A = points_A[lane];
-        const double eta = points_eta[lane];
-        const double omega_L = points_omega_L[lane];
-        const double delta_L = points_delta_L[lane];
-        const double omega_R = points_omega_R[lane];
-        const double delta_R = points_delta_R[lane];
         int code = FLAPSYM_OK;
-        code = ((((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R))) == FLAPSYM_REAL(0.0)) ? (((omega_L > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_L) < (FLAPSYM_REAL(0.5)*omega_L)) & (omega_R > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_R) < (FLAPSYM_REAL(0.5)*omega_R))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        code = ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (k_D > FLAPSYM_REAL(0.0)) & (y_cp > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+{
+            const double omega_L = points_omega_L[lane];
+            const double delta_L = points_delta_L[lane];
+            const double omega_R = points_omega_R[lane];
+            const double delta_R = points_delta_R[lane];
+            code = ((((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R))) == FLAPSYM_REAL(0.0)) ? (((omega_L > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_L) < (FLAPSYM_REAL(0.5)*omega_L)) & (omega_R > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_R) < (FLAPSYM_REAL(0.5)*omega_R))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
+if (per_point != 0) {
+            const double k_L = points_k_L[lane];
+            const double k_D = points_k_D[lane];
+            const double x_cp = points_x_cp[lane];
+            const double y_cp = points_y_cp[lane];
+            const double alpha = points_alpha[lane];
+            const double w = points_w[lane];
+            const double dx_R = points_dx_R[lane];
+            const double dz_R = points_dz_R[lane];
+            const double dx_L = points_dx_L[lane];
+            const double dz_L = points_dz_L[lane];
+            const double A = points_A[lane];
+            const double eta = points_eta[lane];
+            code = ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (k_D > FLAPSYM_REAL(0.0)) & (y_cp > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
         if ((code == FLAPSYM_OK) && !(((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0))) {
             code = FLAPSYM_ERR_RANGE;
         }
@@ -321,9 +417,49 @@ int flapsym_doman2009_average_wrench_points(size_t n, const double *const in[], 
 {
     size_t first;
     int refused = 0;
+    /* the parameters' subexpressions of each point, by lane: computed once when every point shares them */
+    double shared[19u*FLAPSYM_POINTS_BLOCK];
+    double one[19];
+    size_t lane, j;
+    if (stride[0] == 0) {
+        /* the parameters, checked once: the C checks them first, so a refusal is every point's */
+        const double k_L = in[0][0];
+        const double k_D = in[0][1];
+        const double x_cp = in[0][2];
+        const double y_cp = in[0][3];
+        const double alpha = in[0][4];
+        const double w = in[0][5];
+        const double dx_R = in[0][6];
+        const double dz_R = in[0][7];
+        const double dx_L = in[0][8];
+        const double dz_L = in[0][9];
+        const double A = in[0][10];
+        const double eta = in[0][11];
+        const int code = ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (k_D > FLAPSYM_REAL(0.0)) & (y_cp > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        if (code != FLAPSYM_OK) {
+            for (first = 0u; first < n; ++first) {
+                status[first] = code;
+            }
+            return (int)n;
+        }
+        flapsym_doman2009_average_wrench_shared(in[0], one);
+        for (j = 0u; j < 19u; ++j) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+            }
+        }
+    }
     for (first = 0u; first < n; first += FLAPSYM_POINTS_BLOCK) {
-        flapsym_doman2009_average_wrench_block(first, ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK, in, stride,
-            out, status);
+        const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
+        if (stride[0] != 0) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                flapsym_doman2009_average_wrench_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                for (j = 0u; j < 19u; ++j) {
+                    shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+                }
+            }
+        }
+        flapsym_doman2009_average_wrench_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     for (first = 0u; first < n; ++first) {
         if (status[first] != FLAPSYM_OK) {
@@ -333,10 +469,58 @@ int flapsym_doman2009_average_wrench_points(size_t n, const double *const in[], 
     return refused;
 }
 
+/* The subexpressions of flapsym_doman2009_average_wrench_jacobian that depend on the parameters alone (see flapsym_doman2009_average_wrench_jacobian_points). */
+static void flapsym_doman2009_average_wrench_jacobian_shared(const double *p_in, double shared[18])
+{
+    const double k_L = p_in[0];
+    const double k_D = p_in[1];
+    const double x_cp = p_in[2];
+    const double y_cp = p_in[3];
+    const double alpha = p_in[4];
+    const double w = p_in[5];
+    const double dx_R = p_in[6];
+    const double dz_R = p_in[7];
+    const double dx_L = p_in[8];
+    const double dz_L = p_in[9];
+    const double A = p_in[10];
+    const double eta = p_in[11];
+    const flapsym_real x0 = A*k_D;
+    const flapsym_real x1 = flapsym_bessel_j1(A);
+    const flapsym_real x2 = x1*FLAPSYM_SIN(eta);
+    const flapsym_real x3 = x1*FLAPSYM_COS(eta);
+    const flapsym_real x4 = FLAPSYM_REAL(2.0)*x2;
+    const flapsym_real x5 = (A*y_cp) + (x3*w);
+    const flapsym_real x6 = A*k_L;
+    const flapsym_real x7 = x3*k_D;
+    const flapsym_real x8 = k_L*y_cp;
+    const flapsym_real x9 = x_cp*FLAPSYM_SIN(alpha);
+    const flapsym_real x10 = x_cp*k_L*FLAPSYM_COS(alpha);
+    const flapsym_real x11 = x2*k_D;
+    shared[0] = k_L*(A*A);
+    shared[1] = x0*x2;
+    shared[2] = x0*x3;
+    shared[3] = x0*((dz_L*x4) + x5);
+    shared[4] = x0*((dz_R*x4) + x5);
+    shared[5] = dz_L*x6;
+    shared[6] = dx_L*x7;
+    shared[7] = x2*x8;
+    shared[8] = x7*x9;
+    shared[9] = x10*x3;
+    shared[10] = dz_R*x6;
+    shared[11] = dx_R*x7;
+    shared[12] = x6*w;
+    shared[13] = x3*x8;
+    shared[14] = dx_L*x11;
+    shared[15] = x11*x9;
+    shared[16] = x10*x2;
+    shared[17] = dx_R*x11;
+}
+
 /* flapsym_doman2009_average_wrench_jacobian at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
 FLAPSYM_POINTS_CLONES
 static void flapsym_doman2009_average_wrench_jacobian_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
-    double *const out[], int status[])
+    double *const out[], int status[], const double shared[18u*FLAPSYM_POINTS_BLOCK],
+    int per_point)
 {
     double points_k_L[FLAPSYM_POINTS_BLOCK];
     double points_k_D[FLAPSYM_POINTS_BLOCK];
@@ -358,184 +542,99 @@ static void flapsym_doman2009_average_wrench_jacobian_block(size_t first, size_t
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
-        points_k_L[lane] = in[0][(point*stride[0]) + 0];
-        points_k_D[lane] = in[0][(point*stride[0]) + 1];
-        points_x_cp[lane] = in[0][(point*stride[0]) + 2];
-        points_y_cp[lane] = in[0][(point*stride[0]) + 3];
-        points_alpha[lane] = in[0][(point*stride[0]) + 4];
-        points_w[lane] = in[0][(point*stride[0]) + 5];
-        points_dx_R[lane] = in[0][(point*stride[0]) + 6];
-        points_dz_R[lane] = in[0][(point*stride[0]) + 7];
-        points_dx_L[lane] = in[0][(point*stride[0]) + 8];
-        points_dz_L[lane] = in[0][(point*stride[0]) + 9];
         points_A[lane] = in[0][(point*stride[0]) + 10];
-        points_eta[lane] = in[0][(point*stride[0]) + 11];
         points_omega_L[lane] = in[1][(point*stride[1]) + 0];
         points_delta_L[lane] = in[1][(point*stride[1]) + 1];
         points_omega_R[lane] = in[1][(point*stride[1]) + 2];
         points_delta_R[lane] = in[1][(point*stride[1]) + 3];
+        if (per_point != 0) {
+            points_k_L[lane] = in[0][(point*stride[0]) + 0];
+            points_k_D[lane] = in[0][(point*stride[0]) + 1];
+            points_x_cp[lane] = in[0][(point*stride[0]) + 2];
+            points_y_cp[lane] = in[0][(point*stride[0]) + 3];
+            points_alpha[lane] = in[0][(point*stride[0]) + 4];
+            points_w[lane] = in[0][(point*stride[0]) + 5];
+            points_dx_R[lane] = in[0][(point*stride[0]) + 6];
+            points_dz_R[lane] = in[0][(point*stride[0]) + 7];
+            points_dx_L[lane] = in[0][(point*stride[0]) + 8];
+            points_dz_L[lane] = in[0][(point*stride[0]) + 9];
+            points_eta[lane] = in[0][(point*stride[0]) + 11];
+        }
     }
     FLAPSYM_POINTS_LOOP
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const double k_L = points_k_L[lane];
-        const double k_D = points_k_D[lane];
-        const double x_cp = points_x_cp[lane];
-        const double y_cp = points_y_cp[lane];
-        const double alpha = points_alpha[lane];
-        const double w = points_w[lane];
-        const double dx_R = points_dx_R[lane];
-        const double dz_R = points_dz_R[lane];
-        const double dx_L = points_dx_L[lane];
-        const double dz_L = points_dz_L[lane];
         const double A = points_A[lane];
-        const double eta = points_eta[lane];
         const double omega_L = points_omega_L[lane];
         const double delta_L = points_delta_L[lane];
         const double omega_R = points_omega_R[lane];
         const double delta_R = points_delta_R[lane];
+        const double shared_0 = shared[(0u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_1 = shared[(1u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_2 = shared[(2u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_3 = shared[(3u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_4 = shared[(4u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_5 = shared[(5u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_6 = shared[(6u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_7 = shared[(7u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_8 = shared[(8u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_9 = shared[(9u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_10 = shared[(10u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_11 = shared[(11u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_12 = shared[(12u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_13 = shared[(13u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_14 = shared[(14u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_15 = shared[(15u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_16 = shared[(16u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_17 = shared[(17u*FLAPSYM_POINTS_BLOCK) + lane];
         double result[24];
-        const flapsym_real x0 = delta_L*delta_L;
-        const flapsym_real x1 = omega_L*omega_L;
-        const flapsym_real x2 = delta_L*omega_L;
-        const flapsym_real x3 = FLAPSYM_REAL(2.0)*delta_L;
-        const flapsym_real x118 = x3 - omega_L;
-        const flapsym_real x5 = FLAPSYM_REAL(1.0)/(x118*x118);
-        const flapsym_real x6 = k_L*(A*A);
-        const flapsym_real x7 = x5*x6*(delta_L - omega_L);
-        const flapsym_real x8 = delta_R*delta_R;
-        const flapsym_real x9 = omega_R*omega_R;
-        const flapsym_real x10 = delta_R*omega_R;
-        const flapsym_real x11 = FLAPSYM_REAL(2.0)*delta_R;
-        const flapsym_real x119 = x11 - omega_R;
-        const flapsym_real x13 = FLAPSYM_REAL(1.0)/(x119*x119);
-        const flapsym_real x14 = x13*x6*(delta_R - omega_R);
-        const flapsym_real x15 = flapsym_bessel_j1(A);
-        const flapsym_real x16 = FLAPSYM_SIN(eta);
-        const flapsym_real x17 = x15*x16;
-        const flapsym_real x18 = x17*k_D;
-        const flapsym_real x19 = FLAPSYM_REAL(4.0)*x2;
-        const flapsym_real x20 = FLAPSYM_REAL(2.0)*x0;
-        const flapsym_real x21 = x1 + x20;
-        const flapsym_real x22 = x21 - x19;
-        const flapsym_real x23 = x5*A;
-        const flapsym_real x24 = delta_L*x22*x23;
-        const flapsym_real x25 = x3*omega_L;
-        const flapsym_real x26 = x21 - x25;
-        const flapsym_real x27 = x23*omega_L;
-        const flapsym_real x28 = x26*x27;
-        const flapsym_real x29 = x13*A;
-        const flapsym_real x30 = FLAPSYM_REAL(4.0)*x10;
-        const flapsym_real x31 = FLAPSYM_REAL(2.0)*x8;
-        const flapsym_real x32 = x31 + x9;
-        const flapsym_real x33 = delta_R*(x32 - x30);
-        const flapsym_real x34 = x29*x33;
-        const flapsym_real x35 = x11*omega_R;
-        const flapsym_real x36 = x32 - x35;
-        const flapsym_real x37 = x29*omega_R;
-        const flapsym_real x38 = x36*x37;
-        const flapsym_real x39 = FLAPSYM_COS(eta);
-        const flapsym_real x40 = x15*x39;
-        const flapsym_real x41 = x40*k_D;
-        const flapsym_real x42 = FLAPSYM_REAL(0.5)*x23;
-        const flapsym_real x43 = FLAPSYM_REAL(2.0)*x17;
-        const flapsym_real x44 = (A*y_cp) + (x40*w);
-        const flapsym_real x45 = k_D*((dz_L*x43) + x44);
-        const flapsym_real x46 = FLAPSYM_REAL(0.5)*x27;
-        const flapsym_real x47 = FLAPSYM_REAL(0.5)*x29;
-        const flapsym_real x48 = k_D*((dz_R*x43) + x44);
-        const flapsym_real x49 = FLAPSYM_REAL(0.5)*x37;
-        const flapsym_real x50 = omega_L*omega_L*omega_L;
-        const flapsym_real x51 = A*k_L;
-        const flapsym_real x52 = dz_L*x51;
-        const flapsym_real x53 = delta_L*delta_L*delta_L;
-        const flapsym_real x54 = FLAPSYM_REAL(4.0)*omega_L;
-        const flapsym_real x55 = dx_L*x41;
-        const flapsym_real x56 = FLAPSYM_REAL(2.0)*x53;
-        const flapsym_real x57 = k_L*y_cp;
-        const flapsym_real x58 = x43*x57;
-        const flapsym_real x59 = x1*x55;
-        const flapsym_real x60 = x17*x57;
-        const flapsym_real x61 = FLAPSYM_REAL(8.0)*x60;
-        const flapsym_real x62 = x0*omega_L;
-        const flapsym_real x63 = FLAPSYM_SIN(alpha);
-        const flapsym_real x64 = x41*x63;
-        const flapsym_real x65 = x56*x_cp;
-        const flapsym_real x66 = FLAPSYM_COS(alpha);
-        const flapsym_real x67 = x66*k_L;
-        const flapsym_real x68 = x40*x67;
-        const flapsym_real x69 = delta_L*x1;
-        const flapsym_real x70 = x69*x_cp;
-        const flapsym_real x71 = x1*x_cp;
-        const flapsym_real x72 = x20*x_cp;
-        const flapsym_real x73 = omega_R*omega_R*omega_R;
-        const flapsym_real x74 = dz_R*x51;
-        const flapsym_real x75 = delta_R*delta_R*delta_R;
-        const flapsym_real x76 = FLAPSYM_REAL(4.0)*omega_R;
-        const flapsym_real x77 = dx_R*x41;
-        const flapsym_real x78 = FLAPSYM_REAL(2.0)*x75;
-        const flapsym_real x79 = x77*x9;
-        const flapsym_real x80 = x8*omega_R;
-        const flapsym_real x81 = x78*x_cp;
-        const flapsym_real x82 = delta_R*x9;
-        const flapsym_real x83 = x82*x_cp;
-        const flapsym_real x84 = x9*x_cp;
-        const flapsym_real x85 = x31*x_cp;
-        const flapsym_real x86 = x51*w;
-        const flapsym_real x87 = x0*x86;
-        const flapsym_real x88 = dx_L*k_D;
-        const flapsym_real x89 = FLAPSYM_REAL(4.0)*x17;
-        const flapsym_real x90 = x53*x89;
-        const flapsym_real x91 = x40*x57;
-        const flapsym_real x92 = FLAPSYM_REAL(4.0)*x91;
-        const flapsym_real x93 = x1*x88;
-        const flapsym_real x94 = x17*x3;
-        const flapsym_real x95 = FLAPSYM_REAL(16.0)*x91;
-        const flapsym_real x96 = x0*x88;
-        const flapsym_real x97 = FLAPSYM_REAL(8.0)*x17;
-        const flapsym_real x98 = x90*x_cp;
-        const flapsym_real x99 = x63*k_D;
-        const flapsym_real x100 = x18*x63;
-        const flapsym_real x101 = x100*x_cp;
-        const flapsym_real x102 = FLAPSYM_REAL(8.0)*x101;
-        const flapsym_real x103 = x67*x_cp;
-        const flapsym_real x104 = x103*x97;
-        const flapsym_real x105 = x17*x19;
-        const flapsym_real x106 = x99*x_cp;
-        const flapsym_real x107 = x0*x89;
-        const flapsym_real x108 = x43*x71;
-        const flapsym_real x109 = x8*x86;
-        const flapsym_real x110 = dx_R*k_D;
-        const flapsym_real x111 = x75*x89;
-        const flapsym_real x112 = x110*x9;
-        const flapsym_real x113 = x11*x17;
-        const flapsym_real x114 = x110*x8;
-        const flapsym_real x115 = x17*x30;
-        const flapsym_real x116 = x8*x89;
-        const flapsym_real x117 = x43*x84;
-        result[0] = -x7*(x0 + x1 - (FLAPSYM_REAL(3.0)*x2));
-        result[1] = -x2*x7;
-        result[2] = -x14*(x8 - (FLAPSYM_REAL(3.0)*x10) + x9);
-        result[3] = -x10*x14;
-        result[4] = -x18*x24;
-        result[5] = -x18*x28;
-        result[6] = x18*x34;
-        result[7] = x18*x38;
-        result[8] = -x24*x41;
-        result[9] = -x28*x41;
-        result[10] = -x34*x41;
-        result[11] = -x38*x41;
-        result[12] = delta_L*x22*x42*x45;
-        result[13] = x26*x45*x46;
-        result[14] = -x33*x47*x48;
-        result[15] = -x36*x48*x49;
-        result[16] = -x23*((FLAPSYM_REAL(4.0)*delta_L*dz_L*x1*A*k_L) + (dz_L*x53*A*k_L) + (FLAPSYM_REAL(8.0)*delta_L*x1*x15*x16*k_L*y_cp) - (delta_L*x59) + (FLAPSYM_REAL(4.0)*dx_L*x0*x15*x39*k_D*omega_L) + (FLAPSYM_REAL(4.0)*x0*x15*x39*x63*x_cp*k_D*omega_L) + (FLAPSYM_REAL(4.0)*x0*x15*x39*x66*x_cp*k_L*omega_L) + (FLAPSYM_REAL(2.0)*x15*x16*x53*k_L*y_cp) - (x0*x52*x54) - (x50*x52) - (x50*x58) - (x55*x56) - (x61*x62) - (x64*x65) - (x64*x70) - (x65*x68) - (x68*x70));
-        result[17] = -x27*((dz_L*x0*A*k_L) + (FLAPSYM_REAL(2.0)*delta_L*dx_L*x15*x39*k_D*omega_L) + (FLAPSYM_REAL(2.0)*delta_L*x15*x39*x63*x_cp*k_D*omega_L) + (FLAPSYM_REAL(2.0)*delta_L*x15*x39*x66*x_cp*k_L*omega_L) + (FLAPSYM_REAL(2.0)*x0*x15*x16*k_L*y_cp) - (x2*x52) - (x20*x55) - (x25*x60) - x59 - (x64*x71) - (x64*x72) - (x68*x71) - (x68*x72));
-        result[18] = -x29*((FLAPSYM_REAL(4.0)*delta_R*dz_R*x9*A*k_L) + (dz_R*x75*A*k_L) + (FLAPSYM_REAL(8.0)*delta_R*x15*x16*x9*k_L*y_cp) - (delta_R*x79) + (FLAPSYM_REAL(4.0)*dx_R*x15*x39*x8*k_D*omega_R) + (FLAPSYM_REAL(4.0)*x15*x39*x63*x8*x_cp*k_D*omega_R) + (FLAPSYM_REAL(4.0)*x15*x39*x66*x8*x_cp*k_L*omega_R) + (FLAPSYM_REAL(2.0)*x15*x16*x75*k_L*y_cp) - (x58*x73) - (x61*x80) - (x64*x81) - (x64*x83) - (x68*x81) - (x68*x83) - (x73*x74) - (x74*x76*x8) - (x77*x78));
-        result[19] = -x37*((dz_R*x8*A*k_L) + (FLAPSYM_REAL(2.0)*delta_R*dx_R*x15*x39*k_D*omega_R) + (FLAPSYM_REAL(2.0)*delta_R*x15*x39*x63*x_cp*k_D*omega_R) + (FLAPSYM_REAL(2.0)*delta_R*x15*x39*x66*x_cp*k_L*omega_R) + (FLAPSYM_REAL(2.0)*x15*x16*x8*k_L*y_cp) - (x10*x74) - (x31*x77) - (x35*x60) - (x64*x84) - (x64*x85) - (x68*x84) - (x68*x85) - x79);
-        result[20] = -x42*((x100*x3*x71) - (x96*x97*omega_L) - (x102*x62) - (x104*x62) - (x50*x86) - (x50*x92) + (x53*x86) + (x53*x92) - (x54*x87) - (x62*x95) + (x67*x71*x94) + (x67*x98) + (FLAPSYM_REAL(4.0)*x69*x86) + (x69*x95) + (x88*x90) + (x93*x94) + (x98*x99));
-        result[21] = -x46*((x0*x92) - (x101*x19) - (x103*x105) + (x103*x107) - (x105*x88) + (x106*x107) + (x108*x67) + (x108*x99) - (x19*x91) - (x2*x86) + (x43*x93) + x87 + (x89*x96));
-        result[22] = x47*((x100*x11*x84) - (x114*x97*omega_R) - (x102*x80) + (x103*x111) - (x104*x80) + (x106*x111) - (x109*x76) + (x110*x111) + (x112*x113) + (x113*x67*x84) - (x73*x86) - (x73*x92) + (x75*x86) + (x75*x92) - (x80*x95) + (FLAPSYM_REAL(4.0)*x82*x86) + (x82*x95));
-        result[23] = x49*((x103*x116) - (x10*x86) - (x101*x30) - (x103*x115) + (x106*x116) + x109 - (x110*x115) + (x112*x43) + (x114*x89) + (x117*x67) + (x117*x99) - (x30*x91) + (x8*x92));
+        const flapsym_real x1 = delta_L - omega_L;
+        const flapsym_real x2 = FLAPSYM_REAL(2.0)*delta_L;
+        const flapsym_real x24 = x2 - omega_L;
+        const flapsym_real x3 = FLAPSYM_REAL(1.0)/(x24*x24);
+        const flapsym_real x4 = delta_L*delta_L;
+        const flapsym_real x5 = omega_L*omega_L;
+        const flapsym_real x6 = delta_L*omega_L;
+        const flapsym_real x8 = delta_R - omega_R;
+        const flapsym_real x9 = FLAPSYM_REAL(2.0)*delta_R;
+        const flapsym_real x25 = x9 - omega_R;
+        const flapsym_real x10 = FLAPSYM_REAL(1.0)/(x25*x25);
+        const flapsym_real x11 = delta_R*delta_R;
+        const flapsym_real x12 = omega_R*omega_R;
+        const flapsym_real x13 = delta_R*omega_R;
+        const flapsym_real x14 = (FLAPSYM_REAL(2.0)*x4) + x5;
+        const flapsym_real x15 = x14 - (FLAPSYM_REAL(4.0)*x6);
+        const flapsym_real x16 = x14 - (x2*omega_L);
+        const flapsym_real x17 = (FLAPSYM_REAL(2.0)*x11) + x12;
+        const flapsym_real x18 = x17 - (FLAPSYM_REAL(4.0)*x13);
+        const flapsym_real x19 = x17 - (x9*omega_R);
+        const flapsym_real x20 = delta_L*delta_L*delta_L;
+        const flapsym_real x21 = omega_L*omega_L*omega_L;
+        const flapsym_real x22 = delta_R*delta_R*delta_R;
+        const flapsym_real x23 = omega_R*omega_R*omega_R;
+        result[0] = -shared_0*x1*x3*(x4 + x5 - (FLAPSYM_REAL(3.0)*x6));
+        result[1] = -delta_L*shared_0*x1*x3*omega_L;
+        result[2] = -shared_0*x10*x8*(x11 + x12 - (FLAPSYM_REAL(3.0)*x13));
+        result[3] = -delta_R*shared_0*x10*x8*omega_R;
+        result[4] = -delta_L*shared_1*x15*x3;
+        result[5] = -shared_1*x16*x3*omega_L;
+        result[6] = delta_R*shared_1*x10*x18;
+        result[7] = shared_1*x10*x19*omega_R;
+        result[8] = -delta_L*shared_2*x15*x3;
+        result[9] = -shared_2*x16*x3*omega_L;
+        result[10] = -delta_R*shared_2*x10*x18;
+        result[11] = -shared_2*x10*x19*omega_R;
+        result[12] = FLAPSYM_REAL(0.5)*delta_L*shared_3*x15*x3;
+        result[13] = FLAPSYM_REAL(0.5)*shared_3*x16*x3*omega_L;
+        result[14] = -FLAPSYM_REAL(0.5)*delta_R*shared_4*x10*x18;
+        result[15] = -FLAPSYM_REAL(0.5)*shared_4*x10*x19*omega_R;
+        result[16] = -x3*A*((FLAPSYM_REAL(4.0)*delta_L*shared_5*x5) - (delta_L*shared_6*x5) + (FLAPSYM_REAL(8.0)*delta_L*shared_7*x5) - (delta_L*shared_8*x5) - (delta_L*shared_9*x5) - (FLAPSYM_REAL(4.0)*shared_5*x4*omega_L) + (FLAPSYM_REAL(4.0)*shared_6*x4*omega_L) - (FLAPSYM_REAL(8.0)*shared_7*x4*omega_L) + (FLAPSYM_REAL(4.0)*shared_8*x4*omega_L) + (FLAPSYM_REAL(4.0)*shared_9*x4*omega_L) + (shared_5*x20) - (shared_5*x21) - (FLAPSYM_REAL(2.0)*shared_6*x20) + (FLAPSYM_REAL(2.0)*shared_7*x20) - (FLAPSYM_REAL(2.0)*shared_7*x21) - (FLAPSYM_REAL(2.0)*shared_8*x20) - (FLAPSYM_REAL(2.0)*shared_9*x20));
+        result[17] = -x3*A*omega_L*((-shared_5*delta_L*omega_L) + (FLAPSYM_REAL(2.0)*shared_6*delta_L*omega_L) + (-FLAPSYM_REAL(2.0)*shared_7*delta_L*omega_L) + (FLAPSYM_REAL(2.0)*shared_8*delta_L*omega_L) + (FLAPSYM_REAL(2.0)*shared_9*delta_L*omega_L) + (shared_5*x4) - (FLAPSYM_REAL(2.0)*shared_6*x4) - (shared_6*x5) + (FLAPSYM_REAL(2.0)*shared_7*x4) - (FLAPSYM_REAL(2.0)*shared_8*x4) - (shared_8*x5) - (FLAPSYM_REAL(2.0)*shared_9*x4) - (shared_9*x5));
+        result[18] = -x10*A*((FLAPSYM_REAL(4.0)*delta_R*shared_10*x12) - (delta_R*shared_11*x12) + (FLAPSYM_REAL(8.0)*delta_R*shared_7*x12) - (delta_R*shared_8*x12) - (delta_R*shared_9*x12) - (FLAPSYM_REAL(4.0)*shared_10*x11*omega_R) + (FLAPSYM_REAL(4.0)*shared_11*x11*omega_R) - (FLAPSYM_REAL(8.0)*shared_7*x11*omega_R) + (FLAPSYM_REAL(4.0)*shared_8*x11*omega_R) + (FLAPSYM_REAL(4.0)*shared_9*x11*omega_R) + (shared_10*x22) - (shared_10*x23) - (FLAPSYM_REAL(2.0)*shared_11*x22) + (FLAPSYM_REAL(2.0)*shared_7*x22) - (FLAPSYM_REAL(2.0)*shared_7*x23) - (FLAPSYM_REAL(2.0)*shared_8*x22) - (FLAPSYM_REAL(2.0)*shared_9*x22));
+        result[19] = -x10*A*omega_R*((-shared_10*delta_R*omega_R) + (FLAPSYM_REAL(2.0)*shared_11*delta_R*omega_R) + (-FLAPSYM_REAL(2.0)*shared_7*delta_R*omega_R) + (FLAPSYM_REAL(2.0)*shared_8*delta_R*omega_R) + (FLAPSYM_REAL(2.0)*shared_9*delta_R*omega_R) + (shared_10*x11) - (FLAPSYM_REAL(2.0)*shared_11*x11) - (shared_11*x12) + (FLAPSYM_REAL(2.0)*shared_7*x11) - (FLAPSYM_REAL(2.0)*shared_8*x11) - (shared_8*x12) - (FLAPSYM_REAL(2.0)*shared_9*x11) - (shared_9*x12));
+        result[20] = -FLAPSYM_REAL(0.5)*x3*A*((FLAPSYM_REAL(4.0)*delta_L*shared_12*x5) + (FLAPSYM_REAL(16.0)*delta_L*shared_13*x5) + (FLAPSYM_REAL(2.0)*delta_L*shared_14*x5) + (FLAPSYM_REAL(2.0)*delta_L*shared_15*x5) + (FLAPSYM_REAL(2.0)*delta_L*shared_16*x5) - (FLAPSYM_REAL(4.0)*shared_12*x4*omega_L) - (FLAPSYM_REAL(16.0)*shared_13*x4*omega_L) - (FLAPSYM_REAL(8.0)*shared_14*x4*omega_L) - (FLAPSYM_REAL(8.0)*shared_15*x4*omega_L) - (FLAPSYM_REAL(8.0)*shared_16*x4*omega_L) + (shared_12*x20) - (shared_12*x21) + (FLAPSYM_REAL(4.0)*shared_13*x20) - (FLAPSYM_REAL(4.0)*shared_13*x21) + (FLAPSYM_REAL(4.0)*shared_14*x20) + (FLAPSYM_REAL(4.0)*shared_15*x20) + (FLAPSYM_REAL(4.0)*shared_16*x20));
+        result[21] = -FLAPSYM_REAL(0.5)*x3*A*omega_L*((-shared_12*delta_L*omega_L) + (-FLAPSYM_REAL(4.0)*shared_13*delta_L*omega_L) + (-FLAPSYM_REAL(4.0)*shared_14*delta_L*omega_L) + (-FLAPSYM_REAL(4.0)*shared_15*delta_L*omega_L) + (-FLAPSYM_REAL(4.0)*shared_16*delta_L*omega_L) + (shared_12*x4) + (FLAPSYM_REAL(4.0)*shared_13*x4) + (FLAPSYM_REAL(4.0)*shared_14*x4) + (FLAPSYM_REAL(2.0)*shared_14*x5) + (FLAPSYM_REAL(4.0)*shared_15*x4) + (FLAPSYM_REAL(2.0)*shared_15*x5) + (FLAPSYM_REAL(4.0)*shared_16*x4) + (FLAPSYM_REAL(2.0)*shared_16*x5));
+        result[22] = FLAPSYM_REAL(0.5)*x10*A*((FLAPSYM_REAL(4.0)*delta_R*shared_12*x12) + (FLAPSYM_REAL(16.0)*delta_R*shared_13*x12) + (FLAPSYM_REAL(2.0)*delta_R*shared_15*x12) + (FLAPSYM_REAL(2.0)*delta_R*shared_16*x12) + (FLAPSYM_REAL(2.0)*delta_R*shared_17*x12) - (FLAPSYM_REAL(4.0)*shared_12*x11*omega_R) - (FLAPSYM_REAL(16.0)*shared_13*x11*omega_R) - (FLAPSYM_REAL(8.0)*shared_15*x11*omega_R) - (FLAPSYM_REAL(8.0)*shared_16*x11*omega_R) - (FLAPSYM_REAL(8.0)*shared_17*x11*omega_R) + (shared_12*x22) - (shared_12*x23) + (FLAPSYM_REAL(4.0)*shared_13*x22) - (FLAPSYM_REAL(4.0)*shared_13*x23) + (FLAPSYM_REAL(4.0)*shared_15*x22) + (FLAPSYM_REAL(4.0)*shared_16*x22) + (FLAPSYM_REAL(4.0)*shared_17*x22));
+        result[23] = FLAPSYM_REAL(0.5)*x10*A*omega_R*((-shared_12*delta_R*omega_R) + (-FLAPSYM_REAL(4.0)*shared_13*delta_R*omega_R) + (-FLAPSYM_REAL(4.0)*shared_15*delta_R*omega_R) + (-FLAPSYM_REAL(4.0)*shared_16*delta_R*omega_R) + (-FLAPSYM_REAL(4.0)*shared_17*delta_R*omega_R) + (shared_12*x11) + (FLAPSYM_REAL(4.0)*shared_13*x11) + (FLAPSYM_REAL(4.0)*shared_15*x11) + (FLAPSYM_REAL(2.0)*shared_15*x12) + (FLAPSYM_REAL(4.0)*shared_16*x11) + (FLAPSYM_REAL(2.0)*shared_16*x12) + (FLAPSYM_REAL(4.0)*shared_17*x11) + (FLAPSYM_REAL(2.0)*shared_17*x12));
         block[(0u*FLAPSYM_POINTS_BLOCK) + lane] = result[0];
         block[(1u*FLAPSYM_POINTS_BLOCK) + lane] = result[1];
         block[(2u*FLAPSYM_POINTS_BLOCK) + lane] = result[2];
@@ -562,25 +661,29 @@ static void flapsym_doman2009_average_wrench_jacobian_block(size_t first, size_t
         block[(23u*FLAPSYM_POINTS_BLOCK) + lane] = result[23];
     }
     for (lane = 0u; lane < count; ++lane) {
-        const double k_L = points_k_L[lane];
-        const double k_D = points_k_D[lane];
-        const double x_cp = points_x_cp[lane];
-        const double y_cp = points_y_cp[lane];
-        const double alpha = points_alpha[lane];
-        const double w = points_w[lane];
-        const double dx_R = points_dx_R[lane];
-        const double dz_R = points_dz_R[lane];
-        const double dx_L = points_dx_L[lane];
-        const double dz_L = points_dz_L[lane];
-        const double A = points_A[lane];
-        const double eta = points_eta[lane];
-        const double omega_L = points_omega_L[lane];
-        const double delta_L = points_delta_L[lane];
-        const double omega_R = points_omega_R[lane];
-        const double delta_R = points_delta_R[lane];
         int code = FLAPSYM_OK;
-        code = ((((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R))) == FLAPSYM_REAL(0.0)) ? (((omega_L > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_L) < (FLAPSYM_REAL(0.5)*omega_L)) & (omega_R > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_R) < (FLAPSYM_REAL(0.5)*omega_R))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        code = ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (k_D > FLAPSYM_REAL(0.0)) & (y_cp > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+{
+            const double omega_L = points_omega_L[lane];
+            const double delta_L = points_delta_L[lane];
+            const double omega_R = points_omega_R[lane];
+            const double delta_R = points_delta_R[lane];
+            code = ((((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R))) == FLAPSYM_REAL(0.0)) ? (((omega_L > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_L) < (FLAPSYM_REAL(0.5)*omega_L)) & (omega_R > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_R) < (FLAPSYM_REAL(0.5)*omega_R))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
+if (per_point != 0) {
+            const double k_L = points_k_L[lane];
+            const double k_D = points_k_D[lane];
+            const double x_cp = points_x_cp[lane];
+            const double y_cp = points_y_cp[lane];
+            const double alpha = points_alpha[lane];
+            const double w = points_w[lane];
+            const double dx_R = points_dx_R[lane];
+            const double dz_R = points_dz_R[lane];
+            const double dx_L = points_dx_L[lane];
+            const double dz_L = points_dz_L[lane];
+            const double A = points_A[lane];
+            const double eta = points_eta[lane];
+            code = ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (k_D > FLAPSYM_REAL(0.0)) & (y_cp > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
         if ((code == FLAPSYM_OK) && !(((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(14u*FLAPSYM_POINTS_BLOCK) + lane] - block[(14u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(15u*FLAPSYM_POINTS_BLOCK) + lane] - block[(15u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(16u*FLAPSYM_POINTS_BLOCK) + lane] - block[(16u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(17u*FLAPSYM_POINTS_BLOCK) + lane] - block[(17u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(18u*FLAPSYM_POINTS_BLOCK) + lane] - block[(18u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(19u*FLAPSYM_POINTS_BLOCK) + lane] - block[(19u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(20u*FLAPSYM_POINTS_BLOCK) + lane] - block[(20u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(21u*FLAPSYM_POINTS_BLOCK) + lane] - block[(21u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(22u*FLAPSYM_POINTS_BLOCK) + lane] - block[(22u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(23u*FLAPSYM_POINTS_BLOCK) + lane] - block[(23u*FLAPSYM_POINTS_BLOCK) + lane]))))) == FLAPSYM_REAL(0.0))) {
             code = FLAPSYM_ERR_RANGE;
         }
@@ -616,9 +719,49 @@ int flapsym_doman2009_average_wrench_jacobian_points(size_t n, const double *con
 {
     size_t first;
     int refused = 0;
+    /* the parameters' subexpressions of each point, by lane: computed once when every point shares them */
+    double shared[18u*FLAPSYM_POINTS_BLOCK];
+    double one[18];
+    size_t lane, j;
+    if (stride[0] == 0) {
+        /* the parameters, checked once: the C checks them first, so a refusal is every point's */
+        const double k_L = in[0][0];
+        const double k_D = in[0][1];
+        const double x_cp = in[0][2];
+        const double y_cp = in[0][3];
+        const double alpha = in[0][4];
+        const double w = in[0][5];
+        const double dx_R = in[0][6];
+        const double dz_R = in[0][7];
+        const double dx_L = in[0][8];
+        const double dz_L = in[0][9];
+        const double A = in[0][10];
+        const double eta = in[0][11];
+        const int code = ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (k_D > FLAPSYM_REAL(0.0)) & (y_cp > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        if (code != FLAPSYM_OK) {
+            for (first = 0u; first < n; ++first) {
+                status[first] = code;
+            }
+            return (int)n;
+        }
+        flapsym_doman2009_average_wrench_jacobian_shared(in[0], one);
+        for (j = 0u; j < 18u; ++j) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+            }
+        }
+    }
     for (first = 0u; first < n; first += FLAPSYM_POINTS_BLOCK) {
-        flapsym_doman2009_average_wrench_jacobian_block(first, ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK, in, stride,
-            out, status);
+        const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
+        if (stride[0] != 0) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                flapsym_doman2009_average_wrench_jacobian_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                for (j = 0u; j < 18u; ++j) {
+                    shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+                }
+            }
+        }
+        flapsym_doman2009_average_wrench_jacobian_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     for (first = 0u; first < n; ++first) {
         if (status[first] != FLAPSYM_OK) {
@@ -628,10 +771,19 @@ int flapsym_doman2009_average_wrench_jacobian_points(size_t n, const double *con
     return refused;
 }
 
+/* The subexpressions of flapsym_doman2009_hover_trim that depend on the parameters alone (see flapsym_doman2009_hover_trim_points). */
+static void flapsym_doman2009_hover_trim_shared(const double *p_in, double shared[1])
+{
+    const double k_L = p_in[0];
+    const double A = p_in[10];
+    shared[0] = FLAPSYM_REAL(1.0)/(FLAPSYM_SQRT(k_L)*A);
+}
+
 /* flapsym_doman2009_hover_trim at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
 FLAPSYM_POINTS_CLONES
 static void flapsym_doman2009_hover_trim_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
-    double *const out[], int status[])
+    double *const out[], int status[], const double shared[1u*FLAPSYM_POINTS_BLOCK],
+    int per_point)
 {
     double points_k_L[FLAPSYM_POINTS_BLOCK];
     double points_A[FLAPSYM_POINTS_BLOCK];
@@ -641,19 +793,20 @@ static void flapsym_doman2009_hover_trim_block(size_t first, size_t count, const
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
-        points_k_L[lane] = in[0][(point*stride[0]) + 0];
-        points_A[lane] = in[0][(point*stride[0]) + 10];
         points_m[lane] = in[1][(point*stride[1]) + 0];
         points_g[lane] = in[2][(point*stride[2]) + 0];
+        if (per_point != 0) {
+            points_k_L[lane] = in[0][(point*stride[0]) + 0];
+            points_A[lane] = in[0][(point*stride[0]) + 10];
+        }
     }
     FLAPSYM_POINTS_LOOP
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const double k_L = points_k_L[lane];
-        const double A = points_A[lane];
         const double m = points_m[lane];
         const double g = points_g[lane];
+        const double shared_0 = shared[(0u*FLAPSYM_POINTS_BLOCK) + lane];
         double result[5];
-        const flapsym_real x0 = FLAPSYM_SQRT(g)*FLAPSYM_SQRT(m)/(FLAPSYM_SQRT(k_L)*A);
+        const flapsym_real x0 = shared_0*FLAPSYM_SQRT(g)*FLAPSYM_SQRT(m);
         result[0] = x0;
         result[1] = x0;
         result[2] = FLAPSYM_REAL(0.0);
@@ -666,14 +819,20 @@ static void flapsym_doman2009_hover_trim_block(size_t first, size_t count, const
         block[(4u*FLAPSYM_POINTS_BLOCK) + lane] = result[4];
     }
     for (lane = 0u; lane < count; ++lane) {
-        const double k_L = points_k_L[lane];
-        const double A = points_A[lane];
-        const double m = points_m[lane];
-        const double g = points_g[lane];
         int code = FLAPSYM_OK;
-        code = ((g - g) == FLAPSYM_REAL(0.0)) ? (((g > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        code = ((m - m) == FLAPSYM_REAL(0.0)) ? (((m > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        code = (((k_L - k_L) + (A - A)) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+{
+            const double g = points_g[lane];
+            code = ((g - g) == FLAPSYM_REAL(0.0)) ? (((g > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
+{
+            const double m = points_m[lane];
+            code = ((m - m) == FLAPSYM_REAL(0.0)) ? (((m > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
+if (per_point != 0) {
+            const double k_L = points_k_L[lane];
+            const double A = points_A[lane];
+            code = (((k_L - k_L) + (A - A)) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
         if ((code == FLAPSYM_OK) && !(((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0))) {
             code = FLAPSYM_ERR_RANGE;
         }
@@ -690,9 +849,39 @@ int flapsym_doman2009_hover_trim_points(size_t n, const double *const in[], cons
 {
     size_t first;
     int refused = 0;
+    /* the parameters' subexpressions of each point, by lane: computed once when every point shares them */
+    double shared[1u*FLAPSYM_POINTS_BLOCK];
+    double one[1];
+    size_t lane, j;
+    if (stride[0] == 0) {
+        /* the parameters, checked once: the C checks them first, so a refusal is every point's */
+        const double k_L = in[0][0];
+        const double A = in[0][10];
+        const int code = (((k_L - k_L) + (A - A)) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        if (code != FLAPSYM_OK) {
+            for (first = 0u; first < n; ++first) {
+                status[first] = code;
+            }
+            return (int)n;
+        }
+        flapsym_doman2009_hover_trim_shared(in[0], one);
+        for (j = 0u; j < 1u; ++j) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+            }
+        }
+    }
     for (first = 0u; first < n; first += FLAPSYM_POINTS_BLOCK) {
-        flapsym_doman2009_hover_trim_block(first, ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK, in, stride,
-            out, status);
+        const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
+        if (stride[0] != 0) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                flapsym_doman2009_hover_trim_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                for (j = 0u; j < 1u; ++j) {
+                    shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+                }
+            }
+        }
+        flapsym_doman2009_hover_trim_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     for (first = 0u; first < n; ++first) {
         if (status[first] != FLAPSYM_OK) {
@@ -702,10 +891,21 @@ int flapsym_doman2009_hover_trim_points(size_t n, const double *const in[], cons
     return refused;
 }
 
+/* The subexpressions of flapsym_schenato2003_params_from_geometry that depend on the parameters alone (see flapsym_schenato2003_params_from_geometry_points). */
+static void flapsym_schenato2003_params_from_geometry_shared(const double *p_in, double shared[1])
+{
+    const double rho_a = p_in[0];
+    const double C = p_in[1];
+    const double A_w = p_in[2];
+    const double L = p_in[3];
+    shared[0] = FLAPSYM_REAL(0.25)*A_w*C*rho_a*(L*L);
+}
+
 /* flapsym_schenato2003_params_from_geometry at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
 FLAPSYM_POINTS_CLONES
 static void flapsym_schenato2003_params_from_geometry_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
-    double *const out[], int status[])
+    double *const out[], int status[], const double shared[1u*FLAPSYM_POINTS_BLOCK],
+    int per_point)
 {
     double points_rho_a[FLAPSYM_POINTS_BLOCK];
     double points_C[FLAPSYM_POINTS_BLOCK];
@@ -720,29 +920,29 @@ static void flapsym_schenato2003_params_from_geometry_block(size_t first, size_t
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
-        points_rho_a[lane] = in[0][(point*stride[0]) + 0];
-        points_C[lane] = in[0][(point*stride[0]) + 1];
-        points_A_w[lane] = in[0][(point*stride[0]) + 2];
         points_L[lane] = in[0][(point*stride[0]) + 3];
         points_A_0[lane] = in[0][(point*stride[0]) + 4];
         points_T[lane] = in[0][(point*stride[0]) + 5];
         points_K_DC[lane] = in[0][(point*stride[0]) + 6];
         points_omega_n[lane] = in[0][(point*stride[0]) + 7];
         points_Q[lane] = in[0][(point*stride[0]) + 8];
+        if (per_point != 0) {
+            points_rho_a[lane] = in[0][(point*stride[0]) + 0];
+            points_C[lane] = in[0][(point*stride[0]) + 1];
+            points_A_w[lane] = in[0][(point*stride[0]) + 2];
+        }
     }
     FLAPSYM_POINTS_LOOP
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const double rho_a = points_rho_a[lane];
-        const double C = points_C[lane];
-        const double A_w = points_A_w[lane];
         const double L = points_L[lane];
         const double A_0 = points_A_0[lane];
         const double T = points_T[lane];
         const double K_DC = points_K_DC[lane];
         const double omega_n = points_omega_n[lane];
         const double Q = points_Q[lane];
+        const double shared_0 = shared[(0u*FLAPSYM_POINTS_BLOCK) + lane];
         double result[7];
-        result[0] = FLAPSYM_REAL(0.25)*A_w*C*rho_a*(L*L);
+        result[0] = shared_0;
         result[1] = L;
         result[2] = A_0;
         result[3] = T;
@@ -758,17 +958,19 @@ static void flapsym_schenato2003_params_from_geometry_block(size_t first, size_t
         block[(6u*FLAPSYM_POINTS_BLOCK) + lane] = result[6];
     }
     for (lane = 0u; lane < count; ++lane) {
-        const double rho_a = points_rho_a[lane];
-        const double C = points_C[lane];
-        const double A_w = points_A_w[lane];
-        const double L = points_L[lane];
-        const double A_0 = points_A_0[lane];
-        const double T = points_T[lane];
-        const double K_DC = points_K_DC[lane];
-        const double omega_n = points_omega_n[lane];
-        const double Q = points_Q[lane];
         int code = FLAPSYM_OK;
-        code = ((((((rho_a - rho_a) + (C - C)) + (A_w - A_w)) + ((L - L) + (A_0 - A_0))) + (((T - T) + (K_DC - K_DC)) + ((omega_n - omega_n) + (Q - Q)))) == FLAPSYM_REAL(0.0)) ? (((rho_a > FLAPSYM_REAL(0.0)) & (C > FLAPSYM_REAL(0.0)) & (A_w > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0)) & (K_DC > FLAPSYM_REAL(0.0)) & (omega_n > FLAPSYM_REAL(0.0)) & (Q > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+if (per_point != 0) {
+            const double rho_a = points_rho_a[lane];
+            const double C = points_C[lane];
+            const double A_w = points_A_w[lane];
+            const double L = points_L[lane];
+            const double A_0 = points_A_0[lane];
+            const double T = points_T[lane];
+            const double K_DC = points_K_DC[lane];
+            const double omega_n = points_omega_n[lane];
+            const double Q = points_Q[lane];
+            code = ((((((rho_a - rho_a) + (C - C)) + (A_w - A_w)) + ((L - L) + (A_0 - A_0))) + (((T - T) + (K_DC - K_DC)) + ((omega_n - omega_n) + (Q - Q)))) == FLAPSYM_REAL(0.0)) ? (((rho_a > FLAPSYM_REAL(0.0)) & (C > FLAPSYM_REAL(0.0)) & (A_w > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0)) & (K_DC > FLAPSYM_REAL(0.0)) & (omega_n > FLAPSYM_REAL(0.0)) & (Q > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
         if ((code == FLAPSYM_OK) && !(((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0))) {
             code = FLAPSYM_ERR_RANGE;
         }
@@ -787,9 +989,46 @@ int flapsym_schenato2003_params_from_geometry_points(size_t n, const double *con
 {
     size_t first;
     int refused = 0;
+    /* the parameters' subexpressions of each point, by lane: computed once when every point shares them */
+    double shared[1u*FLAPSYM_POINTS_BLOCK];
+    double one[1];
+    size_t lane, j;
+    if (stride[0] == 0) {
+        /* the parameters, checked once: the C checks them first, so a refusal is every point's */
+        const double rho_a = in[0][0];
+        const double C = in[0][1];
+        const double A_w = in[0][2];
+        const double L = in[0][3];
+        const double A_0 = in[0][4];
+        const double T = in[0][5];
+        const double K_DC = in[0][6];
+        const double omega_n = in[0][7];
+        const double Q = in[0][8];
+        const int code = ((((((rho_a - rho_a) + (C - C)) + (A_w - A_w)) + ((L - L) + (A_0 - A_0))) + (((T - T) + (K_DC - K_DC)) + ((omega_n - omega_n) + (Q - Q)))) == FLAPSYM_REAL(0.0)) ? (((rho_a > FLAPSYM_REAL(0.0)) & (C > FLAPSYM_REAL(0.0)) & (A_w > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0)) & (K_DC > FLAPSYM_REAL(0.0)) & (omega_n > FLAPSYM_REAL(0.0)) & (Q > FLAPSYM_REAL(0.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        if (code != FLAPSYM_OK) {
+            for (first = 0u; first < n; ++first) {
+                status[first] = code;
+            }
+            return (int)n;
+        }
+        flapsym_schenato2003_params_from_geometry_shared(in[0], one);
+        for (j = 0u; j < 1u; ++j) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+            }
+        }
+    }
     for (first = 0u; first < n; first += FLAPSYM_POINTS_BLOCK) {
-        flapsym_schenato2003_params_from_geometry_block(first, ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK, in, stride,
-            out, status);
+        const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
+        if (stride[0] != 0) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                flapsym_schenato2003_params_from_geometry_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                for (j = 0u; j < 1u; ++j) {
+                    shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+                }
+            }
+        }
+        flapsym_schenato2003_params_from_geometry_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     for (first = 0u; first < n; ++first) {
         if (status[first] != FLAPSYM_OK) {
@@ -799,10 +1038,27 @@ int flapsym_schenato2003_params_from_geometry_points(size_t n, const double *con
     return refused;
 }
 
+/* The subexpressions of flapsym_schenato2003_average_wrench that depend on the parameters alone (see flapsym_schenato2003_average_wrench_points). */
+static void flapsym_schenato2003_average_wrench_shared(const double *p_in, double shared[4])
+{
+    const double F = p_in[0];
+    const double L = p_in[1];
+    const double A_0 = p_in[2];
+    const double T = p_in[3];
+    const flapsym_real x0 = F/(T*T);
+    const flapsym_real x1 = x0*A_0;
+    const flapsym_real x2 = x0*(A_0*A_0);
+    shared[0] = x1;
+    shared[1] = x2;
+    shared[2] = x1*L;
+    shared[3] = x2*L;
+}
+
 /* flapsym_schenato2003_average_wrench at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
 FLAPSYM_POINTS_CLONES
 static void flapsym_schenato2003_average_wrench_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
-    double *const out[], int status[])
+    double *const out[], int status[], const double shared[4u*FLAPSYM_POINTS_BLOCK],
+    int per_point)
 {
     double points_F[FLAPSYM_POINTS_BLOCK];
     double points_L[FLAPSYM_POINTS_BLOCK];
@@ -818,56 +1074,55 @@ static void flapsym_schenato2003_average_wrench_block(size_t first, size_t count
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
-        points_F[lane] = in[0][(point*stride[0]) + 0];
-        points_L[lane] = in[0][(point*stride[0]) + 1];
         points_A_0[lane] = in[0][(point*stride[0]) + 2];
-        points_T[lane] = in[0][(point*stride[0]) + 3];
         points_rho_l[lane] = in[1][(point*stride[1]) + 0];
         points_kappa_l[lane] = in[1][(point*stride[1]) + 1];
         points_gamma_l[lane] = in[1][(point*stride[1]) + 2];
         points_rho_r[lane] = in[1][(point*stride[1]) + 3];
         points_kappa_r[lane] = in[1][(point*stride[1]) + 4];
         points_gamma_r[lane] = in[1][(point*stride[1]) + 5];
+        if (per_point != 0) {
+            points_F[lane] = in[0][(point*stride[0]) + 0];
+            points_L[lane] = in[0][(point*stride[0]) + 1];
+            points_T[lane] = in[0][(point*stride[0]) + 3];
+        }
     }
     FLAPSYM_POINTS_LOOP
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const double F = points_F[lane];
-        const double L = points_L[lane];
         const double A_0 = points_A_0[lane];
-        const double T = points_T[lane];
         const double rho_l = points_rho_l[lane];
         const double kappa_l = points_kappa_l[lane];
         const double gamma_l = points_gamma_l[lane];
         const double rho_r = points_rho_r[lane];
         const double kappa_r = points_kappa_r[lane];
         const double gamma_r = points_gamma_r[lane];
+        const double shared_0 = shared[(0u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_1 = shared[(1u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_2 = shared[(2u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_3 = shared[(3u*FLAPSYM_POINTS_BLOCK) + lane];
         double result[6];
         const flapsym_real x0 = (FLAPSYM_REAL(2.0)*rho_l) - FLAPSYM_REAL(1.0);
-        const flapsym_real x1 = gamma_l*A_0;
+        const flapsym_real x1 = A_0*gamma_l;
         const flapsym_real x2 = kappa_l + FLAPSYM_REAL(1.0);
         const flapsym_real x3 = FLAPSYM_REAL(1.0)/((FLAPSYM_REAL(1.0) - rho_l)*rho_l);
         const flapsym_real x4 = x2*x3*FLAPSYM_SIN(x2*A_0);
         const flapsym_real x5 = x4*FLAPSYM_COS(x1);
         const flapsym_real x6 = (FLAPSYM_REAL(2.0)*rho_r) - FLAPSYM_REAL(1.0);
-        const flapsym_real x7 = gamma_r*A_0;
+        const flapsym_real x7 = A_0*gamma_r;
         const flapsym_real x8 = kappa_r + FLAPSYM_REAL(1.0);
         const flapsym_real x9 = FLAPSYM_REAL(1.0)/((FLAPSYM_REAL(1.0) - rho_r)*rho_r);
         const flapsym_real x10 = x8*x9*FLAPSYM_SIN(x8*A_0);
         const flapsym_real x11 = x10*FLAPSYM_COS(x7);
-        const flapsym_real x12 = FLAPSYM_REAL(4.0)*F/(T*T);
-        const flapsym_real x13 = x12*A_0;
-        const flapsym_real x14 = x10*FLAPSYM_SIN(x7);
-        const flapsym_real x15 = x4*FLAPSYM_SIN(x1);
-        const flapsym_real x16 = x3*(x2*x2);
-        const flapsym_real x17 = x9*(x8*x8);
-        const flapsym_real x18 = x12*(A_0*A_0);
-        const flapsym_real x19 = x13*L;
-        result[0] = -x13*((x0*x5) + (x11*x6));
-        result[1] = x13*((x14*x6) - (x0*x15));
-        result[2] = x18*(x16 + x17);
-        result[3] = x19*(x11 - x5);
-        result[4] = -x19*(x14 + x15);
-        result[5] = x18*L*((x17*x6) - (x0*x16));
+        const flapsym_real x12 = x10*FLAPSYM_SIN(x7);
+        const flapsym_real x13 = x4*FLAPSYM_SIN(x1);
+        const flapsym_real x14 = x3*(x2*x2);
+        const flapsym_real x15 = x9*(x8*x8);
+        result[0] = -FLAPSYM_REAL(4.0)*shared_0*((x0*x5) + (x11*x6));
+        result[1] = FLAPSYM_REAL(4.0)*shared_0*((x12*x6) - (x0*x13));
+        result[2] = FLAPSYM_REAL(4.0)*shared_1*(x14 + x15);
+        result[3] = FLAPSYM_REAL(4.0)*shared_2*(x11 - x5);
+        result[4] = -FLAPSYM_REAL(4.0)*shared_2*(x12 + x13);
+        result[5] = FLAPSYM_REAL(4.0)*shared_3*((x15*x6) - (x0*x14));
         block[(0u*FLAPSYM_POINTS_BLOCK) + lane] = result[0];
         block[(1u*FLAPSYM_POINTS_BLOCK) + lane] = result[1];
         block[(2u*FLAPSYM_POINTS_BLOCK) + lane] = result[2];
@@ -876,19 +1131,23 @@ static void flapsym_schenato2003_average_wrench_block(size_t first, size_t count
         block[(5u*FLAPSYM_POINTS_BLOCK) + lane] = result[5];
     }
     for (lane = 0u; lane < count; ++lane) {
-        const double F = points_F[lane];
-        const double L = points_L[lane];
-        const double A_0 = points_A_0[lane];
-        const double T = points_T[lane];
-        const double rho_l = points_rho_l[lane];
-        const double kappa_l = points_kappa_l[lane];
-        const double gamma_l = points_gamma_l[lane];
-        const double rho_r = points_rho_r[lane];
-        const double kappa_r = points_kappa_r[lane];
-        const double gamma_r = points_gamma_r[lane];
         int code = FLAPSYM_OK;
-        code = (((((rho_l - rho_l) + (kappa_l - kappa_l)) + (gamma_l - gamma_l)) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0)) ? (((rho_l > FLAPSYM_REAL(0.0)) & (rho_l < FLAPSYM_REAL(1.0)) & (kappa_l > -FLAPSYM_REAL(1.0)) & (rho_r > FLAPSYM_REAL(0.0)) & (rho_r < FLAPSYM_REAL(1.0)) & (kappa_r > -FLAPSYM_REAL(1.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        code = ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+{
+            const double rho_l = points_rho_l[lane];
+            const double kappa_l = points_kappa_l[lane];
+            const double gamma_l = points_gamma_l[lane];
+            const double rho_r = points_rho_r[lane];
+            const double kappa_r = points_kappa_r[lane];
+            const double gamma_r = points_gamma_r[lane];
+            code = (((((rho_l - rho_l) + (kappa_l - kappa_l)) + (gamma_l - gamma_l)) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0)) ? (((rho_l > FLAPSYM_REAL(0.0)) & (rho_l < FLAPSYM_REAL(1.0)) & (kappa_l > -FLAPSYM_REAL(1.0)) & (rho_r > FLAPSYM_REAL(0.0)) & (rho_r < FLAPSYM_REAL(1.0)) & (kappa_r > -FLAPSYM_REAL(1.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
+if (per_point != 0) {
+            const double F = points_F[lane];
+            const double L = points_L[lane];
+            const double A_0 = points_A_0[lane];
+            const double T = points_T[lane];
+            code = ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
         if ((code == FLAPSYM_OK) && !(((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0))) {
             code = FLAPSYM_ERR_RANGE;
         }
@@ -906,9 +1165,41 @@ int flapsym_schenato2003_average_wrench_points(size_t n, const double *const in[
 {
     size_t first;
     int refused = 0;
+    /* the parameters' subexpressions of each point, by lane: computed once when every point shares them */
+    double shared[4u*FLAPSYM_POINTS_BLOCK];
+    double one[4];
+    size_t lane, j;
+    if (stride[0] == 0) {
+        /* the parameters, checked once: the C checks them first, so a refusal is every point's */
+        const double F = in[0][0];
+        const double L = in[0][1];
+        const double A_0 = in[0][2];
+        const double T = in[0][3];
+        const int code = ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        if (code != FLAPSYM_OK) {
+            for (first = 0u; first < n; ++first) {
+                status[first] = code;
+            }
+            return (int)n;
+        }
+        flapsym_schenato2003_average_wrench_shared(in[0], one);
+        for (j = 0u; j < 4u; ++j) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+            }
+        }
+    }
     for (first = 0u; first < n; first += FLAPSYM_POINTS_BLOCK) {
-        flapsym_schenato2003_average_wrench_block(first, ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK, in, stride,
-            out, status);
+        const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
+        if (stride[0] != 0) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                flapsym_schenato2003_average_wrench_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                for (j = 0u; j < 4u; ++j) {
+                    shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+                }
+            }
+        }
+        flapsym_schenato2003_average_wrench_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     for (first = 0u; first < n; ++first) {
         if (status[first] != FLAPSYM_OK) {
@@ -918,10 +1209,27 @@ int flapsym_schenato2003_average_wrench_points(size_t n, const double *const in[
     return refused;
 }
 
+/* The subexpressions of flapsym_schenato2003_average_wrench_jacobian that depend on the parameters alone (see flapsym_schenato2003_average_wrench_jacobian_points). */
+static void flapsym_schenato2003_average_wrench_jacobian_shared(const double *p_in, double shared[4])
+{
+    const double F = p_in[0];
+    const double L = p_in[1];
+    const double A_0 = p_in[2];
+    const double T = p_in[3];
+    const flapsym_real x0 = F/(T*T);
+    const flapsym_real x1 = x0*A_0;
+    const flapsym_real x2 = x0*(A_0*A_0);
+    shared[0] = x1;
+    shared[1] = x2;
+    shared[2] = x1*L;
+    shared[3] = x2*L;
+}
+
 /* flapsym_schenato2003_average_wrench_jacobian at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
 FLAPSYM_POINTS_CLONES
 static void flapsym_schenato2003_average_wrench_jacobian_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
-    double *const out[], int status[])
+    double *const out[], int status[], const double shared[4u*FLAPSYM_POINTS_BLOCK],
+    int per_point)
 {
     double points_F[FLAPSYM_POINTS_BLOCK];
     double points_L[FLAPSYM_POINTS_BLOCK];
@@ -937,126 +1245,94 @@ static void flapsym_schenato2003_average_wrench_jacobian_block(size_t first, siz
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
-        points_F[lane] = in[0][(point*stride[0]) + 0];
-        points_L[lane] = in[0][(point*stride[0]) + 1];
         points_A_0[lane] = in[0][(point*stride[0]) + 2];
-        points_T[lane] = in[0][(point*stride[0]) + 3];
         points_rho_l[lane] = in[1][(point*stride[1]) + 0];
         points_kappa_l[lane] = in[1][(point*stride[1]) + 1];
         points_gamma_l[lane] = in[1][(point*stride[1]) + 2];
         points_rho_r[lane] = in[1][(point*stride[1]) + 3];
         points_kappa_r[lane] = in[1][(point*stride[1]) + 4];
         points_gamma_r[lane] = in[1][(point*stride[1]) + 5];
+        if (per_point != 0) {
+            points_F[lane] = in[0][(point*stride[0]) + 0];
+            points_L[lane] = in[0][(point*stride[0]) + 1];
+            points_T[lane] = in[0][(point*stride[0]) + 3];
+        }
     }
     FLAPSYM_POINTS_LOOP
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const double F = points_F[lane];
-        const double L = points_L[lane];
         const double A_0 = points_A_0[lane];
-        const double T = points_T[lane];
         const double rho_l = points_rho_l[lane];
         const double kappa_l = points_kappa_l[lane];
         const double gamma_l = points_gamma_l[lane];
         const double rho_r = points_rho_r[lane];
         const double kappa_r = points_kappa_r[lane];
         const double gamma_r = points_gamma_r[lane];
+        const double shared_0 = shared[(0u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_1 = shared[(1u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_2 = shared[(2u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_3 = shared[(3u*FLAPSYM_POINTS_BLOCK) + lane];
         double result[36];
-        const flapsym_real x0 = gamma_l*A_0;
-        const flapsym_real x1 = FLAPSYM_COS(x0);
-        const flapsym_real x2 = kappa_l + FLAPSYM_REAL(1.0);
-        const flapsym_real x3 = x2*A_0;
-        const flapsym_real x4 = FLAPSYM_SIN(x3);
-        const flapsym_real x5 = x1*x4;
-        const flapsym_real x6 = FLAPSYM_REAL(1.0)/rho_l;
+        const flapsym_real x0 = FLAPSYM_REAL(1.0)/rho_l;
+        const flapsym_real x1 = kappa_l + FLAPSYM_REAL(1.0);
+        const flapsym_real x2 = A_0*gamma_l;
+        const flapsym_real x3 = FLAPSYM_COS(x2);
+        const flapsym_real x4 = x1*A_0;
+        const flapsym_real x5 = FLAPSYM_SIN(x4);
+        const flapsym_real x6 = FLAPSYM_REAL(1.0)/(FLAPSYM_REAL(1.0) - rho_l);
         const flapsym_real x7 = (FLAPSYM_REAL(2.0)*rho_l) - FLAPSYM_REAL(1.0);
-        const flapsym_real x8 = FLAPSYM_REAL(1.0)/(FLAPSYM_REAL(1.0) - rho_l);
-        const flapsym_real x9 = (x6*x7) - (x7*x8) - FLAPSYM_REAL(2.0);
-        const flapsym_real x10 = x6*x8;
-        const flapsym_real x11 = F/(T*T);
-        const flapsym_real x12 = FLAPSYM_REAL(4.0)*x11;
-        const flapsym_real x13 = x12*x3;
-        const flapsym_real x14 = x10*x13*x9;
-        const flapsym_real x15 = x6*x7*x8;
-        const flapsym_real x16 = x1*x15;
-        const flapsym_real x17 = x12*A_0;
-        const flapsym_real x18 = x17*((x3*FLAPSYM_COS(x3)) + x4);
-        const flapsym_real x19 = FLAPSYM_SIN(x0);
-        const flapsym_real x20 = x19*x4;
-        const flapsym_real x21 = x11*(A_0*A_0);
-        const flapsym_real x22 = FLAPSYM_REAL(4.0)*x21;
-        const flapsym_real x23 = x2*x22;
-        const flapsym_real x24 = FLAPSYM_REAL(1.0)/rho_r;
-        const flapsym_real x25 = (FLAPSYM_REAL(2.0)*rho_r) - FLAPSYM_REAL(1.0);
-        const flapsym_real x26 = FLAPSYM_REAL(1.0)/(FLAPSYM_REAL(1.0) - rho_r);
-        const flapsym_real x27 = (x25*x26) - (x24*x25) + FLAPSYM_REAL(2.0);
-        const flapsym_real x28 = gamma_r*A_0;
-        const flapsym_real x29 = FLAPSYM_COS(x28);
-        const flapsym_real x30 = kappa_r + FLAPSYM_REAL(1.0);
-        const flapsym_real x31 = x30*A_0;
-        const flapsym_real x32 = FLAPSYM_SIN(x31);
-        const flapsym_real x33 = x29*x32;
-        const flapsym_real x34 = x24*x26;
-        const flapsym_real x35 = x12*x31;
-        const flapsym_real x36 = x34*x35;
-        const flapsym_real x37 = x24*x25*x26;
-        const flapsym_real x38 = x17*((x31*FLAPSYM_COS(x31)) + x32);
-        const flapsym_real x39 = x29*x38;
-        const flapsym_real x40 = FLAPSYM_SIN(x28);
-        const flapsym_real x41 = x32*x40;
-        const flapsym_real x42 = x22*x30*x37;
-        const flapsym_real x43 = x18*x19;
-        const flapsym_real x44 = x38*x40;
-        const flapsym_real x45 = x8 - x6;
-        const flapsym_real x46 = x10*x22;
-        const flapsym_real x47 = x46*(x2*x2);
-        const flapsym_real x48 = FLAPSYM_REAL(8.0)*x21;
-        const flapsym_real x49 = x2*x48;
-        const flapsym_real x50 = x26 - x24;
-        const flapsym_real x51 = x22*x34;
-        const flapsym_real x52 = x51*(x30*x30);
-        const flapsym_real x53 = x30*x48;
-        const flapsym_real x54 = x10*L;
-        const flapsym_real x55 = x1*x54;
-        const flapsym_real x56 = -x13*x45;
-        const flapsym_real x57 = x2*x46*L;
-        const flapsym_real x58 = x34*L;
-        const flapsym_real x59 = x35*x58;
-        const flapsym_real x60 = x30*x51*L;
-        result[0] = x14*x5;
-        result[1] = -x16*x18;
-        result[2] = x15*x20*x23;
-        result[3] = -x27*x33*x36;
-        result[4] = -x37*x39;
-        result[5] = x41*x42;
-        result[6] = x14*x20;
-        result[7] = -x15*x43;
-        result[8] = -x16*x23*x4;
-        result[9] = x27*x36*x41;
-        result[10] = x37*x44;
-        result[11] = x33*x42;
-        result[12] = x45*x47;
-        result[13] = x10*x49;
+        const flapsym_real x8 = (x0*x7) - (x6*x7) - FLAPSYM_REAL(2.0);
+        const flapsym_real x9 = (x4*FLAPSYM_COS(x4)) + x5;
+        const flapsym_real x10 = FLAPSYM_SIN(x2);
+        const flapsym_real x11 = FLAPSYM_REAL(1.0)/rho_r;
+        const flapsym_real x12 = kappa_r + FLAPSYM_REAL(1.0);
+        const flapsym_real x13 = A_0*gamma_r;
+        const flapsym_real x14 = FLAPSYM_COS(x13);
+        const flapsym_real x15 = x12*A_0;
+        const flapsym_real x16 = FLAPSYM_SIN(x15);
+        const flapsym_real x17 = FLAPSYM_REAL(1.0)/(FLAPSYM_REAL(1.0) - rho_r);
+        const flapsym_real x18 = (FLAPSYM_REAL(2.0)*rho_r) - FLAPSYM_REAL(1.0);
+        const flapsym_real x19 = (x17*x18) - (x11*x18) + FLAPSYM_REAL(2.0);
+        const flapsym_real x20 = (x15*FLAPSYM_COS(x15)) + x16;
+        const flapsym_real x21 = FLAPSYM_SIN(x13);
+        const flapsym_real x22 = x1*x1;
+        const flapsym_real x23 = x6 - x0;
+        const flapsym_real x24 = x12*x12;
+        const flapsym_real x25 = x17 - x11;
+        result[0] = FLAPSYM_REAL(4.0)*shared_0*x0*x1*x3*x5*x6*x8;
+        result[1] = -FLAPSYM_REAL(4.0)*shared_0*x0*x3*x6*x7*x9;
+        result[2] = FLAPSYM_REAL(4.0)*shared_1*x0*x1*x10*x5*x6*x7;
+        result[3] = -FLAPSYM_REAL(4.0)*shared_0*x11*x12*x14*x16*x17*x19;
+        result[4] = -FLAPSYM_REAL(4.0)*shared_0*x11*x14*x17*x18*x20;
+        result[5] = FLAPSYM_REAL(4.0)*shared_1*x11*x12*x16*x17*x18*x21;
+        result[6] = FLAPSYM_REAL(4.0)*shared_0*x0*x1*x10*x5*x6*x8;
+        result[7] = -FLAPSYM_REAL(4.0)*shared_0*x0*x10*x6*x7*x9;
+        result[8] = -FLAPSYM_REAL(4.0)*shared_1*x0*x1*x3*x5*x6*x7;
+        result[9] = FLAPSYM_REAL(4.0)*shared_0*x11*x12*x16*x17*x19*x21;
+        result[10] = FLAPSYM_REAL(4.0)*shared_0*x11*x17*x18*x20*x21;
+        result[11] = FLAPSYM_REAL(4.0)*shared_1*x11*x12*x14*x16*x17*x18;
+        result[12] = FLAPSYM_REAL(4.0)*shared_1*x0*x22*x23*x6;
+        result[13] = FLAPSYM_REAL(8.0)*shared_1*x0*x1*x6;
         result[14] = FLAPSYM_REAL(0.0);
-        result[15] = x50*x52;
-        result[16] = x34*x53;
+        result[15] = FLAPSYM_REAL(4.0)*shared_1*x11*x17*x24*x25;
+        result[16] = FLAPSYM_REAL(8.0)*shared_1*x11*x12*x17;
         result[17] = FLAPSYM_REAL(0.0);
-        result[18] = x4*x55*x56;
-        result[19] = -x18*x55;
-        result[20] = x20*x57;
-        result[21] = x33*x50*x59;
-        result[22] = x39*x58;
-        result[23] = -x41*x60;
-        result[24] = x20*x54*x56;
-        result[25] = -x43*x54;
-        result[26] = -x5*x57;
-        result[27] = -x41*x50*x59;
-        result[28] = -x44*x58;
-        result[29] = -x33*x60;
-        result[30] = x47*x9*L;
-        result[31] = -x15*x49*L;
+        result[18] = -FLAPSYM_REAL(4.0)*shared_2*x0*x1*x23*x3*x5*x6;
+        result[19] = -FLAPSYM_REAL(4.0)*shared_2*x0*x3*x6*x9;
+        result[20] = FLAPSYM_REAL(4.0)*shared_3*x0*x1*x10*x5*x6;
+        result[21] = FLAPSYM_REAL(4.0)*shared_2*x11*x12*x14*x16*x17*x25;
+        result[22] = FLAPSYM_REAL(4.0)*shared_2*x11*x14*x17*x20;
+        result[23] = -FLAPSYM_REAL(4.0)*shared_3*x11*x12*x16*x17*x21;
+        result[24] = -FLAPSYM_REAL(4.0)*shared_2*x0*x1*x10*x23*x5*x6;
+        result[25] = -FLAPSYM_REAL(4.0)*shared_2*x0*x10*x6*x9;
+        result[26] = -FLAPSYM_REAL(4.0)*shared_3*x0*x1*x3*x5*x6;
+        result[27] = -FLAPSYM_REAL(4.0)*shared_2*x11*x12*x16*x17*x21*x25;
+        result[28] = -FLAPSYM_REAL(4.0)*shared_2*x11*x17*x20*x21;
+        result[29] = -FLAPSYM_REAL(4.0)*shared_3*x11*x12*x14*x16*x17;
+        result[30] = FLAPSYM_REAL(4.0)*shared_3*x0*x22*x6*x8;
+        result[31] = -FLAPSYM_REAL(8.0)*shared_3*x0*x1*x6*x7;
         result[32] = FLAPSYM_REAL(0.0);
-        result[33] = x27*x52*L;
-        result[34] = x37*x53*L;
+        result[33] = FLAPSYM_REAL(4.0)*shared_3*x11*x17*x19*x24;
+        result[34] = FLAPSYM_REAL(8.0)*shared_3*x11*x12*x17*x18;
         result[35] = FLAPSYM_REAL(0.0);
         block[(0u*FLAPSYM_POINTS_BLOCK) + lane] = result[0];
         block[(1u*FLAPSYM_POINTS_BLOCK) + lane] = result[1];
@@ -1096,19 +1372,23 @@ static void flapsym_schenato2003_average_wrench_jacobian_block(size_t first, siz
         block[(35u*FLAPSYM_POINTS_BLOCK) + lane] = result[35];
     }
     for (lane = 0u; lane < count; ++lane) {
-        const double F = points_F[lane];
-        const double L = points_L[lane];
-        const double A_0 = points_A_0[lane];
-        const double T = points_T[lane];
-        const double rho_l = points_rho_l[lane];
-        const double kappa_l = points_kappa_l[lane];
-        const double gamma_l = points_gamma_l[lane];
-        const double rho_r = points_rho_r[lane];
-        const double kappa_r = points_kappa_r[lane];
-        const double gamma_r = points_gamma_r[lane];
         int code = FLAPSYM_OK;
-        code = (((((rho_l - rho_l) + (kappa_l - kappa_l)) + (gamma_l - gamma_l)) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0)) ? (((rho_l > FLAPSYM_REAL(0.0)) & (rho_l < FLAPSYM_REAL(1.0)) & (kappa_l > -FLAPSYM_REAL(1.0)) & (rho_r > FLAPSYM_REAL(0.0)) & (rho_r < FLAPSYM_REAL(1.0)) & (kappa_r > -FLAPSYM_REAL(1.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        code = ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+{
+            const double rho_l = points_rho_l[lane];
+            const double kappa_l = points_kappa_l[lane];
+            const double gamma_l = points_gamma_l[lane];
+            const double rho_r = points_rho_r[lane];
+            const double kappa_r = points_kappa_r[lane];
+            const double gamma_r = points_gamma_r[lane];
+            code = (((((rho_l - rho_l) + (kappa_l - kappa_l)) + (gamma_l - gamma_l)) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0)) ? (((rho_l > FLAPSYM_REAL(0.0)) & (rho_l < FLAPSYM_REAL(1.0)) & (kappa_l > -FLAPSYM_REAL(1.0)) & (rho_r > FLAPSYM_REAL(0.0)) & (rho_r < FLAPSYM_REAL(1.0)) & (kappa_r > -FLAPSYM_REAL(1.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
+if (per_point != 0) {
+            const double F = points_F[lane];
+            const double L = points_L[lane];
+            const double A_0 = points_A_0[lane];
+            const double T = points_T[lane];
+            code = ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
         if ((code == FLAPSYM_OK) && !((((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(14u*FLAPSYM_POINTS_BLOCK) + lane] - block[(14u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(15u*FLAPSYM_POINTS_BLOCK) + lane] - block[(15u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(16u*FLAPSYM_POINTS_BLOCK) + lane] - block[(16u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(17u*FLAPSYM_POINTS_BLOCK) + lane] - block[(17u*FLAPSYM_POINTS_BLOCK) + lane]))))) + ((((((block[(18u*FLAPSYM_POINTS_BLOCK) + lane] - block[(18u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(19u*FLAPSYM_POINTS_BLOCK) + lane] - block[(19u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(20u*FLAPSYM_POINTS_BLOCK) + lane] - block[(20u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(21u*FLAPSYM_POINTS_BLOCK) + lane] - block[(21u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(22u*FLAPSYM_POINTS_BLOCK) + lane] - block[(22u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(23u*FLAPSYM_POINTS_BLOCK) + lane] - block[(23u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(24u*FLAPSYM_POINTS_BLOCK) + lane] - block[(24u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(25u*FLAPSYM_POINTS_BLOCK) + lane] - block[(25u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(26u*FLAPSYM_POINTS_BLOCK) + lane] - block[(26u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(27u*FLAPSYM_POINTS_BLOCK) + lane] - block[(27u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(28u*FLAPSYM_POINTS_BLOCK) + lane] - block[(28u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(29u*FLAPSYM_POINTS_BLOCK) + lane] - block[(29u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(30u*FLAPSYM_POINTS_BLOCK) + lane] - block[(30u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(31u*FLAPSYM_POINTS_BLOCK) + lane] - block[(31u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(32u*FLAPSYM_POINTS_BLOCK) + lane] - block[(32u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(33u*FLAPSYM_POINTS_BLOCK) + lane] - block[(33u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(34u*FLAPSYM_POINTS_BLOCK) + lane] - block[(34u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(35u*FLAPSYM_POINTS_BLOCK) + lane] - block[(35u*FLAPSYM_POINTS_BLOCK) + lane])))))) == FLAPSYM_REAL(0.0))) {
             code = FLAPSYM_ERR_RANGE;
         }
@@ -1156,9 +1436,41 @@ int flapsym_schenato2003_average_wrench_jacobian_points(size_t n, const double *
 {
     size_t first;
     int refused = 0;
+    /* the parameters' subexpressions of each point, by lane: computed once when every point shares them */
+    double shared[4u*FLAPSYM_POINTS_BLOCK];
+    double one[4];
+    size_t lane, j;
+    if (stride[0] == 0) {
+        /* the parameters, checked once: the C checks them first, so a refusal is every point's */
+        const double F = in[0][0];
+        const double L = in[0][1];
+        const double A_0 = in[0][2];
+        const double T = in[0][3];
+        const int code = ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        if (code != FLAPSYM_OK) {
+            for (first = 0u; first < n; ++first) {
+                status[first] = code;
+            }
+            return (int)n;
+        }
+        flapsym_schenato2003_average_wrench_jacobian_shared(in[0], one);
+        for (j = 0u; j < 4u; ++j) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+            }
+        }
+    }
     for (first = 0u; first < n; first += FLAPSYM_POINTS_BLOCK) {
-        flapsym_schenato2003_average_wrench_jacobian_block(first, ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK, in, stride,
-            out, status);
+        const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
+        if (stride[0] != 0) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                flapsym_schenato2003_average_wrench_jacobian_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                for (j = 0u; j < 4u; ++j) {
+                    shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+                }
+            }
+        }
+        flapsym_schenato2003_average_wrench_jacobian_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     for (first = 0u; first < n; ++first) {
         if (status[first] != FLAPSYM_OK) {
@@ -1168,38 +1480,67 @@ int flapsym_schenato2003_average_wrench_jacobian_points(size_t n, const double *
     return refused;
 }
 
+/* The subexpressions of flapsym_schenato2003_input_map that depend on the parameters alone (see flapsym_schenato2003_input_map_points). */
+static void flapsym_schenato2003_input_map_shared(const double *p_in, double shared[12])
+{
+    const double A_0 = p_in[2];
+    const flapsym_real x0 = FLAPSYM_SIN(A_0);
+    const flapsym_real x1 = FLAPSYM_REAL(1.0)/A_0;
+    const flapsym_real x2 = x0*x1;
+    const flapsym_real x3 = A_0*A_0;
+    const flapsym_real x4 = (A_0*FLAPSYM_COS(A_0)) + x0;
+    const flapsym_real x5 = FLAPSYM_REAL(0.5)*x4/x3;
+    const flapsym_real x6 = FLAPSYM_REAL(1.0)/x0;
+    const flapsym_real x7 = FLAPSYM_REAL(0.5)*A_0;
+    const flapsym_real x8 = x3/x4;
+    shared[0] = -x2;
+    shared[1] = -x5;
+    shared[2] = x5;
+    shared[3] = -FLAPSYM_REAL(0.5)*x2;
+    shared[4] = -x1;
+    shared[5] = x1;
+    shared[6] = -x6*x7;
+    shared[7] = -x7;
+    shared[8] = -x8;
+    shared[9] = -x6*A_0;
+    shared[10] = x7;
+    shared[11] = x8;
+}
+
 /* flapsym_schenato2003_input_map at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
 FLAPSYM_POINTS_CLONES
 static void flapsym_schenato2003_input_map_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
-    double *const out[], int status[])
+    double *const out[], int status[], const double shared[12u*FLAPSYM_POINTS_BLOCK],
+    int per_point)
 {
     double points_A_0[FLAPSYM_POINTS_BLOCK];
     double block[60u*FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
-        points_A_0[lane] = in[0][(point*stride[0]) + 2];
+        if (per_point != 0) {
+            points_A_0[lane] = in[0][(point*stride[0]) + 2];
+        }
     }
     FLAPSYM_POINTS_LOOP
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const double A_0 = points_A_0[lane];
+        const double shared_0 = shared[(0u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_1 = shared[(1u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_2 = shared[(2u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_3 = shared[(3u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_4 = shared[(4u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_5 = shared[(5u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_6 = shared[(6u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_7 = shared[(7u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_8 = shared[(8u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_9 = shared[(9u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_10 = shared[(10u*FLAPSYM_POINTS_BLOCK) + lane];
+        const double shared_11 = shared[(11u*FLAPSYM_POINTS_BLOCK) + lane];
         double result[60];
-        const flapsym_real x0 = FLAPSYM_SIN(A_0);
-        const flapsym_real x1 = FLAPSYM_REAL(1.0)/A_0;
-        const flapsym_real x2 = x0*x1;
-        const flapsym_real x4 = A_0*A_0;
-        const flapsym_real x5 = (A_0*FLAPSYM_COS(A_0)) + x0;
-        const flapsym_real x6 = FLAPSYM_REAL(0.5)*x5/x4;
-        const flapsym_real x7 = -FLAPSYM_REAL(0.5)*x2;
-        const flapsym_real x8 = FLAPSYM_REAL(1.0)/x0;
-        const flapsym_real x9 = FLAPSYM_REAL(0.5)*A_0;
-        const flapsym_real x10 = -x8*x9;
-        const flapsym_real x11 = x4/x5;
-        const flapsym_real x12 = -x8*A_0;
-        result[0] = -x2;
+        result[0] = shared_0;
         result[1] = FLAPSYM_REAL(0.0);
         result[2] = FLAPSYM_REAL(0.0);
-        result[3] = -x2;
+        result[3] = shared_0;
         result[4] = FLAPSYM_REAL(0.0);
         result[5] = FLAPSYM_REAL(0.0);
         result[6] = FLAPSYM_REAL(0.0);
@@ -1209,52 +1550,52 @@ static void flapsym_schenato2003_input_map_block(size_t first, size_t count, con
         result[10] = FLAPSYM_REAL(1.0);
         result[11] = FLAPSYM_REAL(0.0);
         result[12] = FLAPSYM_REAL(0.0);
-        result[13] = -x6;
+        result[13] = shared_1;
         result[14] = FLAPSYM_REAL(0.0);
         result[15] = FLAPSYM_REAL(0.0);
-        result[16] = x6;
+        result[16] = shared_2;
         result[17] = FLAPSYM_REAL(0.0);
         result[18] = FLAPSYM_REAL(0.0);
         result[19] = FLAPSYM_REAL(0.0);
-        result[20] = x7;
+        result[20] = shared_3;
         result[21] = FLAPSYM_REAL(0.0);
         result[22] = FLAPSYM_REAL(0.0);
-        result[23] = x7;
-        result[24] = -x1;
+        result[23] = shared_3;
+        result[24] = shared_4;
         result[25] = FLAPSYM_REAL(0.0);
         result[26] = FLAPSYM_REAL(0.0);
-        result[27] = x1;
+        result[27] = shared_5;
         result[28] = FLAPSYM_REAL(0.0);
         result[29] = FLAPSYM_REAL(0.0);
-        result[30] = x10;
+        result[30] = shared_6;
         result[31] = FLAPSYM_REAL(0.0);
         result[32] = FLAPSYM_REAL(0.0);
         result[33] = FLAPSYM_REAL(0.0);
-        result[34] = -x9;
+        result[34] = shared_7;
         result[35] = FLAPSYM_REAL(0.0);
         result[36] = FLAPSYM_REAL(0.5);
-        result[37] = -x11;
+        result[37] = shared_8;
         result[38] = FLAPSYM_REAL(0.0);
         result[39] = FLAPSYM_REAL(0.0);
         result[40] = FLAPSYM_REAL(0.0);
         result[41] = FLAPSYM_REAL(0.0);
         result[42] = FLAPSYM_REAL(0.0);
-        result[43] = x12;
+        result[43] = shared_9;
         result[44] = FLAPSYM_REAL(0.0);
-        result[45] = x10;
+        result[45] = shared_6;
         result[46] = FLAPSYM_REAL(0.0);
         result[47] = FLAPSYM_REAL(0.0);
         result[48] = FLAPSYM_REAL(0.0);
-        result[49] = x9;
+        result[49] = shared_10;
         result[50] = FLAPSYM_REAL(0.0);
         result[51] = FLAPSYM_REAL(0.5);
-        result[52] = x11;
+        result[52] = shared_11;
         result[53] = FLAPSYM_REAL(0.0);
         result[54] = FLAPSYM_REAL(0.0);
         result[55] = FLAPSYM_REAL(0.0);
         result[56] = FLAPSYM_REAL(0.0);
         result[57] = FLAPSYM_REAL(0.0);
-        result[58] = x12;
+        result[58] = shared_9;
         result[59] = FLAPSYM_REAL(0.0);
         block[(0u*FLAPSYM_POINTS_BLOCK) + lane] = result[0];
         block[(1u*FLAPSYM_POINTS_BLOCK) + lane] = result[1];
@@ -1318,9 +1659,11 @@ static void flapsym_schenato2003_input_map_block(size_t first, size_t count, con
         block[(59u*FLAPSYM_POINTS_BLOCK) + lane] = result[59];
     }
     for (lane = 0u; lane < count; ++lane) {
-        const double A_0 = points_A_0[lane];
         int code = FLAPSYM_OK;
-        code = ((A_0 - A_0) == FLAPSYM_REAL(0.0)) ? (((A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+if (per_point != 0) {
+            const double A_0 = points_A_0[lane];
+            code = ((A_0 - A_0) == FLAPSYM_REAL(0.0)) ? (((A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
         if ((code == FLAPSYM_OK) && !((((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(14u*FLAPSYM_POINTS_BLOCK) + lane] - block[(14u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(15u*FLAPSYM_POINTS_BLOCK) + lane] - block[(15u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(16u*FLAPSYM_POINTS_BLOCK) + lane] - block[(16u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(17u*FLAPSYM_POINTS_BLOCK) + lane] - block[(17u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(18u*FLAPSYM_POINTS_BLOCK) + lane] - block[(18u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(19u*FLAPSYM_POINTS_BLOCK) + lane] - block[(19u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(20u*FLAPSYM_POINTS_BLOCK) + lane] - block[(20u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(21u*FLAPSYM_POINTS_BLOCK) + lane] - block[(21u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(22u*FLAPSYM_POINTS_BLOCK) + lane] - block[(22u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(23u*FLAPSYM_POINTS_BLOCK) + lane] - block[(23u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(24u*FLAPSYM_POINTS_BLOCK) + lane] - block[(24u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(25u*FLAPSYM_POINTS_BLOCK) + lane] - block[(25u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(26u*FLAPSYM_POINTS_BLOCK) + lane] - block[(26u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(27u*FLAPSYM_POINTS_BLOCK) + lane] - block[(27u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(28u*FLAPSYM_POINTS_BLOCK) + lane] - block[(28u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(29u*FLAPSYM_POINTS_BLOCK) + lane] - block[(29u*FLAPSYM_POINTS_BLOCK) + lane]))))) + ((((((block[(30u*FLAPSYM_POINTS_BLOCK) + lane] - block[(30u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(31u*FLAPSYM_POINTS_BLOCK) + lane] - block[(31u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(32u*FLAPSYM_POINTS_BLOCK) + lane] - block[(32u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(33u*FLAPSYM_POINTS_BLOCK) + lane] - block[(33u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(34u*FLAPSYM_POINTS_BLOCK) + lane] - block[(34u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(35u*FLAPSYM_POINTS_BLOCK) + lane] - block[(35u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(36u*FLAPSYM_POINTS_BLOCK) + lane] - block[(36u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(37u*FLAPSYM_POINTS_BLOCK) + lane] - block[(37u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(38u*FLAPSYM_POINTS_BLOCK) + lane] - block[(38u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(39u*FLAPSYM_POINTS_BLOCK) + lane] - block[(39u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(40u*FLAPSYM_POINTS_BLOCK) + lane] - block[(40u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(41u*FLAPSYM_POINTS_BLOCK) + lane] - block[(41u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(42u*FLAPSYM_POINTS_BLOCK) + lane] - block[(42u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(43u*FLAPSYM_POINTS_BLOCK) + lane] - block[(43u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(44u*FLAPSYM_POINTS_BLOCK) + lane] - block[(44u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(45u*FLAPSYM_POINTS_BLOCK) + lane] - block[(45u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(46u*FLAPSYM_POINTS_BLOCK) + lane] - block[(46u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(47u*FLAPSYM_POINTS_BLOCK) + lane] - block[(47u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(48u*FLAPSYM_POINTS_BLOCK) + lane] - block[(48u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(49u*FLAPSYM_POINTS_BLOCK) + lane] - block[(49u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(50u*FLAPSYM_POINTS_BLOCK) + lane] - block[(50u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(51u*FLAPSYM_POINTS_BLOCK) + lane] - block[(51u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(52u*FLAPSYM_POINTS_BLOCK) + lane] - block[(52u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(53u*FLAPSYM_POINTS_BLOCK) + lane] - block[(53u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(54u*FLAPSYM_POINTS_BLOCK) + lane] - block[(54u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(55u*FLAPSYM_POINTS_BLOCK) + lane] - block[(55u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(56u*FLAPSYM_POINTS_BLOCK) + lane] - block[(56u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(57u*FLAPSYM_POINTS_BLOCK) + lane] - block[(57u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(58u*FLAPSYM_POINTS_BLOCK) + lane] - block[(58u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(59u*FLAPSYM_POINTS_BLOCK) + lane] - block[(59u*FLAPSYM_POINTS_BLOCK) + lane])))))) == FLAPSYM_REAL(0.0))) {
             code = FLAPSYM_ERR_RANGE;
         }
@@ -1392,9 +1735,38 @@ int flapsym_schenato2003_input_map_points(size_t n, const double *const in[], co
 {
     size_t first;
     int refused = 0;
+    /* the parameters' subexpressions of each point, by lane: computed once when every point shares them */
+    double shared[12u*FLAPSYM_POINTS_BLOCK];
+    double one[12];
+    size_t lane, j;
+    if (stride[0] == 0) {
+        /* the parameters, checked once: the C checks them first, so a refusal is every point's */
+        const double A_0 = in[0][2];
+        const int code = ((A_0 - A_0) == FLAPSYM_REAL(0.0)) ? (((A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        if (code != FLAPSYM_OK) {
+            for (first = 0u; first < n; ++first) {
+                status[first] = code;
+            }
+            return (int)n;
+        }
+        flapsym_schenato2003_input_map_shared(in[0], one);
+        for (j = 0u; j < 12u; ++j) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+            }
+        }
+    }
     for (first = 0u; first < n; first += FLAPSYM_POINTS_BLOCK) {
-        flapsym_schenato2003_input_map_block(first, ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK, in, stride,
-            out, status);
+        const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
+        if (stride[0] != 0) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                flapsym_schenato2003_input_map_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                for (j = 0u; j < 12u; ++j) {
+                    shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+                }
+            }
+        }
+        flapsym_schenato2003_input_map_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     for (first = 0u; first < n; ++first) {
         if (status[first] != FLAPSYM_OK) {
@@ -1404,10 +1776,19 @@ int flapsym_schenato2003_input_map_points(size_t n, const double *const in[], co
     return refused;
 }
 
+/* The subexpressions of flapsym_schenato2003_hover_trim that depend on the parameters alone (see flapsym_schenato2003_hover_trim_points). */
+static void flapsym_schenato2003_hover_trim_shared(const double *p_in, double shared[1])
+{
+    const double F = p_in[0];
+    const double A_0 = p_in[2];
+    shared[0] = A_0*FLAPSYM_SQRT(F);
+}
+
 /* flapsym_schenato2003_hover_trim at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
 FLAPSYM_POINTS_CLONES
 static void flapsym_schenato2003_hover_trim_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
-    double *const out[], int status[])
+    double *const out[], int status[], const double shared[1u*FLAPSYM_POINTS_BLOCK],
+    int per_point)
 {
     double points_F[FLAPSYM_POINTS_BLOCK];
     double points_L[FLAPSYM_POINTS_BLOCK];
@@ -1440,8 +1821,9 @@ static void flapsym_schenato2003_hover_trim_block(size_t first, size_t count, co
         const double Q = points_Q[lane];
         const double m = points_m[lane];
         const double g = points_g[lane];
+        const double shared_0 = shared[(0u*FLAPSYM_POINTS_BLOCK) + lane];
         double result[14];
-        const flapsym_real x0 = FLAPSYM_REAL(5.65685424949238019521)*A_0*FLAPSYM_SQRT(F)/(FLAPSYM_SQRT(g)*FLAPSYM_SQRT(m));
+        const flapsym_real x0 = FLAPSYM_REAL(5.65685424949238019521)*shared_0/(FLAPSYM_SQRT(g)*FLAPSYM_SQRT(m));
         result[0] = x0;
         result[1] = FLAPSYM_REAL(0.5);
         result[2] = FLAPSYM_REAL(0.0);
@@ -1472,18 +1854,24 @@ static void flapsym_schenato2003_hover_trim_block(size_t first, size_t count, co
         block[(13u*FLAPSYM_POINTS_BLOCK) + lane] = result[13];
     }
     for (lane = 0u; lane < count; ++lane) {
-        const double F = points_F[lane];
-        const double L = points_L[lane];
-        const double A_0 = points_A_0[lane];
-        const double K_DC = points_K_DC[lane];
-        const double omega_n = points_omega_n[lane];
-        const double Q = points_Q[lane];
-        const double m = points_m[lane];
-        const double g = points_g[lane];
         int code = FLAPSYM_OK;
-        code = ((g - g) == FLAPSYM_REAL(0.0)) ? (((g > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        code = ((m - m) == FLAPSYM_REAL(0.0)) ? (((m > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        code = (((((F - F) + (L - L)) + (A_0 - A_0)) + (((K_DC - K_DC) + (omega_n - omega_n)) + (Q - Q))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (K_DC > FLAPSYM_REAL(0.0)) & (omega_n > FLAPSYM_REAL(0.0)) & (Q > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+{
+            const double g = points_g[lane];
+            code = ((g - g) == FLAPSYM_REAL(0.0)) ? (((g > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
+{
+            const double m = points_m[lane];
+            code = ((m - m) == FLAPSYM_REAL(0.0)) ? (((m > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
+if (per_point != 0) {
+            const double F = points_F[lane];
+            const double L = points_L[lane];
+            const double A_0 = points_A_0[lane];
+            const double K_DC = points_K_DC[lane];
+            const double omega_n = points_omega_n[lane];
+            const double Q = points_Q[lane];
+            code = (((((F - F) + (L - L)) + (A_0 - A_0)) + (((K_DC - K_DC) + (omega_n - omega_n)) + (Q - Q))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (K_DC > FLAPSYM_REAL(0.0)) & (omega_n > FLAPSYM_REAL(0.0)) & (Q > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        }
         if ((code == FLAPSYM_OK) && !((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane])))) == FLAPSYM_REAL(0.0))) {
             code = FLAPSYM_ERR_RANGE;
         }
@@ -1509,9 +1897,43 @@ int flapsym_schenato2003_hover_trim_points(size_t n, const double *const in[], c
 {
     size_t first;
     int refused = 0;
+    /* the parameters' subexpressions of each point, by lane: computed once when every point shares them */
+    double shared[1u*FLAPSYM_POINTS_BLOCK];
+    double one[1];
+    size_t lane, j;
+    if (stride[0] == 0) {
+        /* the parameters, checked once: the C checks them first, so a refusal is every point's */
+        const double F = in[0][0];
+        const double L = in[0][1];
+        const double A_0 = in[0][2];
+        const double K_DC = in[0][4];
+        const double omega_n = in[0][5];
+        const double Q = in[0][6];
+        const int code = (((((F - F) + (L - L)) + (A_0 - A_0)) + (((K_DC - K_DC) + (omega_n - omega_n)) + (Q - Q))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (K_DC > FLAPSYM_REAL(0.0)) & (omega_n > FLAPSYM_REAL(0.0)) & (Q > FLAPSYM_REAL(0.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+        if (code != FLAPSYM_OK) {
+            for (first = 0u; first < n; ++first) {
+                status[first] = code;
+            }
+            return (int)n;
+        }
+        flapsym_schenato2003_hover_trim_shared(in[0], one);
+        for (j = 0u; j < 1u; ++j) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+            }
+        }
+    }
     for (first = 0u; first < n; first += FLAPSYM_POINTS_BLOCK) {
-        flapsym_schenato2003_hover_trim_block(first, ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK, in, stride,
-            out, status);
+        const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
+        if (stride[0] != 0) {
+            for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+                flapsym_schenato2003_hover_trim_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                for (j = 0u; j < 1u; ++j) {
+                    shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
+                }
+            }
+        }
+        flapsym_schenato2003_hover_trim_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     for (first = 0u; first < n; ++first) {
         if (status[first] != FLAPSYM_OK) {
