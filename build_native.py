@@ -52,22 +52,29 @@ def _kernels_object() -> tuple[str, bool]:
     return obj, vector
 
 
-ffibuilder = FFI()
-ffibuilder.cdef(_cdef())
-_object, _vector = _kernels_object()
-ffibuilder.set_source(
-    "flapsym._native",
-    '#include <stddef.h>\n#include "points.h"\n'
-    f'const char *flapsym_native_digest(void) {{ return "{native_sources.digest(GENERATED)}"; }}\n',
-    sources=[f"generated/{s}" for s in native_sources.c_sources(GENERATED)],  # relative: setuptools runs in ROOT
-    include_dirs=[f"generated/{d}" for d in native_sources.INCLUDE_DIRS],
-    extra_compile_args=FLAGS,
-    extra_objects=[_object],
-    libraries=(["mvec"] if _vector else []) + ["m"],
-)
+def builder(root: str) -> FFI:
+    """The cffi builder, its paths under `root` (setuptools wants them relative to the project, "", a
+    build outside setuptools absolute)."""
+    ffi = FFI()
+    ffi.cdef(_cdef())
+    obj, vector = _kernels_object()
+    ffi.set_source(
+        "flapsym._native",
+        '#include <stddef.h>\n#include "points.h"\n'
+        f'const char *flapsym_native_digest(void) {{ return "{native_sources.digest(GENERATED)}"; }}\n',
+        sources=[f"{root}generated/{s}" for s in native_sources.c_sources(GENERATED)],
+        include_dirs=[f"{root}generated/{d}" for d in native_sources.INCLUDE_DIRS],
+        extra_compile_args=FLAGS,
+        extra_objects=[obj],
+        libraries=(["mvec"] if vector else []) + ["m"],
+    )
+    return ffi
+
 
 if __name__ == "__main__":  # an in-place build without pip: objects under build/native, the module into flapsym/
     import shutil
 
-    built = Path(ffibuilder.compile(tmpdir=str(ROOT / "build" / "native"), verbose=True))
+    built = Path(builder(f"{ROOT}/").compile(tmpdir=str(ROOT / "build" / "native"), verbose=True))
     shutil.copy2(built, ROOT / "flapsym" / built.name)
+else:
+    ffibuilder = builder("")  # setuptools runs in ROOT
