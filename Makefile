@@ -38,10 +38,11 @@ docs: setup
 	$(BIN)/sphinx-build -W -q -b doctest docs build/docs-doctest
 
 # A stale generated/ is reported (each file, its first differing line, the fix) but the tests still run.
-# The tests run on every core, a test file per worker at a time (its fixtures are built once).
+# The tests run on every core, a test file per worker at a time (its fixtures are built once), in the
+# order tests/conftest.py gives (the longest files first; xdist would otherwise start the files with most tests).
 test: setup system-packages
 	@check=0; $(BIN)/flapsym regenerate --check || check=$$?; \
-	$(BIN)/pytest -n auto --dist loadfile || exit 1; \
+	$(BIN)/pytest -n auto --dist loadfile --no-loadscope-reorder || exit 1; \
 	if [ $$check != 0 ]; then echo "tests passed, but \`flapsym regenerate --check\` failed (exit $$check, see above)" >&2; exit 1; fi
 
 # The C benchmark's C++ peers: the `bench` extra (wrenfold, SymForce), g++ and Eigen (Debian, installed as
