@@ -10,7 +10,6 @@ from __future__ import annotations
 import ctypes.util
 import platform
 import sys
-import sysconfig
 from pathlib import Path
 
 from cffi import FFI

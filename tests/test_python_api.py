@@ -37,6 +37,15 @@ MODEL_FUNCTIONS = [(p, n) for p, n in FUNCTIONS if f"{p}_{n}" not in FLIGHT]
 POINTS = 25
 
 
+def _stacked(paper: str, name: str, samples: list[dict]) -> dict[str, np.ndarray]:
+    """Each input of one function over the samples (one point each), stacked into arrays along the first axis."""
+    out = {}
+    for inp in DECLARED[paper].function(name).inputs:
+        column = np.array([s[inp.name] for s in samples], dtype=float)
+        out[inp.name] = column[:, 0] if inp.kind == "scalar" else column
+    return out
+
+
 def test_every_declared_function_is_in_the_api_with_the_declared_inputs():
     for paper, declared in DECLARED.items():
         module = MODULES[paper]
@@ -51,11 +60,7 @@ def test_flight_dynamics_match_the_saved_casadi_functions(paper, name):
     spec = SPECS[f"{paper}_{name}"]
     fn = saved(spec.function_name)
     samples = [spec_inputs(spec, {}, f"python-api-{name}-{k}") for k in range(POINTS)]
-    stacked = {}
-    for inp in DECLARED[paper].function(name).inputs:
-        column = np.array([s[inp.name] for s in samples], dtype=float)
-        stacked[inp.name] = column[:, 0] if inp.kind == "scalar" else column
-    got = getattr(MODULES[paper], name)(**stacked)
+    got = getattr(MODULES[paper], name)(**_stacked(paper, name, samples))
     for k, values in enumerate(samples):
         want = np.array(fn(**{port.name: values[port.name] for port in spec.inputs})["xdot"]).ravel()
         scale = np.maximum(np.abs(want), np.max(np.abs(want)) * 1e-3)
@@ -69,11 +74,7 @@ def test_api_matches_the_model_at_many_points_in_one_call(paper, name):
     spec = SPECS[f"{paper}_{name}"]
     rng = random.Random(f"python-api-{paper}-{name}")
     samples = [random_inputs(paper, rng) for _ in range(POINTS)]
-    stacked = {}
-    for inp in DECLARED[paper].function(name).inputs:
-        column = np.array([s[inp.name] for s in samples], dtype=float)
-        stacked[inp.name] = column[:, 0] if inp.kind == "scalar" else column
-    got = getattr(MODULES[paper], name)(**stacked)
+    got = getattr(MODULES[paper], name)(**_stacked(paper, name, samples))
     got = got if isinstance(got, tuple) else (got,)
     worst = 0.0
     for k, values in enumerate(samples):
@@ -237,20 +238,13 @@ def test_a_vectorised_point_has_the_same_bits_alone_and_anywhere_in_a_batch(func
     samples = [random_inputs(paper, rng) for _ in range(21)]
     fn = getattr(MODULES[paper], name)
 
-    def stacked(rows):
-        out = {}
-        for inp in DECLARED[paper].function(name).inputs:
-            column = np.array([s[inp.name] for s in rows], dtype=float)
-            out[inp.name] = column[:, 0] if inp.kind == "scalar" else column
-        return out
-
     def outputs(result):
         return result if isinstance(result, tuple) else (result,)
 
-    batch = outputs(fn(**stacked(samples)))
-    backwards = outputs(fn(**stacked(samples[::-1])))
+    batch = outputs(fn(**_stacked(paper, name, samples)))
+    backwards = outputs(fn(**_stacked(paper, name, samples[::-1])))
     for k, s in enumerate(samples):
-        alone = outputs(fn(**stacked([s])))
+        alone = outputs(fn(**_stacked(paper, name, [s])))
         for whole, reverse, one in zip(batch, backwards, alone):
             np.testing.assert_array_equal(whole[k], one[0])
             np.testing.assert_array_equal(reverse[len(samples) - 1 - k], one[0])

@@ -12,9 +12,10 @@ last point), so a point's value does not depend on the batch it is in.
 The subexpressions of the parameters alone (the first input, a record: doman2009's coefficients with
 Bessel J1(A), the angle of attack's sines) are taken out of the point loop (`shared`) and computed by a
 scalar function of their own: once a call when every point has the same parameters (a sweep over the
-wing inputs for one vehicle), else once a point. Both ways run the same function, so the bits agree. The checks are the C backend's
-own comparisons of the declared domains, in the C's order of inputs, so a point refused here is one
-the C refuses.
+wing inputs for one vehicle), else once a point. Both ways run the same function, so the bits agree.
+
+The checks are the C backend's own comparisons of the declared domains, in the C's order of inputs, so
+a point refused here is one the C refuses.
 """
 from __future__ import annotations
 
@@ -79,8 +80,9 @@ def _shared(export: Export, values: list[sp.Expr]) -> tuple[list[sp.Expr], dict 
 
 
 def kernel(export: Export) -> dict:
-    """What templates/python/kernels.c.j2 prints for one function: the loads of the inputs it reads,
-    the per-input status, the outputs' program, and where each output's values go."""
+    """What templates/python/kernels.c.j2 prints for one function: the gathers of the inputs it reads,
+    the per-input checks, the parameters' shared subexpressions, the outputs' program, and where each
+    output's values go."""
     sizes = [out.size for out in export.outputs]
     total = sum(sizes)
     bp = BodyPrinter(INDENT)

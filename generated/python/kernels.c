@@ -31,6 +31,12 @@ extern double cos(double x);
 
 #define FLAPSYM_POINTS_BLOCK 8u
 
+/* The point a lane of the block at `first` holds: a short block (count points) repeats its last. */
+static ptrdiff_t flapsym_points_lane(size_t first, size_t lane, size_t count)
+{
+    return (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
+}
+
 /* J1(x) for 0 < x <= 3, as the C library's flapsym_bessel_j1 in double (see src/doman2009.c). */
 FLAPSYM_POINTS_VECTOR
 static double flapsym_bessel_j1(double x)
@@ -86,7 +92,7 @@ static void flapsym_doman2009_params_from_geometry_block(size_t first, size_t co
     double block[12u*FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
+        const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_alpha[lane] = in[0][(point*stride[0]) + 3];
         points_w[lane] = in[0][(point*stride[0]) + 5];
         points_dx_R[lane] = in[0][(point*stride[0]) + 6];
@@ -218,7 +224,7 @@ int flapsym_doman2009_params_from_geometry_points(size_t n, const double *const 
         const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
         if (stride[0] != 0) {
             for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-                flapsym_doman2009_params_from_geometry_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                flapsym_doman2009_params_from_geometry_shared(in[0] + (flapsym_points_lane(first, lane, count)*stride[0]), one);
                 for (j = 0u; j < 4u; ++j) {
                     shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
                 }
@@ -307,7 +313,7 @@ static void flapsym_doman2009_average_wrench_block(size_t first, size_t count, c
     double block[6u*FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
+        const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_A[lane] = in[0][(point*stride[0]) + 10];
         points_omega_L[lane] = in[1][(point*stride[1]) + 0];
         points_delta_L[lane] = in[1][(point*stride[1]) + 1];
@@ -453,7 +459,7 @@ int flapsym_doman2009_average_wrench_points(size_t n, const double *const in[], 
         const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
         if (stride[0] != 0) {
             for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-                flapsym_doman2009_average_wrench_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                flapsym_doman2009_average_wrench_shared(in[0] + (flapsym_points_lane(first, lane, count)*stride[0]), one);
                 for (j = 0u; j < 19u; ++j) {
                     shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
                 }
@@ -541,7 +547,7 @@ static void flapsym_doman2009_average_wrench_jacobian_block(size_t first, size_t
     double block[24u*FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
+        const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_A[lane] = in[0][(point*stride[0]) + 10];
         points_omega_L[lane] = in[1][(point*stride[1]) + 0];
         points_delta_L[lane] = in[1][(point*stride[1]) + 1];
@@ -755,7 +761,7 @@ int flapsym_doman2009_average_wrench_jacobian_points(size_t n, const double *con
         const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
         if (stride[0] != 0) {
             for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-                flapsym_doman2009_average_wrench_jacobian_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                flapsym_doman2009_average_wrench_jacobian_shared(in[0] + (flapsym_points_lane(first, lane, count)*stride[0]), one);
                 for (j = 0u; j < 18u; ++j) {
                     shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
                 }
@@ -792,7 +798,7 @@ static void flapsym_doman2009_hover_trim_block(size_t first, size_t count, const
     double block[5u*FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
+        const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_m[lane] = in[1][(point*stride[1]) + 0];
         points_g[lane] = in[2][(point*stride[2]) + 0];
         if (per_point != 0) {
@@ -875,7 +881,7 @@ int flapsym_doman2009_hover_trim_points(size_t n, const double *const in[], cons
         const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
         if (stride[0] != 0) {
             for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-                flapsym_doman2009_hover_trim_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                flapsym_doman2009_hover_trim_shared(in[0] + (flapsym_points_lane(first, lane, count)*stride[0]), one);
                 for (j = 0u; j < 1u; ++j) {
                     shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
                 }
@@ -919,7 +925,7 @@ static void flapsym_schenato2003_params_from_geometry_block(size_t first, size_t
     double block[7u*FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
+        const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_L[lane] = in[0][(point*stride[0]) + 3];
         points_A_0[lane] = in[0][(point*stride[0]) + 4];
         points_T[lane] = in[0][(point*stride[0]) + 5];
@@ -1022,7 +1028,7 @@ int flapsym_schenato2003_params_from_geometry_points(size_t n, const double *con
         const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
         if (stride[0] != 0) {
             for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-                flapsym_schenato2003_params_from_geometry_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                flapsym_schenato2003_params_from_geometry_shared(in[0] + (flapsym_points_lane(first, lane, count)*stride[0]), one);
                 for (j = 0u; j < 1u; ++j) {
                     shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
                 }
@@ -1073,7 +1079,7 @@ static void flapsym_schenato2003_average_wrench_block(size_t first, size_t count
     double block[6u*FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
+        const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_A_0[lane] = in[0][(point*stride[0]) + 2];
         points_rho_l[lane] = in[1][(point*stride[1]) + 0];
         points_kappa_l[lane] = in[1][(point*stride[1]) + 1];
@@ -1193,7 +1199,7 @@ int flapsym_schenato2003_average_wrench_points(size_t n, const double *const in[
         const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
         if (stride[0] != 0) {
             for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-                flapsym_schenato2003_average_wrench_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                flapsym_schenato2003_average_wrench_shared(in[0] + (flapsym_points_lane(first, lane, count)*stride[0]), one);
                 for (j = 0u; j < 4u; ++j) {
                     shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
                 }
@@ -1244,7 +1250,7 @@ static void flapsym_schenato2003_average_wrench_jacobian_block(size_t first, siz
     double block[36u*FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
+        const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_A_0[lane] = in[0][(point*stride[0]) + 2];
         points_rho_l[lane] = in[1][(point*stride[1]) + 0];
         points_kappa_l[lane] = in[1][(point*stride[1]) + 1];
@@ -1464,7 +1470,7 @@ int flapsym_schenato2003_average_wrench_jacobian_points(size_t n, const double *
         const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
         if (stride[0] != 0) {
             for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-                flapsym_schenato2003_average_wrench_jacobian_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                flapsym_schenato2003_average_wrench_jacobian_shared(in[0] + (flapsym_points_lane(first, lane, count)*stride[0]), one);
                 for (j = 0u; j < 4u; ++j) {
                     shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
                 }
@@ -1517,7 +1523,7 @@ static void flapsym_schenato2003_input_map_block(size_t first, size_t count, con
     double block[60u*FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
+        const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         if (per_point != 0) {
             points_A_0[lane] = in[0][(point*stride[0]) + 2];
         }
@@ -1760,7 +1766,7 @@ int flapsym_schenato2003_input_map_points(size_t n, const double *const in[], co
         const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
         if (stride[0] != 0) {
             for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-                flapsym_schenato2003_input_map_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                flapsym_schenato2003_input_map_shared(in[0] + (flapsym_points_lane(first, lane, count)*stride[0]), one);
                 for (j = 0u; j < 12u; ++j) {
                     shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
                 }
@@ -1801,7 +1807,7 @@ static void flapsym_schenato2003_hover_trim_block(size_t first, size_t count, co
     double block[14u*FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const ptrdiff_t point = (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
+        const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_F[lane] = in[0][(point*stride[0]) + 0];
         points_L[lane] = in[0][(point*stride[0]) + 1];
         points_A_0[lane] = in[0][(point*stride[0]) + 2];
@@ -1927,7 +1933,7 @@ int flapsym_schenato2003_hover_trim_points(size_t n, const double *const in[], c
         const size_t count = ((n - first) < FLAPSYM_POINTS_BLOCK) ? (n - first) : FLAPSYM_POINTS_BLOCK;
         if (stride[0] != 0) {
             for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-                flapsym_schenato2003_hover_trim_shared(in[0] + ((ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)))*stride[0]), one);
+                flapsym_schenato2003_hover_trim_shared(in[0] + (flapsym_points_lane(first, lane, count)*stride[0]), one);
                 for (j = 0u; j < 1u; ++j) {
                     shared[(j*FLAPSYM_POINTS_BLOCK) + lane] = one[j];
                 }

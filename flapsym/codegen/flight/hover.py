@@ -26,6 +26,7 @@ import numpy as np
 from scipy.linalg import solve_continuous_are
 
 from .flights import Flight, error_state, fly_all, state_of
+from .open_loop import fitted_order
 from .vehicle import FORCE_CONSTANTS, Craft, FlightError, load_function
 
 # Bryson's rule: the error each state may have (m, m/s, rad, rad/s), of the integral of the position error
@@ -150,10 +151,6 @@ def summary(times, errors, estimates, starts, period: float, tail_wingbeats: int
             "final_weighted_error": level, "initial_weighted_error": float(weighted[0])}
 
 
-def _order(periods, values) -> float:
-    return float(np.polyfit(np.log(periods), np.log(values), 1)[0])
-
-
 def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 100, batch_wingbeats: int | None = None,
             seed: int = 2003, progress=None, perturbations=PERTURBATIONS) -> dict:
     """The design, the nominal perturbations flown at each period of `factors` (the averaged wrench held
@@ -181,7 +178,7 @@ def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 10
         runs = [{"period_s": f.craft.period, **summary(*f.record(), f.craft.period, state_scale=scales)}
                 for f in flights[i * len(factors):(i + 1) * len(factors)]]
         periods = [r["period_s"] for r in runs]
-        orders = {n: {"fitted_order": _order(periods, [r["residual"][n] for r in runs]),
+        orders = {n: {"fitted_order": fitted_order(periods, [r["residual"][n] for r in runs]),
                       "predicted_order": PREDICTED[n]} for n in BLOCKS}
         nominal.append({"initial_error": list(map(float, e0)), "runs": runs, "orders": orders})
     rng = np.random.default_rng(seed)
