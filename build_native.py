@@ -21,6 +21,9 @@ from flapsym import native_sources  # noqa: E402  (the package is not installed 
 GENERATED = ROOT / "generated"
 FLAGS = ["-O2", "-std=c99"]
 VECTOR_FLAGS = ["-DFLAPSYM_POINTS_SIMD", "-fopenmp-simd", "-fno-builtin-sin", "-fno-builtin-cos", "-fno-math-errno"]
+# The kernels' checks compare every lane's inputs unconditionally; GCC selects between them (a vector
+# loop, no branch) only if a comparison may not trap. Values are IEEE's either way; the flags are unread.
+KERNEL_FLAGS = ["-fno-trapping-math"]
 
 
 def _cdef() -> str:
@@ -44,7 +47,7 @@ def _kernels_object() -> tuple[str, bool]:
     compiler = new_compiler()
     customize_compiler(compiler)
     vector = vector_math()
-    flags = FLAGS + (VECTOR_FLAGS if vector else [])
+    flags = FLAGS + KERNEL_FLAGS + (VECTOR_FLAGS if vector else [])
     (obj,) = compiler.compile([str(GENERATED / native_sources.KERNELS)], output_dir=str(ROOT / "build" / "native"),
                               include_dirs=[str(GENERATED / d) for d in native_sources.INCLUDE_DIRS],
                               extra_postargs=flags)

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from flapsym import output_buffers
 from flapsym.codegen import locations
 from flapsym.derivation import validation
 
@@ -86,7 +87,7 @@ class Function:
         shape = np.broadcast_shapes(*(a.shape if i["kind"] == "scalar" else a.shape[:-1]
                                       for i, a in zip(table, arrays.values())))
         n = math.prod(shape)
-        outputs = {o["name"]: np.empty((n, *o["shape"])) for o in self.entry["outputs"]}
+        outputs = {o["name"]: output_buffers.empty((n, *o["shape"])) for o in self.entry["outputs"]}
         if n:
             status = self._run(n, shape, arrays, outputs)
             if status.any():
@@ -114,7 +115,7 @@ class Function:
             strides.append(stride)
         sizes = [math.prod(o["shape"]) for o in self.entry["outputs"]]
         out = [ffi.from_buffer("double[]", o) for o in outputs.values()]
-        status = np.zeros(n, dtype=np.intc)
+        status = output_buffers.empty((n,), np.intc)  # every point's status is written
         codes = ffi.from_buffer("int[]", status)
         loop = getattr(native.lib, f"{self.entry['c_function']}_points")
 

@@ -3,8 +3,8 @@
 
    The point loops of the functions with closed-form outputs, vectorised across points: each block of
    8 points computes its outputs in one loop without branches, which the compiler turns into vector
-   code, then checks its inputs and results point by point. A short block repeats its last point, so
-   every point takes the same path.
+   code, then each lane's status (its inputs' domains, a finite result) in a second such loop, then
+   stores its points. A short block repeats its last point, so every point takes the same path.
    FLAPSYM_POINTS_SIMD (set by build_native.py where glibc's libmvec links, with -fopenmp-simd and sin and
    cos not builtins, so that their `declare simd` variants are called) adds vector sin and cos and a
    clone of each block for AVX-512 and AVX2, picked when the module is loaded. */
@@ -36,7 +36,6 @@ static ptrdiff_t flapsym_points_lane(size_t first, size_t lane, size_t count)
 {
     return (ptrdiff_t)(first + ((lane < count) ? lane : (count - 1u)));
 }
-
 /* J1(x) for 0 < x <= 3, as the C library's flapsym_bessel_j1 in double (see src/doman2009.c). */
 FLAPSYM_POINTS_VECTOR
 static double flapsym_bessel_j1(double x)
@@ -90,6 +89,7 @@ static void flapsym_doman2009_params_from_geometry_block(size_t first, size_t co
     double points_A[FLAPSYM_POINTS_BLOCK];
     double points_eta[FLAPSYM_POINTS_BLOCK];
     double block[12u*FLAPSYM_POINTS_BLOCK];
+    int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
@@ -101,7 +101,10 @@ static void flapsym_doman2009_params_from_geometry_block(size_t first, size_t co
         points_dz_L[lane] = in[0][(point*stride[0]) + 9];
         points_A[lane] = in[0][(point*stride[0]) + 10];
         points_eta[lane] = in[0][(point*stride[0]) + 11];
-        if (per_point != 0) {
+    }
+    if (per_point != 0) {
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            const ptrdiff_t point = flapsym_points_lane(first, lane, count);
             points_R[lane] = in[0][(point*stride[0]) + 0];
             points_b[lane] = in[0][(point*stride[0]) + 1];
             points_c[lane] = in[0][(point*stride[0]) + 2];
@@ -148,26 +151,43 @@ static void flapsym_doman2009_params_from_geometry_block(size_t first, size_t co
         block[(10u*FLAPSYM_POINTS_BLOCK) + lane] = result[10];
         block[(11u*FLAPSYM_POINTS_BLOCK) + lane] = result[11];
     }
+    if (per_point != 0) {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double R = points_R[lane];
+                const double b = points_b[lane];
+                const double c = points_c[lane];
+                const double alpha = points_alpha[lane];
+                const double rho = points_rho[lane];
+                const double w = points_w[lane];
+                const double dx_R = points_dx_R[lane];
+                const double dz_R = points_dz_R[lane];
+                const double dx_L = points_dx_L[lane];
+                const double dz_L = points_dz_L[lane];
+                const double A = points_A[lane];
+                const double eta = points_eta[lane];
+                const int finite = ((((((R - R) + (b - b)) + (c - c)) + (((alpha - alpha) + (rho - rho)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0));
+                const int inside = ((R > FLAPSYM_REAL(0.0)) & (b > FLAPSYM_REAL(0.0)) & (b < R) & (c > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (rho > FLAPSYM_REAL(0.0)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = ((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane])))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    } else {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const int finite = ((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane])))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    }
     for (lane = 0u; lane < count; ++lane) {
-        int code = FLAPSYM_OK;
-if (per_point != 0) {
-            const double R = points_R[lane];
-            const double b = points_b[lane];
-            const double c = points_c[lane];
-            const double alpha = points_alpha[lane];
-            const double rho = points_rho[lane];
-            const double w = points_w[lane];
-            const double dx_R = points_dx_R[lane];
-            const double dz_R = points_dz_R[lane];
-            const double dx_L = points_dx_L[lane];
-            const double dz_L = points_dz_L[lane];
-            const double A = points_A[lane];
-            const double eta = points_eta[lane];
-            code = ((((((R - R) + (b - b)) + (c - c)) + (((alpha - alpha) + (rho - rho)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((R > FLAPSYM_REAL(0.0)) & (b > FLAPSYM_REAL(0.0)) & (b < R) & (c > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (rho > FLAPSYM_REAL(0.0)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-        if ((code == FLAPSYM_OK) && !((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane])))) == FLAPSYM_REAL(0.0))) {
-            code = FLAPSYM_ERR_RANGE;
-        }
         out[0][((first + lane)*12u) + 0u] = block[(0u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*12u) + 1u] = block[(1u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*12u) + 2u] = block[(2u*FLAPSYM_POINTS_BLOCK) + lane];
@@ -180,7 +200,7 @@ if (per_point != 0) {
         out[0][((first + lane)*12u) + 9u] = block[(9u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*12u) + 10u] = block[(10u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*12u) + 11u] = block[(11u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = code;
+        status[first + lane] = codes[lane];
     }
 }
 
@@ -311,6 +331,7 @@ static void flapsym_doman2009_average_wrench_block(size_t first, size_t count, c
     double points_omega_R[FLAPSYM_POINTS_BLOCK];
     double points_delta_R[FLAPSYM_POINTS_BLOCK];
     double block[6u*FLAPSYM_POINTS_BLOCK];
+    int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
@@ -319,7 +340,10 @@ static void flapsym_doman2009_average_wrench_block(size_t first, size_t count, c
         points_delta_L[lane] = in[1][(point*stride[1]) + 1];
         points_omega_R[lane] = in[1][(point*stride[1]) + 2];
         points_delta_R[lane] = in[1][(point*stride[1]) + 3];
-        if (per_point != 0) {
+    }
+    if (per_point != 0) {
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            const ptrdiff_t point = flapsym_points_lane(first, lane, count);
             points_k_L[lane] = in[0][(point*stride[0]) + 0];
             points_k_D[lane] = in[0][(point*stride[0]) + 1];
             points_x_cp[lane] = in[0][(point*stride[0]) + 2];
@@ -382,40 +406,68 @@ static void flapsym_doman2009_average_wrench_block(size_t first, size_t count, c
         block[(4u*FLAPSYM_POINTS_BLOCK) + lane] = result[4];
         block[(5u*FLAPSYM_POINTS_BLOCK) + lane] = result[5];
     }
+    if (per_point != 0) {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double omega_L = points_omega_L[lane];
+                const double delta_L = points_delta_L[lane];
+                const double omega_R = points_omega_R[lane];
+                const double delta_R = points_delta_R[lane];
+                const int finite = ((((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R))) == FLAPSYM_REAL(0.0));
+                const int inside = ((omega_L > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_L) < (FLAPSYM_REAL(0.5)*omega_L)) & (omega_R > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_R) < (FLAPSYM_REAL(0.5)*omega_R)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const double k_L = points_k_L[lane];
+                const double k_D = points_k_D[lane];
+                const double x_cp = points_x_cp[lane];
+                const double y_cp = points_y_cp[lane];
+                const double alpha = points_alpha[lane];
+                const double w = points_w[lane];
+                const double dx_R = points_dx_R[lane];
+                const double dz_R = points_dz_R[lane];
+                const double dx_L = points_dx_L[lane];
+                const double dz_L = points_dz_L[lane];
+                const double A = points_A[lane];
+                const double eta = points_eta[lane];
+                const int finite = ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0));
+                const int inside = ((k_L > FLAPSYM_REAL(0.0)) & (k_D > FLAPSYM_REAL(0.0)) & (y_cp > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = (((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    } else {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double omega_L = points_omega_L[lane];
+                const double delta_L = points_delta_L[lane];
+                const double omega_R = points_omega_R[lane];
+                const double delta_R = points_delta_R[lane];
+                const int finite = ((((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R))) == FLAPSYM_REAL(0.0));
+                const int inside = ((omega_L > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_L) < (FLAPSYM_REAL(0.5)*omega_L)) & (omega_R > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_R) < (FLAPSYM_REAL(0.5)*omega_R)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = (((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    }
     for (lane = 0u; lane < count; ++lane) {
-        int code = FLAPSYM_OK;
-{
-            const double omega_L = points_omega_L[lane];
-            const double delta_L = points_delta_L[lane];
-            const double omega_R = points_omega_R[lane];
-            const double delta_R = points_delta_R[lane];
-            code = ((((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R))) == FLAPSYM_REAL(0.0)) ? (((omega_L > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_L) < (FLAPSYM_REAL(0.5)*omega_L)) & (omega_R > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_R) < (FLAPSYM_REAL(0.5)*omega_R))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-if (per_point != 0) {
-            const double k_L = points_k_L[lane];
-            const double k_D = points_k_D[lane];
-            const double x_cp = points_x_cp[lane];
-            const double y_cp = points_y_cp[lane];
-            const double alpha = points_alpha[lane];
-            const double w = points_w[lane];
-            const double dx_R = points_dx_R[lane];
-            const double dz_R = points_dz_R[lane];
-            const double dx_L = points_dx_L[lane];
-            const double dz_L = points_dz_L[lane];
-            const double A = points_A[lane];
-            const double eta = points_eta[lane];
-            code = ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (k_D > FLAPSYM_REAL(0.0)) & (y_cp > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-        if ((code == FLAPSYM_OK) && !(((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0))) {
-            code = FLAPSYM_ERR_RANGE;
-        }
         out[0][((first + lane)*6u) + 0u] = block[(0u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*6u) + 1u] = block[(1u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*6u) + 2u] = block[(2u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*6u) + 3u] = block[(3u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*6u) + 4u] = block[(4u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*6u) + 5u] = block[(5u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = code;
+        status[first + lane] = codes[lane];
     }
 }
 
@@ -545,6 +597,7 @@ static void flapsym_doman2009_average_wrench_jacobian_block(size_t first, size_t
     double points_omega_R[FLAPSYM_POINTS_BLOCK];
     double points_delta_R[FLAPSYM_POINTS_BLOCK];
     double block[24u*FLAPSYM_POINTS_BLOCK];
+    int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
@@ -553,7 +606,10 @@ static void flapsym_doman2009_average_wrench_jacobian_block(size_t first, size_t
         points_delta_L[lane] = in[1][(point*stride[1]) + 1];
         points_omega_R[lane] = in[1][(point*stride[1]) + 2];
         points_delta_R[lane] = in[1][(point*stride[1]) + 3];
-        if (per_point != 0) {
+    }
+    if (per_point != 0) {
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            const ptrdiff_t point = flapsym_points_lane(first, lane, count);
             points_k_L[lane] = in[0][(point*stride[0]) + 0];
             points_k_D[lane] = in[0][(point*stride[0]) + 1];
             points_x_cp[lane] = in[0][(point*stride[0]) + 2];
@@ -666,33 +722,61 @@ static void flapsym_doman2009_average_wrench_jacobian_block(size_t first, size_t
         block[(22u*FLAPSYM_POINTS_BLOCK) + lane] = result[22];
         block[(23u*FLAPSYM_POINTS_BLOCK) + lane] = result[23];
     }
+    if (per_point != 0) {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double omega_L = points_omega_L[lane];
+                const double delta_L = points_delta_L[lane];
+                const double omega_R = points_omega_R[lane];
+                const double delta_R = points_delta_R[lane];
+                const int finite = ((((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R))) == FLAPSYM_REAL(0.0));
+                const int inside = ((omega_L > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_L) < (FLAPSYM_REAL(0.5)*omega_L)) & (omega_R > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_R) < (FLAPSYM_REAL(0.5)*omega_R)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const double k_L = points_k_L[lane];
+                const double k_D = points_k_D[lane];
+                const double x_cp = points_x_cp[lane];
+                const double y_cp = points_y_cp[lane];
+                const double alpha = points_alpha[lane];
+                const double w = points_w[lane];
+                const double dx_R = points_dx_R[lane];
+                const double dz_R = points_dz_R[lane];
+                const double dx_L = points_dx_L[lane];
+                const double dz_L = points_dz_L[lane];
+                const double A = points_A[lane];
+                const double eta = points_eta[lane];
+                const int finite = ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0));
+                const int inside = ((k_L > FLAPSYM_REAL(0.0)) & (k_D > FLAPSYM_REAL(0.0)) & (y_cp > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = (((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(14u*FLAPSYM_POINTS_BLOCK) + lane] - block[(14u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(15u*FLAPSYM_POINTS_BLOCK) + lane] - block[(15u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(16u*FLAPSYM_POINTS_BLOCK) + lane] - block[(16u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(17u*FLAPSYM_POINTS_BLOCK) + lane] - block[(17u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(18u*FLAPSYM_POINTS_BLOCK) + lane] - block[(18u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(19u*FLAPSYM_POINTS_BLOCK) + lane] - block[(19u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(20u*FLAPSYM_POINTS_BLOCK) + lane] - block[(20u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(21u*FLAPSYM_POINTS_BLOCK) + lane] - block[(21u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(22u*FLAPSYM_POINTS_BLOCK) + lane] - block[(22u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(23u*FLAPSYM_POINTS_BLOCK) + lane] - block[(23u*FLAPSYM_POINTS_BLOCK) + lane]))))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    } else {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double omega_L = points_omega_L[lane];
+                const double delta_L = points_delta_L[lane];
+                const double omega_R = points_omega_R[lane];
+                const double delta_R = points_delta_R[lane];
+                const int finite = ((((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R))) == FLAPSYM_REAL(0.0));
+                const int inside = ((omega_L > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_L) < (FLAPSYM_REAL(0.5)*omega_L)) & (omega_R > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_R) < (FLAPSYM_REAL(0.5)*omega_R)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = (((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(14u*FLAPSYM_POINTS_BLOCK) + lane] - block[(14u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(15u*FLAPSYM_POINTS_BLOCK) + lane] - block[(15u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(16u*FLAPSYM_POINTS_BLOCK) + lane] - block[(16u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(17u*FLAPSYM_POINTS_BLOCK) + lane] - block[(17u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(18u*FLAPSYM_POINTS_BLOCK) + lane] - block[(18u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(19u*FLAPSYM_POINTS_BLOCK) + lane] - block[(19u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(20u*FLAPSYM_POINTS_BLOCK) + lane] - block[(20u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(21u*FLAPSYM_POINTS_BLOCK) + lane] - block[(21u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(22u*FLAPSYM_POINTS_BLOCK) + lane] - block[(22u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(23u*FLAPSYM_POINTS_BLOCK) + lane] - block[(23u*FLAPSYM_POINTS_BLOCK) + lane]))))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    }
     for (lane = 0u; lane < count; ++lane) {
-        int code = FLAPSYM_OK;
-{
-            const double omega_L = points_omega_L[lane];
-            const double delta_L = points_delta_L[lane];
-            const double omega_R = points_omega_R[lane];
-            const double delta_R = points_delta_R[lane];
-            code = ((((omega_L - omega_L) + (delta_L - delta_L)) + ((omega_R - omega_R) + (delta_R - delta_R))) == FLAPSYM_REAL(0.0)) ? (((omega_L > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_L) < (FLAPSYM_REAL(0.5)*omega_L)) & (omega_R > FLAPSYM_REAL(0.0)) & (FLAPSYM_FABS(delta_R) < (FLAPSYM_REAL(0.5)*omega_R))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-if (per_point != 0) {
-            const double k_L = points_k_L[lane];
-            const double k_D = points_k_D[lane];
-            const double x_cp = points_x_cp[lane];
-            const double y_cp = points_y_cp[lane];
-            const double alpha = points_alpha[lane];
-            const double w = points_w[lane];
-            const double dx_R = points_dx_R[lane];
-            const double dz_R = points_dz_R[lane];
-            const double dx_L = points_dx_L[lane];
-            const double dz_L = points_dz_L[lane];
-            const double A = points_A[lane];
-            const double eta = points_eta[lane];
-            code = ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (k_D > FLAPSYM_REAL(0.0)) & (y_cp > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-        if ((code == FLAPSYM_OK) && !(((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(14u*FLAPSYM_POINTS_BLOCK) + lane] - block[(14u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(15u*FLAPSYM_POINTS_BLOCK) + lane] - block[(15u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(16u*FLAPSYM_POINTS_BLOCK) + lane] - block[(16u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(17u*FLAPSYM_POINTS_BLOCK) + lane] - block[(17u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(18u*FLAPSYM_POINTS_BLOCK) + lane] - block[(18u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(19u*FLAPSYM_POINTS_BLOCK) + lane] - block[(19u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(20u*FLAPSYM_POINTS_BLOCK) + lane] - block[(20u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(21u*FLAPSYM_POINTS_BLOCK) + lane] - block[(21u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(22u*FLAPSYM_POINTS_BLOCK) + lane] - block[(22u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(23u*FLAPSYM_POINTS_BLOCK) + lane] - block[(23u*FLAPSYM_POINTS_BLOCK) + lane]))))) == FLAPSYM_REAL(0.0))) {
-            code = FLAPSYM_ERR_RANGE;
-        }
         out[0][((first + lane)*24u) + 0u] = block[(0u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*24u) + 1u] = block[(1u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*24u) + 2u] = block[(2u*FLAPSYM_POINTS_BLOCK) + lane];
@@ -717,7 +801,7 @@ if (per_point != 0) {
         out[0][((first + lane)*24u) + 21u] = block[(21u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*24u) + 22u] = block[(22u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*24u) + 23u] = block[(23u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = code;
+        status[first + lane] = codes[lane];
     }
 }
 
@@ -796,12 +880,16 @@ static void flapsym_doman2009_hover_trim_block(size_t first, size_t count, const
     double points_m[FLAPSYM_POINTS_BLOCK];
     double points_g[FLAPSYM_POINTS_BLOCK];
     double block[5u*FLAPSYM_POINTS_BLOCK];
+    int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_m[lane] = in[1][(point*stride[1]) + 0];
         points_g[lane] = in[2][(point*stride[2]) + 0];
-        if (per_point != 0) {
+    }
+    if (per_point != 0) {
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            const ptrdiff_t point = flapsym_points_lane(first, lane, count);
             points_k_L[lane] = in[0][(point*stride[0]) + 0];
             points_A[lane] = in[0][(point*stride[0]) + 10];
         }
@@ -824,30 +912,63 @@ static void flapsym_doman2009_hover_trim_block(size_t first, size_t count, const
         block[(3u*FLAPSYM_POINTS_BLOCK) + lane] = result[3];
         block[(4u*FLAPSYM_POINTS_BLOCK) + lane] = result[4];
     }
+    if (per_point != 0) {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double g = points_g[lane];
+                const int finite = ((g - g) == FLAPSYM_REAL(0.0));
+                const int inside = ((g > FLAPSYM_REAL(0.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const double m = points_m[lane];
+                const int finite = ((m - m) == FLAPSYM_REAL(0.0));
+                const int inside = ((m > FLAPSYM_REAL(0.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const double k_L = points_k_L[lane];
+                const double A = points_A[lane];
+                const int finite = (((k_L - k_L) + (A - A)) == FLAPSYM_REAL(0.0));
+                const int inside = ((k_L > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = (((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    } else {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double g = points_g[lane];
+                const int finite = ((g - g) == FLAPSYM_REAL(0.0));
+                const int inside = ((g > FLAPSYM_REAL(0.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const double m = points_m[lane];
+                const int finite = ((m - m) == FLAPSYM_REAL(0.0));
+                const int inside = ((m > FLAPSYM_REAL(0.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = (((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    }
     for (lane = 0u; lane < count; ++lane) {
-        int code = FLAPSYM_OK;
-{
-            const double g = points_g[lane];
-            code = ((g - g) == FLAPSYM_REAL(0.0)) ? (((g > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-{
-            const double m = points_m[lane];
-            code = ((m - m) == FLAPSYM_REAL(0.0)) ? (((m > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-if (per_point != 0) {
-            const double k_L = points_k_L[lane];
-            const double A = points_A[lane];
-            code = (((k_L - k_L) + (A - A)) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-        if ((code == FLAPSYM_OK) && !(((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0))) {
-            code = FLAPSYM_ERR_RANGE;
-        }
         out[0][((first + lane)*1u) + 0u] = block[(0u*FLAPSYM_POINTS_BLOCK) + lane];
         out[1][((first + lane)*4u) + 0u] = block[(1u*FLAPSYM_POINTS_BLOCK) + lane];
         out[1][((first + lane)*4u) + 1u] = block[(2u*FLAPSYM_POINTS_BLOCK) + lane];
         out[1][((first + lane)*4u) + 2u] = block[(3u*FLAPSYM_POINTS_BLOCK) + lane];
         out[1][((first + lane)*4u) + 3u] = block[(4u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = code;
+        status[first + lane] = codes[lane];
     }
 }
 
@@ -923,6 +1044,7 @@ static void flapsym_schenato2003_params_from_geometry_block(size_t first, size_t
     double points_omega_n[FLAPSYM_POINTS_BLOCK];
     double points_Q[FLAPSYM_POINTS_BLOCK];
     double block[7u*FLAPSYM_POINTS_BLOCK];
+    int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
@@ -932,7 +1054,10 @@ static void flapsym_schenato2003_params_from_geometry_block(size_t first, size_t
         points_K_DC[lane] = in[0][(point*stride[0]) + 6];
         points_omega_n[lane] = in[0][(point*stride[0]) + 7];
         points_Q[lane] = in[0][(point*stride[0]) + 8];
-        if (per_point != 0) {
+    }
+    if (per_point != 0) {
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            const ptrdiff_t point = flapsym_points_lane(first, lane, count);
             points_rho_a[lane] = in[0][(point*stride[0]) + 0];
             points_C[lane] = in[0][(point*stride[0]) + 1];
             points_A_w[lane] = in[0][(point*stride[0]) + 2];
@@ -963,23 +1088,40 @@ static void flapsym_schenato2003_params_from_geometry_block(size_t first, size_t
         block[(5u*FLAPSYM_POINTS_BLOCK) + lane] = result[5];
         block[(6u*FLAPSYM_POINTS_BLOCK) + lane] = result[6];
     }
+    if (per_point != 0) {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double rho_a = points_rho_a[lane];
+                const double C = points_C[lane];
+                const double A_w = points_A_w[lane];
+                const double L = points_L[lane];
+                const double A_0 = points_A_0[lane];
+                const double T = points_T[lane];
+                const double K_DC = points_K_DC[lane];
+                const double omega_n = points_omega_n[lane];
+                const double Q = points_Q[lane];
+                const int finite = ((((((rho_a - rho_a) + (C - C)) + (A_w - A_w)) + ((L - L) + (A_0 - A_0))) + (((T - T) + (K_DC - K_DC)) + ((omega_n - omega_n) + (Q - Q)))) == FLAPSYM_REAL(0.0));
+                const int inside = ((rho_a > FLAPSYM_REAL(0.0)) & (C > FLAPSYM_REAL(0.0)) & (A_w > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0)) & (K_DC > FLAPSYM_REAL(0.0)) & (omega_n > FLAPSYM_REAL(0.0)) & (Q > FLAPSYM_REAL(0.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = (((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    } else {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const int finite = (((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    }
     for (lane = 0u; lane < count; ++lane) {
-        int code = FLAPSYM_OK;
-if (per_point != 0) {
-            const double rho_a = points_rho_a[lane];
-            const double C = points_C[lane];
-            const double A_w = points_A_w[lane];
-            const double L = points_L[lane];
-            const double A_0 = points_A_0[lane];
-            const double T = points_T[lane];
-            const double K_DC = points_K_DC[lane];
-            const double omega_n = points_omega_n[lane];
-            const double Q = points_Q[lane];
-            code = ((((((rho_a - rho_a) + (C - C)) + (A_w - A_w)) + ((L - L) + (A_0 - A_0))) + (((T - T) + (K_DC - K_DC)) + ((omega_n - omega_n) + (Q - Q)))) == FLAPSYM_REAL(0.0)) ? (((rho_a > FLAPSYM_REAL(0.0)) & (C > FLAPSYM_REAL(0.0)) & (A_w > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0)) & (K_DC > FLAPSYM_REAL(0.0)) & (omega_n > FLAPSYM_REAL(0.0)) & (Q > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-        if ((code == FLAPSYM_OK) && !(((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0))) {
-            code = FLAPSYM_ERR_RANGE;
-        }
         out[0][((first + lane)*7u) + 0u] = block[(0u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*7u) + 1u] = block[(1u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*7u) + 2u] = block[(2u*FLAPSYM_POINTS_BLOCK) + lane];
@@ -987,7 +1129,7 @@ if (per_point != 0) {
         out[0][((first + lane)*7u) + 4u] = block[(4u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*7u) + 5u] = block[(5u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*7u) + 6u] = block[(6u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = code;
+        status[first + lane] = codes[lane];
     }
 }
 
@@ -1077,6 +1219,7 @@ static void flapsym_schenato2003_average_wrench_block(size_t first, size_t count
     double points_kappa_r[FLAPSYM_POINTS_BLOCK];
     double points_gamma_r[FLAPSYM_POINTS_BLOCK];
     double block[6u*FLAPSYM_POINTS_BLOCK];
+    int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
@@ -1087,7 +1230,10 @@ static void flapsym_schenato2003_average_wrench_block(size_t first, size_t count
         points_rho_r[lane] = in[1][(point*stride[1]) + 3];
         points_kappa_r[lane] = in[1][(point*stride[1]) + 4];
         points_gamma_r[lane] = in[1][(point*stride[1]) + 5];
-        if (per_point != 0) {
+    }
+    if (per_point != 0) {
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            const ptrdiff_t point = flapsym_points_lane(first, lane, count);
             points_F[lane] = in[0][(point*stride[0]) + 0];
             points_L[lane] = in[0][(point*stride[0]) + 1];
             points_T[lane] = in[0][(point*stride[0]) + 3];
@@ -1136,34 +1282,64 @@ static void flapsym_schenato2003_average_wrench_block(size_t first, size_t count
         block[(4u*FLAPSYM_POINTS_BLOCK) + lane] = result[4];
         block[(5u*FLAPSYM_POINTS_BLOCK) + lane] = result[5];
     }
+    if (per_point != 0) {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double rho_l = points_rho_l[lane];
+                const double kappa_l = points_kappa_l[lane];
+                const double gamma_l = points_gamma_l[lane];
+                const double rho_r = points_rho_r[lane];
+                const double kappa_r = points_kappa_r[lane];
+                const double gamma_r = points_gamma_r[lane];
+                const int finite = (((((rho_l - rho_l) + (kappa_l - kappa_l)) + (gamma_l - gamma_l)) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0));
+                const int inside = ((rho_l > FLAPSYM_REAL(0.0)) & (rho_l < FLAPSYM_REAL(1.0)) & (kappa_l > -FLAPSYM_REAL(1.0)) & (rho_r > FLAPSYM_REAL(0.0)) & (rho_r < FLAPSYM_REAL(1.0)) & (kappa_r > -FLAPSYM_REAL(1.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const double F = points_F[lane];
+                const double L = points_L[lane];
+                const double A_0 = points_A_0[lane];
+                const double T = points_T[lane];
+                const int finite = ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0));
+                const int inside = ((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = (((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    } else {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double rho_l = points_rho_l[lane];
+                const double kappa_l = points_kappa_l[lane];
+                const double gamma_l = points_gamma_l[lane];
+                const double rho_r = points_rho_r[lane];
+                const double kappa_r = points_kappa_r[lane];
+                const double gamma_r = points_gamma_r[lane];
+                const int finite = (((((rho_l - rho_l) + (kappa_l - kappa_l)) + (gamma_l - gamma_l)) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0));
+                const int inside = ((rho_l > FLAPSYM_REAL(0.0)) & (rho_l < FLAPSYM_REAL(1.0)) & (kappa_l > -FLAPSYM_REAL(1.0)) & (rho_r > FLAPSYM_REAL(0.0)) & (rho_r < FLAPSYM_REAL(1.0)) & (kappa_r > -FLAPSYM_REAL(1.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = (((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    }
     for (lane = 0u; lane < count; ++lane) {
-        int code = FLAPSYM_OK;
-{
-            const double rho_l = points_rho_l[lane];
-            const double kappa_l = points_kappa_l[lane];
-            const double gamma_l = points_gamma_l[lane];
-            const double rho_r = points_rho_r[lane];
-            const double kappa_r = points_kappa_r[lane];
-            const double gamma_r = points_gamma_r[lane];
-            code = (((((rho_l - rho_l) + (kappa_l - kappa_l)) + (gamma_l - gamma_l)) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0)) ? (((rho_l > FLAPSYM_REAL(0.0)) & (rho_l < FLAPSYM_REAL(1.0)) & (kappa_l > -FLAPSYM_REAL(1.0)) & (rho_r > FLAPSYM_REAL(0.0)) & (rho_r < FLAPSYM_REAL(1.0)) & (kappa_r > -FLAPSYM_REAL(1.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-if (per_point != 0) {
-            const double F = points_F[lane];
-            const double L = points_L[lane];
-            const double A_0 = points_A_0[lane];
-            const double T = points_T[lane];
-            code = ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-        if ((code == FLAPSYM_OK) && !(((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + (((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]))) == FLAPSYM_REAL(0.0))) {
-            code = FLAPSYM_ERR_RANGE;
-        }
         out[0][((first + lane)*6u) + 0u] = block[(0u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*6u) + 1u] = block[(1u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*6u) + 2u] = block[(2u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*6u) + 3u] = block[(3u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*6u) + 4u] = block[(4u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*6u) + 5u] = block[(5u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = code;
+        status[first + lane] = codes[lane];
     }
 }
 
@@ -1248,6 +1424,7 @@ static void flapsym_schenato2003_average_wrench_jacobian_block(size_t first, siz
     double points_kappa_r[FLAPSYM_POINTS_BLOCK];
     double points_gamma_r[FLAPSYM_POINTS_BLOCK];
     double block[36u*FLAPSYM_POINTS_BLOCK];
+    int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
@@ -1258,7 +1435,10 @@ static void flapsym_schenato2003_average_wrench_jacobian_block(size_t first, siz
         points_rho_r[lane] = in[1][(point*stride[1]) + 3];
         points_kappa_r[lane] = in[1][(point*stride[1]) + 4];
         points_gamma_r[lane] = in[1][(point*stride[1]) + 5];
-        if (per_point != 0) {
+    }
+    if (per_point != 0) {
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            const ptrdiff_t point = flapsym_points_lane(first, lane, count);
             points_F[lane] = in[0][(point*stride[0]) + 0];
             points_L[lane] = in[0][(point*stride[0]) + 1];
             points_T[lane] = in[0][(point*stride[0]) + 3];
@@ -1377,27 +1557,57 @@ static void flapsym_schenato2003_average_wrench_jacobian_block(size_t first, siz
         block[(34u*FLAPSYM_POINTS_BLOCK) + lane] = result[34];
         block[(35u*FLAPSYM_POINTS_BLOCK) + lane] = result[35];
     }
+    if (per_point != 0) {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double rho_l = points_rho_l[lane];
+                const double kappa_l = points_kappa_l[lane];
+                const double gamma_l = points_gamma_l[lane];
+                const double rho_r = points_rho_r[lane];
+                const double kappa_r = points_kappa_r[lane];
+                const double gamma_r = points_gamma_r[lane];
+                const int finite = (((((rho_l - rho_l) + (kappa_l - kappa_l)) + (gamma_l - gamma_l)) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0));
+                const int inside = ((rho_l > FLAPSYM_REAL(0.0)) & (rho_l < FLAPSYM_REAL(1.0)) & (kappa_l > -FLAPSYM_REAL(1.0)) & (rho_r > FLAPSYM_REAL(0.0)) & (rho_r < FLAPSYM_REAL(1.0)) & (kappa_r > -FLAPSYM_REAL(1.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const double F = points_F[lane];
+                const double L = points_L[lane];
+                const double A_0 = points_A_0[lane];
+                const double T = points_T[lane];
+                const int finite = ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0));
+                const int inside = ((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = ((((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(14u*FLAPSYM_POINTS_BLOCK) + lane] - block[(14u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(15u*FLAPSYM_POINTS_BLOCK) + lane] - block[(15u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(16u*FLAPSYM_POINTS_BLOCK) + lane] - block[(16u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(17u*FLAPSYM_POINTS_BLOCK) + lane] - block[(17u*FLAPSYM_POINTS_BLOCK) + lane]))))) + ((((((block[(18u*FLAPSYM_POINTS_BLOCK) + lane] - block[(18u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(19u*FLAPSYM_POINTS_BLOCK) + lane] - block[(19u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(20u*FLAPSYM_POINTS_BLOCK) + lane] - block[(20u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(21u*FLAPSYM_POINTS_BLOCK) + lane] - block[(21u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(22u*FLAPSYM_POINTS_BLOCK) + lane] - block[(22u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(23u*FLAPSYM_POINTS_BLOCK) + lane] - block[(23u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(24u*FLAPSYM_POINTS_BLOCK) + lane] - block[(24u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(25u*FLAPSYM_POINTS_BLOCK) + lane] - block[(25u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(26u*FLAPSYM_POINTS_BLOCK) + lane] - block[(26u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(27u*FLAPSYM_POINTS_BLOCK) + lane] - block[(27u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(28u*FLAPSYM_POINTS_BLOCK) + lane] - block[(28u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(29u*FLAPSYM_POINTS_BLOCK) + lane] - block[(29u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(30u*FLAPSYM_POINTS_BLOCK) + lane] - block[(30u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(31u*FLAPSYM_POINTS_BLOCK) + lane] - block[(31u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(32u*FLAPSYM_POINTS_BLOCK) + lane] - block[(32u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(33u*FLAPSYM_POINTS_BLOCK) + lane] - block[(33u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(34u*FLAPSYM_POINTS_BLOCK) + lane] - block[(34u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(35u*FLAPSYM_POINTS_BLOCK) + lane] - block[(35u*FLAPSYM_POINTS_BLOCK) + lane])))))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    } else {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double rho_l = points_rho_l[lane];
+                const double kappa_l = points_kappa_l[lane];
+                const double gamma_l = points_gamma_l[lane];
+                const double rho_r = points_rho_r[lane];
+                const double kappa_r = points_kappa_r[lane];
+                const double gamma_r = points_gamma_r[lane];
+                const int finite = (((((rho_l - rho_l) + (kappa_l - kappa_l)) + (gamma_l - gamma_l)) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0));
+                const int inside = ((rho_l > FLAPSYM_REAL(0.0)) & (rho_l < FLAPSYM_REAL(1.0)) & (kappa_l > -FLAPSYM_REAL(1.0)) & (rho_r > FLAPSYM_REAL(0.0)) & (rho_r < FLAPSYM_REAL(1.0)) & (kappa_r > -FLAPSYM_REAL(1.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = ((((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(14u*FLAPSYM_POINTS_BLOCK) + lane] - block[(14u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(15u*FLAPSYM_POINTS_BLOCK) + lane] - block[(15u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(16u*FLAPSYM_POINTS_BLOCK) + lane] - block[(16u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(17u*FLAPSYM_POINTS_BLOCK) + lane] - block[(17u*FLAPSYM_POINTS_BLOCK) + lane]))))) + ((((((block[(18u*FLAPSYM_POINTS_BLOCK) + lane] - block[(18u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(19u*FLAPSYM_POINTS_BLOCK) + lane] - block[(19u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(20u*FLAPSYM_POINTS_BLOCK) + lane] - block[(20u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(21u*FLAPSYM_POINTS_BLOCK) + lane] - block[(21u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(22u*FLAPSYM_POINTS_BLOCK) + lane] - block[(22u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(23u*FLAPSYM_POINTS_BLOCK) + lane] - block[(23u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(24u*FLAPSYM_POINTS_BLOCK) + lane] - block[(24u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(25u*FLAPSYM_POINTS_BLOCK) + lane] - block[(25u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(26u*FLAPSYM_POINTS_BLOCK) + lane] - block[(26u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(27u*FLAPSYM_POINTS_BLOCK) + lane] - block[(27u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(28u*FLAPSYM_POINTS_BLOCK) + lane] - block[(28u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(29u*FLAPSYM_POINTS_BLOCK) + lane] - block[(29u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(30u*FLAPSYM_POINTS_BLOCK) + lane] - block[(30u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(31u*FLAPSYM_POINTS_BLOCK) + lane] - block[(31u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(32u*FLAPSYM_POINTS_BLOCK) + lane] - block[(32u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(33u*FLAPSYM_POINTS_BLOCK) + lane] - block[(33u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(34u*FLAPSYM_POINTS_BLOCK) + lane] - block[(34u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(35u*FLAPSYM_POINTS_BLOCK) + lane] - block[(35u*FLAPSYM_POINTS_BLOCK) + lane])))))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    }
     for (lane = 0u; lane < count; ++lane) {
-        int code = FLAPSYM_OK;
-{
-            const double rho_l = points_rho_l[lane];
-            const double kappa_l = points_kappa_l[lane];
-            const double gamma_l = points_gamma_l[lane];
-            const double rho_r = points_rho_r[lane];
-            const double kappa_r = points_kappa_r[lane];
-            const double gamma_r = points_gamma_r[lane];
-            code = (((((rho_l - rho_l) + (kappa_l - kappa_l)) + (gamma_l - gamma_l)) + (((rho_r - rho_r) + (kappa_r - kappa_r)) + (gamma_r - gamma_r))) == FLAPSYM_REAL(0.0)) ? (((rho_l > FLAPSYM_REAL(0.0)) & (rho_l < FLAPSYM_REAL(1.0)) & (kappa_l > -FLAPSYM_REAL(1.0)) & (rho_r > FLAPSYM_REAL(0.0)) & (rho_r < FLAPSYM_REAL(1.0)) & (kappa_r > -FLAPSYM_REAL(1.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-if (per_point != 0) {
-            const double F = points_F[lane];
-            const double L = points_L[lane];
-            const double A_0 = points_A_0[lane];
-            const double T = points_T[lane];
-            code = ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-        if ((code == FLAPSYM_OK) && !((((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(14u*FLAPSYM_POINTS_BLOCK) + lane] - block[(14u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(15u*FLAPSYM_POINTS_BLOCK) + lane] - block[(15u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(16u*FLAPSYM_POINTS_BLOCK) + lane] - block[(16u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(17u*FLAPSYM_POINTS_BLOCK) + lane] - block[(17u*FLAPSYM_POINTS_BLOCK) + lane]))))) + ((((((block[(18u*FLAPSYM_POINTS_BLOCK) + lane] - block[(18u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(19u*FLAPSYM_POINTS_BLOCK) + lane] - block[(19u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(20u*FLAPSYM_POINTS_BLOCK) + lane] - block[(20u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(21u*FLAPSYM_POINTS_BLOCK) + lane] - block[(21u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(22u*FLAPSYM_POINTS_BLOCK) + lane] - block[(22u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(23u*FLAPSYM_POINTS_BLOCK) + lane] - block[(23u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(24u*FLAPSYM_POINTS_BLOCK) + lane] - block[(24u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(25u*FLAPSYM_POINTS_BLOCK) + lane] - block[(25u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(26u*FLAPSYM_POINTS_BLOCK) + lane] - block[(26u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(27u*FLAPSYM_POINTS_BLOCK) + lane] - block[(27u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(28u*FLAPSYM_POINTS_BLOCK) + lane] - block[(28u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(29u*FLAPSYM_POINTS_BLOCK) + lane] - block[(29u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(30u*FLAPSYM_POINTS_BLOCK) + lane] - block[(30u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(31u*FLAPSYM_POINTS_BLOCK) + lane] - block[(31u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(32u*FLAPSYM_POINTS_BLOCK) + lane] - block[(32u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(33u*FLAPSYM_POINTS_BLOCK) + lane] - block[(33u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(34u*FLAPSYM_POINTS_BLOCK) + lane] - block[(34u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(35u*FLAPSYM_POINTS_BLOCK) + lane] - block[(35u*FLAPSYM_POINTS_BLOCK) + lane])))))) == FLAPSYM_REAL(0.0))) {
-            code = FLAPSYM_ERR_RANGE;
-        }
         out[0][((first + lane)*36u) + 0u] = block[(0u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*36u) + 1u] = block[(1u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*36u) + 2u] = block[(2u*FLAPSYM_POINTS_BLOCK) + lane];
@@ -1434,7 +1644,7 @@ if (per_point != 0) {
         out[0][((first + lane)*36u) + 33u] = block[(33u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*36u) + 34u] = block[(34u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*36u) + 35u] = block[(35u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = code;
+        status[first + lane] = codes[lane];
     }
 }
 
@@ -1521,10 +1731,14 @@ static void flapsym_schenato2003_input_map_block(size_t first, size_t count, con
 {
     double points_A_0[FLAPSYM_POINTS_BLOCK];
     double block[60u*FLAPSYM_POINTS_BLOCK];
+    int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
-        if (per_point != 0) {
+    }
+    if (per_point != 0) {
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            const ptrdiff_t point = flapsym_points_lane(first, lane, count);
             points_A_0[lane] = in[0][(point*stride[0]) + 2];
         }
     }
@@ -1664,15 +1878,32 @@ static void flapsym_schenato2003_input_map_block(size_t first, size_t count, con
         block[(58u*FLAPSYM_POINTS_BLOCK) + lane] = result[58];
         block[(59u*FLAPSYM_POINTS_BLOCK) + lane] = result[59];
     }
+    if (per_point != 0) {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double A_0 = points_A_0[lane];
+                const int finite = ((A_0 - A_0) == FLAPSYM_REAL(0.0));
+                const int inside = ((A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = ((((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(14u*FLAPSYM_POINTS_BLOCK) + lane] - block[(14u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(15u*FLAPSYM_POINTS_BLOCK) + lane] - block[(15u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(16u*FLAPSYM_POINTS_BLOCK) + lane] - block[(16u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(17u*FLAPSYM_POINTS_BLOCK) + lane] - block[(17u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(18u*FLAPSYM_POINTS_BLOCK) + lane] - block[(18u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(19u*FLAPSYM_POINTS_BLOCK) + lane] - block[(19u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(20u*FLAPSYM_POINTS_BLOCK) + lane] - block[(20u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(21u*FLAPSYM_POINTS_BLOCK) + lane] - block[(21u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(22u*FLAPSYM_POINTS_BLOCK) + lane] - block[(22u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(23u*FLAPSYM_POINTS_BLOCK) + lane] - block[(23u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(24u*FLAPSYM_POINTS_BLOCK) + lane] - block[(24u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(25u*FLAPSYM_POINTS_BLOCK) + lane] - block[(25u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(26u*FLAPSYM_POINTS_BLOCK) + lane] - block[(26u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(27u*FLAPSYM_POINTS_BLOCK) + lane] - block[(27u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(28u*FLAPSYM_POINTS_BLOCK) + lane] - block[(28u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(29u*FLAPSYM_POINTS_BLOCK) + lane] - block[(29u*FLAPSYM_POINTS_BLOCK) + lane]))))) + ((((((block[(30u*FLAPSYM_POINTS_BLOCK) + lane] - block[(30u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(31u*FLAPSYM_POINTS_BLOCK) + lane] - block[(31u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(32u*FLAPSYM_POINTS_BLOCK) + lane] - block[(32u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(33u*FLAPSYM_POINTS_BLOCK) + lane] - block[(33u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(34u*FLAPSYM_POINTS_BLOCK) + lane] - block[(34u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(35u*FLAPSYM_POINTS_BLOCK) + lane] - block[(35u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(36u*FLAPSYM_POINTS_BLOCK) + lane] - block[(36u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(37u*FLAPSYM_POINTS_BLOCK) + lane] - block[(37u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(38u*FLAPSYM_POINTS_BLOCK) + lane] - block[(38u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(39u*FLAPSYM_POINTS_BLOCK) + lane] - block[(39u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(40u*FLAPSYM_POINTS_BLOCK) + lane] - block[(40u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(41u*FLAPSYM_POINTS_BLOCK) + lane] - block[(41u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(42u*FLAPSYM_POINTS_BLOCK) + lane] - block[(42u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(43u*FLAPSYM_POINTS_BLOCK) + lane] - block[(43u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(44u*FLAPSYM_POINTS_BLOCK) + lane] - block[(44u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(45u*FLAPSYM_POINTS_BLOCK) + lane] - block[(45u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(46u*FLAPSYM_POINTS_BLOCK) + lane] - block[(46u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(47u*FLAPSYM_POINTS_BLOCK) + lane] - block[(47u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(48u*FLAPSYM_POINTS_BLOCK) + lane] - block[(48u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(49u*FLAPSYM_POINTS_BLOCK) + lane] - block[(49u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(50u*FLAPSYM_POINTS_BLOCK) + lane] - block[(50u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(51u*FLAPSYM_POINTS_BLOCK) + lane] - block[(51u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(52u*FLAPSYM_POINTS_BLOCK) + lane] - block[(52u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(53u*FLAPSYM_POINTS_BLOCK) + lane] - block[(53u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(54u*FLAPSYM_POINTS_BLOCK) + lane] - block[(54u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(55u*FLAPSYM_POINTS_BLOCK) + lane] - block[(55u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(56u*FLAPSYM_POINTS_BLOCK) + lane] - block[(56u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(57u*FLAPSYM_POINTS_BLOCK) + lane] - block[(57u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(58u*FLAPSYM_POINTS_BLOCK) + lane] - block[(58u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(59u*FLAPSYM_POINTS_BLOCK) + lane] - block[(59u*FLAPSYM_POINTS_BLOCK) + lane])))))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    } else {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const int finite = ((((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(14u*FLAPSYM_POINTS_BLOCK) + lane] - block[(14u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(15u*FLAPSYM_POINTS_BLOCK) + lane] - block[(15u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(16u*FLAPSYM_POINTS_BLOCK) + lane] - block[(16u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(17u*FLAPSYM_POINTS_BLOCK) + lane] - block[(17u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(18u*FLAPSYM_POINTS_BLOCK) + lane] - block[(18u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(19u*FLAPSYM_POINTS_BLOCK) + lane] - block[(19u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(20u*FLAPSYM_POINTS_BLOCK) + lane] - block[(20u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(21u*FLAPSYM_POINTS_BLOCK) + lane] - block[(21u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(22u*FLAPSYM_POINTS_BLOCK) + lane] - block[(22u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(23u*FLAPSYM_POINTS_BLOCK) + lane] - block[(23u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(24u*FLAPSYM_POINTS_BLOCK) + lane] - block[(24u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(25u*FLAPSYM_POINTS_BLOCK) + lane] - block[(25u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(26u*FLAPSYM_POINTS_BLOCK) + lane] - block[(26u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(27u*FLAPSYM_POINTS_BLOCK) + lane] - block[(27u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(28u*FLAPSYM_POINTS_BLOCK) + lane] - block[(28u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(29u*FLAPSYM_POINTS_BLOCK) + lane] - block[(29u*FLAPSYM_POINTS_BLOCK) + lane]))))) + ((((((block[(30u*FLAPSYM_POINTS_BLOCK) + lane] - block[(30u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(31u*FLAPSYM_POINTS_BLOCK) + lane] - block[(31u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(32u*FLAPSYM_POINTS_BLOCK) + lane] - block[(32u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(33u*FLAPSYM_POINTS_BLOCK) + lane] - block[(33u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(34u*FLAPSYM_POINTS_BLOCK) + lane] - block[(34u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(35u*FLAPSYM_POINTS_BLOCK) + lane] - block[(35u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(36u*FLAPSYM_POINTS_BLOCK) + lane] - block[(36u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(37u*FLAPSYM_POINTS_BLOCK) + lane] - block[(37u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(38u*FLAPSYM_POINTS_BLOCK) + lane] - block[(38u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(39u*FLAPSYM_POINTS_BLOCK) + lane] - block[(39u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(40u*FLAPSYM_POINTS_BLOCK) + lane] - block[(40u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(41u*FLAPSYM_POINTS_BLOCK) + lane] - block[(41u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(42u*FLAPSYM_POINTS_BLOCK) + lane] - block[(42u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(43u*FLAPSYM_POINTS_BLOCK) + lane] - block[(43u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(44u*FLAPSYM_POINTS_BLOCK) + lane] - block[(44u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(45u*FLAPSYM_POINTS_BLOCK) + lane] - block[(45u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(46u*FLAPSYM_POINTS_BLOCK) + lane] - block[(46u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(47u*FLAPSYM_POINTS_BLOCK) + lane] - block[(47u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(48u*FLAPSYM_POINTS_BLOCK) + lane] - block[(48u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(49u*FLAPSYM_POINTS_BLOCK) + lane] - block[(49u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(50u*FLAPSYM_POINTS_BLOCK) + lane] - block[(50u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(51u*FLAPSYM_POINTS_BLOCK) + lane] - block[(51u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(52u*FLAPSYM_POINTS_BLOCK) + lane] - block[(52u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(53u*FLAPSYM_POINTS_BLOCK) + lane] - block[(53u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(54u*FLAPSYM_POINTS_BLOCK) + lane] - block[(54u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(55u*FLAPSYM_POINTS_BLOCK) + lane] - block[(55u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(56u*FLAPSYM_POINTS_BLOCK) + lane] - block[(56u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(57u*FLAPSYM_POINTS_BLOCK) + lane] - block[(57u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(58u*FLAPSYM_POINTS_BLOCK) + lane] - block[(58u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(59u*FLAPSYM_POINTS_BLOCK) + lane] - block[(59u*FLAPSYM_POINTS_BLOCK) + lane])))))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    }
     for (lane = 0u; lane < count; ++lane) {
-        int code = FLAPSYM_OK;
-if (per_point != 0) {
-            const double A_0 = points_A_0[lane];
-            code = ((A_0 - A_0) == FLAPSYM_REAL(0.0)) ? (((A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-        if ((code == FLAPSYM_OK) && !((((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(14u*FLAPSYM_POINTS_BLOCK) + lane] - block[(14u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(15u*FLAPSYM_POINTS_BLOCK) + lane] - block[(15u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(16u*FLAPSYM_POINTS_BLOCK) + lane] - block[(16u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(17u*FLAPSYM_POINTS_BLOCK) + lane] - block[(17u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(18u*FLAPSYM_POINTS_BLOCK) + lane] - block[(18u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(19u*FLAPSYM_POINTS_BLOCK) + lane] - block[(19u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(20u*FLAPSYM_POINTS_BLOCK) + lane] - block[(20u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(21u*FLAPSYM_POINTS_BLOCK) + lane] - block[(21u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(22u*FLAPSYM_POINTS_BLOCK) + lane] - block[(22u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(23u*FLAPSYM_POINTS_BLOCK) + lane] - block[(23u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(24u*FLAPSYM_POINTS_BLOCK) + lane] - block[(24u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(25u*FLAPSYM_POINTS_BLOCK) + lane] - block[(25u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(26u*FLAPSYM_POINTS_BLOCK) + lane] - block[(26u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(27u*FLAPSYM_POINTS_BLOCK) + lane] - block[(27u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(28u*FLAPSYM_POINTS_BLOCK) + lane] - block[(28u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(29u*FLAPSYM_POINTS_BLOCK) + lane] - block[(29u*FLAPSYM_POINTS_BLOCK) + lane]))))) + ((((((block[(30u*FLAPSYM_POINTS_BLOCK) + lane] - block[(30u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(31u*FLAPSYM_POINTS_BLOCK) + lane] - block[(31u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(32u*FLAPSYM_POINTS_BLOCK) + lane] - block[(32u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(33u*FLAPSYM_POINTS_BLOCK) + lane] - block[(33u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(34u*FLAPSYM_POINTS_BLOCK) + lane] - block[(34u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(35u*FLAPSYM_POINTS_BLOCK) + lane] - block[(35u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(36u*FLAPSYM_POINTS_BLOCK) + lane] - block[(36u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(37u*FLAPSYM_POINTS_BLOCK) + lane] - block[(37u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(38u*FLAPSYM_POINTS_BLOCK) + lane] - block[(38u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(39u*FLAPSYM_POINTS_BLOCK) + lane] - block[(39u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(40u*FLAPSYM_POINTS_BLOCK) + lane] - block[(40u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(41u*FLAPSYM_POINTS_BLOCK) + lane] - block[(41u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(42u*FLAPSYM_POINTS_BLOCK) + lane] - block[(42u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(43u*FLAPSYM_POINTS_BLOCK) + lane] - block[(43u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(44u*FLAPSYM_POINTS_BLOCK) + lane] - block[(44u*FLAPSYM_POINTS_BLOCK) + lane])))) + (((((block[(45u*FLAPSYM_POINTS_BLOCK) + lane] - block[(45u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(46u*FLAPSYM_POINTS_BLOCK) + lane] - block[(46u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(47u*FLAPSYM_POINTS_BLOCK) + lane] - block[(47u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(48u*FLAPSYM_POINTS_BLOCK) + lane] - block[(48u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(49u*FLAPSYM_POINTS_BLOCK) + lane] - block[(49u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(50u*FLAPSYM_POINTS_BLOCK) + lane] - block[(50u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(51u*FLAPSYM_POINTS_BLOCK) + lane] - block[(51u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(52u*FLAPSYM_POINTS_BLOCK) + lane] - block[(52u*FLAPSYM_POINTS_BLOCK) + lane])))) + ((((block[(53u*FLAPSYM_POINTS_BLOCK) + lane] - block[(53u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(54u*FLAPSYM_POINTS_BLOCK) + lane] - block[(54u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(55u*FLAPSYM_POINTS_BLOCK) + lane] - block[(55u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(56u*FLAPSYM_POINTS_BLOCK) + lane] - block[(56u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(57u*FLAPSYM_POINTS_BLOCK) + lane] - block[(57u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(58u*FLAPSYM_POINTS_BLOCK) + lane] - block[(58u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(59u*FLAPSYM_POINTS_BLOCK) + lane] - block[(59u*FLAPSYM_POINTS_BLOCK) + lane])))))) == FLAPSYM_REAL(0.0))) {
-            code = FLAPSYM_ERR_RANGE;
-        }
         out[0][((first + lane)*30u) + 0u] = block[(0u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*30u) + 1u] = block[(1u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*30u) + 2u] = block[(2u*FLAPSYM_POINTS_BLOCK) + lane];
@@ -1733,7 +1964,7 @@ if (per_point != 0) {
         out[1][((first + lane)*30u) + 27u] = block[(57u*FLAPSYM_POINTS_BLOCK) + lane];
         out[1][((first + lane)*30u) + 28u] = block[(58u*FLAPSYM_POINTS_BLOCK) + lane];
         out[1][((first + lane)*30u) + 29u] = block[(59u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = code;
+        status[first + lane] = codes[lane];
     }
 }
 
@@ -1805,6 +2036,7 @@ static void flapsym_schenato2003_hover_trim_block(size_t first, size_t count, co
     double points_m[FLAPSYM_POINTS_BLOCK];
     double points_g[FLAPSYM_POINTS_BLOCK];
     double block[14u*FLAPSYM_POINTS_BLOCK];
+    int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
@@ -1859,28 +2091,61 @@ static void flapsym_schenato2003_hover_trim_block(size_t first, size_t count, co
         block[(12u*FLAPSYM_POINTS_BLOCK) + lane] = result[12];
         block[(13u*FLAPSYM_POINTS_BLOCK) + lane] = result[13];
     }
+    if (per_point != 0) {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double g = points_g[lane];
+                const int finite = ((g - g) == FLAPSYM_REAL(0.0));
+                const int inside = ((g > FLAPSYM_REAL(0.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const double m = points_m[lane];
+                const int finite = ((m - m) == FLAPSYM_REAL(0.0));
+                const int inside = ((m > FLAPSYM_REAL(0.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const double F = points_F[lane];
+                const double L = points_L[lane];
+                const double A_0 = points_A_0[lane];
+                const double K_DC = points_K_DC[lane];
+                const double omega_n = points_omega_n[lane];
+                const double Q = points_Q[lane];
+                const int finite = (((((F - F) + (L - L)) + (A_0 - A_0)) + (((K_DC - K_DC) + (omega_n - omega_n)) + (Q - Q))) == FLAPSYM_REAL(0.0));
+                const int inside = ((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (K_DC > FLAPSYM_REAL(0.0)) & (omega_n > FLAPSYM_REAL(0.0)) & (Q > FLAPSYM_REAL(0.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = ((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane])))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    } else {
+        FLAPSYM_POINTS_LOOP
+        for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
+            int code = FLAPSYM_OK;
+            {
+                const double g = points_g[lane];
+                const int finite = ((g - g) == FLAPSYM_REAL(0.0));
+                const int inside = ((g > FLAPSYM_REAL(0.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const double m = points_m[lane];
+                const int finite = ((m - m) == FLAPSYM_REAL(0.0));
+                const int inside = ((m > FLAPSYM_REAL(0.0)));
+                code = (finite != 0) ? ((inside != 0) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
+            }
+            {
+                const int finite = ((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane])))) == FLAPSYM_REAL(0.0));
+                codes[lane] = ((code == FLAPSYM_OK) & (finite == 0)) ? FLAPSYM_ERR_RANGE : code;
+            }
+        }
+    }
     for (lane = 0u; lane < count; ++lane) {
-        int code = FLAPSYM_OK;
-{
-            const double g = points_g[lane];
-            code = ((g - g) == FLAPSYM_REAL(0.0)) ? (((g > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-{
-            const double m = points_m[lane];
-            code = ((m - m) == FLAPSYM_REAL(0.0)) ? (((m > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-if (per_point != 0) {
-            const double F = points_F[lane];
-            const double L = points_L[lane];
-            const double A_0 = points_A_0[lane];
-            const double K_DC = points_K_DC[lane];
-            const double omega_n = points_omega_n[lane];
-            const double Q = points_Q[lane];
-            code = (((((F - F) + (L - L)) + (A_0 - A_0)) + (((K_DC - K_DC) + (omega_n - omega_n)) + (Q - Q))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (K_DC > FLAPSYM_REAL(0.0)) & (omega_n > FLAPSYM_REAL(0.0)) & (Q > FLAPSYM_REAL(0.0))) ? code : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
-        }
-        if ((code == FLAPSYM_OK) && !((((((block[(0u*FLAPSYM_POINTS_BLOCK) + lane] - block[(0u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(1u*FLAPSYM_POINTS_BLOCK) + lane] - block[(1u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(2u*FLAPSYM_POINTS_BLOCK) + lane] - block[(2u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(3u*FLAPSYM_POINTS_BLOCK) + lane] - block[(3u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(4u*FLAPSYM_POINTS_BLOCK) + lane] - block[(4u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(5u*FLAPSYM_POINTS_BLOCK) + lane] - block[(5u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(6u*FLAPSYM_POINTS_BLOCK) + lane] - block[(6u*FLAPSYM_POINTS_BLOCK) + lane]))) + ((((block[(7u*FLAPSYM_POINTS_BLOCK) + lane] - block[(7u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(8u*FLAPSYM_POINTS_BLOCK) + lane] - block[(8u*FLAPSYM_POINTS_BLOCK) + lane])) + ((block[(9u*FLAPSYM_POINTS_BLOCK) + lane] - block[(9u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(10u*FLAPSYM_POINTS_BLOCK) + lane] - block[(10u*FLAPSYM_POINTS_BLOCK) + lane]))) + (((block[(11u*FLAPSYM_POINTS_BLOCK) + lane] - block[(11u*FLAPSYM_POINTS_BLOCK) + lane]) + (block[(12u*FLAPSYM_POINTS_BLOCK) + lane] - block[(12u*FLAPSYM_POINTS_BLOCK) + lane])) + (block[(13u*FLAPSYM_POINTS_BLOCK) + lane] - block[(13u*FLAPSYM_POINTS_BLOCK) + lane])))) == FLAPSYM_REAL(0.0))) {
-            code = FLAPSYM_ERR_RANGE;
-        }
         out[0][((first + lane)*1u) + 0u] = block[(0u*FLAPSYM_POINTS_BLOCK) + lane];
         out[1][((first + lane)*6u) + 0u] = block[(1u*FLAPSYM_POINTS_BLOCK) + lane];
         out[1][((first + lane)*6u) + 1u] = block[(2u*FLAPSYM_POINTS_BLOCK) + lane];
@@ -1895,7 +2160,7 @@ if (per_point != 0) {
         out[2][((first + lane)*7u) + 4u] = block[(11u*FLAPSYM_POINTS_BLOCK) + lane];
         out[2][((first + lane)*7u) + 5u] = block[(12u*FLAPSYM_POINTS_BLOCK) + lane];
         out[2][((first + lane)*7u) + 6u] = block[(13u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = code;
+        status[first + lane] = codes[lane];
     }
 }
 
