@@ -21,6 +21,7 @@ import flapsym
 import flapsym.doman2009
 import flapsym.schenato2003
 from flapsym import points
+from flapsym.codegen import python_kernels
 from flapsym.derivation.doman2009 import exports as doman2009_exports
 from flapsym.derivation.schenato2003 import exports as schenato2003_exports
 from test_casadi_backend import (DIGITS, FLIGHT, MODEL_TOLERANCE, SPECS, _mp_args, random_inputs, reference,
@@ -229,13 +230,13 @@ def test_the_vectorised_loops_call_glibcs_vector_math():
 
 @pytest.mark.parametrize("function", VECTORISED)
 def test_a_vectorised_point_has_the_same_bits_alone_and_anywhere_in_a_batch(function):
-    """21 points (two whole blocks and a short one) in one call, each equal bit for bit to the same point
+    """2 BLOCK + 5 points (two whole blocks and a short one) in one call, each equal bit for bit to the same point
     called alone (a short block repeats its last point, so every point takes one vector path), and the
     reversed batch gives the reversed results."""
     paper = next(p for p in DECLARED if function.startswith(p + "_"))
     name = function[len(paper) + 1:]
     rng = random.Random(f"vectorised-{function}")
-    samples = [random_inputs(paper, rng) for _ in range(21)]
+    samples = [random_inputs(paper, rng) for _ in range(2 * python_kernels.BLOCK + 5)]
     fn = getattr(MODULES[paper], name)
 
     def outputs(result):

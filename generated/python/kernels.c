@@ -2,7 +2,7 @@
    do not edit (run `flapsym regenerate`). See points.h.
 
    The point loops of the functions with closed-form outputs, vectorised across points: each block of
-   8 points computes its outputs in one loop without branches, which the compiler turns into vector
+   16 points computes its outputs in one loop without branches, which the compiler turns into vector
    code, then each lane's status (its inputs' domains, a finite result) in a second such loop, then
    stores its points. A short block repeats its last point, so every point takes the same path.
    FLAPSYM_POINTS_SIMD (set by build_native.py where glibc's libmvec links, with -fopenmp-simd and sin and
@@ -29,7 +29,7 @@ extern double cos(double x);
 #define FLAPSYM_POINTS_CLONES
 #endif
 
-#define FLAPSYM_POINTS_BLOCK 8u
+#define FLAPSYM_POINTS_BLOCK 16u
 
 /* The point a lane of the block at `first` holds: a short block (count points) repeats its last. */
 static ptrdiff_t flapsym_points_lane(size_t first, size_t lane, size_t count)
