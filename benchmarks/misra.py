@@ -28,6 +28,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from flapsym.codegen.c import misra  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"
+PAPER_UNITS = {"doman2009", "schenato2003", "real", "status"}  # what CasADi's C of the same functions stands for
 CASADI_CONFIGURATIONS = (("double", ("casadi_real=double",)), ("float", ("casadi_real=float",)))
 CATEGORIES = (misra.MANDATORY, misra.REQUIRED, misra.ADVISORY)
 
@@ -111,6 +112,12 @@ def report(ours: misra.Report, casadi: dict[str, misra.Report], version: str,
                  "configurations) shows " + "; ".join(
                      f"{sum(c.values())} ({', '.join(f'{c[k]} {k}' for k in CATEGORIES if c[k])}) {when}"
                      for when, c in counts.items()) + ".")
+    lines.append("")
+    extra = [f for f in ours.findings if Path(f.file).stem not in PAPER_UNITS]
+    lines.append("Ours includes sources CasADi's count has no counterpart of: each vehicle's folded library "
+                 "(`src/<vehicle>.c` and its header) and each paper's flight unit (`src/<paper>_flight.c` and "
+                 f"its header): {len(extra)} of our {len(ours.findings)} findings (all four configurations, "
+                 f"each once) are theirs, by rule: {top_rules(extra, 20) or 'none'}.")
     lines.append("")
     if before is not None:
         lines.append(f"Ours at {before[0]} by rule: {top_rules(before[1].findings, 20)}.")
