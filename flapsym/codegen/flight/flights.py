@@ -1,6 +1,6 @@
 """Hover flights under feedback: the error state about the hover attitude, and the flights themselves,
 each wing's inputs set at its own wingbeat starts from the estimated averaged state, all flights of a run
-advanced together through one mapped integrator. hover.py designs the feedback, says how it reads the
+advanced together as one system of ODEs (Integrator.stacked). hover.py designs the feedback, says how it reads the
 state, and measures the flights.
 """
 from __future__ import annotations
@@ -136,8 +136,9 @@ class Flight:
 
 def fly_all(flights: list[Flight], integrator: Integrator | None = None, progress=None) -> list[Flight]:
     """Fly every flight at once: each step integrates each unfinished flight's next smooth interval (each
-    between its own kinks), all in one call of the integrator mapped over them. A flight that diverges
-    stops and keeps its reason. progress(fraction of the flights' total time flown), now and then."""
+    between its own kinks, in its own reduced time), all integrated together as one system
+    (Integrator.stacked: each flight's local error test at least as strict as its own). A flight that
+    diverges stops and keeps its reason. progress(fraction of the flights' total time flown), now and then."""
     if not flights:
         return flights
     integrator = integrator or dynamics(flights[0].craft.paper, averaged=False)
@@ -154,7 +155,7 @@ def fly_all(flights: list[Flight], integrator: Integrator | None = None, progres
         a = np.array([flights[k].t for k in active])
         h = np.array([flights[k].edges[0] for k in active]) - a
         P = np.vstack([np.column_stack([flights[k].inputs for k in active]), a, h])
-        xs = integrator.many(X, P).reshape(13, len(active), len(GRID))
+        xs = integrator.stacked(X, P).reshape(13, len(active), len(GRID))
         # Simpson's rule on each interval's five points (its start and GRID), where x is smooth
         integrals = h / 12 * (X + 4 * xs[:, :, 0] + 2 * xs[:, :, 1] + 4 * xs[:, :, 2] + xs[:, :, 3])
         ends = xs[:, :, -1].copy()

@@ -60,7 +60,9 @@ def kinks(craft: Craft, u: np.ndarray, t0: float, t1: float, origins=(0.0, 0.0))
 
 @dataclass
 class Integrator:
-    """dx/dt of one generated function, integrated over one smooth interval and sampled on GRID."""
+    """dx/dt of one generated function, integrated over one smooth interval and sampled on GRID: one
+    flight's interval (interval(), the open loop) or several flights' intervals at once as one system
+    (stacked(), the hover flights)."""
     function: ca.Function
     timed: bool
     tol: float = TOLERANCE
@@ -78,34 +80,70 @@ class Integrator:
         else:
             rhs = f(*args, x)
         params = ca.vertcat(*args, a, h)
-        opts = {"abstol": self.tol, "reltol": self.tol, "linear_multistep_method": "adams",
+        self._ode = {"x": x, "p": params, "ode": h * rhs, "t": s}
+        self.n_params = int(params.numel())
+        self._solver = None
+        self._rhs = None
+        self._stacks = {}
+
+    def _options(self, n: int = 1) -> dict:
+        tol = self.tol / math.sqrt(n)
+        return {"abstol": tol, "reltol": tol, "linear_multistep_method": "adams",
                 "nonlinear_solver_iteration": "functional", "max_num_steps": 100000}
-        if self.compiled:
-            opts.update({"jit": True, "compiler": "shell", "jit_cleanup": False,
-                         "jit_options": {"flags": ["-O2"], "verbose": False, "cleanup": False}})
-        self._mapped = {}
+
+    def _jit(self) -> dict:
+        return ({"jit": True, "compiler": "shell", "jit_cleanup": False,
+                 "jit_options": {"flags": ["-O2"], "verbose": False, "cleanup": False}} if self.compiled else {})
+
+    def _built(self, build):
         # CasADi writes the JIT's C source and objects into the working directory: build in a temporary one
         here = os.getcwd()
         os.chdir(_scratch())
         try:
-            self._solver = ca.integrator(f"{f.name()}_interval", "cvodes",
-                                         {"x": x, "p": params, "ode": h * rhs, "t": s}, 0.0, list(GRID), opts)
+            return build()
         finally:
             os.chdir(here)
 
     def interval(self, x, inputs, a: float, b: float) -> np.ndarray:
         """13 x len(GRID): the state at a + GRID (b - a), from x at a."""
+        if self._solver is None:  # built (and compiled) on first use
+            self._solver = self._built(lambda: ca.integrator(
+                f"{self.function.name()}_interval", "cvodes", self._ode, 0.0, list(GRID),
+                {**self._options(), **self._jit()}))
         params = np.concatenate([np.asarray(v, float).ravel() for v in inputs] + [[a, b - a]])
         return np.array(self._solver(x0=x, p=params)["xf"])
 
-    def many(self, X: np.ndarray, P: np.ndarray) -> np.ndarray:
+    def stacked(self, X: np.ndarray, P: np.ndarray) -> np.ndarray:
         """interval() of each column of X (13 x n) with the parameters of that column of P (the inputs,
-        then a and b - a), in one call of the integrator mapped over the n columns (serially: the Python
-        round trip per interval is what it saves): 13 x n len(GRID), column block k the states of column k."""
+        then a and b - a): 13 x n len(GRID), column block k the states of column k.
+
+        The n intervals, each in its own reduced time s in [0, 1], are integrated together as one system
+        of 13 n states: CasADi times every right-hand-side evaluation of CVODES with two reads of the
+        process's CPU clock (a system call, about 2 us each here, several times the evaluation itself),
+        paid once per evaluation of all n instead of once per interval's. CVODES tests the local error
+        in the weighted RMS norm of the whole system; at tolerance tol / sqrt(n) that test bounds the sum
+        of the n flights' squared norms by n, so each flight's own norm at tol by 1: every flight passes
+        the test it would pass integrated alone, at each step of the common step sequence (which the
+        hardest flight of the n sets: a flight's last digits depend on the flights it is flown with, and
+        on nothing else)."""
         n = X.shape[1]
-        if n not in self._mapped:
-            self._mapped[n] = self._solver.map(n)
-        return np.array(self._mapped[n](x0=X, p=P)["xf"])
+        if n not in self._stacks:
+            self._stacks[n] = self._built(lambda: self._stack(n))
+        out = self._stacks[n](x0=np.asarray(X, float).T.ravel(), p=np.asarray(P, float).T.ravel())["xf"]
+        return np.array(out).reshape(n, 13, len(GRID)).transpose(1, 0, 2).reshape(13, n * len(GRID))
+
+    def _stack(self, n: int) -> ca.Function:
+        if self._rhs is None:  # the interval's right-hand side dx/ds, compiled once
+            o = self._ode
+            # (CasADi derives it when it builds each system, for a Jacobian that functional iteration never
+            # evaluates: those derivatives are left to its virtual machine, not compiled each time)
+            self._rhs = ca.Function(f"{self.function.name()}_rhs", [o["t"], o["x"], o["p"]], [o["ode"]],
+                                    {**self._jit(), "der_options": {"jit": False}})
+        x, p, s = ca.MX.sym("x", 13 * n), ca.MX.sym("p", self.n_params * n), ca.MX.sym("s")
+        rhs = self._rhs.map(n) if n > 1 else self._rhs
+        ode = ca.vec(rhs(s, ca.reshape(x, 13, n), ca.reshape(p, self.n_params, n)))
+        return ca.integrator(f"{self.function.name()}_stack{n}", "cvodes", {"x": x, "p": p, "ode": ode, "t": s},
+                             0.0, list(GRID), self._options(n))
 
 
 @lru_cache(maxsize=None)
