@@ -95,27 +95,34 @@ class Flight:
         inputs = self.craft.timed_inputs(self.p, self.u, self.origins)
         self.inputs = np.concatenate([np.asarray(v, float).ravel() for v in inputs])
 
-    def take(self, xs: np.ndarray, times: np.ndarray, integral: np.ndarray, x_end: np.ndarray,
-             averaged: ca.Function) -> None:
+    def take(self, xs: np.ndarray, times: np.ndarray, integral: np.ndarray, x_end: np.ndarray):
         """Take the integrated interval: its samples (13 x len(GRID)) at `times`, the Simpson integral of x
-        over it, its normalised end state; at a wingbeat start, set the starting wings' inputs."""
+        over it, its normalised end state. At a wingbeat start, returns the mean of the starting wing's
+        last wingbeat, whose averaged rate start() then needs (None elsewhere)."""
         a, b = self.t, self.edges.pop(0)
         self.samples.append(xs)
         self.sample_times.append(times)
         self.intervals.append((a, integral))
         self.x, self.t = x_end, b
         if self.edges:
-            return
+            return None
         if b >= self.t_end * (1 - 1e-12):
             self.done = True
-            return
-        c, nxt = self.craft, b
-        starting = [w for w, (o, n) in enumerate(zip(self.origins, self.lengths)) if o + n <= nxt * (1 + 1e-12)]
+            return None
+        nxt = b
+        self._starting = [w for w, (o, n) in enumerate(zip(self.origins, self.lengths)) if o + n <= nxt * (1 + 1e-12)]
         # the averaged model's state at this start: the starting wing's last wingbeat's mean (its
         # oscillation averages out, to O(T^2)) carried half a wingbeat on by the averaged dynamics
+        t0 = self.origins[self._starting[0]]
+        self._mean = sum(i for a_, i in self.intervals if a_ >= t0 - 1e-12 * nxt) / (nxt - t0)
+        return self._mean
+
+    def start(self, rate: np.ndarray) -> None:
+        """At the wingbeat start take() reached, with `rate` the averaged dynamics at (the design's model,
+        the inputs, the mean take() returned): estimate the averaged state, set the starting wings' inputs."""
+        c, nxt, starting = self.craft, self.t, self._starting
         t0 = self.origins[starting[0]]
-        mean = sum(i for a_, i in self.intervals if a_ >= t0 - 1e-12 * nxt) / (nxt - t0)
-        estimate = mean + (nxt - t0) / 2 * np.array(averaged(c.p, c.body, self.u, mean)).ravel()
+        estimate = self._mean + (nxt - t0) / 2 * rate
         e_hat = error_state(estimate, self.qh)
         self.z = self.z + (nxt - self.starts[-1]) * self.estimates[-1][0:3]  # the integral, forward Euler
         self.u = _command(c, self.design, self.u, e_hat, self.z, starting)
@@ -142,7 +149,7 @@ def fly_all(flights: list[Flight], integrator: Integrator | None = None, progres
     if not flights:
         return flights
     integrator = integrator or dynamics(flights[0].craft.paper, averaged=False)
-    averaged = load_function(flights[0].craft.paper, "averaged_flight_dynamics")
+    averaged = _Columns(load_function(flights[0].craft.paper, "averaged_flight_dynamics"))
     total, step = sum(f.t_end for f in flights), 0
     while True:
         active = [k for k, f in enumerate(flights) if not f.done]
@@ -162,6 +169,7 @@ def fly_all(flights: list[Flight], integrator: Integrator | None = None, progres
         ends[6:10] /= np.sqrt(np.sum(ends[6:10] ** 2, axis=0))  # normalised(): round-off drift of |q|
         times = a[:, None] + h[:, None] * np.asarray(GRID)
         outside = outside_envelope(ends)
+        starting, means = [], []
         for j, k in enumerate(active):
             f = flights[k]
             if outside[j]:
@@ -170,7 +178,31 @@ def fly_all(flights: list[Flight], integrator: Integrator | None = None, progres
                 except FlightError as exc:
                     f.failure, f.done = str(exc), True
                     continue
-            f.take(xs[:, j, :], times[j], integrals[:, j], ends[:, j], averaged)
+            mean = f.take(xs[:, j, :], times[j], integrals[:, j], ends[:, j])
+            if mean is not None:
+                starting.append(f)
+                means.append(mean)
+        if starting:  # the averaged dynamics of every flight at a wingbeat start, in one call
+            rates = averaged.at([(f.craft.p, f.craft.body, f.u, m) for f, m in zip(starting, means)])
+            for f, rate in zip(starting, rates):
+                f.start(rate)
+
+
+class _Columns:
+    """A generated function evaluated at several points in one call of it mapped over them (each point
+    the same arithmetic as a call of its own; a call from Python costs far more than the evaluation)."""
+
+    def __init__(self, function: ca.Function):
+        self.function, self._maps = function, {}
+
+    def at(self, points: list) -> list[np.ndarray]:
+        """The function's (first) output at each point, a tuple of its inputs."""
+        n = len(points)
+        if n not in self._maps:
+            self._maps[n] = self.function.map(n)
+        columns = [np.column_stack(arg) for arg in zip(*points)]
+        out = np.array(self._maps[n](*columns))
+        return list(out.T)
 
 
 def fly_hover(craft: Craft, d: Design, e0, wingbeats: int, integrator: Integrator | None = None,
