@@ -28,16 +28,16 @@ def error_state(x: np.ndarray, q_hover) -> np.ndarray:
     """(dp, dv, dtheta, domega): dtheta = 2 vec(q_hover* q), the scalar part made positive (one state,
     in floats: it runs at every wingbeat start of every flight)."""
     x = np.asarray(x, float)
-    qw, qx, qy, qz = x[6:10] / math.sqrt(float(x[6:10] @ x[6:10]))
+    q = x[6:10]
+    qw, qx, qy, qz = (q / math.sqrt(float(q @ q))).tolist()
     hw, hx, hy, hz = (float(c) for c in q_hover)
     # conj(q_hover) q, Hamilton's product
     w = hw * qw + hx * qx + hy * qy + hz * qz
     v = (hw * qx - qw * hx - (hy * qz - hz * qy), hw * qy - qw * hy - (hz * qx - hx * qz),
          hw * qz - qw * hz - (hx * qy - hy * qx))
     sign = 2.0 if w >= 0 else -2.0
-    out = np.empty(12)
-    out[0:6], out[6:9], out[9:12] = x[0:6], (sign * v[0], sign * v[1], sign * v[2]), x[10:13]
-    return out
+    values = x.tolist()
+    return np.array(values[0:6] + [sign * v[0], sign * v[1], sign * v[2]] + values[10:13])
 
 
 def error_states(xs: np.ndarray, q_hover) -> np.ndarray:
