@@ -190,19 +190,23 @@ def fly_all(flights: list[Flight], integrator: Integrator | None = None, progres
 
 class _Columns:
     """A generated function evaluated at several points in one call of it mapped over them (each point
-    the same arithmetic as a call of its own; a call from Python costs far more than the evaluation)."""
+    the same arithmetic as a call of its own; a call from Python costs far more than the evaluation), its
+    inputs stacked into one (each input converted from NumPy costs as much again)."""
 
     def __init__(self, function: ca.Function):
-        self.function, self._maps = function, {}
+        sizes = [function.numel_in(i) for i in range(function.n_in())]
+        v = ca.SX.sym("v", sum(sizes))
+        self.function = ca.Function(f"{function.name()}_stacked", [v],
+                                    [function.call(ca.vertsplit(v, np.cumsum([0] + sizes).tolist()))[0]])
+        self._maps = {}
 
     def at(self, points: list) -> list[np.ndarray]:
         """The function's (first) output at each point, a tuple of its inputs."""
         n = len(points)
         if n not in self._maps:
             self._maps[n] = self.function.map(n)
-        columns = [np.column_stack(arg) for arg in zip(*points)]
-        out = np.array(self._maps[n](*columns))
-        return list(out.T)
+        stacked = np.column_stack([np.concatenate([np.ravel(a) for a in point]) for point in points])
+        return list(np.array(self._maps[n](stacked)).T)
 
 
 def fly_hover(craft: Craft, d: Design, e0, wingbeats: int, integrator: Integrator | None = None,
