@@ -149,6 +149,7 @@ def fly_all(flights: list[Flight], integrator: Integrator | None = None, progres
     if not flights:
         return flights
     integrator = integrator or dynamics(flights[0].craft.paper, averaged=False)
+    integrator.prepare(len(flights))
     averaged = _Columns(load_function(flights[0].craft.paper, "averaged_flight_dynamics"))
     total, step = sum(f.t_end for f in flights), 0
     while True:

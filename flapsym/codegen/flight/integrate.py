@@ -29,6 +29,7 @@ from .vehicle import Craft, FlightError, load_function
 TOLERANCE = 1e-10  # CVODES abstol and reltol
 GRID = (0.25, 0.5, 0.75, 1.0)  # sample points within each interval (fractions of it)
 INSIDE = 1e-12  # how far inside its interval an end is evaluated, as a fraction of the interval
+COMPILED_STACK = 16  # from this many flights at once, the loop over their right-hand sides is compiled too
 ENVELOPE = {"position": 10.0, "speed": 100.0, "rate": 1e4}  # m, m/s, rad/s: beyond, the run has diverged
 
 
@@ -86,6 +87,7 @@ class Integrator:
         self._solver = None
         self._rhs = None
         self._stacks = {}
+        self._compiled = set()
 
     def _options(self, n: int = 1) -> dict:
         tol = self.tol / math.sqrt(n)
@@ -133,7 +135,16 @@ class Integrator:
         out = self._stacks[n](x0=np.asarray(X, float).T.ravel(), p=np.asarray(P, float).T.ravel())["xf"]
         return np.array(out).reshape(n, 13, len(GRID)).transpose(1, 0, 2).reshape(13, n * len(GRID))
 
-    def _stack(self, n: int) -> ca.Function:
+    def prepare(self, n: int) -> None:
+        """Compile the right-hand side of the stack of n flights as one loop over them, if n is at least
+        COMPILED_STACK: CasADi's own loop over a mapped function costs about a quarter of the evaluation.
+        The same arithmetic (the interval's compiled right-hand side, called in a compiled loop instead of
+        CasADi's): stacked() gives the same numbers with or without it."""
+        if self.compiled and n >= COMPILED_STACK and n not in self._compiled:
+            self._compiled.add(n)
+            self._stacks[n] = self._built(lambda: self._stack(n, compiled=True))
+
+    def _stack(self, n: int, compiled: bool = False) -> ca.Function:
         if self._rhs is None:  # the interval's right-hand side dx/ds, compiled once
             o = self._ode
             # (CasADi derives it when it builds each system, for a Jacobian that functional iteration never
@@ -142,6 +153,10 @@ class Integrator:
                                     {**self._jit(), "der_options": {"jit": False}})
         x, p, s = ca.MX.sym("x", 13 * n), ca.MX.sym("p", self.n_params * n), ca.MX.sym("s")
         rhs = self._rhs.map(n) if n > 1 else self._rhs
+        if compiled:
+            xs, ps, ss = ca.MX.sym("x", 13, n), ca.MX.sym("p", self.n_params, n), ca.MX.sym("s")
+            rhs = ca.Function(f"{self.function.name()}_rhs{n}", [ss, xs, ps], [rhs(ss, xs, ps)],
+                              {**self._jit(), "der_options": {"jit": False}})
         ode = ca.vec(rhs(s, ca.reshape(x, 13, n), ca.reshape(p, self.n_params, n)))
         return ca.integrator(f"{self.function.name()}_stack{n}", "cvodes", {"x": x, "p": p, "ode": ode, "t": s},
                              0.0, list(GRID), self._options(n))
