@@ -179,3 +179,14 @@ def test_doman2009_wings_change_their_inputs_at_their_own_wingbeat_starts():
     assert flight.failure is None and len(starts) > 10  # more starts than wingbeats: the wings are apart
     assert len(changes[0]) >= 10 and len(changes[1]) >= 10
     assert not np.allclose(flight.origins[0], flight.origins[1], rtol=0, atol=1e-9)
+
+
+def test_hover_figures_are_the_same_in_one_process_or_two():
+    """--jobs 2 flies the nominal flights in a process of its own while this one flies the batch: each
+    group is flown as it is alone, so every figure is the same to the last bit."""
+    from flapsym.codegen.flight import hover
+
+    c = craft("schenato2003", load(DEFAULT_VEHICLES["schenato2003"]))
+    one, two = (hover.measure(c, wingbeats=20, factors=(1.0, 0.5), batch=2, batch_wingbeats=20, jobs=jobs)
+                for jobs in (1, 2))
+    assert json.dumps(one) == json.dumps(two)

@@ -25,6 +25,18 @@ def _positive_int(text: str) -> int:
     return n
 
 
+def _jobs(text: str) -> int:
+    import argparse
+
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--jobs must be a whole number, got {text!r}") from None
+    if not 1 <= n <= 64:
+        raise argparse.ArgumentTypeError(f"--jobs must be between 1 and 64, got {n}")
+    return n
+
+
 def add_parser(sub) -> None:
     s = sub.add_parser("simulate", help="fly a vehicle on the generated dynamics: instantaneous against averaged")
     s.add_argument("--paper", required=True, choices=("doman2009", "schenato2003"))
@@ -34,6 +46,10 @@ def add_parser(sub) -> None:
                    help="run length in wingbeats at the nominal period (default: open loop 20, hover 150)")
     s.add_argument("--batch", type=_positive_int, default=100, metavar="N",
                    help="hover: random perturbations with +-10 %% force-constant errors (default 100)")
+    s.add_argument("--jobs", type=_jobs, default=1, metavar="N",
+                   help="hover: processes flying its two groups of flights (the nominal ones, the batch) at "
+                        "once (default 1; 2 shortens the wall time where two cores are free; the figures "
+                        "are the same for any N)")
     s.add_argument("--json", metavar="FILE", help="write the figures as JSON")
     s.add_argument("--plots", metavar="DIR", help="write the figures' plots (PNG) into DIR")
     s.add_argument("--quiet", action="store_true")
@@ -144,7 +160,8 @@ def _hover(c, args) -> dict:
         bar.start()
     try:
         progress = None if bar is None else (lambda what, done: bar.update(task, completed=done, what=what))
-        m = measure(c, wingbeats=args.wingbeats or 150, batch=args.batch, progress=progress)
+        m = measure(c, wingbeats=args.wingbeats or 150, batch=args.batch, progress=progress,
+                    jobs=args.jobs)
     finally:
         if bar:
             bar.stop()

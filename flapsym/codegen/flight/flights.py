@@ -189,6 +189,90 @@ def fly_all(flights: list[Flight], integrator: Integrator | None = None, progres
                 f.start(rate)
 
 
+def fly_groups(groups: list[list[Flight]], jobs: int = 1, progress=None) -> list[list[Flight]]:
+    """fly_all of each group of flights. With jobs > 1, up to jobs - 1 groups (the first ones) are each
+    flown by a process of its own while this one flies the rest: a fresh interpreter (spawned, not
+    forked), which builds its own integrator from the same generated function, and sends back the flights
+    it has flown. Each group is one fly_all in either case, and a group's numbers depend on its flights
+    only, so they are the same whatever jobs is. progress(fraction of the work of all groups, as
+    wingbeats flown), now and then."""
+    work = [sum(f.t_end / f.craft.period for f in g) for g in groups]
+    total = sum(work) or 1.0
+    done = [0.0] * len(groups)
+
+    def report(k):
+        def at(x):
+            done[k] = x
+            if progress is not None:
+                progress(sum(w * d for w, d in zip(work, done)) / total)
+        return at
+
+    remote = {}
+    if jobs > 1 and len(groups) > 1:
+        import multiprocessing
+
+        context = multiprocessing.get_context("spawn")
+        for k in range(min(jobs - 1, len(groups) - 1)):
+            mine, theirs = context.Pipe(duplex=False)
+            worker = context.Process(target=_fly_group, args=(theirs, groups[k]), daemon=True)
+            worker.start()
+            theirs.close()
+            remote[k] = (worker, mine)
+    flown = {}
+
+    def listen(block: bool) -> None:
+        for k, (worker, pipe) in list(remote.items()):
+            while k not in flown and pipe.poll(0.2 if block else 0):
+                try:
+                    kind, value = pipe.recv()
+                except EOFError:
+                    raise RuntimeError(f"the process flying flight group {k} stopped "
+                                       f"(exit code {worker.exitcode})") from None
+                if kind == "progress":
+                    report(k)(value)
+                elif kind == "error":
+                    raise RuntimeError(f"the process flying flight group {k} failed:\n{value}")
+                else:
+                    flown[k] = value
+                    report(k)(1.0)
+                    worker.join()
+
+    try:
+        for k, group in enumerate(groups):
+            if k not in remote:
+                own = report(k)
+                fly_all(group, progress=lambda x, own=own: (own(x), listen(False)))
+                own(1.0)
+        while len(flown) < len(remote):
+            listen(True)
+    finally:
+        for worker, pipe in remote.values():
+            if worker.is_alive():
+                worker.terminate()
+            pipe.close()
+    for k, theirs in flown.items():  # the flown state into the caller's flights (their craft and design kept)
+        for f, g in zip(groups[k], theirs):
+            f.__dict__.update({name: v for name, v in g.__dict__.items() if name not in ("craft", "design")})
+    return groups
+
+
+def _fly_group(pipe, group: list[Flight]) -> None:
+    """A worker of fly_groups: fly the group, send its progress and then the flights (or the error)."""
+    import shutil
+    import traceback
+
+    from .integrate import _scratch
+
+    try:
+        fly_all(group, progress=lambda x: pipe.send(("progress", x)))
+        pipe.send(("flown", group))
+    except BaseException:  # the worker's own failure, reported to the process waiting for it
+        pipe.send(("error", traceback.format_exc()))
+    finally:
+        pipe.close()
+        shutil.rmtree(_scratch(), ignore_errors=True)  # a spawned worker's exit skips atexit
+
+
 class _Columns:
     """A generated function evaluated at several points in one call of it mapped over them (each point
     the same arithmetic as a call of its own; a call from Python costs far more than the evaluation), its

@@ -25,7 +25,7 @@ import casadi as ca
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
-from .flights import Flight, error_state, fly_all, state_of
+from .flights import Flight, error_state, fly_groups, state_of
 from .open_loop import fitted_order
 from .vehicle import FORCE_CONSTANTS, Craft, FlightError, load_function
 
@@ -152,24 +152,30 @@ def summary(times, errors, estimates, starts, period: float, tail_wingbeats: int
 
 
 def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 100, batch_wingbeats: int | None = None,
-            seed: int = 2003, progress=None, perturbations=PERTURBATIONS) -> dict:
+            seed: int = 2003, progress=None, perturbations=PERTURBATIONS, jobs: int = 1) -> dict:
     """The design, the nominal perturbations flown at each period of `factors` (the averaged wrench held
     fixed) with each block's residual and its fitted order, and a batch of random perturbations with
-    force-constant errors of +-10 % at the nominal period. The nominal flights are flown together, then
-    the batch together (fly_all)."""
+    force-constant errors of +-10 % at the nominal period. The nominal flights are flown together, and the
+    batch together (fly_all); with jobs > 1 the two groups at once, in two processes (fly_groups: the
+    same figures whatever jobs is). progress(what, fraction of the work), now and then."""
     d = design(craft)
     scales = SCALES[craft.paper]["state"]
     batch_wingbeats = batch_wingbeats or BATCH_WINGBEATS[craft.paper]
     input_rank = int(np.linalg.matrix_rank(d.B))
     scaled = [craft.scaled(k) for k in factors]
     designs = [design(ck) for ck in scaled]
-    # the progress: the nominal flights' share of the work, then the batch's (as wingbeats flown)
-    nominal_work = sum(int(round(wingbeats / k)) for k in factors) * len(perturbations)
-    share = nominal_work / (nominal_work + batch * batch_wingbeats)
-    report = (lambda what, lo, hi: (lambda x: progress(what, lo + (hi - lo) * x))) if progress else None
-    flights = fly_all([Flight(ck, dk, np.asarray(e0, float), int(round(wingbeats / k)))
-                       for e0 in perturbations for k, ck, dk in zip(factors, scaled, designs)],
-                      progress=report and report("nominal perturbations at T, T/2, T/4", 0.0, share))
+    flights = [Flight(ck, dk, np.asarray(e0, float), int(round(wingbeats / k)))
+               for e0 in perturbations for k, ck, dk in zip(factors, scaled, designs)]
+    rng = np.random.default_rng(seed)
+    scale = np.r_[[3e-3] * 3, [0.02] * 3, [math.radians(5)] * 3, [2.0] * 3]
+    members = []
+    for _ in range(batch):
+        e0 = rng.uniform(-1, 1, 12) * scale
+        # each force constant off by up to 10 % (doman2009: k_L and k_D independently)
+        draw = rng.uniform(0.9, 1.1, len(FORCE_CONSTANTS[craft.paper]))
+        members.append(Flight(craft, d, e0, batch_wingbeats, draw))
+    what = f"nominal perturbations at T, T/2, T/4 and a batch of {batch}"
+    fly_groups([flights, members], jobs, progress=progress and (lambda x: progress(what, x)))
     failed = [f.failure for f in flights if f.failure]
     if failed:
         raise FlightError(f"a nominal hover flight diverged: {failed[0]}")
@@ -181,15 +187,6 @@ def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 10
         orders = {n: {"fitted_order": fitted_order(periods, [r["residual"][n] for r in runs]),
                       "predicted_order": PREDICTED[n]} for n in BLOCKS}
         nominal.append({"initial_error": list(map(float, e0)), "runs": runs, "orders": orders})
-    rng = np.random.default_rng(seed)
-    scale = np.r_[[3e-3] * 3, [0.02] * 3, [math.radians(5)] * 3, [2.0] * 3]
-    members = []
-    for _ in range(batch):
-        e0 = rng.uniform(-1, 1, 12) * scale
-        # each force constant off by up to 10 % (doman2009: k_L and k_D independently)
-        draw = rng.uniform(0.9, 1.1, len(FORCE_CONSTANTS[craft.paper]))
-        members.append(Flight(craft, d, e0, batch_wingbeats, draw))
-    fly_all(members, progress=report and report(f"batch of {batch}", share, 1.0))
     outcomes = []
     for f in members:
         force = float(f.force_scale[0]) if len(f.force_scale) == 1 else list(map(float, f.force_scale))
