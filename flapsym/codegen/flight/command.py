@@ -173,7 +173,9 @@ def _hover(c, args) -> dict:
 
         hover_plots(Path(args.plots), c)
     return {"paper": c.paper, "vehicle": c.name, "scenario": "hover",
-            "integrator": {"method": "CasADi CVODES (Adams) between consecutive kinks", "tolerance": TOLERANCE},
+            "integrator": {"method": "CasADi CVODES (Adams) between consecutive kinks, each group's n flights "
+                                     "as one system at tolerance / sqrt(n) (each flight's local error test "
+                                     "at least as strict as alone)", "tolerance": TOLERANCE},
             **m}
 
 

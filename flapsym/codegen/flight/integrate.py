@@ -8,9 +8,17 @@ generated function picks its branch from t; at the interval's own ends it is eva
 millionth of the interval inside (t = a + clamp(s h, 1e-12 h, (1 - 1e-12) h)), so that an end never selects
 the neighbouring half-stroke.
 
+One flight's intervals (the open loop, `fly`) are integrated one at a time. The hover flights of a group
+advance together, each step the next interval of every flight, each in its own reduced time, as one
+system of 13 n states (Integrator.stacked, at tolerance tol / sqrt(n): every flight's local error test at
+least as strict as alone). That is for CasADi's cost: it times every evaluation of the right-hand side
+with two reads of the process's CPU clock, a system call of about 2 us here, several times the evaluation
+itself; stacked, that is paid once per evaluation of all n flights.
+
 Where a C compiler is found, CasADi compiles the interval's right-hand side (its `jit` with the shell
 compiler, -O2) before the first interval: about ten times faster per evaluation than CasADi's virtual
-machine, the same arithmetic.
+machine, the same arithmetic; for a group of COMPILED_STACK flights or more, also the loop over the
+flights' right-hand sides (the same arithmetic again).
 """
 from __future__ import annotations
 
