@@ -266,7 +266,7 @@ def _fly_group(pipe, group: list[Flight]) -> None:
     try:
         fly_all(group, progress=lambda x: pipe.send(("progress", x)))
         pipe.send(("flown", group))
-    except BaseException:  # the worker's own failure, reported to the process waiting for it
+    except Exception:  # the worker's own failure, reported to the process waiting for it
         pipe.send(("error", traceback.format_exc()))
     finally:
         pipe.close()

@@ -132,9 +132,9 @@ class Integrator:
         of 13 n states: CasADi times every right-hand-side evaluation of CVODES with two reads of the
         process's CPU clock (a system call, about 2 us each here, several times the evaluation itself),
         paid once per evaluation of all n instead of once per interval's. CVODES tests the local error
-        in the weighted RMS norm of the whole system; at tolerance tol / sqrt(n) that test bounds the sum
-        of the n flights' squared norms by n, so each flight's own norm at tol by 1: every flight passes
-        the test it would pass integrated alone, at each step of the common step sequence (which the
+        in the weighted RMS norm of the whole system; at tolerance tol / sqrt(n) that norm is the root of
+        the sum of the n flights' squared norms at tol, so the test bounds each flight's own norm by 1:
+        every flight passes the test it would pass integrated alone, at each step of the common step sequence (which the
         hardest flight of the n sets: a flight's last digits depend on the flights it is flown with, and
         on nothing else)."""
         n = X.shape[1]
@@ -145,7 +145,7 @@ class Integrator:
 
     def prepare(self, n: int) -> None:
         """Compile the right-hand side of the stack of n flights as one loop over them, if n is at least
-        COMPILED_STACK: CasADi's own loop over a mapped function costs about a quarter of the evaluation.
+        COMPILED_STACK: CasADi's own loop over a mapped function costs about a fifth of the integration.
         The same arithmetic (the interval's compiled right-hand side, called in a compiled loop instead of
         CasADi's): stacked() gives the same numbers with or without it."""
         if self.compiled and n >= COMPILED_STACK and n not in self._compiled:
