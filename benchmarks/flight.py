@@ -98,15 +98,15 @@ def measure(paper: str, wingbeats: int, peer_wingbeats: int, tol: float) -> dict
             "agreement": agreement, "tol": tol}
 
 
-def simulate_time(paper: str, scenario: str) -> tuple[float, float]:
+def simulate_time(paper: str, scenario: str, *extra: str) -> tuple[float, float]:
     """(wall, CPU) seconds of one `flapsym simulate`: the wall time as a user waits for it, the CPU time
-    (user + system of the child) as it would be on an otherwise idle core."""
+    (user + system of the child and its own children) as it would be on otherwise idle cores."""
     import resource
 
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     done = subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", "simulate", "--paper", paper, "--scenario", scenario,
-                           "--quiet"], cwd=ROOT, capture_output=True, text=True)
+                           "--quiet", *extra], cwd=ROOT, capture_output=True, text=True)
     wall = time.perf_counter() - start
     if done.returncode != 0:
         raise RuntimeError(done.stderr)
@@ -156,11 +156,11 @@ def report(results: list[dict], sims: dict, loads) -> str:
               + ", ".join(f"{r['lambdify_s']:.1f} s" for r in results) + ", not counted).", "",
               "`flapsym simulate`, wall and CPU time (a fresh process each, loading and compiling the generated "
               "functions; open loop: all four periods; hover: two perturbations at three periods and the batch "
-              "of 100; target under a minute each; on a shared machine the wall time also counts other "
-              "processes' work):", "",
+              "of 100, `--jobs 2` the two groups in two processes; target under a minute each; on a shared "
+              "machine the wall time also counts other processes' work):", "",
               "| paper | scenario | wall [s] | CPU [s] |", "| --- | --- | ---: | ---: |"]
-    for (paper, scenario), (wall, cpu) in sims.items():
-        lines.append(f"| {paper} | {scenario} | {wall:.1f} | {cpu:.1f} |")
+    for (paper, scenario, *extra), (wall, cpu) in sims.items():
+        lines.append(f"| {paper} | {' '.join([scenario, *extra])} | {wall:.1f} | {cpu:.1f} |")
     return "\n".join(lines) + "\n"
 
 
@@ -182,7 +182,8 @@ def main(argv=None) -> int:
     results = [measure(p, args.wingbeats, max(args.wingbeats // 10, 2), integrate.TOLERANCE) for p in PAPERS]
     from flapsym.codegen.flight.command import SCENARIOS
 
-    sims = {(p, s): simulate_time(p, s) for p in PAPERS for s in SCENARIOS}
+    runs = [(p, s) for p in PAPERS for s in SCENARIOS] + [(p, "hover", "--jobs", "2") for p in PAPERS]
+    sims = {run: simulate_time(*run) for run in runs}
     loads.append(" ".join(f"{x:.2f}" for x in os.getloadavg()))
     text = report(results, sims, loads)
     print(text)
