@@ -8,9 +8,17 @@ generated function picks its branch from t; at the interval's own ends it is eva
 millionth of the interval inside (t = a + clamp(s h, 1e-12 h, (1 - 1e-12) h)), so that an end never selects
 the neighbouring half-stroke.
 
+One flight's intervals (the open loop, `fly`) are integrated one at a time. The hover flights of a group
+advance together, each step the next interval of every flight, each in its own reduced time, as one
+system of 13 n states (Integrator.stacked, at tolerance tol / sqrt(n): every flight's local error test at
+least as strict as alone). That is for CasADi's cost: it times every evaluation of the right-hand side
+with two reads of the process's CPU clock, a system call of about 2 us here, several times the evaluation
+itself; stacked, that is paid once per evaluation of all n flights.
+
 Where a C compiler is found, CasADi compiles the interval's right-hand side (its `jit` with the shell
 compiler, -O2) before the first interval: about ten times faster per evaluation than CasADi's virtual
-machine, the same arithmetic.
+machine, the same arithmetic; for a group of COMPILED_STACK flights or more, also the loop over the
+flights' right-hand sides (the same arithmetic again).
 """
 from __future__ import annotations
 
@@ -29,6 +37,7 @@ from .vehicle import Craft, FlightError, load_function
 TOLERANCE = 1e-10  # CVODES abstol and reltol
 GRID = (0.25, 0.5, 0.75, 1.0)  # sample points within each interval (fractions of it)
 INSIDE = 1e-12  # how far inside its interval an end is evaluated, as a fraction of the interval
+COMPILED_STACK = 16  # from this many flights at once, the loop over their right-hand sides is compiled too
 ENVELOPE = {"position": 10.0, "speed": 100.0, "rate": 1e4}  # m, m/s, rad/s: beyond, the run has diverged
 
 
@@ -38,11 +47,12 @@ def kinks(craft: Craft, u: np.ndarray, t0: float, t1: float, origins=(0.0, 0.0))
     doman2009: wing W's wingbeats start at origins[W] + k 2 pi / omega_W and its upstroke lasts
     pi / (omega_W - delta_W) (split_cycle.upstroke_end); schenato2003: the wingbeat lasts T from t = 0
     and wing w's downstroke rho_w T."""
+    u = np.asarray(u, float).tolist()  # floats: the same values, without NumPy's per-operation cost
     if craft.paper == "doman2009":
         wings = [(2 * math.pi / u[0], math.pi / (u[0] - u[1])), (2 * math.pi / u[2], math.pi / (u[2] - u[3]))]
         marks = [(P, o, (0.0, d)) for (P, d), o in zip(wings, origins)]
     else:
-        T = craft.p[3]
+        T = float(craft.p[3])
         marks = [(T, 0.0, (0.0, u[0] * T, u[3] * T))]
     times = {t0, t1}
     for period, origin, offsets in marks:
@@ -60,7 +70,9 @@ def kinks(craft: Craft, u: np.ndarray, t0: float, t1: float, origins=(0.0, 0.0))
 
 @dataclass
 class Integrator:
-    """dx/dt of one generated function, integrated over one smooth interval and sampled on GRID."""
+    """dx/dt of one generated function, integrated over one smooth interval and sampled on GRID: one
+    flight's interval (interval(), the open loop) or several flights' intervals at once as one system
+    (stacked(), the hover flights)."""
     function: ca.Function
     timed: bool
     tol: float = TOLERANCE
@@ -78,34 +90,84 @@ class Integrator:
         else:
             rhs = f(*args, x)
         params = ca.vertcat(*args, a, h)
-        opts = {"abstol": self.tol, "reltol": self.tol, "linear_multistep_method": "adams",
+        self._ode = {"x": x, "p": params, "ode": h * rhs, "t": s}
+        self.n_params = int(params.numel())
+        self._solver = None
+        self._rhs = None
+        self._stacks = {}
+        self._compiled = set()
+
+    def _options(self, n: int = 1) -> dict:
+        tol = self.tol / math.sqrt(n)
+        return {"abstol": tol, "reltol": tol, "linear_multistep_method": "adams",
                 "nonlinear_solver_iteration": "functional", "max_num_steps": 100000}
-        if self.compiled:
-            opts.update({"jit": True, "compiler": "shell", "jit_cleanup": False,
-                         "jit_options": {"flags": ["-O2"], "verbose": False, "cleanup": False}})
-        self._mapped = {}
+
+    def _jit(self) -> dict:
+        return ({"jit": True, "compiler": "shell", "jit_cleanup": False,
+                 "jit_options": {"flags": ["-O2"], "verbose": False, "cleanup": False}} if self.compiled else {})
+
+    def _built(self, build):
         # CasADi writes the JIT's C source and objects into the working directory: build in a temporary one
         here = os.getcwd()
         os.chdir(_scratch())
         try:
-            self._solver = ca.integrator(f"{f.name()}_interval", "cvodes",
-                                         {"x": x, "p": params, "ode": h * rhs, "t": s}, 0.0, list(GRID), opts)
+            return build()
         finally:
             os.chdir(here)
 
     def interval(self, x, inputs, a: float, b: float) -> np.ndarray:
         """13 x len(GRID): the state at a + GRID (b - a), from x at a."""
+        if self._solver is None:  # built (and compiled) on first use
+            self._solver = self._built(lambda: ca.integrator(
+                f"{self.function.name()}_interval", "cvodes", self._ode, 0.0, list(GRID),
+                {**self._options(), **self._jit()}))
         params = np.concatenate([np.asarray(v, float).ravel() for v in inputs] + [[a, b - a]])
         return np.array(self._solver(x0=x, p=params)["xf"])
 
-    def many(self, X: np.ndarray, P: np.ndarray) -> np.ndarray:
+    def stacked(self, X: np.ndarray, P: np.ndarray) -> np.ndarray:
         """interval() of each column of X (13 x n) with the parameters of that column of P (the inputs,
-        then a and b - a), in one call of the integrator mapped over the n columns (serially: the Python
-        round trip per interval is what it saves): 13 x n len(GRID), column block k the states of column k."""
+        then a and b - a): 13 x n len(GRID), column block k the states of column k.
+
+        The n intervals, each in its own reduced time s in [0, 1], are integrated together as one system
+        of 13 n states: CasADi times every right-hand-side evaluation of CVODES with two reads of the
+        process's CPU clock (a system call, about 2 us each here, several times the evaluation itself),
+        paid once per evaluation of all n instead of once per interval's. CVODES tests the local error
+        in the weighted RMS norm of the whole system; at tolerance tol / sqrt(n) that norm is the root of
+        the sum of the n flights' squared norms at tol, so the test bounds each flight's own norm by 1:
+        every flight passes the test it would pass integrated alone, at each step of the common step sequence (which the
+        hardest flight of the n sets: a flight's last digits depend on the flights it is flown with, and
+        on nothing else)."""
         n = X.shape[1]
-        if n not in self._mapped:
-            self._mapped[n] = self._solver.map(n)
-        return np.array(self._mapped[n](x0=X, p=P)["xf"])
+        if n not in self._stacks:
+            self._stacks[n] = self._built(lambda: self._stack(n))
+        out = self._stacks[n](x0=np.asarray(X, float).T.ravel(), p=np.asarray(P, float).T.ravel())["xf"]
+        return np.array(out).reshape(n, 13, len(GRID)).transpose(1, 0, 2).reshape(13, n * len(GRID))
+
+    def prepare(self, n: int) -> None:
+        """Compile the right-hand side of the stack of n flights as one loop over them, if n is at least
+        COMPILED_STACK: CasADi's own loop over a mapped function costs about a fifth of the integration.
+        The same arithmetic (the interval's compiled right-hand side, called in a compiled loop instead of
+        CasADi's): stacked() gives the same numbers with or without it."""
+        if self.compiled and n >= COMPILED_STACK and n not in self._compiled:
+            self._compiled.add(n)
+            self._stacks[n] = self._built(lambda: self._stack(n, compiled=True))
+
+    def _stack(self, n: int, compiled: bool = False) -> ca.Function:
+        if self._rhs is None:  # the interval's right-hand side dx/ds, compiled once
+            o = self._ode
+            # (CasADi derives it when it builds each system, for a Jacobian that functional iteration never
+            # evaluates: those derivatives are left to its virtual machine, not compiled each time)
+            self._rhs = ca.Function(f"{self.function.name()}_rhs", [o["t"], o["x"], o["p"]], [o["ode"]],
+                                    {**self._jit(), "der_options": {"jit": False}})
+        x, p, s = ca.MX.sym("x", 13 * n), ca.MX.sym("p", self.n_params * n), ca.MX.sym("s")
+        rhs = self._rhs.map(n) if n > 1 else self._rhs
+        if compiled:
+            xs, ps, ss = ca.MX.sym("x", 13, n), ca.MX.sym("p", self.n_params, n), ca.MX.sym("s")
+            rhs = ca.Function(f"{self.function.name()}_rhs{n}", [ss, xs, ps], [rhs(ss, xs, ps)],
+                              {**self._jit(), "der_options": {"jit": False}})
+        ode = ca.vec(rhs(s, ca.reshape(x, 13, n), ca.reshape(p, self.n_params, n)))
+        return ca.integrator(f"{self.function.name()}_stack{n}", "cvodes", {"x": x, "p": p, "ode": ode, "t": s},
+                             0.0, list(GRID), self._options(n))
 
 
 @lru_cache(maxsize=None)
