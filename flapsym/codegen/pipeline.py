@@ -30,16 +30,25 @@ class Context:
 
 Emitter = Callable[[Path, Context], None]
 EMITTERS: list[tuple[str, Emitter]] = []
+LAST: set[str] = set()  # emitters that read what the others wrote (the report flies the CasADi functions)
 
 
-def emitter(name: str) -> Callable[[Emitter], Emitter]:
+def emitter(name: str, last: bool = False) -> Callable[[Emitter], Emitter]:
     def register(fn: Emitter) -> Emitter:
         if any(n == name for n, _ in EMITTERS):
             raise ValueError(f"emitter {name} registered twice")
         EMITTERS.append((name, fn))
+        if last:
+            LAST.add(name)
         return fn
 
     return register
+
+
+def emitters() -> list[tuple[str, Emitter]]:
+    """The emitters in the order they run: as registered, those marked `last` after the others (whatever
+    order their modules were imported in)."""
+    return sorted(EMITTERS, key=lambda e: e[0] in LAST)
 
 
 def write_text(path: Path, text: str) -> None:
@@ -81,7 +90,7 @@ def verify(selected: list[str] | None = None, progress: Callable[[str], None] | 
 
 def generate_into(out: Path, ctx: Context, progress: Callable[[str], None] | None = None) -> None:
     load_backends()
-    for name, fn in EMITTERS:
+    for name, fn in emitters():
         if progress:
             progress(f"emitting {name}")
         fn(out, ctx)
