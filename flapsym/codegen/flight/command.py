@@ -154,7 +154,7 @@ def _hover(c, args) -> dict:
     if args.plots:
         from .plots import hover_plots
 
-        hover_plots(Path(args.plots), c)
+        hover_plots(Path(args.plots), c, args.wingbeats or 150)
     return {"paper": c.paper, "vehicle": c.name, "scenario": "hover",
             "integrator": {"method": "CasADi CVODES (Adams) between consecutive kinks", "tolerance": TOLERANCE},
             **m}

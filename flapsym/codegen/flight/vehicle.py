@@ -7,7 +7,9 @@ dynamics. The body record is (m, g, J_xx, J_yy, J_zz, J_xy, J_xz, J_yz) from the
 from __future__ import annotations
 
 import math
+from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -33,6 +35,23 @@ def load_function(paper: str, name: str) -> ca.Function:
     if not path.exists():
         raise FileNotFoundError(f"{path} is missing: run `flapsym regenerate`")
     return ca.Function.load(str(path))
+
+
+@contextmanager
+def functions_from(directory: Path):
+    """Load the generated functions from `directory` (regenerate's new tree: its report is drawn from the
+    functions it has just written, not from the checkout's) and build the integrators again from them,
+    inside and after the block."""
+    global CASADI
+    from .integrate import _dynamics
+
+    saved, CASADI = CASADI, Path(directory)
+    _dynamics.cache_clear()
+    try:
+        yield
+    finally:
+        CASADI = saved
+        _dynamics.cache_clear()
 
 
 @dataclass

@@ -54,9 +54,10 @@ class ReportFigure:
     width: str = r"\linewidth"
 
 
-def new_figure(width_in: float, height_in: float) -> Figure:
-    """A Matplotlib figure independent of pyplot's global state."""
-    return Figure(figsize=(width_in, height_in), layout="constrained")
+def new_figure(width_in: float, height_in: float, layout: str | None = "constrained") -> Figure:
+    """A Matplotlib figure independent of pyplot's global state. layout=None: the caller sets the margins
+    (constrained layout draws the figure twice: half the flight figures' drawing time)."""
+    return Figure(figsize=(width_in, height_in), layout=layout)
 
 
 def style():
@@ -84,6 +85,42 @@ def on_grid(values, digits: int = PLOT_DIGITS) -> np.ndarray:
         return values
     step = 10.0 ** (math.floor(math.log10(largest)) - digits)
     return np.round(values / step) * step
+
+
+# Integrated data (the flight figures) differ between machines by more than a last bit, so they go on a
+# coarser grid, reached by exact operations only (frexp, ldexp: powers of two), the same on every machine.
+# Open loop: the runs differ by up to ~1e-10 of their size; 2^-17 (about 1e-5) makes a changed byte a
+# 1e-4 chance. Hover: the feedback sets the inputs, and CVODES's step choices amplify its gains' last bits
+# to ~1e-8 of the error's size; 2^-11 (and 2^-14 of a log panel's largest) keep that near 1e-3.
+FLIGHT_BITS = 17
+FEEDBACK_BITS, FEEDBACK_FLOOR_BITS = 11, 14
+
+
+def on_panel_grid(arrays, bits: int = FLIGHT_BITS) -> list[np.ndarray]:
+    """The arrays of one panel rounded to one grid, a step of 2^-bits to 2^(1-bits) of the largest
+    magnitude among them all: a line that is zero but for round-off is plotted as zero, not as its noise."""
+    arrays = [np.asarray(a, float) for a in arrays]
+    largest = max((float(np.max(np.abs(a))) for a in arrays if a.size), default=0.0)
+    if largest == 0.0 or not math.isfinite(largest):
+        return arrays
+    step = math.ldexp(1.0, math.frexp(largest)[1] - bits)
+    return [np.round(a / step) * step + 0.0 for a in arrays]  # + 0.0: no -0 from a negative round-off
+
+
+def on_log_grid(values, bits: int = FLIGHT_BITS, floor_bits: int | None = None,
+                floor: float = 1e-12) -> np.ndarray:
+    """Each value rounded to `bits` significant bits (for logarithmic axes, where one grid would erase the
+    small values), and with floor_bits to no finer than 2^-floor_bits of the largest (a small value carries
+    the absolute noise of the large ones); values below `floor` times the largest (round-off) become zero."""
+    values = np.asarray(values, float)
+    largest = float(np.max(np.abs(values))) if values.size else 0.0
+    if largest == 0.0 or not math.isfinite(largest):
+        return values
+    shift = np.frexp(values)[1] - bits  # each value's own step, 2^shift
+    if floor_bits is not None:
+        shift = np.maximum(shift, math.frexp(largest)[1] - floor_bits)
+    out = np.ldexp(np.round(np.ldexp(values, -shift)), shift)
+    return np.where(np.abs(values) >= floor * largest, out, 0.0) + 0.0
 
 
 def figures_for(paper: str, out_dir: Path, vehicles: dict | None = None) -> list[ReportFigure]:
