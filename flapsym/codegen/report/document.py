@@ -246,13 +246,21 @@ def environment() -> jinja2.Environment:
     )
 
 
-def render(catalogues: dict[str, Catalogue], figures: dict[str, list[ReportFigure]]) -> str:
-    """The whole .tex of the report: papers in id order, each with its figures and entries."""
+def flight_view(section) -> dict:
+    """A paper's part of the flight section (report.flight_figures.FlightSection) for the template."""
+    return {"id": typewriter(section.paper), "key": label("flight", section.paper), "scenario": section.scenario,
+            "figures": section.figures}
+
+
+def render(catalogues: dict[str, Catalogue], figures: dict[str, list[ReportFigure]], flights=()) -> str:
+    """The whole .tex of the report: papers in id order, each with its figures and entries; then the
+    flight section, a part per paper in `flights` (none: no section)."""
     papers = [paper_view(p, catalogues[p], figures.get(p, [])) for p in sorted(catalogues)]
     errata = [(paper, entry) for paper in papers for entry in paper.errata]
     return environment().get_template(TEMPLATE).render(
         papers=papers,
         errata=errata,
+        flights=[flight_view(f) for f in sorted(flights, key=lambda f: f.paper)],
         verdicts=[(escape(v), VERDICT_COLOURS[v], escape(m)) for v, m in VERDICT_MEANINGS.items()],
         tolerance=number(QUADRATURE_TOLERANCE),
         paper_ids=", ".join(r"\texttt{%s}" % typewriter(p) for p in sorted(catalogues)),
