@@ -22,9 +22,19 @@ _lock = threading.Lock()
 _buffers: list[np.ndarray] = []  # owned here, each a 1-D byte array; the most recently used last
 
 
+def _count_alone() -> int:
+    """What getrefcount says of an array only a list refers to, asked as _idle asks it (the count of the
+    argument itself differs between Python versions)."""
+    probe = [np.empty(1, np.uint8)]
+    return sys.getrefcount(probe[0])
+
+
+_ALONE = _count_alone()
+
+
 def _idle(k: int) -> bool:
-    # the only references: the list's and getrefcount's argument (no view of it lives anywhere)
-    return sys.getrefcount(_buffers[k]) <= 2
+    # no reference but the list's: no view of it lives anywhere
+    return sys.getrefcount(_buffers[k]) == _ALONE
 
 
 def empty(shape: tuple[int, ...], dtype=float) -> np.ndarray:
