@@ -50,28 +50,26 @@ def empty(shape: tuple[int, ...], dtype=float) -> np.ndarray:
         buffer = _buffers.pop(found) if found is not None else np.empty(nbytes, np.uint8)
         array = buffer[:nbytes].view(dtype).reshape(shape)
         _buffers.append(buffer)
-        _trim()
+        _trim(MAX_IDLE_BYTES)
     return array
 
 
-def _trim() -> None:
-    """Free the least recently used idle buffers while the idle ones hold more than MAX_IDLE_BYTES."""
+def _trim(limit: int) -> int:
+    """Free the least recently used idle buffers while the idle ones hold more than `limit` bytes; the
+    bytes freed."""
     idle = [k for k in range(len(_buffers)) if _idle(k)]
     total = sum(_buffers[k].nbytes for k in idle)
+    freed = 0
     for k in idle:
-        if total <= MAX_IDLE_BYTES:
+        if total - freed <= limit:
             break
-        total -= _buffers[k].nbytes
+        freed += _buffers[k].nbytes
         _buffers[k] = None  # type: ignore[call-overload]
     _buffers[:] = [b for b in _buffers if b is not None]
+    return freed
 
 
 def release() -> int:
     """Free every idle buffer now; the bytes freed."""
     with _lock:
-        idle = [k for k in range(len(_buffers)) if _idle(k)]
-        freed = sum(_buffers[k].nbytes for k in idle)
-        for k in idle:
-            _buffers[k] = None  # type: ignore[call-overload]
-        _buffers[:] = [b for b in _buffers if b is not None]
-    return freed
+        return _trim(0)
