@@ -13,28 +13,19 @@ from pathlib import Path
 SCENARIOS = ("open-loop", "hover")
 
 
-def _positive_int(text: str) -> int:
-    import argparse
+def _count(option: str, high: int):
+    """The argparse type of a whole-number option from 1 to high; its errors name the option and range."""
+    def parse(text: str) -> int:
+        import argparse
 
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--wingbeats must be a whole number, got {text!r}; allowed 1 to 10000") from None
-    if not 1 <= n <= 10000:
-        raise argparse.ArgumentTypeError(f"--wingbeats must be between 1 and 10000, got {n}")
-    return n
-
-
-def _jobs(text: str) -> int:
-    import argparse
-
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--jobs must be a whole number, got {text!r}") from None
-    if not 1 <= n <= 64:
-        raise argparse.ArgumentTypeError(f"--jobs must be between 1 and 64, got {n}")
-    return n
+        try:
+            n = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{option} must be a whole number, got {text!r}; allowed 1 to {high}") from None
+        if not 1 <= n <= high:
+            raise argparse.ArgumentTypeError(f"{option} must be between 1 and {high}, got {n}")
+        return n
+    return parse
 
 
 def add_parser(sub) -> None:
@@ -42,11 +33,11 @@ def add_parser(sub) -> None:
     s.add_argument("--paper", required=True, choices=("doman2009", "schenato2003"))
     s.add_argument("--scenario", required=True, choices=SCENARIOS)
     s.add_argument("--vehicle", metavar="FILE", help="vehicle file (default: vehicles/robofly.toml or mfi.toml)")
-    s.add_argument("--wingbeats", type=_positive_int, default=None, metavar="N",
+    s.add_argument("--wingbeats", type=_count("--wingbeats", 10000), default=None, metavar="N",
                    help="run length in wingbeats at the nominal period (default: open loop 20, hover 150)")
-    s.add_argument("--batch", type=_positive_int, default=100, metavar="N",
+    s.add_argument("--batch", type=_count("--batch", 10000), default=100, metavar="N",
                    help="hover: random perturbations with +-10 %% force-constant errors (default 100)")
-    s.add_argument("--jobs", type=_jobs, default=1, metavar="N",
+    s.add_argument("--jobs", type=_count("--jobs", 64), default=1, metavar="N",
                    help="hover: processes flying its two groups of flights (the nominal ones, the batch) at "
                         "once (default 1; 2 shortens the wall time where two cores are free; the figures "
                         "are the same for any N)")

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 import casadi as ca
 import numpy as np
 
-from .integrate import GRID, Integrator, check_envelope, dynamics, kinks, outside_envelope
+from .integrate import GRID, Integrator, check_envelope, dynamics, kinks, outside_envelope, rotation_vectors
 from .vehicle import FORCE_CONSTANTS, Craft, FlightError, load_function
 
 if TYPE_CHECKING:
@@ -42,14 +42,9 @@ def error_state(x: np.ndarray, q_hover) -> np.ndarray:
 
 def error_states(xs: np.ndarray, q_hover) -> np.ndarray:
     """error_state of each column of xs (13 x n), at once."""
-    q = xs[6:10] / np.linalg.norm(xs[6:10], axis=0)
-    w0, v0 = q_hover[0], -np.asarray(q_hover[1:], float)[:, None]
-    w = w0 * q[0] - (v0 * q[1:]).sum(axis=0)
-    a, b = v0[:, 0], q[1:]
-    cross = np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-    v = w0 * q[1:] + q[0] * v0 + cross
-    v = v * np.where(w >= 0, 1.0, -1.0)
-    return np.vstack([xs[0:6], 2 * v, xs[10:13]]).T
+    q = (xs[6:10] / np.linalg.norm(xs[6:10], axis=0)).T
+    hover = np.broadcast_to(np.asarray(q_hover, float), q.shape)
+    return np.hstack([xs[0:6].T, rotation_vectors(hover, q), xs[10:13].T])
 
 
 def state_of(e: np.ndarray, q_hover) -> np.ndarray:

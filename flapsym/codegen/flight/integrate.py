@@ -193,6 +193,16 @@ def _dynamics(paper: str, averaged: bool, tol: float) -> Integrator:
     return Integrator(load_function(paper, name), timed=not averaged, tol=tol)
 
 
+def rotation_vectors(qa: np.ndarray, qb: np.ndarray) -> np.ndarray:
+    """2 vec(qa* qb) of rows of unit quaternions, its sign that of the scalar part (positive at 0): the
+    small rotation from qa to qb, rad."""
+    w1, v1 = qa[:, :1], -qa[:, 1:]
+    w2, v2 = qb[:, :1], qb[:, 1:]
+    w = w1 * w2 - np.sum(v1 * v2, axis=1, keepdims=True)
+    v = w1 * v2 + w2 * v1 + np.cross(v1, v2)
+    return 2 * v * np.where(w >= 0, 1.0, -1.0)
+
+
 def normalised(x: np.ndarray) -> np.ndarray:
     """The state with its quaternion projected back onto |q| = 1 (round-off drift only; R(q) in the
     generated functions is normalised anyway)."""

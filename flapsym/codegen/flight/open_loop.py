@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .integrate import dynamics, fly
+from .integrate import dynamics, fly, rotation_vectors
 from .vehicle import Craft
 
 FACTORS = (1.0, 0.5, 0.25, 0.125)
@@ -82,7 +82,7 @@ def run(craft: Craft, offset, duration: float, inst=None, avg=None) -> Run:
 def _oscillation(t, x, xbar, q, strobe) -> float:
     rows = {"position": slice(0, 3), "velocity": slice(3, 6), "rate": slice(10, 13)}
     if q == "attitude":  # the rotation vector of qbar* q, small
-        e = _rotation_vector(xbar[:, 6:10], x[:, 6:10])
+        e = rotation_vectors(xbar[:, 6:10], x[:, 6:10])
     else:
         e = x[:, rows[q]] - xbar[:, rows[q]]
     # the trend through the wingbeat starts by a cubic spline: its error, O(T^4) times the drift's fourth
@@ -91,15 +91,6 @@ def _oscillation(t, x, xbar, q, strobe) -> float:
 
     trend = CubicSpline(t[strobe], e[strobe], axis=0)(t)
     return float(np.linalg.norm(e - trend, axis=1).max())
-
-
-def _rotation_vector(qa: np.ndarray, qb: np.ndarray) -> np.ndarray:
-    """2 vec(qa* qb) (sign fixed by the scalar part): the small rotation from qa to qb, rad."""
-    w1, v1 = qa[:, :1], -qa[:, 1:]
-    w2, v2 = qb[:, :1], qb[:, 1:]
-    w = w1 * w2 - np.sum(v1 * v2, axis=1, keepdims=True)
-    v = w1 * v2 + w2 * v1 + np.cross(v1, v2)
-    return 2 * v * np.sign(w)
 
 
 def fitted_order(periods, values) -> float:

@@ -19,7 +19,7 @@ from flapsym.derivation.doman2009 import allocation, cycle_average, forces, mode
 from flapsym.derivation.doman2009 import symbols as s
 
 from .. import hover_trim, vehicles
-from .figures import ReportFigure, new_figure, on_grid, save_pdf
+from .figures import ReportFigure, first_vehicle, new_figure, on_grid, save_pdf
 from .text import number
 
 SAMPLES = 1201  # per wingbeat: the kinks at the stroke reversals fall within one sample
@@ -157,8 +157,7 @@ def wrench_figure(vehicle: Vehicle, path: Path) -> None:
 
 def figures(out_dir: Path, vehicle_files: dict | None = None) -> list[ReportFigure]:
     """The figures at the first doman2009 vehicle of the run (by file name), else vehicles/robofly.toml."""
-    chosen = [v for _, v in sorted((vehicle_files or {}).items()) if v.paper == "doman2009"]
-    vehicle = Vehicle(chosen[0]) if chosen else ROBOFLY_CLASS
+    vehicle = Vehicle(first_vehicle("doman2009", vehicle_files, DEFAULT_FILE))
     omega0 = vehicle.hover_frequency()
     stroke_path, wrench_path = "figures/doman2009-stroke.pdf", "figures/doman2009-wrench.pdf"
     stroke_figure(vehicle, out_dir / stroke_path)

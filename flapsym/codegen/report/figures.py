@@ -123,6 +123,15 @@ def on_log_grid(values, bits: int = FLIGHT_BITS, floor_bits: int | None = None,
     return np.where(np.abs(values) >= floor * largest, out, 0.0) + 0.0
 
 
+def first_vehicle(paper: str, vehicles: dict | None, default: Path):
+    """The run's first vehicle file of the paper (by file name), else the file `default`: the vehicle a
+    paper's figures are drawn at."""
+    from flapsym.codegen import vehicles as vehicle_files
+
+    chosen = [v for _, v in sorted((vehicles or {}).items()) if v.paper == paper]
+    return chosen[0] if chosen else vehicle_files.load(default)
+
+
 def figures_for(paper: str, out_dir: Path, vehicles: dict | None = None) -> list[ReportFigure]:
     """The figures of one paper, written below out_dir; none for a paper without a figure module.
     `vehicles` are the run's vehicle files (key -> codegen.vehicles.Vehicle)."""

@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from .figures import ReportFigure, save_pdf, style
+from .figures import ReportFigure, first_vehicle, save_pdf, style
 from .text import number
 
 OPEN_LOOP_WINGBEATS = 10
@@ -42,12 +42,9 @@ def has_functions(paper: str, functions: Path) -> bool:
 
 
 def _vehicle(paper: str, vehicles: dict | None):
-    """The first vehicle file of the run for the paper (by file name), else its default."""
-    from flapsym.codegen import vehicles as vehicle_files
     from flapsym.codegen.flight.vehicle import DEFAULT_VEHICLES
 
-    chosen = [v for _, v in sorted((vehicles or {}).items()) if v.paper == paper]
-    return chosen[0] if chosen else vehicle_files.load(DEFAULT_VEHICLES[paper])
+    return first_vehicle(paper, vehicles, DEFAULT_VEHICLES[paper])
 
 
 def fly(paper: str, vehicles: dict | None, functions: Path):
