@@ -4,7 +4,10 @@ harness in one run per paper (no generator change; nothing written).
 
 Arithmetic variant (every check removed, as `without_checks`, then):
 - `phase_fmod`: the time within the wingbeat by fmod, as the generator printed it before and as the
-  size-optimised build still does, instead of t - P floor(t/P) (flapsym_wrap).
+  size-optimised build still does, instead of t - P floor(t/P) (flapsym_wrap);
+- `no_trig`: every sin and cos call replaced by its argument: what the rest of the arithmetic costs,
+  so that ours with no checks minus this is what the C library's sin and cos cost in our functions.
+  Every peer calls the same sin and cos (count_operations), so this bounds what any of them could gain.
 Validation variants (ours validated, then):
 - `no_range`: without the output finiteness test (FLAPSYM_ERR_RANGE);
 - `no_null`: without the NULL tests.
@@ -35,13 +38,21 @@ def phase_fmod(src: str) -> str:
     return src.replace(FLOOR, FMOD)
 
 
+def no_trig(src: str) -> str:
+    """Every FLAPSYM_SIN(x) and FLAPSYM_COS(x) call made x: the same data flow without the C library."""
+    if "FLAPSYM_SIN(" not in src:
+        raise ValueError("no sin call found")
+    return src.replace("FLAPSYM_SIN(", "(").replace("FLAPSYM_COS(", "(")
+
+
 def drop(status: str):
     return lambda src: re.sub(rf"^ *if \([^\n]*\) \{{\n *return FLAPSYM_ERR_{status};\n *\}}\n", "", src, flags=re.M)
 
 
 EXTRA = (("phase_fmod", lambda s: phase_fmod(cb.without_checks(s))),
+         ("no_trig", lambda s: no_trig(cb.without_checks(s))),
          ("no_range", drop("RANGE")), ("no_null", drop("NULL")))
-ARITHMETIC = 1  # how many of EXTRA are arithmetic variants (printed before ours validated)
+ARITHMETIC = 2  # how many of EXTRA are arithmetic variants (printed before ours validated)
 
 
 def main() -> int:

@@ -5,6 +5,10 @@ For every vehicle file, in one run:
   function it stands for, called with the vehicle's parameter struct, at the same admissible inputs
   (checked to agree first), and their ratio; the target of issue 15 is at most 0.7 for the averaged
   wrench and its Jacobian;
+- for each general function that calls sin or cos, the same general source with every such call replaced
+  by its argument, timed beside them: the general time less this is what the C library's sin and cos take.
+  A folded function whose sines and cosines are of its inputs makes the same calls (folding can only
+  remove those of parameters), so where they remain that share is a floor under the folded/general ratio;
 - the Cortex-M4 float build's `.text` bytes (arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard
   -mfpu=fpv4-sp-d16 -Os -ffunction-sections, the size-optimised build), the whole folded source against
   the whole general source of its paper, and their ratio (target: at most 0.5), with `.rodata` beside.
@@ -107,6 +111,27 @@ def _call(name: str, params, struct: str | None) -> tuple[str, int]:
     return f"{name}({', '.join(args)})", offset
 
 
+NO_TRIG = "no_trig_"  # prefix of the general functions built without sin and cos
+
+
+def without_trig(src: str) -> str:
+    """The general source with every FLAPSYM_SIN(x) and FLAPSYM_COS(x) made x: the same data flow without
+    the C library's sine and cosine."""
+    return src.replace("FLAPSYM_SIN(", "(").replace("FLAPSYM_COS(", "(")
+
+
+def calls_trig(paper: str, short: str) -> bool:
+    """Whether the general function's -O2 body (or a static helper it calls) calls sin or cos."""
+    src = (GENERATED / "src" / f"{paper}.c").read_text()
+    body = re.search(rf"^int flapsym_{paper}_{short}\(.*?^}}", src, re.M | re.S).group(0)
+    helpers = re.findall(r"\b(flapsym_\w+)\(", body)
+    seen = body
+    for h in set(helpers):
+        if (m := re.search(rf"^static \w+ {h}\(.*?^}}", src, re.M | re.S)):
+            seen += m.group(0)
+    return "FLAPSYM_SIN(" in seen or "FLAPSYM_COS(" in seen
+
+
 def timing_source(key: str, paper: str, p: dict, pts: list[dict], general: dict, folded: dict) -> tuple[str, list[str]]:
     struct_type = f"flapsym_{paper}_params"
     fields = re.search(r"typedef struct \{\n(.*?)\n\} " + struct_type + ";",
@@ -130,7 +155,14 @@ def timing_source(key: str, paper: str, p: dict, pts: list[dict], general: dict,
     for short in folded:
         g_call, n_out = _call(f"flapsym_{paper}_{short}", general[short], "P")
         f_call, _ = _call(f"flapsym_{key}_{short}", folded[short], None)
-        for label, call in (("general", g_call), ("folded", f_call)):
+        calls = [("general", g_call), ("folded", f_call)]
+        if calls_trig(paper, short):
+            calls.append(("no_trig", _call(f"{NO_TRIG}{short}", general[short], "P")[0]))
+            lines.insert(5, f"int {NO_TRIG}{short}(" + ", ".join(
+                {"struct": f"const flapsym_{paper}_params *", "array": "const flapsym_real *",
+                 "in": "flapsym_real ", "out": "flapsym_real *", "struct_out": "void *"}[kind] + name
+                for kind, name, _ in general[short]) + ");")
+        for label, call in calls:
             lines.append(f"static double time_{label}_{short}(long n) {{ long i; double acc = 0, t0; double o[64];"
                          f" int status = 0; t0 = now(); for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1));"
                          f" status |= {call}; acc += o[0]; }} sink = acc + status; return (now() - t0) / (double)n; }}")
@@ -145,7 +177,7 @@ def timing_source(key: str, paper: str, p: dict, pts: list[dict], general: dict,
     for short in timed:
         body.append(f' printf("check {short} %.3e\\n", check_{short}());')
     for short in timed:
-        for label in ("general", "folded"):
+        for label in ("general", "folded") + (("no_trig",) if calls_trig(paper, short) else ()):
             body.append(f" best = INFINITY; for (r = 0; r < {ROUNDS}; ++r) {{ double t = time_{label}_{short}"
                         f"({ROUND_CALLS}); if (t < best) best = t; }}"
                         f' printf("time {label} {short} %.3f\\n", best);')
@@ -164,8 +196,13 @@ def time_vehicle(key: str, paper: str, tmp: Path) -> dict:
     c = tmp / f"time_{key}.c"
     c.write_text(src)
     exe = tmp / f"time_{key}"
+    no_trig = tmp / f"no_trig_{paper}.c"
+    no_trig.write_text(without_trig((GENERATED / "src" / f"{paper}.c").read_text()))
+    renames = [f"-Dflapsym_{paper}_{n}={NO_TRIG}{n}" for n in general]
+    no_trig_obj = tmp / f"no_trig_{paper}.o"
+    run(["gcc", *CFLAGS, *renames, "-I", str(GENERATED / "include"), "-c", str(no_trig), "-o", str(no_trig_obj)])
     run(["gcc", *CFLAGS, "-I", str(GENERATED / "include"), str(c), str(GENERATED / "src" / f"{paper}.c"),
-         str(GENERATED / "src" / f"{key}.c"), "-o", str(exe), "-lm"])
+         str(GENERATED / "src" / f"{key}.c"), str(no_trig_obj), "-o", str(exe), "-lm"])
     best: dict[tuple[str, str], float] = {}
     checks = {}
     for _ in range(RUNS):
@@ -183,6 +220,10 @@ def time_vehicle(key: str, paper: str, tmp: Path) -> dict:
         g, f = best["general", short], best["folded", short]
         out[short] = {"general_ns": round(g, 2), "folded_ns": round(f, 2), "ratio": round(f / g, 3),
                       "agreement": checks[short], "target": TARGETS.get(short)}
+        if ("no_trig", short) in best:
+            trig = g - best["no_trig", short]
+            out[short] |= {"general_no_trig_ns": round(best["no_trig", short], 2), "trig_ns": round(trig, 2),
+                           "trig_share": round(trig / g, 3)}
     return out
 
 
@@ -225,12 +266,15 @@ def main(argv=None) -> int:
     for key, entry in results.items():
         print(f"\n{key} ({entry['paper']} folded), gcc {' '.join(CFLAGS)}, ns per call (best of {RUNS} runs x "
               f"{ROUNDS} rounds):")
-        print(f"{'function':28} {'general':>10} {'folded':>10} {'ratio':>7}  target")
+        print(f"{'function':28} {'general':>10} {'folded':>10} {'ratio':>7} {'sin/cos':>8} {'share':>6}  target")
         for short, t in entry["timing"].items():
             ok = t["target"] is None or t["ratio"] <= t["target"]
             met &= ok
             target = "" if t["target"] is None else f"<= {t['target']} {'met' if ok else 'MISSED'}"
-            print(f"{short:28} {t['general_ns']:10.2f} {t['folded_ns']:10.2f} {t['ratio']:7.3f}  {target}")
+            trig = (f"{t['trig_ns']:8.2f} {t['trig_share']:6.3f}" if "trig_ns" in t else f"{'-':>8} {'-':>6}")
+            print(f"{short:28} {t['general_ns']:10.2f} {t['folded_ns']:10.2f} {t['ratio']:7.3f} {trig}  {target}")
+        print("sin/cos: the general time less the same source's with every sin and cos made its argument; share:"
+              " of the general time")
         m4 = entry["cortex_m4"]
         if isinstance(m4, str):
             print(f"Cortex-M4 .text: {m4}")

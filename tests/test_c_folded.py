@@ -148,3 +148,34 @@ def test_folded_functions_take_only_what_the_vehicle_leaves_open(key):
     for proto in protos.values():
         assert all(t in ("flapsym_real", "flapsym_real[]", "flapsym_real*") for t, _, _ in proto.params), proto
     assert [name for _, name, _ in protos[f"flapsym_{key}_average_wrench"].params] == ["u", "wrench"]
+
+
+def test_the_folded_size_optimised_build_keeps_the_general_ones_shared_subroutines():
+    """The size-optimised build calls shared subroutines where the -O2 build has them in line; a folded
+    function keeps that second program (its calls folded, renamed for the vehicle), or its Cortex-M4
+    code is the in-line program's: robofly's set grew from 1928 to 2164 bytes of .text that way, over
+    half the general set's 4066 (issue 15's target)."""
+    from flapsym.codegen.c import doman2009
+    from flapsym.codegen.c.folded import folded_library
+    from flapsym.codegen.c.program import Call
+    from flapsym.codegen.vehicles import load
+
+    general = doman2009.interface()
+    folded = folded_library("robofly", load(ROOT / "flapsym" / "vehicles" / "robofly.toml"), general).interface
+    by_name = {fn.name: fn for fn in general.functions}
+    checked = 0
+    for fn in folded.functions:
+        compact = by_name[fn.name].compact_program
+        if compact is None:
+            assert fn.compact_program is None, fn.name
+            continue
+        assert fn.compact_program is not None, fn.name
+        calls = [st.sub.name for st in fn.compact_program.steps if isinstance(st, Call)]
+        kept = [st for st in compact.steps if isinstance(st, Call) and st.sub.name == "flapsym_half_stroke"]
+        if kept:
+            assert calls == ["flapsym_robofly_half_stroke"] * len(kept), (fn.name, calls)
+            checked += 1
+    assert checked == 2  # stroke and the instantaneous wrench
+    source = (ROOT / "generated" / "c" / "src" / "robofly.c").read_text()
+    # its definition, the stroke's call and one per wing in the instantaneous wrench
+    assert source.count("flapsym_robofly_half_stroke(") == 4

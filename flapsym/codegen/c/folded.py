@@ -274,7 +274,9 @@ def fold_interface(general: PaperInterface, values: dict, key: str, title: str) 
         for a in kept:
             if isinstance(a, StructIn) and any(f.symbol in values for f in a.struct.fields):
                 raise FoldError(f"{key}: {fn.name} takes {a.name} only partly fixed by the vehicle")
-        functions.append(replace(fn, args=kept, program=fold_program(fn.program, values, key), compact_program=None))
+        # the size-optimised build's own program (shared subroutines called, not in line) folds too
+        compact = fold_program(fn.compact_program, values, key) if fn.compact_program is not None else None
+        functions.append(replace(fn, args=kept, program=fold_program(fn.program, values, key), compact_program=compact))
     folded = PaperInterface(key, general.citation, title, (), tuple(functions), notes=general.notes,
                             model=general.paper)
     return folded, tuple(constants)

@@ -171,6 +171,38 @@ static int flapsym_check_robofly_u(const flapsym_real v[4])
     #endif
     return FLAPSYM_OK;
 }
+#if FLAPSYM_COMPACT
+
+/* phi, phidot and the stroke sign s (+1 upstroke, -1 downstroke) of one wing at time t */
+static void flapsym_robofly_half_stroke(flapsym_real omega, flapsym_real delta, flapsym_real t, flapsym_real out[3])
+{
+    /* time within each wing's own wingbeat, in [0, 2 pi / omega) */
+    const flapsym_real tau = flapsym_wrap(FLAPSYM_REAL(1.0)*t, FLAPSYM_REAL(6.283185307179586)/omega, FLAPSYM_REAL(0.15915494309189535)*t*omega);
+    const flapsym_real x1 = omega - delta;
+    /* where the half-strokes change */
+    const flapsym_real t1 = FLAPSYM_REAL(3.141592653589793)/x1;
+    /* which half-stroke */
+    flapsym_real phi;
+    flapsym_real phidot;
+    flapsym_real s;
+    if (tau < t1) {
+        const flapsym_real x2 = tau*x1;
+        phi = FLAPSYM_COS(x2);
+        phidot = -x1*FLAPSYM_SIN(x2);
+        s = FLAPSYM_REAL(1.0);
+    } else {
+        const flapsym_real x3 = delta/((FLAPSYM_REAL(2.0)*delta) - omega);
+        const flapsym_real x4 = omega - (x3*omega);
+        const flapsym_real x5 = (tau*x4) + (FLAPSYM_REAL(6.283185307179586)*x3);
+        phi = FLAPSYM_COS(x5);
+        phidot = -x4*FLAPSYM_SIN(x5);
+        s = -FLAPSYM_REAL(1.0);
+    }
+    out[0] = phi;
+    out[1] = phidot;
+    out[2] = s;
+}
+#endif
 
 int flapsym_robofly_stroke(flapsym_real omega, flapsym_real delta, flapsym_real t, flapsym_real *phi, flapsym_real *phidot)
 {
@@ -197,6 +229,20 @@ int flapsym_robofly_stroke(flapsym_real omega, flapsym_real delta, flapsym_real 
         return ((((omega - omega) + (delta - delta)) + (t - t)) == FLAPSYM_REAL(0.0)) ? FLAPSYM_ERR_DOMAIN : FLAPSYM_ERR_NONFINITE;
     }
     #endif
+    #if FLAPSYM_COMPACT
+    flapsym_real robofly_half_stroke_0[3];
+    flapsym_robofly_half_stroke(omega, delta, t, robofly_half_stroke_0);
+    const flapsym_real phi_t = robofly_half_stroke_0[0];
+    const flapsym_real phidot_t = robofly_half_stroke_0[1];
+    r[0] = phi_t;
+    r[1] = phidot_t;
+    if (!(((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) == FLAPSYM_REAL(0.0))) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    *phi = r[0];
+    *phidot = r[1];
+    return FLAPSYM_OK;
+    #else
     /* time within each wing's own wingbeat, in [0, 2 pi / omega) */
     const flapsym_real tau_0 = flapsym_wrap(FLAPSYM_REAL(1.0)*t, FLAPSYM_REAL(6.283185307179586)/omega, FLAPSYM_REAL(0.15915494309189535)*t*omega);
     const flapsym_real x1 = omega - delta;
@@ -224,6 +270,7 @@ int flapsym_robofly_stroke(flapsym_real omega, flapsym_real delta, flapsym_real 
     *phi = r[0];
     *phidot = r[1];
     return FLAPSYM_OK;
+    #endif
 }
 
 int flapsym_robofly_instantaneous_wrench(const flapsym_real u[4], flapsym_real t, flapsym_real wrench[6])
@@ -240,6 +287,46 @@ int flapsym_robofly_instantaneous_wrench(const flapsym_real u[4], flapsym_real t
     if (!((t - t) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_NONFINITE;
     }
+    #if FLAPSYM_COMPACT
+    const flapsym_real omega_L = u[0];
+    const flapsym_real delta_L = u[1];
+    const flapsym_real omega_R = u[2];
+    const flapsym_real delta_R = u[3];
+    /* left wing */
+    flapsym_real robofly_half_stroke_0[3];
+    flapsym_robofly_half_stroke(omega_L, delta_L, t, robofly_half_stroke_0);
+    const flapsym_real phi_L = robofly_half_stroke_0[0];
+    const flapsym_real phidot_L = robofly_half_stroke_0[1];
+    const flapsym_real s_L = robofly_half_stroke_0[2];
+    /* right wing */
+    flapsym_real robofly_half_stroke_1[3];
+    flapsym_robofly_half_stroke(omega_R, delta_R, t, robofly_half_stroke_1);
+    const flapsym_real phi_R = robofly_half_stroke_1[0];
+    const flapsym_real phidot_R = robofly_half_stroke_1[1];
+    const flapsym_real s_R = robofly_half_stroke_1[2];
+    const flapsym_real x0 = phidot_L*phidot_L;
+    const flapsym_real x1 = phidot_R*phidot_R;
+    const flapsym_real x2 = x0*FLAPSYM_SIN(phi_L);
+    const flapsym_real x3 = FLAPSYM_REAL(3.7665429822985556e-09)*s_L;
+    const flapsym_real x4 = FLAPSYM_SIN(phi_R);
+    const flapsym_real x5 = x1*x4;
+    const flapsym_real x6 = FLAPSYM_REAL(3.7665429822985556e-09)*s_R;
+    const flapsym_real x7 = FLAPSYM_COS(phi_L);
+    const flapsym_real x8 = x0*x7;
+    const flapsym_real x9 = x1*FLAPSYM_COS(phi_R);
+    const flapsym_real x10 = FLAPSYM_REAL(1.2639992101220883e-11)*s_L;
+    r[0] = (FLAPSYM_REAL(3.989420104778775e-09)*x0) + (FLAPSYM_REAL(3.989420104778775e-09)*x1);
+    r[1] = (x2*x3) - (x5*x6);
+    r[2] = (x3*x8) + (x6*x9);
+    r[3] = (s_L*((-FLAPSYM_REAL(3.632023590073607e-11)*x0) - (FLAPSYM_REAL(5.6498144734478334e-12)*x8))) + (s_R*((FLAPSYM_REAL(3.632023590073607e-11)*x1) + (FLAPSYM_REAL(5.6498144734478334e-12)*x9)));
+    r[4] = (FLAPSYM_REAL(1.2639992101220883e-11)*s_R*x9) + (x10*x8) + (FLAPSYM_REAL(3.84694081532239e-11)*x2) + (FLAPSYM_REAL(3.84694081532239e-11)*x5);
+    r[5] = (FLAPSYM_REAL(1.2639992101220883e-11)*s_R*x1*x4) + (FLAPSYM_REAL(3.84694081532239e-11)*x0*x7) + (FLAPSYM_REAL(5.9841301571681626e-12)*x0) - (FLAPSYM_REAL(5.9841301571681626e-12)*x1) - (x10*x2) - (FLAPSYM_REAL(3.84694081532239e-11)*x9);
+    if (!flapsym_all_finite(r, 6)) {
+        return FLAPSYM_ERR_RANGE;
+    }
+    flapsym_store(r, 6, wrench);
+    return FLAPSYM_OK;
+    #else
     const flapsym_real omega_L = u[0];
     const flapsym_real delta_L = u[1];
     const flapsym_real omega_R = u[2];
@@ -305,26 +392,17 @@ int flapsym_robofly_instantaneous_wrench(const flapsym_real u[4], flapsym_real t
     r[3] = (s_L*((-FLAPSYM_REAL(3.632023590073607e-11)*x12) - (FLAPSYM_REAL(5.6498144734478334e-12)*x20))) + (s_R*((FLAPSYM_REAL(3.632023590073607e-11)*x13) + (FLAPSYM_REAL(5.6498144734478334e-12)*x21)));
     r[4] = (FLAPSYM_REAL(1.2639992101220883e-11)*s_R*x21) + (FLAPSYM_REAL(3.84694081532239e-11)*x14) + (FLAPSYM_REAL(3.84694081532239e-11)*x17) + (x20*x22);
     r[5] = (FLAPSYM_REAL(1.2639992101220883e-11)*s_R*x13*x16) + (FLAPSYM_REAL(3.84694081532239e-11)*x12*x19) + (FLAPSYM_REAL(5.9841301571681626e-12)*x12) - (FLAPSYM_REAL(5.9841301571681626e-12)*x13) - (x14*x22) - (FLAPSYM_REAL(3.84694081532239e-11)*x21);
-    #if FLAPSYM_COMPACT
-    if (!flapsym_all_finite(r, 6)) {
-        return FLAPSYM_ERR_RANGE;
-    }
-    #else
     if (!(((((r[0] + r[1]) + r[2]) + ((r[3] + r[4]) + r[5]))*FLAPSYM_REAL(0.0)) == FLAPSYM_REAL(0.0)) && !(((((r[0]*FLAPSYM_REAL(0.0)) + (r[1]*FLAPSYM_REAL(0.0))) + (r[2]*FLAPSYM_REAL(0.0))) + (((r[3]*FLAPSYM_REAL(0.0)) + (r[4]*FLAPSYM_REAL(0.0))) + (r[5]*FLAPSYM_REAL(0.0)))) == FLAPSYM_REAL(0.0))) {
         return FLAPSYM_ERR_RANGE;
     }
-    #endif
-    #if FLAPSYM_COMPACT
-    flapsym_store(r, 6, wrench);
-    #else
     wrench[0] = r[0];
     wrench[1] = r[1];
     wrench[2] = r[2];
     wrench[3] = r[3];
     wrench[4] = r[4];
     wrench[5] = r[5];
-    #endif
     return FLAPSYM_OK;
+    #endif
 }
 
 int flapsym_robofly_average_wrench(const flapsym_real u[4], flapsym_real wrench[6])
@@ -338,10 +416,17 @@ int flapsym_robofly_average_wrench(const flapsym_real u[4], flapsym_real wrench[
     if (status != FLAPSYM_OK) {
         return status;
     }
+    #if FLAPSYM_COMPACT
     const flapsym_real omega_L = u[0];
     const flapsym_real delta_L = u[1];
     const flapsym_real omega_R = u[2];
     const flapsym_real delta_R = u[3];
+    #else
+    const flapsym_real omega_L = u[0];
+    const flapsym_real delta_L = u[1];
+    const flapsym_real omega_R = u[2];
+    const flapsym_real delta_R = u[3];
+    #endif
     const flapsym_real x1 = omega_L*(delta_L - omega_L)/((FLAPSYM_REAL(2.0)*delta_L) - omega_L);
     const flapsym_real x3 = omega_R*(delta_R - omega_R)/((FLAPSYM_REAL(2.0)*delta_R) - omega_R);
     /* basis functions: inputs only */
