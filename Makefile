@@ -45,19 +45,24 @@ test: setup system-packages
 	$(BIN)/pytest -n auto --dist loadfile --no-loadscope-reorder || exit 1; \
 	if [ $$check != 0 ]; then echo "tests passed, but \`flapsym regenerate --check\` failed (exit $$check, see above)" >&2; exit 1; fi
 
-# The C benchmark's C++ peers: the `bench` extra (wrenfold, SymForce), g++ and Eigen (Debian, installed as
-# root when missing; without them the peers are reported as skipped).
+# The C benchmark's C++ peers: the `bench` extra (wrenfold, SymForce), g++ and Eigen; SLEEF for the sine and
+# cosine benchmark (Debian, installed as root when missing; without them they are reported as skipped).
 benchmark: setup
 	$(BIN)/pip install --quiet -e '.[bench]'
-	@if ! command -v g++ >/dev/null 2>&1 || [ ! -f /usr/include/eigen3/Eigen/Core ]; then \
+	@if ! command -v g++ >/dev/null 2>&1 || [ ! -f /usr/include/eigen3/Eigen/Core ] \
+			|| ! ls /usr/include/sleef.h /usr/include/*/sleef.h >/dev/null 2>&1; then \
 		if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
 			apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-				g++ libeigen3-dev >/dev/null || echo "warning: apt-get could not install g++ libeigen3-dev" >&2; \
-		else echo "the C++ peers need the Debian packages g++ libeigen3-dev" >&2; fi; \
+				g++ libeigen3-dev libsleef-dev >/dev/null \
+				|| echo "warning: apt-get could not install g++ libeigen3-dev libsleef-dev" >&2; \
+		else echo "the C++ peers need the Debian packages g++ libeigen3-dev (and SLEEF libsleef-dev)" >&2; fi; \
 	fi
 	$(BIN)/python benchmarks/pipeline.py
 	$(BIN)/python benchmarks/schenato2003.py 3
 	$(BIN)/python benchmarks/c_backend.py
+	$(BIN)/python benchmarks/c_analysis.py
+	$(BIN)/python benchmarks/sine_cosine.py
+	$(BIN)/python benchmarks/folded.py
 	$(BIN)/python benchmarks/misra.py --before 40ced4b
 	$(BIN)/python benchmarks/python_api.py
 
