@@ -5,7 +5,9 @@ flapsym` plus the first call in a fresh interpreter.
 The peer is what a user does without flapsym: `sympy.lambdify` with NumPy (and SciPy for Bessel J1) on
 the same SymPy expressions, evaluated on the same arrays; both without common subexpressions (lambdify's
 default) and with `cse=True`, the faster of the two counted. Both answers must agree to 1e-10 of each
-output's scale, or the run stops. Each timing is the best of REPEATS.
+output's scale, or the run stops. The three timers of a function run in alternation, REPEATS rounds, and
+each keeps its best: this machine's speed drifts by a quarter over minutes (other work on the host), and
+alternating puts ours and the peer in the same spells, as benchmarks/c_backend.py's timers are.
 
     .venv/bin/python benchmarks/python_api.py [POINTS]
 """
@@ -25,17 +27,19 @@ from flapsym.derivation.doman2009 import model as doman2009_model
 from flapsym.derivation.schenato2003 import model as schenato2003_model
 
 POINTS = int(sys.argv[1]) if len(sys.argv) > 1 else 10**6
-REPEATS = 3
+REPEATS = 5
 AGREE = 1e-10
 
 
-def best(fn) -> float:
-    times = []
+def alternated(timers: dict) -> dict:
+    """{label: best seconds of REPEATS rounds}, every round timing each of `timers` once in turn."""
+    best = {label: np.inf for label in timers}
     for _ in range(REPEATS):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
+        for label, fn in timers.items():
+            start = time.perf_counter()
+            fn()
+            best[label] = min(best[label], time.perf_counter() - start)
+    return best
 
 
 def lambdified(expr: sp.Matrix, params, inputs, cse: bool):
@@ -95,8 +99,7 @@ def main() -> int:
                            ("average_wrench_jacobian", model.average_wrench_jacobian())):
             ours = getattr(api, name)
             got = ours(p, u).reshape(POINTS, -1)
-            t_ours = best(lambda: ours(p, u))
-            peers = {}
+            timers = {"ours": lambda: ours(p, u)}
             for cse in (False, True):
                 f = lambdified(sp.Matrix(expr), model.PARAMS, model.INPUTS, cse)
                 ref = f(p, u)
@@ -106,7 +109,9 @@ def main() -> int:
                     print(f"{paper}.{name}: flapsym and lambdify (cse={cse}) differ by {error:.1e} of the scale",
                           file=sys.stderr)
                     return 1
-                peers[cse] = best(lambda: f(p, u))
+                timers[cse] = lambda f=f: f(p, u)
+            times = alternated(timers)
+            t_ours, peers = times["ours"], {cse: times[cse] for cse in (False, True)}
             ratio = min(peers.values()) / t_ours
             worst_ratio = min(worst_ratio, ratio)
             print(f"{paper + '.' + name:40s} {POINTS / t_ours / 1e6:14.2f} {POINTS / peers[False] / 1e6:10.3f} "
