@@ -38,14 +38,24 @@ def half_strokes(pw: sp.Piecewise, tau: sp.Symbol) -> tuple[sp.Basic, sp.Expr, s
 # --------------------------------------------------------------------------------------------- functions
 
 def stroke() -> Program:
+    """The half-stroke the time is in. The downstroke's duration T rho is named once: each half-stroke's
+    rate is then one division, 2 A_0 (1 + kappa) / (T rho) or / (T (rho - 1)), where CSE would share
+    2 A_0 (1 + kappa) / T between the two cases and divide its result by rho or rho - 1 (two divisions
+    in a row on the path to the result)."""
     phi, rate = model.stroke()
     let, tau = reduced_time()
-    (cond, phi_d, phi_u), (cond_r, rate_d, rate_u) = half_strokes(phi, tau), half_strokes(rate, tau)
+    down = sp.Symbol("T_rho", positive=True)
+    named = {s.T * s.rho: down}
+    (cond, phi_d, phi_u), (cond_r, rate_d, rate_u) = (
+        tuple(v.subs(named) for v in half_strokes(pw, tau)) for pw in (phi, rate))
     if cond != cond_r:
         raise AssertionError("angle and rate switch half-strokes at different times")
+    if any(s.T * s.rho in v.free_symbols or v.has(s.T * s.rho) for v in (cond, phi_d, phi_u, rate_d, rate_u)):
+        raise AssertionError("T rho left unnamed in the stroke")
     targets = tuple(sp.Symbol(n, real=True) for n in ("phi_t", "phidot_t"))
-    return Program((let, Branch(targets, ((cond, (phi_d, rate_d)), (sp.true, (phi_u, rate_u))),
-                                "downstroke, then upstroke")), targets)
+    return Program((let, Let((down,), (s.T * s.rho,), "the downstroke's duration"),
+                    Branch(targets, ((cond, (phi_d, rate_d)), (sp.true, (phi_u, rate_u))),
+                           "downstroke, then upstroke")), targets)
 
 
 def wing_branches(values: sp.Matrix, tau: sp.Symbol) -> tuple[list[Branch], list[sp.Expr]]:

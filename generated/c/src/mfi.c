@@ -197,20 +197,21 @@ int flapsym_mfi_stroke(flapsym_real rho, flapsym_real kappa, flapsym_real gamma,
     #endif
     /* time within the wingbeat, in [0, T) */
     const flapsym_real tau = flapsym_wrap(t, FLAPSYM_REAL(0.00666666666666666709457), FLAPSYM_REAL(149.999999999999990372)*t);
-    const flapsym_real x0 = FLAPSYM_REAL(0.006666666666666667)*rho;
-    const flapsym_real x1 = (FLAPSYM_REAL(315.0)*kappa) + FLAPSYM_REAL(315.0);
-    const flapsym_real x3 = (FLAPSYM_REAL(1.05)*kappa) + FLAPSYM_REAL(1.05);
+    /* the downstroke's duration */
+    const flapsym_real T_rho = FLAPSYM_REAL(0.006666666666666667)*rho;
+    const flapsym_real x0 = kappa + FLAPSYM_REAL(1.0);
+    const flapsym_real x2 = (FLAPSYM_REAL(1.05)*kappa) + FLAPSYM_REAL(1.05);
     /* downstroke, then upstroke */
     flapsym_real phi_t;
     flapsym_real phidot_t;
-    if (tau <= x0) {
-        const flapsym_real x2 = x1/rho;
-        phi_t = (FLAPSYM_REAL(1.05)*gamma) - (x2*tau) + x3;
-        phidot_t = -x2;
+    if (tau <= T_rho) {
+        const flapsym_real x1 = FLAPSYM_REAL(2.1)*x0/T_rho;
+        phi_t = (FLAPSYM_REAL(1.05)*gamma) - (x1*tau) + x2;
+        phidot_t = -x1;
     } else {
-        const flapsym_real x4 = x1/(rho - FLAPSYM_REAL(1.0));
-        phi_t = (FLAPSYM_REAL(1.05)*gamma) - x3 - (x4*(tau - x0));
-        phidot_t = -x4;
+        const flapsym_real x3 = FLAPSYM_REAL(315.0)*x0/(rho - FLAPSYM_REAL(1.0));
+        phi_t = (FLAPSYM_REAL(1.05)*gamma) - x2 - (x3*(tau - T_rho));
+        phidot_t = -x3;
     }
     r[0] = phi_t;
     r[1] = phidot_t;

@@ -235,20 +235,21 @@ int flapsym_schenato2003_stroke(const flapsym_schenato2003_params *p, flapsym_re
     #endif
     /* time within the wingbeat, in [0, T) */
     const flapsym_real tau = flapsym_wrap(t, T, t/T);
-    const flapsym_real x0 = T*rho;
-    const flapsym_real x1 = A_0*(kappa + FLAPSYM_REAL(1.0));
-    const flapsym_real x2 = FLAPSYM_REAL(2.0)*x1/T;
+    /* the downstroke's duration */
+    const flapsym_real T_rho = T*rho;
+    const flapsym_real x0 = A_0*(kappa + FLAPSYM_REAL(1.0));
+    const flapsym_real x1 = FLAPSYM_REAL(2.0)*x0;
     /* downstroke, then upstroke */
     flapsym_real phi_t;
     flapsym_real phidot_t;
-    if (tau <= x0) {
-        const flapsym_real x3 = x2/rho;
-        phi_t = (gamma*A_0) - (x3*tau) + x1;
-        phidot_t = -x3;
+    if (tau <= T_rho) {
+        const flapsym_real x2 = x1/T_rho;
+        phi_t = (gamma*A_0) - (x2*tau) + x0;
+        phidot_t = -x2;
     } else {
-        const flapsym_real x4 = x2/(rho - FLAPSYM_REAL(1.0));
-        phi_t = (gamma*A_0) - x1 - (x4*(tau - x0));
-        phidot_t = -x4;
+        const flapsym_real x3 = x1/((rho - FLAPSYM_REAL(1.0))*T);
+        phi_t = (gamma*A_0) - x0 - (x3*(tau - T_rho));
+        phidot_t = -x3;
     }
     r[0] = phi_t;
     r[1] = phidot_t;
