@@ -158,7 +158,8 @@ def timing_source(key: str, paper: str, p: dict, pts: list[dict], general: dict,
         calls = [("general", g_call), ("folded", f_call)]
         if calls_trig(paper, short):
             calls.append(("no_trig", _call(f"{NO_TRIG}{short}", general[short], "P")[0]))
-            lines.insert(5, f"int {NO_TRIG}{short}(" + ", ".join(
+            # its prototype after the headers that declare its types
+            lines.insert(lines.index(f'#include "flapsym/{key}.h"') + 1, f"int {NO_TRIG}{short}(" + ", ".join(
                 {"struct": f"const flapsym_{paper}_params *", "array": "const flapsym_real *",
                  "in": "flapsym_real ", "out": "flapsym_real *", "struct_out": "void *"}[kind] + name
                 for kind, name, _ in general[short]) + ");")
