@@ -31,9 +31,11 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from flapsym.codegen import hover_trim  # noqa: E402
 from flapsym.codegen.vehicles import default_files, load  # noqa: E402
+from sine_cosine import without_trig  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"
 CFLAGS = ["-O2", "-std=c99"]
@@ -114,12 +116,6 @@ def _call(name: str, params, struct: str | None) -> tuple[str, int]:
 NO_TRIG = "no_trig_"  # prefix of the general functions built without sin and cos
 
 
-def without_trig(src: str) -> str:
-    """The general source with every FLAPSYM_SIN(x) and FLAPSYM_COS(x) made x: the same data flow without
-    the C library's sine and cosine."""
-    return src.replace("FLAPSYM_SIN(", "(").replace("FLAPSYM_COS(", "(")
-
-
 def calls_trig(paper: str, short: str) -> bool:
     """Whether the general function's -O2 body (or a static helper it calls) calls sin or cos."""
     src = (GENERATED / "src" / f"{paper}.c").read_text()
@@ -152,11 +148,12 @@ def timing_source(key: str, paper: str, p: dict, pts: list[dict], general: dict,
     lines += [f"static const double S_{s}[NPOINTS] = {{" + ", ".join(lit(pt["scalars"][s]) for pt in pts) + "};"
               for s in scalars]
     timed = []
+    trig = {short: calls_trig(paper, short) for short in folded}
     for short in folded:
         g_call, n_out = _call(f"flapsym_{paper}_{short}", general[short], "P")
         f_call, _ = _call(f"flapsym_{key}_{short}", folded[short], None)
         calls = [("general", g_call), ("folded", f_call)]
-        if calls_trig(paper, short):
+        if trig[short]:
             calls.append(("no_trig", _call(f"{NO_TRIG}{short}", general[short], "P")[0]))
             # its prototype after the headers that declare its types
             lines.insert(lines.index(f'#include "flapsym/{key}.h"') + 1, f"int {NO_TRIG}{short}(" + ", ".join(
@@ -178,7 +175,7 @@ def timing_source(key: str, paper: str, p: dict, pts: list[dict], general: dict,
     for short in timed:
         body.append(f' printf("check {short} %.3e\\n", check_{short}());')
     for short in timed:
-        for label in ("general", "folded") + (("no_trig",) if calls_trig(paper, short) else ()):
+        for label in ("general", "folded") + (("no_trig",) if trig[short] else ()):
             body.append(f" best = INFINITY; for (r = 0; r < {ROUNDS}; ++r) {{ double t = time_{label}_{short}"
                         f"({ROUND_CALLS}); if (t < best) best = t; }}"
                         f' printf("time {label} {short} %.3f\\n", best);')

@@ -5,7 +5,8 @@ refuses nothing but its inputs and non-finite results is evaluated here over blo
 the block's inputs are gathered into one array per quantity, the outputs computed in one loop without
 a branch, which the compiler vectorises across points (GCC if-converts no loop that calls a function,
 so the checks are a loop of their own: every comparison of every lane, then selects of the status
-code), with glibc's vector sin and cos (libmvec) where the build supports them. The outputs are printed from the declaration's expressions with the C backend's CSE.
+code), with glibc's vector sin and cos (libmvec) where the build supports them. The outputs are printed
+from the declaration's expressions with the C backend's CSE.
 Every point, a lone one or the last of a batch, takes the same vector path (a short block repeats its
 last point), so a point's value does not depend on the batch it is in.
 

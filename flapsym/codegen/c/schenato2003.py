@@ -50,7 +50,7 @@ def stroke() -> Program:
         tuple(v.subs(named) for v in half_strokes(pw, tau)) for pw in (phi, rate))
     if cond != cond_r:
         raise AssertionError("angle and rate switch half-strokes at different times")
-    if any(s.T * s.rho in v.free_symbols or v.has(s.T * s.rho) for v in (cond, phi_d, phi_u, rate_d, rate_u)):
+    if cond != (tau <= down) or sp.denom(rate_d) != down:
         raise AssertionError("T rho left unnamed in the stroke")
     targets = tuple(sp.Symbol(n, real=True) for n in ("phi_t", "phidot_t"))
     return Program((let, Let((down,), (s.T * s.rho,), "the downstroke's duration"),
