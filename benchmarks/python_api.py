@@ -28,6 +28,7 @@ from flapsym.derivation.schenato2003 import model as schenato2003_model
 
 POINTS = int(sys.argv[1]) if len(sys.argv) > 1 else 10**6
 REPEATS = 5
+SMALL_CALLS = 2000  # calls of one point a timed round
 AGREE = 1e-10
 
 
@@ -116,6 +117,19 @@ def main() -> int:
             worst_ratio = min(worst_ratio, ratio)
             print(f"{paper + '.' + name:40s} {POINTS / t_ours / 1e6:14.2f} {POINTS / peers[False] / 1e6:10.3f} "
                   f"{POINTS / peers[True] / 1e6:13.3f} {ratio:6.1f}x")
+    print("one point a call (what an optimiser or a loop does), microseconds a call; no target:")
+    for paper, (api, model, sample) in CASES.items():
+        p, u = sample(rng)
+        one = u[0]
+        # the peer at its fastest for one point: NumPy scalars in, one array of the outputs out
+        f = sp.lambdify([*model.PARAMS, *model.INPUTS], list(sp.Matrix(model.average_wrench())),
+                        modules=["numpy", "scipy"], cse=True)
+        ours = api.average_wrench
+        times = alternated({"ours": lambda: [ours(p, one) for _ in range(SMALL_CALLS)],
+                            "lambdify": lambda: [np.array(f(*p, *one)) for _ in range(SMALL_CALLS)]})
+        us = {k: t / SMALL_CALLS * 1e6 for k, t in times.items()}
+        print(f"  {paper}.average_wrench: flapsym {us['ours']:.1f}, lambdify cse {us['lambdify']:.1f} "
+              f"(ratio {us['lambdify'] / us['ours']:.2f})")
     inside, whole = first_call_seconds()
     print(f"import flapsym + first average_wrench: {inside:.3f} s (whole interpreter run {whole:.3f} s); "
           "target < 1 s")

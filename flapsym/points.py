@@ -80,56 +80,87 @@ class Function:
     def input_names(self) -> list[str]:
         return [i["name"] for i in self.entry["inputs"]]
 
-    def __call__(self, **values) -> dict[str, np.ndarray]:
-        """Every output by name, each of shape (points' broadcast shape) + (its own shape)."""
-        table = self.entry["inputs"]
-        arrays = {i["name"]: _float_array(i, values[i["name"]]) for i in table}
-        shape = np.broadcast_shapes(*(a.shape if i["kind"] == "scalar" else a.shape[:-1]
-                                      for i, a in zip(table, arrays.values())))
-        n = math.prod(shape)
-        outputs = {o["name"]: output_buffers.empty((n, *o["shape"])) for o in self.entry["outputs"]}
-        if n:
-            status = self._run(n, shape, arrays, outputs)
-            if status.any():
-                # the C checks the declared domains point by point; the same declaration, applied by
-                # validation.check, names the first bad field in the C's order (raises), else the C
-                # refused a result (an overflow, a singular matrix)
-                validation.check(f"{self.paper}.{self.name}", table, arrays)
-                at = int(np.flatnonzero(status)[0])
-                code = int(status[at])
-                raise ValueError(f"{self.paper}.{self.name}: the C library refused point "
-                                 f"{np.unravel_index(at, shape) if shape else ()}: {STATUS.get(code, code)} "
-                                 f"(status {code})")
-        return {k: v.reshape(shape + v.shape[1:]) for k, v in outputs.items()}
+    @functools.cached_property
+    def _plan(self) -> tuple:
+        """What every call reads of the declaration, worked out once: (inputs, each input's row size or
+        None for a scalar, each output's name and row shape, each output's doubles a point, the C loop)."""
+        inputs = self.entry["inputs"]
+        rows = [None if i["kind"] == "scalar" else i["size"] for i in inputs]
+        outputs = [(o["name"], tuple(o["shape"])) for o in self.entry["outputs"]]
+        sizes = [math.prod(shape) for _, shape in outputs]
+        return inputs, rows, outputs, sizes, f"{self.entry['c_function']}_points"
 
-    def _run(self, n: int, shape: tuple[int, ...], arrays: dict, outputs: dict) -> np.ndarray:
-        """The C function at every point; its status per point (0 where it wrote the outputs). Large
-        batches are split over THREADS threads (cffi releases the GIL; every point is independent, so the
-        results do not depend on the split)."""
+    def __call__(self, *values) -> list[np.ndarray]:
+        """Every output in declared order, each of shape (points' broadcast shape) + (its own shape), from
+        the inputs in declared order."""
+        inputs, rows, outputs, _, _ = self._plan
+        arrays = [_float_array(i, v) for i, v in zip(inputs, values)]
+        shapes = {a.shape if k is None else a.shape[:-1] for k, a in zip(rows, arrays)}
+        shape = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*shapes)  # one shape: the usual call
+        if shape == ():
+            return self._one(arrays)
+        n = math.prod(shape)
+        result = [output_buffers.empty((n, *row)) for _, row in outputs]
+        if n:
+            refused, status = self._run(n, shape, arrays, result)
+            if refused:
+                self._refused(arrays, shape, status)
+        return [v.reshape(shape + v.shape[1:]) for v in result]
+
+    def _one(self, arrays: list) -> list[np.ndarray]:
+        """One point, the call an optimiser or a loop makes: the C loop straight on the arrays, none of a
+        batch's buffers, offsets or threads (a fifth of the batch path's time)."""
+        _, _, outputs, _, loop_name = self._plan
+        native = _native()
+        buffer = native.ffi.from_buffer
+        result = [np.empty(row) for _, row in outputs]
+        status = np.empty(1, np.intc)
+        if getattr(native.lib, loop_name)(1, [buffer("double[]", np.ascontiguousarray(a)) for a in arrays],
+                                          [0] * len(arrays), [buffer("double[]", r) for r in result],
+                                          buffer("int[]", status)):
+            self._refused(arrays, (), status)
+        return [r[()] if r.ndim == 0 else r for r in result]  # a scalar output as a NumPy scalar
+
+    def _refused(self, arrays: list, shape: tuple[int, ...], status: np.ndarray):
+        """Raise the ValueError of a call the C refused at some point."""
+        # the C checks the declared domains point by point; the same declaration, applied by
+        # validation.check, names the first bad field in the C's order (raises), else the C refused a
+        # result (an overflow, a singular matrix)
+        inputs = self.entry["inputs"]
+        validation.check(f"{self.paper}.{self.name}", inputs, {i["name"]: a for i, a in zip(inputs, arrays)})
+        at = int(np.flatnonzero(status)[0])
+        code = int(status[at])
+        raise ValueError(f"{self.paper}.{self.name}: the C library refused point "
+                         f"{np.unravel_index(at, shape) if shape else ()}: {STATUS.get(code, code)} "
+                         f"(status {code})")
+
+    def _run(self, n: int, shape: tuple[int, ...], arrays: list, outputs: list) -> tuple[int, np.ndarray]:
+        """The C function at every point: how many points it refused (its return value, summed over the
+        parts, so no pass over the statuses is needed when there are none) and its status per point (0
+        where it wrote the outputs). Large batches are split over THREADS threads (cffi releases the GIL;
+        every point is independent, so the results do not depend on the split)."""
+        _, rows, _, sizes, loop_name = self._plan
         native = _native()
         ffi = native.ffi
         columns, strides = [], []
-        for inp in self.entry["inputs"]:
-            column, stride = _points(arrays[inp["name"]], shape, inp)
+        for arr, row in zip(arrays, rows):
+            column, stride = _points(arr, shape, row)
             columns.append(ffi.from_buffer("double[]", column))
             strides.append(stride)
-        sizes = [math.prod(o["shape"]) for o in self.entry["outputs"]]
-        out = [ffi.from_buffer("double[]", o) for o in outputs.values()]
+        out = [ffi.from_buffer("double[]", o) for o in outputs]
         status = output_buffers.empty((n,), np.intc)  # every point's status is written
         codes = ffi.from_buffer("int[]", status)
-        loop = getattr(native.lib, f"{self.entry['c_function']}_points")
-
-        def chunk(start: int, stop: int) -> None:
-            loop(stop - start, [c + start * k for c, k in zip(columns, strides)], strides,
-                 [o + start * k for o, k in zip(out, sizes)], codes + start)
-
+        loop = getattr(native.lib, loop_name)
         parts = min(THREADS, max(1, n // MIN_POINTS_PER_THREAD))
-        if parts == 1:
-            chunk(0, n)
-        else:
-            bounds = [n * k // parts for k in range(parts + 1)]
-            list(_executor().map(chunk, bounds[:-1], bounds[1:]))
-        return status
+        if parts == 1:  # the arrays' own pointers: nothing to offset
+            return loop(n, columns, strides, out, codes), status
+
+        def chunk(start: int, stop: int) -> int:
+            return loop(stop - start, [c + start * k for c, k in zip(columns, strides)], strides,
+                        [o + start * k for o, k in zip(out, sizes)], codes + start)
+
+        bounds = [n * k // parts for k in range(parts + 1)]
+        return sum(_executor().map(chunk, bounds[:-1], bounds[1:])), status
 
 
 def _float_array(inp: dict, value) -> np.ndarray:
@@ -144,14 +175,13 @@ def _float_array(inp: dict, value) -> np.ndarray:
     return arr
 
 
-def _points(arr: np.ndarray, shape: tuple[int, ...], inp: dict) -> tuple[np.ndarray, int]:
-    """The input as contiguous rows of its size in doubles, and the stride between points in doubles: 0
-    when one row serves every point (nothing is copied per point)."""
-    scalar = inp["kind"] == "scalar"
-    size = 1 if scalar else inp["size"]
-    if math.prod(arr.shape if scalar else arr.shape[:-1]) == 1:
+def _points(arr: np.ndarray, shape: tuple[int, ...], row: int | None) -> tuple[np.ndarray, int]:
+    """The input (rows of `row` doubles, or a scalar for None) as contiguous rows, and the stride between
+    points in doubles: 0 when one row serves every point (nothing is copied per point)."""
+    size = 1 if row is None else row
+    if arr.size == size:
         return np.ascontiguousarray(arr.reshape(size)), 0
-    return np.ascontiguousarray(np.broadcast_to(arr, shape if scalar else (*shape, size))).reshape(-1), size
+    return np.ascontiguousarray(np.broadcast_to(arr, shape if row is None else (*shape, size))).reshape(-1), size
 
 
 class Paper:
@@ -166,21 +196,28 @@ class Paper:
 
     def wrap(self, python: callable) -> callable:
         """The declared function named like `python`, called with its arguments; `python` gives the
-        signature (its parameters must be the declared inputs, in order), the docstring's first lines and
-        how its outputs are returned (`python(**outputs)` after the call)."""
+        signature (its parameters must be the declared inputs, in order) and the docstring's first lines.
+        One output is returned as an array, several as a tuple in declared order."""
         name = python.__name__
         signature = inspect.signature(python)
         params = list(signature.parameters)
 
-        @functools.wraps(python)
-        def call(*args, **kwargs):
-            bound = signature.bind(*args, **kwargs)
+        @functools.lru_cache(maxsize=None)
+        def declared() -> Function:  # looked up and checked at the first call, not at import
             function = self.functions[name]
             if params != function.input_names:
                 raise TypeError(f"{self.paper}.{name}: declared inputs {function.input_names}, "
                                 f"the Python function takes {params}")
-            values = {k: _from_vehicle(self.paper, k, v) for k, v in bound.arguments.items()}
-            return _shaped(function, function(**values))
+            return function
+
+        @functools.wraps(python)
+        def call(*args, **kwargs):
+            function = declared()
+            # all positional, the common call, skips Signature.bind (a third of a small call's time)
+            if kwargs or len(args) != len(params):
+                args = signature.bind(*args, **kwargs).arguments.values()  # the declared order
+            values = function(*[_from_vehicle(self.paper, k, v) for k, v in zip(params, args)])
+            return values[0] if len(values) == 1 else tuple(values)
 
         call.__doc__ = (python.__doc__ or "").rstrip() + "\n\n" + self._documentation(name)
         return call
@@ -194,6 +231,8 @@ class Paper:
 
 
 def _from_vehicle(paper: str, name: str, value):
+    if isinstance(value, (np.ndarray, list, tuple, float, int)):  # the usual arguments: no import
+        return value
     from flapsym.vehicle import Vehicle
 
     if isinstance(value, Vehicle):
@@ -201,13 +240,6 @@ def _from_vehicle(paper: str, name: str, value):
             raise ValueError(f"{paper}: vehicle {value.name!r} is a {value.paper} vehicle")
         return value.record(name)
     return value
-
-
-def _shaped(function: Function, outputs: dict[str, np.ndarray]):
-    """One output as an array; several as a tuple in declared order."""
-    values = [outputs[o["name"]] for o in function.entry["outputs"]]
-    values = [v[()] if v.ndim == 0 else v for v in values]
-    return values[0] if len(values) == 1 else tuple(values)
 
 
 def documentation(entry: dict) -> str:

@@ -19,6 +19,7 @@ class Vehicle:
 
     def __init__(self, loaded: vehicles.Vehicle):
         self._v = loaded
+        self._records: dict[str, np.ndarray] = {}  # read-only, computed once: a file's values do not change
 
     @classmethod
     def load(cls, path: str | Path) -> "Vehicle":
@@ -67,29 +68,36 @@ class Vehicle:
         """The geometry record of the vehicle's model, the input of its params_from_geometry, in SI units
         and the C struct's field order: doman2009 (R, b, c, alpha, rho, w, dx_R, dz_R, dx_L, dz_L, A, eta),
         schenato2003 (rho_a, C, A_w, L, A_0, T, K_DC, omega_n, Q; L is the centre of pressure, K_DC = 1)."""
-        return np.array(list(vehicles.geometry(self._v).values()))
+        return self.record("geometry").copy()
 
     def params(self) -> np.ndarray:
         """The lumped parameter record p of the vehicle's model (C struct field order), by the generated
         params_from_geometry."""
-        if self.paper == "doman2009":
-            from flapsym import doman2009 as model
-        else:
-            from flapsym import schenato2003 as model
-        return model.params_from_geometry(self.geometry())
+        return self.record("p").copy()
 
     def body(self) -> np.ndarray:
         """The rigid body of the flight dynamics: (m, g, J_xx, J_yy, J_zz, J_xy, J_xz, J_yz), SI units."""
-        return np.array(vehicles.body(self._v))
+        return self.record("body").copy()
 
     def record(self, name: str) -> np.ndarray:
-        """The record a declared function's input `name` takes: ``p``, ``geometry`` or ``body``."""
+        """The record a declared function's input `name` takes: ``p``, ``geometry`` or ``body``; read-only
+        (the vehicle's own, worked out at the first request; `params`, `geometry` and `body` give copies)."""
+        if name not in self._records:
+            self._records[name] = self._computed(name)
+            self._records[name].flags.writeable = False
+        return self._records[name]
+
+    def _computed(self, name: str) -> np.ndarray:
         if name == "p":
-            return self.params()
+            if self.paper == "doman2009":
+                from flapsym import doman2009 as model
+            else:
+                from flapsym import schenato2003 as model
+            return model.params_from_geometry(self.record("geometry"))
         if name == "geometry":
-            return self.geometry()
+            return np.array(list(vehicles.geometry(self._v).values()))
         if name == "body":
-            return self.body()
+            return np.array(vehicles.body(self._v))
         raise ValueError(f"a vehicle gives the records p, geometry and body, not {name!r}")
 
     @property

@@ -163,6 +163,32 @@ def test_vehicle_gives_values_units_sources_and_the_models_records():
         flapsym.doman2009.average_wrench(flapsym.Vehicle.shipped("mfi"), u)
 
 
+def test_a_vehicles_records_are_worked_out_once_and_cannot_be_changed_through_it():
+    robofly = flapsym.Vehicle.shipped("robofly")
+    p = robofly.params()
+    u = [384.0, 0.0, 384.0, 0.0]
+    before = flapsym.doman2009.average_wrench(robofly, u)
+    p[0] *= 2.0  # the caller's copy: the vehicle's own record is not this array
+    np.testing.assert_array_equal(flapsym.doman2009.average_wrench(robofly, u), before)
+    assert robofly.record("p") is robofly.record("p")  # computed once, by the generated params_from_geometry
+    with pytest.raises(ValueError, match="read-only"):
+        robofly.record("p")[0] = 0.0
+    with pytest.raises(ValueError, match="records p, geometry and body, not 'q'"):
+        robofly.record("q")
+
+
+def test_keyword_and_positional_calls_agree():
+    robofly = flapsym.Vehicle.shipped("robofly")
+    u = np.array([384.0, 10.0, 390.0, -5.0])
+    positional = flapsym.doman2009.average_wrench(robofly.params(), u)
+    np.testing.assert_array_equal(flapsym.doman2009.average_wrench(u=u, p=robofly), positional)
+    np.testing.assert_array_equal(flapsym.doman2009.average_wrench(robofly, u=u), positional)
+    with pytest.raises(TypeError, match="missing a required argument: 'u'"):
+        flapsym.doman2009.average_wrench(robofly)
+    with pytest.raises(TypeError, match="too many positional arguments"):
+        flapsym.doman2009.average_wrench(robofly, u, u)
+
+
 def test_a_bad_vehicle_file_names_the_key_and_range(tmp_path):
     text = (ROOT / "flapsym" / "vehicles" / "robofly.toml").read_text().replace("value = 60e-6", "value = -1.0")
     bad = tmp_path / "bad.toml"
@@ -249,6 +275,24 @@ def test_a_vectorised_point_has_the_same_bits_alone_and_anywhere_in_a_batch(func
         for whole, reverse, one in zip(batch, backwards, alone):
             np.testing.assert_array_equal(whole[k], one[0])
             np.testing.assert_array_equal(reverse[len(samples) - 1 - k], one[0])
+
+
+@pytest.mark.parametrize("paper,name", MODEL_FUNCTIONS)
+def test_one_point_alone_gives_the_bits_it_gets_in_a_batch(paper, name):
+    """A call at one point (no batch axis) takes its own short path to the C; it must give the same bits
+    as the same point among others, and a scalar output as a 0-d value."""
+    rng = random.Random(f"one-point-{paper}-{name}")
+    samples = [random_inputs(paper, rng) for _ in range(3)]
+    fn = getattr(MODULES[paper], name)
+
+    def outputs(result):
+        return result if isinstance(result, tuple) else (result,)
+
+    batch = outputs(fn(**_stacked(paper, name, samples)))
+    alone = outputs(fn(**{k: v[1] for k, v in _stacked(paper, name, samples).items()}))
+    for whole, one in zip(batch, alone):
+        assert np.shape(one) == whole.shape[1:]
+        np.testing.assert_array_equal(whole[1], one)
 
 
 def test_parameters_shared_or_per_point_are_checked_alike():
