@@ -179,3 +179,31 @@ def test_the_folded_size_optimised_build_keeps_the_general_ones_shared_subroutin
     source = (ROOT / "generated" / "c" / "src" / "robofly.c").read_text()
     # its definition, the stroke's call and one per wing in the instantaneous wrench
     assert source.count("flapsym_robofly_half_stroke(") == 4
+
+
+def _cortex_m4_text(source: Path, tmp: Path) -> int:
+    """.text bytes of one generated source in the size-optimised Cortex-M4 float build (the flags of
+    benchmarks/folded.py and BENCHMARKS.md; literal pools are in .text)."""
+    obj = tmp / f"{source.stem}.o"
+    done = run(["arm-none-eabi-gcc", *CORTEX_M4.split(), "-Os", "-ffunction-sections", "-std=c99",
+                "-DFLAPSYM_SINGLE_PRECISION", "-I", str(ROOT / "generated" / "c" / "include"), "-c", str(source),
+                "-o", str(obj)])
+    assert done.returncode == 0, done.stderr
+    sizes = run(["arm-none-eabi-size", "-A", str(obj)])
+    assert sizes.returncode == 0, sizes.stderr
+    return sum(int(line.split()[1]) for line in sizes.stdout.splitlines()
+               if line.split() and (line.split()[0] == ".text" or line.split()[0].startswith(".text.")))
+
+
+def test_cortex_m4_text_budgets_hold(tmp_path):
+    """The met size targets, so a generator change cannot lose them unseen: the general doman2009 set
+    within 4 KiB of .text (4066 bytes when this test was written) and robofly's folded set at most half
+    of it (1928). Exact byte counts depend on the toolchain's version; CI installs Debian's, as here.
+    mfi's folded set is not held to half (its parameters are scale factors: BENCHMARKS.md, "Folded")."""
+    require_tool("arm-none-eabi-gcc", "gcc-arm-none-eabi libnewlib-arm-none-eabi")
+    src = ROOT / "generated" / "c" / "src"
+    general = _cortex_m4_text(src / "doman2009.c", tmp_path)
+    folded = _cortex_m4_text(src / "robofly.c", tmp_path)
+    assert general <= 4096, general
+    assert folded <= general / 2, (folded, general)
+    assert _cortex_m4_text(src / "mfi.c", tmp_path) < _cortex_m4_text(src / "schenato2003.c", tmp_path)
