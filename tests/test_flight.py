@@ -190,3 +190,45 @@ def test_hover_figures_are_the_same_in_one_process_or_two():
     one, two = (hover.measure(c, wingbeats=20, factors=(1.0, 0.5), batch=2, batch_wingbeats=20, jobs=jobs)
                 for jobs in (1, 2))
     assert json.dumps(one) == json.dumps(two)
+
+
+def test_a_killed_worker_leaves_no_directory_behind(tmp_path, monkeypatch):
+    """fly_groups makes each worker's JIT directory and removes it itself: a worker killed mid-flight
+    (its exit skips atexit) is reported by name, and leaves nothing in the temporary directory."""
+    import multiprocessing
+    import os
+    import signal
+    import tempfile
+    import threading
+    import time
+
+    from flapsym.codegen.flight import hover
+
+    integrate._scratch()  # this process's own directory, removed at its exit: made before, elsewhere
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # where fly_groups makes the worker's
+    monkeypatch.setenv("TMPDIR", str(tmp_path))  # and where a worker would make its own
+    c = craft("schenato2003", load(DEFAULT_VEHICLES["schenato2003"]))
+    failure = []
+
+    def measure():
+        try:
+            hover.measure(c, wingbeats=400, factors=(1.0, 0.5), batch=2, batch_wingbeats=400, jobs=2)
+        except RuntimeError as exc:
+            failure.append(str(exc))
+
+    flying = threading.Thread(target=measure)
+    flying.start()
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        workers = multiprocessing.active_children()
+        made = [p for p in tmp_path.glob("flapsym-flight-*") if any(p.iterdir())]
+        if workers and made:  # the worker has started compiling into its directory
+            os.kill(workers[0].pid, signal.SIGKILL)
+            break
+        time.sleep(0.05)
+    else:
+        pytest.fail("no worker wrote into its JIT directory in 120 s")
+    flying.join(timeout=300)
+    assert not flying.is_alive()
+    assert failure and "stopped (exit code -9)" in failure[0], failure
+    assert not list(tmp_path.glob("flapsym-flight-*"))

@@ -6,6 +6,8 @@ state, and measures the flights.
 from __future__ import annotations
 
 import math
+import shutil
+import tempfile
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -203,13 +205,15 @@ def fly_groups(groups: list[list[Flight]], jobs: int = 1, progress=None) -> list
         return at
 
     remote = {}
+    scratch = []  # the workers' JIT directories: made and removed here, so a killed worker leaves none
     if jobs > 1 and len(groups) > 1:
         import multiprocessing
 
         context = multiprocessing.get_context("spawn")
         for k in range(min(jobs - 1, len(groups) - 1)):
             mine, theirs = context.Pipe(duplex=False)
-            worker = context.Process(target=_fly_group, args=(theirs, groups[k]), daemon=True)
+            scratch.append(tempfile.mkdtemp(prefix="flapsym-flight-"))
+            worker = context.Process(target=_fly_group, args=(theirs, groups[k], scratch[-1]), daemon=True)
             worker.start()
             theirs.close()
             remote[k] = (worker, mine)
@@ -244,19 +248,24 @@ def fly_groups(groups: list[list[Flight]], jobs: int = 1, progress=None) -> list
         for worker, pipe in remote.values():
             if worker.is_alive():
                 worker.terminate()
+            worker.join()
             pipe.close()
+        for path in scratch:
+            shutil.rmtree(path, ignore_errors=True)
     for k, theirs in flown.items():  # the flown state into the caller's flights (their craft and design kept)
         for f, g in zip(groups[k], theirs):
             f.__dict__.update({name: v for name, v in g.__dict__.items() if name not in ("craft", "design")})
     return groups
 
 
-def _fly_group(pipe, group: list[Flight]) -> None:
-    """A worker of fly_groups: fly the group, send its progress and then the flights (or the error)."""
-    import shutil
+def _fly_group(pipe, group: list[Flight], scratch: str) -> None:
+    """A worker of fly_groups: fly the group (the JIT's files in `scratch`, which fly_groups removes),
+    send its progress and then the flights (or the error)."""
     import traceback
 
-    from .integrate import _scratch
+    from .integrate import use_scratch
+
+    use_scratch(scratch)
 
     try:
         fly_all(group, progress=lambda x: pipe.send(("progress", x)))
@@ -265,7 +274,6 @@ def _fly_group(pipe, group: list[Flight]) -> None:
         pipe.send(("error", traceback.format_exc()))
     finally:
         pipe.close()
-        shutil.rmtree(_scratch(), ignore_errors=True)  # a spawned worker's exit skips atexit
 
 
 class _Columns:

@@ -170,10 +170,24 @@ class Integrator:
                              0.0, list(GRID), self._options(n))
 
 
+_GIVEN_SCRATCH: list[str] = []  # a directory the parent process made for this one, and removes itself
+
+
+def use_scratch(path: str) -> None:
+    """The JIT's files of this process go into `path`, which its caller owns and removes (a worker
+    process, whose exit may skip atexit: killed, it would leave a directory of its own behind). Call it
+    before any integrator is built."""
+    if _scratch.cache_info().currsize:
+        raise RuntimeError("use_scratch after the JIT's directory was chosen")
+    _GIVEN_SCRATCH[:] = [path]
+
+
 @lru_cache(maxsize=None)
 def _scratch() -> str:
     """One temporary directory per process for the JIT's files, removed at exit (CasADi's own cleanup is off:
-    it would run after this directory is gone)."""
+    it would run after this directory is gone), or the one use_scratch gave."""
+    if _GIVEN_SCRATCH:
+        return _GIVEN_SCRATCH[0]
     import atexit
 
     path = tempfile.mkdtemp(prefix="flapsym-flight-")
