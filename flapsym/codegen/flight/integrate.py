@@ -201,6 +201,12 @@ def dynamics(paper: str, averaged: bool, tol: float = TOLERANCE) -> Integrator:
     return _dynamics(paper, bool(averaged), float(tol))
 
 
+def forget_integrators() -> None:
+    """Drop the integrators dynamics() built: the next call builds them from the functions that
+    vehicle.load_function then loads (vehicle.functions_from swaps the directory they come from)."""
+    _dynamics.cache_clear()
+
+
 @lru_cache(maxsize=None)
 def _dynamics(paper: str, averaged: bool, tol: float) -> Integrator:
     name = "averaged_flight_dynamics" if averaged else "flight_dynamics"

@@ -43,15 +43,15 @@ def functions_from(directory: Path):
     functions it has just written, not from the checkout's) and build the integrators again from them,
     inside and after the block."""
     global CASADI
-    from .integrate import _dynamics
+    from .integrate import forget_integrators
 
     saved, CASADI = CASADI, Path(directory)
-    _dynamics.cache_clear()
+    forget_integrators()
     try:
         yield
     finally:
         CASADI = saved
-        _dynamics.cache_clear()
+        forget_integrators()
 
 
 @dataclass
