@@ -218,16 +218,19 @@ def test_a_killed_worker_leaves_no_directory_behind(tmp_path, monkeypatch):
 
     flying = threading.Thread(target=measure)
     flying.start()
-    deadline = time.monotonic() + 120
+    deadline, seen = time.monotonic() + 120, None
     while time.monotonic() < deadline:
         workers = multiprocessing.active_children()
+        if workers and seen is None:
+            seen = time.monotonic()
         made = [p for p in tmp_path.glob("flapsym-flight-*") if any(p.iterdir())]
-        if workers and made:  # the worker has started compiling into its directory
+        # the worker has started compiling into its directory (or, with no C compiler, flies uncompiled)
+        if workers and (made or time.monotonic() - seen > 10):
             os.kill(workers[0].pid, signal.SIGKILL)
             break
         time.sleep(0.05)
     else:
-        pytest.fail("no worker wrote into its JIT directory in 120 s")
+        pytest.fail("no worker started in 120 s")
     flying.join(timeout=300)
     assert not flying.is_alive()
     assert failure and "stopped (exit code -9)" in failure[0], failure
