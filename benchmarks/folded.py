@@ -149,17 +149,16 @@ def timing_source(key: str, paper: str, p: dict, pts: list[dict], general: dict,
               for s in scalars]
     timed = []
     trig = {short: calls_trig(paper, short) for short in folded}
+    header = (GENERATED / "include" / "flapsym" / f"{paper}.h").read_text()
     for short in folded:
         g_call, n_out = _call(f"flapsym_{paper}_{short}", general[short], "P")
         f_call, _ = _call(f"flapsym_{key}_{short}", folded[short], None)
         calls = [("general", g_call), ("folded", f_call)]
         if trig[short]:
             calls.append(("no_trig", _call(f"{NO_TRIG}{short}", general[short], "P")[0]))
-            # its prototype after the headers that declare its types
-            lines.insert(lines.index(f'#include "flapsym/{key}.h"') + 1, f"int {NO_TRIG}{short}(" + ", ".join(
-                {"struct": f"const flapsym_{paper}_params *", "array": "const flapsym_real *",
-                 "in": "flapsym_real ", "out": "flapsym_real *", "struct_out": "void *"}[kind] + name
-                for kind, name, _ in general[short]) + ");")
+            # the general prototype renamed, after the headers that declare its types
+            declared = re.search(rf"^int flapsym_{paper}_{short}(\(.*\);)$", header, re.M).group(1)
+            lines.insert(lines.index(f'#include "flapsym/{key}.h"') + 1, f"int {NO_TRIG}{short}{declared}")
         for label, call in calls:
             lines.append(f"static double time_{label}_{short}(long n) {{ long i; double acc = 0, t0; double o[64];"
                          f" int status = 0; t0 = now(); for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1));"

@@ -126,7 +126,7 @@ class Function:
         # the C checks the declared domains point by point; the same declaration, applied by
         # validation.check, names the first bad field in the C's order (raises), else the C refused a
         # result (an overflow, a singular matrix)
-        inputs = self.entry["inputs"]
+        inputs = self._plan[0]
         validation.check(f"{self.paper}.{self.name}", inputs, {i["name"]: a for i, a in zip(inputs, arrays)})
         at = int(np.flatnonzero(status)[0])
         code = int(status[at])
