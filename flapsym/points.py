@@ -101,10 +101,8 @@ class Function:
             return self._one(arrays)
         n = math.prod(shape)
         result = [output_buffers.empty((n, *row)) for _, row in outputs]
-        if n:
-            refused, status = self._run(n, shape, arrays, result)
-            if refused:
-                self._refused(arrays, shape, status)
+        if n and self._run(n, shape, arrays, result):
+            self._refused(arrays, shape)
         return [v.reshape(shape + v.shape[1:]) for v in result]
 
     def _one(self, arrays: list) -> list[np.ndarray]:
@@ -121,23 +119,30 @@ class Function:
             self._refused(arrays, (), status)
         return [r[()] if r.ndim == 0 else r for r in result]  # a scalar output as a NumPy scalar
 
-    def _refused(self, arrays: list, shape: tuple[int, ...], status: np.ndarray):
-        """Raise the ValueError of a call the C refused at some point."""
+    def _refused(self, arrays: list, shape: tuple[int, ...], status: np.ndarray | None = None):
+        """Raise the ValueError of a call the C refused at some point (`status`: each point's, when the
+        call kept them; a batch keeps none, so they are computed again here)."""
         # the C checks the declared domains point by point; the same declaration, applied by
         # validation.check, names the first bad field in the C's order (raises), else the C refused a
-        # result (an overflow, a singular matrix)
+        # result (an overflow, a singular matrix) and the statuses say where
         inputs = self._plan[0]
         validation.check(f"{self.paper}.{self.name}", inputs, {i["name"]: a for i, a in zip(inputs, arrays)})
+        if status is None:
+            n = math.prod(shape)
+            status = np.empty(n, np.intc)
+            self._run(n, shape, arrays, [np.empty((n, *row)) for _, row in self._plan[2]], status)
         at = int(np.flatnonzero(status)[0])
         code = int(status[at])
         raise ValueError(f"{self.paper}.{self.name}: the C library refused point "
-                         f"{np.unravel_index(at, shape) if shape else ()}: {STATUS.get(code, code)} "
+                         f"{tuple(int(k) for k in np.unravel_index(at, shape))}: {STATUS.get(code, code)} "
                          f"(status {code})")
 
-    def _run(self, n: int, shape: tuple[int, ...], arrays: list, outputs: list) -> tuple[int, np.ndarray]:
-        """The C function at every point: how many points it refused (its return value, summed over the
-        parts, so no pass over the statuses is needed when there are none) and its status per point (0
-        where it wrote the outputs). Large batches are split over THREADS threads (cffi releases the GIL;
+    def _run(self, n: int, shape: tuple[int, ...], arrays: list, outputs: list,
+             status: np.ndarray | None = None) -> int:
+        """The C function at every point; how many points it refused (0: every output is written). Each
+        point's status goes into `status` if one is given. A batch gives none, so the C only counts: an
+        int a point written and read again cost a tenth of the fastest loop's time, and a refusal is
+        located by a second call. Large batches are split over THREADS threads (cffi releases the GIL;
         every point is independent, so the results do not depend on the split)."""
         _, rows, _, sizes, loop_name = self._plan
         native = _native()
@@ -148,19 +153,18 @@ class Function:
             columns.append(ffi.from_buffer("double[]", column))
             strides.append(stride)
         out = [ffi.from_buffer("double[]", o) for o in outputs]
-        status = output_buffers.empty((n,), np.intc)  # every point's status is written
-        codes = ffi.from_buffer("int[]", status)
+        codes = ffi.NULL if status is None else ffi.from_buffer("int[]", status)
         loop = getattr(native.lib, loop_name)
         parts = min(THREADS, max(1, n // MIN_POINTS_PER_THREAD))
         if parts == 1:  # the arrays' own pointers: nothing to offset
-            return loop(n, columns, strides, out, codes), status
+            return loop(n, columns, strides, out, codes)
 
         def chunk(start: int, stop: int) -> int:
             return loop(stop - start, [c + start * k for c, k in zip(columns, strides)], strides,
-                        [o + start * k for o, k in zip(out, sizes)], codes + start)
+                        [o + start * k for o, k in zip(out, sizes)], codes if status is None else codes + start)
 
         bounds = [n * k // parts for k in range(parts + 1)]
-        return sum(_executor().map(chunk, bounds[:-1], bounds[1:])), status
+        return sum(_executor().map(chunk, bounds[:-1], bounds[1:]))
 
 
 def _float_array(inp: dict, value) -> np.ndarray:

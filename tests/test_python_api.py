@@ -311,3 +311,59 @@ def test_parameters_shared_or_per_point_are_checked_alike():
         flapsym.doman2009.average_wrench(per_point, u)
     np.testing.assert_array_equal(flapsym.doman2009.average_wrench(np.tile(p, (5, 1)), u),
                                   flapsym.doman2009.average_wrench(p, u))
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_a_result_the_c_refuses_in_a_batch_is_located_and_nothing_is_returned(monkeypatch, threads):
+    """A batch keeps no statuses (the C only counts its refusals), so a point whose inputs are in the
+    domain but whose result is not finite is found by a second call: the message names that point and
+    its status. rho_l = 5e-324 > 0 is admissible, and 1/((1 - rho_l) rho_l) overflows."""
+    monkeypatch.setattr(points, "THREADS", threads)
+    p = np.array([1.2e-9, 7.15e-3, 1.05, 1 / 150, 1.0, 2 * np.pi * 150, 3.0])
+    n = 3 * points.MIN_POINTS_PER_THREAD + 7
+    u = np.tile([0.5, 0.1, 0.05, 0.45, -0.1, 0.0], (n, 1))
+    flapsym.schenato2003.average_wrench(p, u)
+    at = n - 5  # in the last thread's part
+    u[at, 0] = 5e-324
+    with pytest.raises(ValueError, match=rf"refused point \({at},\): a result is not finite \(overflow\) \(status -5\)"):
+        flapsym.schenato2003.average_wrench(p, u)
+    points._executor.cache_clear()
+
+
+@pytest.mark.parametrize("function", VECTORISED + re.findall(
+    r"^int flapsym_(\w+?)_points\(", (ROOT / "generated" / "python" / "points.c").read_text(), re.M)[:3])
+def test_a_point_loop_without_statuses_counts_what_it_refuses_and_writes_the_same_outputs(function):
+    """status may be NULL (a batch's first pass): the loop returns the same count of refused points and
+    writes the same bits at the points it accepts as with the statuses kept."""
+    paper = next(p for p in DECLARED if function.startswith(p + "_"))
+    name = function[len(paper) + 1:]
+    f = points.Paper(paper).functions[name]
+    rng = random.Random(f"null-status-{function}")
+    samples = [random_inputs(paper, rng) for _ in range(2 * python_kernels.BLOCK + 3)]
+    stacked = _stacked(paper, name, samples)
+    bad = {1, 20, 2 * python_kernels.BLOCK + 2}  # one point in each block refused: a NaN in the first input
+    first = f.input_names[0]
+    for k in bad:
+        stacked[first][k] = np.nan if stacked[first].ndim == 1 else stacked[first][k] * np.nan
+    arrays = [np.ascontiguousarray(stacked[i], dtype=float) for i in f.input_names]
+    n = len(samples)
+    inputs, rows, outputs, _, loop_name = f._plan
+    native = points._native()
+    ffi = native.ffi
+    loop = getattr(native.lib, loop_name)
+    columns = [ffi.from_buffer("double[]", a) for a in arrays]
+    strides = [1 if r is None else r for r in rows]
+    results = []
+    for keep in (True, False):
+        out = [np.zeros((n, *row)) for _, row in outputs]
+        status = np.full(n, 7, np.intc)
+        refused = loop(n, columns, strides, [ffi.from_buffer("double[]", o) for o in out],
+                       ffi.from_buffer("int[]", status) if keep else ffi.NULL)
+        results.append((refused, out, status))
+    (kept, out_kept, status), (counted, out_counted, untouched) = results
+    assert kept == counted == len(bad)
+    assert set(np.flatnonzero(status)) == bad
+    assert (untouched == 7).all()
+    good = [k for k in range(n) if k not in bad]
+    for a, b in zip(out_kept, out_counted):
+        np.testing.assert_array_equal(a[good], b[good])

@@ -4,7 +4,8 @@ to evaluate the generated C at many points without SymPy.
 - `points.c` and `points.h`: for every declared function, `<prefix>_<name>_points(n, in, stride, out,
   status)`, a loop calling the C function at n points. Input k of point i starts at in[k] + i*stride[k]
   (stride 0 broadcasts one value to every point); output k of point i is out[k][i*size .. ]; status[i]
-  is the C function's status. The header is plain enough for cffi's cdef.
+  is the C function's status (status may be NULL: only the count of refused points is returned). The
+  header is plain enough for cffi's cdef.
 - `kernels.c`: the same loops, vectorised across points, for the functions codegen/python_kernels.py
   can print that way (compiled with flags of their own: see build_native.py).
 - `<paper>.json`: the declaration as data: per function its inputs (kind, size, field names, units,

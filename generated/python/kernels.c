@@ -70,9 +70,10 @@ static void flapsym_doman2009_params_from_geometry_shared(const double *p_in, do
     shared[3] = FLAPSYM_REAL(0.6)*x4*x7*(R + b);
 }
 
-/* flapsym_doman2009_params_from_geometry at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
+/* flapsym_doman2009_params_from_geometry at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK);
+   returns how many of them it refused. */
 FLAPSYM_POINTS_CLONES
-static void flapsym_doman2009_params_from_geometry_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
+static int flapsym_doman2009_params_from_geometry_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
     double *const out[], int status[], const double shared[4u*FLAPSYM_POINTS_BLOCK],
     int per_point)
 {
@@ -91,6 +92,7 @@ static void flapsym_doman2009_params_from_geometry_block(size_t first, size_t co
     double block[12u*FLAPSYM_POINTS_BLOCK];
     int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
+    int refused = 0;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_alpha[lane] = in[0][(point*stride[0]) + 3];
@@ -200,8 +202,14 @@ static void flapsym_doman2009_params_from_geometry_block(size_t first, size_t co
         out[0][((first + lane)*12u) + 9u] = block[(9u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*12u) + 10u] = block[(10u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*12u) + 11u] = block[(11u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = codes[lane];
+        refused += (codes[lane] != FLAPSYM_OK) ? 1 : 0;
     }
+    if (status != NULL) {
+        for (lane = 0u; lane < count; ++lane) {
+            status[first + lane] = codes[lane];
+        }
+    }
+    return refused;
 }
 
 int flapsym_doman2009_params_from_geometry_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
@@ -228,7 +236,7 @@ int flapsym_doman2009_params_from_geometry_points(size_t n, const double *const 
         const double eta = in[0][11];
         const int code = ((((((R - R) + (b - b)) + (c - c)) + (((alpha - alpha) + (rho - rho)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((R > FLAPSYM_REAL(0.0)) & (b > FLAPSYM_REAL(0.0)) & (b < R) & (c > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (rho > FLAPSYM_REAL(0.0)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; first < n; ++first) {
+            for (first = 0u; (status != NULL) && (first < n); ++first) {
                 status[first] = code;
             }
             return (int)n;
@@ -250,12 +258,7 @@ int flapsym_doman2009_params_from_geometry_points(size_t n, const double *const 
                 }
             }
         }
-        flapsym_doman2009_params_from_geometry_block(first, count, in, stride, out, status, shared, stride[0] != 0);
-    }
-    for (first = 0u; first < n; ++first) {
-        if (status[first] != FLAPSYM_OK) {
-            ++refused;
-        }
+        refused += flapsym_doman2009_params_from_geometry_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     return refused;
 }
@@ -308,9 +311,10 @@ static void flapsym_doman2009_average_wrench_shared(const double *p_in, double s
     shared[18] = dx_L*x11;
 }
 
-/* flapsym_doman2009_average_wrench at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
+/* flapsym_doman2009_average_wrench at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK);
+   returns how many of them it refused. */
 FLAPSYM_POINTS_CLONES
-static void flapsym_doman2009_average_wrench_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
+static int flapsym_doman2009_average_wrench_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
     double *const out[], int status[], const double shared[19u*FLAPSYM_POINTS_BLOCK],
     int per_point)
 {
@@ -333,6 +337,7 @@ static void flapsym_doman2009_average_wrench_block(size_t first, size_t count, c
     double block[6u*FLAPSYM_POINTS_BLOCK];
     int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
+    int refused = 0;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_A[lane] = in[0][(point*stride[0]) + 10];
@@ -467,8 +472,14 @@ static void flapsym_doman2009_average_wrench_block(size_t first, size_t count, c
         out[0][((first + lane)*6u) + 3u] = block[(3u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*6u) + 4u] = block[(4u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*6u) + 5u] = block[(5u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = codes[lane];
+        refused += (codes[lane] != FLAPSYM_OK) ? 1 : 0;
     }
+    if (status != NULL) {
+        for (lane = 0u; lane < count; ++lane) {
+            status[first + lane] = codes[lane];
+        }
+    }
+    return refused;
 }
 
 int flapsym_doman2009_average_wrench_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
@@ -495,7 +506,7 @@ int flapsym_doman2009_average_wrench_points(size_t n, const double *const in[], 
         const double eta = in[0][11];
         const int code = ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (k_D > FLAPSYM_REAL(0.0)) & (y_cp > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; first < n; ++first) {
+            for (first = 0u; (status != NULL) && (first < n); ++first) {
                 status[first] = code;
             }
             return (int)n;
@@ -517,12 +528,7 @@ int flapsym_doman2009_average_wrench_points(size_t n, const double *const in[], 
                 }
             }
         }
-        flapsym_doman2009_average_wrench_block(first, count, in, stride, out, status, shared, stride[0] != 0);
-    }
-    for (first = 0u; first < n; ++first) {
-        if (status[first] != FLAPSYM_OK) {
-            ++refused;
-        }
+        refused += flapsym_doman2009_average_wrench_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     return refused;
 }
@@ -574,9 +580,10 @@ static void flapsym_doman2009_average_wrench_jacobian_shared(const double *p_in,
     shared[17] = dx_R*x11;
 }
 
-/* flapsym_doman2009_average_wrench_jacobian at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
+/* flapsym_doman2009_average_wrench_jacobian at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK);
+   returns how many of them it refused. */
 FLAPSYM_POINTS_CLONES
-static void flapsym_doman2009_average_wrench_jacobian_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
+static int flapsym_doman2009_average_wrench_jacobian_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
     double *const out[], int status[], const double shared[18u*FLAPSYM_POINTS_BLOCK],
     int per_point)
 {
@@ -599,6 +606,7 @@ static void flapsym_doman2009_average_wrench_jacobian_block(size_t first, size_t
     double block[24u*FLAPSYM_POINTS_BLOCK];
     int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
+    int refused = 0;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_A[lane] = in[0][(point*stride[0]) + 10];
@@ -801,8 +809,14 @@ static void flapsym_doman2009_average_wrench_jacobian_block(size_t first, size_t
         out[0][((first + lane)*24u) + 21u] = block[(21u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*24u) + 22u] = block[(22u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*24u) + 23u] = block[(23u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = codes[lane];
+        refused += (codes[lane] != FLAPSYM_OK) ? 1 : 0;
     }
+    if (status != NULL) {
+        for (lane = 0u; lane < count; ++lane) {
+            status[first + lane] = codes[lane];
+        }
+    }
+    return refused;
 }
 
 int flapsym_doman2009_average_wrench_jacobian_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
@@ -829,7 +843,7 @@ int flapsym_doman2009_average_wrench_jacobian_points(size_t n, const double *con
         const double eta = in[0][11];
         const int code = ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (k_D > FLAPSYM_REAL(0.0)) & (y_cp > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; first < n; ++first) {
+            for (first = 0u; (status != NULL) && (first < n); ++first) {
                 status[first] = code;
             }
             return (int)n;
@@ -851,12 +865,7 @@ int flapsym_doman2009_average_wrench_jacobian_points(size_t n, const double *con
                 }
             }
         }
-        flapsym_doman2009_average_wrench_jacobian_block(first, count, in, stride, out, status, shared, stride[0] != 0);
-    }
-    for (first = 0u; first < n; ++first) {
-        if (status[first] != FLAPSYM_OK) {
-            ++refused;
-        }
+        refused += flapsym_doman2009_average_wrench_jacobian_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     return refused;
 }
@@ -869,9 +878,10 @@ static void flapsym_doman2009_hover_trim_shared(const double *p_in, double share
     shared[0] = FLAPSYM_REAL(1.0)/(FLAPSYM_SQRT(k_L)*A);
 }
 
-/* flapsym_doman2009_hover_trim at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
+/* flapsym_doman2009_hover_trim at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK);
+   returns how many of them it refused. */
 FLAPSYM_POINTS_CLONES
-static void flapsym_doman2009_hover_trim_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
+static int flapsym_doman2009_hover_trim_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
     double *const out[], int status[], const double shared[1u*FLAPSYM_POINTS_BLOCK],
     int per_point)
 {
@@ -882,6 +892,7 @@ static void flapsym_doman2009_hover_trim_block(size_t first, size_t count, const
     double block[5u*FLAPSYM_POINTS_BLOCK];
     int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
+    int refused = 0;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_m[lane] = in[1][(point*stride[1]) + 0];
@@ -968,8 +979,14 @@ static void flapsym_doman2009_hover_trim_block(size_t first, size_t count, const
         out[1][((first + lane)*4u) + 1u] = block[(2u*FLAPSYM_POINTS_BLOCK) + lane];
         out[1][((first + lane)*4u) + 2u] = block[(3u*FLAPSYM_POINTS_BLOCK) + lane];
         out[1][((first + lane)*4u) + 3u] = block[(4u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = codes[lane];
+        refused += (codes[lane] != FLAPSYM_OK) ? 1 : 0;
     }
+    if (status != NULL) {
+        for (lane = 0u; lane < count; ++lane) {
+            status[first + lane] = codes[lane];
+        }
+    }
+    return refused;
 }
 
 int flapsym_doman2009_hover_trim_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
@@ -986,7 +1003,7 @@ int flapsym_doman2009_hover_trim_points(size_t n, const double *const in[], cons
         const double A = in[0][10];
         const int code = (((k_L - k_L) + (A - A)) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; first < n; ++first) {
+            for (first = 0u; (status != NULL) && (first < n); ++first) {
                 status[first] = code;
             }
             return (int)n;
@@ -1008,12 +1025,7 @@ int flapsym_doman2009_hover_trim_points(size_t n, const double *const in[], cons
                 }
             }
         }
-        flapsym_doman2009_hover_trim_block(first, count, in, stride, out, status, shared, stride[0] != 0);
-    }
-    for (first = 0u; first < n; ++first) {
-        if (status[first] != FLAPSYM_OK) {
-            ++refused;
-        }
+        refused += flapsym_doman2009_hover_trim_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     return refused;
 }
@@ -1028,9 +1040,10 @@ static void flapsym_schenato2003_params_from_geometry_shared(const double *p_in,
     shared[0] = FLAPSYM_REAL(0.25)*A_w*C*rho_a*(L*L);
 }
 
-/* flapsym_schenato2003_params_from_geometry at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
+/* flapsym_schenato2003_params_from_geometry at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK);
+   returns how many of them it refused. */
 FLAPSYM_POINTS_CLONES
-static void flapsym_schenato2003_params_from_geometry_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
+static int flapsym_schenato2003_params_from_geometry_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
     double *const out[], int status[], const double shared[1u*FLAPSYM_POINTS_BLOCK],
     int per_point)
 {
@@ -1046,6 +1059,7 @@ static void flapsym_schenato2003_params_from_geometry_block(size_t first, size_t
     double block[7u*FLAPSYM_POINTS_BLOCK];
     int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
+    int refused = 0;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_L[lane] = in[0][(point*stride[0]) + 3];
@@ -1129,8 +1143,14 @@ static void flapsym_schenato2003_params_from_geometry_block(size_t first, size_t
         out[0][((first + lane)*7u) + 4u] = block[(4u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*7u) + 5u] = block[(5u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*7u) + 6u] = block[(6u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = codes[lane];
+        refused += (codes[lane] != FLAPSYM_OK) ? 1 : 0;
     }
+    if (status != NULL) {
+        for (lane = 0u; lane < count; ++lane) {
+            status[first + lane] = codes[lane];
+        }
+    }
+    return refused;
 }
 
 int flapsym_schenato2003_params_from_geometry_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
@@ -1154,7 +1174,7 @@ int flapsym_schenato2003_params_from_geometry_points(size_t n, const double *con
         const double Q = in[0][8];
         const int code = ((((((rho_a - rho_a) + (C - C)) + (A_w - A_w)) + ((L - L) + (A_0 - A_0))) + (((T - T) + (K_DC - K_DC)) + ((omega_n - omega_n) + (Q - Q)))) == FLAPSYM_REAL(0.0)) ? (((rho_a > FLAPSYM_REAL(0.0)) & (C > FLAPSYM_REAL(0.0)) & (A_w > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0)) & (K_DC > FLAPSYM_REAL(0.0)) & (omega_n > FLAPSYM_REAL(0.0)) & (Q > FLAPSYM_REAL(0.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; first < n; ++first) {
+            for (first = 0u; (status != NULL) && (first < n); ++first) {
                 status[first] = code;
             }
             return (int)n;
@@ -1176,12 +1196,7 @@ int flapsym_schenato2003_params_from_geometry_points(size_t n, const double *con
                 }
             }
         }
-        flapsym_schenato2003_params_from_geometry_block(first, count, in, stride, out, status, shared, stride[0] != 0);
-    }
-    for (first = 0u; first < n; ++first) {
-        if (status[first] != FLAPSYM_OK) {
-            ++refused;
-        }
+        refused += flapsym_schenato2003_params_from_geometry_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     return refused;
 }
@@ -1202,9 +1217,10 @@ static void flapsym_schenato2003_average_wrench_shared(const double *p_in, doubl
     shared[3] = x2*L;
 }
 
-/* flapsym_schenato2003_average_wrench at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
+/* flapsym_schenato2003_average_wrench at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK);
+   returns how many of them it refused. */
 FLAPSYM_POINTS_CLONES
-static void flapsym_schenato2003_average_wrench_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
+static int flapsym_schenato2003_average_wrench_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
     double *const out[], int status[], const double shared[4u*FLAPSYM_POINTS_BLOCK],
     int per_point)
 {
@@ -1221,6 +1237,7 @@ static void flapsym_schenato2003_average_wrench_block(size_t first, size_t count
     double block[6u*FLAPSYM_POINTS_BLOCK];
     int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
+    int refused = 0;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_A_0[lane] = in[0][(point*stride[0]) + 2];
@@ -1339,8 +1356,14 @@ static void flapsym_schenato2003_average_wrench_block(size_t first, size_t count
         out[0][((first + lane)*6u) + 3u] = block[(3u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*6u) + 4u] = block[(4u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*6u) + 5u] = block[(5u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = codes[lane];
+        refused += (codes[lane] != FLAPSYM_OK) ? 1 : 0;
     }
+    if (status != NULL) {
+        for (lane = 0u; lane < count; ++lane) {
+            status[first + lane] = codes[lane];
+        }
+    }
+    return refused;
 }
 
 int flapsym_schenato2003_average_wrench_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
@@ -1359,7 +1382,7 @@ int flapsym_schenato2003_average_wrench_points(size_t n, const double *const in[
         const double T = in[0][3];
         const int code = ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; first < n; ++first) {
+            for (first = 0u; (status != NULL) && (first < n); ++first) {
                 status[first] = code;
             }
             return (int)n;
@@ -1381,12 +1404,7 @@ int flapsym_schenato2003_average_wrench_points(size_t n, const double *const in[
                 }
             }
         }
-        flapsym_schenato2003_average_wrench_block(first, count, in, stride, out, status, shared, stride[0] != 0);
-    }
-    for (first = 0u; first < n; ++first) {
-        if (status[first] != FLAPSYM_OK) {
-            ++refused;
-        }
+        refused += flapsym_schenato2003_average_wrench_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     return refused;
 }
@@ -1407,9 +1425,10 @@ static void flapsym_schenato2003_average_wrench_jacobian_shared(const double *p_
     shared[3] = x2*L;
 }
 
-/* flapsym_schenato2003_average_wrench_jacobian at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
+/* flapsym_schenato2003_average_wrench_jacobian at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK);
+   returns how many of them it refused. */
 FLAPSYM_POINTS_CLONES
-static void flapsym_schenato2003_average_wrench_jacobian_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
+static int flapsym_schenato2003_average_wrench_jacobian_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
     double *const out[], int status[], const double shared[4u*FLAPSYM_POINTS_BLOCK],
     int per_point)
 {
@@ -1426,6 +1445,7 @@ static void flapsym_schenato2003_average_wrench_jacobian_block(size_t first, siz
     double block[36u*FLAPSYM_POINTS_BLOCK];
     int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
+    int refused = 0;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_A_0[lane] = in[0][(point*stride[0]) + 2];
@@ -1644,8 +1664,14 @@ static void flapsym_schenato2003_average_wrench_jacobian_block(size_t first, siz
         out[0][((first + lane)*36u) + 33u] = block[(33u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*36u) + 34u] = block[(34u*FLAPSYM_POINTS_BLOCK) + lane];
         out[0][((first + lane)*36u) + 35u] = block[(35u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = codes[lane];
+        refused += (codes[lane] != FLAPSYM_OK) ? 1 : 0;
     }
+    if (status != NULL) {
+        for (lane = 0u; lane < count; ++lane) {
+            status[first + lane] = codes[lane];
+        }
+    }
+    return refused;
 }
 
 int flapsym_schenato2003_average_wrench_jacobian_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
@@ -1664,7 +1690,7 @@ int flapsym_schenato2003_average_wrench_jacobian_points(size_t n, const double *
         const double T = in[0][3];
         const int code = ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; first < n; ++first) {
+            for (first = 0u; (status != NULL) && (first < n); ++first) {
                 status[first] = code;
             }
             return (int)n;
@@ -1686,12 +1712,7 @@ int flapsym_schenato2003_average_wrench_jacobian_points(size_t n, const double *
                 }
             }
         }
-        flapsym_schenato2003_average_wrench_jacobian_block(first, count, in, stride, out, status, shared, stride[0] != 0);
-    }
-    for (first = 0u; first < n; ++first) {
-        if (status[first] != FLAPSYM_OK) {
-            ++refused;
-        }
+        refused += flapsym_schenato2003_average_wrench_jacobian_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     return refused;
 }
@@ -1723,9 +1744,10 @@ static void flapsym_schenato2003_input_map_shared(const double *p_in, double sha
     shared[11] = x8;
 }
 
-/* flapsym_schenato2003_input_map at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
+/* flapsym_schenato2003_input_map at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK);
+   returns how many of them it refused. */
 FLAPSYM_POINTS_CLONES
-static void flapsym_schenato2003_input_map_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
+static int flapsym_schenato2003_input_map_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
     double *const out[], int status[], const double shared[12u*FLAPSYM_POINTS_BLOCK],
     int per_point)
 {
@@ -1733,6 +1755,7 @@ static void flapsym_schenato2003_input_map_block(size_t first, size_t count, con
     double block[60u*FLAPSYM_POINTS_BLOCK];
     int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
+    int refused = 0;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
     }
@@ -1964,8 +1987,14 @@ static void flapsym_schenato2003_input_map_block(size_t first, size_t count, con
         out[1][((first + lane)*30u) + 27u] = block[(57u*FLAPSYM_POINTS_BLOCK) + lane];
         out[1][((first + lane)*30u) + 28u] = block[(58u*FLAPSYM_POINTS_BLOCK) + lane];
         out[1][((first + lane)*30u) + 29u] = block[(59u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = codes[lane];
+        refused += (codes[lane] != FLAPSYM_OK) ? 1 : 0;
     }
+    if (status != NULL) {
+        for (lane = 0u; lane < count; ++lane) {
+            status[first + lane] = codes[lane];
+        }
+    }
+    return refused;
 }
 
 int flapsym_schenato2003_input_map_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
@@ -1981,7 +2010,7 @@ int flapsym_schenato2003_input_map_points(size_t n, const double *const in[], co
         const double A_0 = in[0][2];
         const int code = ((A_0 - A_0) == FLAPSYM_REAL(0.0)) ? (((A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; first < n; ++first) {
+            for (first = 0u; (status != NULL) && (first < n); ++first) {
                 status[first] = code;
             }
             return (int)n;
@@ -2003,12 +2032,7 @@ int flapsym_schenato2003_input_map_points(size_t n, const double *const in[], co
                 }
             }
         }
-        flapsym_schenato2003_input_map_block(first, count, in, stride, out, status, shared, stride[0] != 0);
-    }
-    for (first = 0u; first < n; ++first) {
-        if (status[first] != FLAPSYM_OK) {
-            ++refused;
-        }
+        refused += flapsym_schenato2003_input_map_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     return refused;
 }
@@ -2021,9 +2045,10 @@ static void flapsym_schenato2003_hover_trim_shared(const double *p_in, double sh
     shared[0] = A_0*FLAPSYM_SQRT(F);
 }
 
-/* flapsym_schenato2003_hover_trim at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK). */
+/* flapsym_schenato2003_hover_trim at points first .. first + count - 1 (1 <= count <= FLAPSYM_POINTS_BLOCK);
+   returns how many of them it refused. */
 FLAPSYM_POINTS_CLONES
-static void flapsym_schenato2003_hover_trim_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
+static int flapsym_schenato2003_hover_trim_block(size_t first, size_t count, const double *const in[], const ptrdiff_t stride[],
     double *const out[], int status[], const double shared[1u*FLAPSYM_POINTS_BLOCK],
     int per_point)
 {
@@ -2038,6 +2063,7 @@ static void flapsym_schenato2003_hover_trim_block(size_t first, size_t count, co
     double block[14u*FLAPSYM_POINTS_BLOCK];
     int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
+    int refused = 0;
     for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
         const ptrdiff_t point = flapsym_points_lane(first, lane, count);
         points_F[lane] = in[0][(point*stride[0]) + 0];
@@ -2160,8 +2186,14 @@ static void flapsym_schenato2003_hover_trim_block(size_t first, size_t count, co
         out[2][((first + lane)*7u) + 4u] = block[(11u*FLAPSYM_POINTS_BLOCK) + lane];
         out[2][((first + lane)*7u) + 5u] = block[(12u*FLAPSYM_POINTS_BLOCK) + lane];
         out[2][((first + lane)*7u) + 6u] = block[(13u*FLAPSYM_POINTS_BLOCK) + lane];
-        status[first + lane] = codes[lane];
+        refused += (codes[lane] != FLAPSYM_OK) ? 1 : 0;
     }
+    if (status != NULL) {
+        for (lane = 0u; lane < count; ++lane) {
+            status[first + lane] = codes[lane];
+        }
+    }
+    return refused;
 }
 
 int flapsym_schenato2003_hover_trim_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
@@ -2182,7 +2214,7 @@ int flapsym_schenato2003_hover_trim_points(size_t n, const double *const in[], c
         const double Q = in[0][6];
         const int code = (((((F - F) + (L - L)) + (A_0 - A_0)) + (((K_DC - K_DC) + (omega_n - omega_n)) + (Q - Q))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (K_DC > FLAPSYM_REAL(0.0)) & (omega_n > FLAPSYM_REAL(0.0)) & (Q > FLAPSYM_REAL(0.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; first < n; ++first) {
+            for (first = 0u; (status != NULL) && (first < n); ++first) {
                 status[first] = code;
             }
             return (int)n;
@@ -2204,12 +2236,7 @@ int flapsym_schenato2003_hover_trim_points(size_t n, const double *const in[], c
                 }
             }
         }
-        flapsym_schenato2003_hover_trim_block(first, count, in, stride, out, status, shared, stride[0] != 0);
-    }
-    for (first = 0u; first < n; ++first) {
-        if (status[first] != FLAPSYM_OK) {
-            ++refused;
-        }
+        refused += flapsym_schenato2003_hover_trim_block(first, count, in, stride, out, status, shared, stride[0] != 0);
     }
     return refused;
 }

@@ -31,8 +31,11 @@ int flapsym_doman2009_stroke_points(size_t n, const double *const in[], const pt
         p.dz_L = p_in[9];
         p.A = p_in[10];
         p.eta = p_in[11];
-        status[i] = flapsym_doman2009_stroke(&p, in[1][(ptrdiff_t)i * stride[1]], in[2][(ptrdiff_t)i * stride[2]], in[3][(ptrdiff_t)i * stride[3]], out[0] + (i * 1u), out[1] + (i * 1u));
-        if (status[i] != FLAPSYM_OK) {
+        const int code = flapsym_doman2009_stroke(&p, in[1][(ptrdiff_t)i * stride[1]], in[2][(ptrdiff_t)i * stride[2]], in[3][(ptrdiff_t)i * stride[3]], out[0] + (i * 1u), out[1] + (i * 1u));
+        if (status != NULL) {
+            status[i] = code;
+        }
+        if (code != FLAPSYM_OK) {
             ++refused;
         }
     }
@@ -58,8 +61,11 @@ int flapsym_doman2009_instantaneous_wrench_points(size_t n, const double *const 
         p.dz_L = p_in[9];
         p.A = p_in[10];
         p.eta = p_in[11];
-        status[i] = flapsym_doman2009_instantaneous_wrench(&p, in[1] + ((ptrdiff_t)i * stride[1]), in[2][(ptrdiff_t)i * stride[2]], out[0] + (i * 6u));
-        if (status[i] != FLAPSYM_OK) {
+        const int code = flapsym_doman2009_instantaneous_wrench(&p, in[1] + ((ptrdiff_t)i * stride[1]), in[2][(ptrdiff_t)i * stride[2]], out[0] + (i * 6u));
+        if (status != NULL) {
+            status[i] = code;
+        }
+        if (code != FLAPSYM_OK) {
             ++refused;
         }
     }
@@ -85,8 +91,11 @@ int flapsym_doman2009_allocation_points(size_t n, const double *const in[], cons
         p.dz_L = p_in[9];
         p.A = p_in[10];
         p.eta = p_in[11];
-        status[i] = flapsym_doman2009_allocation(&p, in[1][(ptrdiff_t)i * stride[1]], out[0] + (i * 25u), out[1] + (i * 25u));
-        if (status[i] != FLAPSYM_OK) {
+        const int code = flapsym_doman2009_allocation(&p, in[1][(ptrdiff_t)i * stride[1]], out[0] + (i * 25u), out[1] + (i * 25u));
+        if (status != NULL) {
+            status[i] = code;
+        }
+        if (code != FLAPSYM_OK) {
             ++refused;
         }
     }
@@ -122,8 +131,11 @@ int flapsym_doman2009_flight_dynamics_points(size_t n, const double *const in[],
         body.J_xy = body_in[5];
         body.J_xz = body_in[6];
         body.J_yz = body_in[7];
-        status[i] = flapsym_doman2009_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3][(ptrdiff_t)i * stride[3]], in[4][(ptrdiff_t)i * stride[4]], in[5][(ptrdiff_t)i * stride[5]], in[6] + ((ptrdiff_t)i * stride[6]), out[0] + (i * 13u));
-        if (status[i] != FLAPSYM_OK) {
+        const int code = flapsym_doman2009_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3][(ptrdiff_t)i * stride[3]], in[4][(ptrdiff_t)i * stride[4]], in[5][(ptrdiff_t)i * stride[5]], in[6] + ((ptrdiff_t)i * stride[6]), out[0] + (i * 13u));
+        if (status != NULL) {
+            status[i] = code;
+        }
+        if (code != FLAPSYM_OK) {
             ++refused;
         }
     }
@@ -159,8 +171,11 @@ int flapsym_doman2009_averaged_flight_dynamics_points(size_t n, const double *co
         body.J_xy = body_in[5];
         body.J_xz = body_in[6];
         body.J_yz = body_in[7];
-        status[i] = flapsym_doman2009_averaged_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3] + ((ptrdiff_t)i * stride[3]), out[0] + (i * 13u));
-        if (status[i] != FLAPSYM_OK) {
+        const int code = flapsym_doman2009_averaged_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3] + ((ptrdiff_t)i * stride[3]), out[0] + (i * 13u));
+        if (status != NULL) {
+            status[i] = code;
+        }
+        if (code != FLAPSYM_OK) {
             ++refused;
         }
     }
@@ -181,8 +196,11 @@ int flapsym_schenato2003_stroke_points(size_t n, const double *const in[], const
         p.K_DC = p_in[4];
         p.omega_n = p_in[5];
         p.Q = p_in[6];
-        status[i] = flapsym_schenato2003_stroke(&p, in[1][(ptrdiff_t)i * stride[1]], in[2][(ptrdiff_t)i * stride[2]], in[3][(ptrdiff_t)i * stride[3]], in[4][(ptrdiff_t)i * stride[4]], out[0] + (i * 1u), out[1] + (i * 1u));
-        if (status[i] != FLAPSYM_OK) {
+        const int code = flapsym_schenato2003_stroke(&p, in[1][(ptrdiff_t)i * stride[1]], in[2][(ptrdiff_t)i * stride[2]], in[3][(ptrdiff_t)i * stride[3]], in[4][(ptrdiff_t)i * stride[4]], out[0] + (i * 1u), out[1] + (i * 1u));
+        if (status != NULL) {
+            status[i] = code;
+        }
+        if (code != FLAPSYM_OK) {
             ++refused;
         }
     }
@@ -203,8 +221,11 @@ int flapsym_schenato2003_instantaneous_wrench_points(size_t n, const double *con
         p.K_DC = p_in[4];
         p.omega_n = p_in[5];
         p.Q = p_in[6];
-        status[i] = flapsym_schenato2003_instantaneous_wrench(&p, in[1] + ((ptrdiff_t)i * stride[1]), in[2][(ptrdiff_t)i * stride[2]], out[0] + (i * 6u));
-        if (status[i] != FLAPSYM_OK) {
+        const int code = flapsym_schenato2003_instantaneous_wrench(&p, in[1] + ((ptrdiff_t)i * stride[1]), in[2][(ptrdiff_t)i * stride[2]], out[0] + (i * 6u));
+        if (status != NULL) {
+            status[i] = code;
+        }
+        if (code != FLAPSYM_OK) {
             ++refused;
         }
     }
@@ -235,8 +256,11 @@ int flapsym_schenato2003_flight_dynamics_points(size_t n, const double *const in
         body.J_xy = body_in[5];
         body.J_xz = body_in[6];
         body.J_yz = body_in[7];
-        status[i] = flapsym_schenato2003_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3][(ptrdiff_t)i * stride[3]], in[4] + ((ptrdiff_t)i * stride[4]), out[0] + (i * 13u));
-        if (status[i] != FLAPSYM_OK) {
+        const int code = flapsym_schenato2003_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3][(ptrdiff_t)i * stride[3]], in[4] + ((ptrdiff_t)i * stride[4]), out[0] + (i * 13u));
+        if (status != NULL) {
+            status[i] = code;
+        }
+        if (code != FLAPSYM_OK) {
             ++refused;
         }
     }
@@ -267,8 +291,11 @@ int flapsym_schenato2003_averaged_flight_dynamics_points(size_t n, const double 
         body.J_xy = body_in[5];
         body.J_xz = body_in[6];
         body.J_yz = body_in[7];
-        status[i] = flapsym_schenato2003_averaged_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3] + ((ptrdiff_t)i * stride[3]), out[0] + (i * 13u));
-        if (status[i] != FLAPSYM_OK) {
+        const int code = flapsym_schenato2003_averaged_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3] + ((ptrdiff_t)i * stride[3]), out[0] + (i * 13u));
+        if (status != NULL) {
+            status[i] = code;
+        }
+        if (code != FLAPSYM_OK) {
             ++refused;
         }
     }
