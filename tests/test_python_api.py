@@ -345,25 +345,15 @@ def test_a_point_loop_without_statuses_counts_what_it_refuses_and_writes_the_sam
     first = f.input_names[0]
     for k in bad:
         stacked[first][k] = np.nan if stacked[first].ndim == 1 else stacked[first][k] * np.nan
-    arrays = [np.ascontiguousarray(stacked[i], dtype=float) for i in f.input_names]
+    arrays = [np.asarray(stacked[i], dtype=float) for i in f.input_names]
     n = len(samples)
-    inputs, rows, outputs, _, loop_name = f._plan
-    native = points._native()
-    ffi = native.ffi
-    loop = getattr(native.lib, loop_name)
-    columns = [ffi.from_buffer("double[]", a) for a in arrays]
-    strides = [1 if r is None else r for r in rows]
     results = []
-    for keep in (True, False):
-        out = [np.zeros((n, *row)) for _, row in outputs]
-        status = np.full(n, 7, np.intc)
-        refused = loop(n, columns, strides, [ffi.from_buffer("double[]", o) for o in out],
-                       ffi.from_buffer("int[]", status) if keep else ffi.NULL)
-        results.append((refused, out, status))
-    (kept, out_kept, status), (counted, out_counted, untouched) = results
+    for status in (np.full(n, 7, np.intc), None):  # the API's own call of the loop, statuses kept or not
+        out = [np.zeros((n, *row)) for _, row in f._plan[2]]
+        results.append((f._run(n, (n,), arrays, out, status), out, status))
+    (kept, out_kept, status), (counted, out_counted, _) = results
     assert kept == counted == len(bad)
     assert set(np.flatnonzero(status)) == bad
-    assert (untouched == 7).all()
     good = [k for k in range(n) if k not in bad]
     for a, b in zip(out_kept, out_counted):
         np.testing.assert_array_equal(a[good], b[good])

@@ -236,8 +236,10 @@ int flapsym_doman2009_params_from_geometry_points(size_t n, const double *const 
         const double eta = in[0][11];
         const int code = ((((((R - R) + (b - b)) + (c - c)) + (((alpha - alpha) + (rho - rho)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((R > FLAPSYM_REAL(0.0)) & (b > FLAPSYM_REAL(0.0)) & (b < R) & (c > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (rho > FLAPSYM_REAL(0.0)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; (status != NULL) && (first < n); ++first) {
-                status[first] = code;
+            if (status != NULL) {
+                for (first = 0u; first < n; ++first) {
+                    status[first] = code;
+                }
             }
             return (int)n;
         }
@@ -506,8 +508,10 @@ int flapsym_doman2009_average_wrench_points(size_t n, const double *const in[], 
         const double eta = in[0][11];
         const int code = ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (k_D > FLAPSYM_REAL(0.0)) & (y_cp > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; (status != NULL) && (first < n); ++first) {
-                status[first] = code;
+            if (status != NULL) {
+                for (first = 0u; first < n; ++first) {
+                    status[first] = code;
+                }
             }
             return (int)n;
         }
@@ -843,8 +847,10 @@ int flapsym_doman2009_average_wrench_jacobian_points(size_t n, const double *con
         const double eta = in[0][11];
         const int code = ((((((k_L - k_L) + (k_D - k_D)) + (x_cp - x_cp)) + (((y_cp - y_cp) + (alpha - alpha)) + (w - w))) + ((((dx_R - dx_R) + (dz_R - dz_R)) + (dx_L - dx_L)) + (((dz_L - dz_L) + (A - A)) + (eta - eta)))) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (k_D > FLAPSYM_REAL(0.0)) & (y_cp > FLAPSYM_REAL(0.0)) & (alpha > FLAPSYM_REAL(0.0)) & (alpha < FLAPSYM_REAL(1.57079632679489661923)) & (w > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0)) & (FLAPSYM_FABS(eta) < FLAPSYM_REAL(1.57079632679489661923))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; (status != NULL) && (first < n); ++first) {
-                status[first] = code;
+            if (status != NULL) {
+                for (first = 0u; first < n; ++first) {
+                    status[first] = code;
+                }
             }
             return (int)n;
         }
@@ -1003,8 +1009,10 @@ int flapsym_doman2009_hover_trim_points(size_t n, const double *const in[], cons
         const double A = in[0][10];
         const int code = (((k_L - k_L) + (A - A)) == FLAPSYM_REAL(0.0)) ? (((k_L > FLAPSYM_REAL(0.0)) & (A > FLAPSYM_REAL(0.0)) & (A <= FLAPSYM_REAL(3.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; (status != NULL) && (first < n); ++first) {
-                status[first] = code;
+            if (status != NULL) {
+                for (first = 0u; first < n; ++first) {
+                    status[first] = code;
+                }
             }
             return (int)n;
         }
@@ -1174,8 +1182,10 @@ int flapsym_schenato2003_params_from_geometry_points(size_t n, const double *con
         const double Q = in[0][8];
         const int code = ((((((rho_a - rho_a) + (C - C)) + (A_w - A_w)) + ((L - L) + (A_0 - A_0))) + (((T - T) + (K_DC - K_DC)) + ((omega_n - omega_n) + (Q - Q)))) == FLAPSYM_REAL(0.0)) ? (((rho_a > FLAPSYM_REAL(0.0)) & (C > FLAPSYM_REAL(0.0)) & (A_w > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0)) & (K_DC > FLAPSYM_REAL(0.0)) & (omega_n > FLAPSYM_REAL(0.0)) & (Q > FLAPSYM_REAL(0.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; (status != NULL) && (first < n); ++first) {
-                status[first] = code;
+            if (status != NULL) {
+                for (first = 0u; first < n; ++first) {
+                    status[first] = code;
+                }
             }
             return (int)n;
         }
@@ -1382,8 +1392,10 @@ int flapsym_schenato2003_average_wrench_points(size_t n, const double *const in[
         const double T = in[0][3];
         const int code = ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; (status != NULL) && (first < n); ++first) {
-                status[first] = code;
+            if (status != NULL) {
+                for (first = 0u; first < n; ++first) {
+                    status[first] = code;
+                }
             }
             return (int)n;
         }
@@ -1690,8 +1702,10 @@ int flapsym_schenato2003_average_wrench_jacobian_points(size_t n, const double *
         const double T = in[0][3];
         const int code = ((((F - F) + (L - L)) + ((A_0 - A_0) + (T - T))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (T > FLAPSYM_REAL(0.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; (status != NULL) && (first < n); ++first) {
-                status[first] = code;
+            if (status != NULL) {
+                for (first = 0u; first < n; ++first) {
+                    status[first] = code;
+                }
             }
             return (int)n;
         }
@@ -2010,8 +2024,10 @@ int flapsym_schenato2003_input_map_points(size_t n, const double *const in[], co
         const double A_0 = in[0][2];
         const int code = ((A_0 - A_0) == FLAPSYM_REAL(0.0)) ? (((A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; (status != NULL) && (first < n); ++first) {
-                status[first] = code;
+            if (status != NULL) {
+                for (first = 0u; first < n; ++first) {
+                    status[first] = code;
+                }
             }
             return (int)n;
         }
@@ -2214,8 +2230,10 @@ int flapsym_schenato2003_hover_trim_points(size_t n, const double *const in[], c
         const double Q = in[0][6];
         const int code = (((((F - F) + (L - L)) + (A_0 - A_0)) + (((K_DC - K_DC) + (omega_n - omega_n)) + (Q - Q))) == FLAPSYM_REAL(0.0)) ? (((F > FLAPSYM_REAL(0.0)) & (L > FLAPSYM_REAL(0.0)) & (A_0 > FLAPSYM_REAL(0.0)) & (A_0 <= FLAPSYM_REAL(1.57079632679489661923)) & (K_DC > FLAPSYM_REAL(0.0)) & (omega_n > FLAPSYM_REAL(0.0)) & (Q > FLAPSYM_REAL(0.0))) ? FLAPSYM_OK : FLAPSYM_ERR_DOMAIN) : FLAPSYM_ERR_NONFINITE;
         if (code != FLAPSYM_OK) {
-            for (first = 0u; (status != NULL) && (first < n); ++first) {
-                status[first] = code;
+            if (status != NULL) {
+                for (first = 0u; first < n; ++first) {
+                    status[first] = code;
+                }
             }
             return (int)n;
         }
