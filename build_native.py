@@ -16,7 +16,7 @@ from cffi import FFI
 
 ROOT = Path(__file__).resolve().parent
 sys.path.insert(0, str(ROOT))
-from flapsym import native_sources  # noqa: E402  (the package is not installed while it is being built)
+from flapsym.runtime import native_sources  # noqa: E402  (the package is not installed while it is being built)
 
 GENERATED = ROOT / "generated"
 FLAGS = ["-O2", "-std=c99"]

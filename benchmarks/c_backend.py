@@ -43,7 +43,7 @@ import casadi as ca  # noqa: E402
 import numpy as np  # noqa: E402
 import sympy as sp  # noqa: E402
 
-from flapsym.codegen.c import bessel  # noqa: E402
+from flapsym.codegen.backends.c import bessel  # noqa: E402
 from flapsym.derivation.doman2009 import model  # noqa: E402
 from flapsym.derivation.doman2009 import symbols as s  # noqa: E402
 
@@ -714,7 +714,7 @@ S_CASADI_ARGS = {
 
 def schenato_functions() -> dict[str, tuple[list[list[sp.Symbol]], list[sp.Expr]]]:
     """name -> (input groups in the C argument order, outputs): the model expressions the C backend and
-    codegen/casadi_backend/schenato2003.py both generate from; time reduced modulo T as our C does."""
+    codegen/backends/casadi/schenato2003.py both generate from; time reduced modulo T as our C does."""
     from flapsym.derivation.schenato2003 import model as sm
     from flapsym.derivation.schenato2003 import symbols as ss
 
@@ -732,7 +732,7 @@ def schenato_functions() -> dict[str, tuple[list[list[sp.Symbol]], list[sp.Expr]
 
 def schenato_casadi(directory: Path, real: str) -> Path:
     """CasADi's C of the same expressions, through the CasADi backend's own Translator, cse on."""
-    from flapsym.codegen.casadi_backend.translator import Translator
+    from flapsym.codegen.backends.casadi.translator import Translator
 
     cg = ca.CodeGenerator(f"casadi_{real}.c", {"with_header": True, "casadi_real": real})
     for name, (groups, outputs) in schenato_functions().items():
@@ -801,7 +801,7 @@ def schenato_report(m: dict) -> list[str]:
     lines = ["### schenato2003", "",
              "The same measurements (64 random admissible input sets: 0.3 <= rho <= 0.7, |kappa|, |gamma| <= 0.3, "
              "T from 1/300 to 1/50 s, 0 <= t < T). CasADi's functions are built from the same SymPy model "
-             "expressions through the CasADi backend's `Translator` (`codegen/casadi_backend/`), `cse` on, with "
+             "expressions through the CasADi backend's `Translator` (`codegen/backends/casadi/`), `cse` on, with "
              "t reduced modulo T as ours does; the C++ peers get the same expressions. The peers' `input_map` "
              "takes A_0 alone; ours reads and checks it from the params struct.", ""]
     lines += peer_report.timing_table(S_NAMES, timing, peers.peers())
@@ -956,7 +956,7 @@ def report(timing, lamb, ops, sizes, schenato: dict, loads: tuple[str, str]) -> 
               "check struct and many-value inputs against their constant bounds from `static const` tables by "
               "one shared loop (`FLAPSYM_COMPACT_CHECKS`, `flapsym_check_domains`), sum the averages' terms "
               "from tables of index triples (`flapsym_combine`) and take E's entries from the averages' "
-              "coefficient subroutine; the `-O2` build timed above does each in line (codegen/c/README.md, "
+              "coefficient subroutine; the `-O2` build timed above does each in line (codegen/backends/c/README.md, "
               f"\"Two builds from one source\"); literal pools are in `.text` and counted there. CasADi {sizes['casadi_rodata']} bytes of `.rodata` and {sizes['casadi_total_computational']} bytes of computation "
               f"(helpers: {helpers}), {sizes['casadi_total']} bytes with its interface functions "
               "(names, sparsity patterns, work sizes).",

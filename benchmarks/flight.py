@@ -1,5 +1,5 @@
 """Benchmark of the flight simulator: wingbeats per second of the instantaneous 6-DOF model on the generated
-functions (codegen/flight: CasADi's CVODES on generated/casadi/<paper>_flight_dynamics.casadi, interval by
+functions (simulator: CasADi's CVODES on generated/casadi/<paper>_flight_dynamics.casadi, interval by
 interval between kinks) against the approach a user takes without flapsym: SciPy's solve_ivp (DOP853) on a
 lambdify-ed right-hand side of the same SymPy model (derivation/<paper>/flight.py, lambdify with cse,
 NumPy), at the same tolerance, given the same help (split at the same kinks, the same evaluation inside
@@ -28,10 +28,10 @@ import numpy as np  # noqa: E402
 import sympy as sp  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
-from flapsym.codegen.flight import integrate  # noqa: E402
-from flapsym.codegen.flight.open_loop import OFFSETS  # noqa: E402
-from flapsym.codegen.flight.vehicle import DEFAULT_VEHICLES, craft  # noqa: E402
-from flapsym.codegen.vehicles import load  # noqa: E402
+from flapsym.simulator import integrate  # noqa: E402
+from flapsym.simulator.open_loop import OFFSETS  # noqa: E402
+from flapsym.simulator.craft import DEFAULT_VEHICLES, craft  # noqa: E402
+from flapsym.runtime.vehicle_files import load  # noqa: E402
 from flapsym.derivation import papers  # noqa: E402
 
 PAPERS = ("doman2009", "schenato2003")
@@ -71,7 +71,7 @@ def fly_peer(c, fn, x0, u, t_end: float, tol: float) -> tuple[np.ndarray, int]:
 def measure(paper: str, wingbeats: int, peer_wingbeats: int, tol: float) -> dict:
     c = craft(paper, load(DEFAULT_VEHICLES[paper]))
     u = c.inputs(OFFSETS[paper])
-    ours = integrate.dynamics(paper, averaged=False, tol=tol)
+    ours = integrate.dynamics(c, averaged=False, tol=tol)
     integrate.fly(c, ours, c.x_hover, u, c.period)  # warm
     t0 = time.perf_counter()
     fn = peer_rhs(paper)
@@ -105,7 +105,7 @@ def simulate_time(paper: str, scenario: str, *extra: str) -> tuple[float, float]
 
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    done = subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", "simulate", "--paper", paper, "--scenario", scenario,
+    done = subprocess.run([sys.executable, "-m", "flapsym.cli.main", "simulate", "--paper", paper, "--scenario", scenario,
                            "--quiet", *extra], cwd=ROOT, capture_output=True, text=True)
     wall = time.perf_counter() - start
     if done.returncode != 0:
@@ -136,7 +136,7 @@ def report(results: list[dict], sims: dict, loads) -> str:
              "Wingbeats of the instantaneous 6-DOF model simulated per second of the process's CPU time (each "
              f"side's best of {ROUNDS} rounds, the two in alternation; the vehicle files' vehicles at "
              "their hover trim plus the open-loop input offset, from rest at the hover attitude). Ours: "
-             "`codegen.flight` with CasADi's CVODES (Adams) on the generated "
+             "`flapsym.simulator` with CasADi's CVODES (Adams) on the generated "
              "`<paper>_flight_dynamics.casadi`, one integration per interval between kinks. Peer: SciPy "
              "`solve_ivp` (DOP853) on the same SymPy model lambdify-ed (NumPy, cse), given the same kinks, "
              "the same evaluation of each interval's ends just inside it, the same quaternion projection. "
@@ -180,7 +180,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     loads = [" ".join(f"{x:.2f}" for x in os.getloadavg())]
     results = [measure(p, args.wingbeats, max(args.wingbeats // 10, 2), integrate.TOLERANCE) for p in PAPERS]
-    from flapsym.codegen.flight.command import SCENARIOS
+    from flapsym.cli.simulate import SCENARIOS
 
     runs = [(p, s) for p in PAPERS for s in SCENARIOS] + [(p, "hover", "--jobs", "2") for p in PAPERS]
     sims = {run: simulate_time(*run) for run in runs}

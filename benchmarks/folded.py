@@ -33,8 +33,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from flapsym.codegen import hover_trim  # noqa: E402
-from flapsym.codegen.vehicles import default_files, load  # noqa: E402
+from flapsym.codegen.backends import vehicles as hover_trim  # noqa: E402
+from flapsym.runtime.vehicle_files import default_files, load  # noqa: E402
 from sine_cosine import without_trig  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"

@@ -1,11 +1,11 @@
 """MISRA C:2012 findings of the generated C against CasADi's C of the same functions (cppcheck's MISRA addon).
 
-Ours: every .c and .h under generated/c, in each build configuration of codegen/c/misra.py (double and
+Ours: every .c and .h under generated/c, in each build configuration of codegen/backends/c/misra.py (double and
 float, in-line and size-optimised checks), and their union (a finding in several configurations counted
 once). CasADi's: the C the C backend's benchmark times (benchmarks/c_backend.py: CasADi's code generator
 over the same SymPy model expressions, cse on), one file per paper, each checked alone (the two define
 the same external names, so they are not one program) with casadi_real double and float; the two papers'
-counts are summed. Categories are MISRA's (codegen/c/misra.py); "deviated" counts the advisory findings
+counts are summed. Categories are MISRA's (codegen/backends/c/misra.py); "deviated" counts the advisory findings
 under a deviation of our compliance record. Results go to BENCHMARKS.md under "## MISRA C:2012".
 
     python benchmarks/misra.py [--no-write] [--generated DIR] [--before REVISION]
@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from flapsym.codegen.c import misra  # noqa: E402
+from flapsym.codegen.backends.c import misra  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"
 PAPER_UNITS = {"doman2009", "schenato2003", "real", "status"}  # what CasADi's C of the same functions stands for
@@ -89,9 +89,9 @@ def report(ours: misra.Report, casadi: dict[str, misra.Report], version: str,
              "of each rule and its category; the rule texts are MISRA's), over every `.c` and `.h` file of "
              "`generated/c` in each build configuration, and over CasADi's C of the same functions (the C "
              "`benchmarks/c_backend.py` times, one file per paper, each checked alone, `casadi_real` double "
-             "and float; the papers' counts summed). The categories are MISRA's (`codegen/c/misra.py`); "
+             "and float; the papers' counts summed). The categories are MISRA's (`codegen/backends/c/misra.py`); "
              "\"deviated\" counts our advisory findings under a deviation of the compliance record "
-             "(`codegen/c/README.md`, \"MISRA C:2012 compliance\").", "",
+             "(`codegen/backends/c/README.md`, \"MISRA C:2012 compliance\").", "",
              "| C, configuration | mandatory | required | advisory | deviated | total |",
              "| --- | ---: | ---: | ---: | ---: | ---: |"]
     if before is not None:

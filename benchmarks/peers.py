@@ -18,7 +18,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Callable
 
-from flapsym.codegen.c import bessel
+from flapsym.codegen.backends.c import bessel
 
 EIGEN = Path("/usr/include/eigen3")
 CXXFLAGS = ["-O2", "-std=c++17", "-I", str(EIGEN)]
@@ -63,7 +63,7 @@ def peers() -> tuple[Peer, ...]:
 
 
 def j1_horner(x):
-    """J1(x) by the series the C uses (codegen/c/bessel.py: x/2 times 2 J1(x)/x in y = x^2/4, the same
+    """J1(x) by the series the C uses (codegen/backends/c/bessel.py: x/2 times 2 J1(x)/x in y = x^2/4, the same
     number of terms), in Horner's rule, in the arithmetic of x (a peer's symbolic expression). Horner's
     rule, as CasADi's side has it: Estrin's tree, written in a symbolic system, is re-associated into
     powers of x (x^4, x^8, x^16, which SymForce prints as std::pow calls)."""

@@ -70,7 +70,7 @@ CPU: list[float] = []
 
 def main() -> None:
     rows = []
-    verify = timed([PY, "-m", "flapsym.codegen.cli", "verify", "--paper", "doman2009", "--quiet"], ROOT)
+    verify = timed([PY, "-m", "flapsym.cli.main", "verify", "--paper", "doman2009", "--quiet"], ROOT)
     verify_cpu = CPU[-1]
     split = json.loads(subprocess.run([PY, "-c", SPLIT], cwd=ROOT, check=True, capture_output=True,
                                       text=True).stdout)
@@ -87,9 +87,9 @@ def main() -> None:
         proj = Path(tmp) / "flapsym"
         shutil.copytree(ROOT, proj, ignore=shutil.ignore_patterns(".venv", ".git", ".flapsym-cache", "build",
                                                                   "__pycache__", ".generated-*"))
-        cold = timed([PY, "-m", "flapsym.codegen.cli", "regenerate", "--quiet"], proj)
-        warm = timed([PY, "-m", "flapsym.codegen.cli", "regenerate", "--quiet"], proj)
-        check = timed([PY, "-m", "flapsym.codegen.cli", "regenerate", "--check", "--quiet"], proj)
+        cold = timed([PY, "-m", "flapsym.cli.main", "regenerate", "--quiet"], proj)
+        warm = timed([PY, "-m", "flapsym.cli.main", "regenerate", "--quiet"], proj)
+        check = timed([PY, "-m", "flapsym.cli.main", "regenerate", "--check", "--quiet"], proj)
     rows.append(("flapsym regenerate, cold (empty cache)", cold, "target 60 s", cold / 60.0))
     rows.append(("flapsym regenerate, warm (cached)", warm, "target 3 s; warm / cold", warm / cold))
     rows.append(("flapsym regenerate --check, warm", check, "warm / peer", check / import_sympy))

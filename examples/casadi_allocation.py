@@ -19,7 +19,8 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from flapsym.codegen import hover_trim, vehicles
+from flapsym.codegen.backends import vehicles as hover_trim
+from flapsym.runtime import vehicle_files as vehicles
 from flapsym.derivation.doman2009.symbols import PARAMS, dz_L, dz_R
 
 FUNCTIONS = Path(__file__).resolve().parents[1] / "generated" / "casadi"

@@ -26,7 +26,8 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from flapsym.codegen import hover_trim, vehicles
+from flapsym.codegen.backends import vehicles as hover_trim
+from flapsym.runtime import vehicle_files as vehicles
 from flapsym.derivation.schenato2003.symbols import A_0, INPUTS, PARAMS, L
 
 ROOT = Path(__file__).resolve().parents[1]

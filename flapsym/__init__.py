@@ -9,7 +9,7 @@ __version__ = "0.1.0"
 
 def __getattr__(name):  # flapsym.Vehicle without importing NumPy for `import flapsym`
     if name == "Vehicle":
-        from flapsym.vehicle import Vehicle
+        from flapsym.runtime.vehicle import Vehicle
 
         return Vehicle
     raise AttributeError(f"module 'flapsym' has no attribute {name!r}")

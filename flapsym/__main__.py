@@ -1,6 +1,6 @@
 """python -m flapsym: the command line."""
 import sys
 
-from flapsym.codegen.cli import main
+from flapsym.cli.main import main
 
 sys.exit(main())

@@ -2,7 +2,7 @@
 two-winged, split-cycle flapping vehicle, evaluated by the generated C library.
 
 Every function broadcasts its inputs and checks them against the declared domains first (see
-`flapsym.points`). Records are arrays with their fields along the last axis, in the C struct's order:
+`flapsym.runtime.points`). Records are arrays with their fields along the last axis, in the C struct's order:
 ``p`` = (k_L, k_D, x_cp, y_cp, alpha, w, dx_R, dz_R, dx_L, dz_L, A, eta) and ``u`` = (omega_L, delta_L,
 omega_R, delta_R). A `flapsym.Vehicle` may stand for ``p`` or ``geometry``.
 
@@ -13,7 +13,7 @@ omega_R, delta_R). A `flapsym.Vehicle` may stand for ``p`` or ``geometry``.
 """
 from __future__ import annotations
 
-from flapsym.points import Paper
+from flapsym.runtime.points import Paper
 
 _PAPER = Paper("doman2009")
 

@@ -2,13 +2,13 @@
 vehicle driven by triangle-wave strokes, evaluated by the generated C library.
 
 Every function broadcasts its inputs and checks them against the declared domains first (see
-`flapsym.points`). Records are arrays with their fields along the last axis, in the C struct's order:
+`flapsym.runtime.points`). Records are arrays with their fields along the last axis, in the C struct's order:
 ``p`` = (F, L, A_0, T, K_DC, omega_n, Q) and ``u`` = (rho_l, kappa_l, gamma_l, rho_r, kappa_r, gamma_r).
 A `flapsym.Vehicle` may stand for ``p`` or ``geometry``.
 """
 from __future__ import annotations
 
-from flapsym.points import Paper
+from flapsym.runtime.points import Paper
 
 _PAPER = Paper("schenato2003")
 

@@ -7,7 +7,7 @@ also when the call failed, so that a test sees the outputs were left alone); the
 NULL for each pointer in turn (`null:<function>:<argument> 0 <status>`), and each constant
 (`const:<name> 0 0 <bits>`). The reference is the SymPy model of the vehicle's paper (40-digit mpmath,
 tests/doman2009_reference.py, tests/schenato2003_reference.py) at the vehicle's parameters: the doubles
-codegen/hover_trim.py derives from the vehicle file, which the folded library has as constants.
+codegen/backends/vehicles derives from the vehicle file, which the folded library has as constants.
 """
 from __future__ import annotations
 
@@ -17,8 +17,8 @@ import re
 from pathlib import Path
 
 from c_library import GENERATED, header_prototypes, status_codes
-from flapsym.codegen import hover_trim
-from flapsym.codegen.vehicles import load
+from flapsym.codegen.backends import vehicles as hover_trim
+from flapsym.runtime.vehicle_files import load
 import doman2009_reference
 import schenato2003_reference
 

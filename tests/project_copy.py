@@ -20,7 +20,7 @@ def copy_project(dest: Path, source: Path = ROOT) -> Path:
 
 def run(project: Path, *args: str, seed: str = "0", **kw) -> subprocess.CompletedProcess:
     env = dict(os.environ, PYTHONHASHSEED=seed)
-    return subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", *args], cwd=project, env=env,
+    return subprocess.run([sys.executable, "-m", "flapsym.cli.main", *args], cwd=project, env=env,
                           capture_output=True, text=True, **kw)
 
 

@@ -125,9 +125,9 @@ def test_flapsym_vehicle_names_a_vehicle(tmp_path):
 def test_a_vehicle_value_outside_the_declared_domain_stops_folding():
     """The vehicle schema admits A up to J1's first zero (3.83 rad); the model's C, and so its folding,
     only to 3 rad: folding names the file, the quantity and the domain."""
-    from flapsym.codegen.c import doman2009
-    from flapsym.codegen.c.folded import FoldError, folded_library
-    from flapsym.codegen.vehicles import load
+    from flapsym.codegen.backends.c import doman2009
+    from flapsym.codegen.backends.c.folded import FoldError, folded_library
+    from flapsym.runtime.vehicle_files import load
 
     v = load(ROOT / "flapsym" / "vehicles" / "robofly.toml")
     v.values["stroke_amplitude"] = 3.5
@@ -155,10 +155,10 @@ def test_the_folded_size_optimised_build_keeps_the_general_ones_shared_subroutin
     function keeps that second program (its calls folded, renamed for the vehicle), or its Cortex-M4
     code is the in-line program's: robofly's set grew from 1928 to 2164 bytes of .text that way, over
     half the general set's 4066 (issue 15's target)."""
-    from flapsym.codegen.c import doman2009
-    from flapsym.codegen.c.folded import folded_library
-    from flapsym.codegen.c.program import Call
-    from flapsym.codegen.vehicles import load
+    from flapsym.codegen.backends.c import doman2009
+    from flapsym.codegen.backends.c.folded import folded_library
+    from flapsym.codegen.backends.c.program import Call
+    from flapsym.runtime.vehicle_files import load
 
     general = doman2009.interface()
     folded = folded_library("robofly", load(ROOT / "flapsym" / "vehicles" / "robofly.toml"), general).interface

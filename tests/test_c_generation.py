@@ -10,10 +10,10 @@ import pytest
 import sympy as sp
 
 from c_library import GENERATED, ROOT
-from flapsym.codegen.c import bessel
-from flapsym.codegen.c.printer import FlapsymCPrinter, real_literal
-from flapsym.codegen.c.program import BodyPrinter, Branch, Let, Program, check_equal
-from flapsym.codegen.c.regressor import additive_parts, linear_in_parameters
+from flapsym.codegen.backends.c import bessel
+from flapsym.codegen.backends.c.printer import FlapsymCPrinter, real_literal
+from flapsym.codegen.backends.c.program import BodyPrinter, Branch, Let, Program, check_equal
+from flapsym.codegen.backends.c.regressor import additive_parts, linear_in_parameters
 
 x, y, z = sp.symbols("x y z", real=True)
 
@@ -129,8 +129,8 @@ def test_output_is_byte_identical_under_different_hash_seeds(tmp_path):
     libraries, their units and each vehicle's folded one): it equals generated/c file for file (so
     generated/c is also current, as `flapsym regenerate --check` requires). One seed here: test_cli's
     other-machine test regenerates everything under a third."""
-    script = ("import sys; from pathlib import Path; from flapsym.codegen.c import interfaces, render\n"
-              "from flapsym.codegen.c.folded import folded_libraries; from flapsym.codegen.vehicles import default_files, load_all\n"
+    script = ("import sys; from pathlib import Path; from flapsym.codegen.backends.c import interfaces, render\n"
+              "from flapsym.codegen.backends.c.folded import folded_libraries; from flapsym.runtime.vehicle_files import default_files, load_all\n"
               "out = Path(sys.argv[1]); papers = interfaces(); vehicles = load_all(default_files())\n"
               "for rel, text in render(papers, folded_libraries(vehicles, papers)).items():\n"
               "    (out / rel).parent.mkdir(parents=True, exist_ok=True); (out / rel).write_bytes(text.encode())\n")

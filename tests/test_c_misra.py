@@ -1,13 +1,13 @@
 """MISRA C:2012 over the generated C: cppcheck's MISRA addon, in every build configuration of
-codegen/c/misra.py, over every .c and .h file under generated/c (whatever libraries it holds). No
+codegen/backends/c/misra.py, over every .c and .h file under generated/c (whatever libraries it holds). No
 mandatory or required finding; an advisory one only under a deviation of the compliance record, within
-its scope; and the record, as codegen/c/README.md prints it, the same as the module's."""
+its scope; and the record, as codegen/backends/c/README.md prints it, the same as the module's."""
 from __future__ import annotations
 
 import pytest
 
 from c_library import GENERATED, ROOT
-from flapsym.codegen.c import misra
+from flapsym.codegen.backends.c import misra
 from conftest import require_tool
 
 README = ROOT / "flapsym" / "codegen" / "c" / "README.md"

@@ -38,7 +38,7 @@ from hypothesis import strategies as st
 
 from c_library import (GENERATED, assert_null_pointers_rejected, assert_rejected, assert_unread_fields_unchecked,
                        build_both_precisions, checked_fields, log_uniform, status_codes)
-from flapsym.codegen.c import schenato2003 as iface
+from flapsym.codegen.backends.c import schenato2003 as iface
 from flapsym.derivation.schenato2003 import exports as declared
 from conftest import require_tool
 from flapsym.derivation.schenato2003 import symbols as s

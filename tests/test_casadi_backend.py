@@ -20,11 +20,11 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from flapsym.codegen import casadi_backend
-from flapsym.codegen.casadi_backend import bessel, translator
-from flapsym.codegen.casadi_backend.functions import Component, FunctionSpec, Input, Output, build
+from flapsym.codegen.backends import casadi as casadi_backend
+from flapsym.codegen.backends.casadi import bessel, translator
+from flapsym.codegen.backends.casadi.functions import Component, FunctionSpec, Input, Output, build
 from flapsym.derivation.doman2009 import exports as doman_exports
-from flapsym.codegen.casadi_backend.translator import Translator, UnmappedSymbol, UnsupportedNode
+from flapsym.codegen.backends.casadi.translator import Translator, UnmappedSymbol, UnsupportedNode
 from flapsym.derivation.doman2009 import sampling
 from flapsym.derivation.doman2009 import symbols as s
 from flapsym.derivation.schenato2003 import exports as schenato_exports
@@ -601,7 +601,7 @@ def test_saved_files_are_deterministic_across_hash_seeds(tmp_path):
     """Emit under a fixed PYTHONHASHSEED and compare byte for byte with the committed files, which
     `flapsym regenerate` wrote (and `regenerate --check` rewrites) under Python's random seed."""
     script = ("import sys; from pathlib import Path; from flapsym.codegen.pipeline import Context; "
-              "from flapsym.codegen import casadi_backend as cb; "
+              "from flapsym.codegen.backends import casadi as cb; "
               f"cb.emit(Path(sys.argv[1]), Context(catalogues={dict.fromkeys(PAPERS)!r}))")
     env = dict(os.environ, PYTHONHASHSEED="4242")
     subprocess.run([sys.executable, "-c", script, str(tmp_path)], cwd=ROOT, env=env, check=True, timeout=600)
@@ -659,7 +659,7 @@ def test_casadi_c_compiles_and_agrees_with_the_saved_functions(tmp_path):
     """CasADi's own C (build output for the benchmark), compiled and loaded back through
     casadi.external: bit-for-bit the SX virtual machine's values up to libm differences."""
     gcc = require_tool("gcc", "gcc")
-    from flapsym.codegen.casadi_backend.c_sources import generate_c
+    from flapsym.codegen.backends.casadi.c_sources import generate_c
 
     written = generate_c(tmp_path)
     assert sorted(written) == sorted(spec.function_name for spec in SPECS.values())

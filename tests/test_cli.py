@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from flapsym.codegen import cli
+from flapsym.cli import main as cli
 
 from project_copy import ROOT, copy_project, run, tree_files
 
@@ -134,7 +134,7 @@ def test_a_cold_regeneration_equals_the_committed_tree(project):
 def test_installed_tree_has_the_umask_modes(project, umask):
     """generated/ gets what mkdir and a new file would under the user's umask, not mkdtemp's 0700."""
     (project / "generated" / "catalogue" / "doman2009.json").write_text("{}")  # so that a tree is installed
-    result = subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--quiet"], cwd=project,
+    result = subprocess.run([sys.executable, "-m", "flapsym.cli.main", "regenerate", "--quiet"], cwd=project,
                             preexec_fn=lambda: os.umask(umask), capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     tree = project / "generated"
@@ -168,7 +168,7 @@ def test_a_run_killed_mid_way_leaves_generated_as_it_was(project, tmp_path):
     left behind."""
     before = tree_files(project / "generated")
     copies = {signal.SIGTERM: copy_project(tmp_path / "terminated", source=project), signal.SIGKILL: project}
-    runs = {sig: subprocess.Popen([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--no-cache", "--quiet"],
+    runs = {sig: subprocess.Popen([sys.executable, "-m", "flapsym.cli.main", "regenerate", "--no-cache", "--quiet"],
                                   cwd=proj, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             for sig, proj in copies.items()}
     deadline = time.monotonic() + 900

@@ -34,7 +34,7 @@ def test_another_machines_regeneration_equals_the_committed_tree(tmp_path):
     """A cold regeneration with other SIMD kernels, another BLAS kernel and thread count and another hash
     seed writes exactly the committed generated/ (what differs between machines is never committed)."""
     copy = copy_project(tmp_path / "other")
-    result = subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--check", "--no-cache"], cwd=copy,
+    result = subprocess.run([sys.executable, "-m", "flapsym.cli.main", "regenerate", "--check", "--no-cache"], cwd=copy,
                             env=other_machine(), capture_output=True, text=True, timeout=1200)
     assert result.returncode == 0, result.stdout + result.stderr
 
@@ -44,14 +44,14 @@ def test_two_runs_at_once_take_turns(tmp_path):
     cached tree; generated/ and the cache end whole and no temporary tree is left."""
     proj = copy_project(tmp_path / "two")
     committed = tree_files(proj / "generated")
-    first = subprocess.Popen([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--quiet"], cwd=proj,
+    first = subprocess.Popen([sys.executable, "-m", "flapsym.cli.main", "regenerate", "--quiet"], cwd=proj,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     lock = proj / ".flapsym-cache" / "lock"
     deadline = time.monotonic() + 120
     while not (lock.exists() and "pid" in lock.read_text()) and time.monotonic() < deadline:
         time.sleep(0.05)
     assert first.poll() is None, "the first run ended before the second started"
-    second = subprocess.run([sys.executable, "-m", "flapsym.codegen.cli", "regenerate", "--json"], cwd=proj,
+    second = subprocess.run([sys.executable, "-m", "flapsym.cli.main", "regenerate", "--json"], cwd=proj,
                             capture_output=True, text=True, timeout=1200)
     assert first.wait(timeout=1200) == 0, first.stderr.read()
     assert second.returncode == 0, second.stderr

@@ -6,7 +6,7 @@ import math
 import pytest
 import sympy as sp
 
-from flapsym.derivation.doman2009 import cycle_average, model, split_cycle
+from flapsym.derivation.doman2009 import cycle_average, model, numeric, split_cycle
 from flapsym.derivation.doman2009 import symbols as s
 
 
@@ -88,11 +88,11 @@ P = [3e-9, 3e-9, -1e-3, 8e-3, math.radians(45), 3e-3, 0.0, 0.0, 0.0, 0.0, 1.0, 0
 ])
 def test_bad_inputs_raise_value_error_naming_the_argument(u, name):
     with pytest.raises(ValueError, match=name):
-        model.evaluate_average_wrench(P, u)
+        numeric.evaluate_average_wrench(P, u)
 
 
 def test_numeric_average_symmetric_hover_has_no_side_force_or_moments():
-    X, Y, Z, L, M, N = model.evaluate_average_wrench(P, (600.0, 0.0, 600.0, 0.0))
+    X, Y, Z, L, M, N = numeric.evaluate_average_wrench(P, (600.0, 0.0, 600.0, 0.0))
     assert X == pytest.approx(3e-9 * 600.0**2, rel=1e-12)
     for v in (Y, Z, L, M, N):
         assert abs(v) <= 1e-15 * X

@@ -17,13 +17,13 @@ import test_c_backend
 import test_c_flight
 import test_c_schenato2003
 from c_library import GENERATED, build_and_load, header_prototypes, header_structs, status_codes
-from flapsym.codegen import c as c_backend
-from flapsym.codegen import casadi_backend
-from flapsym.codegen.c import doman2009 as c_doman2009
-from flapsym.codegen.c import schenato2003 as c_schenato2003
+from flapsym.codegen.backends import c as c_backend
+from flapsym.codegen.backends import casadi as casadi_backend
+from flapsym.codegen.backends.c import doman2009 as c_doman2009
+from flapsym.codegen.backends.c import schenato2003 as c_schenato2003
 from conftest import require_tool
 from flapsym.derivation import exports as ex
-from flapsym.derivation import validation
+from flapsym.runtime import validation
 from flapsym.derivation.doman2009 import exports as doman2009
 from flapsym.derivation.schenato2003 import exports as schenato2003
 

@@ -2,7 +2,7 @@
 handling of bad input and of a run that diverges.
 
 The open-loop orders are fitted over T, T/2, T/4, T/8 (20 nominal wingbeats, the averaged wrench held
-fixed) and each must lie within 0.2 of the order derived in codegen/flight/open_loop.py: 1 for the
+fixed) and each must lie within 0.2 of the order derived in simulator/open_loop.py: 1 for the
 largest deviation and the drift of every quantity, 1 for the oscillation of velocity and rate, 2 for
 that of position and attitude. The integrator's tolerance (1e-10) is far below the smallest deviation
 measured (1e-7 m), so the fit sees the model, not the integrator.
@@ -15,10 +15,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from flapsym.codegen import cli
-from flapsym.codegen.flight import integrate, open_loop
-from flapsym.codegen.flight.vehicle import DEFAULT_VEHICLES, craft
-from flapsym.codegen.vehicles import load
+from flapsym.cli import main as cli
+from flapsym.simulator import integrate, open_loop
+from flapsym.simulator.craft import DEFAULT_VEHICLES, craft
+from flapsym.runtime.vehicle_files import load
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -42,7 +42,7 @@ def test_deviations_shrink_with_the_period_and_the_averaged_model_stays_on_its_p
     for v in m["measures"].values():
         assert all(a > b for a, b in zip(v["values"], v["values"][1:]))
     # the averaged model flown from hover at the trim inputs stays at rest (hover is its equilibrium)
-    t, x = integrate.fly(c, integrate.dynamics(c.paper, averaged=True), c.x_hover, c.u_hover, 5 * c.period)
+    t, x = integrate.fly(c, integrate.dynamics(c, averaged=True), c.x_hover, c.u_hover, 5 * c.period)
     assert np.abs(x[:, 0:6]).max() < 1e-9 and np.abs(x[:, 10:13]).max() < 1e-6
 
 
@@ -131,9 +131,9 @@ def test_a_diverging_run_stops_exits_1_and_writes_no_figure(tmp_path, capsys):
 @pytest.mark.parametrize("paper", ["schenato2003", "doman2009"])
 def test_hover_converges_and_its_limit_cycle_shrinks_at_the_predicted_order(paper):
     """Both nominal perturbations at T, T/2, T/4 (150 nominal wingbeats): each converges and each block's
-    residual has the order derived in codegen/flight/hover.py (2 for position and attitude, 1 for velocity
+    residual has the order derived in simulator/hover.py (2 for position and attitude, 1 for velocity
     and rate) within 0.2; three batch members with force-constant errors converge too."""
-    from flapsym.codegen.flight import hover
+    from flapsym.simulator import hover
 
     c = craft(paper, load(DEFAULT_VEHICLES[paper]))
     m = hover.measure(c, batch=3)
@@ -150,11 +150,11 @@ def test_hover_converges_and_its_limit_cycle_shrinks_at_the_predicted_order(pape
 def test_doman2009_wings_change_their_inputs_at_their_own_wingbeat_starts():
     """A lateral perturbation makes the wings' frequencies differ: each wing's inputs then change only at
     its own starts, t0_W + k 2 pi / omega_W, which the two wings reach at different times."""
-    from flapsym.codegen.flight import hover
+    from flapsym.simulator import hover
 
     c = craft("doman2009", load(DEFAULT_VEHICLES["doman2009"]))
     changes = {0: [], 1: []}
-    from flapsym.codegen.flight import flights
+    from flapsym.simulator import flights
 
     original = flights._command
 
@@ -184,7 +184,7 @@ def test_doman2009_wings_change_their_inputs_at_their_own_wingbeat_starts():
 def test_hover_figures_are_the_same_in_one_process_or_two():
     """--jobs 2 flies the nominal flights in a process of its own while this one flies the batch: each
     group is flown as it is alone, so every figure is the same to the last bit."""
-    from flapsym.codegen.flight import hover
+    from flapsym.simulator import hover
 
     c = craft("schenato2003", load(DEFAULT_VEHICLES["schenato2003"]))
     one, two = (hover.measure(c, wingbeats=20, factors=(1.0, 0.5), batch=2, batch_wingbeats=20, jobs=jobs)
@@ -202,7 +202,7 @@ def test_a_killed_worker_leaves_no_directory_behind(tmp_path, monkeypatch):
     import threading
     import time
 
-    from flapsym.codegen.flight import hover
+    from flapsym.simulator import hover
 
     integrate._scratch()  # this process's own directory, removed at its exit: made before, elsewhere
     monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # where fly_groups makes the worker's

@@ -11,8 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from flapsym.codegen import cli, locations
-from flapsym.codegen.report import document, figures, flight_figures
+from flapsym.cli import main as cli
+from flapsym.runtime import locations
+from flapsym.runtime import figure_style
+from flapsym.codegen.backends.report import document, figures, flight_figures
 from flapsym.derivation.catalogue import Catalogue
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -138,16 +140,16 @@ def test_the_report_emitter_runs_after_the_casadi_functions_are_written():
 
 def test_the_plotting_grid_is_exact_and_absorbs_last_bits():
     values = np.array([1.2345678901234e-3, -7.5e-4, 3.1e-19, -2.0e-19])
-    for grid in (lambda v: figures.on_panel_grid([v])[0], figures.on_log_grid):
+    for grid in (lambda v: figure_style.on_panel_grid([v])[0], figure_style.on_log_grid):
         once = grid(values)
         assert np.array_equal(grid(values * (1 + 1e-12)), once) and np.array_equal(grid(once), once)
         assert once[2] == 0.0 and once[3] == 0.0 and not np.signbit(once[3])  # round-off: an exact +0
         assert abs(once[0] - values[0]) <= 2**-15 * abs(values[0])
     # one grid for a panel: a line of round-off beside a line of size is zero, not its noise
-    small, big = figures.on_panel_grid([np.array([1e-17, -3e-18]), np.array([2.0, -1.0])])
+    small, big = figure_style.on_panel_grid([np.array([1e-17, -3e-18]), np.array([2.0, -1.0])])
     assert np.array_equal(small, [0.0, 0.0]) and np.array_equal(big, [2.0, -1.0])
     # the hover grid on log axes: each value to 11 bits, none finer than 2^-14 of the largest
-    hover = figures.on_log_grid(np.array([1.0, 0.3, 1e-6]), figures.FEEDBACK_BITS, figures.FEEDBACK_FLOOR_BITS)
+    hover = figure_style.on_log_grid(np.array([1.0, 0.3, 1e-6]), figure_style.FEEDBACK_BITS, figure_style.FEEDBACK_FLOOR_BITS)
     assert hover[0] == 1.0 and hover[2] == 0.0  # 1e-6: below the floor's step, 2^-13
     assert hover[1] == np.round(0.3 * 2**12) / 2**12 != 0.3  # 0.3 = 0.6 x 2^-1: its own step, 2^(-1-11)
 

@@ -63,9 +63,9 @@ def test_the_wheel_holds_one_import_package_and_its_data(installed):
     names = zipfile.ZipFile(installed["wheel"]).namelist()
     top = {n.split("/")[0] for n in names if not n.split("/")[0].endswith((".dist-info", ".data"))}
     assert top == {"flapsym"}, top
-    for needed in ("flapsym/templates/c/src/paper.c.j2", "flapsym/templates/latex/flapsym-derivations.tex.j2",
+    for needed in ("flapsym/codegen/backends/c/templates/src/paper.c.j2", "flapsym/codegen/backends/report/templates/flapsym-derivations.tex.j2",
                    "flapsym/vehicles/robofly.toml", "flapsym/_generated/python/doman2009.json",
-                   "flapsym/codegen/c/README.md", "flapsym/_generated/casadi/schenato2003_flight_dynamics.casadi"):
+                   "flapsym/codegen/backends/c/README.md", "flapsym/_generated/casadi/schenato2003_flight_dynamics.casadi"):
         assert needed in names, needed
     assert any(n.startswith("flapsym/_native") and n.endswith(".so") for n in names)
 

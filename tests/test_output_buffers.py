@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import flapsym.schenato2003 as schenato2003
-from flapsym import output_buffers
+from flapsym.runtime import output_buffers
 
 BIG = (1 << 18, 6)  # 12 MiB of doubles: above MIN_BYTES
 

@@ -20,8 +20,8 @@ import pytest
 import flapsym
 import flapsym.doman2009
 import flapsym.schenato2003
-from flapsym import points
-from flapsym.codegen import python_kernels
+from flapsym.runtime import points
+from flapsym.codegen.backends.python import kernels as python_kernels
 from flapsym.derivation.doman2009 import exports as doman2009_exports
 from flapsym.derivation.schenato2003 import exports as schenato2003_exports
 from test_casadi_backend import (DIGITS, FLIGHT, MODEL_TOLERANCE, SPECS, _mp_args, random_inputs, reference,
@@ -94,7 +94,7 @@ def test_api_refuses_what_the_c_refuses_and_names_it(paper):
     checked = 0
     for f in DECLARED[paper].functions:
         from flapsym.derivation.exports import domain_table
-        from flapsym.derivation import validation
+        from flapsym.runtime import validation
 
         table = domain_table(f)
         for what, inputs in boundary_cases(f, VALID[paper][f.name]):
@@ -211,7 +211,8 @@ def test_numeric_use_imports_no_sympy():
 
 def test_the_compiled_module_matches_the_generated_c():
     """A module compiled from an older generated/ would be noticed at its first use (points._native)."""
-    from flapsym import _native, native_sources
+    from flapsym import _native
+    from flapsym.runtime import native_sources
 
     built = _native.ffi.string(_native.lib.flapsym_native_digest()).decode()
     assert built == native_sources.digest(ROOT / "generated")

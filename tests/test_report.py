@@ -15,10 +15,11 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from flapsym.codegen import cli
+from flapsym.cli import main as cli
 from flapsym.codegen.pipeline import Context
-from flapsym.codegen.report import emit, equations, figures, schenato2003_figures, text, typeset
-from flapsym.codegen.report import doman2009_figures as doman_figs
+from flapsym.runtime import figure_style
+from flapsym.codegen.backends.report import emit, equations, figures, schenato2003_figures, text, typeset
+from flapsym.codegen.backends.report import doman2009_figures as doman_figs
 from flapsym.derivation.catalogue import Catalogue, Check, Entry, Quadrature, Table
 from flapsym.derivation.doman2009 import symbols as s
 from conftest import require_tool
@@ -117,7 +118,7 @@ def test_figures_repeat_byte_for_byte_across_processes(rendered, catalogues, tmp
     assert {"doman2009-stroke.pdf", "doman2009-wrench.pdf"} <= set(made)
     if "schenato2003" in catalogues and schenato2003_figures.model() is not None:
         assert "schenato2003-mean-wrench.pdf" in made
-    script = ("import sys; from pathlib import Path; from flapsym.codegen.report.figures import figures_for; "
+    script = ("import sys; from pathlib import Path; from flapsym.codegen.backends.report.figures import figures_for; "
               "[figures_for(p, Path(sys.argv[1])) for p in sys.argv[2:]]")
     env = dict(os.environ, PYTHONHASHSEED="12345")
     subprocess.run([sys.executable, "-c", script, str(tmp_path), *sorted(catalogues)], cwd=ROOT, env=env,
@@ -257,11 +258,11 @@ def test_vehicle_geometry_follows_the_published_figures():
 
 
 def test_figure_bytes_repeat_and_carry_no_stamp(tmp_path):
-    with figures.style():
+    with figure_style.style():
         for name in ("a.pdf", "b.pdf"):
-            fig = figures.new_figure(3, 2)
+            fig = figure_style.new_figure(3, 2)
             fig.subplots().plot([0, 1, 2], [0, 1, 4], label=r"$\omega_0$")
-            figures.save_pdf(fig, tmp_path / name)
+            figure_style.save_pdf(fig, tmp_path / name)
     assert (tmp_path / "a.pdf").read_bytes() == (tmp_path / "b.pdf").read_bytes()
 
 
@@ -338,7 +339,7 @@ def test_committed_catalogue_and_report_hold_no_measured_figure(catalogues, fact
     and the report's .tex are the same for any measured errors within the tolerances."""
     import json
 
-    from flapsym.codegen.report import document
+    from flapsym.codegen.backends.report import document
 
     other = _with_other_measurements(catalogues, factor)
     for paper in catalogues:
@@ -361,9 +362,9 @@ def test_plotted_data_lie_on_a_machine_independent_grid():
     symmetric zeros at round-off level become exact zeros."""
     values = np.array([1.2345678901234e-3, -7.5e-4, 3.1e-19])
     nudged = values * (1 + 2.2e-16)
-    assert np.array_equal(figures.on_grid(values), figures.on_grid(nudged))
-    assert figures.on_grid(values)[2] == 0.0
-    assert abs(figures.on_grid(values)[0] - values[0]) <= 1e-9
+    assert np.array_equal(figure_style.on_grid(values), figure_style.on_grid(nudged))
+    assert figure_style.on_grid(values)[2] == 0.0
+    assert abs(figure_style.on_grid(values)[0] - values[0]) <= 1e-9
 def test_report_lists_every_declared_function(rendered):
     """The report's table of exported functions reads the same declaration as the C and CasADi backends."""
     from flapsym.derivation import papers

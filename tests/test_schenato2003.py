@@ -8,7 +8,7 @@ import pytest
 import sympy as sp
 from scipy import integrate
 
-from flapsym.derivation.schenato2003 import linearisation, model, periodic_state, pwm, pwm_map, rigid_body
+from flapsym.derivation.schenato2003 import linearisation, model, numeric, periodic_state, pwm, pwm_map, rigid_body
 from flapsym.derivation.schenato2003 import symbols as s
 
 # Numerical comparisons below use 1e-10 relative (the catalogue's quadrature tolerance): double-precision
@@ -103,7 +103,7 @@ P = [1.3e-9, 7e-3, 1.0, 1 / 150.0, 2.6e-3, 2 * math.pi * 150.0, 3.0]
 
 
 def test_symmetric_hover_lift_only():
-    fx, fy, fz, tx, ty, tz = model.evaluate_average_wrench(P, (0.5, 0.0, 0.0, 0.5, 0.0, 0.0))
+    fx, fy, fz, tx, ty, tz = numeric.evaluate_average_wrench(P, (0.5, 0.0, 0.0, 0.5, 0.0, 0.0))
     assert fz == pytest.approx(32 * P[0] * P[2] ** 2 / P[3] ** 2, rel=1e-12)
     for v in (fx, fy):
         assert abs(v) <= 1e-15 * fz
@@ -118,7 +118,7 @@ def test_instantaneous_wrench_averages_to_the_closed_form():
     cuts = [0.0] + sorted([u[0] * T, u[3] * T]) + [T]
     quad = sum(integrate.quad_vec(lambda tt: np.asarray(f(tt, *u, *P), float), a, b, epsabs=0, epsrel=1e-13)[0]
                for a, b in zip(cuts[:-1], cuts[1:])) / T
-    closed = np.array(model.evaluate_average_wrench(P, u))
+    closed = np.array(numeric.evaluate_average_wrench(P, u))
     scale = np.array([closed[2]] * 3 + [closed[2] * P[1]] * 3)
     assert np.max(np.abs(quad - closed) / scale) <= TOL
 
@@ -171,7 +171,7 @@ def test_pwm_symmetric_drive_has_no_forward_force_or_pitch_torque():
 ])
 def test_bad_wing_inputs_raise_value_error_naming_the_argument(u, name):
     with pytest.raises(ValueError, match=name):
-        model.evaluate_average_wrench(P, u)
+        numeric.evaluate_average_wrench(P, u)
 
 
 @pytest.mark.parametrize("index, value, name", [(0, 0.0, "F"), (3, -1.0, "T"), (1, float("nan"), "L"),
@@ -180,14 +180,14 @@ def test_bad_params_raise_value_error_naming_the_parameter(index, value, name):
     p = list(P)
     p[index] = value
     with pytest.raises(ValueError, match=name):
-        model.evaluate_average_wrench(p, (0.5, 0.0, 0.0, 0.5, 0.0, 0.0))
+        numeric.evaluate_average_wrench(p, (0.5, 0.0, 0.0, 0.5, 0.0, 0.0))
 
 
 def test_fields_the_average_does_not_read_are_not_checked():
     """As in the C: the thorax's K_DC, omega_n, Q do not enter the averaged wrench, so they are not read."""
     p = list(P)
     p[6] = float("nan")
-    assert len(model.evaluate_average_wrench(p, (0.5, 0.0, 0.0, 0.5, 0.0, 0.0))) == 6
+    assert len(numeric.evaluate_average_wrench(p, (0.5, 0.0, 0.0, 0.5, 0.0, 0.0))) == 6
 
 
 @pytest.mark.parametrize("kwargs, name", [
@@ -207,14 +207,14 @@ def test_bad_pwm_arguments_raise_value_error_naming_the_argument(kwargs, name):
 
 def test_bad_stroke_arguments_raise_value_error():
     with pytest.raises(ValueError, match="rho"):
-        model.evaluate_stroke(0.0, 1.2, 0.0, 0.0, 1.0, 0.01)
+        numeric.evaluate_stroke(0.0, 1.2, 0.0, 0.0, 1.0, 0.01)
     with pytest.raises(ValueError, match="T"):
-        model.evaluate_stroke(0.0, 0.5, 0.0, 0.0, 1.0, 0.0)
+        numeric.evaluate_stroke(0.0, 0.5, 0.0, 0.0, 1.0, 0.0)
 
 
 def test_stroke_spans_the_stated_extremes():
-    top = model.evaluate_stroke(0.2, 0.4, 0.1, 0.0, 1.0, 0.01)
-    bottom = model.evaluate_stroke(0.2, 0.4, 0.1, 0.004, 1.0, 0.01)
+    top = numeric.evaluate_stroke(0.2, 0.4, 0.1, 0.0, 1.0, 0.01)
+    bottom = numeric.evaluate_stroke(0.2, 0.4, 0.1, 0.004, 1.0, 0.01)
     assert top[0] == pytest.approx(0.1 + 1.2, rel=1e-14)
     assert bottom[0] == pytest.approx(0.1 - 1.2, rel=1e-14)
     assert top[1] == pytest.approx(-2 * 1.2 / 0.004, rel=1e-14)  # downstroke rate

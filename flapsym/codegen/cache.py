@@ -1,6 +1,6 @@
 """The regenerate cache: a content hash of every input, and the generated tree it produced.
 
-A run whose inputs (derivation and codegen sources, templates, vehicle files, pinned tool versions)
+A run whose inputs (the derivation, codegen, runtime and simulator sources, the templates, vehicle files, pinned tool versions)
 hash to a stored key reuses that tree instead of deriving again. The key never includes paths or times.
 """
 from __future__ import annotations
@@ -14,10 +14,10 @@ from pathlib import Path
 
 import flapsym
 
-from .locations import PACKAGE
+from flapsym.runtime.locations import PACKAGE
 
 # The package's own files, the same installed or in a checkout (nothing outside the package is read).
-SOURCE_DIRS = ("derivation", "codegen", "templates")
+SOURCE_DIRS = ("derivation", "codegen", "runtime", "simulator")  # the simulator draws the report's flights
 SOURCE_SUFFIXES = (".py", ".j2", ".md", ".toml", ".json", ".txt")
 TOOLS = ("sympy", "numpy", "scipy", "mpmath", "jinja2", "casadi", "matplotlib")
 KEEP = 3  # cached trees kept; older ones are removed

@@ -69,8 +69,8 @@ def load_backends() -> None:
     """Import the optional backends so that they register their emitters."""
     from importlib import import_module
 
-    for module in ("flapsym.codegen.hover_trim", "flapsym.codegen.c", "flapsym.codegen.casadi_backend",
-                   "flapsym.codegen.python_api", "flapsym.codegen.report"):
+    for module in ("flapsym.codegen.backends.vehicles", "flapsym.codegen.backends.c", "flapsym.codegen.backends.casadi",
+                   "flapsym.codegen.backends.python", "flapsym.codegen.backends.report"):
         try:
             import_module(module)
         except ModuleNotFoundError as exc:

@@ -3,7 +3,7 @@ units, meanings, domains and why), its outputs (names, units, row and column nam
 each output's SymPy expression.
 
 Each paper declares its functions in `derivation/<paper>/exports.py`; every backend reads that
-declaration: the C library (codegen/c), the CasADi functions (codegen/casadi_backend), the report and the
+declaration: the C library (codegen/backends/c), the CasADi functions (codegen/backends/casadi), the report and the
 numeric checks in Python (`domain_table` gives them the domains as plain numbers, `derivation.validation`
 applies them without SymPy). SymPy only: nothing here imports a backend.
 """

@@ -43,7 +43,7 @@ def components(symbols) -> tuple[Component, ...]:
 
 PARAMS = Record("params", "the lumped model (Eqs 2-6 lumped into F and L, Eq 4's A_0 and T, the thorax of "
                 "Eqs 13-14)", tuple(quantity(q) for q in model.PARAMS))
-# what a vehicle file gives (codegen/vehicles.py turns its values into this record): the delayed-stall
+# what a vehicle file gives (runtime/vehicle_files.py turns its values into this record): the delayed-stall
 # constant F = rho_a C A_w L^2 / 4 is formed here, the other fields of p are copied
 GEOMETRY_FIELDS = (s.rho_a, s.C, s.A_w, s.L, s.A_0, s.T, s.K_DC, s.omega_n, s.Q)
 GEOMETRY = Record("geometry", "the physical wing and drive: air density, force coefficient, wing area, lever "

@@ -8,7 +8,6 @@ them (p_l = L (sin phi_l, -cos phi_l, 0), p_r = L (sin phi_r, cos phi_r, 0)).
 """
 from __future__ import annotations
 
-import math
 from functools import lru_cache
 
 import sympy as sp
@@ -108,59 +107,6 @@ __all__ = [
     "rigid_body_rhs", "planar_map",
     "pwm_mean_wrench", "evaluate_average_wrench", "evaluate_stroke", "check",
 ]
-
-
-# ------------------------------------------------------------------------- numeric evaluation, validated
-
-def check(function: str, **values) -> None:
-    """Refuse, with a ValueError naming the field, its value and its allowed range, what the generated
-    C refuses for the declared `function` (derivation/schenato2003/exports.py): values by input name."""
-    from .. import exports as declared, validation
-    from .exports import exports
-
-    validation.check(function, declared.domain_table(exports().function(function)), values)
-
-
-def _real(name: str, value) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
-    if not math.isfinite(v):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return v
-
-
-@lru_cache(maxsize=None)
-def _average_function():
-    return sp.lambdify(tuple(INPUTS) + tuple(PARAMS), list(average_wrench()), "math")
-
-
-def evaluate_average_wrench(p, u) -> list[float]:
-    """Numeric (f_x, f_y, f_z, tau_x, tau_y, tau_z) for parameters p and wing parameters u."""
-    check("average_wrench", p=p, u=u)
-    return [float(v) for v in _average_function()(*[float(x) for x in u], *[float(x) for x in p])]
-
-
-@lru_cache(maxsize=None)
-def _stroke_function():
-    ph, rate = stroke()
-    return sp.lambdify((t, kappa, rho, gamma, A_0, T), [ph, rate], "math")
-
-
-def evaluate_stroke(kappa_value: float, rho_value: float, gamma_value: float, time: float, A_0_value: float,
-                    T_value: float) -> tuple[float, float]:
-    """(phi, phidot) of one wing at time t, taken modulo the period T. Checked as the declared `stroke`
-    checks its inputs (p's other fields, which it does not read, are not needed)."""
-    from .exports import PARAMS
-
-    p = [{"A_0": A_0_value, "T": T_value}.get(q.name, 1.0) for q in PARAMS.fields]
-    check("stroke", p=p, rho=rho_value, kappa=kappa_value, gamma=gamma_value, t=time)
-    period = float(T_value)
-    tt = math.fmod(float(time), period)
-    tt += period if tt < 0 else 0.0
-    ph, rate = _stroke_function()(tt, float(kappa_value), float(rho_value), float(gamma_value), float(A_0_value), period)
-    return float(ph), float(rate)
 
 
 def pwm_mean_wrench(frequency_hz: float, duty: float, params: dict | None = None,

@@ -1,0 +1,347 @@
+"""flapsym: derive, verify and regenerate the flapping-wing models.
+
+Exit codes: 0 ok; 1 a derived result failed verification, or generated/ is stale (--check);
+2 bad input (unknown paper, bad vehicle file, bad option).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import signal
+import sys
+import time
+from pathlib import Path
+
+import flapsym
+from flapsym.runtime import locations
+from flapsym.derivation.papers import PAPERS
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class NoOutput(Exception):
+    """Outside a checkout there is no default generated/: the user names one."""
+
+
+def output_tree(args) -> Path:
+    """--output DIR, or the checkout's generated/."""
+    if getattr(args, "output", None):
+        return Path(args.output).absolute()
+    default = locations.default_output()
+    if default is None:
+        raise NoOutput(f"flapsym {args.command}: not running from a flapsym checkout, so there is no default "
+                       "generated/; give --output DIR (a directory to create or rewrite)")
+    return default
+
+
+class Steps:
+    """Progress of a long run: rich on stderr, silent with --quiet."""
+
+    def __init__(self, quiet: bool):
+        self.quiet = quiet
+        self._progress = None
+        self._task = None
+
+    def __enter__(self):
+        if not self.quiet:
+            from rich.console import Console
+            from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+            self._progress = Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(),
+                                      console=Console(stderr=True), transient=False)
+            self._progress.start()
+        return self
+
+    def __call__(self, message: str) -> None:
+        if self._progress is None:
+            return
+        if self._task is not None:
+            self._progress.update(self._task, completed=1, total=1)
+        self._task = self._progress.add_task(message, total=None)
+
+    def __exit__(self, *exc) -> None:
+        if self._progress is not None:
+            if self._task is not None:
+                self._progress.update(self._task, completed=1, total=1)
+            self._progress.stop()
+
+
+def _print_table(cats, out) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    for paper, cat in cats.items():
+        table = Table(title=f"{paper}: {len(cat.entries)} entries, {len(cat.errata)} errata, {len(cat.failed)} failed")
+        for col in ("id", "title", "verdict", "max quad rel err (points)"):
+            table.add_column(col)
+        for e in cat.entries:
+            q = "" if e.quadrature is None else f"{e.quadrature.max_rel_error:.1e} ({e.quadrature.points})"
+            table.add_row(e.id, e.title, "FAILED" if e.failed else e.verdict, q)
+        console = Console(file=out, width=140)
+        console.print(table)
+        for e in cat.entries:  # the machine's own figures: printed here and in --json, never committed
+            for c in e.checks:
+                if c.measured:
+                    console.print(f"measured {paper}:{e.id}: {c.name}: {c.measured}", highlight=False)
+        for e in cat.errata:
+            ce = e.counterexample or {}
+            console.print(f"erratum {paper}:{e.id} ({e.title}): printed {ce.get('printed')} vs derived "
+                          f"{ce.get('derived')} at {ce.get('at')}", highlight=False)
+
+
+def _summary(cats) -> dict:
+    return {p: {"entries": len(c.entries), "errata": [e.id for e in c.errata], "failed": [e.id for e in c.failed]}
+            for p, c in cats.items()}
+
+
+def cmd_verify(args) -> int:
+    from flapsym.codegen.pipeline import verify
+
+    started = time.perf_counter()
+    with Steps(args.quiet) as steps:
+        cats = verify([args.paper] if args.paper else None, progress=steps)
+    elapsed = time.perf_counter() - started
+    if args.json:
+        # with the measured errors, which generated/catalogue/ leaves out (they differ between machines)
+        payload = (cats[args.paper].to_json(measured=True) if args.paper
+                   else {"papers": [c.to_json(measured=True) for c in cats.values()]})
+        Path(args.json).write_text(json.dumps(payload, indent=2) + "\n")
+    if not args.quiet:
+        _print_table(cats, sys.stdout)
+        print(f"verified in {elapsed:.1f} s", file=sys.stderr)
+    failed = [f"{p}:{e.id}" for p, c in cats.items() for e in c.failed]
+    if failed:
+        print("FAILED: " + ", ".join(failed), file=sys.stderr)
+        return EXIT_FAILED
+    return EXIT_OK
+
+
+def cmd_regenerate(args) -> int:
+    from flapsym.codegen.generated_tree import locked
+
+    try:
+        target = output_tree(args)
+    except NoOutput as exc:
+        print(exc, file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if target.exists() and not target.is_dir():
+        print(f"flapsym regenerate: --output {args.output} exists and is not a directory", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    with locked(locations.cache_root()):
+        return _regenerate(args, target)
+
+
+def _regenerate(args, target: Path) -> int:
+    from flapsym.codegen import cache
+    from flapsym.codegen.generated_tree import compare_trees, first_difference, install, new_tree, recover
+    from flapsym.runtime.vehicle_files import VehicleError, default_files, load_all
+
+    started = time.perf_counter()
+    cache_root = locations.cache_root()
+    label = args.output.rstrip("/") if args.output else "generated"  # files are named as the user knows the tree
+    report = {"command": "regenerate", "check": bool(args.check)}
+    differences: dict[str, str] = {}
+
+    def compare(fresh: Path) -> list[str]:
+        """Stale, missing and extra files; for each stale one, where it first differs (while fresh exists)."""
+        found = compare_trees(fresh, target, label)
+        for problem in found:
+            kind, _, name = problem.partition(": ")
+            if kind == "stale":
+                rel = Path(name).relative_to(label)
+                differences[name] = first_difference(fresh / rel, target / rel)
+        return found
+
+    def finish(code: int, status: str, **extra) -> int:
+        report.update(status=status, exit_code=code, seconds=round(time.perf_counter() - started, 3), **extra)
+        if args.json:
+            print(json.dumps(report, indent=2))
+        return code
+
+    recover(target)
+    files = [Path(f) for f in args.vehicle] if args.vehicle else default_files()
+    try:
+        vehicles = load_all(files)
+    except VehicleError as exc:
+        print(f"flapsym: bad vehicle file: {exc}", file=sys.stderr)
+        return finish(EXIT_BAD_INPUT, "bad_input", error=str(exc))
+    key = cache.input_key(files, {"vehicles": [f.name for f in files]})
+    cached = None if args.no_cache else cache.lookup(cache_root, key)
+    report["cache"] = "off" if args.no_cache else ("hit" if cached else "miss")
+
+    with Steps(args.quiet or args.json) as steps:
+        if cached is not None:
+            steps("inputs unchanged: using the cached tree")
+            problems = compare(cached)
+            if problems and not args.check:
+                steps("installing the cached tree")
+                tmp = new_tree(target)
+                try:
+                    shutil.copytree(cached, tmp, dirs_exist_ok=True)
+                    install(target, tmp)
+                finally:
+                    shutil.rmtree(tmp, ignore_errors=True)
+                problems = []
+        else:
+            from flapsym.codegen.pipeline import Context, VerificationFailed, check_verified, generate_into, regenerate, verify
+
+            cats = verify(None, progress=steps)
+            report["papers"] = _summary(cats)
+            ctx = Context(catalogues=cats, vehicles=vehicles)
+            try:
+                if args.check:
+                    check_verified(ctx)
+                    tmp = new_tree(target)
+                    try:
+                        generate_into(tmp, ctx, progress=steps)
+                        if not args.no_cache:
+                            cache.store(cache_root, key, tmp)
+                        problems = compare(tmp)
+                    finally:
+                        shutil.rmtree(tmp, ignore_errors=True)
+                else:
+                    store = None if args.no_cache else (lambda tree: cache.store(cache_root, key, tree))
+                    regenerate(target, ctx, progress=steps, on_generated=store)
+                    problems = []
+            except VerificationFailed as exc:
+                print(str(exc), file=sys.stderr)
+                return finish(EXIT_FAILED, "verification_failed")
+            except VehicleError as exc:  # a vehicle value the C library folded for it cannot take
+                print(f"flapsym: bad vehicle file: {exc}", file=sys.stderr)
+                return finish(EXIT_BAD_INPUT, "bad_input", error=str(exc))
+    if args.check and problems:
+        if not args.json:
+            for p in problems:
+                print(p)
+                if p.partition(": ")[2] in differences:
+                    print("    first difference at " + differences[p.partition(": ")[2]])
+        fix = (f"run `flapsym regenerate --output {label}`" if args.output
+               else "run `make regenerate` (or `flapsym regenerate`) and commit generated/")
+        print(f"{label}/ is not current: {len(problems)} file(s). To fix: {fix}. If nothing in flapsym/ changed, "
+              "this machine computes a committed number differently: please report it.", file=sys.stderr)
+        return finish(EXIT_FAILED, "stale", problems=problems, differences=differences)
+    if not args.quiet and not args.json:
+        print(f"{label}/ is current" if args.check else f"{label}/ written", file=sys.stderr)
+    return finish(EXIT_OK, "ok")
+
+
+def cmd_report(args) -> int:
+    """Render the report into generated/report/ (or DIR/report/ with --output DIR) from a fresh
+    verification; with --pdf, build the PDF in build/report/ beside that tree (a build output)."""
+    log = (lambda m: None) if args.quiet else (lambda m: print(m, file=sys.stderr))
+    typeset = None
+    if args.pdf:  # before the slow derivation: say at once what is missing
+        from flapsym.codegen.backends.report import typeset
+
+        try:
+            typeset.require_tex()
+        except typeset.TexMissing as exc:
+            print(f"flapsym report --pdf: {exc}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+    from flapsym.runtime.vehicle_files import VehicleError, default_files, load_all
+
+    try:
+        target = output_tree(args)
+    except NoOutput as exc:
+        print(exc, file=sys.stderr)
+        return EXIT_BAD_INPUT
+    try:
+        vehicles = load_all(default_files())
+    except VehicleError as exc:
+        print(f"flapsym: bad vehicle file: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    from flapsym.codegen.generated_tree import locked
+
+    with locked(locations.cache_root(), "flapsym report"):
+        return _report(args, target, vehicles, typeset, log)
+
+
+def _shown(path: Path) -> Path:
+    """A path relative to the working directory when it lies below it (as the checkout's commands print)."""
+    try:
+        return path.relative_to(Path.cwd())
+    except ValueError:
+        return path
+
+
+def _report(args, target: Path, vehicles: dict, typeset, log) -> int:
+    from flapsym.codegen.pipeline import Context, verify
+    from flapsym.codegen.backends.report import write_report
+
+    cats = verify(None, progress=log)
+    failed = [f"{p}:{e.id}" for p, c in cats.items() for e in c.failed]
+    if failed:
+        print("verification failed, report not written: " + ", ".join(failed), file=sys.stderr)
+        return EXIT_FAILED
+    log("rendering the report")
+    source = write_report(target, Context(catalogues=cats, vehicles=vehicles))
+    print(_shown(source / "flapsym-derivations.tex"))
+    if typeset is not None:
+        log("building the PDF with latexmk")
+        try:
+            pdf = typeset.build_pdf(source, target.parent / "build" / "report")
+        except typeset.TexFailed as exc:
+            print(str(exc), file=sys.stderr)
+            return EXIT_FAILED
+        problems = typeset.overfull_boxes((pdf.with_suffix(".log")).read_text(errors="replace"))
+        for width, line in problems:
+            print(f"warning: {line}", file=sys.stderr)
+        print(_shown(pdf))
+    return EXIT_OK
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="flapsym", description=__doc__.splitlines()[0],
+                                     epilog="exit codes: 0 ok, 1 verification failed or generated/ stale, 2 bad input")
+    parser.add_argument("--version", action="version", version=f"flapsym {flapsym.__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    v = sub.add_parser("verify", help="derive every equation and run every check")
+    v.add_argument("--paper", choices=sorted(PAPERS), help="one paper only (default: all)")
+    v.add_argument("--json", metavar="FILE", help="write the catalogue as JSON")
+    v.add_argument("--quiet", action="store_true", help="print nothing; the exit code tells")
+    v.set_defaults(func=cmd_verify)
+
+    r = sub.add_parser("regenerate", help="derive, verify and rewrite generated/ atomically")
+    r.add_argument("--check", action="store_true", help="exit 1 listing stale or missing files instead of writing")
+    r.add_argument("--no-cache", action="store_true", help="derive everything again even if no input changed")
+    r.add_argument("--vehicle", action="append", metavar="FILE",
+                   help="vehicle file to use instead of vehicles/*.toml (repeatable)")
+    r.add_argument("--output", metavar="DIR",
+                   help="the tree to write or --check (default: the checkout's generated/; required elsewhere)")
+    r.add_argument("--quiet", action="store_true", help="no progress or messages")
+    r.add_argument("--json", action="store_true", help="print a JSON summary of the run on stdout")
+    r.set_defaults(func=cmd_regenerate)
+
+    rep = sub.add_parser("report", help="render the LaTeX report of the derivations into generated/report/")
+    rep.add_argument("--pdf", action="store_true",
+                     help="also build build/report/flapsym-derivations.pdf with latexmk (TeX Live from Debian)")
+    rep.add_argument("--output", metavar="DIR",
+                     help="write DIR/report/ (default: the checkout's generated/report/; required elsewhere)")
+    rep.add_argument("--quiet", action="store_true")
+    rep.set_defaults(func=cmd_report)
+
+    from .simulate import add_parser as add_simulate
+
+    add_simulate(sub)
+    return parser
+
+
+def _terminate(signum, frame):  # noqa: ARG001
+    # SIGTERM unwinds like Ctrl-C, so temporary trees are removed and generated/ is left as it was
+    raise SystemExit(128 + signum)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse exits 2 on bad usage: keep that meaning
+        return int(exc.code or 0)
+    signal.signal(signal.SIGTERM, _terminate)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

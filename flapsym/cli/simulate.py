@@ -1,0 +1,203 @@
+"""`flapsym simulate`: fly a vehicle on the generated functions and report what averaging predicts.
+
+Exit codes: 0 ok; 1 the run diverged (a state left its envelope or became non-finite: it says when and
+why, and writes no figure); 2 bad input (paper, scenario, vehicle file, a non-positive wingbeat count).
+"""
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+SCENARIOS = ("open-loop", "hover")
+
+
+def _count(option: str, high: int):
+    """The argparse type of a whole-number option from 1 to high; its errors name the option and range."""
+    def parse(text: str) -> int:
+        import argparse
+
+        try:
+            n = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{option} must be a whole number, got {text!r}; allowed 1 to {high}") from None
+        if not 1 <= n <= high:
+            raise argparse.ArgumentTypeError(f"{option} must be between 1 and {high}, got {n}")
+        return n
+    return parse
+
+
+def add_parser(sub) -> None:
+    s = sub.add_parser("simulate", help="fly a vehicle on the generated dynamics: instantaneous against averaged")
+    s.add_argument("--paper", required=True, choices=("doman2009", "schenato2003"))
+    s.add_argument("--scenario", required=True, choices=SCENARIOS)
+    s.add_argument("--vehicle", metavar="FILE", help="vehicle file (default: vehicles/robofly.toml or mfi.toml)")
+    s.add_argument("--wingbeats", type=_count("--wingbeats", 10000), default=None, metavar="N",
+                   help="run length in wingbeats at the nominal period (default: open loop 20, hover 150)")
+    s.add_argument("--batch", type=_count("--batch", 10000), default=100, metavar="N",
+                   help="hover: random perturbations with +-10 %% force-constant errors (default 100)")
+    s.add_argument("--jobs", type=_count("--jobs", 64), default=1, metavar="N",
+                   help="hover: processes flying its two groups of flights (the nominal ones, the batch) at "
+                        "once (default 1; 2 shortens the wall time where two cores are free; the figures "
+                        "are the same for any N)")
+    s.add_argument("--json", metavar="FILE", help="write the figures as JSON")
+    s.add_argument("--plots", metavar="DIR", help="write the figures' plots (PNG) into DIR")
+    s.add_argument("--quiet", action="store_true")
+    s.set_defaults(func=cmd_simulate)
+
+
+def cmd_simulate(args) -> int:
+    from flapsym.runtime.vehicle_files import VehicleError, load
+    from flapsym.simulator.craft import DEFAULT_VEHICLES, FlightError, craft
+
+    path = Path(args.vehicle) if args.vehicle else DEFAULT_VEHICLES[args.paper]
+    try:
+        vehicle = load(path)
+    except VehicleError as exc:
+        print(f"flapsym simulate: {exc}", file=sys.stderr)
+        return 2
+    if vehicle.paper != args.paper:
+        print(f"flapsym simulate: {path}: key 'paper' is {vehicle.paper!r}, but --paper is {args.paper!r}",
+              file=sys.stderr)
+        return 2
+    started = time.perf_counter()
+    try:
+        c = craft(args.paper, vehicle)
+        result = _open_loop(c, args) if args.scenario == "open-loop" else _hover(c, args)
+    except FlightError as exc:
+        print(f"flapsym simulate: the run diverged: {exc}", file=sys.stderr)
+        return 1
+    result["elapsed_s"] = round(time.perf_counter() - started, 2)
+    if not args.quiet:
+        (_print if args.scenario == "open-loop" else _print_hover)(result)
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+    return 0
+
+
+def _open_loop(c, args) -> dict:
+    from flapsym.simulator.integrate import TOLERANCE
+    from flapsym.simulator.open_loop import FACTORS, measure
+
+    def progress_factory():
+        if args.quiet:
+            return None, None
+        from rich.console import Console
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+        bar = Progress(TextColumn("open loop, T x {task.fields[k]}"), BarColumn(), TimeElapsedColumn(),
+                       console=Console(stderr=True))
+        task = bar.add_task("", total=len(FACTORS), k=FACTORS[0])
+        return bar, lambda k: bar.update(task, advance=1, k=k)
+
+    bar, step = progress_factory()
+    if bar:
+        bar.start()
+    try:
+        m = measure(c, wingbeats=args.wingbeats or 20, progress=step)
+    finally:
+        if bar:
+            bar.stop()
+    if args.plots:
+        from flapsym.simulator.plots import open_loop_plots
+
+        open_loop_plots(Path(args.plots), c, m)
+    return {
+        "paper": c.paper, "vehicle": c.name, "scenario": "open-loop",
+        "integrator": {"method": "CasADi CVODES (Adams) between consecutive kinks", "tolerance": TOLERANCE},
+        "periods_s": m["periods_s"], "duration_s": m["duration_s"], "wingbeats_at_nominal": m["wingbeats_at_nominal"],
+        "inputs_offset": m["inputs_offset"],
+        "measures": {k: {**v, "within_0_2": abs(v["fitted_order"] - v["predicted_order"]) <= 0.2}
+                     for k, v in m["measures"].items()},
+    }
+
+
+def _print(result: dict) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    periods = result["periods_s"]
+    table = Table(title=f"{result['paper']} ({result['vehicle']}), open loop over {result['duration_s'] * 1e3:.1f} ms: "
+                        "instantaneous against averaged")
+    table.add_column("deviation")
+    for T in periods:
+        table.add_column(f"T = {T * 1e3:.3g} ms", justify="right")
+    table.add_column("order (fitted)", justify="right")
+    table.add_column("order (predicted)", justify="right")
+    units = {"position": "m", "velocity": "m/s", "attitude": "rad", "rate": "rad/s"}
+    for name, v in result["measures"].items():
+        q = name.split("_")[0]
+        table.add_row(f"{name.replace('_', ' ')} [{units[q]}]", *[f"{x:.3e}" for x in v["values"]],
+                      f"{v['fitted_order']:.2f}", str(v["predicted_order"]))
+    console = Console(width=140)
+    console.print(table)
+    console.print(f"integrator: {result['integrator']['method']}, tolerance {result['integrator']['tolerance']:g}; "
+                  f"{result['elapsed_s']} s", highlight=False)
+
+
+def _hover(c, args) -> dict:
+    from flapsym.simulator.hover import measure
+    from flapsym.simulator.integrate import TOLERANCE
+
+    bar = None
+    if not args.quiet:
+        from rich.console import Console
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+        bar = Progress(TextColumn("hover: {task.fields[what]}"), BarColumn(), TimeElapsedColumn(),
+                       console=Console(stderr=True))
+        task = bar.add_task("", total=1.0, what="")
+        bar.start()
+    try:
+        progress = None if bar is None else (lambda what, done: bar.update(task, completed=done, what=what))
+        m = measure(c, wingbeats=args.wingbeats or 150, batch=args.batch, progress=progress,
+                    jobs=args.jobs)
+    finally:
+        if bar:
+            bar.stop()
+    for n in m["nominal"]:
+        for v in n["orders"].values():
+            v["within_0_2"] = abs(v["fitted_order"] - v["predicted_order"]) <= 0.2
+    if args.plots:
+        from flapsym.simulator.plots import hover_plots
+
+        hover_plots(Path(args.plots), c, args.wingbeats or 150)
+    return {"paper": c.paper, "vehicle": c.name, "scenario": "hover",
+            "integrator": {"method": "CasADi CVODES (Adams) between consecutive kinks, each group's n flights "
+                                     "as one system at tolerance / sqrt(n) (each flight's local error test "
+                                     "at least as strict as alone)", "tolerance": TOLERANCE},
+            **m}
+
+
+def _print_hover(result: dict) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console(width=140)
+    allocation = "E^-1 (with the bob-weight)" if result["paper"] == "doman2009" else "B^+"
+    console.print(f"{result['paper']} ({result['vehicle']}), hover: LQR on the averaged model at hover through "
+                  f"{allocation}; controllability rank {result['controllability_rank']} of {result['states']} "
+                  f"({result['virtual_inputs']} virtual inputs, input matrix rank {result['input_rank']}); "
+                  f"uncontrollable directions: {result['uncontrollable_directions'] or 'none'} (held: "
+                  f"{', '.join(result['held_states']) or 'none'}); closed-loop poles "
+                  f"{result['closed_loop_poles_rad_s'][0]:.1f} to {result['closed_loop_poles_rad_s'][-1]:.1f} rad/s",
+                  highlight=False)
+    for k, n in enumerate(result["nominal"]):
+        table = Table(title=f"perturbation {k + 1}: residual limit cycle (last 20 wingbeats)")
+        table.add_column("T (ms)")
+        table.add_column("converged")
+        table.add_column("settling (s)", justify="right")
+        for name in n["orders"]:
+            table.add_column(name, justify="right")
+        for r in n["runs"]:
+            table.add_row(f"{r['period_s'] * 1e3:.3g}", str(r["converged"]), f"{r['settling_s']:.3f}",
+                          *[f"{r['residual'][q]:.3e}" for q in n["orders"]])
+        table.add_row("order", "", "", *[f"{v['fitted_order']:.2f} (predicted {v['predicted_order']})"
+                                         for v in n["orders"].values()])
+        console.print(table)
+    b = result["batch"]
+    console.print(f"batch: {b['converged']} of {b['runs']} converged ({b['wingbeats']} wingbeats, force constants "
+                  f"+-{b['force_constant_error'] * 100:.0f} %); worst residual "
+                  + ", ".join(f"{k} {v:.3e}" for k, v in (b["worst_residual"] or {}).items())
+                  + f"; {result['elapsed_s']} s", highlight=False)

@@ -1,0 +1,165 @@
+"""The report's flight section: per paper, the flapping vehicle against its averaged model, flown by the
+simulator (simulator) on the CasADi functions of the tree being written, drawn by simulator/plots.py.
+
+The runs are short, so that a cold `flapsym regenerate` stays quick (about 15 s of CPU for both papers):
+open loop over OPEN_LOOP_WINGBEATS nominal wingbeats at T to T/8; hover from the first nominal
+perturbation only, at T, T/2, T/4, over HOVER_WINGBEATS, and no batch. `flapsym simulate` flies the full
+scenarios. The text says what is flown and what averaging predicts, never what was measured:
+another machine's integrator differs in the last bits.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from flapsym.runtime.figure_style import save_pdf, style
+
+from .figures import ReportFigure, first_vehicle
+from .text import number
+
+OPEN_LOOP_WINGBEATS = 10
+# long enough for velocity and rate to settle into their limit cycle (schenato2003 settles in ~0.3 s,
+# doman2009 in ~0.9 s at T: 35 and 55 wingbeats); position and attitude need 150 (`flapsym simulate`)
+HOVER_WINGBEATS = {"schenato2003": 60, "doman2009": 72}
+FIGURES = ("trajectories", "convergence", "hover-transient", "hover-limit-cycle")
+ALLOCATION = {"doman2009": r"$E^{-1}$ of \texttt{allocation}, with the bob-weight",
+              "schenato2003": r"$B^{+}$ of \texttt{input\_map}"}
+
+
+@dataclass(frozen=True)
+class FlightSection:
+    """One paper's part of the flight section: what is flown (LaTeX) and its figures."""
+
+    paper: str
+    scenario: str
+    figures: list[ReportFigure]
+
+
+def has_functions(paper: str, functions: Path) -> bool:
+    from flapsym.simulator.craft import PAPERS
+
+    return paper in PAPERS and all((functions / f"{paper}_{name}.casadi").exists()
+                                   for name in ("flight_dynamics", "averaged_flight_dynamics"))
+
+
+def _vehicle(paper: str, vehicles: dict | None):
+    from flapsym.simulator.craft import DEFAULT_VEHICLES
+
+    return first_vehicle(paper, vehicles, DEFAULT_VEHICLES[paper])
+
+
+def fly(paper: str, vehicles: dict | None, functions: Path):
+    """(craft, open-loop measurement, hover traces) of the paper's vehicle on the functions in `functions`."""
+    from flapsym.simulator import open_loop
+    from flapsym.simulator.plots import hover_traces
+    from flapsym.simulator.craft import craft
+
+    c = craft(paper, _vehicle(paper, vehicles), functions)
+    m = open_loop.measure(c, wingbeats=OPEN_LOOP_WINGBEATS)
+    traces = hover_traces(c, HOVER_WINGBEATS[paper])
+    return c, m, traces
+
+
+def draw(paper: str, out_dir: Path, c, m: dict, traces) -> list[str]:
+    """The four PDFs below out_dir/figures; their paths relative to out_dir."""
+    from flapsym.simulator import plots
+
+    paths = []
+    with style():
+        for name in FIGURES:
+            paths.append(f"figures/{paper}-flight-{name}.pdf")
+            save_pdf(plots.draw(name, c, m, traces), out_dir / paths[-1])
+    return paths
+
+
+def _tuple(values, scale: float = 1.0) -> str:
+    return "(" + ", ".join(number(v * scale) for v in values) + ")"
+
+
+def _offsets(paper: str) -> str:
+    from flapsym.simulator.open_loop import OFFSETS
+
+    o = OFFSETS[paper]
+    if paper == "doman2009":
+        frequencies = ("the frequencies unchanged" if o[0] == o[2] == 0 else
+                       r"the frequencies $\omega_L$, $\omega_R$ raised by the fractions $%s$, $%s$"
+                       % (number(o[0]), number(o[2])))
+        return (r"split cycles $\delta_L = %s\,\omega_L$, $\delta_R = %s\,\omega_R$, %s, the bob-weight "
+                r"shifted by $\zeta = %s$\,$\mu$m" % (number(o[1]), number(o[3]), frequencies, number(o[4] * 1e6)))
+    return (r"$(\Delta\rho, \Delta\kappa, \Delta\gamma) = %s$ on the left wing and $%s$ on the right"
+            % (_tuple(o[0:3]), _tuple(o[3:6])))
+
+
+def _orders(column: int) -> str:
+    """The open-loop orders of one measure (open_loop.PREDICTED's column), as words."""
+    from flapsym.simulator.open_loop import PREDICTED, QUANTITIES
+
+    by_order: dict[int, list[str]] = {}
+    for q in QUANTITIES:
+        by_order.setdefault(PREDICTED[q][column], []).append(q)
+    if len(by_order) == 1:
+        return f"{next(iter(by_order))} for all four"
+    return ", ".join(f"{order} in {' and '.join(qs)}" for order, qs in sorted(by_order.items(), reverse=True))
+
+
+def section(paper: str, out_dir: Path, vehicles: dict | None, functions: Path) -> FlightSection | None:
+    """The paper's flight part, its figures written below out_dir; None without its flight functions."""
+    if not has_functions(paper, functions):
+        return None
+    c, m, traces = fly(paper, vehicles, functions)
+    return flight_section(paper, out_dir, _vehicle(paper, vehicles), c, m, traces)
+
+
+def flight_section(paper: str, out_dir: Path, vehicle, c, m: dict, traces) -> FlightSection:
+    """The figures of the flights flown (fly()) drawn below out_dir, and the text: the scenario and the
+    captions, from the scenario's constants and the vehicle alone (never from what the flights measured)."""
+    import inspect
+
+    from flapsym.simulator.hover import PERTURBATIONS, PREDICTED, summary
+    from flapsym.simulator.integrate import TOLERANCE
+    from flapsym.simulator.plots import CYCLE_BLOCKS, ZOOM_WINGBEATS
+
+    paths = draw(paper, out_dir, c, m, traces)
+    v = vehicle
+    period = number(c.period * 1e3, 3)
+    e0 = PERTURBATIONS[0]
+    tail = inspect.signature(summary).parameters["tail_wingbeats"].default
+    scenario = (
+        r"The %s vehicle (\texttt{vehicles/%s}) at its hover trim, wingbeat period $T = %s$\,ms; both models "
+        r"integrated by CVODES (Adams, absolute and relative tolerance $%s$) from one kink to the next. "
+        r"Open loop: from rest at the hover attitude, the hover inputs plus %s, over %d nominal wingbeats. "
+        r"Hover: from the perturbation $\delta p = %s$\,mm, $\delta v = 0$, $\delta\theta = %s^\circ$, "
+        r"$\delta\omega = %s$\,rad/s, under the LQR of the averaged model linearised at hover (with "
+        r"integral action on position), through %s, over %d nominal wingbeats."
+        % (v.name, v.file.replace("_", r"\_"), period, number(TOLERANCE), _offsets(paper), OPEN_LOOP_WINGBEATS,
+           _tuple(e0[0:3], 1e3), _tuple(e0[6:9], 180 / math.pi), _tuple(e0[9:12]), ALLOCATION[paper],
+           HOVER_WINGBEATS[paper]))
+    captions = [
+        r"\texttt{%s}, open loop at $T = %s$\,ms: the flapping vehicle (\texttt{flight\_dynamics}, solid) "
+        r"against its averaged model (\texttt{averaged\_flight\_dynamics}, dashed), from the same state with "
+        r"the same inputs; the state about hover, the attitude as the rotation vector from the hover "
+        r"attitude, its $x$, $y$, $z$ components by colour. The flapping path oscillates about the averaged "
+        r"one within each wingbeat, and its wingbeat mean, which starts $O(T)$ away, drifts from it."
+        % (paper, period),
+        r"\texttt{%s}, open loop: the deviation of the flapping vehicle from its averaged model at $T$, "
+        r"$T/2$, $T/4$, $T/8$ (the averaged wrench held fixed), over the same time: the largest over the run, "
+        r"the drift (the largest at the wingbeat starts) and the oscillation about the drift's trend. Each "
+        r"legend gives the least-squares slope on these axes and, in brackets, the order averaging predicts "
+        r"(\texttt{simulator/open\_loop.py}): for the largest deviation %s, for the drift %s, for the "
+        r"oscillation %s. The drift, read at the wingbeat starts only, is the least precise of the three over "
+        r"a run this short."
+        % (paper, _orders(0), _orders(1), _orders(2)),
+        r"\texttt{%s}, hover: the flights from the perturbation at $T$, $T/2$, $T/4$ (the averaged wrench "
+        r"held fixed), the feedback designed on the averaged model at each period; each block's error "
+        r"norm, the largest over each nominal wingbeat. The transient is the averaged closed loop's; what "
+        r"remains is the limit cycle the flapping drives, smaller at the shorter periods." % paper,
+        r"\texttt{%s}, hover: the residual limit cycle of those flights. Left, the %s error norms over "
+        r"their last %d nominal wingbeats; right, the residual (the largest error over each flight's last "
+        r"%d wingbeats) against $T$, with its least-squares slope and, in brackets, the predicted order "
+        r"(\texttt{simulator/hover.py}). Position and attitude, predicted order %s, are still "
+        r"settling after a flight this short; \texttt{flapsym simulate -{}-scenario hover} measures their "
+        r"orders over 150 wingbeats."
+        % (paper, " and ".join(CYCLE_BLOCKS), ZOOM_WINGBEATS, tail, PREDICTED["position"]),
+    ]
+    return FlightSection(paper, scenario, [ReportFigure(p, cap) for p, cap in zip(paths, captions)])

@@ -1,0 +1,249 @@
+"""The flight pictures, drawn on a Matplotlib Figure: the report's PDFs (codegen/backends/report/flight_figures.py)
+and `flapsym simulate --plots DIR`'s PNGs (build output, never in generated/) are the same drawings.
+
+Every plotted datum goes on a grid of exact powers of two first (runtime.figure_style.on_panel_grid,
+on_log_grid; the hover flights' on a coarser one, _hover_grid) and every printed slope is rounded to two
+decimals: the integrators' last bits differ between machines, the committed PDFs must not.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from matplotlib.lines import Line2D
+from matplotlib.ticker import FixedLocator, FuncFormatter, LogLocator, NullLocator
+
+from flapsym.runtime.figure_style import FEEDBACK_BITS, FEEDBACK_FLOOR_BITS, new_figure, on_log_grid, on_panel_grid, style
+from .flights import Flight, error_states, fly_all
+from .hover import BLOCKS, FACTORS, PERTURBATIONS, SCALES, design, summary
+from .hover import PREDICTED as RESIDUAL_ORDER
+from .open_loop import QUANTITIES, Run, fitted_order
+from .craft import Craft, FlightError
+
+# each period as a fraction of the nominal T
+PERIOD_NAMES = {1.0: "T", 0.5: "T/2", 0.25: "T/4", 0.125: "T/8"}
+# the error state's blocks: name, unit, scale from SI, rows of (dp, dv, dtheta, domega)
+PANELS = (("position", "mm", 1e3, slice(0, 3)), ("velocity", "mm/s", 1e3, slice(3, 6)),
+          ("attitude", "deg", 180 / math.pi, slice(6, 9)), ("rate", "rad/s", 1.0, slice(9, 12)))
+UNITS = {"position": "m", "velocity": "m/s", "attitude": "rad", "rate": "rad/s"}
+MEASURES = (("largest", "o-"), ("drift", "s--"), ("oscillation", "^-"))
+# the margins of a 2 x 2 figure (a fixed layout: constrained layout would draw each figure twice)
+GRID_2X2 = dict(left=0.115, right=0.985, bottom=0.09, top=0.98, wspace=0.3, hspace=0.08)
+ZOOM_WINGBEATS = 2  # the limit cycle's zoom: the last nominal wingbeats of each hover flight
+CYCLE_BLOCKS = ("velocity", "rate")  # the blocks whose residual the oscillation sets within a short flight
+
+
+def slope(value: float) -> str:
+    """A fitted order as printed in a figure: two decimals, so that its last bits never show."""
+    return f"{value:.2f}"
+
+
+def _hover_grid(arrays) -> list[np.ndarray]:
+    """A hover panel's linear data on the feedback's coarser grid (runtime.figure_style.FEEDBACK_BITS)."""
+    return on_panel_grid(arrays, FEEDBACK_BITS)
+
+
+def _hover_log_grid(values) -> np.ndarray:
+    return on_log_grid(values, FEEDBACK_BITS, FEEDBACK_FLOOR_BITS)
+
+
+def _period_name(factor: float) -> str:
+    return PERIOD_NAMES.get(factor, f"{factor:g} T")
+
+
+def _log_axis(axis, *values) -> None:
+    """Ticks labelled in plain text (%g), no minor ticks: no mathtext and a tenth of the tick artists to
+    lay out, most of a log axis's drawing time. Data within two decades get 1, 2, 5 in each decade."""
+    shown = np.concatenate([np.ravel(v) for v in values])
+    shown = shown[shown > 0]
+    narrow = shown.size and math.log10(shown.max() / shown.min()) < 2
+    axis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0) if narrow else (1.0,)))
+    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    axis.set_minor_locator(NullLocator())
+
+
+def _period_axis(ax, periods, factors) -> None:
+    """A log axis of wingbeat periods ticked at the periods flown, each named as a fraction of T."""
+    ax.xaxis.set_major_locator(FixedLocator(list(periods)))
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda v, i: _period_name(factors[i]) if i is not None else ""))
+    ax.xaxis.set_minor_locator(NullLocator())
+    ax.set_xlabel("wingbeat period")
+
+
+# ------------------------------------------------------------------------------------------ open loop
+
+def trajectories(fig, run: Run, q_hover) -> None:
+    """The flapping (solid) against the averaged (dashed) model at one period: each block of the error
+    state about hover (the attitude as its rotation vector from the hover attitude) against time."""
+    flapping, averaged = error_states(run.states.T, q_hover), error_states(run.averaged.T, q_hover)
+    t = on_panel_grid([run.times * 1e3])[0]
+    axes = fig.subplots(2, 2, sharex=True, gridspec_kw=dict(left=0.09, right=0.985, bottom=0.1, top=0.9,
+                                                           wspace=0.25, hspace=0.1))
+    for ax, (name, unit, scale, rows) in zip(axes.flat, PANELS):
+        lines = on_panel_grid([x[:, k] * scale for x in (flapping, averaged) for k in range(rows.start, rows.stop)])
+        for k in range(3):
+            ax.plot(t, lines[k], color=f"C{k}", linewidth=0.7)
+            ax.plot(t, lines[3 + k], color=f"C{k}", linestyle="--", linewidth=1.1)
+        ax.set_ylabel(f"{name} ({unit})")
+    for ax in axes[1]:
+        ax.set_xlabel("time (ms)")
+    handles = [Line2D([], [], color=f"C{k}", label=c) for k, c in enumerate("xyz")]
+    handles += [Line2D([], [], color="0.3", linewidth=0.7, label="flapping"),
+                Line2D([], [], color="0.3", linestyle="--", label="averaged")]
+    fig.legend(handles=handles, loc="upper center", ncols=5, bbox_to_anchor=(0.5, 1.0))
+
+
+def convergence(fig, m: dict) -> None:
+    """Per quantity, its largest deviation, drift and oscillation against T on log-log axes, each with
+    its fitted slope and the order averaging predicts."""
+    periods = on_log_grid(np.asarray(m["periods_s"]) * 1e3)
+    factors = [round(p / m["periods_s"][0], 6) for p in m["periods_s"]]  # 0.5, not 0.5 + an ulp
+    axes = fig.subplots(2, 2, sharex=True, gridspec_kw=GRID_2X2)
+    for ax, q in zip(axes.flat, QUANTITIES):
+        shown = []
+        for measure, marker in MEASURES:
+            v = m["measures"][f"{q}_{measure}"]
+            shown.append(on_log_grid(v["values"]))
+            ax.loglog(periods, shown[-1], marker, markersize=3.5,
+                      label=f"{measure}: {slope(v['fitted_order'])} ({v['predicted_order']})")
+        ax.set_ylabel(f"{q} deviation ({UNITS[q]})")
+        ax.legend(loc="lower right", title="slope (predicted)", title_fontsize=7)
+        _log_axis(ax.yaxis, *shown)
+        _period_axis(ax, periods, factors)
+    for ax in axes[0]:
+        ax.set_xlabel("")
+
+
+# ------------------------------------------------------------------------------------------ hover
+
+@dataclass
+class HoverTrace:
+    """One hover flight: its period (a fraction `factor` of the nominal), the error state at every sample
+    and each block's residual limit cycle (hover.summary: the largest error over the last 20 wingbeats)."""
+    factor: float
+    period: float
+    nominal_period: float
+    times: np.ndarray
+    errors: np.ndarray
+    residual: dict
+
+
+def hover_traces(craft: Craft, wingbeats: int, factors=FACTORS, e0=PERTURBATIONS[0]) -> list[HoverTrace]:
+    """The perturbation e0 flown under the hover feedback at each period of `factors` for `wingbeats`
+    nominal wingbeats, all flights together (as hover.measure flies them)."""
+    scaled = [craft.scaled(k) for k in factors]
+    flights = fly_all([Flight(ck, design(ck), np.asarray(e0, float), int(round(wingbeats / k)))
+                       for k, ck in zip(factors, scaled)])
+    failed = [f.failure for f in flights if f.failure]
+    if failed:
+        raise FlightError(f"a hover flight diverged: {failed[0]}")
+    out = []
+    for k, f in zip(factors, flights):
+        times, errors, estimates, starts = f.record()
+        s = summary(times, errors, estimates, starts, f.craft.period, state_scale=SCALES[craft.paper]["state"])
+        out.append(HoverTrace(k, f.craft.period, craft.period, times, errors, s["residual"]))
+    return out
+
+
+def _largest_per_wingbeat(trace: HoverTrace, rows: slice) -> tuple[np.ndarray, np.ndarray]:
+    """(the end of each nominal wingbeat, the largest error norm of the block over it): the transient
+    without its oscillation's every sample (thousands of wingbeats at T/4)."""
+    norm = np.linalg.norm(trace.errors[:, rows], axis=1)
+    beats = int(round(trace.times[-1] / trace.nominal_period))
+    # a sample at a wingbeat start (on a bin's edge, give or take an ulp) counts in the wingbeat it starts
+    which = np.minimum(np.floor(trace.times / trace.nominal_period + 1e-6).astype(int), beats - 1)
+    largest = np.full(beats, -np.inf)
+    np.maximum.at(largest, which, norm)
+    return np.arange(1, beats + 1) * trace.nominal_period, largest
+
+
+def hover_transient(fig, traces: list[HoverTrace]) -> None:
+    """Each block's error norm (the largest over each nominal wingbeat) against time, at each period."""
+    axes = fig.subplots(2, 2, sharex=True, gridspec_kw=GRID_2X2)
+    for ax, (name, unit, scale, rows) in zip(axes.flat, PANELS):
+        shown = []
+        for i, tr in enumerate(traces):
+            t, largest = _largest_per_wingbeat(tr, rows)
+            shown.append(_hover_log_grid(largest * scale))
+            ax.semilogy(_hover_grid([t])[0], shown[-1], color=f"C{i}", label=_period_name(tr.factor))
+        ax.set_ylabel(f"|{name} error| ({unit})")
+        _log_axis(ax.yaxis, *shown)
+    axes[0, 0].legend(loc="upper right")
+    for ax in axes[1]:
+        ax.set_xlabel("time (s)")
+
+
+def limit_cycle(fig, traces: list[HoverTrace]) -> None:
+    """The residual limit cycle: the velocity and rate error norms over the flights' last nominal
+    wingbeats at each period, and each block's residual against T with its fitted slope."""
+    axes = fig.subplots(1, 3, gridspec_kw=dict(left=0.075, right=0.99, bottom=0.17, top=0.97, wspace=0.38))
+    for ax, name in zip(axes[:2], CYCLE_BLOCKS):
+        _, unit, scale, rows = next(p for p in PANELS if p[0] == name)
+        top = 0.0
+        for i, tr in enumerate(traces):
+            # from the wingbeat start ZOOM_WINGBEATS before the end, included whatever its last bit
+            late = tr.times >= tr.times[-1] - (ZOOM_WINGBEATS + 1e-6) * tr.nominal_period
+            t = (tr.times[late] - tr.times[-1]) * 1e3
+            norm = np.linalg.norm(tr.errors[late][:, rows], axis=1) * scale
+            t, norm = _hover_grid([t])[0], _hover_grid([norm])[0]
+            ax.plot(t, norm, color=f"C{i}", linewidth=0.8, label=_period_name(tr.factor))
+            top = max(top, float(norm.max()))
+        ax.set_ylim(0.0, 1.35 * top)  # room for the legend above the cycles
+        ax.set_ylabel(f"|{name} error| ({unit})")
+        ax.set_xlabel("time before the end (ms)")
+    axes[0].legend(loc="upper center", ncols=3)
+    ax = axes[2]
+    periods = [tr.period for tr in traces]
+    at = on_log_grid(np.asarray(periods) * 1e3)
+    shown = []
+    for name, marker in zip(CYCLE_BLOCKS, "os"):
+        values = [tr.residual[name] for tr in traces]
+        shown.append(on_log_grid(values, FEEDBACK_BITS))
+        ax.loglog(at, shown[-1], marker + "-", markersize=3.5,
+                  label=f"{name} ({UNITS[name]}): {slope(fitted_order(periods, values))} ({RESIDUAL_ORDER[name]})")
+    ax.set_ylabel("residual limit cycle")
+    ax.legend(loc="center", title="slope (predicted)", title_fontsize=7)  # between the two blocks' decades
+    _log_axis(ax.yaxis, *shown)
+    _period_axis(ax, at, [tr.factor for tr in traces])
+
+
+# ------------------------------------------------------------------------------------------ --plots
+
+SIZES = {"trajectories": (6.3, 4.4), "convergence": (6.3, 4.4), "hover-transient": (6.3, 4.2),
+         "hover-limit-cycle": (6.3, 2.4)}
+DRAWINGS = {"trajectories": lambda fig, c, m, traces: trajectories(fig, m["runs"][0], c.x_hover[6:10]),
+            "convergence": lambda fig, c, m, traces: convergence(fig, m),
+            "hover-transient": lambda fig, c, m, traces: hover_transient(fig, traces),
+            "hover-limit-cycle": lambda fig, c, m, traces: limit_cycle(fig, traces)}
+
+
+def draw(name: str, craft: Craft, m: dict | None = None, traces: list[HoverTrace] | None = None):
+    """The figure `name` (a key of DRAWINGS) of an open-loop measurement m or hover traces, in the
+    report's style: the caller saves it (PDF for the report, PNG for --plots) within style()."""
+    fig = new_figure(*SIZES[name], layout=None)
+    DRAWINGS[name](fig, craft, m, traces)
+    return fig
+
+
+def _pngs(directory: Path, craft: Craft, names, m=None, traces=None) -> list[Path]:
+    directory.mkdir(parents=True, exist_ok=True)
+    paths = []
+    with style():
+        for name in names:
+            paths.append(directory / f"{name}.png")
+            draw(name, craft, m, traces).savefig(paths[-1], dpi=150)
+    return paths
+
+
+def open_loop_plots(directory: Path, craft: Craft, m: dict) -> list[Path]:
+    """trajectories.png: the instantaneous against the averaged model at the nominal period;
+    convergence.png: each deviation against T on log-log axes with its fitted slope."""
+    return _pngs(directory, craft, ("trajectories", "convergence"), m=m)
+
+
+def hover_plots(directory: Path, craft: Craft, wingbeats: int = 150) -> list[Path]:
+    """hover-transient.png, hover-limit-cycle.png: the first nominal perturbation flown at T, T/2, T/4
+    for `wingbeats` nominal wingbeats."""
+    return _pngs(directory, craft, ("hover-transient", "hover-limit-cycle"), traces=hover_traces(craft, wingbeats))
