@@ -29,8 +29,8 @@ import sympy as sp  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
 from flapsym.simulator import integrate  # noqa: E402
-from flapsym.simulator.open_loop import OFFSETS  # noqa: E402
-from flapsym.simulator.craft import DEFAULT_VEHICLES, craft  # noqa: E402
+from flapsym.runtime.models import model  # noqa: E402
+from flapsym.simulator.craft import craft  # noqa: E402
 from flapsym.runtime.vehicle_files import load  # noqa: E402
 from flapsym.derivation import papers  # noqa: E402
 
@@ -69,8 +69,8 @@ def fly_peer(c, fn, x0, u, t_end: float, tol: float) -> tuple[np.ndarray, int]:
 
 
 def measure(paper: str, wingbeats: int, peer_wingbeats: int, tol: float) -> dict:
-    c = craft(paper, load(DEFAULT_VEHICLES[paper]))
-    u = c.inputs(OFFSETS[paper])
+    c = craft(paper, load(model(paper).default_vehicle))
+    u = c.inputs(c.flight.open_loop_offset)
     ours = integrate.dynamics(c, averaged=False, tol=tol)
     integrate.fly(c, ours, c.x_hover, u, c.period)  # warm
     t0 = time.perf_counter()

@@ -33,7 +33,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from flapsym.codegen.backends import vehicles as hover_trim  # noqa: E402
+from flapsym.runtime.models import model  # noqa: E402
 from flapsym.runtime.vehicle_files import default_files, load  # noqa: E402
 from sine_cosine import without_trig  # noqa: E402
 
@@ -43,7 +43,6 @@ M4 = ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16", "-O
       "-std=c99", "-DFLAPSYM_SINGLE_PRECISION"]
 POINTS = 64  # input sets cycled through, so no call sees the inputs of the previous one
 ROUNDS, ROUND_CALLS, RUNS = 41, 4000, 3  # best of ROUNDS rounds per process, best of RUNS processes
-PARAMETERS = {"doman2009": hover_trim.doman2009_parameters, "schenato2003": hover_trim.schenato2003_parameters}
 TARGETS = {"average_wrench": 0.7, "average_wrench_jacobian": 0.7}  # folded / general time, at most
 
 
@@ -184,7 +183,7 @@ def timing_source(key: str, paper: str, p: dict, pts: list[dict], general: dict,
 
 def time_vehicle(key: str, paper: str, tmp: Path) -> dict:
     vehicle = load(ROOT / "flapsym" / "vehicles" / f"{key}.toml")
-    p = PARAMETERS[paper](vehicle)
+    p = model(paper).load("parameters")(vehicle)
     general = {n.removeprefix(f"flapsym_{paper}_"): v
                for n, v in prototypes(GENERATED / "include" / "flapsym" / f"{paper}.h").items()}
     folded = {n.removeprefix(f"flapsym_{key}_"): v

@@ -19,7 +19,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from flapsym.codegen.backends import vehicles as hover_trim
+from flapsym.derivation.doman2009 import vehicle_values
 from flapsym.runtime import vehicle_files as vehicles
 from flapsym.derivation.doman2009.symbols import PARAMS, dz_L, dz_R
 
@@ -35,7 +35,7 @@ NAMES = ("X", "Z", "L", "M", "N")
 
 def parameter_vector() -> list[float]:
     """p in the C struct order, from the planform through Eq 7's fits (lumped_from_geometry)."""
-    p = hover_trim.doman2009_parameters(VEHICLE)
+    p = vehicle_values.parameters(VEHICLE)
     return [p[str(s)] for s in PARAMS]
 
 

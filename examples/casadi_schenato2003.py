@@ -26,7 +26,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from flapsym.codegen.backends import vehicles as hover_trim
+from flapsym.derivation.schenato2003 import vehicle_values
 from flapsym.runtime import vehicle_files as vehicles
 from flapsym.derivation.schenato2003.symbols import A_0, INPUTS, PARAMS, L
 
@@ -61,7 +61,7 @@ class Allocator:
     least-norm inverses."""
 
     def __init__(self):
-        p = hover_trim.schenato2003_parameters(VEHICLE)  # T at the vehicle's stated wingbeat frequency
+        p = vehicle_values.parameters(VEHICLE)  # T at the vehicle's stated wingbeat frequency
         self.p_vehicle = np.array([p[str(s)] for s in PARAMS])
         trim = load("hover_trim")(p=self.p_vehicle, m=MASS, g=GRAVITY)
         self.period = float(trim["T"])

@@ -17,7 +17,7 @@ import re
 from pathlib import Path
 
 from c_library import GENERATED, header_prototypes, status_codes
-from flapsym.codegen.backends import vehicles as hover_trim
+from flapsym.runtime.models import model
 from flapsym.runtime.vehicle_files import load
 import doman2009_reference
 import schenato2003_reference
@@ -31,7 +31,7 @@ N_GOOD = 24
 
 def parameters(key: str) -> dict:
     v = load(ROOT / "flapsym" / "vehicles" / f"{key}.toml")
-    return (hover_trim.doman2009_parameters if v.paper == "doman2009" else hover_trim.schenato2003_parameters)(v)
+    return model(v.paper).load("parameters")(v)
 
 
 def vehicle(key: str):

@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from flapsym.derivation import papers
 from flapsym.codegen.backends import casadi as casadi_backend
 from flapsym.codegen.backends.casadi import bessel, translator
 from flapsym.codegen.backends.casadi.functions import Component, FunctionSpec, Input, Output, build
@@ -35,9 +36,9 @@ from conftest import require_tool
 ROOT = Path(__file__).resolve().parents[1]
 GENERATED = ROOT / "generated" / "casadi"
 # Every function of every paper with CasADi specs, by function name (doman2009_average_wrench, ...).
-SPECS = {spec.function_name: spec for paper in casadi_backend.PAPER_SPECS
+SPECS = {spec.function_name: spec for paper in papers.names()
          for spec in casadi_backend.specs_of(paper)}
-PAPERS = sorted(casadi_backend.PAPER_SPECS)
+PAPERS = sorted(papers.names())
 DIGITS = 30
 
 # The saved functions evaluate the translated closed forms in double: a few ulps per operation on

@@ -23,7 +23,7 @@ from flapsym.codegen.backends.c import doman2009 as c_doman2009
 from flapsym.codegen.backends.c import schenato2003 as c_schenato2003
 from conftest import require_tool
 from flapsym.derivation import exports as ex
-from flapsym.runtime import validation
+from flapsym.runtime import models, validation
 from flapsym.derivation.doman2009 import exports as doman2009
 from flapsym.derivation.schenato2003 import exports as schenato2003
 
@@ -46,7 +46,10 @@ def prose(path) -> str:
 
 
 def test_every_paper_of_every_backend_is_declared():
-    assert sorted(c_backend.PAPERS) == sorted(casadi_backend.PAPER_SPECS) == PAPERS
+    """Every registered model is declared, and the C backend builds an interface of each (its own and
+    its units)."""
+    assert models.names() == PAPERS
+    assert sorted({i.paper for i in c_backend.interfaces()}) == PAPERS
 
 
 def test_a_declaration_without_a_builder_for_an_output_fails_loudly():

@@ -17,8 +17,11 @@ import pytest
 
 from flapsym.cli import main as cli
 from flapsym.simulator import integrate, open_loop
-from flapsym.simulator.craft import DEFAULT_VEHICLES, craft
+from flapsym.runtime import models
+from flapsym.simulator.craft import craft
 from flapsym.runtime.vehicle_files import load
+
+DEFAULT_VEHICLES = {name: models.model(name).default_vehicle for name in models.flying()}
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -370,8 +370,8 @@ def test_report_lists_every_declared_function(rendered):
     from flapsym.derivation import papers
 
     tex = (rendered / "flapsym-derivations.tex").read_text()
-    for paper in papers.EXPORTS:
-        section = tex.split(r"\subsection{Exported functions}")[1 + sorted(papers.EXPORTS).index(paper)]
+    for paper in papers.names():
+        section = tex.split(r"\subsection{Exported functions}")[1 + sorted(papers.names()).index(paper)]
         # a name may break after an underscore: the break points do not count
         section = section.split(r"\end{longtable}")[0].replace(r"{\char95}\allowbreak{}", r"{\char95}")
         for f in papers.exports(paper).functions:

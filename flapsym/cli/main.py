@@ -15,7 +15,7 @@ from pathlib import Path
 
 import flapsym
 from flapsym.runtime import locations
-from flapsym.derivation.papers import PAPERS
+from flapsym.runtime import models
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -298,7 +298,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     v = sub.add_parser("verify", help="derive every equation and run every check")
-    v.add_argument("--paper", choices=sorted(PAPERS), help="one paper only (default: all)")
+    v.add_argument("--paper", choices=models.names(), help="one paper only (default: all)")
     v.add_argument("--json", metavar="FILE", help="write the catalogue as JSON")
     v.add_argument("--quiet", action="store_true", help="print nothing; the exit code tells")
     v.set_defaults(func=cmd_verify)

@@ -10,6 +10,8 @@ import sys
 import time
 from pathlib import Path
 
+from flapsym.runtime import models
+
 SCENARIOS = ("open-loop", "hover")
 
 
@@ -30,7 +32,7 @@ def _count(option: str, high: int):
 
 def add_parser(sub) -> None:
     s = sub.add_parser("simulate", help="fly a vehicle on the generated dynamics: instantaneous against averaged")
-    s.add_argument("--paper", required=True, choices=("doman2009", "schenato2003"))
+    s.add_argument("--paper", required=True, choices=models.flying())
     s.add_argument("--scenario", required=True, choices=SCENARIOS)
     s.add_argument("--vehicle", metavar="FILE", help="vehicle file (default: vehicles/robofly.toml or mfi.toml)")
     s.add_argument("--wingbeats", type=_count("--wingbeats", 10000), default=None, metavar="N",
@@ -49,9 +51,9 @@ def add_parser(sub) -> None:
 
 def cmd_simulate(args) -> int:
     from flapsym.runtime.vehicle_files import VehicleError, load
-    from flapsym.simulator.craft import DEFAULT_VEHICLES, FlightError, craft
+    from flapsym.simulator.craft import FlightError, craft
 
-    path = Path(args.vehicle) if args.vehicle else DEFAULT_VEHICLES[args.paper]
+    path = Path(args.vehicle) if args.vehicle else models.model(args.paper).default_vehicle
     try:
         vehicle = load(path)
     except VehicleError as exc:
@@ -175,7 +177,7 @@ def _print_hover(result: dict) -> None:
     from rich.table import Table
 
     console = Console(width=140)
-    allocation = "E^-1 (with the bob-weight)" if result["paper"] == "doman2009" else "B^+"
+    allocation = models.model(result["paper"]).flight.allocation_text
     console.print(f"{result['paper']} ({result['vehicle']}), hover: LQR on the averaged model at hover through "
                   f"{allocation}; controllability rank {result['controllability_rank']} of {result['states']} "
                   f"({result['virtual_inputs']} virtual inputs, input matrix rank {result['input_rank']}); "

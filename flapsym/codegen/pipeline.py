@@ -81,7 +81,7 @@ def load_backends() -> None:
 
 def verify(selected: list[str] | None = None, progress: Callable[[str], None] | None = None) -> dict[str, Catalogue]:
     cats = {}
-    for paper in selected or papers.available():
+    for paper in selected or papers.names():
         if progress:
             progress(f"deriving and verifying {paper}")
         cats[paper] = papers.build(paper)

@@ -1,48 +1,26 @@
-"""The papers flapsym derives, and where each one's catalogue is built."""
+"""The models flapsym derives (the registry of flapsym.runtime.models): each one's declared exports and
+its catalogue, built on request."""
 from __future__ import annotations
 
-from importlib import import_module
 from typing import TYPE_CHECKING
 
-if TYPE_CHECKING:  # the CLI reads PAPERS without importing SymPy
+from flapsym.runtime import models
+
+if TYPE_CHECKING:
     from .catalogue import Catalogue
-
-# paper id -> module with `build_catalogue() -> Catalogue`
-PAPERS = {
-    "doman2009": "flapsym.derivation.doman2009.verification",
-    "schenato2003": "flapsym.derivation.schenato2003.verification",
-}
+    from .exports import PaperExports
 
 
-# paper id -> module whose `exports()` declares the functions the paper exports to every backend
-EXPORTS = {
-    "doman2009": "flapsym.derivation.doman2009.exports",
-    "schenato2003": "flapsym.derivation.schenato2003.exports",
-}
+def names() -> list[str]:
+    """Every registered model, by name."""
+    return models.names()
 
 
-def exports(paper: str):
-    """The paper's declaration of its exported functions (a derivation.exports.PaperExports)."""
-    if paper not in EXPORTS:
-        raise ValueError(f"paper must be one of {sorted(EXPORTS)}, got {paper!r}")
-    return import_module(EXPORTS[paper]).exports()
-
-
-def available() -> list[str]:
-    """Paper ids whose package is present (schenato2003 may be absent in a partial checkout)."""
-    out = []
-    for paper, module in PAPERS.items():
-        try:
-            import_module(module)
-        except ModuleNotFoundError as exc:
-            if exc.name and module.startswith(exc.name):
-                continue
-            raise
-        out.append(paper)
-    return out
+def exports(paper: str) -> "PaperExports":
+    """The model's declaration of its exported functions (a derivation.exports.PaperExports)."""
+    return models.model(paper).load("exports")()
 
 
 def build(paper: str) -> "Catalogue":
-    if paper not in PAPERS:
-        raise ValueError(f"paper must be one of {sorted(PAPERS)}, got {paper!r}")
-    return import_module(PAPERS[paper]).build_catalogue()
+    """The model's catalogue, derived and verified now."""
+    return models.model(paper).load("catalogue")()

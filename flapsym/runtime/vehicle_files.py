@@ -10,6 +10,7 @@ import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 from .locations import VEHICLES
 
@@ -48,45 +49,28 @@ PRODUCT = Field("kg m^2", -1.0, 1.0, meaning="a product of inertia")
 INERTIA = {"inertia_xx": MOMENT, "inertia_yy": MOMENT, "inertia_zz": MOMENT,
            "inertia_xy": PRODUCT, "inertia_xz": PRODUCT, "inertia_yz": PRODUCT}
 
-SCHEMAS: dict[str, dict[str, Field]] = {
-    "doman2009": {
-        "mass": Field("kg", 0.0, 1.0, meaning="vehicle mass"),
-        "wing_length": LENGTH,
-        "max_chord": LENGTH,
-        "wing_break": LENGTH,  # and below wing_length: see RELATIONS
-        "angle_of_attack": Field("deg", 0.0, 90.0, meaning="hinge-stop angle of attack"),
-        "air_density": Field("kg/m^3", 0.0, 100.0),
-        "hinge_width": LENGTH,
-        "dx_R": OFFSET, "dz_R": OFFSET, "dx_L": OFFSET, "dz_L": OFFSET,
-        # J1(A) > 0 below its first zero 3.8317: the split-cycle Z force and roll keep their sign
-        "stroke_amplitude": Field("rad", 0.0, 3.8317),
-        "stroke_bias": Field("rad", -math.pi / 2, math.pi / 2),
-        "gravity": Field("m/s^2", 0.0, 100.0),
-        **INERTIA,
-    },
-    "schenato2003": {
-        "mass": Field("kg", 0.0, 1.0),
-        "wing_length": LENGTH,
-        "wingbeat_frequency": Field("Hz", 0.0, 1e4),
-        "thorax_resonance": Field("Hz", 0.0, 1e4),
-        "quality_factor": Field("1", 0.5, 1e3),
-        "air_density": Field("kg/m^3", 0.0, 100.0),
-        "gravity": Field("m/s^2", 0.0, 100.0),
-        "wing_area": Field("m^2", 0.0, 1.0),
-        "pressure_centre_fraction": Field("1", 0.0, 1.0),
-        "force_coefficient": Field("1", 0.0, 10.0),
-        # the triangle wave keeps |phi| < pi/2 on each side of the offset
-        "stroke_amplitude": Field("rad", 0.0, math.pi / 2),
-        **INERTIA,
-    },
-}
+@dataclass(frozen=True)
+class VehicleSchema:
+    """What a model's vehicle files hold: each key's unit and range (the body's mass, gravity and inertia
+    besides the model's own), the pairs (key, key it must be below), and the model's geometry record
+    (the input of its params_from_geometry) by field name in SI units, from the file's values."""
+    fields: dict[str, Field]
+    geometry: Callable[[dict[str, float]], dict[str, float]]
+    relations: tuple[tuple[str, str], ...] = ()
 
-# (key, must be below key): relations between values
-RELATIONS = {"doman2009": [("wing_break", "wing_length")]}
+
+def schema(paper: str) -> VehicleSchema:
+    """The vehicle schema of a registered model (a VehicleError naming the models otherwise)."""
+    from .models import UnknownModel, model
+
+    try:
+        return model(paper).vehicles
+    except UnknownModel as exc:
+        raise VehicleError(str(exc)) from None
 
 
 @dataclass
-class Vehicle:
+class VehicleFile:
     name: str
     paper: str
     file: str  # the file's name, never an absolute path (generated/ must not carry one)
@@ -95,7 +79,7 @@ class Vehicle:
     sources: dict[str, str] = field(default_factory=dict)
 
 
-def load(path: Path) -> Vehicle:
+def load(path: Path) -> VehicleFile:
     label = str(path)  # errors name the file as it was given; the vehicle keeps its name only
     try:
         raw = tomllib.loads(path.read_text(encoding="utf-8"))
@@ -104,17 +88,19 @@ def load(path: Path) -> Vehicle:
     except tomllib.TOMLDecodeError as exc:
         raise VehicleError(f"{label}: TOML syntax error: {exc}") from None
     paper = raw.get("paper")
-    if paper not in SCHEMAS:
-        raise VehicleError(f"{label}: key 'paper' must be one of {sorted(SCHEMAS)}, got {paper!r}")
+    from .models import names
+
+    if paper not in names():
+        raise VehicleError(f"{label}: key 'paper' must be one of {names()}, got {paper!r}")
     name = raw.get("name")
     if not isinstance(name, str) or not name.strip():
         raise VehicleError(f"{label}: key 'name' must be a non-empty string, got {name!r}")
-    vehicle = Vehicle(name=name, paper=paper, file=path.name)
-    schema = SCHEMAS[paper]
-    unknown = sorted(set(raw) - set(schema) - {"paper", "name"})
+    vehicle = VehicleFile(name=name, paper=paper, file=path.name)
+    fields = schema(paper).fields
+    unknown = sorted(set(raw) - set(fields) - {"paper", "name"})
     if unknown:
-        raise VehicleError(f"{label}: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(schema)}")
-    for key, spec in schema.items():
+        raise VehicleError(f"{label}: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(fields)}")
+    for key, spec in fields.items():
         entry = raw.get(key)
         if entry is None:
             raise VehicleError(f"{label}: key '{key}' is missing; allowed range {spec.describe()}")
@@ -135,7 +121,7 @@ def load(path: Path) -> Vehicle:
         vehicle.values[key] = value
         vehicle.units[key] = spec.unit
         vehicle.sources[key] = entry["source"]
-    for low_key, high_key in RELATIONS.get(paper, []):
+    for low_key, high_key in schema(paper).relations:
         if not vehicle.values[low_key] < vehicle.values[high_key]:
             raise VehicleError(
                 f"{label}: key '{low_key}' = {vehicle.values[low_key]:g} must be below "
@@ -144,25 +130,13 @@ def load(path: Path) -> Vehicle:
     return vehicle
 
 
-def geometry(v: Vehicle) -> dict[str, float]:
+def geometry(v: VehicleFile) -> dict[str, float]:
     """The geometry record of the vehicle's model (the input of its declared params_from_geometry), by
-    field name, in SI units: doman2009 (R, b, c, alpha, rho, w, dx_R, dz_R, dx_L, dz_L, A, eta), schenato2003
-    (rho_a, C, A_w, L, A_0, T, K_DC, omega_n, Q)."""
-    x = v.values
-    if v.paper == "doman2009":
-        return {"R": x["wing_length"], "b": x["wing_break"], "c": x["max_chord"],
-                "alpha": math.radians(x["angle_of_attack"]), "rho": x["air_density"], "w": x["hinge_width"],
-                "dx_R": x["dx_R"], "dz_R": x["dz_R"], "dx_L": x["dx_L"], "dz_L": x["dz_L"],
-                "A": x["stroke_amplitude"], "eta": x["stroke_bias"]}
-    # the lever arm is the centre of pressure; K_DC = 1: the thorax gain is per unit of drive and enters
-    # no averaged wrench or trim
-    return {"rho_a": x["air_density"], "C": x["force_coefficient"], "A_w": x["wing_area"],
-            "L": x["pressure_centre_fraction"] * x["wing_length"], "A_0": x["stroke_amplitude"],
-            "T": 1.0 / x["wingbeat_frequency"], "K_DC": 1.0, "omega_n": 2 * math.pi * x["thorax_resonance"],
-            "Q": x["quality_factor"]}
+    field name, in SI units, as the model's vehicle schema maps the file's values."""
+    return schema(v.paper).geometry(v.values)
 
 
-def body(v: Vehicle) -> list[float]:
+def body(v: VehicleFile) -> list[float]:
     """The rigid body of the flight dynamics: (m, g, J_xx, J_yy, J_zz, J_xy, J_xz, J_yz), SI units."""
     x = v.values
     return [x["mass"], x["gravity"], *(x[f"inertia_{k}"] for k in ("xx", "yy", "zz", "xy", "xz", "yz"))]
@@ -192,8 +166,8 @@ def _check_inertia(label: str, values: dict[str, float]) -> None:
                                f"principal moments ({a + b:g}); allowed (0, {a + b:g}] kg m^2")
 
 
-def load_all(paths: list[Path]) -> dict[str, Vehicle]:
-    out: dict[str, Vehicle] = {}
+def load_all(paths: list[Path]) -> dict[str, VehicleFile]:
+    out: dict[str, VehicleFile] = {}
     for path in paths:
         v = load(path)
         key = path.stem
@@ -204,5 +178,12 @@ def load_all(paths: list[Path]) -> dict[str, Vehicle]:
 
 
 def default_files() -> list[Path]:
-    """The vehicle files shipped with flapsym (flapsym/vehicles/*.toml)."""
-    return sorted(VEHICLES.glob("*.toml"))
+    """The vehicle files shipped with flapsym (flapsym/vehicles/*.toml), and each registered model's
+    default vehicle file where it ships one of its own."""
+    from .models import models
+
+    files = sorted(VEHICLES.glob("*.toml"))
+    shipped = {p.resolve() for p in files}
+    extra = [m.default_vehicle for m in models().values()
+             if m.default_vehicle is not None and Path(m.default_vehicle).resolve() not in shipped]
+    return files + sorted(extra, key=lambda p: p.name)

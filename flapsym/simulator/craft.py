@@ -1,12 +1,13 @@
-"""A vehicle in flight: the generated functions of its paper and their inputs from its vehicle file.
+"""A vehicle in flight: the generated functions of its model and their inputs from its vehicle file.
 
-Everything numeric comes from generated/casadi/: the lumped parameters (params_from_geometry of the
-vehicle's geometry record, codegen.vehicles.geometry), the hover trim (hover_trim) and the
-dynamics. The body record is (m, g, J_xx, J_yy, J_zz, J_xy, J_xz, J_yz) from the file.
+Everything numeric comes from the generated CasADi functions of a directory (generated/casadi by
+default): the lumped parameters (params_from_geometry of the vehicle's geometry record,
+runtime.vehicle_files.geometry), the hover trim (hover_trim) and the dynamics. The body record is
+(m, g, J_xx, J_yy, J_zz, J_xy, J_xz, J_yz) from the file. What differs between models (which inputs
+each wing sets, the hover attitude, the saturation) is the model's flight description.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -14,14 +15,9 @@ import casadi as ca
 import numpy as np
 
 from flapsym.runtime import locations, vehicle_files as vehicles
-from flapsym.runtime.vehicle_files import Vehicle
-
-PAPERS = ("doman2009", "schenato2003")
-DEFAULT_VEHICLES = {"doman2009": locations.VEHICLES / "robofly.toml", "schenato2003": locations.VEHICLES / "mfi.toml"}
-# hover attitude (body to fixed, z_f up): doman2009's lift is along x_B, schenato2003's along z_b
-# the lumped constants the aerodynamic forces scale with (the batch's parameter errors)
-FORCE_CONSTANTS = {"doman2009": (0, 1), "schenato2003": (0,)}
-HOVER_QUATERNION = {"doman2009": (math.sqrt(0.5), 0.0, -math.sqrt(0.5), 0.0), "schenato2003": (1.0, 0.0, 0.0, 0.0)}
+from flapsym.runtime.flight_description import FlightDescription
+from flapsym.runtime.models import model
+from flapsym.runtime.vehicle_files import VehicleFile
 
 
 class FlightError(RuntimeError):
@@ -57,91 +53,67 @@ class Craft:
     def function(self, name: str) -> ca.Function:
         return load_function(self.functions, self.paper, name)
 
+    @property
+    def flight(self) -> FlightDescription:
+        """What the model's description says of its flight (flapsym.runtime.flight_description)."""
+        return model(self.paper).flight
+
     def scaled(self, factor: float) -> "Craft":
         """The same averaged wrench at the wingbeat period `factor` times the nominal: the force constants
-        scale with the period squared, the frequencies (doman2009: omega, delta) inversely."""
-        p, u = self.p.copy(), self.u_hover.copy()
-        if self.paper == "doman2009":
-            p[0:2] *= factor**2  # k_L, k_D
-            u[0:4] /= factor  # omega_L, delta_L, omega_R, delta_R
-        else:
-            p[0] *= factor**2  # F
-            p[3] *= factor  # T
+        scale with the period squared (the model says which parameters and inputs move)."""
+        p, u = self.flight.scaled(self.p, self.u_hover, factor)
         return replace(self, p=p, u_hover=u, period=self.period * factor)
 
     @property
     def wings(self) -> tuple[tuple[int, ...], ...]:
-        """Which inputs each wingbeat sets, one entry per wing with its own wingbeat starts: doman2009's
-        wings run at their own frequencies (omega_W, delta_W); schenato2003's share the period T, so
-        both wings' six parameters change together at kT."""
-        return ((0, 1), (2, 3)) if self.paper == "doman2009" else ((0, 1, 2, 3, 4, 5),)
+        """Which inputs each wingbeat sets, one entry per wing with its own wingbeat starts."""
+        return self.flight.wings
 
     @property
     def shared_inputs(self) -> tuple[int, ...]:
-        """Inputs that are not a wing's wingbeat parameter (doman2009's bob-weight): set at every start."""
-        return (4,) if self.paper == "doman2009" else ()
+        """Inputs that are not a wing's wingbeat parameter: set at every start."""
+        return self.flight.shared_inputs
+
+    @property
+    def force_constants(self) -> tuple[int, ...]:
+        """The lumped constants of p the aerodynamic forces scale with."""
+        return self.flight.force_constants
 
     def wingbeat(self, u: np.ndarray) -> tuple[float, ...]:
         """Each wing's wingbeat length at the inputs u, s."""
-        if self.paper == "doman2009":
-            return 2 * math.pi / u[0], 2 * math.pi / u[2]
-        return (float(self.p[3]),)
+        return self.flight.wingbeats(self.p, u)
 
     def timed_inputs(self, p: np.ndarray, u: np.ndarray, origins) -> tuple:
-        """The generated flight_dynamics' inputs before (t, x): doman2009's also each wing's wingbeat
-        origin t0_L, t0_R (the phase each wing counts from)."""
-        if self.paper == "doman2009":
-            return p, self.body, u, [origins[0]], [origins[1]]
-        return p, self.body, u
+        """The generated flight_dynamics' inputs before (t, x): with the model's wingbeat origins (the
+        phase each wing counts from) where it takes them."""
+        return (p, self.body, u, *([o] for o in origins[:self.flight.origin_inputs]))
 
     def with_force_error(self, scales) -> np.ndarray:
-        """p with its force constants (doman2009: k_L, k_D; schenato2003: F) multiplied by `scales`."""
+        """p with its force constants multiplied by `scales`."""
         p = self.p.copy()
-        p[list(FORCE_CONSTANTS[self.paper])] *= np.asarray(scales, float)
+        p[list(self.force_constants)] *= np.asarray(scales, float)
         return p
 
     def saturated(self, u: np.ndarray) -> np.ndarray:
         """u clipped to the generated functions' domain, with room (the actuator's saturation)."""
-        u = np.array(u, float)
-        if self.paper == "doman2009":
-            for w, d in ((0, 1), (2, 3)):
-                u[w] = max(u[w], 0.5 * self.u_hover[w])
-                u[d] = min(max(u[d], -0.4 * u[w]), 0.4 * u[w])  # |delta| < omega / 2
-        else:
-            for k in (0, 3):
-                u[k] = min(max(u[k], 0.05), 0.95)  # the domain of rho
-            for k in (1, 4):
-                u[k] = max(u[k], -0.9)
-        return u
+        return self.flight.saturated(u, self.u_hover)
 
     def inputs(self, offset) -> np.ndarray:
-        """Hover inputs plus an offset; doman2009's split-cycle offsets are fractions of the frequency."""
-        u = self.u_hover + np.asarray(offset, float)
-        if self.paper == "doman2009":
-            u = self.u_hover.copy()
-            off = np.asarray(offset, float)
-            u[0] *= 1 + off[0]
-            u[2] *= 1 + off[2]
-            u[1] = off[1] * u[0]
-            u[3] = off[3] * u[2]
-            u[4] = off[4]
-        return u
+        """Hover inputs with an offset, as the model reads it."""
+        return self.flight.inputs(self.u_hover, offset)
 
 
-def craft(paper: str, vehicle: Vehicle, functions: Path | None = None) -> Craft:
+def craft(paper: str, vehicle: VehicleFile, functions: Path | None = None) -> Craft:
     """The vehicle of a vehicle file as the generated functions in `functions` (default_functions() if
     None) fly it."""
     functions = Path(functions) if functions is not None else default_functions()
+    flight = model(paper).flight
+    if flight is None:
+        raise FlightError(f"model {paper} has no flight description: the simulator cannot fly it")
     v = vehicle.values
     body = np.array(vehicles.body(vehicle), float)
     p = np.array(load_function(functions, paper, "params_from_geometry")(list(vehicles.geometry(vehicle).values()))).ravel()
-    if paper == "doman2009":
-        omega_0, u = load_function(functions, paper, "hover_trim")(p, v["mass"], v["gravity"])
-        u_hover = np.r_[np.array(u).ravel(), 0.0]  # and no bob-weight shift
-        period = 2 * math.pi / float(omega_0)
-    else:
-        T, u, p_hover = load_function(functions, paper, "hover_trim")(p, v["mass"], v["gravity"])
-        p, u_hover, period = np.array(p_hover).ravel(), np.array(u).ravel(), float(T)
+    p, u_hover, period = flight.hover(load_function(functions, paper, "hover_trim"), p, v["mass"], v["gravity"])
     x_hover = np.zeros(13)
-    x_hover[6:10] = HOVER_QUATERNION[paper]
+    x_hover[6:10] = flight.hover_quaternion
     return Craft(paper, vehicle.name, p, body, u_hover, period, x_hover, functions)

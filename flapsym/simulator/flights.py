@@ -15,7 +15,7 @@ import casadi as ca
 import numpy as np
 
 from .integrate import GRID, Integrator, check_envelope, dynamics, kinks, outside_envelope, rotation_vectors
-from .craft import FORCE_CONSTANTS, Craft, FlightError
+from .craft import Craft, FlightError
 
 if TYPE_CHECKING:
     from .hover import Design
@@ -69,7 +69,7 @@ class Flight:
 
     def __post_init__(self):
         c = self.craft
-        self.p = c.with_force_error(np.broadcast_to(self.force_scale, len(FORCE_CONSTANTS[c.paper])))
+        self.p = c.with_force_error(np.broadcast_to(self.force_scale, len(c.force_constants)))
         self.qh = c.x_hover[6:10]
         self.x = state_of(np.asarray(self.e0, float), self.qh)
         self.t = 0.0

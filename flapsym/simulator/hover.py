@@ -27,25 +27,17 @@ from scipy.linalg import solve_continuous_are
 
 from .flights import Flight, error_state, fly_groups, state_of
 from .open_loop import fitted_order
-from .craft import FORCE_CONSTANTS, Craft, FlightError
+from .craft import Craft, FlightError
 
 # Bryson's rule: the error each state may have (m, m/s, rad, rad/s), of the integral of the position error
 # (m s), and the size of each virtual input (w per weight and weight times length)
+# (the integral's and the inputs' scales are the model's: FlightDescription.integral_scale, input_scale)
 STATE_SCALE = (1e-4,) * 3 + (1e-2,) * 3 + (0.1,) * 3 + (5.0,) * 3
-SCALES = {
-    # closed-loop poles below 35 rad/s, far below the wingbeat (800 rad/s); the integral's near 10 rad/s
-    "schenato2003": {"state": STATE_SCALE, "integral": 5e-6, "input": 0.002},
-    # poles 8 to 18 rad/s, far below the wingbeat (384 rad/s): twice that and the wings' inputs, each
-    # changed at its own start, feed the O(T) rate oscillation back into a growing limit cycle; the yaw
-    # torque L (differential split cycle) gets ten times the authority, or yaw settles last and slowly
-    "doman2009": {"state": STATE_SCALE, "integral": 2e-6, "input": (1e-4, 1e-4, 1e-3, 1e-4, 1e-4)},
-}
 PERTURBATIONS = ((3e-3, -2e-3, 2e-3, 0, 0, 0, math.radians(5), math.radians(-3), math.radians(4), 2.0, -1.0, 1.0),
                  (-2e-3, 1e-3, -3e-3, 0.02, 0, -0.01, math.radians(-4), math.radians(2), math.radians(-5), -1.0, 2.0, 0.5))
 BLOCKS = {"position": slice(0, 3), "velocity": slice(3, 6), "attitude": slice(6, 9), "rate": slice(9, 12)}
 FACTORS = (1.0, 0.5, 0.25)
-# the batch's run length: a few settling times (schenato2003 settles in ~0.3 s, doman2009 in ~0.9 s)
-BATCH_WINGBEATS = {"schenato2003": 60, "doman2009": 90}
+# the batch's run length: a few settling times, the model's FlightDescription.batch_wingbeats
 # The residual limit cycle's predicted order in T (derived). The aerodynamic wrench depends on time only,
 # not on the state, so its zero-mean part ftilde(q, t / T) = (0, R(q) f~(t) / m, 0, J^-1 tau~(t)) depends
 # on the state through q alone, and the first-order near-identity term T W(t / T) has v and omega rows
@@ -72,14 +64,8 @@ class Design:
 
 
 def allocation_map(craft: Craft) -> np.ndarray:
-    """M of u = u_hover + M w, from the generated allocation of the craft's paper."""
-    if craft.paper == "doman2009":
-        _, E_inv = craft.function("allocation")(craft.p, craft.u_hover[0])
-        weight = craft.body[0] * craft.body[1]
-        scale = np.diag([weight, weight] + [weight * craft.p[3]] * 3)  # X, Z per m g; L, M, N per m g y_cp
-        return np.array(E_inv).reshape(5, 5) @ scale
-    _, B_pinv = craft.function("input_map")(craft.p)
-    return np.array(B_pinv)
+    """M of u = u_hover + M w, from the generated allocation of the craft's model."""
+    return craft.flight.allocation_map(craft.function, craft.p, craft.u_hover, craft.body)
 
 
 def controllable_subspace(A: np.ndarray, B: np.ndarray) -> tuple[int, np.ndarray, np.ndarray]:
@@ -97,7 +83,7 @@ def controllable_subspace(A: np.ndarray, B: np.ndarray) -> tuple[int, np.ndarray
 def design(craft: Craft) -> Design:
     """The LQR of the averaged model linearised at hover, commanding w through u = u_hover + M w, on the
     controllable subspace of the model with integral action on position."""
-    scales = SCALES[craft.paper]
+    scales = {"state": STATE_SCALE, "integral": craft.flight.integral_scale, "input": craft.flight.input_scale}
     f = craft.function("averaged_flight_dynamics")
     x, u = ca.SX.sym("x", 13), ca.SX.sym("u", len(craft.u_hover))
     rhs = f(craft.p, craft.body, u, x)
@@ -159,8 +145,8 @@ def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 10
     batch together (fly_all); with jobs > 1 the two groups at once, in two processes (fly_groups: the
     same figures whatever jobs is). progress(what, fraction of the work), now and then."""
     d = design(craft)
-    scales = SCALES[craft.paper]["state"]
-    batch_wingbeats = batch_wingbeats or BATCH_WINGBEATS[craft.paper]
+    scales = STATE_SCALE
+    batch_wingbeats = batch_wingbeats or craft.flight.batch_wingbeats
     input_rank = int(np.linalg.matrix_rank(d.B))
     scaled = [craft.scaled(k) for k in factors]
     designs = [design(ck) for ck in scaled]
@@ -172,7 +158,7 @@ def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 10
     for _ in range(batch):
         e0 = rng.uniform(-1, 1, 12) * scale
         # each force constant off by up to 10 % (doman2009: k_L and k_D independently)
-        draw = rng.uniform(0.9, 1.1, len(FORCE_CONSTANTS[craft.paper]))
+        draw = rng.uniform(0.9, 1.1, len(craft.force_constants))
         members.append(Flight(craft, d, e0, batch_wingbeats, draw))
     what = f"nominal perturbations at T, T/2, T/4 and a batch of {batch}"
     fly_groups([flights, members], jobs, progress=progress and (lambda x: progress(what, x)))

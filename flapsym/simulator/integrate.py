@@ -43,18 +43,10 @@ ENVELOPE = {"position": 10.0, "speed": 100.0, "rate": 1e4}  # m, m/s, rad/s: bey
 
 
 def kinks(craft: Craft, u: np.ndarray, t0: float, t1: float, origins=(0.0, 0.0)) -> list[float]:
-    """The times in (t0, t1) where either wing reverses or starts a wingbeat, sorted, with t0 and t1.
-
-    doman2009: wing W's wingbeats start at origins[W] + k 2 pi / omega_W and its upstroke lasts
-    pi / (omega_W - delta_W) (split_cycle.upstroke_end); schenato2003: the wingbeat lasts T from t = 0
-    and wing w's downstroke rho_w T."""
+    """The times in (t0, t1) where either wing reverses or starts a wingbeat, sorted, with t0 and t1
+    (each wingbeat clock's period, origin and kinks from the model's flight description)."""
     u = np.asarray(u, float).tolist()  # floats: the same values, without NumPy's per-operation cost
-    if craft.paper == "doman2009":
-        wings = [(2 * math.pi / u[0], math.pi / (u[0] - u[1])), (2 * math.pi / u[2], math.pi / (u[2] - u[3]))]
-        marks = [(P, o, (0.0, d)) for (P, d), o in zip(wings, origins)]
-    else:
-        T = float(craft.p[3])
-        marks = [(T, 0.0, (0.0, u[0] * T, u[3] * T))]
+    marks = craft.flight.reversals(craft.p, u, origins)
     times = {t0, t1}
     for period, origin, offsets in marks:
         k = math.floor((t0 - origin) / period)

@@ -29,9 +29,6 @@ FACTORS = (1.0, 0.5, 0.25, 0.125)
 QUANTITIES = ("position", "velocity", "attitude", "rate")
 # predicted orders in T: (largest deviation, drift at the wingbeat starts, oscillation about the path)
 PREDICTED = {"position": (1, 1, 2), "velocity": (1, 1, 1), "attitude": (1, 1, 2), "rate": (1, 1, 1)}
-# input offsets from hover: doman2009 (relative frequency, split cycle as a fraction of the frequency, per
-# wing; bob-weight in m); schenato2003 (rho, kappa, gamma per wing)
-OFFSETS = {"doman2009": (0.0, 0.004, 0.0, -0.002, 4e-6), "schenato2003": (0.01, 0.02, 0.01, -0.01, -0.01, 0.0)}
 
 
 def attitude_angle(q: np.ndarray, qbar: np.ndarray) -> np.ndarray:
@@ -101,7 +98,7 @@ def fitted_order(periods, values) -> float:
 def measure(craft: Craft, wingbeats: int = 20, factors=FACTORS, offset=None, progress=None) -> dict:
     """Runs at each period of `factors` x the nominal over `wingbeats` nominal wingbeats; each measure's
     values, fitted order and predicted order."""
-    offset = OFFSETS[craft.paper] if offset is None else offset
+    offset = craft.flight.open_loop_offset if offset is None else offset  # the model's, from hover
     duration = wingbeats * craft.period
     inst, avg = dynamics(craft, averaged=False), dynamics(craft, averaged=True)
     runs = []

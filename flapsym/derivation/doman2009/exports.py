@@ -13,10 +13,10 @@ from ..exports import (
 from .. import flight as rigid
 from . import allocation, flight, model
 from . import symbols as s
+from .description import MODEL
 
 PAPER = "doman2009"
-CITATION = ("D. B. Doman, M. W. Oppenheimer, D. O. Sigthorsson, \"Dynamics and Control of a Minimally "
-            "Actuated Biomimetic Vehicle: Part I - Aerodynamic Model\", AIAA GNC 2009")
+CITATION = MODEL.citation
 
 # J1 of the stroke amplitude is evaluated by its power series in every backend, exact to double
 # precision up to 3 rad; J1's first zero is at 3.8317

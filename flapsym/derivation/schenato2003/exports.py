@@ -13,10 +13,10 @@ from ..exports import (
 from .. import flight as rigid
 from . import delayed_stall, flight, model
 from . import symbols as s
+from .description import MODEL
 
 PAPER = "schenato2003"
-CITATION = ("L. Schenato, D. Campolo, S. Sastry, \"Controllability Issues in Flapping Flight for "
-            "Biomimetic Micro Aerial Vehicles (MAVs)\", IEEE CDC 2003")
+CITATION = MODEL.citation
 
 RHO = Domain(sp.Integer(0), sp.Integer(1), why="a downstroke and an upstroke both take part of the wingbeat")
 KAPPA = Domain(sp.Integer(-1), None, why="the stroke amplitude A_0 (1 + kappa) is positive")

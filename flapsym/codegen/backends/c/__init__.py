@@ -1,25 +1,28 @@
 """The C99 backend: generated/c/ (headers, sources, CMakeLists.txt) from codegen/backends/c/templates/.
 
-One module per paper (codegen/backends/c/<paper>.py) describes its C interface with an `interface()` function;
-adding a paper is adding its module to PAPERS. Everything else (printing, CSE, validation, headers) is
-shared.
+A model's C comes from its declaration (declared.interface: each exported function printed from its
+SymPy expression with CSE); a model whose description names C extras (`backends["c"]`, for flapsym's
+own models codegen/backends/c/<model>.py) gives its own `interface()` and `unit_interfaces()`, built on
+the same declaration with programs of its own attached to declared functions by name. Everything else
+(printing, CSE, validation, headers) is shared.
 """
 from __future__ import annotations
 
 import re
-from importlib import import_module
 from pathlib import Path
 
 import jinja2
 
 from flapsym.codegen.pipeline import Context, emitter, write_text
+from flapsym.derivation import papers
+from flapsym.runtime import models
 
 from . import bessel, status
+from .declared import interface as declared_interface, units
 from .interface import PaperInterface
 from .printer import MATH_MACROS, real_literal
 from .source import domain_type, function_code, struct_documentation, subroutine_code, wrap
 
-PAPERS = {"doman2009": "flapsym.codegen.backends.c.doman2009", "schenato2003": "flapsym.codegen.backends.c.schenato2003"}
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 SUBDIR = "c"
 # macro -> <math.h> double function; the float build appends f
@@ -42,14 +45,21 @@ def banner(paper: str | None) -> str:
 
 
 def interfaces(ctx: Context | None = None) -> list[PaperInterface]:
-    """The C interfaces of the papers that were verified in this run (all known ones without ctx): each
-    paper's own, then its units (a group of functions in files of their own, such as the flight dynamics)."""
-    selected = [p for p in PAPERS if ctx is None or p in ctx.catalogues]
+    """The C interfaces of the models that were verified in this run (every registered one without ctx):
+    each model's own, then its units (a group of functions in files of their own, such as the flight
+    dynamics)."""
     out = []
-    for p in selected:
-        module = import_module(PAPERS[p])
-        out.append(module.interface())
-        out.extend(module.unit_interfaces())
+    for name in models.names():
+        if ctx is not None and name not in ctx.catalogues:
+            continue
+        extras = models.model(name).backend("c")
+        if extras is not None:
+            out.append(extras.interface())
+            out.extend(extras.unit_interfaces())
+        else:
+            declared = papers.exports(name)
+            out.append(declared_interface(declared, {}))
+            out.extend(declared_interface(declared, {}, unit) for unit in units(declared) if unit)
     return out
 
 

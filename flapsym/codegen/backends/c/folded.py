@@ -19,7 +19,8 @@ from dataclasses import dataclass, replace
 
 import sympy as sp
 
-from flapsym.runtime.vehicle_files import Vehicle, VehicleError
+from flapsym.runtime.models import model, names
+from flapsym.runtime.vehicle_files import VehicleError, VehicleFile
 
 from .interface import Function, PaperInterface, ScalarIn, StructIn
 from .program import Branch, Call, Let, Program, Subroutine
@@ -50,7 +51,7 @@ class Constant:
 class FoldedLibrary:
     """One vehicle's folded library: include/flapsym/<key>.h and src/<key>.c."""
     key: str  # the vehicle file's stem: the C prefix flapsym_<key>_
-    vehicle: Vehicle
+    vehicle: VehicleFile
     general: PaperInterface
     interface: PaperInterface
     constants: tuple[Constant, ...]
@@ -113,41 +114,6 @@ def evaluated(expr: sp.Expr) -> sp.Expr:
     return value
 
 
-def doman2009_values(v: Vehicle) -> dict:
-    from flapsym.derivation.doman2009 import model
-    from flapsym.derivation.doman2009 import symbols as s
-
-    from flapsym.codegen.backends.vehicles import doman2009_parameters
-    from flapsym.runtime.vehicle_files import geometry
-
-    p = doman2009_parameters(v)
-    values = {sym: _number(p[str(sym)]) for sym in model.PARAMS}
-    g = geometry(v)  # the physical values behind p: params_from_geometry folds to the constant p
-    values.update({sym: _number(g[sym.name]) for sym in (s.R, s.b, s.c, s.rho)})
-    values.update({s.m: _number(v.values["mass"]), s.g: _number(v.values["gravity"])})
-    values[s.omega_0] = model.hover_frequency().xreplace(values)  # exact: sqrt(m g / k_L) / A
-    return values
-
-
-def schenato2003_values(v: Vehicle) -> dict:
-    from flapsym.derivation.schenato2003 import model
-    from flapsym.derivation.schenato2003 import symbols as s
-
-    from flapsym.codegen.backends.vehicles import schenato2003_parameters
-
-    from flapsym.runtime.vehicle_files import geometry
-
-    p = schenato2003_parameters(v)
-    values = {sym: _number(p[str(sym)]) for sym in model.PARAMS}
-    g = geometry(v)  # the physical values behind F: params_from_geometry folds to the constant p
-    values.update({sym: _number(g[sym.name]) for sym in (s.rho_a, s.C, s.A_w)})
-    values.update({s.m: _number(v.values["mass"]), s.g: _number(v.values["gravity"])})
-    return values
-
-
-VALUES = {"doman2009": doman2009_values, "schenato2003": schenato2003_values}
-
-
 def fixed_quantities(general: PaperInterface, values: dict) -> list:
     """Every declared quantity (struct field or scalar argument) the vehicle fixes, once each, in the
     declaration's order."""
@@ -161,7 +127,7 @@ def fixed_quantities(general: PaperInterface, values: dict) -> list:
     return out
 
 
-def check_domains(general: PaperInterface, values: dict, vehicle: Vehicle) -> None:
+def check_domains(general: PaperInterface, values: dict, vehicle: VehicleFile) -> None:
     """Every folded value within the domain the declaration gives its quantity, as the general library
     would check it at run time: a FoldError naming the vehicle file, the quantity and the range."""
     for q in fixed_quantities(general, values):
@@ -282,15 +248,13 @@ def fold_interface(general: PaperInterface, values: dict, key: str, title: str) 
     return folded, tuple(constants)
 
 
-def folded_library(key: str, vehicle: Vehicle, general: PaperInterface) -> FoldedLibrary:
-    from . import PAPERS
-
-    reserved = {"real", "status", *PAPERS}  # the other headers of generated/c
+def folded_library(key: str, vehicle: VehicleFile, general: PaperInterface) -> FoldedLibrary:
+    reserved = {"real", "status", *names()}  # the other headers of generated/c
     if not re.fullmatch(r"[a-z][a-z0-9_]*", key) or key in reserved:
         raise FoldError(f"vehicles/{vehicle.file}: the file's stem {key!r} names its C library (flapsym_{key}_*, "
                         f"flapsym/{key}.h): it must be lower-case letters, digits and underscores, starting with a letter, "
                         f"and none of {', '.join(sorted(reserved))}")
-    values = VALUES[vehicle.paper](vehicle)
+    values = model(vehicle.paper).load("folded_values")(vehicle, _number)
     check_domains(general, values, vehicle)
     title = (f"The {general.paper} model folded for the {vehicle.name} vehicle (vehicles/{vehicle.file}): its "
              "parameters are constants of this file, so each function reads and checks only the inputs "

@@ -2,7 +2,7 @@
 
 Every function a paper declares (derivation/<paper>/exports.py) becomes one, with its declared inputs,
 outputs, units and domains; `emit` builds, saves and documents every function of every verified paper
-in PAPER_SPECS. Adding a paper: its declaration, an entry in PAPER_SPECS, and its Points in
+in the registry (flapsym.runtime.models). Adding a model: its declaration, and its Points in
 tests/test_casadi_backend.py's SAMPLERS (a sampler of admissible inputs, and the steps and half-stroke
 switch times for finite differences of its wrench); the generic tests then cover it.
 """
@@ -19,10 +19,6 @@ from .functions import FunctionSpec, build, specs
 
 SUBDIR = "casadi"
 TEMPLATES = Path(__file__).resolve().parent / "templates"
-
-# paper id -> module of its declaration (`exports()`): every declared paper
-PAPER_SPECS = papers.EXPORTS
-
 
 def specs_of(paper: str) -> tuple[FunctionSpec, ...]:
     return specs(papers.exports(paper))
@@ -46,7 +42,7 @@ def emit(out: Path, ctx: Context) -> None:
     target = out / SUBDIR
     target.mkdir(parents=True, exist_ok=True)
     built = []
-    for paper in sorted(p for p in ctx.catalogues if p in PAPER_SPECS):
+    for paper in sorted(ctx.catalogues):
         for spec in specs_of(paper):
             fn = build(spec)
             fn.save(str(target / spec.file_name))

@@ -95,7 +95,7 @@ def _loops(declared: PaperExports, c_functions: dict) -> list[dict]:
 
 @emitter("python")
 def emit(out: Path, ctx: Context) -> None:
-    declared = [papers.exports(p) for p in sorted(ctx.catalogues) if p in papers.EXPORTS]
+    declared = [papers.exports(p) for p in sorted(ctx.catalogues)]
     env = _environment()
     c_functions = {f"{i.prefix}_{f.name}": f for i in c_backend.interfaces(ctx) for f in i.functions}
     paper_loops = [(d.paper, _loops(d, c_functions)) for d in declared]

@@ -14,6 +14,7 @@ import jinja2
 import sympy as sp
 
 from flapsym.derivation import papers
+from flapsym.runtime import models
 from flapsym.derivation.catalogue import QUADRATURE_TOLERANCE, Catalogue, Entry
 
 from . import equations
@@ -22,15 +23,6 @@ from .text import escape, label, number, typewriter
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 TEMPLATE = "flapsym-derivations.tex.j2"
-
-# How each paper is cited at the head of its part; a paper not listed goes by its id alone.
-CITATIONS = {
-    "doman2009": r"D.~B. Doman, M.~W. Oppenheimer, D.~O. Sigthorsson, \emph{Dynamics and Control of a "
-                 r"Minimally Actuated Biomimetic Vehicle: Part I --- Aerodynamic Model}, AIAA Guidance, "
-                 r"Navigation and Control Conference, Chicago, 2009 (AFRL-RB-WP-TP-2011-3105).",
-    "schenato2003": r"L. Schenato, D. Campolo, S. Sastry, \emph{Controllability issues in flapping flight for "
-                    r"biomimetic Micro Aerial Vehicles (MAVs)}, IEEE Conference on Decision and Control, 2003.",
-}
 
 VERDICT_COLOURS = {"agrees": "verdictagrees", "erratum": "verdicterratum", "unreadable": "verdictunreadable",
                    "definition": "verdictdefinition"}
@@ -202,8 +194,6 @@ def entry_view(paper: str, index: int, entry: Entry) -> EntryView:
 
 def export_rows(paper: str) -> list[dict]:
     """The functions the paper declares (derivation/<paper>/exports.py), as the C and CasADi export them."""
-    if paper not in papers.EXPORTS:
-        return []
     rows = []
     for f in papers.exports(paper).functions:
         rows.append({
@@ -222,7 +212,7 @@ def paper_view(paper: str, cat: Catalogue, figures: list[ReportFigure]) -> Paper
     view = PaperView(
         id=typewriter(paper),
         key=label("paper", paper),
-        citation=CITATIONS.get(paper, ""),
+        citation=models.model(paper).citation_tex,
         conventions=[escape(c) for c in cat.conventions],
         counts=[(escape(v), n) for v, n in counts if n],
         figures=figures,

@@ -14,13 +14,11 @@ from pathlib import Path
 import numpy as np
 import sympy as sp
 
-from flapsym.runtime import locations
-from flapsym.derivation.doman2009 import allocation, cycle_average, forces, model, numeric
+from flapsym.derivation.doman2009 import allocation, cycle_average, forces, model, numeric, vehicle_values
 from flapsym.derivation.doman2009 import symbols as s
-
-from flapsym.codegen.backends import vehicles as hover_trim
-from flapsym.runtime import vehicle_files as vehicles
+from flapsym.runtime import locations, vehicle_files
 from flapsym.runtime.figure_style import new_figure, on_grid, save_pdf
+from flapsym.runtime.vehicle_files import VehicleFile
 
 from .figures import ReportFigure, first_vehicle
 from .text import number
@@ -32,7 +30,7 @@ SAMPLES = 1201  # per wingbeat: the kinks at the stroke reversals fall within on
 class Vehicle:
     """A doman2009 vehicle file (vehicles/*.toml) as the figures use it, in SI units."""
 
-    source: vehicles.Vehicle
+    source: VehicleFile
     split_ratio: float = 0.15  # delta / omega_0 of the split-cycle example
 
     def __getattr__(self, key: str) -> float:
@@ -44,7 +42,7 @@ class Vehicle:
 
     def params(self) -> dict[sp.Symbol, float]:
         """The lumped parameter vector p from the file's geometry (Eqs 5, 7-9) and layout."""
-        p = hover_trim.doman2009_parameters(self.source)
+        p = vehicle_values.parameters(self.source)
         return {sym: float(p[str(sym)]) for sym in s.PARAMS}
 
     def hover_frequency(self) -> float:
@@ -54,8 +52,7 @@ class Vehicle:
                                                         s.g: self.g}))
 
 
-DEFAULT_FILE = locations.VEHICLES / "robofly.toml"
-ROBOFLY_CLASS = Vehicle(vehicles.load(DEFAULT_FILE))
+ROBOFLY_CLASS = Vehicle(vehicle_files.load(locations.VEHICLES / "robofly.toml"))
 
 
 @lru_cache(maxsize=None)
@@ -158,11 +155,11 @@ def wrench_figure(vehicle: Vehicle, path: Path) -> None:
     save_pdf(fig, path)
 
 
-def figures(out_dir: Path, vehicle_files: dict | None = None) -> list[ReportFigure]:
-    """The figures at the first doman2009 vehicle of the run (by file name), else vehicles/robofly.toml."""
-    vehicle = Vehicle(first_vehicle("doman2009", vehicle_files, DEFAULT_FILE))
+def figures(paper: str, out_dir: Path, vehicle_files: dict | None = None) -> list[ReportFigure]:
+    """The figures at the model's first vehicle of the run (by file name), else its default vehicle file."""
+    vehicle = Vehicle(first_vehicle(paper, vehicle_files))
     omega0 = vehicle.hover_frequency()
-    stroke_path, wrench_path = "figures/doman2009-stroke.pdf", "figures/doman2009-wrench.pdf"
+    stroke_path, wrench_path = f"figures/{paper}-stroke.pdf", f"figures/{paper}-wrench.pdf"
     stroke_figure(vehicle, out_dir / stroke_path)
     wrench_figure(vehicle, out_dir / wrench_path)
     about = _vehicle_caption(vehicle, omega0)

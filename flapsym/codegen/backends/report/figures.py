@@ -1,20 +1,16 @@
-"""The report's figures: which paper has which.
+"""The report's figures: which model has which, and the vehicle each is drawn at.
 
-Each paper with figures has a module `codegen.backends.report.<paper>_figures` whose `figures(out_dir)`
-writes PDFs into out_dir and returns a `ReportFigure` per file, drawn in `runtime.figure_style`.
+A model with figures names its report extras (`backends["report"]` of its description), a module whose
+`figures(out_dir, vehicles)` writes PDFs into out_dir and returns a `ReportFigure` per file, drawn in
+`runtime.figure_style`.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from importlib import import_module
 from pathlib import Path
 
 from flapsym.runtime.figure_style import style
-
-FIGURE_MODULES = {
-    "doman2009": "flapsym.codegen.backends.report.doman2009_figures",
-    "schenato2003": "flapsym.codegen.backends.report.schenato2003_figures",
-}
+from flapsym.runtime.models import model
 
 
 @dataclass(frozen=True)
@@ -26,20 +22,20 @@ class ReportFigure:
     width: str = r"\linewidth"
 
 
-def first_vehicle(paper: str, vehicles: dict | None, default: Path):
-    """The run's first vehicle file of the paper (by file name), else the file `default`: the vehicle a
-    paper's figures are drawn at."""
+def first_vehicle(paper: str, vehicles: dict | None):
+    """The run's first vehicle file of the model (by file name), else the model's default vehicle file:
+    the vehicle a model's figures are drawn at."""
     from flapsym.runtime import vehicle_files
 
     chosen = [v for _, v in sorted((vehicles or {}).items()) if v.paper == paper]
-    return chosen[0] if chosen else vehicle_files.load(default)
+    return chosen[0] if chosen else vehicle_files.load(model(paper).default_vehicle)
 
 
 def figures_for(paper: str, out_dir: Path, vehicles: dict | None = None) -> list[ReportFigure]:
-    """The figures of one paper, written below out_dir; none for a paper without a figure module.
-    `vehicles` are the run's vehicle files (key -> codegen.vehicles.Vehicle)."""
-    module = FIGURE_MODULES.get(paper)
-    if module is None:
+    """The figures of one model, written below out_dir: its report extras' `figures` (none for a model
+    without). `vehicles` are the run's vehicle files (key -> runtime.vehicle_files.VehicleFile)."""
+    extras = model(paper).backend("report")
+    if extras is None:
         return []
     with style():
-        return import_module(module).figures(out_dir, vehicles)
+        return extras.figures(paper, out_dir, vehicles)

@@ -3,7 +3,7 @@ simulator (simulator) on the CasADi functions of the tree being written, drawn b
 
 The runs are short, so that a cold `flapsym regenerate` stays quick (about 15 s of CPU for both papers):
 open loop over OPEN_LOOP_WINGBEATS nominal wingbeats at T to T/8; hover from the first nominal
-perturbation only, at T, T/2, T/4, over HOVER_WINGBEATS, and no batch. `flapsym simulate` flies the full
+perturbation only, at T, T/2, T/4, over the model's report_hover_wingbeats, and no batch. `flapsym simulate` flies the full
 scenarios. The text says what is flown and what averaging predicts, never what was measured:
 another machine's integrator differs in the last bits.
 """
@@ -14,17 +14,15 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from flapsym.runtime.figure_style import save_pdf, style
+from flapsym.runtime.models import flying, model
 
 from .figures import ReportFigure, first_vehicle
 from .text import number
 
 OPEN_LOOP_WINGBEATS = 10
-# long enough for velocity and rate to settle into their limit cycle (schenato2003 settles in ~0.3 s,
-# doman2009 in ~0.9 s at T: 35 and 55 wingbeats); position and attitude need 150 (`flapsym simulate`)
-HOVER_WINGBEATS = {"schenato2003": 60, "doman2009": 72}
+# the hover flights' length is the model's (FlightDescription.report_hover_wingbeats): long enough for
+# velocity and rate to settle into their limit cycle; position and attitude need 150 (`flapsym simulate`)
 FIGURES = ("trajectories", "convergence", "hover-transient", "hover-limit-cycle")
-ALLOCATION = {"doman2009": r"$E^{-1}$ of \texttt{allocation}, with the bob-weight",
-              "schenato2003": r"$B^{+}$ of \texttt{input\_map}"}
 
 
 @dataclass(frozen=True)
@@ -37,16 +35,12 @@ class FlightSection:
 
 
 def has_functions(paper: str, functions: Path) -> bool:
-    from flapsym.simulator.craft import PAPERS
-
-    return paper in PAPERS and all((functions / f"{paper}_{name}.casadi").exists()
+    return paper in flying() and all((functions / f"{paper}_{name}.casadi").exists()
                                    for name in ("flight_dynamics", "averaged_flight_dynamics"))
 
 
 def _vehicle(paper: str, vehicles: dict | None):
-    from flapsym.simulator.craft import DEFAULT_VEHICLES
-
-    return first_vehicle(paper, vehicles, DEFAULT_VEHICLES[paper])
+    return first_vehicle(paper, vehicles)
 
 
 def fly(paper: str, vehicles: dict | None, functions: Path):
@@ -57,7 +51,7 @@ def fly(paper: str, vehicles: dict | None, functions: Path):
 
     c = craft(paper, _vehicle(paper, vehicles), functions)
     m = open_loop.measure(c, wingbeats=OPEN_LOOP_WINGBEATS)
-    traces = hover_traces(c, HOVER_WINGBEATS[paper])
+    traces = hover_traces(c, model(paper).flight.report_hover_wingbeats)
     return c, m, traces
 
 
@@ -78,17 +72,7 @@ def _tuple(values, scale: float = 1.0) -> str:
 
 
 def _offsets(paper: str) -> str:
-    from flapsym.simulator.open_loop import OFFSETS
-
-    o = OFFSETS[paper]
-    if paper == "doman2009":
-        frequencies = ("the frequencies unchanged" if o[0] == o[2] == 0 else
-                       r"the frequencies $\omega_L$, $\omega_R$ raised by the fractions $%s$, $%s$"
-                       % (number(o[0]), number(o[2])))
-        return (r"split cycles $\delta_L = %s\,\omega_L$, $\delta_R = %s\,\omega_R$, %s, the bob-weight "
-                r"shifted by $\zeta = %s$\,$\mu$m" % (number(o[1]), number(o[3]), frequencies, number(o[4] * 1e6)))
-    return (r"$(\Delta\rho, \Delta\kappa, \Delta\gamma) = %s$ on the left wing and $%s$ on the right"
-            % (_tuple(o[0:3]), _tuple(o[3:6])))
+    return model(paper).flight.open_loop_offset_tex(number)
 
 
 def _orders(column: int) -> str:
@@ -133,8 +117,8 @@ def flight_section(paper: str, out_dir: Path, vehicle, c, m: dict, traces) -> Fl
         r"$\delta\omega = %s$\,rad/s, under the LQR of the averaged model linearised at hover (with "
         r"integral action on position), through %s, over %d nominal wingbeats."
         % (v.name, v.file.replace("_", r"\_"), period, number(TOLERANCE), _offsets(paper), OPEN_LOOP_WINGBEATS,
-           _tuple(e0[0:3], 1e3), _tuple(e0[6:9], 180 / math.pi), _tuple(e0[9:12]), ALLOCATION[paper],
-           HOVER_WINGBEATS[paper]))
+           _tuple(e0[0:3], 1e3), _tuple(e0[6:9], 180 / math.pi), _tuple(e0[9:12]), model(paper).flight.allocation_tex,
+           model(paper).flight.report_hover_wingbeats))
     captions = [
         r"\texttt{%s}, open loop at $T = %s$\,ms: the flapping vehicle (\texttt{flight\_dynamics}, solid) "
         r"against its averaged model (\texttt{averaged\_flight\_dynamics}, dashed), from the same state with "

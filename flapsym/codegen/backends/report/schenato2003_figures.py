@@ -1,35 +1,20 @@
 """schenato2003 figures: the mean wrench of the thorax-filtered PWM drive against input frequency and
-duty cycle (the paper's Figs 4-5, Eq 18), from `derivation.schenato2003.model.pwm_mean_wrench`.
-
-The maps are drawn only when that model is present in the checkout.
-"""
+duty cycle (the paper's Figs 4-5, Eq 18), from `derivation.schenato2003.model.pwm_mean_wrench`."""
 from __future__ import annotations
 
-from importlib import import_module
 from pathlib import Path
-from types import ModuleType
 
 import numpy as np
 
+from flapsym.derivation.schenato2003 import model
 from flapsym.runtime.figure_style import new_figure, on_grid, save_pdf
 
 from .figures import ReportFigure
 
-MODEL = "flapsym.derivation.schenato2003.model"
 NOMINAL_HZ, NOMINAL_DUTY = 150.0, 0.5  # the paper's nominal square wave (Sec. III)
 # 25 x 21 evaluations of the model: smooth maps, and a bounded cost if each evaluation is slow
 FREQUENCIES_HZ = np.linspace(120.0, 180.0, 25)
 DUTIES = np.linspace(0.3, 0.7, 21)
-
-
-def model() -> ModuleType | None:
-    """The schenato2003 model module, or None when the checkout has no schenato2003 package."""
-    try:
-        return import_module(MODEL)
-    except ModuleNotFoundError as exc:
-        if exc.name and MODEL.startswith(exc.name):
-            return None
-        raise
 
 
 def mean_wrench_maps(pwm_mean_wrench) -> np.ndarray:
@@ -60,12 +45,10 @@ def maps_figure(maps: np.ndarray, path: Path) -> None:
     save_pdf(fig, path)
 
 
-def figures(out_dir: Path, vehicle_files: dict | None = None) -> list[ReportFigure]:
-    mod = model()
-    if mod is None:
-        return []
-    rel = "figures/schenato2003-mean-wrench.pdf"
-    maps_figure(mean_wrench_maps(mod.pwm_mean_wrench), out_dir / rel)
+def figures(paper: str, out_dir: Path, vehicle_files: dict | None = None) -> list[ReportFigure]:
+    """The model's figures below out_dir (they depend on no vehicle file)."""
+    rel = f"figures/{paper}-mean-wrench.pdf"
+    maps_figure(mean_wrench_maps(model.pwm_mean_wrench), out_dir / rel)
     return [ReportFigure(
         rel,
         r"Mean wrench of the thorax-filtered PWM drive (Eq 18) against the square wave's frequency and "
