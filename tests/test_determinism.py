@@ -12,6 +12,8 @@ import time
 
 from project_copy import copy_project, tree_files
 
+from flapsym.codegen import cache
+
 
 def other_machine() -> dict[str, str]:
     """An environment whose floating-point paths differ as another machine's would: NumPy's SIMD kernels
@@ -59,4 +61,5 @@ def test_two_runs_at_once_take_turns(tmp_path):
     assert json.loads(second.stdout)["cache"] == "hit"
     assert tree_files(proj / "generated") == committed
     assert not list(proj.glob(".generated-*"))
-    assert all((slot / "complete").exists() for slot in (proj / ".flapsym-cache" / "regenerate").iterdir())
+    slots = list((proj / ".flapsym-cache" / "regenerate").iterdir())
+    assert slots and all(cache.lookup(proj / ".flapsym-cache", slot.name) for slot in slots)  # each matches its manifest

@@ -2,13 +2,16 @@
 
 A run whose inputs (the derivation, codegen, runtime and simulator sources, the templates, vehicle files, pinned tool versions)
 hash to a stored key reuses that tree instead of deriving again. The key never includes paths or times.
+Each stored tree carries a manifest of its files' hashes; a tree that no longer matches it is not served.
 """
 from __future__ import annotations
 
 import hashlib
 import json
+import os
 import platform
 import shutil
+import sys
 from importlib import metadata
 from pathlib import Path
 
@@ -55,16 +58,60 @@ def cache_dir(cache: Path) -> Path:
 
 
 def lookup(cache: Path, key: str) -> Path | None:
-    tree = cache_dir(cache) / key / "tree"
-    return tree if (cache_dir(cache) / key / "complete").exists() else None
+    """The cached tree for key, if every file still has the bytes its manifest records; otherwise the entry
+    is removed (with a line on stderr) and None returned, so the tree is derived afresh."""
+    slot = cache_dir(cache) / key
+    if not slot.is_dir():
+        return None
+    problem = _check(slot)
+    if problem is None:
+        return slot / "tree"
+    print(f"flapsym: cached tree {key[:12]} failed its manifest ({problem}); deriving afresh", file=sys.stderr)
+    shutil.rmtree(slot, ignore_errors=True)
+    return None
 
 
 def store(cache: Path, key: str, tree: Path) -> None:
-    """Copy a finished tree into the cache; the 'complete' marker is written last."""
+    """Copy a finished tree into the cache; its manifest is written last, so an interrupted store has none."""
     slot = cache_dir(cache) / key
     shutil.rmtree(slot, ignore_errors=True)
     shutil.copytree(tree, slot / "tree")
-    (slot / "complete").write_text("")
+    # the hashes of the tree as generated, so that a copy that went wrong fails at lookup too
+    manifest = json.dumps({"sha256": _hashes(tree)}, indent=1, sort_keys=True)
+    (slot / "manifest.json.tmp").write_text(manifest)
+    os.replace(slot / "manifest.json.tmp", slot / "manifest.json")  # a manifest is whole or absent
     slots = sorted((p for p in cache_dir(cache).iterdir() if p.is_dir()), key=lambda p: p.stat().st_mtime)
     for old in slots[:-KEEP]:
         shutil.rmtree(old, ignore_errors=True)
+
+
+def _hashes(tree: Path) -> dict[str, str]:
+    """sha256 of every file's bytes, by POSIX path relative to tree."""
+    return {p.relative_to(tree).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(tree.rglob("*")) if p.is_file()}
+
+
+def _check(slot: Path) -> str | None:
+    """What is wrong with a cached slot (its tree against its manifest), or None if nothing is."""
+    try:
+        expected = dict(json.loads((slot / "manifest.json").read_text())["sha256"])
+    except FileNotFoundError:
+        return "no manifest"  # an interrupted store, or one from before manifests
+    except (OSError, ValueError, KeyError, TypeError):
+        return "unreadable manifest"
+    try:
+        found = _hashes(slot / "tree")
+    except OSError as exc:
+        return f"unreadable: {exc}"
+    faults = {
+        "changed": [rel for rel in expected if rel in found and found[rel] != expected[rel]],
+        "missing": [rel for rel in expected if rel not in found],
+        "extra": [rel for rel in found if rel not in expected],
+    }
+    named = [f"{kind}: {_names(rels)}" for kind, rels in faults.items() if rels]
+    return "; ".join(named) or None
+
+
+def _names(rels: list[str], shown: int = 3) -> str:
+    more = len(rels) - shown
+    return ", ".join(sorted(rels)[:shown]) + (f" and {more} more" if more > 0 else "")
