@@ -84,7 +84,7 @@ def cli(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("FLAPSYM_CACHE", str(tmp_path / "cache"))
     derived = []
 
-    def generate_into(out, ctx, progress=None):
+    def generate_into(out, ctx, progress=None, only=None, given=None):
         derived.append(out)
         write_tree(out)
 

@@ -134,7 +134,7 @@ def test_the_report_emitter_runs_after_the_casadi_functions_are_written():
     from flapsym.codegen.pipeline import emitters, load_backends
 
     load_backends()
-    names = [name for name, _ in emitters()]
+    names = [e.name for e in emitters()]
     assert names[-1] == "report" and names.index("casadi") < names.index("report")
 
 

@@ -43,7 +43,7 @@ def _pdftotext(pdf: Path) -> str:
 @pytest.fixture(scope="session")
 def rendered(catalogues, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("generated")
-    emit(out, Context(catalogues=catalogues))
+    emit(out, Context(catalogues=catalogues), casadi=out / "casadi")  # no functions there: no flights
     return out / "report"
 
 
@@ -116,7 +116,7 @@ def test_figures_repeat_byte_for_byte_across_processes(rendered, catalogues, tmp
     """The session's figures against the same figures drawn in a fresh interpreter with another hash seed."""
     made = sorted(p.name for p in (rendered / "figures").glob("*.pdf"))
     assert {"doman2009-stroke.pdf", "doman2009-wrench.pdf"} <= set(made)
-    if "schenato2003" in catalogues and schenato2003_figures.model() is not None:
+    if "schenato2003" in catalogues:
         assert "schenato2003-mean-wrench.pdf" in made
     script = ("import sys; from pathlib import Path; from flapsym.codegen.backends.report.figures import figures_for; "
               "[figures_for(p, Path(sys.argv[1])) for p in sys.argv[2:]]")
@@ -154,7 +154,7 @@ def _awkward_catalogue() -> Catalogue:
 
 def test_latex_breaking_catalogue_text_is_escaped_and_compiles(tmp_path):
     cat = _awkward_catalogue()
-    emit(tmp_path / "generated", Context(catalogues={cat.paper: cat}))
+    emit(tmp_path / "generated", Context(catalogues={cat.paper: cat}), casadi=tmp_path / "generated" / "casadi")
     source = tmp_path / "generated" / "report"
     tex = (source / "flapsym-derivations.tex").read_text()
     assert "100\\% \\& more" in tex and "{braces}" not in tex
@@ -303,7 +303,7 @@ def test_report_emitter_is_registered():
     from flapsym.codegen.pipeline import EMITTERS, load_backends
 
     load_backends()
-    assert "report" in [name for name, _ in EMITTERS]
+    assert "report" in EMITTERS
 
 
 def test_relation_breaks_on_either_side():

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import shutil
 import signal
 import sys
 import time
@@ -90,11 +89,6 @@ def _print_table(cats, out) -> None:
                           f"{ce.get('derived')} at {ce.get('at')}", highlight=False)
 
 
-def _summary(cats) -> dict:
-    return {p: {"entries": len(c.entries), "errata": [e.id for e in c.errata], "failed": [e.id for e in c.failed]}
-            for p, c in cats.items()}
-
-
 def cmd_verify(args) -> int:
     from flapsym.codegen.pipeline import verify
 
@@ -133,102 +127,50 @@ def cmd_regenerate(args) -> int:
 
 
 def _regenerate(args, target: Path) -> int:
-    from flapsym.codegen import cache
-    from flapsym.codegen.generated_tree import compare_trees, first_difference, install, new_tree, recover
-    from flapsym.runtime.vehicle_files import VehicleError, default_files, load_all
+    from flapsym.codegen import job
 
     started = time.perf_counter()
-    cache_root = locations.cache_root()
     label = args.output.rstrip("/") if args.output else "generated"  # files are named as the user knows the tree
-    report = {"command": "regenerate", "check": bool(args.check)}
-    differences: dict[str, str] = {}
+    files = [Path(f) for f in args.vehicle] if args.vehicle else None
+    with Steps(args.quiet or args.json) as steps:
+        out = job.run(target, files, check=args.check, cache_root=None if args.no_cache else locations.cache_root(),
+                      label=label, progress=steps)
+    report = {"command": "regenerate", "check": bool(args.check), "cache": out.cache}
+    if out.papers is not None:
+        report["papers"] = out.papers
 
-    def compare(fresh: Path) -> list[str]:
-        """Stale, missing and extra files; for each stale one, where it first differs (while fresh exists)."""
-        found = compare_trees(fresh, target, label)
-        for problem in found:
-            kind, _, name = problem.partition(": ")
-            if kind == "stale":
-                rel = Path(name).relative_to(label)
-                differences[name] = first_difference(fresh / rel, target / rel)
-        return found
-
-    def finish(code: int, status: str, **extra) -> int:
-        report.update(status=status, exit_code=code, seconds=round(time.perf_counter() - started, 3), **extra)
+    def finish(code: int, **extra) -> int:
+        report.update(status=out.status, exit_code=code, seconds=round(time.perf_counter() - started, 3), **extra)
         if args.json:
             print(json.dumps(report, indent=2))
         return code
 
-    recover(target)
-    files = [Path(f) for f in args.vehicle] if args.vehicle else default_files()
-    try:
-        vehicles = load_all(files)
-    except VehicleError as exc:
-        print(f"flapsym: bad vehicle file: {exc}", file=sys.stderr)
-        return finish(EXIT_BAD_INPUT, "bad_input", error=str(exc))
-    key = cache.input_key(files, {"vehicles": [f.name for f in files]})
-    cached = None if args.no_cache else cache.lookup(cache_root, key)
-    report["cache"] = "off" if args.no_cache else ("hit" if cached else "miss")
-
-    with Steps(args.quiet or args.json) as steps:
-        if cached is not None:
-            steps("inputs unchanged: using the cached tree")
-            problems = compare(cached)
-            if problems and not args.check:
-                steps("installing the cached tree")
-                tmp = new_tree(target)
-                try:
-                    shutil.copytree(cached, tmp, dirs_exist_ok=True)
-                    install(target, tmp)
-                finally:
-                    shutil.rmtree(tmp, ignore_errors=True)
-                problems = []
-        else:
-            from flapsym.codegen.pipeline import Context, VerificationFailed, check_verified, generate_into, regenerate, verify
-
-            cats = verify(None, progress=steps)
-            report["papers"] = _summary(cats)
-            ctx = Context(catalogues=cats, vehicles=vehicles)
-            try:
-                if args.check:
-                    check_verified(ctx)
-                    tmp = new_tree(target)
-                    try:
-                        generate_into(tmp, ctx, progress=steps)
-                        if not args.no_cache:
-                            cache.store(cache_root, key, tmp)
-                        problems = compare(tmp)
-                    finally:
-                        shutil.rmtree(tmp, ignore_errors=True)
-                else:
-                    store = None if args.no_cache else (lambda tree: cache.store(cache_root, key, tree))
-                    regenerate(target, ctx, progress=steps, on_generated=store)
-                    problems = []
-            except VerificationFailed as exc:
-                print(str(exc), file=sys.stderr)
-                return finish(EXIT_FAILED, "verification_failed")
-            except VehicleError as exc:  # a vehicle value the C library folded for it cannot take
-                print(f"flapsym: bad vehicle file: {exc}", file=sys.stderr)
-                return finish(EXIT_BAD_INPUT, "bad_input", error=str(exc))
-    if args.check and problems:
+    if out.status == "bad_input":
+        print(f"flapsym: bad vehicle file: {out.error}", file=sys.stderr)
+        return finish(EXIT_BAD_INPUT, error=out.error)
+    if out.status == "verification_failed":
+        print(out.error, file=sys.stderr)
+        return finish(EXIT_FAILED)
+    if out.status == "stale":
         if not args.json:
-            for p in problems:
+            for p in out.problems:
                 print(p)
-                if p.partition(": ")[2] in differences:
-                    print("    first difference at " + differences[p.partition(": ")[2]])
+                if p.partition(": ")[2] in out.differences:
+                    print("    first difference at " + out.differences[p.partition(": ")[2]])
         fix = (f"run `flapsym regenerate --output {label}`" if args.output
                else "run `make regenerate` (or `flapsym regenerate`) and commit generated/")
-        print(f"{label}/ is not current: {len(problems)} file(s). To fix: {fix}. If nothing in flapsym/ changed, "
+        print(f"{label}/ is not current: {len(out.problems)} file(s). To fix: {fix}. If nothing in flapsym/ changed, "
               "this machine computes a committed number differently: please report it.", file=sys.stderr)
-        return finish(EXIT_FAILED, "stale", problems=problems, differences=differences)
+        return finish(EXIT_FAILED, problems=out.problems, differences=out.differences)
     if not args.quiet and not args.json:
         print(f"{label}/ is current" if args.check else f"{label}/ written", file=sys.stderr)
-    return finish(EXIT_OK, "ok")
+    return finish(EXIT_OK)
 
 
 def cmd_report(args) -> int:
     """Render the report into generated/report/ (or DIR/report/ with --output DIR) from a fresh
-    verification; with --pdf, build the PDF in build/report/ beside that tree (a build output)."""
+    verification, its flight figures flown on that tree's CasADi functions; with --pdf, build the PDF
+    in build/report/ beside that tree (a build output)."""
     log = (lambda m: None) if args.quiet else (lambda m: print(m, file=sys.stderr))
     typeset = None
     if args.pdf:  # before the slow derivation: say at once what is missing
@@ -239,48 +181,29 @@ def cmd_report(args) -> int:
         except typeset.TexMissing as exc:
             print(f"flapsym report --pdf: {exc}", file=sys.stderr)
             return EXIT_BAD_INPUT
-    from flapsym.runtime.vehicle_files import VehicleError, default_files, load_all
-
     try:
         target = output_tree(args)
     except NoOutput as exc:
         print(exc, file=sys.stderr)
         return EXIT_BAD_INPUT
-    try:
-        vehicles = load_all(default_files())
-    except VehicleError as exc:
-        print(f"flapsym: bad vehicle file: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+    from flapsym.codegen import job
     from flapsym.codegen.generated_tree import locked
 
+    functions = target / "casadi"  # the tree's own functions, else the checkout's or the installed ones
+    functions = functions if functions.is_dir() else locations.generated_data() / "casadi"
     with locked(locations.cache_root(), "flapsym report"):
-        return _report(args, target, vehicles, typeset, log)
-
-
-def _shown(path: Path) -> Path:
-    """A path relative to the working directory when it lies below it (as the checkout's commands print)."""
-    try:
-        return path.relative_to(Path.cwd())
-    except ValueError:
-        return path
-
-
-def _report(args, target: Path, vehicles: dict, typeset, log) -> int:
-    from flapsym.codegen.pipeline import Context, verify
-    from flapsym.codegen.backends.report import write_report
-
-    cats = verify(None, progress=log)
-    failed = [f"{p}:{e.id}" for p, c in cats.items() for e in c.failed]
-    if failed:
-        print("verification failed, report not written: " + ", ".join(failed), file=sys.stderr)
+        out = job.run(target, only=("report",), given={"casadi": functions}, progress=log)
+    if out.status == "bad_input":
+        print(f"flapsym: bad vehicle file: {out.error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if out.status == "verification_failed":
+        print(out.error.replace("generated/ left as it was", "report not written"), file=sys.stderr)
         return EXIT_FAILED
-    log("rendering the report")
-    source = write_report(target, Context(catalogues=cats, vehicles=vehicles))
-    print(_shown(source / "flapsym-derivations.tex"))
+    print(_shown(out.tree / "flapsym-derivations.tex"))
     if typeset is not None:
         log("building the PDF with latexmk")
         try:
-            pdf = typeset.build_pdf(source, target.parent / "build" / "report")
+            pdf = typeset.build_pdf(out.tree, target.parent / "build" / "report")
         except typeset.TexFailed as exc:
             print(str(exc), file=sys.stderr)
             return EXIT_FAILED
@@ -289,6 +212,14 @@ def _report(args, target: Path, vehicles: dict, typeset, log) -> int:
             print(f"warning: {line}", file=sys.stderr)
         print(_shown(pdf))
     return EXIT_OK
+
+
+def _shown(path: Path) -> Path:
+    """A path relative to the working directory when it lies below it (as the checkout's commands print)."""
+    try:
+        return path.relative_to(Path.cwd())
+    except ValueError:
+        return path
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,16 +1,20 @@
 """The regenerate pipeline: derive and verify, then let each backend write its part of generated/.
 
-Backends are plain functions `emit(out_dir: Path, ctx: Context) -> None` registered in EMITTERS; each
-writes only below its own subdirectory of out_dir. generated/ is replaced atomically: the new tree is
-written beside it and swapped in only when every backend succeeded.
+A backend registers an emitter `emit(out_dir, ctx, **needed) -> result` under a name, with the names of
+the emitters whose results it needs (`@emitter("python", needs=("c",))`): the pipeline runs an emitter
+after those it needs and passes it their results by name (the C library's interfaces and headers, the
+directory of the CasADi functions), so no emitter looks for another's files. Each writes only below
+out_dir/<its name>. generated/ is replaced atomically: the new tree is written beside it and
+swapped in only when every backend succeeded.
 """
 from __future__ import annotations
 
-import json
+import pkgutil
 import shutil
 from dataclasses import dataclass, field
+from importlib import import_module
 from pathlib import Path
-from typing import Callable
+from typing import Any, Callable
 
 from flapsym.derivation import papers
 from flapsym.derivation.catalogue import Catalogue
@@ -28,27 +32,42 @@ class Context:
     vehicles: dict = field(default_factory=dict)
 
 
-Emitter = Callable[[Path, Context], None]
-EMITTERS: list[tuple[str, Emitter]] = []
-LAST: set[str] = set()  # emitters that read what the others wrote (the report flies the CasADi functions)
+@dataclass(frozen=True)
+class Emitter:
+    name: str
+    emit: Callable[..., Any]
+    needs: tuple[str, ...] = ()
 
 
-def emitter(name: str, last: bool = False) -> Callable[[Emitter], Emitter]:
-    def register(fn: Emitter) -> Emitter:
-        if any(n == name for n, _ in EMITTERS):
+EMITTERS: dict[str, Emitter] = {}
+
+
+def emitter(name: str, needs: tuple[str, ...] = ()) -> Callable:
+    def register(fn: Callable) -> Callable:
+        if name in EMITTERS:
             raise ValueError(f"emitter {name} registered twice")
-        EMITTERS.append((name, fn))
-        if last:
-            LAST.add(name)
+        EMITTERS[name] = Emitter(name, fn, tuple(needs))
         return fn
 
     return register
 
 
-def emitters() -> list[tuple[str, Emitter]]:
-    """The emitters in the order they run: as registered, those marked `last` after the others (whatever
-    order their modules were imported in)."""
-    return sorted(EMITTERS, key=lambda e: e[0] in LAST)
+def emitters() -> list[Emitter]:
+    """The emitters in the order they run: each after every emitter it needs; among those that may run
+    at the same point, by the length of their chain of needs, then by name (whatever order their modules
+    were imported in)."""
+    depth: dict[str, int] = {}
+
+    def chain(name: str, seen: tuple[str, ...] = ()) -> int:
+        if name in seen:
+            raise ValueError(f"emitters need each other: {' -> '.join(seen + (name,))}")
+        if name not in EMITTERS:
+            raise ValueError(f"emitter {seen[-1]} needs {name}, which no backend registers")
+        if name not in depth:
+            depth[name] = 1 + max((chain(n, seen + (name,)) for n in EMITTERS[name].needs), default=-1)
+        return depth[name]
+
+    return sorted(EMITTERS.values(), key=lambda e: (chain(e.name), e.name))
 
 
 def write_text(path: Path, text: str) -> None:
@@ -59,24 +78,12 @@ def write_text(path: Path, text: str) -> None:
     path.write_bytes(text.encode("utf-8"))
 
 
-@emitter("catalogue")
-def emit_catalogue(out: Path, ctx: Context) -> None:
-    for paper, cat in sorted(ctx.catalogues.items()):
-        write_text(out / "catalogue" / f"{paper}.json", json.dumps(cat.to_json(), indent=2, sort_keys=False))
-
-
 def load_backends() -> None:
-    """Import the optional backends so that they register their emitters."""
-    from importlib import import_module
+    """Import every backend (each folder of codegen/backends/), so that each registers its emitter."""
+    from . import backends
 
-    for module in ("flapsym.codegen.backends.vehicles", "flapsym.codegen.backends.c", "flapsym.codegen.backends.casadi",
-                   "flapsym.codegen.backends.python", "flapsym.codegen.backends.report"):
-        try:
-            import_module(module)
-        except ModuleNotFoundError as exc:
-            if exc.name and module.startswith(exc.name):
-                continue
-            raise
+    for module in pkgutil.iter_modules(backends.__path__):
+        import_module(f"{backends.__name__}.{module.name}")
 
 
 def verify(selected: list[str] | None = None, progress: Callable[[str], None] | None = None) -> dict[str, Catalogue]:
@@ -88,12 +95,23 @@ def verify(selected: list[str] | None = None, progress: Callable[[str], None] | 
     return cats
 
 
-def generate_into(out: Path, ctx: Context, progress: Callable[[str], None] | None = None) -> None:
+def generate_into(out: Path, ctx: Context, progress: Callable[[str], None] | None = None,
+                  only: tuple[str, ...] | None = None, given: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Run every emitter into out (or those in `only`, what they need that does not run taken from
+    `given`); each one's result by name."""
     load_backends()
-    for name, fn in emitters():
+    results: dict[str, Any] = dict(given or {})
+    ran: dict[str, Any] = {}
+    for e in emitters():
+        if only is not None and e.name not in only:
+            continue
+        missing = [n for n in e.needs if n not in results]
+        if missing:
+            raise ValueError(f"emitter {e.name} needs {', '.join(missing)}, which this run neither emits nor is given")
         if progress:
-            progress(f"emitting {name}")
-        fn(out, ctx)
+            progress(f"emitting {e.name}")
+        results[e.name] = ran[e.name] = e.emit(out, ctx, **{n: results[n] for n in e.needs})
+    return ran
 
 
 def check_verified(ctx: Context) -> None:

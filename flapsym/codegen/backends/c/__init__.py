@@ -9,6 +9,7 @@ the same declaration with programs of its own attached to declared functions by 
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 from pathlib import Path
 
 import jinja2
@@ -166,10 +167,21 @@ def render(papers: list[PaperInterface], folded: list | None = None) -> dict[str
     return files
 
 
+@dataclass(frozen=True)
+class Library:
+    """What the C emitter wrote, for the emitters that build on it: every interface (the models' own and
+    their units) and every header, by its name in include/flapsym/."""
+    interfaces: tuple[PaperInterface, ...]
+    headers: tuple[str, ...]
+
+
 @emitter("c")
-def emit(out: Path, ctx: Context) -> None:
+def emit(out: Path, ctx: Context) -> Library:
     from .folded import folded_libraries
 
     papers = interfaces(ctx)
-    for rel, text in sorted(render(papers, folded_libraries(ctx.vehicles, papers)).items()):
+    files = render(papers, folded_libraries(ctx.vehicles, papers))
+    for rel, text in sorted(files.items()):
         write_text(out / SUBDIR / rel, text)
+    headers = sorted(Path(rel).name for rel in files if rel.startswith("include/flapsym/"))
+    return Library(tuple(papers), tuple(headers))

@@ -38,7 +38,8 @@ def render_readme(built: list[tuple[FunctionSpec, ca.Function]]) -> str:
 
 
 @emitter("casadi")
-def emit(out: Path, ctx: Context) -> None:
+def emit(out: Path, ctx: Context) -> Path:
+    """Every verified model's functions as .casadi files and their README; the directory they are in."""
     target = out / SUBDIR
     target.mkdir(parents=True, exist_ok=True)
     built = []
@@ -48,3 +49,4 @@ def emit(out: Path, ctx: Context) -> None:
             fn.save(str(target / spec.file_name))
             built.append((spec, fn))
     write_text(target / "README.md", render_readme(built))
+    return target

@@ -93,15 +93,14 @@ def _loops(declared: PaperExports, c_functions: dict) -> list[dict]:
     return loops
 
 
-@emitter("python")
-def emit(out: Path, ctx: Context) -> None:
+@emitter("python", needs=("c",))
+def emit(out: Path, ctx: Context, c: c_backend.Library) -> Path:
     declared = [papers.exports(p) for p in sorted(ctx.catalogues)]
     env = _environment()
-    c_functions = {f"{i.prefix}_{f.name}": f for i in c_backend.interfaces(ctx) for f in i.functions}
+    c_functions = {f"{i.prefix}_{f.name}": f for i in c.interfaces for f in i.functions}
     paper_loops = [(d.paper, _loops(d, c_functions)) for d in declared]
     target = out / SUBDIR
-    # every header of the C library, emitted before this backend: a paper's functions may span several
-    headers = sorted(p.name for p in (out / "c" / "include" / "flapsym").glob("*.h"))
+    headers = list(c.headers)  # every header of the C library: a model's functions may span several
     write_text(target / "points.h", env.get_template("points.h.j2").render(papers=paper_loops))
     write_text(target / "points.c", env.get_template("points.c.j2").render(papers=paper_loops, headers=headers))
     write_text(target / "kernels.c", env.get_template("kernels.c.j2").render(

@@ -15,9 +15,10 @@ def _num(x: float) -> float:
 
 
 @emitter("vehicles")
-def emit_vehicles(out: Path, ctx: Context) -> None:
+def emit_vehicles(out: Path, ctx: Context) -> Path:
     for key, vehicle in sorted(ctx.vehicles.items()):
         if vehicle.paper not in ctx.catalogues or not model(vehicle.paper).has("trim"):
             continue
         trim = model(vehicle.paper).load("trim")(vehicle, _num)
         write_text(out / "vehicles" / f"{key}.json", json.dumps(trim, indent=2))
+    return out / "vehicles"

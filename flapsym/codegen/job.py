@@ -1,0 +1,118 @@
+"""The job `flapsym regenerate`, `regenerate --check` and `flapsym report` share: load the vehicle files,
+derive and verify (or take the cached tree whose inputs hash alike), emit into a new tree beside the
+target, then compare it with the target (--check) or install it atomically (the whole tree, or only the
+emitters' own subdirectories when the job runs some of them). The command line only parses and prints.
+"""
+from __future__ import annotations
+
+import shutil
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+from flapsym.runtime.vehicle_files import VehicleError, default_files, load_all
+
+from . import cache, pipeline
+from .generated_tree import compare_trees, first_difference, install, new_tree, recover
+
+
+@dataclass
+class Outcome:
+    """What a job did: `status` ok, stale (--check found differences), verification_failed or bad_input."""
+    status: str = "ok"
+    cache: str = "off"  # hit, miss or off
+    problems: list[str] = field(default_factory=list)  # stale, missing and extra files, named by label
+    differences: dict[str, str] = field(default_factory=dict)  # a stale file -> where it first differs
+    papers: dict | None = None  # per model: entries, errata, failed (when it derived)
+    error: str = ""
+    tree: Path | None = None  # what was written: the target, or its subdirectory
+
+
+def summary(cats) -> dict:
+    return {p: {"entries": len(c.entries), "errata": [e.id for e in c.errata], "failed": [e.id for e in c.failed]}
+            for p, c in cats.items()}
+
+
+def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = False,
+        cache_root: Path | None = None, label: str = "generated", only: tuple[str, ...] | None = None,
+        given: dict[str, Any] | None = None, progress: Callable[[str], None] | None = None) -> Outcome:
+    """The job on `target` (a generated/ tree). `vehicle_files` default to the shipped ones and each
+    model's own; `cache_root` None derives without the cache. `only` runs just those emitters (their
+    needs from `given`) and installs just their subdirectories; the cache serves whole trees only."""
+    progress = progress or (lambda message: None)
+    out = Outcome()
+    recover(target)
+    files = list(vehicle_files) if vehicle_files else default_files()
+    try:
+        vehicles = load_all(files)
+    except VehicleError as exc:
+        return Outcome(status="bad_input", error=str(exc))
+    use_cache = cache_root is not None and only is None
+    key = cache.input_key(files, {"vehicles": [f.name for f in files]}) if use_cache else None
+    cached = cache.lookup(cache_root, key) if use_cache else None
+    out.cache = "off" if not use_cache else ("hit" if cached is not None else "miss")
+
+    def compare(fresh: Path) -> list[str]:
+        found = compare_trees(fresh, target, label)
+        for problem in found:
+            kind, _, name = problem.partition(": ")
+            if kind == "stale":
+                rel = Path(name).relative_to(label)
+                out.differences[name] = first_difference(fresh / rel, target / rel)
+        return found
+
+    if cached is not None:
+        progress("inputs unchanged: using the cached tree")
+        out.problems = compare(cached)
+        if out.problems and not check:
+            progress("installing the cached tree")
+            tmp = new_tree(target)
+            try:
+                shutil.copytree(cached, tmp, dirs_exist_ok=True)
+                install(target, tmp)
+            finally:
+                shutil.rmtree(tmp, ignore_errors=True)
+            out.problems = []
+        return _finish(out, check, target)
+
+    cats = pipeline.verify(None, progress=progress)
+    out.papers = summary(cats)
+    ctx = pipeline.Context(catalogues=cats, vehicles=vehicles)
+    try:
+        pipeline.check_verified(ctx)
+    except pipeline.VerificationFailed as exc:
+        return Outcome(status="verification_failed", cache=out.cache, papers=out.papers, error=str(exc))
+    store = (lambda tree: cache.store(cache_root, key, tree)) if use_cache else None
+    try:
+        if not check and only is None:
+            pipeline.regenerate(target, ctx, progress=progress, on_generated=store)
+        else:
+            _partial(out, target, ctx, check, only, given, store, compare, label, progress)
+    except VehicleError as exc:  # a vehicle value the C library folded for it cannot take
+        return Outcome(status="bad_input", cache=out.cache, papers=out.papers, error=str(exc))
+    return _finish(out, check, target)
+
+
+def _partial(out: Outcome, target: Path, ctx, check: bool, only, given, store, compare, label: str, progress) -> None:
+    """--check (the whole tree or only some emitters'), or an install of only some emitters' parts."""
+    tmp = new_tree(target)
+    try:
+        written = pipeline.generate_into(tmp, ctx, progress=progress, only=only, given=given)
+        if store is not None and only is None:
+            store(tmp)
+        if check:
+            out.problems = compare(tmp) if only is None else [
+                p for name in written for p in compare_trees(tmp / name, target / name, f"{label}/{name}")]
+        else:
+            for name in written:  # each emitter wrote below tmp/<its name>
+                (target / name).parent.mkdir(parents=True, exist_ok=True)
+                install(target / name, tmp / name)
+            out.tree = target / next(iter(written)) if len(written) == 1 else target
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _finish(out: Outcome, check: bool, target: Path) -> Outcome:
+    out.status = "stale" if check and out.problems else "ok"
+    out.tree = out.tree or target
+    return out

@@ -1,0 +1,61 @@
+"""The pipeline runs each emitter after the emitters it needs and passes it their results by name."""
+from __future__ import annotations
+
+import pytest
+
+from flapsym.codegen import pipeline
+
+
+@pytest.fixture
+def registry(monkeypatch):
+    monkeypatch.setattr(pipeline, "EMITTERS", {})
+    monkeypatch.setattr(pipeline, "load_backends", lambda: None)
+    return pipeline.EMITTERS
+
+
+def test_an_emitter_gets_what_it_needs_by_name(registry, tmp_path):
+    ran = []
+
+    @pipeline.emitter("report", needs=("casadi", "c"))
+    def report(out, ctx, casadi, c):
+        ran.append(("report", casadi, c))
+        return "tex"
+
+    @pipeline.emitter("casadi")
+    def casadi(out, ctx):
+        ran.append(("casadi",))
+        return out / "casadi"
+
+    @pipeline.emitter("c")
+    def c(out, ctx):
+        ran.append(("c",))
+        return "library"
+
+    results = pipeline.generate_into(tmp_path, pipeline.Context(catalogues={}))
+    assert ran == [("c",), ("casadi",), ("report", tmp_path / "casadi", "library")]
+    assert results == {"c": "library", "casadi": tmp_path / "casadi", "report": "tex"}
+
+
+def test_the_order_does_not_depend_on_registration(registry):
+    for name, needs in (("python", ("c",)), ("c", ()), ("report", ("casadi",)), ("casadi", ()), ("vehicles", ())):
+        pipeline.emitter(name, needs)(lambda out, ctx, **_: None)
+    order = [e.name for e in pipeline.emitters()]
+    assert order == ["c", "casadi", "vehicles", "python", "report"]
+
+
+def test_a_missing_or_circular_need_is_refused(registry):
+    pipeline.emitter("python", needs=("c",))(lambda out, ctx, c: None)
+    with pytest.raises(ValueError, match="python needs c, which no backend registers"):
+        pipeline.emitters()
+    pipeline.emitter("c", needs=("python",))(lambda out, ctx, python: None)
+    with pytest.raises(ValueError, match="emitters need each other"):
+        pipeline.emitters()
+    with pytest.raises(ValueError, match="registered twice"):
+        pipeline.emitter("c")(lambda out, ctx: None)
+
+
+def test_every_backend_registers_and_the_report_flies_what_casadi_wrote():
+    pipeline.load_backends()
+    emitters = {e.name: e for e in pipeline.emitters()}
+    assert set(emitters) == {"c", "casadi", "catalogue", "python", "report", "vehicles"}
+    assert emitters["report"].needs == ("casadi",) and emitters["python"].needs == ("c",)
