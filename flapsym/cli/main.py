@@ -134,7 +134,7 @@ def _regenerate(args, target: Path) -> int:
     files = [Path(f) for f in args.vehicle] if args.vehicle else None
     with Steps(args.quiet or args.json) as steps:
         out = job.run(target, files, check=args.check, cache_root=None if args.no_cache else locations.cache_root(),
-                      label=label, progress=steps)
+                      label=label, papers=args.paper, progress=steps)
     report = {"command": "regenerate", "check": bool(args.check), "cache": out.cache}
     if out.papers is not None:
         report["papers"] = out.papers
@@ -239,6 +239,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--no-cache", action="store_true", help="derive everything again even if no input changed")
     r.add_argument("--vehicle", action="append", metavar="FILE",
                    help="vehicle file to use instead of vehicles/*.toml (repeatable)")
+    r.add_argument("--paper", action="append", choices=models.names(), metavar="MODEL",
+                   help="derive only this model (repeatable; one of " + ", ".join(models.names()) + "): a tree of its "
+                        "files alone, e.g. a model of your own's, with --output DIR")
     r.add_argument("--output", metavar="DIR",
                    help="the tree to write or --check (default: the checkout's generated/; required elsewhere)")
     r.add_argument("--quiet", action="store_true", help="no progress or messages")

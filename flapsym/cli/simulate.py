@@ -34,7 +34,11 @@ def add_parser(sub) -> None:
     s = sub.add_parser("simulate", help="fly a vehicle on the generated dynamics: instantaneous against averaged")
     s.add_argument("--paper", required=True, choices=models.flying())
     s.add_argument("--scenario", required=True, choices=SCENARIOS)
-    s.add_argument("--vehicle", metavar="FILE", help="vehicle file (default: vehicles/robofly.toml or mfi.toml)")
+    s.add_argument("--vehicle", metavar="FILE", help="vehicle file (default: the model's own, "
+                   + ", ".join(f"{n}: {models.model(n).default_vehicle.name}" for n in models.flying()) + ")")
+    s.add_argument("--functions", metavar="DIR",
+                   help="the generated CasADi functions to fly (default: the checkout's generated/casadi, or the "
+                        "copy installed with flapsym; a model of your own: its `regenerate --output` tree's casadi/)")
     s.add_argument("--wingbeats", type=_count("--wingbeats", 10000), default=None, metavar="N",
                    help="run length in wingbeats at the nominal period (default: open loop 20, hover 150)")
     s.add_argument("--batch", type=_count("--batch", 10000), default=100, metavar="N",
@@ -65,7 +69,14 @@ def cmd_simulate(args) -> int:
         return 2
     started = time.perf_counter()
     try:
-        c = craft(args.paper, vehicle)
+        if args.scenario == "hover" and not models.model(args.paper).flight.hovers:
+            print(f"flapsym simulate: model {args.paper} gives no allocation for a hover controller; it flies "
+                  "--scenario open-loop only", file=sys.stderr)
+            return 2
+        if args.functions and not Path(args.functions).is_dir():
+            print(f"flapsym simulate: --functions {args.functions}: no such directory", file=sys.stderr)
+            return 2
+        c = craft(args.paper, vehicle, args.functions)
         result = _open_loop(c, args) if args.scenario == "open-loop" else _hover(c, args)
     except FlightError as exc:
         print(f"flapsym simulate: the run diverged: {exc}", file=sys.stderr)

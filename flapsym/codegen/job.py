@@ -35,10 +35,12 @@ def summary(cats) -> dict:
 
 def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = False,
         cache_root: Path | None = None, label: str = "generated", only: tuple[str, ...] | None = None,
-        given: dict[str, Any] | None = None, progress: Callable[[str], None] | None = None) -> Outcome:
+        given: dict[str, Any] | None = None, papers: list[str] | None = None,
+        progress: Callable[[str], None] | None = None) -> Outcome:
     """The job on `target` (a generated/ tree). `vehicle_files` default to the shipped ones and each
     model's own; `cache_root` None derives without the cache. `only` runs just those emitters (their
-    needs from `given`) and installs just their subdirectories; the cache serves whole trees only."""
+    needs from `given`) and installs just their subdirectories; the cache serves whole trees only.
+    `papers` derives only those models (a tree of theirs alone, with their vehicle files)."""
     progress = progress or (lambda message: None)
     out = Outcome()
     recover(target)
@@ -47,8 +49,12 @@ def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = 
         vehicles = load_all(files)
     except VehicleError as exc:
         return Outcome(status="bad_input", error=str(exc))
+    if papers:
+        vehicles = {k: v for k, v in vehicles.items() if v.paper in papers}
+        files = [f for f in files if f.stem in vehicles]
     use_cache = cache_root is not None and only is None
-    key = cache.input_key(files, {"vehicles": [f.name for f in files]}) if use_cache else None
+    options = {"vehicles": [f.name for f in files], **({"papers": sorted(papers)} if papers else {})}
+    key = cache.input_key(files, options) if use_cache else None
     cached = cache.lookup(cache_root, key) if use_cache else None
     out.cache = "off" if not use_cache else ("hit" if cached is not None else "miss")
 
@@ -75,7 +81,7 @@ def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = 
             out.problems = []
         return _finish(out, check, target)
 
-    cats = pipeline.verify(None, progress=progress)
+    cats = pipeline.verify(sorted(papers) if papers else None, progress=progress)
     out.papers = summary(cats)
     ctx = pipeline.Context(catalogues=cats, vehicles=vehicles)
     try:

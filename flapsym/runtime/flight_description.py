@@ -65,6 +65,12 @@ class FlightDescription:
         """The hover inputs with an offset (the open-loop scenario's)."""
         return u_hover + np.asarray(offset, float)
 
+    @property
+    def hovers(self) -> bool:
+        """Whether the model gives an allocation for the hover controller (the hover scenario and the
+        report's flight figures need one)."""
+        return type(self).allocation_map is not FlightDescription.allocation_map
+
     def allocation_map(self, function: Callable[[str], Function], p: np.ndarray, u_hover: np.ndarray,
                        body: np.ndarray) -> np.ndarray:
         """M of u = u_hover + M w: the virtual input w (the averaged wrench's controlled components) to

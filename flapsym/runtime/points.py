@@ -56,13 +56,26 @@ def _native():
 
 
 @functools.lru_cache(maxsize=None)
+def _compiled(tree: Path):
+    """The compiled module of another tree (a model of its own, regenerated into its own directory)."""
+    from flapsym.runtime import native_sources
+
+    return native_sources.compiled(tree, locations.cache_root())
+
+
+def _module(tree: Path | None):
+    return _native() if tree is None else _compiled(tree)
+
+
+@functools.lru_cache(maxsize=None)
 def _executor() -> ThreadPoolExecutor:
     return ThreadPoolExecutor(THREADS, thread_name_prefix="flapsym-points")
 
 
 @functools.lru_cache(maxsize=None)
-def declaration(paper: str) -> dict:
-    path = generated_tree() / "python" / f"{paper}.json"
+def declaration(paper: str, tree: Path | None = None) -> dict:
+    """The model's declaration as generated/python/<model>.json gives it (of the tree `tree` if given)."""
+    path = (generated_tree() if tree is None else tree) / "python" / f"{paper}.json"
     return json.loads(path.read_text())
 
 
@@ -71,6 +84,7 @@ class Function:
     """One declared function of one paper, callable on arrays."""
     paper: str
     entry: dict
+    tree: Path | None = None  # the generated tree it comes from; None: flapsym's own (flapsym._native)
 
     @property
     def name(self) -> str:
@@ -109,7 +123,7 @@ class Function:
         """One point, the call an optimiser or a loop makes: the C loop straight on the arrays, none of a
         batch's buffers, offsets or threads (a fifth of the batch path's time)."""
         _, _, outputs, _, loop_name = self._plan
-        native = _native()
+        native = _module(self.tree)
         buffer = native.ffi.from_buffer
         result = [np.empty(row) for _, row in outputs]
         status = np.empty(1, np.intc)
@@ -145,7 +159,7 @@ class Function:
         located by a second call. Large batches are split over THREADS threads (cffi releases the GIL;
         every point is independent, so the results do not depend on the split)."""
         _, rows, _, sizes, loop_name = self._plan
-        native = _native()
+        native = _module(self.tree)
         ffi = native.ffi
         columns, strides = [], []
         for arr, row in zip(arrays, rows):
@@ -189,14 +203,18 @@ def _points(arr: np.ndarray, shape: tuple[int, ...], row: int | None) -> tuple[n
 
 
 class Paper:
-    """The declared functions of one paper; `wrap` makes a documented Python function of each."""
+    """The declared functions of one model; `wrap` makes a documented Python function of each.
 
-    def __init__(self, paper: str):
+    `tree` names the generated tree of a model that is not compiled into flapsym._native (a model
+    package's own, written by `flapsym regenerate --output tree`): its C is compiled on first use."""
+
+    def __init__(self, paper: str, tree: Path | str | None = None):
         self.paper = paper
+        self.tree = None if tree is None else Path(tree).resolve()
 
     @functools.cached_property
     def functions(self) -> dict[str, Function]:
-        return {f["name"]: Function(self.paper, f) for f in declaration(self.paper)["functions"]}
+        return {f["name"]: Function(self.paper, f, self.tree) for f in declaration(self.paper, self.tree)["functions"]}
 
     def wrap(self, python: callable) -> callable:
         """The declared function named like `python`, called with its arguments; `python` gives the
@@ -228,7 +246,7 @@ class Paper:
 
     def _documentation(self, name: str) -> str:
         try:
-            entry = next(f for f in declaration(self.paper)["functions"] if f["name"] == name)
+            entry = next(f for f in declaration(self.paper, self.tree)["functions"] if f["name"] == name)
         except (OSError, StopIteration):
             return ""
         return documentation(entry)

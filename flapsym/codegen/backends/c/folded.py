@@ -264,6 +264,8 @@ def folded_library(key: str, vehicle: VehicleFile, general: PaperInterface) -> F
 
 
 def folded_libraries(vehicles: dict, papers: list[PaperInterface]) -> list[FoldedLibrary]:
-    """One folded library per vehicle file (by its stem) whose paper is among `papers`."""
+    """One folded library per vehicle file (by its stem) whose model is among `papers` and says what a
+    vehicle fixes (its `folded_values` part)."""
     general = {p.paper: p for p in papers if not p.unit}  # the paper's own functions, not its units (flight)
-    return [folded_library(key, v, general[v.paper]) for key, v in sorted(vehicles.items()) if v.paper in general]
+    return [folded_library(key, v, general[v.paper]) for key, v in sorted(vehicles.items())
+            if v.paper in general and model(v.paper).has("folded_values")]

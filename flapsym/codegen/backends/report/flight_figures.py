@@ -35,7 +35,7 @@ class FlightSection:
 
 
 def has_functions(paper: str, functions: Path) -> bool:
-    return paper in flying() and all((functions / f"{paper}_{name}.casadi").exists()
+    return paper in flying() and model(paper).flight.hovers and all((functions / f"{paper}_{name}.casadi").exists()
                                    for name in ("flight_dynamics", "averaged_flight_dynamics"))
 
 
