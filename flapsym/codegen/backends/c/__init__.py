@@ -15,9 +15,11 @@ import jinja2
 from flapsym.codegen.pipeline import Context, emitter, write_text
 
 from . import bessel, status
+from .documentation import struct_documentation, wrap
+from .domain_checks import domain_type
 from .interface import PaperInterface
 from .printer import MATH_MACROS, real_literal
-from .source import domain_type, function_code, struct_documentation, subroutine_code, wrap
+from .source import function_code, subroutine_code
 
 PAPERS = {"doman2009": "flapsym.codegen.backends.c.doman2009", "schenato2003": "flapsym.codegen.backends.c.schenato2003"}
 TEMPLATES = Path(__file__).resolve().parent / "templates"

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import jinja2
 
+from .documentation import wrap
 from .folded import Constant, FoldedLibrary, evaluated, fixed_quantities, printed
 from .printer import real_literal
-from .source import wrap
 
 
 def banner(lib: FoldedLibrary) -> str:

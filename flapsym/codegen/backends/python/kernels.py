@@ -23,10 +23,10 @@ from __future__ import annotations
 import sympy as sp
 
 from flapsym.codegen.backends.c.declared import generic_program
+from flapsym.codegen.backends.c.domain_checks import balanced_sum, domain_comparisons
 from flapsym.codegen.backends.c.interface import Function as CFunction
 from flapsym.codegen.backends.c.printer import operand
 from flapsym.codegen.backends.c.program import BodyPrinter, Program
-from flapsym.codegen.backends.c.source import balanced_sum, domain_comparisons
 from flapsym.derivation.exports import Export, checked_fields
 
 # points per block: a multiple of 2, 4 and 8 doubles (SSE2, AVX2, AVX-512), so no scalar tail; 16 shares
