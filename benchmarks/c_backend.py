@@ -43,7 +43,7 @@ import casadi as ca  # noqa: E402
 import numpy as np  # noqa: E402
 import sympy as sp  # noqa: E402
 
-from flapsym.codegen.backends.c import bessel  # noqa: E402
+from flapsym.derivation.doman2009 import bessel_series  # noqa: E402
 from flapsym.derivation.doman2009 import model  # noqa: E402
 from flapsym.derivation.doman2009 import symbols as s  # noqa: E402
 
@@ -117,7 +117,7 @@ def to_casadi(expr: sp.Expr, env: dict, memo: dict):
         # CasADi has no Bessel function: the same series as the generated C, in Horner form
         x = to_casadi(expr.args[1], env, memo)
         y = 0.25 * x * x
-        coeffs = bessel.series("double").coefficients
+        coeffs = bessel_series.series("double").coefficients
         acc = float(coeffs[-1])
         for c in reversed(coeffs[:-1]):
             acc = float(c) + y * acc

@@ -18,7 +18,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Callable
 
-from flapsym.codegen.backends.c import bessel
+from flapsym.derivation.doman2009 import bessel_series
 
 EIGEN = Path("/usr/include/eigen3")
 CXXFLAGS = ["-O2", "-std=c++17", "-I", str(EIGEN)]
@@ -63,11 +63,11 @@ def peers() -> tuple[Peer, ...]:
 
 
 def j1_horner(x):
-    """J1(x) by the series the C uses (codegen/backends/c/bessel.py: x/2 times 2 J1(x)/x in y = x^2/4, the same
-    number of terms), in Horner's rule, in the arithmetic of x (a peer's symbolic expression). Horner's
-    rule, as CasADi's side has it: Estrin's tree, written in a symbolic system, is re-associated into
+    """J1(x) by the series the C uses (derivation/doman2009/bessel_series.py: x/2 times 2 J1(x)/x in y = x^2/4,
+    the same number of terms), in Horner's rule, in the arithmetic of x (a peer's symbolic expression).
+    Horner's rule, as CasADi's side has it: Estrin's tree, written in a symbolic system, is re-associated into
     powers of x (x^4, x^8, x^16, which SymForce prints as std::pow calls)."""
-    coeffs = [float(c) for c in bessel.series(DOUBLE).coefficients]
+    coeffs = [float(c) for c in bessel_series.series(DOUBLE).coefficients]
     y = 0.25 * x * x
     acc = coeffs[-1]
     for c in reversed(coeffs[:-1]):

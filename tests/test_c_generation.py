@@ -10,10 +10,10 @@ import pytest
 import sympy as sp
 
 from c_library import GENERATED, ROOT
-from flapsym.codegen.backends.c import bessel
 from flapsym.codegen.backends.c.printer import FlapsymCPrinter, real_literal
 from flapsym.codegen.backends.c.program import BodyPrinter, Branch, Let, Program, check_equal
 from flapsym.codegen.backends.c.regressor import additive_parts, linear_in_parameters
+from flapsym.derivation.doman2009 import bessel_series
 
 x, y, z = sp.symbols("x y z", real=True)
 
@@ -111,7 +111,7 @@ def test_additive_parts_and_linear_form():
 def test_bessel_series_meets_its_stated_bounds():
     """Truncation below the unit roundoff, checked against mpmath's J1 at 40 digits over (0, 3]."""
     for precision, u in (("double", 2.0**-53), ("single", 2.0**-24)):
-        series = bessel.series(precision)
+        series = bessel_series.series(precision)
         assert series.truncation_bound <= u
         worst = 0.0
         with mpmath.workdps(40):

@@ -1,61 +1,43 @@
-"""J1 of a runtime argument for C: the Maclaurin series of 2 J1(x) / x in y = x^2 / 4, evaluated by Estrin's scheme in the C.
-
-2 J1(x) / x = sum_k (-1)^k y^k / (k! (k+1)!). The number of terms is the least N for which every omitted
-term together (bounded by a geometric series, the term ratio being y / ((k+1)(k+2)) < 1 from k = 1 on
-when y <= 9/4) is below the unit roundoff times the smallest value of 2 J1(x) / x on the domain, which is
-its value at the domain's end (it decreases on (0, 3.83)). J1 > 0 on the domain, so the allocation matrix
-keeps its rank there.
-"""
+"""J1 of a runtime argument for C: the series of derivation/doman2009/bessel_series.py by Estrin's scheme."""
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import lru_cache
+from flapsym.derivation.doman2009 import bessel_series
 
-import mpmath
-import sympy as sp
-
-from flapsym.derivation.doman2009.exports import A_MAX  # the declared domain of A: 0 < A <= 3 rad
-UNIT_ROUNDOFF = {"double": sp.Rational(1, 2**53), "single": sp.Rational(1, 2**24)}
+from .printer import real_literal
 
 
-@dataclass(frozen=True)
-class Series:
-    precision: str
-    coefficients: tuple[sp.Rational, ...]  # c_0 .. c_{N-1} of 2 J1(x) / x in y = x^2 / 4
-    truncation_bound: float  # relative to 2 J1(x_max) / x_max
-    rounding_factor: float  # sum |c_k| y_max^k / (2 J1(x_max) / x_max): the rounding error's amplification
+def _estrin(coefficients) -> tuple[list[str], str]:
+    """Estrin's scheme for sum_k c_k y^k: pairs c_k + c_{k+1} y, then pairs of those with y^2, y^4, ...
+    The tree is ceil(log2 N) levels deep, where Horner's chain is N multiply-adds long, so the evaluation
+    waits far less on each previous rounding. Returns (the powers' declarations, the sum)."""
+    def plus(a: str, b: str, power: str) -> str:
+        return f"({a} - ({b[1:]}*{power}))" if b.startswith("-") else f"({a} + ({b}*{power}))"
+
+    terms = [plus(real_literal(a), real_literal(b), "y") for a, b in zip(coefficients[::2], coefficients[1::2])]
+    if len(coefficients) % 2:
+        terms.append(real_literal(coefficients[-1]))
+    powers, power, level = [], "y", 1
+    while len(terms) > 1:
+        level *= 2
+        powers.append(f"const flapsym_real y{level} = {power}*{power};")
+        power = f"y{level}"
+        pairs = [plus(a, b, power) for a, b in zip(terms[::2], terms[1::2])]
+        terms = pairs + ([terms[-1]] if len(terms) % 2 else [])
+    text = terms[0]
+    return powers, text[1:-1] if text.startswith("(") and text.endswith(")") else text
 
 
-def coefficient(k: int) -> sp.Rational:
-    return sp.Rational((-1) ** k, sp.factorial(k) * sp.factorial(k + 1))
-
-
-@lru_cache(maxsize=None)
-def series(precision: str) -> Series:
-    u = UNIT_ROUNDOFF[precision]
-    y_max = A_MAX**2 / 4
-    with mpmath.workdps(40):
-        x = mpmath.mpf(int(A_MAX))
-        s_min = 2 * mpmath.besselj(1, x) / x
-        n = 2
-        while True:
-            q = mpmath.mpf(y_max) / ((n + 1) * (n + 2))
-            tail = abs(mpmath.mpf(coefficient(n)) * mpmath.mpf(y_max) ** n) / (1 - q)
-            if tail <= mpmath.mpf(u) * s_min:
-                break
-            n += 1
-        coeffs = tuple(coefficient(k) for k in range(n))
-        rounding = sum(abs(mpmath.mpf(c)) * mpmath.mpf(y_max) ** k for k, c in enumerate(coeffs)) / s_min
-        bound = float(tail / s_min)
-    _check_against_sympy(coeffs)
-    return Series(precision, coeffs, bound, float(rounding))
-
-
-def _check_against_sympy(coeffs: tuple[sp.Rational, ...]) -> None:
-    """The coefficients are those of SymPy's own series of besselj(1, x)."""
-    x = sp.Symbol("x", positive=True)
-    n = len(coeffs)
-    ref = sp.series(sp.besselj(1, x), x, 0, 2 * n + 1).removeO()
-    ours = sum(c * (x**2 / 4) ** k for k, c in enumerate(coeffs)) * x / 2
-    if sp.expand(ref - ours) != 0:
-        raise AssertionError("J1 series coefficients differ from SymPy's series of besselj(1, x)")
+def bessel_context() -> dict:
+    """What the templates print of flapsym_bessel_j1, in double and in float: the terms by Estrin's scheme
+    and the bounds the comment states."""
+    out = {"x_max": int(bessel_series.A_MAX)}
+    for precision, key in (("double", "double"), ("single", "single")):
+        sr = bessel_series.series(precision)
+        powers, text = _estrin(sr.coefficients)
+        n = len(sr.coefficients)
+        out[key] = {"terms": n, "bound": f"{sr.truncation_bound:.1e}", "rounding": f"{sr.rounding_factor:.1f}",
+                    "powers": powers, "sum": text,
+                    # term k meets ceil(log2 N) additions and, through its multiplications and the squarings
+                    # that formed its powers, k further roundings
+                    "steps": n - 1 + (n - 1).bit_length()}
+    return out

@@ -1,40 +1,32 @@
 """Bessel J1 of a symbolic argument as a CasADi expression: CasADi has no Bessel functions.
 
-J1(x) = (x/2) sum_k (-x^2/4)^k / (k! (k+1)!) (DLMF 10.2.2), truncated after TERMS terms and evaluated
-by Horner's rule in x^2. On |x| <= X_MAX the series alternates with decreasing terms, so the truncation
-error is below the first omitted term; TERMS is the least count that puts that term under half an ulp
-of J1 at x = X_MAX, the worst point (the term grows with |x| while J1(x)/x falls). Outside the domain
-the expression is NaN rather than a silently inaccurate number.
+The series is derivation/doman2009/bessel_series.py's, the one the C backend prints: J1(x) = (x/2) sum_k
+c_k (x^2/4)^k, here with the coefficients of x^2k, c_k / 4^k, by Horner's rule in x^2. Its TERMS terms put
+everything omitted below the unit roundoff (half an ulp) of J1(x)/(x/2) at X_MAX, the end of the declared
+domain and the worst point (the terms grow with |x| while J1(x)/x falls); the series alternates with
+decreasing terms there, so the error is below the first omitted term too. Outside the domain the expression
+is NaN rather than a silently inaccurate number.
 """
 from __future__ import annotations
 
 from fractions import Fraction
-from math import factorial
 
 import casadi as ca
-import mpmath
 
-from flapsym.derivation.doman2009.exports import A_MAX  # the declared domain of A, J1's argument
+from flapsym.derivation.doman2009 import bessel_series
 
 # The stroke amplitude A is the argument in doman2009: the series serves its declared domain.
-X_MAX = float(A_MAX)
-HALF_ULP = 2.0**-53
+X_MAX = float(bessel_series.A_MAX)
+HALF_ULP = float(bessel_series.UNIT_ROUNDOFF["double"])
+TERMS = len(bessel_series.series("double").coefficients)
 
 
 def _coefficient(k: int) -> Fraction:
-    return Fraction((-1) ** k, 4**k * factorial(k) * factorial(k + 1))
+    """The coefficient of x^2k: the series' c_k over 4^k, exactly."""
+    c = bessel_series.coefficient(k)
+    return Fraction(int(c.p), int(c.q) * 4**k)
 
 
-def _term_count() -> int:
-    with mpmath.workdps(40):
-        j1_over_half_x = mpmath.besselj(1, X_MAX) / (X_MAX / 2)
-        k = 1
-        while abs(_coefficient(k)) * mpmath.mpf(X_MAX) ** (2 * k) >= HALF_ULP * j1_over_half_x:
-            k += 1
-        return k
-
-
-TERMS = _term_count()
 # Correctly rounded doubles of the exact rational coefficients, highest power first for Horner.
 COEFFICIENTS = tuple(float(_coefficient(k)) for k in reversed(range(TERMS)))
 
