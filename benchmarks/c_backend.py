@@ -3,12 +3,13 @@ SymPy's lambdify/NumPy.
 
 One run measures, for every function of doman2009 and of schenato2003:
 - ns per call on this machine: ours (double, gcc -O2 -std=c99) against CasADi's own C of the same model
-  expressions (built here from the SymPy expressions, with CasADi's cse, generated with its code
-  generator and compiled with the same flags) and against wrenfold's and SymForce's C++ of the same
-  expressions (peers.py; g++ -O2, each behind an extern "C" wrapper taking plain arrays, checked against
-  CasADi's outputs first), against ours with the NULL and overflow checks removed and with every check
-  removed (what the checks cost), and against lambdify/NumPy (one call with Python floats, and per
-  point over a vector of points); the targets of issue 15 against the fastest peer (peer_report.py);
+  expressions (built here from the SymPy expressions through the CasADi backend's Translator, with
+  CasADi's cse, generated with its code generator and compiled with the same flags) and against wrenfold's
+  and SymForce's C++ of the same expressions (peers.py; g++ -O2, each behind an extern "C" wrapper taking
+  plain arrays, checked against CasADi's outputs first), against ours with the NULL and overflow checks
+  removed and with every check removed (what the checks cost), and against lambdify/NumPy (one call with
+  Python floats, and per point over a vector of points); the targets of issue 15 against the fastest peer
+  (peer_report.py);
 - arithmetic operation counts of every source, counted the same way (count_operations below);
 - .text bytes per function of the Cortex-M4 float build (arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb
   -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os -ffunction-sections), ours against CasADi's (casadi_real=float).
@@ -43,7 +44,7 @@ import casadi as ca  # noqa: E402
 import numpy as np  # noqa: E402
 import sympy as sp  # noqa: E402
 
-from flapsym.derivation.doman2009 import bessel_series  # noqa: E402
+from flapsym.codegen.backends.casadi.translator import Translator  # noqa: E402
 from flapsym.derivation.doman2009 import model  # noqa: E402
 from flapsym.derivation.doman2009 import symbols as s  # noqa: E402
 
@@ -83,78 +84,21 @@ def model_functions() -> dict[str, tuple[list[list[sp.Symbol]], list[sp.Expr]]]:
 
 # ------------------------------------------------------------------------------------ SymPy -> CasADi
 
-def to_casadi(expr: sp.Expr, env: dict, memo: dict):
-    """Walk a SymPy expression into CasADi SX; shared subtrees are built once (memo)."""
-    if expr in memo:
-        return memo[expr]
-    if expr.is_Symbol:
-        out = env[expr]
-    elif expr.is_number:
-        out = float(expr)
-    elif expr.is_Add:
-        out = 0
-        for a in expr.args:
-            out = out + to_casadi(a, env, memo)
-    elif expr.is_Mul:
-        out = 1
-        for a in expr.args:
-            out = out * to_casadi(a, env, memo)
-    elif expr.is_Pow:
-        base, e = to_casadi(expr.base, env, memo), expr.exp
-        if e == sp.Rational(1, 2):
-            out = ca.sqrt(base)
-        elif e == -sp.Rational(1, 2):
-            out = 1 / ca.sqrt(base)
-        elif e.is_Integer and e < 0:
-            out = 1 / base ** int(-e)
-        else:
-            out = base ** float(e)
-    elif isinstance(expr, (sp.sin, sp.cos)):
-        out = (ca.sin if isinstance(expr, sp.sin) else ca.cos)(to_casadi(expr.args[0], env, memo))
-    elif isinstance(expr, sp.Abs):
-        out = ca.fabs(to_casadi(expr.args[0], env, memo))
-    elif isinstance(expr, sp.besselj):
-        # CasADi has no Bessel function: the same series as the generated C, in Horner form
-        x = to_casadi(expr.args[1], env, memo)
-        y = 0.25 * x * x
-        coeffs = bessel_series.series("double").coefficients
-        acc = float(coeffs[-1])
-        for c in reversed(coeffs[:-1]):
-            acc = float(c) + y * acc
-        out = 0.5 * x * acc
-    elif isinstance(expr, sp.Mod):
-        a, b = to_casadi(expr.args[0], env, memo), to_casadi(expr.args[1], env, memo)
-        r = ca.fmod(a, b)
-        out = ca.if_else(r < 0, r + b, r)
-    elif isinstance(expr, sp.Piecewise):
-        out = to_casadi(expr.args[-1].expr, env, memo)
-        for arg in reversed(expr.args[:-1]):
-            out = ca.if_else(to_casadi(arg.cond, env, memo), to_casadi(arg.expr, env, memo), out)
-    elif isinstance(expr, sp.core.relational.StrictLessThan):
-        out = to_casadi(expr.lhs, env, memo) < to_casadi(expr.rhs, env, memo)
-    else:
-        raise NotImplementedError(f"no CasADi translation for {type(expr).__name__}")
-    memo[expr] = out
-    return out
-
-
-def casadi_functions() -> list:
-    out = []
-    for name, (groups, outputs) in model_functions().items():
+def casadi_source(directory: Path, real: str, functions: dict) -> Path:
+    """CasADi's C of name -> (input groups, outputs), written to directory/casadi_<real>.c: each function's
+    expressions through the CasADi backend's own Translator (J1 by the series every backend prints), cse on."""
+    cg = ca.CodeGenerator(f"casadi_{real}.c", {"with_header": True, "casadi_real": real})
+    for name, (groups, outputs) in functions.items():
         sx = [ca.SX.sym(f"i{k}", len(g)) for k, g in enumerate(groups)]
-        env = {sym: sx[k][j] for k, g in enumerate(groups) for j, sym in enumerate(g)}
-        memo: dict = {}
-        res = ca.vertcat(*[to_casadi(e, env, memo) for e in outputs])
-        out.append(ca.Function(name, sx, [res], {"cse": True}))
-    return out
+        translate = Translator({sym: sx[k][j] for k, g in enumerate(groups) for j, sym in enumerate(g)})
+        cg.add(ca.Function(name, sx, [ca.vertcat(*[translate(e) for e in outputs])], {"cse": True}))
+    cg.generate(str(directory) + "/")
+    return directory / f"casadi_{real}.c"
 
 
 def generate_casadi(directory: Path, real: str) -> Path:
-    cg = ca.CodeGenerator(f"casadi_{real}.c", {"with_header": True, "casadi_real": real})
-    for f in casadi_functions():
-        cg.add(f)
-    cg.generate(str(directory) + "/")
-    return directory / f"casadi_{real}.c"
+    """CasADi's C of doman2009's functions (model_functions)."""
+    return casadi_source(directory, real, model_functions())
 
 
 # ---------------------------------------------------------------------------------- operation counts
@@ -731,16 +675,8 @@ def schenato_functions() -> dict[str, tuple[list[list[sp.Symbol]], list[sp.Expr]
 
 
 def schenato_casadi(directory: Path, real: str) -> Path:
-    """CasADi's C of the same expressions, through the CasADi backend's own Translator, cse on."""
-    from flapsym.codegen.backends.casadi.translator import Translator
-
-    cg = ca.CodeGenerator(f"casadi_{real}.c", {"with_header": True, "casadi_real": real})
-    for name, (groups, outputs) in schenato_functions().items():
-        sx = [ca.SX.sym(f"i{k}", len(g)) for k, g in enumerate(groups)]
-        translate = Translator({sym: sx[k][j] for k, g in enumerate(groups) for j, sym in enumerate(g)})
-        cg.add(ca.Function(name, sx, [ca.vertcat(*[translate(e) for e in outputs])], {"cse": True}))
-    cg.generate(str(directory) + "/")
-    return directory / f"casadi_{real}.c"
+    """CasADi's C of schenato2003's functions (schenato_functions), as generate_casadi's."""
+    return casadi_source(directory, real, schenato_functions())
 
 
 def schenato_points(rng: random.Random) -> list[dict]:
