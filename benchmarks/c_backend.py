@@ -16,6 +16,10 @@ One run measures, for every function of doman2009 and of schenato2003:
 Results go to BENCHMARKS.md under "## C backend" (the section is replaced, the rest of the file kept).
 The peers' sources are written to a temporary directory, never to generated/. A C++ peer that is not
 installed (`pip install -e '.[bench]'`) or has no g++ or Eigen here is reported as skipped.
+The script is long but one idea, one measurement: a run builds, times, counts and sizes every function of
+both papers against the same peers and writes the one section of BENCHMARKS.md; what is not that run's
+own is apart already (the C++ peers in peers.py, wrenfold_cpp.py and symforce_cpp.py, the section's
+timing tables and targets in peer_report.py, the SymPy-to-CasADi translation in the CasADi backend).
 
     python benchmarks/c_backend.py [--quick] [--timing-only] [--no-write]
 """
