@@ -10,7 +10,7 @@ from c_library import GENERATED, ROOT
 from flapsym.codegen.backends.c import misra
 from conftest import require_tool
 
-README = ROOT / "flapsym" / "codegen" / "c" / "README.md"
+README = ROOT / "flapsym" / "codegen" / "backends" / "c" / "README.md"
 
 
 @pytest.fixture(scope="module")

@@ -273,7 +273,7 @@ def test_schenato_maps_drawn_from_the_model_interface(tmp_path, monkeypatch):
         df, dd = frequency_hz - 150.0, duty - 0.5
         return 1e-3 * (1 - df**2 / 1e4 - dd**2), 1e-5 * (dd - df / 100), 1e-8 * (dd + df / 100)
 
-    monkeypatch.setattr(schenato2003_figures, "model", lambda: SimpleNamespace(pwm_mean_wrench=pwm_mean_wrench))
+    monkeypatch.setattr(schenato2003_figures, "model", SimpleNamespace(pwm_mean_wrench=pwm_mean_wrench))
     made = figures.figures_for("schenato2003", tmp_path)
     assert [f.path for f in made] == ["figures/schenato2003-mean-wrench.pdf"]
     first = (tmp_path / made[0].path).read_bytes()
@@ -284,9 +284,12 @@ def test_schenato_maps_drawn_from_the_model_interface(tmp_path, monkeypatch):
     assert maps[1].min() < 0 < maps[1].max()
 
 
-def test_schenato_maps_skipped_without_the_model(tmp_path, monkeypatch):
-    monkeypatch.setattr(schenato2003_figures, "model", lambda: None)
+def test_no_figures_for_a_model_without_report_extras(tmp_path, monkeypatch):
+    """A model whose description names no report extras (a model of one's own) gets no figures, and
+    nothing is written."""
+    monkeypatch.setattr(figures, "model", lambda name: SimpleNamespace(backend=lambda backend: None))
     assert figures.figures_for("schenato2003", tmp_path) == []
+    assert not list(tmp_path.iterdir())
 
 
 # ------------------------------------------------------------------------------- command line

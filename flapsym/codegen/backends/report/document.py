@@ -193,7 +193,10 @@ def entry_view(paper: str, index: int, entry: Entry) -> EntryView:
 
 
 def export_rows(paper: str) -> list[dict]:
-    """The functions the paper declares (derivation/<paper>/exports.py), as the C and CasADi export them."""
+    """The functions the paper declares (derivation/<paper>/exports.py), as the C and CasADi export them
+    (none for a catalogue whose model is not registered)."""
+    if paper not in models.models():
+        return []
     rows = []
     for f in papers.exports(paper).functions:
         rows.append({
@@ -212,7 +215,7 @@ def paper_view(paper: str, cat: Catalogue, figures: list[ReportFigure]) -> Paper
     view = PaperView(
         id=typewriter(paper),
         key=label("paper", paper),
-        citation=models.model(paper).citation_tex,
+        citation=models.models()[paper].citation_tex if paper in models.models() else "",  # a bare catalogue: none
         conventions=[escape(c) for c in cat.conventions],
         counts=[(escape(v), n) for v, n in counts if n],
         figures=figures,

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from flapsym.runtime.figure_style import style
-from flapsym.runtime.models import model
+from flapsym.runtime.models import model, names
 
 
 @dataclass(frozen=True)
@@ -34,7 +34,7 @@ def first_vehicle(paper: str, vehicles: dict | None):
 def figures_for(paper: str, out_dir: Path, vehicles: dict | None = None) -> list[ReportFigure]:
     """The figures of one model, written below out_dir: its report extras' `figures` (none for a model
     without). `vehicles` are the run's vehicle files (key -> runtime.vehicle_files.VehicleFile)."""
-    extras = model(paper).backend("report")
+    extras = model(paper).backend("report") if paper in names() else None  # a bare catalogue: none
     if extras is None:
         return []
     with style():
