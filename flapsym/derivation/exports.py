@@ -4,7 +4,7 @@ each output's SymPy expression.
 
 Each paper declares its functions in `derivation/<paper>/exports.py`; every backend reads that
 declaration: the C library (codegen/backends/c), the CasADi functions (codegen/backends/casadi), the report and the
-numeric checks in Python (`domain_table` gives them the domains as plain numbers, `derivation.validation`
+numeric checks in Python (`domain_table` gives them the domains as plain numbers, `runtime.validation`
 applies them without SymPy). SymPy only: nothing here imports a backend.
 """
 from __future__ import annotations
