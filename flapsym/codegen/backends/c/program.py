@@ -6,6 +6,7 @@ common subexpressions, so a stroke computes only the half-stroke it is in. Print
 subexpressions with SymPy's `cse` (temporaries numbered in order of definition, one counter per
 function, so the output is the same for any PYTHONHASHSEED), gives non-symbol bases of integer powers
 their own temporaries, and expands integer powers into products with SymPy's expand-pow optimisation.
+One idea at some length: the steps, their CSE and their printing are one data structure and its walk.
 """
 from __future__ import annotations
 

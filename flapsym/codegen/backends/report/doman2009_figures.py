@@ -27,7 +27,7 @@ SAMPLES = 1201  # per wingbeat: the kinks at the stroke reversals fall within on
 
 
 @dataclass(frozen=True)
-class Vehicle:
+class DrawnVehicle:
     """A doman2009 vehicle file (vehicles/*.toml) as the figures use it, in SI units."""
 
     source: VehicleFile
@@ -52,7 +52,7 @@ class Vehicle:
                                                         s.g: self.g}))
 
 
-ROBOFLY_CLASS = Vehicle(vehicle_files.load(locations.VEHICLES / "robofly.toml"))
+ROBOFLY_CLASS = DrawnVehicle(vehicle_files.load(locations.VEHICLES / "robofly.toml"))
 
 
 @lru_cache(maxsize=None)
@@ -93,13 +93,13 @@ def wrench_series(omega: float, delta: float, p: dict) -> tuple[np.ndarray, np.n
     return t, np.array([on_grid(r) for r in rows]), np.array([on_grid(v) for v in mean])
 
 
-def _cases(vehicle: Vehicle) -> list[tuple[float, str]]:
+def _cases(vehicle: DrawnVehicle) -> list[tuple[float, str]]:
     omega0 = vehicle.hover_frequency()
     return [(0.0, r"$\delta = 0$"), (vehicle.split_ratio * omega0,
                                      r"$\delta = %g\,\omega_0$" % vehicle.split_ratio)]
 
 
-def _vehicle_caption(vehicle: Vehicle, omega0: float) -> str:
+def _vehicle_caption(vehicle: DrawnVehicle, omega0: float) -> str:
     v = vehicle.source
     assumed = [k.replace("_", " ") for k, src in sorted(v.sources.items()) if src.startswith("assumed")]
     return (r"%s vehicle (vehicles/%s): $m = %s$\,mg, $R = %s$\,mm, $c = %s$\,mm, $b = %s$\,mm, "
@@ -113,7 +113,7 @@ def _vehicle_caption(vehicle: Vehicle, omega0: float) -> str:
                number(omega0), number(omega0 / (2 * math.pi))))
 
 
-def stroke_figure(vehicle: Vehicle, path: Path) -> None:
+def stroke_figure(vehicle: DrawnVehicle, path: Path) -> None:
     p, omega0 = vehicle.params(), vehicle.hover_frequency()
     fig = new_figure(6.3, 2.6)
     ax_phi, ax_rate = fig.subplots(1, 2)
@@ -137,7 +137,7 @@ _COMPONENTS = (("X", "force (mN)", 1e3), ("Y", "force (mN)", 1e3), ("Z", "force 
                ("L", r"moment ($\mu$N m)", 1e6), ("M", r"moment ($\mu$N m)", 1e6), ("N", r"moment ($\mu$N m)", 1e6))
 
 
-def wrench_figure(vehicle: Vehicle, path: Path) -> None:
+def wrench_figure(vehicle: DrawnVehicle, path: Path) -> None:
     p, omega0 = vehicle.params(), vehicle.hover_frequency()
     fig = new_figure(6.3, 4.4)
     axes = fig.subplots(2, 3, sharex=True).ravel()
@@ -157,7 +157,7 @@ def wrench_figure(vehicle: Vehicle, path: Path) -> None:
 
 def figures(paper: str, out_dir: Path, vehicle_files: dict | None = None) -> list[ReportFigure]:
     """The figures at the model's first vehicle of the run (by file name), else its default vehicle file."""
-    vehicle = Vehicle(first_vehicle(paper, vehicle_files))
+    vehicle = DrawnVehicle(first_vehicle(paper, vehicle_files))
     omega0 = vehicle.hover_frequency()
     stroke_path, wrench_path = f"figures/{paper}-stroke.pdf", f"figures/{paper}-wrench.pdf"
     stroke_figure(vehicle, out_dir / stroke_path)
