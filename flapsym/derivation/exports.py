@@ -269,3 +269,11 @@ def domain_table(export: Export) -> list[dict]:
         out.append({"name": inp.name, "kind": inp.kind, "size": len(inp.quantities),
                     "names": [q.name for q in inp.quantities], "fields": fields})
     return out
+
+
+def check(declared: PaperExports, function: str, **values) -> None:
+    """Refuse, with a ValueError naming the field, its value and its allowed range, what the generated
+    C refuses for the declared `function` of `declared`: values (numbers or arrays) by input name."""
+    from flapsym.runtime import validation
+
+    validation.check(function, domain_table(declared.function(function)), values)

@@ -6,17 +6,14 @@ from functools import lru_cache
 
 import sympy as sp
 
-from flapsym.runtime import validation
-
 from .. import exports as declared
 from .exports import exports
 from .model import INPUTS, PARAMS, average_wrench
 
 
 def check(function: str, **values) -> None:
-    """Refuse, with a ValueError naming the field, its value and its allowed range, what the generated
-    C refuses for the declared `function` (derivation/doman2009/exports.py): values by input name."""
-    validation.check(function, declared.domain_table(exports().function(function)), values)
+    """Refuse what the generated C refuses for doman2009's declared `function` (exports.check)."""
+    declared.check(exports(), function, **values)
 
 
 @lru_cache(maxsize=None)

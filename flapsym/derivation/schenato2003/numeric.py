@@ -7,8 +7,6 @@ from functools import lru_cache
 
 import sympy as sp
 
-from flapsym.runtime import validation
-
 from .. import exports as declared
 from .exports import exports
 from .model import average_wrench, stroke
@@ -16,9 +14,8 @@ from .symbols import A_0, INPUTS, PARAMS, T, gamma, kappa, rho, t
 
 
 def check(function: str, **values) -> None:
-    """Refuse, with a ValueError naming the field, its value and its allowed range, what the generated
-    C refuses for the declared `function` (derivation/schenato2003/exports.py): values by input name."""
-    validation.check(function, declared.domain_table(exports().function(function)), values)
+    """Refuse what the generated C refuses for schenato2003's declared `function` (exports.check)."""
+    declared.check(exports(), function, **values)
 
 
 @lru_cache(maxsize=None)
