@@ -1,10 +1,20 @@
-"""Shared fixtures: a tool a test needs is required under CI=true (missing -> fail), else skipped."""
+"""Shared fixtures: a tool a test needs is required under CI=true (missing -> fail), else skipped; the
+session's one cold regeneration and its catalogues."""
 from __future__ import annotations
 
+import fcntl
 import os
+import pickle
 import shutil
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
 
 import pytest
+
+from project_copy import CLI_STUB, ROOT
 
 
 def require_tool(name: str, packages: str) -> str:
@@ -17,12 +27,81 @@ def require_tool(name: str, packages: str) -> str:
     pytest.skip(message)
 
 
-@pytest.fixture(scope="session")
-def catalogues():
-    """Every paper present in the checkout, derived and verified once per test session."""
-    from flapsym.codegen.pipeline import verify
+# ------------------------------------------------------------------------- the session's cold regeneration
 
-    return verify()
+@dataclass(frozen=True)
+class Derived:
+    """What the session's cold regeneration left: the tree it wrote, its catalogues (pickled), how it ran."""
+
+    tree: Path  # `--output` of the run: the whole generated/ tree, to be read, never written
+    catalogues: Path  # the catalogues verify returned in that run, pickled
+    seed: str  # its PYTHONHASHSEED
+    cwd: Path  # where it ran (the checkout)
+
+
+# Not the seed of the regeneration that wrote the committed generated/ (Python's random one), nor
+# test_determinism's other machine's (97): three seeds give the same bytes.
+DERIVED_SEED = "4242"
+
+
+def shared_dir(request, tmp_path_factory) -> Path:
+    """A directory every xdist worker of this run sees (the run's base temporary directory; the workers'
+    own are below it), or the session's own without xdist."""
+    base = tmp_path_factory.getbasetemp()
+    return base.parent if hasattr(request.config, "workerinput") else base
+
+
+def once(root: Path, name: str, make: Callable[[Path], None]) -> Path:
+    """root/name made by make(root/name) once for all the workers sharing root: the first to take the lock
+    makes it, the others wait for the lock and reuse it. A failure is recorded, so that the others fail with
+    its message instead of repeating it; a worker that died half-way left no record, and the next one makes
+    it afresh (the lock dies with its holder)."""
+    out = root / name
+    with open(root / f"{name}.lock", "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file is closed
+        outcome = root / f"{name}.outcome"
+        if not outcome.exists():
+            shutil.rmtree(out, ignore_errors=True)
+            out.mkdir()
+            try:
+                make(out)
+            except BaseException as exc:  # pytest.fail's exception is no Exception
+                outcome.write_text(f"{type(exc).__name__}: {exc}")
+                raise
+            outcome.write_text("ok")
+        recorded = outcome.read_text()
+    if recorded != "ok":
+        pytest.fail(f"{name}, made by another worker of this run, failed there:\n{recorded}", pytrace=False)
+    return out
+
+
+def _regenerate_cold(out: Path) -> None:
+    """`flapsym regenerate --output out/tree --no-cache` in a fresh interpreter under DERIVED_SEED, its
+    catalogues pickled as verify returns them (cli_stub.py, mode record: the CLI and the derivation are the
+    real ones). Its own cache directory, for the lock only: the checkout's is not held for minutes."""
+    env = dict(os.environ, PYTHONHASHSEED=DERIVED_SEED, FLAPSYM_CACHE=str(out / "cache"))
+    result = subprocess.run([sys.executable, "-c", CLI_STUB, "record", str(out / "catalogues.pickle"), "",
+                             "regenerate", "--output", str(out / "tree"), "--no-cache", "--quiet"],
+                            cwd=ROOT, env=env, capture_output=True, text=True, timeout=1800)
+    if result.returncode != 0:
+        pytest.fail(f"the session's cold regeneration exited {result.returncode}:\n"
+                    f"{result.stdout[-3000:]}{result.stderr[-3000:]}", pytrace=False)
+
+
+@pytest.fixture(scope="session")
+def derived(request, tmp_path_factory) -> Derived:
+    """The session's one cold regeneration (SymPy derivation, verification, every backend), shared by every
+    test that needs a derived tree or the catalogues: run once per test run however many xdist workers ask
+    (see once()), in a fresh interpreter under its own hash seed."""
+    out = once(shared_dir(request, tmp_path_factory), "derived", _regenerate_cold)
+    return Derived(tree=out / "tree", catalogues=out / "catalogues.pickle", seed=DERIVED_SEED, cwd=ROOT)
+
+
+@pytest.fixture(scope="session")
+def catalogues(derived):
+    """Every paper present in the checkout, derived and verified once per test run (the session's cold
+    regeneration's catalogues; each worker unpickles its own copy)."""
+    return pickle.loads(derived.catalogues.read_bytes())
 
 
 # The files that run longest (cold regenerations, the wheel, the PDF, cppcheck) start first, so that the

@@ -24,5 +24,9 @@ def run(project: Path, *args: str, seed: str = "0", **kw) -> subprocess.Complete
                           capture_output=True, text=True, **kw)
 
 
+# cli_stub.py's text, for `python -c`: the flapsym imported is then the working directory's (see cli_stub.py)
+CLI_STUB = (Path(__file__).with_name("cli_stub.py")).read_text()
+
+
 def tree_files(tree: Path) -> dict[str, bytes]:
     return {p.relative_to(tree).as_posix(): p.read_bytes() for p in sorted(tree.rglob("*")) if p.is_file()}

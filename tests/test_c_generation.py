@@ -2,8 +2,6 @@
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 
 import mpmath
 import pytest
@@ -124,29 +122,17 @@ def test_bessel_series_meets_its_stated_bounds():
         assert worst <= u, (precision, worst)
 
 
-def test_output_is_byte_identical_under_different_hash_seeds(tmp_path):
-    """Render in a fresh interpreter with another PYTHONHASHSEED than the regeneration's (the papers'
-    libraries, their units and each vehicle's folded one): it equals generated/c file for file (so
-    generated/c is also current, as `flapsym regenerate --check` requires). One seed here: test_cli's
-    other-machine test regenerates everything under a third."""
-    script = ("import sys; from pathlib import Path; from flapsym.codegen.backends.c import interfaces, render\n"
-              "from flapsym.codegen.backends.c.folded import folded_libraries; from flapsym.runtime.vehicle_files import default_files, load_all\n"
-              "out = Path(sys.argv[1]); papers = interfaces(); vehicles = load_all(default_files())\n"
-              "for rel, text in render(papers, folded_libraries(vehicles, papers)).items():\n"
-              "    (out / rel).parent.mkdir(parents=True, exist_ok=True); (out / rel).write_bytes(text.encode())\n")
-    procs = []
-    for seed in ("4242",):
-        out = tmp_path / seed
-        env = dict(os.environ, PYTHONHASHSEED=seed, PYTHONPATH=str(ROOT))
-        procs.append((out, subprocess.Popen([sys.executable, "-c", script, str(out)], cwd=ROOT, env=env,
-                                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)))
-    for out, proc in procs:
-        _, err = proc.communicate(timeout=600)
-        assert proc.returncode == 0, err.decode()
-        fresh = sorted(p.relative_to(out) for p in out.rglob("*") if p.is_file())
-        assert fresh == sorted(p.relative_to(GENERATED) for p in GENERATED.rglob("*") if p.is_file())
-        for rel in fresh:
-            assert (out / rel).read_bytes() == (GENERATED / rel).read_bytes(), f"{rel} differs"
+def test_output_is_byte_identical_under_different_hash_seeds(derived):
+    """Rendered in a fresh interpreter with another PYTHONHASHSEED than the regeneration's (the papers'
+    libraries, their units and each vehicle's folded one): the c/ of the session's cold regeneration (seed
+    4242, conftest.py) equals generated/c file for file (so generated/c is also current, as `flapsym
+    regenerate --check` requires). One seed here: test_determinism's other-machine test regenerates
+    everything under a third."""
+    out = derived.tree / "c"
+    fresh = sorted(p.relative_to(out) for p in out.rglob("*") if p.is_file())
+    assert fresh == sorted(p.relative_to(GENERATED) for p in GENERATED.rglob("*") if p.is_file())
+    for rel in fresh:
+        assert (out / rel).read_bytes() == (GENERATED / rel).read_bytes(), f"{rel} differs"
 
 
 def test_generated_files_name_their_source_and_no_machine():

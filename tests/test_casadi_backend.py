@@ -5,7 +5,6 @@ from __future__ import annotations
 import importlib.util
 import json
 import math
-import os
 import random
 import subprocess
 import sys
@@ -598,18 +597,15 @@ def test_schenato2003_input_map_keeps_full_rank_on_its_declared_domain():
 
 # ------------------------------------------------------------------------------ files and portability
 
-def test_saved_files_are_deterministic_across_hash_seeds(tmp_path):
-    """Emit under a fixed PYTHONHASHSEED and compare byte for byte with the committed files, which
-    `flapsym regenerate` wrote (and `regenerate --check` rewrites) under Python's random seed."""
-    script = ("import sys; from pathlib import Path; from flapsym.codegen.pipeline import Context; "
-              "from flapsym.codegen.backends import casadi as cb; "
-              f"cb.emit(Path(sys.argv[1]), Context(catalogues={dict.fromkeys(PAPERS)!r}))")
-    env = dict(os.environ, PYTHONHASHSEED="4242")
-    subprocess.run([sys.executable, "-c", script, str(tmp_path)], cwd=ROOT, env=env, check=True, timeout=600)
+def test_saved_files_are_deterministic_across_hash_seeds(derived):
+    """Emitted under a fixed PYTHONHASHSEED (the session's cold regeneration, seed 4242, conftest.py) and
+    compared byte for byte with the committed files, which `flapsym regenerate` wrote (and `regenerate
+    --check` rewrites) under Python's random seed."""
+    out = derived.tree / "casadi"
     committed = sorted(p.name for p in GENERATED.iterdir())
-    assert sorted(p.name for p in (tmp_path / "casadi").iterdir()) == committed
+    assert sorted(p.name for p in out.iterdir()) == committed
     for name in committed:
-        assert (tmp_path / "casadi" / name).read_bytes() == (GENERATED / name).read_bytes(), name
+        assert (out / name).read_bytes() == (GENERATED / name).read_bytes(), name
 
 
 def test_readme_lists_every_function_signature():

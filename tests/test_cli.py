@@ -123,11 +123,12 @@ def test_warm_run_reports_a_cache_hit(project):
 
 # ---------------------------------------------------------------------------------------- determinism
 
-def test_a_cold_regeneration_equals_the_committed_tree(project):
-    """The module's cold run (PYTHONHASHSEED 0) writes exactly the committed generated/; the cold run of
-    test_determinism under other floating-point paths and another seed must too, so two seeds and two
-    machines' settings give the same bytes (SymPy's CSE and set iteration order depend on the seed)."""
-    assert tree_files(project / "generated") == tree_files(ROOT / "generated")
+def test_a_cold_regeneration_equals_the_committed_tree(derived):
+    """The session's cold run (`regenerate --no-cache`, PYTHONHASHSEED 4242) writes exactly the committed
+    generated/; the cold run of test_determinism under other floating-point paths and another seed must too,
+    so two seeds and two machines' settings give the same bytes (SymPy's CSE and set iteration order depend
+    on the seed)."""
+    assert tree_files(derived.tree) == tree_files(ROOT / "generated")
 
 
 @pytest.mark.parametrize("umask", [0o022, 0o027])
@@ -143,14 +144,16 @@ def test_installed_tree_has_the_umask_modes(project, umask):
         assert stat.S_IMODE(path.stat().st_mode) == want, (path, oct(path.stat().st_mode))
 
 
-def test_generated_files_carry_no_absolute_paths_or_machine_names(project):
+def test_generated_files_carry_no_absolute_paths_or_machine_names(derived):
+    """What the session's cold run wrote names neither its output directory nor the checkout it ran in."""
     import socket
 
     import re
 
-    paths = [str(project).encode(), str(ROOT).encode(), b"/tmp/", b"/root/", b"/home/"]
+    paths = [str(derived.tree).encode(), str(derived.cwd).encode(), str(ROOT).encode(), b"/tmp/", b"/root/",
+             b"/home/"]
     host = re.compile(rb"\b" + re.escape(socket.gethostname().encode()) + rb"\b")
-    for rel, data in tree_files(project / "generated").items():
+    for rel, data in tree_files(derived.tree).items():
         for m in paths:
             assert m not in data, (rel, m)
         try:

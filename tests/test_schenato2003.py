@@ -20,10 +20,8 @@ NUMERIC_CLAIMS = {"fz_maximum", "time_constant", "quadrant_table", "operating_qu
 
 
 @pytest.fixture(scope="session")
-def catalogue():
-    from flapsym.derivation.schenato2003.verification import build_catalogue
-
-    return build_catalogue()
+def catalogue(catalogues):
+    return catalogues["schenato2003"]
 
 
 def test_catalogue_covers_equations_tables_and_claims(catalogue):
