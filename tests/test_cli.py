@@ -1,6 +1,8 @@
 """The regenerate-and-verify CLI: bad input, --check, determinism, atomicity under kill and failure.
 
-Tests that write run on a copy of the project, so the checkout's generated/ is never touched.
+Tests that write run on a copy of the project, so the checkout's generated/ is never touched. The lock,
+cache and atomicity tests run the CLI with its derivation stubbed (cli_stub.py: it writes the committed tree);
+the tests of what a cold run writes read the session's cold regeneration (conftest.py's `derived`).
 """
 from __future__ import annotations
 
@@ -10,7 +12,6 @@ import shutil
 import signal
 import stat
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -18,15 +19,16 @@ import pytest
 
 from flapsym.cli import main as cli
 
-from project_copy import ROOT, copy_project, run, tree_files
+from project_copy import ROOT, copy_project, run_stubbed, stubbed_cli, tree_files
 
 
 @pytest.fixture(scope="module")
 def project(tmp_path_factory) -> Path:
-    """A project copy with a freshly regenerated generated/ (cold run, which fills its cache)."""
+    """A project copy with a freshly regenerated generated/ (a cold run, which fills its cache): the CLI
+    with its derivation stubbed to write the committed tree, which is all the tests on it need."""
     proj = copy_project(tmp_path_factory.mktemp("cli") / "flapsym")
     shutil.rmtree(proj / "generated", ignore_errors=True)
-    result = run(proj, "regenerate", "--quiet")
+    result = run_stubbed(proj, "regenerate", "--quiet")
     assert result.returncode == 0, result.stderr
     return proj
 
@@ -100,7 +102,7 @@ def test_check_names_an_edited_file_and_passes_after_regenerate(project):
     original = target.read_bytes()
     target.write_bytes(original.replace(b'"agrees"', b'"agreez"', 1))
     line = original[:original.index(b'"agrees"')].count(b"\n") + 1
-    stale = run(project, "regenerate", "--check")
+    stale = run_stubbed(project, "regenerate", "--check")
     assert stale.returncode == 1
     assert "stale: generated/catalogue/doman2009.json" in stale.stdout
     # where it differs, both versions, and how to fix it
@@ -109,14 +111,14 @@ def test_check_names_an_edited_file_and_passes_after_regenerate(project):
     assert "make regenerate" in stale.stderr
     extra = project / "generated" / "stray.txt"
     extra.write_text("not generated")
-    assert "extra: generated/stray.txt" in run(project, "regenerate", "--check").stdout
-    assert run(project, "regenerate", "--quiet").returncode == 0
+    assert "extra: generated/stray.txt" in run_stubbed(project, "regenerate", "--check").stdout
+    assert run_stubbed(project, "regenerate", "--quiet").returncode == 0
     assert target.read_bytes() == original and not extra.exists()
-    assert run(project, "regenerate", "--check", "--quiet").returncode == 0
+    assert run_stubbed(project, "regenerate", "--check", "--quiet").returncode == 0
 
 
 def test_warm_run_reports_a_cache_hit(project):
-    out = run(project, "regenerate", "--json")
+    out = run_stubbed(project, "regenerate", "--json")
     assert out.returncode == 0
     assert json.loads(out.stdout)["cache"] == "hit"
 
@@ -135,7 +137,7 @@ def test_a_cold_regeneration_equals_the_committed_tree(derived):
 def test_installed_tree_has_the_umask_modes(project, umask):
     """generated/ gets what mkdir and a new file would under the user's umask, not mkdtemp's 0700."""
     (project / "generated" / "catalogue" / "doman2009.json").write_text("{}")  # so that a tree is installed
-    result = subprocess.run([sys.executable, "-m", "flapsym.cli.main", "regenerate", "--quiet"], cwd=project,
+    result = subprocess.run(stubbed_cli("regenerate", "--quiet"), cwd=project,
                             preexec_fn=lambda: os.umask(umask), capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     tree = project / "generated"
@@ -166,15 +168,16 @@ def test_generated_files_carry_no_absolute_paths_or_machine_names(derived):
 # ----------------------------------------------------------------------------------------- atomicity
 
 def test_a_run_killed_mid_way_leaves_generated_as_it_was(project, tmp_path):
-    """SIGTERM to a cold run in one copy and SIGKILL to one in another, at once (each takes minutes to
-    reach the writing): generated/ stays as it was, SIGTERM cleans up, the next run removes what SIGKILL
-    left behind."""
+    """SIGTERM to a cold run in one copy and SIGKILL to one in another, at once (each, its derivation
+    stubbed, holds half-way through writing its new tree until killed): generated/ stays as it was, SIGTERM
+    cleans up, the next run removes what SIGKILL left behind."""
     before = tree_files(project / "generated")
     copies = {signal.SIGTERM: copy_project(tmp_path / "terminated", source=project), signal.SIGKILL: project}
-    runs = {sig: subprocess.Popen([sys.executable, "-m", "flapsym.cli.main", "regenerate", "--no-cache", "--quiet"],
+    never = tmp_path / "never-released"
+    runs = {sig: subprocess.Popen(stubbed_cli("regenerate", "--no-cache", "--quiet", hold=never),
                                   cwd=proj, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             for sig, proj in copies.items()}
-    deadline = time.monotonic() + 900
+    deadline = time.monotonic() + 300
     pending = dict(runs)
     # kill each as soon as its new tree is being written beside generated/
     while pending and time.monotonic() < deadline:
@@ -190,7 +193,7 @@ def test_a_run_killed_mid_way_leaves_generated_as_it_was(project, tmp_path):
         assert tree_files(proj / "generated") == before, sig
     assert not list(copies[signal.SIGTERM].glob(".generated-*")), "SIGTERM must clean up its temporary tree"
     # the next run (a cache hit) removes what a SIGKILL left behind
-    assert run(project, "regenerate", "--quiet").returncode == 0
+    assert run_stubbed(project, "regenerate", "--quiet").returncode == 0
     assert not list(project.glob(".generated-*"))
     assert tree_files(project / "generated") == before
 

@@ -1,6 +1,6 @@
 """Regeneration elsewhere: a cold run under another machine's floating-point paths writes the committed
 tree, and two runs at once in one checkout take turns. Each test works in its own copy of the project
-(a file of its own, so the test runner can run it beside test_cli's cold runs)."""
+(a file of its own, so the test runner can run the other machine's cold run beside the session's)."""
 from __future__ import annotations
 
 import json
@@ -10,7 +10,7 @@ import subprocess
 import sys
 import time
 
-from project_copy import copy_project, tree_files
+from project_copy import copy_project, stubbed_cli, tree_files
 
 from flapsym.codegen import cache
 
@@ -42,19 +42,30 @@ def test_another_machines_regeneration_equals_the_committed_tree(tmp_path):
 
 
 def test_two_runs_at_once_take_turns(tmp_path):
-    """Two real regenerate processes in one checkout: the second says it waits, then finds the first's
-    cached tree; generated/ and the cache end whole and no temporary tree is left."""
+    """Two regenerate processes in one checkout (the CLI's own lock and cache; the derivation stubbed to
+    write the committed tree, the first run held half-way through writing until the second says it waits):
+    the second says it waits, then finds the first's cached tree; generated/ and the cache end whole and no
+    temporary tree is left."""
     proj = copy_project(tmp_path / "two")
     committed = tree_files(proj / "generated")
-    first = subprocess.Popen([sys.executable, "-m", "flapsym.cli.main", "regenerate", "--quiet"], cwd=proj,
+    release = tmp_path / "release-the-first"
+    first = subprocess.Popen(stubbed_cli("regenerate", "--quiet", hold=release), cwd=proj,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     lock = proj / ".flapsym-cache" / "lock"
     deadline = time.monotonic() + 120
     while not (lock.exists() and "pid" in lock.read_text()) and time.monotonic() < deadline:
         time.sleep(0.05)
     assert first.poll() is None, "the first run ended before the second started"
-    second = subprocess.run([sys.executable, "-m", "flapsym.cli.main", "regenerate", "--json"], cwd=proj,
-                            capture_output=True, text=True, timeout=1200)
+    started = subprocess.Popen(stubbed_cli("regenerate", "--json"), cwd=proj,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    said = ""  # the second's stderr up to its line that it waits (or to its end); then the first goes on
+    while line := started.stderr.readline():
+        said += line
+        if "waiting" in line:
+            break
+    release.touch()
+    out, err = started.communicate(timeout=1200)
+    second = subprocess.CompletedProcess(started.args, started.returncode, out, said + err)
     assert first.wait(timeout=1200) == 0, first.stderr.read()
     assert second.returncode == 0, second.stderr
     assert f"(pid {first.pid}) is writing with this cache; waiting" in second.stderr
