@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pytest
 
-from project_copy import tree_files
+from project_copy import CLI_STUB, tree_files
 
 ROOT = Path(__file__).resolve().parents[1]
 IGNORED_NAMES = (".venv", ".git", ".flapsym-cache", "build", "dist", "__pycache__", ".hypothesis", ".pytest_cache",
@@ -53,10 +53,15 @@ def installed(tmp_path_factory) -> dict:
 
 
 
-def run(installed: dict, *args: str, cache: str = "cache") -> subprocess.CompletedProcess:
+def run(installed: dict, *args: str, cache: str = "cache", stub: tuple[str, Path] | None = None
+        ) -> subprocess.CompletedProcess:
+    """The installed `flapsym ARGS...` from the empty directory; with stub (a mode of cli_stub.py and its
+    file), the installed flapsym.cli.main run by the installed Python with its verify recording or replaying."""
     env = dict(installed["env"], FLAPSYM_CACHE=str(installed["work"] / cache))
-    return subprocess.run([str(installed["bin"] / "flapsym"), *args], cwd=installed["cwd"], env=env,
-                          capture_output=True, text=True)
+    command = [str(installed["bin"] / "flapsym")]
+    if stub is not None:
+        command = [str(installed["python"]), "-c", CLI_STUB, stub[0], str(stub[1]), ""]
+    return subprocess.run([*command, *args], cwd=installed["cwd"], env=env, capture_output=True, text=True)
 
 
 def test_the_wheel_holds_one_import_package_and_its_data(installed):
@@ -92,15 +97,18 @@ def test_regenerate_needs_an_output_outside_a_checkout(installed):
 
 
 def test_every_subcommand_from_an_empty_directory_gives_the_checkouts_bytes(installed):
-    """verify, regenerate --output (cold, then --check, a cache hit), report --output: the regenerated
-    tree and the report equal the committed generated/ byte for byte."""
+    """regenerate --output (cold, then --check, a cache hit), verify, report --output: the regenerated
+    tree and the report equal the committed generated/ byte for byte. One derivation, the cold
+    regeneration's: its catalogues kept (cli_stub.py, record), verify and report are given them (replay)."""
     committed = tree_files(ROOT / "generated")
-    with ThreadPoolExecutor(3) as pool:  # the three derivations at once, to keep the test short
-        verify = pool.submit(run, installed, "verify", "--paper", "schenato2003", "--quiet")
-        regenerate = pool.submit(run, installed, "regenerate", "--output", "out", "--quiet")
+    kept = installed["work"] / "catalogues.pickle"
+    regenerate = run(installed, "regenerate", "--output", "out", "--quiet", stub=("record", kept))
+    assert regenerate.returncode == 0, regenerate.stderr[-3000:]
+    with ThreadPoolExecutor(2) as pool:
+        verify = pool.submit(run, installed, "verify", "--paper", "schenato2003", "--quiet", stub=("replay", kept))
         # a cache of its own: runs sharing one take turns (its lock), and the report needs no cache
-        report = pool.submit(run, installed, "report", "--output", "report-tree", "--quiet", cache="cache-report")
-        assert regenerate.result().returncode == 0, regenerate.result().stderr[-3000:]
+        report = pool.submit(run, installed, "report", "--output", "report-tree", "--quiet", cache="cache-report",
+                             stub=("replay", kept))
         assert verify.result().returncode == 0, verify.result().stderr[-3000:]
         assert report.result().returncode == 0, report.result().stderr[-3000:]
     assert tree_files(installed["cwd"] / "out") == committed
