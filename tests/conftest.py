@@ -104,10 +104,12 @@ def catalogues(derived):
     return pickle.loads(derived.catalogues.read_bytes())
 
 
-# The files that run longest (cold regenerations, the wheel, the PDF, cppcheck) start first, so that the
-# workers `make test` runs the files on (pytest-xdist, a file each) finish together.
-LONGEST_FIRST = ("test_install.py", "test_determinism.py", "test_cli.py", "test_report.py", "test_c_misra.py",
-                 "test_c_generation.py")
+# The files that run longest start first, so that the workers `make test` runs the files on (pytest-xdist,
+# a file each) finish together: the wheel (built, installed and regenerating cold in it), then test_report
+# (the PDF, and the first to ask for the session's cold regeneration, which the files that need a derived
+# tree or the catalogues wait for: it should start at once), the other machine's cold regeneration,
+# cppcheck.
+LONGEST_FIRST = ("test_install.py", "test_report.py", "test_determinism.py", "test_c_misra.py")
 
 
 def pytest_collection_modifyitems(items):
