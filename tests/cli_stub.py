@@ -15,6 +15,8 @@ runs `flapsym ARGS...` (flapsym.cli.main.main) with flapsym.codegen.pipeline pat
   replay  no derivation: verify gives the catalogues pickled in SOURCE (those of the papers asked for)
 
 Everything else (the lock, the cache, the atomic swap, the backends in record and replay) is the CLI's own.
+In tree and replay, a derivation that gets past the stubbed verify fails (papers.build raises) instead of
+running for minutes.
 """
 import os
 import pickle
@@ -66,6 +68,14 @@ elif mode == "replay":
     pipeline.verify = verify
 else:
     sys.exit(f"cli_stub: unknown mode {mode!r}")
+
+if mode != "record":  # should the CLI come to derive by another way than the patched verify: fail, not derive
+    from flapsym.derivation import papers
+
+    def build(paper):
+        raise RuntimeError(f"cli_stub ({mode}): {paper} was about to be derived, past the stubbed verify")
+
+    papers.build = build
 
 from flapsym.cli.main import main  # noqa: E402  (after the patches, which main's commands import)
 
