@@ -14,7 +14,14 @@ from typing import Callable
 
 import pytest
 
-from project_copy import CLI_STUB, ROOT
+# The tests mirror the package's layout (tests/runtime, tests/derivation, tests/codegen/backends/c, ...);
+# they import the shared helpers here (references, the C library's harness) and one another by name.
+TESTS = Path(__file__).resolve().parent
+for _folder in sorted({p.parent for p in TESTS.rglob("test_*.py")} | {TESTS}, reverse=True):
+    if str(_folder) not in sys.path:
+        sys.path.insert(0, str(_folder))
+
+from project_copy import CLI_STUB, ROOT  # noqa: E402
 
 
 def require_tool(name: str, packages: str) -> str:

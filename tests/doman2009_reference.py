@@ -3,7 +3,7 @@
 `reference(name, inputs)` gives (values, scales, kappa) for a C function's inputs (the dicts and lists
 that tests/c_library.Library.call takes): the model's value of every output at exactly those binary
 inputs (40 digits), the size each output is measured against, and the condition factor of
-time-dependent outputs. The scales are defined in tests/test_c_backend.py's docstring.
+time-dependent outputs. The scales are defined in tests/codegen/backends/c/test_c_backend.py's docstring.
 """
 from __future__ import annotations
 

@@ -3,7 +3,7 @@
 `reference(name, inputs)` gives a doman2009_reference.Reference (values, scales, kappa) for a C function's
 inputs (as tests/c_library.Library.call takes them): the model's value of every output at exactly those
 binary inputs (40 digits), the size each output is measured against, and the condition factor of the
-time-dependent outputs. The scales are defined in tests/test_c_schenato2003.py's docstring.
+time-dependent outputs. The scales are defined in tests/codegen/backends/c/test_c_schenato2003.py's docstring.
 """
 from __future__ import annotations
 

@@ -2,10 +2,10 @@
 
 This module is the one source of truth for MISRA: `CATEGORIES` classifies every rule of MISRA C:2012
 (with Amendments 1 and 2, the rules cppcheck's addon knows) as mandatory, required or advisory;
-`RECORD` is the compliance record of the generated library (codegen/backends/c/README.md prints it, and
-tests/test_c_misra.py checks that the README says the same); `check` runs cppcheck's MISRA addon over
-every .c and .h file under a directory, once per build configuration of `CONFIGURATIONS`.
-tests/test_c_misra.py and benchmarks/misra.py both call it.
+`RECORD` is the compliance record of the generated library (codegen/backends/c/README.md prints it,
+and tests/codegen/backends/c/test_c_misra.py checks that the README says the same); `check` runs
+cppcheck's MISRA addon over every .c and .h file under a directory, once per build configuration of
+`CONFIGURATIONS`. tests/codegen/backends/c/test_c_misra.py and benchmarks/misra.py both call it.
 
 A deviation covers one advisory rule, and only where the record's `scope` says (the functions or macros
 whose text it is about; an empty scope is the whole library). No mandatory or required rule is deviated.

@@ -2,9 +2,9 @@
 
 Every function a paper declares (derivation/<paper>/exports.py) becomes one, with its declared inputs,
 outputs, units and domains; `emit` builds, saves and documents every function of every verified paper
-in the registry (flapsym.runtime.models). Adding a model: its declaration, and its Points in
-tests/test_casadi_backend.py's SAMPLERS (a sampler of admissible inputs, and the steps and half-stroke
-switch times for finite differences of its wrench); the generic tests then cover it.
+in the registry (flapsym.runtime.models). Adding a model: its declaration, and its Points in the SAMPLERS
+of tests/codegen/backends/casadi/test_casadi_backend.py (a sampler of admissible inputs, and the steps
+and half-stroke switch times for finite differences of its wrench); the generic tests then cover it.
 """
 from __future__ import annotations
 

@@ -17,7 +17,7 @@ from flapsym.runtime import figure_style
 from flapsym.codegen.backends.report import document, figures, flight_figures
 from flapsym.derivation.catalogue import Catalogue
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[4]
 COMMITTED = ROOT / "generated" / "report"
 FUNCTIONS = locations.generated_data() / "casadi"
 PAPER = "schenato2003"  # the quicker of the two to fly; regenerate --check covers both

@@ -5,7 +5,7 @@ user sets (FLAPSYM_VEHICLE=<vehicle>, flapsym::vehicle) and run: on the host in 
 -Werror and -fsanitize=address,undefined (any report fails), and as the -Os float build for a
 Cortex-M4F on QEMU (mps2-an386), which must give the host float run's statuses and agree with the model.
 
-Tolerances, against each output's natural scale (the scales of tests/test_c_backend.py, through
+Tolerances, against each output's natural scale (the scales of tests/codegen/backends/c/test_c_backend.py, through
 tests/doman2009_reference.py and tests/schenato2003_reference.py, times their condition factor for the
 time-dependent outputs): 1e-12 in double, 1e-5 in float, as for the general library; the folded
 constants are the model's values rounded once, to within 1e-15 of their scale in double (a few units
@@ -24,7 +24,7 @@ import folded_probe
 from folded_probe import FILL, STATUS, VEHICLES
 from test_c_embedded import CORTEX_M4, SANITIZE, TOOLCHAIN, parse
 
-PROJECT = Path(__file__).resolve().parent / "embedded" / "folded"
+PROJECT = Path(__file__).resolve().parents[3] / "embedded" / "folded"
 
 
 def probe_build(tmp: Path, key: str, single: bool, flags: str = "", toolchain: Path | None = None,

@@ -1,7 +1,7 @@
-"""schenato2003 off the desktop: the probe program of tests/test_c_embedded.py also calls every
+"""schenato2003 off the desktop: the probe program of tests/codegen/backends/c/test_c_embedded.py also calls every
 schenato2003 function (tests/embedded/probe_schenato2003.c). Its results under ASan + UBSan on the host,
 in both precisions, and on a Cortex-M4F under QEMU must match the model (double 1e-12, float 1e-5 of
-each output's natural scale, as in tests/test_c_schenato2003.py) and, on QEMU, the host float run."""
+each output's natural scale, as in tests/codegen/backends/c/test_c_schenato2003.py) and, on QEMU, the host float run."""
 from __future__ import annotations
 
 import pytest

@@ -32,7 +32,7 @@ from flapsym.derivation.schenato2003 import sampling as schenato_sampling
 from flapsym.derivation.schenato2003 import symbols as sch
 from conftest import require_tool
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[4]
 GENERATED = ROOT / "generated" / "casadi"
 # Every function of every paper with CasADi specs, by function name (doman2009_average_wrench, ...).
 SPECS = {spec.function_name: spec for paper in papers.names()
@@ -370,12 +370,12 @@ def _mp_args(spec, values):
     return [mpmath.mpf(v) for port in spec.inputs for v in values[port.name]]
 
 
-# the flight dynamics take a state and a body: tests/test_flight.py checks them against the model
+# the flight dynamics take a state and a body: tests/simulator/test_flight.py checks them against the model
 FLIGHT = {f"{p}_{n}" for p in PAPERS for n in ("flight_dynamics", "averaged_flight_dynamics")}
 
 
 def spec_inputs(spec, values: dict, seed: str) -> dict[str, list[float]]:
-    """Every input of spec by name: the paper's sample, or for the flight dynamics tests/test_c_flight.py's."""
+    """Every input of spec by name: the paper's sample, or for the flight dynamics tests/codegen/backends/c/test_c_flight.py's."""
     if spec.function_name not in FLIGHT:
         return values[spec.paper]
     import test_c_flight

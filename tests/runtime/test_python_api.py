@@ -28,12 +28,12 @@ from test_casadi_backend import (DIGITS, FLIGHT, MODEL_TOLERANCE, SPECS, _mp_arg
                                  relative_error, saved, spec_inputs)
 from test_exports import VALID, _python_values, boundary_cases
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 DECLARED = {"doman2009": doman2009_exports.exports(), "schenato2003": schenato2003_exports.exports()}
 MODULES = {"doman2009": flapsym.doman2009, "schenato2003": flapsym.schenato2003}
 FUNCTIONS = [(paper, f.name) for paper, d in sorted(DECLARED.items()) for f in d.functions]
-# the flight dynamics take a body and a state: their C is checked against the model in tests/test_c_flight.py,
-# and here against the saved CasADi functions (checked against the model in tests/test_flight.py)
+# the flight dynamics take a body and a state: their C is checked against the model in tests/codegen/backends/c/test_c_flight.py,
+# and here against the saved CasADi functions (checked against the model in tests/simulator/test_flight.py)
 MODEL_FUNCTIONS = [(p, n) for p, n in FUNCTIONS if f"{p}_{n}" not in FLIGHT]
 POINTS = 25
 

@@ -24,7 +24,7 @@ from flapsym.derivation.catalogue import Catalogue, Check, Entry, Quadrature, Ta
 from flapsym.derivation.doman2009 import symbols as s
 from conftest import require_tool
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[4]
 TEX_PACKAGES = typeset.DEBIAN_PACKAGES
 
 

@@ -1,6 +1,6 @@
 """The generated schenato2003 C functions against the SymPy model evaluated with mpmath.
 
-Built as tests/test_c_backend.py builds the library (CMake, gcc, -std=c99 -Wall -Wextra -Wpedantic
+Built as tests/codegen/backends/c/test_c_backend.py builds the library (CMake, gcc, -std=c99 -Wall -Wextra -Wpedantic
 -Wconversion -Wshadow -Werror, float also -Wdouble-promotion), in double and float, called through
 ctypes at a few hundred hypothesis points per function, boundaries included, against
 derivation.schenato2003.model at 40 digits at exactly the binary inputs the C function received.

@@ -23,7 +23,7 @@ from flapsym.runtime.vehicle_files import load
 
 DEFAULT_VEHICLES = {name: models.model(name).default_vehicle for name in models.flying()}
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module", params=["doman2009", "schenato2003"])

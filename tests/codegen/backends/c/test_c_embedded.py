@@ -6,7 +6,7 @@ and prints each status and the bits of every output. It runs on the host in both
 -fsanitize=address,undefined (any report fails the test), and cross-compiled with arm-none-eabi-gcc
 -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os under QEMU with semihosting. The QEMU
 run must print the same statuses as the host float run, and values that agree with it and with the
-model within the float tolerance of tests/test_c_backend.py (1e-5 of each output's natural scale):
+model within the float tolerance of tests/codegen/backends/c/test_c_backend.py (1e-5 of each output's natural scale):
 newlib's sinf and glibc's sinf may differ in the last bit, so bit equality is not expected.
 """
 from __future__ import annotations
@@ -23,7 +23,7 @@ from conftest import require_tool
 from doman2009_reference import as_real, reference, relative_errors
 import schenato2003_probe
 
-EMBEDDED = Path(__file__).resolve().parent / "embedded"
+EMBEDDED = Path(__file__).resolve().parents[3] / "embedded"
 EXAMPLE = ROOT / "examples" / "embedded"
 TOOLCHAIN = EXAMPLE / "cortex-m4.cmake"
 SANITIZE = "-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g"
@@ -95,7 +95,7 @@ def write_points(points: list[dict], directory: Path) -> Path:
     def scalars(key):
         return ", ".join(c_literal(pt[key]) for pt in points)
 
-    text = f"""/* Probe points written by tests/test_c_embedded.py. */
+    text = f"""/* Probe points written by tests/codegen/backends/c/test_c_embedded.py. */
 #include <math.h>
 #define PROBE_N {len(points)}
 static const flapsym_doman2009_params probe_p[PROBE_N] = {{
@@ -237,7 +237,7 @@ def test_cortex_m4_on_qemu_matches_the_host(cortex_m4, host_float):
         host_status, host_vals = host_float[key]
         assert status == host_status, key
         if key[0].startswith(schenato2003_probe.PREFIX):
-            continue  # compared in tests/test_c_embedded_schenato2003.py
+            continue  # compared in tests/codegen/backends/c/test_c_embedded_schenato2003.py
         if status == STATUS["FLAPSYM_OK"] and vals:
             name, k = key
             ref_name = "allocation" if name == "allocation_inverse" else name

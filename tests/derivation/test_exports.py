@@ -31,7 +31,7 @@ DECLARED = {"doman2009": doman2009.exports(), "schenato2003": schenato2003.expor
 C_INTERFACES = {"doman2009": c_doman2009.interface, "schenato2003": c_schenato2003.interface}
 # an admissible value of every input of every function, as the C tests call them
 VALID = {"doman2009": test_c_backend.valid_inputs(), "schenato2003": test_c_schenato2003.valid_inputs()}
-for _paper, _valid in VALID.items():  # the flight dynamics, as tests/test_c_flight.py calls them
+for _paper, _valid in VALID.items():  # the flight dynamics, as tests/codegen/backends/c/test_c_flight.py calls them
     for _f in ("flight_dynamics", "averaged_flight_dynamics"):
         _export = (doman2009 if _paper == "doman2009" else schenato2003).exports().function(_f)
         _valid[_f] = test_c_flight._call_inputs(_export, test_c_flight._point(
