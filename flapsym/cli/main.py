@@ -197,7 +197,8 @@ def cmd_report(args) -> int:
         print(f"flapsym: bad vehicle file: {out.error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     if out.status == "verification_failed":
-        print(out.error.replace("generated/ left as it was", "report not written"), file=sys.stderr)
+        failed = [f"{p}:{e}" for p, s in (out.papers or {}).items() for e in s["failed"]]
+        print("verification failed, report not written: " + ", ".join(failed), file=sys.stderr)
         return EXIT_FAILED
     print(_shown(out.tree / "flapsym-derivations.tex"))
     if typeset is not None:

@@ -22,10 +22,9 @@ def parameters(v: VehicleFile) -> dict:
     return {str(sym): values[sym] for sym in model.PARAMS}
 
 
-def trim(v: VehicleFile, number) -> dict:
-    """The hover trim table of a vehicle file (generated/vehicles/<file>.json), each computed value
-    through `number` (the backend's rounding)."""
-    p = parameters(v)
+def trim(v: VehicleFile, p: dict, number) -> dict:
+    """The model's part of a vehicle file's hover trim table (generated/vehicles/<file>.json), at its
+    lumped parameters p, each computed value through `number` (the backend's rounding)."""
     subs = {sym: sp.Float(p[str(sym)], 30) for sym in model.PARAMS}
     subs.update({s.m: sp.Float(v.values["mass"], 30), s.g: sp.Float(v.values["gravity"], 30)})
     w0 = float(model.hover_frequency().xreplace(subs).evalf(30))
@@ -37,11 +36,6 @@ def trim(v: VehicleFile, number) -> dict:
         table.append({"stroke_amplitude_rad": amp,
                       "hover_frequency_hz": number(float(model.hover_frequency().xreplace(sub_a).evalf(30)) / (2 * math.pi))})
     return {
-        "vehicle": v.name,
-        "paper": v.paper,
-        "file": f"vehicles/{v.file}",
-        "inputs": {k: {"value": v.values[k], "unit": v.units[k], "source": v.sources[k]} for k in v.values},
-        "parameters": {k: number(x) for k, x in p.items()},
         "hover": {"omega_0_rad_s": number(w0), "frequency_hz": number(w0 / (2 * math.pi)),
                   "weight_N": number(v.values["mass"] * v.values["gravity"])},
         "allocation": {

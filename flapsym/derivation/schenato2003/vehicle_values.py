@@ -20,20 +20,14 @@ def parameters(v: VehicleFile) -> dict:
     return {str(sym): values[sym] for sym in model.PARAMS}
 
 
-def trim(v: VehicleFile, number) -> dict:
-    """The hover trim table of a vehicle file (generated/vehicles/<file>.json), each computed value
-    through `number` (the backend's rounding)."""
-    p = parameters(v)
+def trim(v: VehicleFile, p: dict, number) -> dict:
+    """The model's part of a vehicle file's hover trim table (generated/vehicles/<file>.json), at its
+    lumped parameters p, each computed value through `number` (the backend's rounding)."""
     subs = {sym: sp.Float(p[str(sym)], 30) for sym in model.PARAMS}
     subs.update({s.m: sp.Float(v.values["mass"], 30), s.g: sp.Float(v.values["gravity"], 30)})
     period = float(model.hover_period().xreplace(subs).evalf(30))
     B, Bp = model.input_map().xreplace(subs), model.input_map_pinv().xreplace(subs)
     return {
-        "vehicle": v.name,
-        "paper": v.paper,
-        "file": f"vehicles/{v.file}",
-        "inputs": {k: {"value": v.values[k], "unit": v.units[k], "source": v.sources[k]} for k in v.values},
-        "parameters": {k: number(x) for k, x in p.items()},
         "hover": {"period_s": number(period), "frequency_hz": number(1.0 / period),
                   "weight_N": number(v.values["mass"] * v.values["gravity"]),
                   "wingbeat_frequency_hz": v.values["wingbeat_frequency"],
