@@ -11,7 +11,8 @@ runs `flapsym ARGS...` (flapsym.cli.main.main) with flapsym.codegen.pipeline pat
           committed generated/; of the emitters asked for, if some are), in order; with HOLD (a path, "" for
           none) it stops half-way through them until HOLD exists (ten minutes at most): the run is caught
           mid-write, holding the lock
-  record  the real derivation; verify also pickles the catalogues it returns to SOURCE (written whole)
+  record  the real derivation; verify also pickles the catalogues it returns to SOURCE (written whole), or,
+          when the run's cache serves the tree, SOURCE gets the catalogues cached with it
   replay  no derivation: verify gives the catalogues pickled in SOURCE (those of the papers asked for)
 
 Everything else (the lock, the cache, the atomic swap, the backends in record and replay) is the CLI's own.
@@ -52,14 +53,30 @@ if mode == "tree":
 elif mode == "record":
     derive = pipeline.verify
 
-    def verify(selected=None, progress=None):
-        cats = derive(selected, progress)
+    def keep(cats):
         partial = source.with_name(source.name + ".partial")
         partial.write_bytes(pickle.dumps(cats))
         os.replace(partial, source)
+
+    def verify(selected=None, progress=None):
+        cats = derive(selected, progress)
+        keep(cats)
         return cats
 
-    pipeline.verify = verify
+    from flapsym.codegen import cache, job
+
+    served = job.run
+
+    def run(*args, **kw):  # within the CLI's hold of the cache's lock: the entry cannot go meanwhile
+        out = served(*args, **kw)
+        if out.cache == "hit" and out.status == "ok":
+            cats = cache.catalogues(kw["cache_root"], out.key)
+            if cats is None:
+                sys.exit(f"cli_stub (record): the cached tree {out.key[:12]} has no catalogues")
+            keep(cats)
+        return out
+
+    pipeline.verify, job.run = verify, run
 elif mode == "replay":
     def verify(selected=None, progress=None):
         cats = pickle.loads(source.read_bytes())

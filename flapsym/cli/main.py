@@ -168,8 +168,9 @@ def _regenerate(args, target: Path) -> int:
 
 
 def cmd_report(args) -> int:
-    """Render the report into generated/report/ (or DIR/report/ with --output DIR) from a fresh
-    verification, its flight figures flown on that tree's CasADi functions; with --pdf, build the PDF
+    """Render the report into generated/report/ (or DIR/report/ with --output DIR) from the catalogues
+    cached for unchanged inputs (the last regenerate's) or else a fresh verification, its flight figures
+    flown on that tree's CasADi functions; with --pdf, build the PDF
     in build/report/ beside that tree (a build output)."""
     log = (lambda m: None) if args.quiet else (lambda m: print(m, file=sys.stderr))
     typeset = None
@@ -192,7 +193,8 @@ def cmd_report(args) -> int:
     functions = target / "casadi"  # the tree's own functions, else the checkout's or the installed ones
     functions = functions if functions.is_dir() else locations.generated_data() / "casadi"
     with locked(locations.cache_root(), "flapsym report"):
-        out = job.run(target, only=("report",), given={"casadi": functions}, progress=log)
+        out = job.run(target, only=("report",), given={"casadi": functions}, progress=log,
+                      cache_root=None if args.no_cache else locations.cache_root())
     if out.status == "bad_input":
         print(f"flapsym: bad vehicle file: {out.error}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -254,6 +256,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="also build build/report/flapsym-derivations.pdf with latexmk (TeX Live from Debian)")
     rep.add_argument("--output", metavar="DIR",
                      help="write DIR/report/ (default: the checkout's generated/report/; required elsewhere)")
+    rep.add_argument("--no-cache", action="store_true", help="derive and verify again even if no input changed")
     rep.add_argument("--quiet", action="store_true")
     rep.set_defaults(func=cmd_report)
 

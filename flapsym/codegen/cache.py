@@ -1,14 +1,17 @@
-"""The regenerate cache: a content hash of every input, and the generated tree it produced.
+"""The regenerate cache: a content hash of every input, and the generated tree it produced with the
+catalogues verify returned for it.
 
 A run whose inputs (the derivation, codegen, runtime and simulator sources, the templates, vehicle files, pinned tool versions)
-hash to a stored key reuses that tree instead of deriving again. The key never includes paths or times.
-Each stored tree carries a manifest of its files' hashes; a tree that no longer matches it is not served.
+hash to a stored key reuses that tree instead of deriving again, and a run of some emitters only (`flapsym
+report`) their catalogues. The key never includes paths or times. Each stored entry carries a manifest of
+its files' hashes; an entry that no longer matches it is not served.
 """
 from __future__ import annotations
 
 import hashlib
 import json
 import os
+import pickle
 import platform
 import shutil
 import sys
@@ -71,18 +74,41 @@ def lookup(cache: Path, key: str) -> Path | None:
     return None
 
 
-def store(cache: Path, key: str, tree: Path) -> None:
-    """Copy a finished tree into the cache; its manifest is written last, so an interrupted store has none."""
+CATALOGUES = "catalogues.pickle"  # beside an entry's tree: the catalogues verify returned for it
+
+
+def store(cache: Path, key: str, tree: Path, catalogues: dict | None = None) -> None:
+    """Copy a finished tree (and the catalogues it was emitted from) into the cache; its manifest is written
+    last, so an interrupted store has none."""
     slot = cache_dir(cache) / key
     shutil.rmtree(slot, ignore_errors=True)
     shutil.copytree(tree, slot / "tree")
     # the hashes of the tree as generated, so that a copy that went wrong fails at lookup too
-    manifest = json.dumps({"sha256": _hashes(tree)}, indent=1, sort_keys=True)
+    recorded = {"sha256": _hashes(tree)}
+    if catalogues is not None:
+        data = pickle.dumps(catalogues)
+        (slot / CATALOGUES).write_bytes(data)
+        recorded["catalogues"] = hashlib.sha256(data).hexdigest()
+    manifest = json.dumps(recorded, indent=1, sort_keys=True)
     (slot / "manifest.json.tmp").write_text(manifest)
     os.replace(slot / "manifest.json.tmp", slot / "manifest.json")  # a manifest is whole or absent
     slots = sorted((p for p in cache_dir(cache).iterdir() if p.is_dir()), key=lambda p: p.stat().st_mtime)
     for old in slots[:-KEEP]:
         shutil.rmtree(old, ignore_errors=True)
+
+
+def catalogues(cache: Path, key: str) -> dict | None:
+    """The catalogues stored with the entry for key (after lookup found it whole), or None if it has none or
+    they no longer match its manifest."""
+    slot = cache_dir(cache) / key
+    try:
+        expected = json.loads((slot / "manifest.json").read_text()).get("catalogues")
+        data = (slot / CATALOGUES).read_bytes() if expected else b""
+    except (OSError, ValueError):
+        return None
+    if not expected or hashlib.sha256(data).hexdigest() != expected:
+        return None
+    return pickle.loads(data)  # the key pins every source and tool version the pickle refers to
 
 
 def _hashes(tree: Path) -> dict[str, str]:
@@ -94,7 +120,8 @@ def _hashes(tree: Path) -> dict[str, str]:
 def _check(slot: Path) -> str | None:
     """What is wrong with a cached slot (its tree against its manifest), or None if nothing is."""
     try:
-        expected = dict(json.loads((slot / "manifest.json").read_text())["sha256"])
+        manifest = json.loads((slot / "manifest.json").read_text())
+        expected = dict(manifest["sha256"])
     except FileNotFoundError:
         return "no manifest"  # an interrupted store, or one from before manifests
     except (OSError, ValueError, KeyError, TypeError):
@@ -108,6 +135,12 @@ def _check(slot: Path) -> str | None:
         "missing": [rel for rel in expected if rel not in found],
         "extra": [rel for rel in found if rel not in expected],
     }
+    if "catalogues" in manifest:  # the catalogues file is checked with its tree
+        try:
+            if hashlib.sha256((slot / CATALOGUES).read_bytes()).hexdigest() != manifest["catalogues"]:
+                faults["changed"].append(CATALOGUES)
+        except OSError:
+            faults["missing"].append(CATALOGUES)
     named = [f"{kind}: {_names(rels)}" for kind, rels in faults.items() if rels]
     return "; ".join(named) or None
 

@@ -1,6 +1,6 @@
 """The job `flapsym regenerate`, `regenerate --check` and `flapsym report` share: load the vehicle files,
-derive and verify (or take the cached tree whose inputs hash alike), emit into a new tree beside the
-target, then compare it with the target (--check) or install it atomically (the whole tree, or only the
+derive and verify (or take the cached tree whose inputs hash alike, or for some emitters only the
+catalogues cached with it), emit into a new tree beside the target, then compare it with the target (--check) or install it atomically (the whole tree, or only the
 emitters' own subdirectories when the job runs some of them). The command line only parses and prints.
 """
 from __future__ import annotations
@@ -21,6 +21,7 @@ class Outcome:
     """What a job did: `status` ok, stale (--check found differences), verification_failed or bad_input."""
     status: str = "ok"
     cache: str = "off"  # hit, miss or off
+    key: str | None = None  # the inputs' cache key, when the cache is used
     problems: list[str] = field(default_factory=list)  # stale, missing and extra files, named by label
     differences: dict[str, str] = field(default_factory=dict)  # a stale file -> where it first differs
     papers: dict | None = None  # per model: entries, errata, failed (when it derived)
@@ -39,7 +40,8 @@ def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = 
         progress: Callable[[str], None] | None = None) -> Outcome:
     """The job on `target` (a generated/ tree). `vehicle_files` default to the shipped ones and each
     model's own; `cache_root` None derives without the cache. `only` runs just those emitters (their
-    needs from `given`) and installs just their subdirectories; the cache serves whole trees only.
+    needs from `given`) and installs just their subdirectories, from the catalogues cached with the whole
+    tree when there are some (the cache stores whole trees only).
     `papers` derives only those models (a tree of theirs alone, with their vehicle files)."""
     progress = progress or (lambda message: None)
     out = Outcome()
@@ -52,11 +54,12 @@ def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = 
     if papers:
         vehicles = {k: v for k, v in vehicles.items() if v.paper in papers}
         files = [f for f in files if f.stem in vehicles]
-    use_cache = cache_root is not None and only is None
+    use_cache = cache_root is not None
     options = {"vehicles": [f.name for f in files], **({"papers": sorted(papers)} if papers else {})}
     key = cache.input_key(files, options) if use_cache else None
     cached = cache.lookup(cache_root, key) if use_cache else None
     out.cache = "off" if not use_cache else ("hit" if cached is not None else "miss")
+    out.key = key
 
     def compare(fresh: Path) -> list[str]:
         found = compare_trees(fresh, target, label)
@@ -67,7 +70,7 @@ def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = 
                 out.differences[name] = first_difference(fresh / rel, target / rel)
         return found
 
-    if cached is not None:
+    if cached is not None and only is None:
         progress("inputs unchanged: using the cached tree")
         out.problems = compare(cached)
         if out.problems and not check:
@@ -81,14 +84,18 @@ def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = 
             out.problems = []
         return _finish(out, check, target)
 
-    cats = pipeline.verify(sorted(papers) if papers else None, progress=progress)
+    cats = cache.catalogues(cache_root, key) if cached is not None else None
+    if cats is not None:
+        progress("inputs unchanged: emitting from the cached catalogues")
+    else:
+        cats = pipeline.verify(sorted(papers) if papers else None, progress=progress)
     out.papers = summary(cats)
     ctx = pipeline.Context(catalogues=cats, vehicles=vehicles)
     try:
         pipeline.check_verified(ctx)
     except pipeline.VerificationFailed as exc:
         return Outcome(status="verification_failed", cache=out.cache, papers=out.papers, error=str(exc))
-    store = (lambda tree: cache.store(cache_root, key, tree)) if use_cache else None
+    store = (lambda tree: cache.store(cache_root, key, tree, cats)) if use_cache and cached is None else None
     try:
         if not check and only is None:
             pipeline.regenerate(target, ctx, progress=progress, on_generated=store)

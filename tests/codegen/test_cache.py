@@ -3,6 +3,7 @@ synthetic trees, and the CLI with the derivation stubbed to write a fixed tree (
 from __future__ import annotations
 
 import json
+from types import SimpleNamespace
 
 import pytest
 
@@ -57,6 +58,37 @@ def test_a_tree_that_fails_its_manifest_is_dropped(stored, capsys, corrupt, deta
     assert cache.lookup(root, KEY) is None
     assert capsys.readouterr().err == f"flapsym: cached tree {KEY[:12]} failed its manifest ({detail}); deriving afresh\n"
     assert not slot.exists()
+
+
+def stand_in(n: int) -> SimpleNamespace:  # what the job reads of a catalogue, n entries of it
+    return SimpleNamespace(entries=list(range(n)), errata=[], failed=[])
+
+
+CATALOGUES = {"doman2009": stand_in(2), "schenato2003": stand_in(3)}
+
+
+def test_the_catalogues_are_kept_with_their_tree(tmp_path):
+    root = tmp_path / "cache"
+    cache.store(root, KEY, write_tree(tmp_path / "fresh"), CATALOGUES)
+    assert cache.lookup(root, KEY) is not None
+    assert cache.catalogues(root, KEY) == CATALOGUES
+    assert cache.catalogues(root, "f" * 64) is None  # no entry
+    cache.store(root, KEY, write_tree(tmp_path / "fresh"))  # stored without: none served
+    assert cache.lookup(root, KEY) is not None and cache.catalogues(root, KEY) is None
+
+
+@pytest.mark.parametrize("corrupt, detail", [
+    (lambda slot: (slot / cache.CATALOGUES).open("ab").write(b"\0"), "changed: catalogues.pickle"),
+    (lambda slot: (slot / cache.CATALOGUES).unlink(), "missing: catalogues.pickle"),
+], ids=["changed", "missing"])
+def test_an_entry_whose_catalogues_fail_the_manifest_is_dropped(tmp_path, capsys, corrupt, detail):
+    root = tmp_path / "cache"
+    cache.store(root, KEY, write_tree(tmp_path / "fresh"), CATALOGUES)
+    corrupt(cache.cache_dir(root) / KEY)
+    assert cache.catalogues(root, KEY) is None
+    assert cache.lookup(root, KEY) is None
+    assert f"failed its manifest ({detail})" in capsys.readouterr().err
+    assert not (cache.cache_dir(root) / KEY).exists()
 
 
 def test_an_interrupted_store_is_not_served(tmp_path, monkeypatch, capsys):
@@ -134,3 +166,30 @@ def test_check_names_a_stale_file_a_corrupted_cache_would_hide(cli, capsys):
     assert "failed its manifest (changed: python/points.h)" in captured.err
     assert len(cli.derived) == 2
     assert (cli.out / "python/points.h").read_text() == stale  # --check writes nothing
+
+
+def test_some_emitters_run_from_the_cached_catalogues(tmp_path, monkeypatch):
+    """A job of some emitters only (flapsym report's) derives nothing when the cache holds the catalogues
+    of the same inputs: the emitters get those; with no cache (--no-cache) it verifies afresh."""
+    from flapsym.codegen import job, pipeline
+
+    verified, emitted_from = [], []
+    monkeypatch.setattr(pipeline, "verify", lambda selected=None, progress=None: verified.append(1) or CATALOGUES)
+    monkeypatch.setattr(pipeline, "check_verified", lambda ctx: None)
+
+    def generate_into(out, ctx, progress=None, only=None, given=None):
+        emitted_from.append(ctx.catalogues)
+        (out / "report").mkdir(parents=True, exist_ok=True)
+        (out / "report" / "r.tex").write_text("report\n")
+        return {"report": out / "report"}
+
+    monkeypatch.setattr(pipeline, "generate_into", generate_into)
+    root, target = tmp_path / "cache", tmp_path / "out"
+    first = job.run(target, cache_root=root, only=("report",))
+    assert (first.cache, len(verified)) == ("miss", 1)  # nothing cached: derived (a part is not stored)
+    cache.store(root, first.key, write_tree(tmp_path / "fresh"), {"cached": stand_in(1)})
+    second = job.run(target, cache_root=root, only=("report",))
+    assert (second.status, second.cache, len(verified)) == ("ok", "hit", 1)
+    assert emitted_from[-1] == {"cached": stand_in(1)} and (target / "report" / "r.tex").read_text() == "report\n"
+    job.run(target, cache_root=None, only=("report",))
+    assert len(verified) == 2 and emitted_from[-1] == CATALOGUES
