@@ -1,5 +1,5 @@
 """Shared fixtures: a tool a test needs is required under CI=true (missing -> fail), else skipped; the
-session's one cold regeneration and its catalogues."""
+session's one regeneration of today's sources and its catalogues."""
 from __future__ import annotations
 
 import fcntl
@@ -34,20 +34,19 @@ def require_tool(name: str, packages: str) -> str:
     pytest.skip(message)
 
 
-# ------------------------------------------------------------------------- the session's cold regeneration
+# ------------------------------------------------------------------------- the session's regeneration
 
 @dataclass(frozen=True)
 class Derived:
-    """What the session's cold regeneration left: the tree it wrote, its catalogues (pickled), how it ran."""
+    """What the session's regeneration left: the tree it wrote, its catalogues (pickled), where it ran."""
 
     tree: Path  # `--output` of the run: the whole generated/ tree, to be read, never written
-    catalogues: Path  # the catalogues verify returned in that run, pickled
-    seed: str  # its PYTHONHASHSEED
+    catalogues: Path  # the catalogues verify returned for that tree, pickled
     cwd: Path  # where it ran (the checkout)
 
 
-# Not the seed of the regeneration that wrote the committed generated/ (Python's random one), nor
-# test_determinism's other machine's (97): three seeds give the same bytes.
+# When the session derives (nothing cached for today's sources): neither the seed of the regeneration
+# that wrote the committed generated/ (Python's random one) nor the wheel's other machine's (97).
 DERIVED_SEED = "4242"
 
 
@@ -82,41 +81,45 @@ def once(root: Path, name: str, make: Callable[[Path], None]) -> Path:
     return out
 
 
-def _regenerate_cold(out: Path) -> None:
-    """`flapsym regenerate --output out/tree --no-cache` in a fresh interpreter under DERIVED_SEED, its
-    catalogues pickled as verify returns them (cli_stub.py, mode record: the CLI and the derivation are the
-    real ones). Its own cache directory, for the lock only: the checkout's is not held for minutes."""
-    env = dict(os.environ, PYTHONHASHSEED=DERIVED_SEED, FLAPSYM_CACHE=str(out / "cache"))
+def _regenerate(out: Path) -> None:
+    """`flapsym regenerate --output out/tree` in a fresh interpreter with the checkout's cache: the tree and
+    catalogues cached for today's sources (the derivation `make test`'s `regenerate --check` just did or
+    found), else a cold derivation under DERIVED_SEED, which the cache then keeps. The catalogues are
+    pickled as verify returned them (cli_stub.py, mode record: the CLI and the derivation are the real ones)."""
+    env = dict(os.environ, PYTHONHASHSEED=DERIVED_SEED)
     result = subprocess.run([sys.executable, "-c", CLI_STUB, "record", str(out / "catalogues.pickle"), "",
-                             "regenerate", "--output", str(out / "tree"), "--no-cache", "--quiet"],
+                             "regenerate", "--output", str(out / "tree"), "--quiet"],
                             cwd=ROOT, env=env, capture_output=True, text=True, timeout=1800)
     if result.returncode != 0:
-        pytest.fail(f"the session's cold regeneration exited {result.returncode}:\n"
+        pytest.fail(f"the session's regeneration exited {result.returncode}:\n"
                     f"{result.stdout[-3000:]}{result.stderr[-3000:]}", pytrace=False)
 
 
 @pytest.fixture(scope="session")
 def derived(request, tmp_path_factory) -> Derived:
-    """The session's one cold regeneration (SymPy derivation, verification, every backend), shared by every
-    test that needs a derived tree or the catalogues: run once per test run however many xdist workers ask
-    (see once()), in a fresh interpreter under its own hash seed."""
-    out = once(shared_dir(request, tmp_path_factory), "derived", _regenerate_cold)
-    return Derived(tree=out / "tree", catalogues=out / "catalogues.pickle", seed=DERIVED_SEED, cwd=ROOT)
+    """The session's one regeneration of today's sources (SymPy derivation, verification, every backend),
+    shared by every test that needs a derived tree or the catalogues: run once per test run however many
+    xdist workers ask (see once()), in a fresh interpreter; a cold derivation only when the cache has none
+    for these sources (then under its own hash seed)."""
+    out = once(shared_dir(request, tmp_path_factory), "derived", _regenerate)
+    return Derived(tree=out / "tree", catalogues=out / "catalogues.pickle", cwd=ROOT)
 
 
 @pytest.fixture(scope="session")
 def catalogues(derived):
-    """Every paper present in the checkout, derived and verified once per test run (the session's cold
-    regeneration's catalogues; each worker unpickles its own copy)."""
+    """Every paper present in the checkout, derived and verified once (the session's regeneration's
+    catalogues; each worker unpickles its own copy)."""
     return pickle.loads(derived.catalogues.read_bytes())
 
 
 # The files that run longest start first, so that the workers `make test` runs the files on (pytest-xdist,
-# a file each) finish together: the wheel (built, installed and regenerating cold in it), then test_report
-# (the PDF, and the first to ask for the session's cold regeneration, which the files that need a derived
-# tree or the catalogues wait for: it should start at once), the other machine's cold regeneration,
-# cppcheck.
-LONGEST_FIRST = ("test_install.py", "test_report.py", "test_determinism.py", "test_c_misra.py")
+# a file each, the next one as the last is nearly done) finish together: longest first, by the seconds
+# each took in a run of the whole suite on the development machine (`--durations=0`, summed per file). A
+# list out of date only balances the workers worse. test_install's wheel is built, installed and
+# regenerates cold as on another machine; cppcheck's MISRA addon; each C file builds its libraries.
+LONGEST_FIRST = ("test_install.py", "test_c_backend.py", "test_c_folded.py", "test_c_misra.py", "test_report.py",
+                 "test_c_embedded.py", "test_c_schenato2003.py", "test_exports.py", "test_models.py",
+                 "test_c_embedded_schenato2003.py", "test_flight.py")
 
 
 def pytest_collection_modifyitems(items):

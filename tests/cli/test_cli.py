@@ -2,7 +2,7 @@
 
 Tests that write run on a copy of the project, so the checkout's generated/ is never touched. The lock,
 cache and atomicity tests run the CLI with its derivation stubbed (cli_stub.py: it writes the committed tree);
-the tests of what a cold run writes read the session's cold regeneration (conftest.py's `derived`).
+the tests of what a derivation writes read the session's regeneration (conftest.py's `derived`).
 """
 from __future__ import annotations
 
@@ -126,10 +126,10 @@ def test_warm_run_reports_a_cache_hit(project):
 # ---------------------------------------------------------------------------------------- determinism
 
 def test_a_cold_regeneration_equals_the_committed_tree(derived):
-    """The session's cold run (`regenerate --no-cache`, PYTHONHASHSEED 4242) writes exactly the committed
-    generated/; the cold run of test_determinism under other floating-point paths and another seed must too,
-    so two seeds and two machines' settings give the same bytes (SymPy's CSE and set iteration order depend
-    on the seed)."""
+    """The derivation of today's sources (the session's regeneration: the cached one, else cold under
+    PYTHONHASHSEED 4242) writes exactly the committed generated/; the wheel's cold run in test_install under
+    other floating-point paths and another seed must too, so two seeds and two machines' settings give the
+    same bytes (SymPy's CSE and set iteration order depend on the seed)."""
     assert tree_files(derived.tree) == tree_files(ROOT / "generated")
 
 
@@ -147,7 +147,7 @@ def test_installed_tree_has_the_umask_modes(project, umask):
 
 
 def test_generated_files_carry_no_absolute_paths_or_machine_names(derived):
-    """What the session's cold run wrote names neither its output directory nor the checkout it ran in."""
+    """What the session's regeneration wrote names neither its output directory nor the checkout it ran in."""
     import socket
 
     import re

@@ -123,11 +123,11 @@ def test_bessel_series_meets_its_stated_bounds():
 
 
 def test_output_is_byte_identical_under_different_hash_seeds(derived):
-    """Rendered in a fresh interpreter with another PYTHONHASHSEED than the regeneration's (the papers'
-    libraries, their units and each vehicle's folded one): the c/ of the session's cold regeneration (seed
-    4242, conftest.py) equals generated/c file for file (so generated/c is also current, as `flapsym
-    regenerate --check` requires). One seed here: test_determinism's other-machine test regenerates
-    everything under a third."""
+    """Rendered in a fresh interpreter (the papers' libraries, their units and each vehicle's folded one):
+    the c/ of the session's regeneration (conftest.py: the cached derivation of today's sources, else cold
+    under seed 4242) equals generated/c file for file (so generated/c is also current, as `flapsym
+    regenerate --check` requires). Another hash seed for certain: the wheel's cold regeneration in
+    test_install, under seed 97 and another machine's floating point, writes the whole committed tree."""
     out = derived.tree / "c"
     fresh = sorted(p.relative_to(out) for p in out.rglob("*") if p.is_file())
     assert fresh == sorted(p.relative_to(GENERATED) for p in GENERATED.rglob("*") if p.is_file())

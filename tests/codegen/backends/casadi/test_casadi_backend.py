@@ -598,9 +598,10 @@ def test_schenato2003_input_map_keeps_full_rank_on_its_declared_domain():
 # ------------------------------------------------------------------------------ files and portability
 
 def test_saved_files_are_deterministic_across_hash_seeds(derived):
-    """Emitted under a fixed PYTHONHASHSEED (the session's cold regeneration, seed 4242, conftest.py) and
-    compared byte for byte with the committed files, which `flapsym regenerate` wrote (and `regenerate
-    --check` rewrites) under Python's random seed."""
+    """Emitted by the session's regeneration (conftest.py: the cached derivation of today's sources, else
+    cold under seed 4242) and compared byte for byte with the committed files, which `flapsym regenerate`
+    wrote under Python's random seed; the wheel's cold regeneration in test_install, under seed 97, writes
+    them too."""
     out = derived.tree / "casadi"
     committed = sorted(p.name for p in GENERATED.iterdir())
     assert sorted(p.name for p in out.iterdir()) == committed
