@@ -1,6 +1,8 @@
 """flapsym as a user installs it: an sdist and a wheel built from a copy of the checkout, the wheel
 installed (not editable) into a fresh virtual environment, and every subcommand run from an empty
-directory, producing the same bytes as the checkout's generated/.
+directory, producing the same bytes as the checkout's generated/. The installed flapsym runs as on another
+machine (other_machine.py: other SIMD kernels, BLAS kernel and thread count, hash seed), so its cold
+regeneration is also the suite's one that shows what differs between machines is never committed.
 
 The fresh environment gets flapsym from the wheel alone; its dependencies, pinned the same, are the test
 environment's own (a path entry, not an install), so the test does not download them again."""
@@ -19,6 +21,7 @@ from pathlib import Path
 
 import pytest
 
+from other_machine import other_machine
 from project_copy import CLI_STUB, tree_files
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -47,7 +50,7 @@ def installed(tmp_path_factory) -> dict:
     (site / "flapsym-test-dependencies.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
     empty = work / "empty"
     empty.mkdir()
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
+    env = {k: v for k, v in other_machine().items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
     env.update(FLAPSYM_CACHE=str(work / "cache"), PATH=f"{env_dir / 'bin'}{os.pathsep}{env.get('PATH', '')}")
     return {"wheel": wheel, "python": python, "bin": env_dir / "bin", "cwd": empty, "env": env, "work": work}
 
@@ -98,8 +101,9 @@ def test_regenerate_needs_an_output_outside_a_checkout(installed):
 
 def test_every_subcommand_from_an_empty_directory_gives_the_checkouts_bytes(installed):
     """regenerate --output (cold, then --check, a cache hit), verify, report --output: the regenerated
-    tree and the report equal the committed generated/ byte for byte. One derivation, the cold
-    regeneration's: its catalogues kept (cli_stub.py, record), verify and report are given them (replay)."""
+    tree and the report equal the committed generated/ byte for byte, derived as on another machine. One
+    derivation, the cold regeneration's: its catalogues kept (cli_stub.py, record), verify and report are
+    given them (replay)."""
     committed = tree_files(ROOT / "generated")
     kept = installed["work"] / "catalogues.pickle"
     regenerate = run(installed, "regenerate", "--output", "out", "--quiet", stub=("record", kept))

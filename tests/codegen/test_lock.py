@@ -1,44 +1,15 @@
-"""Regeneration elsewhere: a cold run under another machine's floating-point paths writes the committed
-tree, and two runs at once in one checkout take turns. Each test works in its own copy of the project
-(a file of its own, so the test runner can run the other machine's cold run beside the session's)."""
+"""Two regenerate processes at once in one checkout take turns (the CLI's lock over the cache and the tree).
+(That a cold run under another machine's floating-point paths writes the committed tree is
+test_install.py's: the wheel regenerates under them.)"""
 from __future__ import annotations
 
 import json
-import os
-import platform
 import subprocess
-import sys
 import time
 
 from project_copy import copy_project, stubbed_cli, tree_files
 
 from flapsym.codegen import cache
-
-
-def other_machine() -> dict[str, str]:
-    """An environment whose floating-point paths differ as another machine's would: NumPy's SIMD kernels
-    above the baseline switched off, OpenBLAS on another kernel and thread count, another hash seed."""
-    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", PYTHONHASHSEED="97")
-    try:
-        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
-    except ImportError:  # NumPy without runtime dispatch
-        __cpu_dispatch__, __cpu_features__ = [], {}
-    disabled = [f for f in __cpu_dispatch__ if __cpu_features__.get(f)]
-    if disabled:
-        env["NPY_DISABLE_CPU_FEATURES"] = " ".join(disabled)
-    if platform.machine() in ("x86_64", "AMD64"):
-        env["OPENBLAS_CORETYPE"] = "Sandybridge"
-    env.pop("OPENBLAS_L2_SIZE", None)
-    return env
-
-
-def test_another_machines_regeneration_equals_the_committed_tree(tmp_path):
-    """A cold regeneration with other SIMD kernels, another BLAS kernel and thread count and another hash
-    seed writes exactly the committed generated/ (what differs between machines is never committed)."""
-    copy = copy_project(tmp_path / "other")
-    result = subprocess.run([sys.executable, "-m", "flapsym.cli.main", "regenerate", "--check", "--no-cache"], cwd=copy,
-                            env=other_machine(), capture_output=True, text=True, timeout=1200)
-    assert result.returncode == 0, result.stdout + result.stderr
 
 
 def test_two_runs_at_once_take_turns(tmp_path):
