@@ -48,10 +48,26 @@ class Form:
 
 # ------------------------------------------------------------------------------------ LaTeX of SymPy
 
+# Each expression's LaTeX, printed once: breaking a formula into lines prints its pieces again and again
+# as it measures them (about three times each). SymPy's == is structural (a Float of another precision,
+# or an Integer, is another key), so equal expressions print alike.
+_PRINTED: dict[Any, str] = {}
+
+
 def latex(expr: Any) -> str:
     """sympy.latex in the catalogue's term order, with the characters that TeX would take as a comment
     or a parameter escaped (SymPy passes symbol names through unchanged), and integral limits set
     beside the sign rather than above and below it, which keeps broken lines short."""
+    try:
+        return _PRINTED[expr]
+    except KeyError:
+        tex = _PRINTED[expr] = _latex(expr)
+        return tex
+    except TypeError:  # unhashable (a mutable matrix)
+        return _latex(expr)
+
+
+def _latex(expr: Any) -> str:
     tex = sp.latex(expr, order="lex").replace(r"\int\limits", r"\int")
     return re.sub(r"(?<!\\)([%#$])", r"\\\1", tex)
 

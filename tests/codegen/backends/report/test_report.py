@@ -368,6 +368,8 @@ def test_plotted_data_lie_on_a_machine_independent_grid():
     assert np.array_equal(figure_style.on_grid(values), figure_style.on_grid(nudged))
     assert figure_style.on_grid(values)[2] == 0.0
     assert abs(figure_style.on_grid(values)[0] - values[0]) <= 1e-9
+
+
 def test_report_lists_every_declared_function(rendered):
     """The report's table of exported functions reads the same declaration as the C and CasADi backends."""
     from flapsym.derivation import papers
