@@ -19,5 +19,9 @@ if __name__ == "__main__":  # an in-place build without pip: objects under build
 
     built = Path(native_sources.builder(GENERATED, BUILD).compile(tmpdir=str(BUILD), verbose=True))
     shutil.copy2(built, ROOT / "flapsym" / built.name)
-else:
-    ffibuilder = native_sources.builder(GENERATED, BUILD, prefix="generated/")  # setuptools runs in ROOT
+else:  # setuptools runs in ROOT; setup.py's build_ext compiles the kernels (kernels_object) first
+    ffibuilder = native_sources.builder(GENERATED, BUILD, prefix="generated/", build_kernels=False)
+
+
+def compile_kernels() -> None:
+    native_sources.kernels_object(GENERATED, BUILD)

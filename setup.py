@@ -2,9 +2,11 @@
 generated/c and generated/python) and the copy of generated/python/*.json and generated/casadi/*.casadi the Python
 API and the simulator read when flapsym is installed rather than run from a checkout."""
 import shutil
+import sys
 from pathlib import Path
 
 from setuptools import setup
+from setuptools.command.build_ext import build_ext
 from setuptools.command.build_py import build_py
 
 ROOT = Path(__file__).resolve().parent
@@ -22,4 +24,17 @@ class BuildWithDeclarations(build_py):
                 shutil.copyfile(path, target / path.name)
 
 
-setup(cffi_modules=["build_native.py:ffibuilder"], cmdclass={"build_py": BuildWithDeclarations})
+class BuildKernelsFirst(build_ext):
+    """build_ext, after compiling the object of generated/python/kernels.c that flapsym._native links
+    (with its own flags; build_native.py), only when the extension is built."""
+
+    def run(self):
+        sys.path.insert(0, str(ROOT))
+        import build_native
+
+        build_native.compile_kernels()
+        super().run()
+
+
+setup(cffi_modules=["build_native.py:ffibuilder"],
+      cmdclass={"build_py": BuildWithDeclarations, "build_ext": BuildKernelsFirst})

@@ -65,8 +65,9 @@ def vector_math() -> bool:
     return sys.platform == "linux" and platform.machine() in ("x86_64", "AMD64") and bool(ctypes.util.find_library("mvec"))
 
 
-def kernels_object(generated: Path, build_dir: Path) -> tuple[str, bool]:
-    """The tree's python/kernels.c compiled with its own flags into build_dir; whether with vector math."""
+def kernels_object(generated: Path, build_dir: Path, build: bool = True) -> tuple[str, bool]:
+    """The tree's python/kernels.c compiled with its own flags into build_dir (with build False, only
+    where it will be); whether with vector math."""
     import setuptools  # noqa: F401  (its distutils, also where the standard library has none)
     from distutils.ccompiler import new_compiler
     from distutils.sysconfig import customize_compiler
@@ -75,20 +76,27 @@ def kernels_object(generated: Path, build_dir: Path) -> tuple[str, bool]:
     customize_compiler(compiler)
     vector = vector_math()
     flags = FLAGS + KERNEL_FLAGS + (VECTOR_FLAGS if vector else [])
-    (obj,) = compiler.compile([str(generated / KERNELS)], output_dir=str(build_dir),
+    source = [str(generated / KERNELS)]
+    if not build:  # the path compile() gives it
+        (obj,) = compiler.object_filenames(source, output_dir=str(build_dir))
+        return obj, vector
+    (obj,) = compiler.compile(source, output_dir=str(build_dir),
                               include_dirs=[str(generated / d) for d in INCLUDE_DIRS], extra_postargs=flags)
     return obj, vector
 
 
-def builder(generated: Path, build_dir: Path, module: str = "flapsym._native", prefix: str | None = None):
+def builder(generated: Path, build_dir: Path, module: str = "flapsym._native", prefix: str | None = None,
+            build_kernels: bool = True):
     """The cffi builder of a module over the tree `generated`; its sources named as `prefix` + their path
-    in the tree (setuptools wants them relative to the project; None: absolute)."""
+    in the tree (setuptools wants them relative to the project; None: absolute). With build_kernels False
+    the kernels' object is only named: setup.py compiles it when it builds the extension (every setup.py
+    run constructs the builder, an sdist's too)."""
     from cffi import FFI
 
     prefix = f"{generated}/" if prefix is None else prefix
     ffi = FFI()
     ffi.cdef(cdef(generated))
-    obj, vector = kernels_object(generated, build_dir)
+    obj, vector = kernels_object(generated, build_dir, build=build_kernels)
     ffi.set_source(
         module,
         '#include <stddef.h>\n#include "points.h"\n'
