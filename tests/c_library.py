@@ -140,11 +140,6 @@ class Library:
         return [float(x) for x in buf]
 
 
-def build_and_load(build_dir: Path, paper: str, single: bool, extra_flags: str = "") -> Library:
-    cmake_build(build_dir, single, extra_flags)
-    return Library(build_dir / "libflapsym_ctypes.so", paper, single)
-
-
 def log_uniform(lo: float, hi: float):
     """Hypothesis floats spread evenly in log scale over [lo, hi]."""
     import math
@@ -154,9 +149,20 @@ def log_uniform(lo: float, hi: float):
     return st.floats(math.log(lo), math.log(hi)).map(math.exp)
 
 
-def build_both_precisions(root: Path, paper: str, extra_flags: str = "") -> dict[bool, Library]:
-    """The paper's library built and loaded in double (False) and float (True) under root."""
-    return {single: build_and_load(root / ("float" if single else "double"), paper, single, extra_flags)
+def shared_precisions(request, tmp_path_factory, paper: str, extra_flags: str = "") -> dict[bool, Library]:
+    """generated/c built in double (False) and float (True) and loaded as paper's library (or a unit's,
+    e.g. doman2009_flight): built once per test run for every test file and xdist worker that asks with the
+    same flags (the harness builds the whole of generated/c, both papers' libraries)."""
+    from conftest import once, shared_dir
+
+    name = "c-library" + "".join(f"-{flag.removeprefix('-D').lower()}" for flag in extra_flags.split())
+
+    def build(root: Path) -> None:
+        for single in (False, True):
+            cmake_build(root / ("float" if single else "double"), single, extra_flags)
+
+    root = once(shared_dir(request, tmp_path_factory), name, build)
+    return {single: Library(root / ("float" if single else "double") / "libflapsym_ctypes.so", paper, single)
             for single in (False, True)}
 
 

@@ -16,7 +16,7 @@ import random
 import test_c_backend
 import test_c_flight
 import test_c_schenato2003
-from c_library import GENERATED, build_and_load, header_prototypes, header_structs, status_codes
+from c_library import GENERATED, header_prototypes, header_structs, shared_precisions, status_codes
 from flapsym.codegen.backends import c as c_backend
 from flapsym.codegen.backends import casadi as casadi_backend
 from flapsym.codegen.backends.c import doman2009 as c_doman2009
@@ -145,15 +145,12 @@ def test_casadi_files_and_readme_follow_the_declaration(paper):
 # ----------------------------------------------------------------------- Python checks against the C
 
 @pytest.fixture(scope="module")
-def c_libraries(tmp_path_factory):
+def c_libraries(request, tmp_path_factory):
+    """Each paper's double-precision library and its flight unit's (one build, each header's functions)."""
     require_tool("cmake", "cmake")
     require_tool("gcc", "gcc")
-    out = {}
-    for paper in PAPERS:
-        build = tmp_path_factory.mktemp(f"exports-{paper}")
-        out[paper] = build_and_load(build, paper, False)
-        out[f"{paper}_flight"] = build_and_load(build, f"{paper}_flight", False)  # the same build, its header
-    return out
+    return {name: shared_precisions(request, tmp_path_factory, name)[False]
+            for paper in PAPERS for name in (paper, f"{paper}_flight")}
 
 
 def _python_values(f: ex.Export, inputs: dict) -> dict:

@@ -42,7 +42,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from c_library import (GENERATED, assert_null_pointers_rejected, assert_rejected, assert_unread_fields_unchecked,
-                       build_both_precisions, checked_fields, log_uniform, status_codes)
+                       shared_precisions, checked_fields, log_uniform, status_codes)
 from flapsym.derivation.doman2009 import exports as declared
 from conftest import require_tool
 from flapsym.derivation.doman2009 import symbols as s
@@ -57,22 +57,22 @@ SETTINGS = settings(max_examples=300, deadline=None, derandomize=True,
 
 
 @pytest.fixture(scope="session")
-def libs(tmp_path_factory):
+def libs(request, tmp_path_factory):
     require_tool("cmake", "cmake")
     require_tool("gcc", "gcc")
-    return build_both_precisions(tmp_path_factory.mktemp("c-build"), PAPER)
+    return shared_precisions(request, tmp_path_factory, PAPER)
 
 
 # ------------------------------------------------------------------------------- admissible points
 
 
 @pytest.fixture(scope="session")
-def compact_libs(tmp_path_factory):
+def compact_libs(request, tmp_path_factory):
     """Built with FLAPSYM_COMPACT_CHECKS, as -Os builds are: checks from constant tables, and the programs
     of the size-optimised build."""
     require_tool("cmake", "cmake")
     require_tool("gcc", "gcc")
-    return build_both_precisions(tmp_path_factory.mktemp("c-build-compact"), PAPER, "-DFLAPSYM_COMPACT_CHECKS")
+    return shared_precisions(request, tmp_path_factory, PAPER, "-DFLAPSYM_COMPACT_CHECKS")
 
 
 @st.composite

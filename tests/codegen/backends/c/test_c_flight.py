@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from c_library import assert_null_pointers_rejected, assert_rejected, build_both_precisions, status_codes
+from c_library import assert_null_pointers_rejected, assert_rejected, shared_precisions, status_codes
 from conftest import require_tool
 from flapsym.derivation import flight as rigid
 from flapsym.derivation import papers
@@ -40,7 +40,7 @@ def case(request, tmp_path_factory):
     require_tool("cmake", "cmake")
     require_tool("gcc", "gcc")
     paper = request.param
-    libs = build_both_precisions(tmp_path_factory.mktemp(f"c-build-{paper}-flight"), f"{paper}_flight")
+    libs = shared_precisions(request, tmp_path_factory, f"{paper}_flight")
     return paper, libs
 
 

@@ -37,8 +37,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from c_library import (GENERATED, assert_null_pointers_rejected, assert_rejected, assert_unread_fields_unchecked,
-                       build_both_precisions, checked_fields, log_uniform, status_codes)
-from flapsym.codegen.backends.c import schenato2003 as iface
+                       shared_precisions, checked_fields, log_uniform, status_codes)
 from flapsym.derivation.schenato2003 import exports as declared
 from conftest import require_tool
 from flapsym.derivation.schenato2003 import symbols as s
@@ -51,22 +50,24 @@ TOL = {False: 1e-12, True: 1e-5}
 STATUS = status_codes()
 SETTINGS = settings(max_examples=300, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
-FUNCTIONS = tuple(fn.name for fn in iface.interface().functions)
+# the functions of the paper's own header, as declared (test_exports checks that the C interface has
+# these names, in this order)
+FUNCTIONS = tuple(f.name for f in declared.exports().functions if not f.unit)
 
 
 @pytest.fixture(scope="session")
-def libs(tmp_path_factory):
+def libs(request, tmp_path_factory):
     require_tool("cmake", "cmake")
     require_tool("gcc", "gcc")
-    return build_both_precisions(tmp_path_factory.mktemp("c-build-schenato2003"), PAPER)
+    return shared_precisions(request, tmp_path_factory, PAPER)
 
 
 @pytest.fixture(scope="session")
-def compact_libs(tmp_path_factory):
+def compact_libs(request, tmp_path_factory):
     """Built with FLAPSYM_COMPACT_CHECKS: the domain checks from constant tables that -Os builds use."""
     require_tool("cmake", "cmake")
     require_tool("gcc", "gcc")
-    return build_both_precisions(tmp_path_factory.mktemp("c-build-schenato2003-compact"), PAPER, "-DFLAPSYM_COMPACT_CHECKS")
+    return shared_precisions(request, tmp_path_factory, PAPER, "-DFLAPSYM_COMPACT_CHECKS")
 
 
 @st.composite
