@@ -1,6 +1,7 @@
 #!/bin/sh
 # Debian packages the report, embedded and MISRA tests need. As root, install what is missing; otherwise say
-# what to install. Never fails on its own: the tests that need a tool fail under CI=true when it is absent.
+# what to install. Never fails on its own: a test that needs a tool fails when it is absent under CI=true
+# or as root with apt-get (where this installs it), and is skipped, with what to install, elsewhere.
 set -u
 need=""
 command -v latexmk >/dev/null 2>&1 || need="$need latexmk texlive-latex-base texlive-latex-recommended"

@@ -24,14 +24,39 @@ for _folder in sorted({p.parent for p in TESTS.rglob("test_*.py")} | {TESTS}, re
 from project_copy import CLI_STUB, ROOT  # noqa: E402
 
 
-def require_tool(name: str, packages: str) -> str:
-    path = shutil.which(name)
-    if path:
-        return path
-    message = f"{name} not found; install the Debian packages: {packages}"
+def make_test_installs() -> bool:
+    """Whether `make test` installs the Debian tools it lacks (scripts/system-packages.sh: as root, with apt)."""
+    return os.geteuid() == 0 and shutil.which("apt-get") is not None
+
+
+def missing(what: str, packages: str) -> None:
+    """A tool or library a test needs is absent: the test fails where it should have been there (under
+    CI=true, or where `make test` installs Debian packages itself), else it is skipped, saying what to install."""
+    message = f"{what} not found; install the Debian packages: {packages}"
     if os.environ.get("CI") == "true":
         pytest.fail(message)
+    if make_test_installs():
+        pytest.fail(f"{message} (`make test` installs them here, as root with apt-get: see what `make "
+                    "system-packages` printed)")
     pytest.skip(message)
+
+
+def require_tool(name: str, packages: str) -> str:
+    path = shutil.which(name)
+    if path is None:
+        missing(name, packages)
+    return path
+
+
+def pytest_terminal_summary(terminalreporter):
+    """Every skipped test and why, at the very end (a tool missing outside CI skips its tests)."""
+    skipped = terminalreporter.stats.get("skipped", [])
+    if not skipped:
+        return
+    terminalreporter.section(f"{len(skipped)} test(s) skipped", sep="-", yellow=True)
+    for report in skipped:
+        reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else str(report.longrepr)
+        terminalreporter.line(f"{report.nodeid}: {reason.removeprefix('Skipped: ')}")
 
 
 # ------------------------------------------------------------------------- the session's regeneration

@@ -3,10 +3,10 @@ many points against the SymPy model, the declared domains applied exactly as the
 broadcasting, and no SymPy at numeric use."""
 from __future__ import annotations
 
-import ctypes.util
 import inspect
 import json
 import math
+import platform
 import random
 import re
 import subprocess
@@ -20,7 +20,7 @@ import pytest
 import flapsym
 import flapsym.doman2009
 import flapsym.schenato2003
-from flapsym.runtime import points
+from flapsym.runtime import native_sources, points
 from flapsym.codegen.backends.python import kernels as python_kernels
 from flapsym.derivation.doman2009 import exports as doman2009_exports
 from flapsym.derivation.schenato2003 import exports as schenato2003_exports
@@ -247,9 +247,15 @@ def test_the_averaged_models_have_vectorised_point_loops():
     assert sorted(scalar + VECTORISED) == sorted(f"{p}_{n}" for p, n in FUNCTIONS)
 
 
-@pytest.mark.skipif(not (sys.platform == "linux" and ctypes.util.find_library("mvec")), reason="no glibc libmvec")
 def test_the_vectorised_loops_call_glibcs_vector_math():
-    """Where libmvec is there the module links it (its vector sin and cos are what makes the loops fast)."""
+    """On x86-64 Linux the module links glibc's libmvec (its vector sin and cos are what makes the loops
+    fast); a libmvec missing there is a missing tool like the others (conftest.missing)."""
+    from conftest import missing
+
+    if not native_sources.vector_math():
+        if sys.platform == "linux" and platform.machine() in ("x86_64", "AMD64"):
+            missing("glibc's libmvec", "libc6-dev")
+        pytest.skip("the loops call glibc's vector math on x86-64 Linux only")
     from flapsym import _native  # noqa: F401
 
     assert "libmvec" in Path("/proc/self/maps").read_text()
