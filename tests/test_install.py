@@ -40,10 +40,10 @@ def installed(tmp_path_factory) -> dict:
     assert build.returncode == 0, build.stdout[-3000:] + build.stderr[-3000:]
     wheel = next(dist.glob("flapsym-*.whl"))
     env_dir = work / "venv"
-    venv.EnvBuilder(with_pip=True).create(env_dir)
+    venv.EnvBuilder(with_pip=False).create(env_dir)  # the test environment's pip installs into it (--python)
     python = env_dir / "bin" / "python"
-    pip = subprocess.run([str(python), "-m", "pip", "install", "--no-deps", "--no-index", "--quiet", str(wheel)],
-                         capture_output=True, text=True)
+    pip = subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "--no-deps", "--no-index",
+                          "--quiet", str(wheel)], capture_output=True, text=True)
     assert pip.returncode == 0, pip.stderr
     site = Path(subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
                                capture_output=True, text=True, check=True).stdout.strip())
