@@ -102,19 +102,20 @@ def test_regenerate_needs_an_output_outside_a_checkout(installed):
 def test_every_subcommand_from_an_empty_directory_gives_the_checkouts_bytes(installed):
     """regenerate --output (cold, then --check, a cache hit), verify, report --output: the regenerated
     tree and the report equal the committed generated/ byte for byte, derived as on another machine. One
-    derivation, the cold regeneration's: its catalogues kept (cli_stub.py, record), verify and report are
-    given them (replay)."""
+    derivation, the cold regeneration's: its catalogues kept (cli_stub.py, record), verify is given them
+    (replay), and report takes those the regeneration's cache keeps (its stub has none to give: a report
+    that derived or verified again would fail)."""
     committed = tree_files(ROOT / "generated")
     kept = installed["work"] / "catalogues.pickle"
     regenerate = run(installed, "regenerate", "--output", "out", "--quiet", stub=("record", kept))
     assert regenerate.returncode == 0, regenerate.stderr[-3000:]
     with ThreadPoolExecutor(2) as pool:
         verify = pool.submit(run, installed, "verify", "--paper", "schenato2003", "--quiet", stub=("replay", kept))
-        # a cache of its own: runs sharing one take turns (its lock), and the report needs no cache
-        report = pool.submit(run, installed, "report", "--output", "report-tree", "--quiet", cache="cache-report",
-                             stub=("replay", kept))
+        report = pool.submit(run, installed, "report", "--output", "report-tree",
+                             stub=("replay", installed["work"] / "no-such.pickle"))
         assert verify.result().returncode == 0, verify.result().stderr[-3000:]
         assert report.result().returncode == 0, report.result().stderr[-3000:]
+        assert "inputs unchanged: emitting from the cached catalogues" in report.result().stderr
     assert tree_files(installed["cwd"] / "out") == committed
     check = run(installed, "regenerate", "--output", "out", "--check", "--json")
     assert check.returncode == 0 and '"cache": "hit"' in check.stdout, check.stdout + check.stderr
