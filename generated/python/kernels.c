@@ -1770,9 +1770,6 @@ static int flapsym_schenato2003_input_map_block(size_t first, size_t count, cons
     int codes[FLAPSYM_POINTS_BLOCK];
     size_t lane;
     int refused = 0;
-    for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
-        const ptrdiff_t point = flapsym_points_lane(first, lane, count);
-    }
     if (per_point != 0) {
         for (lane = 0u; lane < FLAPSYM_POINTS_BLOCK; ++lane) {
             const ptrdiff_t point = flapsym_points_lane(first, lane, count);
