@@ -4,18 +4,28 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: setup system-packages regenerate verify test report docs benchmark clean
+.PHONY: setup setup-digest system-packages regenerate verify test report docs benchmark clean
 
-# flapsym._native (the Python API's compiled module) is built from generated/c and generated/python:
-# after `make regenerate` changes them, the next make reinstalls.
-$(STAMP): pyproject.toml setup.py build_native.py $(wildcard generated/c/src/*.c generated/c/include/flapsym/*.h generated/python/*)
-	@sh scripts/build-tools.sh $(PYTHON)
-	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[test]'
-	touch $(STAMP)
+# flapsym._native (the Python API's compiled module) is built from generated/c and generated/python: the
+# environment is set up again when the content of what builds it changes (a sha256 of those files, in the
+# stamp), not their times: a regenerate that rewrites a file with the same bytes reinstalls nothing.
+SETUP_INPUTS = pyproject.toml setup.py build_native.py flapsym/runtime/native_sources.py \
+	$(sort $(wildcard generated/c/src/*.c generated/c/include/flapsym/*.h generated/python/*))
+SETUP_DIGEST = sha256sum $(SETUP_INPUTS) | sha256sum | cut -d' ' -f1
 
-setup: $(STAMP)
+setup:
+	@digest=$$($(SETUP_DIGEST)); \
+	if [ -x $(BIN)/python ] && [ "$$(cat $(STAMP) 2>/dev/null)" = "$$digest" ]; then exit 0; fi; \
+	set -e; sh scripts/build-tools.sh $(PYTHON); \
+	echo "$(PYTHON) -m venv $(VENV) && $(BIN)/pip install --quiet -e '.[test]'"; \
+	$(PYTHON) -m venv $(VENV); \
+	$(BIN)/pip install --quiet --upgrade pip; \
+	$(BIN)/pip install --quiet -e '.[test]'; \
+	echo "$$digest" > $(STAMP)
+
+# The digest `setup` compares with its stamp (tests/test_setup.py).
+setup-digest:
+	@$(SETUP_DIGEST)
 
 # TeX Live, the Arm toolchain, QEMU and cppcheck for the report, embedded and MISRA tests: installed
 # when missing and running as root, otherwise listed.
