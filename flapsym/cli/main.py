@@ -202,7 +202,7 @@ def cmd_report(args) -> int:
         failed = [f"{p}:{e}" for p, s in (out.papers or {}).items() for e in s["failed"]]
         print("verification failed, report not written: " + ", ".join(failed), file=sys.stderr)
         return EXIT_FAILED
-    print(_shown(out.tree / "flapsym-derivations.tex"))
+    print(locations.shown(out.tree / "flapsym-derivations.tex"))
     if typeset is not None:
         log("building the PDF with latexmk")
         try:
@@ -213,16 +213,8 @@ def cmd_report(args) -> int:
         problems = typeset.overfull_boxes((pdf.with_suffix(".log")).read_text(errors="replace"))
         for width, line in problems:
             print(f"warning: {line}", file=sys.stderr)
-        print(_shown(pdf))
+        print(locations.shown(pdf))
     return EXIT_OK
-
-
-def _shown(path: Path) -> Path:
-    """A path relative to the working directory when it lies below it (as the checkout's commands print)."""
-    try:
-        return path.relative_to(Path.cwd())
-    except ValueError:
-        return path
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -241,7 +233,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--check", action="store_true", help="exit 1 listing stale or missing files instead of writing")
     r.add_argument("--no-cache", action="store_true", help="derive everything again even if no input changed")
     r.add_argument("--vehicle", action="append", metavar="FILE",
-                   help="vehicle file to use instead of vehicles/*.toml (repeatable)")
+                   help=f"vehicle file to use instead of the shipped {locations.shown(locations.VEHICLES)}/*.toml (repeatable)")
     r.add_argument("--paper", action="append", choices=models.names(), metavar="MODEL",
                    help="derive only this model (repeatable; one of " + ", ".join(models.names()) + "): a tree of its "
                         "files alone, e.g. a model of your own's, with --output DIR")

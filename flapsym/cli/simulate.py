@@ -10,7 +10,7 @@ import sys
 import time
 from pathlib import Path
 
-from flapsym.runtime import models
+from flapsym.runtime import locations, models
 
 SCENARIOS = ("open-loop", "hover")
 
@@ -35,7 +35,7 @@ def add_parser(sub) -> None:
     s.add_argument("--paper", required=True, choices=models.flying())
     s.add_argument("--scenario", required=True, choices=SCENARIOS)
     s.add_argument("--vehicle", metavar="FILE", help="vehicle file (default: the model's own, "
-                   + ", ".join(f"{n}: {models.model(n).default_vehicle.name}" for n in models.flying()) + ")")
+                   + ", ".join(f"{n}: {locations.shown(models.model(n).default_vehicle)}" for n in models.flying()) + ")")
     s.add_argument("--functions", metavar="DIR",
                    help="the generated CasADi functions to fly (default: the checkout's generated/casadi, or the "
                         "copy installed with flapsym; a model of your own: its `regenerate --output` tree's casadi/)")

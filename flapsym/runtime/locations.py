@@ -41,3 +41,11 @@ def generated_data() -> Path:
     """What the Python API and the simulator read of generated/ (the declarations, the CasADi functions):
     the checkout's generated/, or the copy installed with the package."""
     return default_output() or PACKAGE / "_generated"
+
+
+def shown(path: Path) -> Path:
+    """A path relative to the working directory when it lies below it (as the commands print paths)."""
+    try:
+        return path.relative_to(Path.cwd())
+    except ValueError:
+        return path

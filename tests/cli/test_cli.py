@@ -12,6 +12,7 @@ import shutil
 import signal
 import stat
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -223,3 +224,22 @@ def test_recover_restores_a_tree_set_aside_by_an_interrupted_swap(tmp_path):
     recover(tmp_path / "generated")
     assert (tmp_path / "generated" / "catalogue" / "x.json").read_text() == "{}"
     assert not list(tmp_path.glob(".generated-*"))
+
+
+@pytest.mark.parametrize("where", ["checkout", "elsewhere"])
+def test_the_help_names_only_vehicle_files_that_exist(tmp_path, where):
+    """Every vehicle file a --help names (as the default, or the shipped ones it replaces) is there, from the
+    checkout and from any other directory (the help then names them by their absolute path)."""
+    import glob
+    import re
+
+    cwd = ROOT if where == "checkout" else tmp_path
+    named = []
+    for command in ("regenerate", "simulate"):
+        done = subprocess.run([sys.executable, "-m", "flapsym.cli.main", command, "--help"], cwd=cwd,
+                              capture_output=True, text=True, env=dict(os.environ, COLUMNS="2000"))
+        assert done.returncode == 0, done.stderr
+        named += re.findall(r"[\w./*-]+\.toml", done.stdout)
+    assert len(named) >= 3, named  # regenerate's shipped files, each model's default
+    for path in named:
+        assert glob.glob(str(cwd / path)), (where, path)
