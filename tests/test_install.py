@@ -117,11 +117,12 @@ def test_every_subcommand_from_an_empty_directory_gives_the_checkouts_bytes(inst
         assert report.result().returncode == 0, report.result().stderr[-3000:]
         assert "inputs unchanged: emitting from the cached catalogues" in report.result().stderr
     assert tree_files(installed["cwd"] / "out") == committed
-    check = run(installed, "regenerate", "--output", "out", "--check", "--json")
-    assert check.returncode == 0 and '"cache": "hit"' in check.stdout, check.stdout + check.stderr
+    # --check (a cache hit) on the tree with one file changed: that file stale, every other one current
     (installed["cwd"] / "out" / "catalogue" / "doman2009.json").write_text("{}")
-    stale = run(installed, "regenerate", "--output", "out", "--check")
-    assert stale.returncode == 1 and "stale: out/catalogue/doman2009.json" in stale.stdout
+    stale = run(installed, "regenerate", "--output", "out", "--check", "--json")
+    summary = json.loads(stale.stdout)
+    assert (stale.returncode, summary["cache"], summary["status"]) == (1, "hit", "stale"), stale.stdout + stale.stderr
+    assert summary["problems"] == ["stale: out/catalogue/doman2009.json"]
     assert "flapsym regenerate --output out" in stale.stderr
     assert tree_files(installed["cwd"] / "report-tree") == {k: v for k, v in committed.items() if k.startswith("report/")}
     assert sorted(p.name for p in installed["cwd"].iterdir()) == ["out", "report-tree"]

@@ -1,5 +1,5 @@
 # CMake toolchain file: Cortex-M4F with the Arm GNU toolchain (Debian gcc-arm-none-eabi), hard float.
-# cmake -S . -B build -DCMAKE_TOOLCHAIN_FILE=cortex-m4.cmake
+# cmake -S . -B build -DCMAKE_TOOLCHAIN_FILE=$PWD/cortex-m4.cmake  (a relative path is taken from the build folder)
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_SYSTEM_PROCESSOR arm)
 set(CMAKE_C_COMPILER arm-none-eabi-gcc)

@@ -5,20 +5,20 @@
 
 #include "flapsym/doman2009.h"
 
-/* A RoboFly-class vehicle: 15 mm wings, 80 mg. */
+/* The RoboFly-class vehicle of flapsym/vehicles/robofly.toml: 15 mm wings, 60 mg. */
 static const flapsym_doman2009_geometry GEOMETRY = {
-    FLAPSYM_REAL(0.015),   /* R: wing length [m] */
-    FLAPSYM_REAL(0.005),   /* b: span station of the maximum chord [m] */
-    FLAPSYM_REAL(0.005),   /* c: maximum chord [m] */
-    FLAPSYM_REAL(0.7854),  /* alpha: angle of attack [rad] */
-    FLAPSYM_REAL(1.225),   /* rho: air density [kg/m^3] */
-    FLAPSYM_REAL(0.003),   /* w: distance between the wing roots [m] */
-    FLAPSYM_REAL(0.0),     /* dx_R, dz_R: right root hinge offset [m] */
-    FLAPSYM_REAL(0.0005),
-    FLAPSYM_REAL(0.0),     /* dx_L, dz_L: left root hinge offset [m] */
-    FLAPSYM_REAL(0.0005),
-    FLAPSYM_REAL(1.0),     /* A: stroke amplitude [rad] */
-    FLAPSYM_REAL(0.0),     /* eta: stroke bias [rad] */
+    FLAPSYM_REAL(0.015),                 /* R: wing length [m] */
+    FLAPSYM_REAL(0.0075),                /* b: span station of the maximum chord [m] */
+    FLAPSYM_REAL(0.0073333333333333333), /* c: maximum chord [m] */
+    FLAPSYM_REAL(0.78539816339744831),   /* alpha: angle of attack, 45 deg [rad] */
+    FLAPSYM_REAL(1.225),                 /* rho: air density [kg/m^3] */
+    FLAPSYM_REAL(0.003),                 /* w: distance between the wing roots [m] */
+    FLAPSYM_REAL(0.0),                   /* dx_R, dz_R: right root hinge offset [m] */
+    FLAPSYM_REAL(0.0),
+    FLAPSYM_REAL(0.0),                   /* dx_L, dz_L: left root hinge offset [m] */
+    FLAPSYM_REAL(0.0),
+    FLAPSYM_REAL(1.0),                   /* A: stroke amplitude [rad] */
+    FLAPSYM_REAL(0.0),                   /* eta: stroke bias [rad] */
 };
 
 static int report(const char *what, int status)
@@ -31,7 +31,7 @@ static int report(const char *what, int status)
 
 int main(void)
 {
-    const flapsym_real mass = FLAPSYM_REAL(8.0e-5);
+    const flapsym_real mass = FLAPSYM_REAL(6.0e-5);
     const flapsym_real gravity = FLAPSYM_REAL(9.80665);
     /* wrench command {X, Z, L, M, N} relative to hover: 1 % more lift and a small rolling moment */
     const flapsym_real command[5] = {FLAPSYM_REAL(0.01) * mass * gravity, FLAPSYM_REAL(0.0),
