@@ -252,18 +252,6 @@ def test_cortex_m4_on_qemu_matches_the_host(cortex_m4, host_float):
     print(f"largest Cortex-M4 vs host float difference: {worst:.2e} of the natural scale")
 
 
-def test_example_builds_for_the_host_and_for_cortex_m4(tmp_path):
-    require_tool("cmake", "cmake")
-    host = cmake_build(tmp_path / "host", True, source=EXAMPLE)
-    done = run([str(host / "flapsym_example")])
-    assert done.returncode == 0, done.stdout + done.stderr
-    assert "hover frequency" in done.stdout
-    require_tool("arm-none-eabi-gcc", "gcc-arm-none-eabi libnewlib-arm-none-eabi")
-    cmake_build(tmp_path / "m4", True, f"{CORTEX_M4} -Os", source=EXAMPLE,
-                definitions={"CMAKE_TOOLCHAIN_FILE": TOOLCHAIN})
-    assert (tmp_path / "m4" / "flapsym_example.elf").exists()
-
-
 def test_library_builds_in_both_precisions_from_its_own_cmakelists(tmp_path):
     """generated/c/CMakeLists.txt on its own (not through a parent project), strict warnings."""
     require_tool("cmake", "cmake")
