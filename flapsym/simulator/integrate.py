@@ -221,6 +221,7 @@ def normalised(x: np.ndarray) -> np.ndarray:
 
 _LIMITS = (("position", slice(0, 3), ENVELOPE["position"]), ("speed", slice(3, 6), ENVELOPE["speed"]),
            ("rate", slice(10, 13), ENVELOPE["rate"]))
+UNITS = {"position": "m", "speed": "m/s", "rate": "rad/s"}
 
 
 def outside_envelope(xs: np.ndarray) -> np.ndarray:
@@ -238,7 +239,8 @@ def check_envelope(x: np.ndarray, t: float, t_start: float = 0.0) -> None:
     for what, rows, limit in _LIMITS:
         size = math.sqrt(float(x[rows] @ x[rows]))
         if size > limit:
-            raise FlightError(f"the {what} left its envelope at t = {t:.6g} s: |{what}| = {size:.3g} > {limit:g}")
+            raise FlightError(f"the {what} left its envelope at t = {t:.6g} s: |{what}| = {size:.7g} {UNITS[what]}, "
+                              f"beyond the {limit:g} {UNITS[what]} past which a run counts as diverged")
 
 
 def fly(craft: Craft, integrator: Integrator, x0, u, t_end: float, progress=None):
