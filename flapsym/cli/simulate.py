@@ -15,17 +15,17 @@ from flapsym.runtime import locations, models
 SCENARIOS = ("open-loop", "hover")
 
 
-def _count(option: str, high: int):
-    """The argparse type of a whole-number option from 1 to high; its errors name the option and range."""
+def _count(option: str, high: int, low: int = 1):
+    """The argparse type of a whole-number option from low to high; its errors name the option and range."""
     def parse(text: str) -> int:
         import argparse
 
         try:
             n = int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{option} must be a whole number, got {text!r}; allowed 1 to {high}") from None
-        if not 1 <= n <= high:
-            raise argparse.ArgumentTypeError(f"{option} must be between 1 and {high}, got {n}")
+            raise argparse.ArgumentTypeError(f"{option} must be a whole number, got {text!r}; allowed {low} to {high}") from None
+        if not low <= n <= high:
+            raise argparse.ArgumentTypeError(f"{option} must be between {low} and {high}, got {n}")
         return n
     return parse
 
@@ -41,8 +41,8 @@ def add_parser(sub) -> None:
                         "copy installed with flapsym; a model of your own: its `regenerate --output` tree's casadi/)")
     s.add_argument("--wingbeats", type=_count("--wingbeats", 10000), default=None, metavar="N",
                    help="run length in wingbeats at the nominal period (default: open loop 20, hover 150)")
-    s.add_argument("--batch", type=_count("--batch", 10000), default=100, metavar="N",
-                   help="hover: random perturbations with +-10 %% force-constant errors (default 100)")
+    s.add_argument("--batch", type=_count("--batch", 10000, low=0), default=100, metavar="N",
+                   help="hover: random perturbations with +-10 %% force-constant errors (default 100; 0 skips the batch)")
     s.add_argument("--jobs", type=_count("--jobs", 64), default=1, metavar="N",
                    help="hover: processes flying its two groups of flights (the nominal ones, the batch) at "
                         "once (default 1; 2 shortens the wall time where two cores are free; the figures "
@@ -210,6 +210,9 @@ def _print_hover(result: dict) -> None:
                                          for v in n["orders"].values()])
         console.print(table)
     b = result["batch"]
+    if not b["runs"]:
+        console.print(f"batch: none flown (--batch 0); {result['elapsed_s']} s", highlight=False)
+        return
     console.print(f"batch: {b['converged']} of {b['runs']} converged ({b['wingbeats']} wingbeats, force constants "
                   f"+-{b['force_constant_error'] * 100:.0f} %); worst residual "
                   + ", ".join(f"{k} {v:.3e}" for k, v in (b["worst_residual"] or {}).items())

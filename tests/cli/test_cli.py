@@ -7,6 +7,7 @@ the tests of what a derivation writes read the session's regeneration (conftest.
 from __future__ import annotations
 
 import json
+import math
 import os
 import shutil
 import signal
@@ -243,3 +244,21 @@ def test_the_help_names_only_vehicle_files_that_exist(tmp_path, where):
     assert len(named) >= 3, named  # regenerate's shipped files, each model's default
     for path in named:
         assert glob.glob(str(cwd / path)), (where, path)
+
+
+def test_hover_without_its_batch(tmp_path):
+    """--batch 0 flies the nominal perturbations only and says so; a negative batch names the range."""
+    out = tmp_path / "hover.json"
+    done = subprocess.run([sys.executable, "-m", "flapsym.cli.main", "simulate", "--paper", "schenato2003",
+                           "--scenario", "hover", "--batch", "0", "--wingbeats", "20", "--json", str(out)],
+                          cwd=ROOT, capture_output=True, text=True, env=dict(os.environ, COLUMNS="200"))
+    assert done.returncode == 0, done.stderr[-2000:]
+    figures = json.loads(out.read_text())
+    assert figures["batch"]["runs"] == 0 and figures["batch"]["worst_residual"] is None
+    # the nominal flights are flown as ever (20 wingbeats: too few to settle, so only their figures are checked)
+    runs = [r for n in figures["nominal"] for r in n["runs"]]
+    assert len(runs) == 6 and all(math.isfinite(v) for r in runs for v in r["residual"].values())
+    assert "batch: none flown (--batch 0)" in done.stdout
+    refused = subprocess.run([sys.executable, "-m", "flapsym.cli.main", "simulate", "--paper", "schenato2003",
+                              "--scenario", "hover", "--batch", "-1"], cwd=ROOT, capture_output=True, text=True)
+    assert refused.returncode == 2 and "--batch must be between 0 and 10000, got -1" in refused.stderr
