@@ -54,6 +54,7 @@ from flapsym.derivation.doman2009 import symbols as s  # noqa: E402
 
 import peer_report  # noqa: E402
 import peers  # noqa: E402
+from sections import write_section  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"
 CFLAGS = ["-O2", "-std=c99"]
@@ -907,15 +908,6 @@ def report(timing, lamb, ops, sizes, schenato: dict, loads: tuple[str, str]) -> 
     lines += targets(ops, sizes)
     lines += schenato_report(schenato)
     return "\n".join(lines)
-
-
-def write_section(text: str) -> Path:
-    path = ROOT / "BENCHMARKS.md"
-    old = path.read_text() if path.exists() else "# Benchmarks\n"
-    pattern = re.compile(r"^## C backend\n.*?(?=^## |\Z)", re.S | re.M)
-    new = pattern.sub(text.rstrip() + "\n\n", old) if pattern.search(old) else old.rstrip() + "\n\n" + text
-    path.write_text(new.rstrip() + "\n")
-    return path
 
 
 def main(argv=None) -> int:

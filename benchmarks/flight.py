@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import re
 import subprocess
 import sys
 import time
@@ -23,6 +22,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import numpy as np  # noqa: E402
 import sympy as sp  # noqa: E402
@@ -33,6 +33,7 @@ from flapsym.runtime.models import model  # noqa: E402
 from flapsym.simulator.craft import craft  # noqa: E402
 from flapsym.runtime.vehicle_files import load  # noqa: E402
 from flapsym.derivation import papers  # noqa: E402
+from sections import write_section  # noqa: E402
 
 PAPERS = ("doman2009", "schenato2003")
 TARGET = 20.0  # the issue's: at least 20 times the peer's wingbeats per second
@@ -162,15 +163,6 @@ def report(results: list[dict], sims: dict, loads) -> str:
     for (paper, scenario, *extra), (wall, cpu) in sims.items():
         lines.append(f"| {paper} | {' '.join([scenario, *extra])} | {wall:.1f} | {cpu:.1f} |")
     return "\n".join(lines) + "\n"
-
-
-def write_section(text: str) -> Path:
-    path = ROOT / "BENCHMARKS.md"
-    old = path.read_text()
-    pattern = re.compile(r"^## Flight simulation\n.*?(?=^## |\Z)", re.S | re.M)
-    new = pattern.sub(text.rstrip() + "\n\n", old) if pattern.search(old) else old.rstrip() + "\n\n" + text
-    path.write_text(new.rstrip() + "\n")
-    return path
 
 
 def main(argv=None) -> int:

@@ -13,7 +13,6 @@ under a deviation of our compliance record. Results go to BENCHMARKS.md under "#
 from __future__ import annotations
 
 import argparse
-import re
 import shutil
 import subprocess
 import sys
@@ -26,6 +25,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from flapsym.codegen.backends.c import misra  # noqa: E402
+from sections import write_section  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"
 PAPER_UNITS = {"doman2009", "schenato2003", "real", "status"}  # what CasADi's C of the same functions stands for
@@ -125,15 +125,6 @@ def report(ours: misra.Report, casadi: dict[str, misra.Report], version: str,
               f"CasADi's by rule (double): "
               f"{top_rules([f for r in casadi.values() for f in r.per_configuration['double']], 12)}, ..."]
     return "\n".join(lines) + "\n"
-
-
-def write_section(text: str) -> Path:
-    path = ROOT / "BENCHMARKS.md"
-    old = path.read_text()
-    pattern = re.compile(r"^## MISRA C:2012\n.*?(?=^## |\Z)", re.S | re.M)
-    new = pattern.sub(text.rstrip() + "\n\n", old) if pattern.search(old) else old.rstrip() + "\n\n" + text
-    path.write_text(new.rstrip() + "\n")
-    return path
 
 
 def main(argv=None) -> int:
