@@ -3,7 +3,7 @@
 For every vehicle file, in one run:
 - ns per call on this machine (gcc -O2 -std=c99, double) of each folded function and of the general
   function it stands for, called with the vehicle's parameter struct, at the same admissible inputs
-  (checked to agree first), and their ratio; the target of issue 15 is at most 0.7 for the averaged
+  (checked to agree first), timed in alternation round by round, and their ratio; the target of issue 15 is at most 0.7 for the averaged
   wrench and its Jacobian;
 - for each general function that calls sin or cos, the same general source with every such call replaced
   by its argument, timed beside them: the general time less this is what the C library's sin and cos take.
@@ -13,7 +13,9 @@ For every vehicle file, in one run:
   -mfpu=fpv4-sp-d16 -Os -ffunction-sections, the size-optimised build), the whole folded source against
   the whole general source of its paper, and their ratio (target: at most 0.5), with `.rodata` beside.
 
-    .venv/bin/python benchmarks/folded.py [--json FILE]
+Results go to BENCHMARKS.md under "## C folded for one vehicle" (the section is replaced, the rest kept).
+
+    .venv/bin/python benchmarks/folded.py [--json FILE] [--no-write] [--rounds N] [--runs N]
 """
 from __future__ import annotations
 
@@ -21,12 +23,14 @@ import argparse
 import json
 import math
 import os
+import platform
 import random
 import re
 import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -35,6 +39,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from flapsym.runtime.models import model  # noqa: E402
 from flapsym.runtime.vehicle_files import default_files, load  # noqa: E402
+from sections import write_section  # noqa: E402
 from sine_cosine import without_trig  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"
@@ -115,10 +120,11 @@ def _call(name: str, params, struct: str | None) -> tuple[str, int]:
 NO_TRIG = "no_trig_"  # prefix of the general functions built without sin and cos
 
 
-def calls_trig(paper: str, short: str) -> bool:
-    """Whether the general function's -O2 body (or a static helper it calls) calls sin or cos."""
-    src = (GENERATED / "src" / f"{paper}.c").read_text()
-    body = re.search(rf"^int flapsym_{paper}_{short}\(.*?^}}", src, re.M | re.S).group(0)
+def calls_trig(unit: str, short: str) -> bool:
+    """Whether the function's -O2 body (or a static helper it calls) calls sin or cos; unit is the paper (the
+    general source) or the vehicle (its folded source)."""
+    src = (GENERATED / "src" / f"{unit}.c").read_text()
+    body = re.search(rf"^int flapsym_{unit}_{short}\(.*?^}}", src, re.M | re.S).group(0)
     helpers = re.findall(r"\b(flapsym_\w+)\(", body)
     seen = body
     for h in set(helpers):
@@ -169,14 +175,20 @@ def timing_source(key: str, paper: str, p: dict, pts: list[dict], general: dict,
                      f" for (j = 0; j < {n_out}; ++j) {{ e = fabs(o[j] - g[j]) / (fabs(g[j]) + 1e-6 * scale + 1e-300);"
                      f" if (e > worst) worst = e; }} }} return worst; }}")
         timed.append(short)
-    body = ["int main(void) { int r; double best;"]
+    body = ["int main(void) { int r, j;"]
     for short in timed:
         body.append(f' printf("check {short} %.3e\\n", check_{short}());')
+    # a function's timers in alternation, every round timing each once in turn: this machine's speed
+    # drifts, and a label timed in a block of its own would see a spell the others do not
     for short in timed:
-        for label in ("general", "folded") + (("no_trig",) if trig[short] else ()):
-            body.append(f" best = INFINITY; for (r = 0; r < {ROUNDS}; ++r) {{ double t = time_{label}_{short}"
-                        f"({ROUND_CALLS}); if (t < best) best = t; }}"
-                        f' printf("time {label} {short} %.3f\\n", best);')
+        labels = ("general", "folded") + (("no_trig",) if trig[short] else ())
+        body.append(f" {{ double (*f[{len(labels)}])(long) = {{{', '.join(f'time_{lb}_{short}' for lb in labels)}}};"
+                    f" double lo[{len(labels)}];"
+                    f" for (j = 0; j < {len(labels)}; ++j) lo[j] = INFINITY;"
+                    f" for (r = 0; r < {ROUNDS}; ++r) for (j = 0; j < {len(labels)}; ++j) {{"
+                    f" double t = f[j]({ROUND_CALLS}); if (t < lo[j]) lo[j] = t; }}"
+                    + "".join(f' printf("time {lb} {short} %.3f\\n", lo[{j}]);' for j, lb in enumerate(labels))
+                    + " }")
     body.append(" return 0; }")
     return "\n".join(lines + body) + "\n", timed
 
@@ -215,7 +227,7 @@ def time_vehicle(key: str, paper: str, tmp: Path) -> dict:
             raise AssertionError(f"{key}_{short} differs from {paper}_{short} by {checks[short]:.3e} (relative)")
         g, f = best["general", short], best["folded", short]
         out[short] = {"general_ns": round(g, 2), "folded_ns": round(f, 2), "ratio": round(f / g, 3),
-                      "agreement": checks[short], "target": TARGETS.get(short)}
+                      "agreement": checks[short], "target": TARGETS.get(short), "folded_trig": calls_trig(key, short)}
         if ("no_trig", short) in best:
             trig = g - best["no_trig", short]
             out[short] |= {"general_no_trig_ns": round(best["no_trig", short], 2), "trig_ns": round(trig, 2),
@@ -224,7 +236,7 @@ def time_vehicle(key: str, paper: str, tmp: Path) -> dict:
 
 
 def m4_sizes(key: str, paper: str, tmp: Path) -> dict:
-    def sections(src: Path) -> tuple[int, int]:
+    def sections(src: Path) -> tuple[int, int, dict[str, int]]:
         obj = tmp / f"{src.stem}_m4.o"
         run(["arm-none-eabi-gcc", *M4, "-I", str(GENERATED / "include"), "-c", str(src), "-o", str(obj)])
         text = rodata = 0
@@ -234,18 +246,116 @@ def m4_sizes(key: str, paper: str, tmp: Path) -> dict:
                 text += int(parts[1])
             elif parts and parts[0].startswith(".rodata"):
                 rodata += int(parts[1])
-        return text, rodata
+        symbols = {}
+        for line in run(["arm-none-eabi-nm", "-S", "-t", "d", str(obj)]).splitlines():
+            parts = line.split()
+            if len(parts) == 4 and parts[2] in ("t", "T"):
+                symbols[parts[3]] = int(parts[1])
+        return text, rodata, symbols
 
-    gt, gr = sections(GENERATED / "src" / f"{paper}.c")
-    ft, fr = sections(GENERATED / "src" / f"{key}.c")
+    gt, gr, gs = sections(GENERATED / "src" / f"{paper}.c")
+    ft, fr, fs = sections(GENERATED / "src" / f"{key}.c")
     return {"general_text": gt, "general_rodata": gr, "folded_text": ft, "folded_rodata": fr,
-            "ratio": round(ft / gt, 3), "target": 0.5}
+            "ratio": round(ft / gt, 3), "target": 0.5, "general_symbols": gs, "folded_symbols": fs}
+
+
+def machine() -> str:
+    cpu = platform.processor() or platform.machine()
+    for line in Path("/proc/cpuinfo").read_text().splitlines() if Path("/proc/cpuinfo").exists() else []:
+        if line.startswith("model name"):
+            cpu = line.split(":", 1)[1].strip()
+            break
+    tools = [f"gcc {run(['gcc', '-dumpfullversion']).strip()}"]
+    if shutil.which("arm-none-eabi-gcc"):
+        tools.append(f"arm-none-eabi-gcc {run(['arm-none-eabi-gcc', '-dumpfullversion']).strip()}")
+    return f"{cpu} ({', '.join(tools)})"
+
+
+def load_average() -> str:
+    return f"{', '.join(f'{x:.2f}' for x in os.getloadavg())} (1, 5, 15 min) on {os.cpu_count()} cores"
+
+
+def report(results: dict, loads: tuple[str, str], rounds: int, runs: int) -> str:
+    """The section "## C folded for one vehicle", every number from this run."""
+    lines = ["## C folded for one vehicle", "",
+             f"Written by `python benchmarks/folded.py` (one run measures everything below) on "
+             f"{time.strftime('%Y-%m-%d', time.gmtime())} on {machine()}. Load average at the start {loads[0]}; "
+             f"at the end {loads[1]}.", "",
+             "Each folded function (`generated/c/src/<vehicle>.c`) against the general function it stands for, "
+             "called with the vehicle's parameter struct (the same doubles the folded library has as "
+             f"constants), at the same {POINTS} admissible inputs about the vehicle's hover in turn, double, "
+             f"gcc `{' '.join(CFLAGS)}`, both validated as published. A function's timers alternate: each of "
+             f"{rounds} rounds ({ROUND_CALLS} calls each, on the thread's CPU-time clock) times every one of "
+             f"them once in turn, each keeps its best round, and the best of {runs} process(es) is taken. Before "
+             "the timing every folded output is checked against the general one at every input (within 1e-12 "
+             "of its size plus a millionth of the function's largest output; the run stops otherwise). Beside "
+             "them, for each general function that calls sin or cos, the same general source with every such "
+             "call replaced by its argument: the general time less that is what the C library's sine and "
+             "cosine take in it. `.text`: each source's Cortex-M4 float build (`" + " ".join(M4[:6]) + "`, "
+             "the size-optimised build), the whole source and each function's symbol (`arm-none-eabi-nm -S`); "
+             "the folded library's constants (E, E^-1, ...) are in `.rodata`.", "",
+             "Targets (issue 15): the folded averaged wrench and its Jacobian at most 0.7 times the general "
+             "functions' time; the folded set's Cortex-M4 `.text` at most half the general set's."]
+    for key, entry in results.items():
+        timing, m4 = entry["timing"], entry["cortex_m4"]
+        oks = [t["ratio"] <= t["target"] for t in timing.values() if t["target"] is not None]
+        if not isinstance(m4, str):
+            oks.append(m4["ratio"] <= m4["target"])
+        verdict = ("both targets met" if all(oks) else "both targets missed" if not any(oks)
+                   else f"{sum(oks)} of {len(oks)} targets met")
+        lines += ["", f"### {key} ({entry['paper']}, `vehicles/{key}.toml`): {verdict}", "",
+                  "| function | general ns | folded ns | ratio | target | general without sin and cos, ns | "
+                  "sin and cos, ns | their share of the general time | the folded source calls sin or cos |",
+                  "| --- | ---: | ---: | ---: | --- | ---: | ---: | ---: | --- |"]
+        for short, t in timing.items():
+            target = "" if t["target"] is None else \
+                f"<= {t['target']} {'met' if t['ratio'] <= t['target'] else 'missed'}"
+            trig = (f"{t['general_no_trig_ns']:.2f} | {t['trig_ns']:.2f} | {t['trig_share']:.3f}"
+                    if "trig_ns" in t else "none called | | ")
+            lines.append(f"| {short} | {t['general_ns']:.2f} | {t['folded_ns']:.2f} | {t['ratio']:.3f} | {target} | "
+                         f"{trig} | {'yes' if t['folded_trig'] else 'no'} |")
+        floors = [f"`{short}` {t['trig_share']:.3f}" for short, t in timing.items()
+                  if t["target"] is not None and "trig_ns" in t and t["folded_trig"]]
+        if floors:
+            lines += ["", "Where the folded function still calls sin or cos, their share of the general time is "
+                      "a floor under its ratio while the arguments are inputs (folding removes only the calls of "
+                      "parameters): " + ", ".join(floors) + "."]
+        if isinstance(m4, str):
+            lines += ["", f"Cortex-M4 `.text`: {m4}."]
+            continue
+        ok = m4["ratio"] <= m4["target"]
+        lines += ["", f"Cortex-M4 `.text`: general set (`{entry['paper']}.c`) {m4['general_text']} bytes, folded set "
+                  f"(`{key}.c`) {m4['folded_text']} bytes, ratio {m4['ratio']:.3f} (<= {m4['target']} "
+                  f"{'met' if ok else 'missed'}); `.rodata` {m4['general_rodata']} bytes general, "
+                  f"{m4['folded_rodata']} folded. Per function (the public functions' symbols; the static "
+                  "helpers apart):", "",
+                  "| function | general [B] | folded [B] | folded / general |", "| --- | ---: | ---: | ---: |"]
+        gp, fp = f"flapsym_{entry['paper']}_", f"flapsym_{key}_"
+        gs, fs = m4["general_symbols"], m4["folded_symbols"]
+        for name in sorted((n for n in gs if n.startswith(gp)), key=lambda n: -gs[n]):
+            short = name.removeprefix(gp)
+            f = fs.get(fp + short)
+            lines.append(f"| `{short}` | {gs[name]} | {f if f is not None else 'constants'} | "
+                         f"{f'{f / gs[name]:.2f}' if f is not None else '-'} |")
+        helpers = lambda syms, prefix: ", ".join(  # noqa: E731
+            f"`{n}` {v}" for n, v in sorted(syms.items(), key=lambda kv: -kv[1]) if not n.startswith(prefix))
+        lines += [f"| static helpers | {sum(v for n, v in gs.items() if not n.startswith(gp))} | "
+                  f"{sum(v for n, v in fs.items() if not n.startswith(fp))} | |",
+                  f"| whole set (`.text`) | {m4['general_text']} | {m4['folded_text']} | {m4['ratio']:.3f} |", "",
+                  f"Static helpers: general {helpers(gs, gp) or 'none'}; folded {helpers(fs, fp) or 'none'}."]
+    return "\n".join(lines) + "\n"
 
 
 def main(argv=None) -> int:
+    global ROUNDS, RUNS
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", type=Path, help="also write the results to this file")
+    parser.add_argument("--no-write", action="store_true", help="print the section instead of writing it")
+    parser.add_argument("--rounds", type=int, default=ROUNDS, help=f"rounds a process (default {ROUNDS})")
+    parser.add_argument("--runs", type=int, default=RUNS, help=f"processes (default {RUNS})")
     args = parser.parse_args(argv)
+    ROUNDS, RUNS = args.rounds, args.runs
+    start = load_average()
     results = {}
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)
@@ -257,11 +367,11 @@ def main(argv=None) -> int:
             else:
                 entry["cortex_m4"] = "skipped: arm-none-eabi-gcc not installed"
             results[key] = entry
-    print(f"load average {os.getloadavg()[0]:.2f} (1 min) on {os.cpu_count()} cores")
+    print(f"load average {load_average()}")
     met = True
     for key, entry in results.items():
         print(f"\n{key} ({entry['paper']} folded), gcc {' '.join(CFLAGS)}, ns per call (best of {RUNS} runs x "
-              f"{ROUNDS} rounds):")
+              f"{ROUNDS} alternating rounds):")
         print(f"{'function':28} {'general':>10} {'folded':>10} {'ratio':>7} {'sin/cos':>8} {'share':>6}  target")
         for short, t in entry["timing"].items():
             ok = t["target"] is None or t["ratio"] <= t["target"]
@@ -284,6 +394,11 @@ def main(argv=None) -> int:
         args.json.write_text(json.dumps(results, indent=2))
     # a missed target is printed, not a failure (as the other benchmarks): `make benchmark` runs on
     print(f"\ntargets: {'all met' if met else 'some MISSED (above)'}")
+    text = report(results, (start, load_average()), ROUNDS, RUNS)
+    if args.no_write:
+        print("\n" + text)
+    else:
+        print(f"wrote {write_section(text)}")
     return 0
 
 
