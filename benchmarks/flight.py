@@ -3,8 +3,10 @@ functions (simulator: CasADi's CVODES on generated/casadi/<paper>_flight_dynamic
 interval between kinks) against the approach a user takes without flapsym: SciPy's solve_ivp (DOP853) on a
 lambdify-ed right-hand side of the same SymPy model (derivation/<paper>/flight.py, lambdify with cse,
 NumPy), at the same tolerance, given the same help (split at the same kinks, the same evaluation inside
-each interval, the same quaternion projection at its end), from the same state and inputs. Both answers
-are compared; then the time of `flapsym simulate` for each scenario, a fresh process each.
+each interval, the same quaternion projection at its end), from the same state and inputs, over the same
+wingbeats. Both final states are compared, and the run stops (exit 1, nothing written) if they differ by
+more than the bound agreement_bound derives from the tolerance; then the time of `flapsym simulate` for
+each scenario, a fresh process each.
 
 Results go to BENCHMARKS.md under "## Flight simulation" (the section is replaced, the rest kept).
 
@@ -38,6 +40,16 @@ from sections import write_section  # noqa: E402
 PAPERS = ("doman2009", "schenato2003")
 TARGET = 20.0  # the issue's: at least 20 times the peer's wingbeats per second
 ROUNDS = 3
+WINGBEATS = 50  # both sides; the peer's doman2009 flight then takes 7-22 s a round (2.3-6.9 wingbeats/s measured)
+# More steps than the two solvers take together in a wingbeat (CVODES about 280 in doman2009 and 90 in
+# schenato2003, DOP853 about 45 and 13: its evaluations a wingbeat over its 12 a step).
+STEPS_PER_WINGBEAT = 1000
+
+
+def agreement_bound(tol: float, wingbeats: int) -> float:
+    """How far the two final states may differ, relative, per block: each solver keeps each step's local
+    error within tol, and the bound adds up every step's of both, as if the flight amplified none."""
+    return tol * STEPS_PER_WINGBEAT * wingbeats
 
 
 def peer_rhs(paper: str):
@@ -69,7 +81,7 @@ def fly_peer(c, fn, x0, u, t_end: float, tol: float) -> tuple[np.ndarray, int]:
     return x, evaluations
 
 
-def measure(paper: str, wingbeats: int, peer_wingbeats: int, tol: float) -> dict:
+def measure(paper: str, wingbeats: int, tol: float) -> dict:
     c = craft(paper, load(model(paper).default_vehicle))
     u = c.inputs(c.flight.open_loop_offset)
     ours = integrate.dynamics(c, averaged=False, tol=tol)
@@ -82,21 +94,20 @@ def measure(paper: str, wingbeats: int, peer_wingbeats: int, tol: float) -> dict
     ours_s, peer_s = [], []
     for _ in range(ROUNDS):
         start = time.process_time()
-        integrate.fly(c, ours, c.x_hover, u, wingbeats * c.period)
+        _, xs = integrate.fly(c, ours, c.x_hover, u, wingbeats * c.period)
         ours_s.append(time.process_time() - start)
         start = time.process_time()
-        x_peer, nfev = fly_peer(c, fn, c.x_hover, u, peer_wingbeats * c.period, tol)
+        x_peer, nfev = fly_peer(c, fn, c.x_hover, u, wingbeats * c.period, tol)
         peer_s.append(time.process_time() - start)
-    ours_rate, peer_rate = wingbeats / min(ours_s), peer_wingbeats / min(peer_s)
-    _, xs_short = integrate.fly(c, ours, c.x_hover, u, peer_wingbeats * c.period)
-    x_ours = xs_short[-1]
+    ours_rate, peer_rate = wingbeats / min(ours_s), wingbeats / min(peer_s)
+    x_ours = xs[-1]
     blocks = {"position": slice(0, 3), "velocity": slice(3, 6), "quaternion": slice(6, 10), "rate": slice(10, 13)}
     agreement = {k: float(np.linalg.norm(x_ours[r] - x_peer[r]) / max(np.linalg.norm(x_peer[r]), 1e-300))
                  for k, r in blocks.items()}
     return {"paper": paper, "vehicle": c.name, "period_ms": c.period * 1e3, "ours": ours_rate, "peer": peer_rate,
-            "ratio": ours_rate / peer_rate, "wingbeats": wingbeats, "peer_wingbeats": peer_wingbeats,
-            "peer_evaluations_per_wingbeat": nfev / peer_wingbeats, "lambdify_s": lambdify_s,
-            "agreement": agreement, "tol": tol}
+            "ratio": ours_rate / peer_rate, "wingbeats": wingbeats,
+            "peer_evaluations_per_wingbeat": nfev / wingbeats, "lambdify_s": lambdify_s,
+            "agreement": agreement, "tol": tol, "bound": agreement_bound(tol, wingbeats)}
 
 
 def simulate_time(paper: str, scenario: str, *extra: str) -> tuple[float, float]:
@@ -132,8 +143,8 @@ def machine() -> str:
 
 def report(results: list[dict], sims: dict, loads) -> str:
     lines = ["## Flight simulation", "",
-             f"Measured by `python benchmarks/flight.py` on {machine()}. Load average at the start "
-             f"{loads[0]}; at the end {loads[1]}.", "",
+             f"Written by `python benchmarks/flight.py` on {time.strftime('%Y-%m-%d', time.gmtime())} on {machine()}. "
+             f"Load average at the start {loads[0]}; at the end {loads[1]}.", "",
              "Wingbeats of the instantaneous 6-DOF model simulated per second of the process's CPU time (each "
              f"side's best of {ROUNDS} rounds, the two in alternation; the vehicle files' vehicles at "
              "their hover trim plus the open-loop input offset, from rest at the hover attitude). Ours: "
@@ -142,8 +153,11 @@ def report(results: list[dict], sims: dict, loads) -> str:
              "`solve_ivp` (DOP853) on the same SymPy model lambdify-ed (NumPy, cse), given the same kinks, "
              "the same evaluation of each interval's ends just inside it, the same quaternion projection. "
              "Both at absolute and relative tolerance "
-             f"{results[0]['tol']:g}; agreement is the relative difference of the two final states after the "
-             "peer's run, per block of the state.", "",
+             f"{results[0]['tol']:g}, over the same {results[0]['wingbeats']} wingbeats. Agreement is the "
+             "relative difference of the two final states, per block of the state; the run stops, writing "
+             f"nothing, if a block differs by more than {results[0]['bound']:.0e} (the tolerance times "
+             f"{STEPS_PER_WINGBEAT} steps a wingbeat, more than the two solvers take together, times the "
+             "wingbeats: every step's local error of both added up, as if the flight amplified none).", "",
              "| paper | T [ms] | ours [wingbeats/s] | peer [wingbeats/s] | ratio | target (>= 20) | peer's "
              "evaluations per wingbeat | agreement (position, velocity, quaternion, rate) |",
              "| --- | ---: | ---: | ---: | ---: | --- | ---: | --- |"]
@@ -152,9 +166,8 @@ def report(results: list[dict], sims: dict, loads) -> str:
         lines.append(f"| {r['paper']} | {r['period_ms']:.3g} | {r['ours']:.0f} | {r['peer']:.2f} | {r['ratio']:.0f} | "
                      f"{'met' if r['ratio'] >= TARGET else 'missed'} | {r['peer_evaluations_per_wingbeat']:.0f} | "
                      f"{agree} |")
-    lines += ["", "Ours over " + ", ".join(f"{r['wingbeats']}" for r in results) + " wingbeats, the peer over "
-              + ", ".join(f"{r['peer_wingbeats']}" for r in results) + " (the peer's lambdify took "
-              + ", ".join(f"{r['lambdify_s']:.1f} s" for r in results) + ", not counted).", "",
+    lines += ["", "The peer's lambdify took " + ", ".join(f"{r['lambdify_s']:.1f} s" for r in results)
+              + " (" + ", ".join(r["paper"] for r in results) + "), not counted.", "",
               "`flapsym simulate`, wall and CPU time (a fresh process each, loading and compiling the generated "
               "functions; open loop: all four periods; hover: two perturbations at three periods and the batch "
               "of 100, `--jobs 2` the two groups in two processes; target under a minute each; on a shared "
@@ -168,13 +181,29 @@ def report(results: list[dict], sims: dict, loads) -> str:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--no-write", action="store_true", help="print the section instead of writing it")
-    parser.add_argument("--wingbeats", type=int, default=50, help="wingbeats of our run (the peer runs a tenth)")
+    parser.add_argument("--wingbeats", type=int, default=WINGBEATS,
+                        help=f"wingbeats each side flies (default {WINGBEATS})")
+    parser.add_argument("--no-simulate", action="store_true",
+                        help="skip the `flapsym simulate` times (with --no-write: a quick check of the rest)")
     args = parser.parse_args(argv)
+    if args.no_simulate and not args.no_write:
+        parser.error("--no-simulate leaves the section's simulate table out: use it with --no-write")
     loads = [" ".join(f"{x:.2f}" for x in os.getloadavg())]
-    results = [measure(p, args.wingbeats, max(args.wingbeats // 10, 2), integrate.TOLERANCE) for p in PAPERS]
+    results = []
+    for paper in PAPERS:
+        r = measure(paper, args.wingbeats, integrate.TOLERANCE)
+        results.append(r)
+        print(f"{paper}: ours {r['ours']:.1f}, peer {r['peer']:.2f} wingbeats/s, ratio {r['ratio']:.1f}; agreement "
+              + ", ".join(f"{k} {v:.1e}" for k, v in r["agreement"].items()) + f" (bound {r['bound']:.0e})",
+              flush=True)
+        if not all(v <= r["bound"] for v in r["agreement"].values()):
+            print(f"{paper}: ours and the peer differ by more than {r['bound']:.0e} (relative): nothing written",
+                  file=sys.stderr)
+            return 1
     from flapsym.cli.simulate import SCENARIOS
 
-    runs = [(p, s) for p in PAPERS for s in SCENARIOS] + [(p, "hover", "--jobs", "2") for p in PAPERS]
+    runs = [] if args.no_simulate else \
+        [(p, s) for p in PAPERS for s in SCENARIOS] + [(p, "hover", "--jobs", "2") for p in PAPERS]
     sims = {run: simulate_time(*run) for run in runs}
     loads.append(" ".join(f"{x:.2f}" for x in os.getloadavg()))
     text = report(results, sims, loads)
