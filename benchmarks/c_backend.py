@@ -7,7 +7,8 @@ One run measures, for every function of doman2009 and of schenato2003:
   CasADi's cse, generated with its code generator and compiled with the same flags) and against wrenfold's
   and SymForce's C++ of the same expressions (peers.py; g++ -O2, each behind an extern "C" wrapper taking
   plain arrays, checked against CasADi's outputs first), against ours with the NULL and overflow checks
-  removed and with every check removed (what the checks cost), and against lambdify/NumPy (one call with
+  removed and with every check removed (what the checks cost; both compared with ours validated at every
+  point first, the same bytes or the run stops), and against lambdify/NumPy (one call with
   Python floats, and per point over a vector of points); the targets of issue 15 against the fastest peer
   (peer_report.py);
 - arithmetic operation counts of every source, counted the same way (count_operations below);
@@ -331,6 +332,9 @@ RUNS = 3
 
 # Timed beside ours, each under its own function names: ours with some checks removed.
 VARIANTS = (("unchecked", without_checks), ("inputs", input_checks_only))
+# The variants that only delete checks: at the benchmark's points (all admissible) each must give ours'
+# outputs bit for bit, or their times are not of the same arithmetic and the run stops.
+SAME_OUTPUTS = ("unchecked", "inputs")
 
 
 class Timing(NamedTuple):
@@ -373,8 +377,8 @@ def bench_source(b: Bench, entries: list[str], functions: dict) -> str:
     function, `check <name> <entry> <largest difference>` from CasADi's outputs over every point
     (relative, as AGREEMENT)."""
     prefix = f"flapsym_{b.paper}_"
-    lines = ["#define _POSIX_C_SOURCE 199309L", "#include <math.h>", "#include <stdio.h>", "#include <time.h>",
-             f'#include "flapsym/{b.paper}.h"', '#include "casadi_double.h"', '#include "points.h"',
+    lines = ["#define _POSIX_C_SOURCE 199309L", "#include <math.h>", "#include <stdio.h>", "#include <string.h>",
+             "#include <time.h>", f'#include "flapsym/{b.paper}.h"', '#include "casadi_double.h"', '#include "points.h"',
              "static volatile double sink;",
              f"static double now(void) {{ struct timespec ts; clock_gettime({CLOCK}, &ts);"
              " return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec; }",
@@ -392,6 +396,17 @@ def bench_source(b: Bench, entries: list[str], functions: dict) -> str:
                          f" {prefix}params q; int status = 0; t0 = now();"
                          f" for (i = 0; i < n; ++i) {{ int k = (int)(i & (NPOINTS - 1)); status |= {fn_call}"
                          f" acc += {acc}; }} sink = acc + status; (void)q; return (now() - t0) / (double)n; }}")
+        # a check-deleting variant against ours at every point: how many points ours refused (none should
+        # be: the points are admissible) and how many the variant answered with other bytes (outputs or
+        # status); both buffers start from the same bytes, so outputs a function leaves alone compare equal
+        for label in SAME_OUTPUTS:
+            lines.append(f"static void same_{label}_{name}(long *refused, long *differ) {{ flapsym_real o[64], ref[64];"
+                         f" {prefix}params q, qref; int k, status, mine; *refused = 0; *differ = 0;"
+                         f" for (k = 0; k < NPOINTS; ++k) {{ memset(o, 0, sizeof o); memset(&q, 0, sizeof q);"
+                         f" status = {call} memcpy(ref, o, sizeof o); qref = q; memset(o, 0, sizeof o);"
+                         f" memset(&q, 0, sizeof q); mine = {call.replace(prefix, f'{label}_')}"
+                         f" if (status != 0) ++*refused; else if (mine != 0 || memcmp(o, ref, sizeof o) != 0"
+                         f" || memcmp(&q, &qref, sizeof q) != 0) ++*differ; }} }}")
         args = b.casadi_args[name]
         lines.append(f"static double time_casadi_{name}(long n) {{ long i; double acc = 0, t0; double o[64];"
                      f" const double *arg[{len(args)}]; double *res[1]; casadi_int sz_arg, sz_res, sz_iw, sz_w;"
@@ -429,6 +444,8 @@ def bench_source(b: Bench, entries: list[str], functions: dict) -> str:
              for name, (_, array, fields) in b.structs.items()]
     body.append("}")
     body += [f'printf("check {name} {entry} %.3g\\n", check_{entry}_{name}());' for name in b.names for entry in entries]
+    body += [f'{{ long refused, differ; same_{label}_{name}(&refused, &differ);'
+             f' printf("same {name} {label} %ld %ld\\n", refused, differ); }}' for name in b.names for label in SAME_OUTPUTS]
     order = ["ours", "casadi"] + [label for label, _ in VARIANTS] + entries
     for name in b.names:
         body.append(f"{{ timer f[{m}] = {{" + ", ".join(f"time_{label}_{name}" for label in order) + "}; best(f, lo);"
@@ -471,7 +488,7 @@ def time_c(b: Bench, tmp: Path) -> dict[str, Timing]:
         run(["gcc", *CFLAGS, *extra, "-I", str(GENERATED / "include"), "-I", str(d), "-c", str(src), "-o", str(obj)])
         objs.append(str(obj))
     run(["g++" if cxx else "gcc", *objs, "-o", str(d / "bench"), "-lm"])
-    best, disagree = {}, set()
+    best, disagree, unlike = {}, set(), set()
     for _ in range(RUNS):
         for line in run([str(d / "bench")]).splitlines():
             if line.startswith("check "):
@@ -479,8 +496,18 @@ def time_c(b: Bench, tmp: Path) -> dict[str, Timing]:
                 if not float(worst) <= AGREEMENT:
                     disagree.add(f"{entry} {name}: {worst}")
                 continue
+            if line.startswith("same "):
+                _, name, label, refused, differ = line.split()
+                if int(refused) or int(differ):
+                    unlike.add(f"{label} {name}: ours refused {refused} of {POINTS} points, the variant gave other "
+                               f"bytes at {differ}")
+                continue
             name, *ns = line.split()
             best[name] = [min(a, float(x)) for a, x in zip(best.get(name, [math.inf] * len(ns)), ns)]
+        if unlike:  # stop after the first process: its times are not of the same outputs
+            raise RuntimeError(f"{b.paper}: the check-deleting variants differ from ours: " + "; ".join(sorted(unlike)))
+    print(f"{b.paper}: ours with checks removed ({', '.join(SAME_OUTPUTS)}) gave ours' status and output bytes at "
+          f"every one of the {POINTS} points, every function, in each of {RUNS} processes", flush=True)
     if disagree:
         raise RuntimeError(f"{b.paper}: C++ peers differ from CasADi's outputs by more than {AGREEMENT}: "
                            + "; ".join(sorted(disagree)))
@@ -847,7 +874,9 @@ def timing_method() -> str:
             f"is not charged the time the thread waited for the core); the program runs {RUNS} times, a process "
             "each, and every timer keeps its best round of all. Before the timing, every C++ peer's outputs are "
             f"checked against CasADi's at every input set (each within {AGREEMENT:g} times its size plus a "
-            "millionth of the function's largest output). Bessel J1: ours by "
+            "millionth of the function's largest output), and ours with checks removed (both variants below) "
+            "against ours validated: the same status and the same output bytes at every input set, every one "
+            "of which ours accepts (the run stops otherwise). Bessel J1: ours by "
             "Estrin's scheme, every peer by the same series (the same terms) by Horner's rule, in its own "
             "terms.")
 
@@ -855,8 +884,8 @@ def timing_method() -> str:
 def report(timing, lamb, ops, sizes, schenato: dict, loads: tuple[str, str]) -> str:
     results = {"doman2009": timing, "schenato2003": schenato["timing"]}
     lines = ["## C backend", "",
-             "Measured by `python benchmarks/c_backend.py` (one run measures everything below; `make benchmark` "
-             f"installs the peers, the `bench` extra) on {machine()}. Load average at the start of the run "
+             "Written by `python benchmarks/c_backend.py` (one run measures everything below; `make benchmark` "
+             f"installs the peers, the `bench` extra) on {time.strftime('%Y-%m-%d', time.gmtime())} on {machine()}. Load average at the start of the run "
              f"{loads[0]}; at the end {loads[1]}.", "",
              "Peers, each given the same SymPy model expressions as our generator (`model_functions`, "
              "`schenato_functions` in the script):", ""]
