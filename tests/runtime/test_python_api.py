@@ -27,13 +27,17 @@ from flapsym.derivation.schenato2003 import exports as schenato2003_exports
 from test_casadi_backend import (DIGITS, FLIGHT, MODEL_TOLERANCE, SPECS, _mp_args, random_inputs, reference,
                                  relative_error, saved, spec_inputs)
 from test_exports import VALID, _python_values, boundary_cases
+from doman2009_reference import average_scale as doman2009_average_scale, lever as doman2009_lever
+from schenato2003_reference import half_stroke_rates as schenato2003_half_stroke_rates
+from schenato2003_reference import wing_force as schenato2003_wing_force
 
 ROOT = Path(__file__).resolve().parents[2]
 DECLARED = {"doman2009": doman2009_exports.exports(), "schenato2003": schenato2003_exports.exports()}
 MODULES = {"doman2009": flapsym.doman2009, "schenato2003": flapsym.schenato2003}
 FUNCTIONS = [(paper, f.name) for paper, d in sorted(DECLARED.items()) for f in d.functions]
 # the flight dynamics take a body and a state: their C is checked against the model in tests/codegen/backends/c/test_c_flight.py,
-# and here against the saved CasADi functions (checked against the model in tests/simulator/test_flight.py)
+# and here against the saved CasADi functions (checked against the model in test_casadi_backend.py's
+# test_saved_flight_dynamics_match_model)
 MODEL_FUNCTIONS = [(p, n) for p, n in FUNCTIONS if f"{p}_{n}" not in FLIGHT]
 POINTS = 25
 
@@ -85,6 +89,225 @@ def test_api_matches_the_model_at_many_points_in_one_call(paper, name):
             assert value.shape[0] == POINTS
             worst = max(worst, relative_error(out, np.asarray(value[k], dtype=float).reshape(ref.shape), ref))
     assert worst <= MODEL_TOLERANCE, f"{paper}.{name}: max relative error {worst:.2e}"
+
+
+# ------------------------------------------------------------------------------ at the domains' edges
+
+# The C tests' edges (test_c_backend.py's and test_c_schenato2003.py's params() and wing() in double):
+# |delta| 1e-9 of omega / 2 short of the split cycle's pole, rho 1e-9 from 0 and 1, A and A_0 at their
+# closed bounds (3 and pi/2) and near 0, eta and alpha near their bounds, kappa near -1, |gamma| = 1,
+# the extreme frequencies. Each case overrides the functions' valid inputs (test_exports.VALID).
+EDGE = 1 - 1e-9
+_DOMAN2009_WINGS = [(1e4, EDGE * 1e4 / 2), (1.0, -EDGE / 2), (700.0, EDGE * 350.0), (1e4, 0.0),
+                    (2 * math.pi * 30, -EDGE * math.pi * 30)]
+_SCHENATO2003_WINGS = [(1e-9, -1 + 1e-3, 1.0), (EDGE, 1.0, -1.0), (0.01, 0.0, 0.0), (0.99, -1 + 1e-3, -1.0),
+                       (0.5, 1.0, 1.0)]
+EDGE_CASES = {
+    "doman2009": [  # (p's edges, u's wings, geometry's edges)
+        ({"A": 3.0}, (0, 1), {"A": 3.0, "b": 0.99 * 0.015}),
+        ({"A": 1e-3, "eta": 1.55}, (1, 0), {"A": 1e-3, "alpha": 1e-6}),
+        ({"A": 2.5, "eta": -1.55, "alpha": 1e-3}, (2, 3), {"alpha": 1.5707, "eta": -1.55, "b": 0.01 * 0.015}),
+        ({"A": 3.0, "alpha": math.pi / 2 - 1e-3}, (3, 2), {"A": 3.0, "eta": 1.55}),
+        ({"A": 3.0, "eta": 1.55}, (4, 2), {"A": 2.5}),
+    ],
+    "schenato2003": [  # (p's edges, u's wings, geometry's edges)
+        ({"A_0": math.pi / 2, "T": 1e-3}, (0, 1), {"A_0": math.pi / 2, "T": 1e-3}),
+        ({"A_0": 1e-3, "T": 1.0}, (1, 0), {"A_0": 1e-3, "T": 1.0}),
+        ({"A_0": math.pi / 2, "T": 1.0}, (2, 3), {"A_0": math.pi / 2}),
+        ({"A_0": math.pi / 2}, (4, 0), {"A_0": math.pi / 2, "Q": 0.5}),
+        ({"A_0": 1e-3}, (3, 4), {"A_0": 1e-3, "T": 1.0}),
+    ],
+}
+# The C tests' double tolerance (about 5000 units of roundoff: room for the few hundred operations of the
+# longest function, not for a wrong term), times kappa for the time-dependent outputs.
+EDGE_TOLERANCE = 1e-12
+
+
+def _doman2009_rates(omega: float, delta: float) -> tuple[float, float, float, float]:
+    """(period, upstroke end, upstroke rate, downstroke rate) of one wing: the phase runs at omega - delta
+    until pi / (omega - delta), at omega (omega - delta) / (omega - 2 delta) after."""
+    return (2 * math.pi / omega, math.pi / (omega - delta), omega - delta,
+            omega * (omega - delta) / (omega - 2 * delta))
+
+
+def _schenato2003_rates(p: dict, rho: float, kappa: float) -> tuple[float, float, float, float]:
+    """(period, downstroke end, downstroke rate, upstroke rate): |phidot| = 2 A_0 (1 + kappa) / (rho T) on
+    the downstroke [0, rho T), / ((1 - rho) T) on the upstroke."""
+    down, up = schenato2003_half_stroke_rates(p, rho, kappa)
+    return p["T"], rho * p["T"], down, up
+
+
+def _wings(paper: str, inputs: dict) -> list[tuple[float, float, float, float]]:
+    """Each wing's (period, switch, rate before the switch, rate after) at inputs."""
+    if paper == "doman2009":
+        if "u" not in inputs:
+            return [_doman2009_rates(inputs["omega"], inputs["delta"])]
+        u = inputs["u"]
+        return [_doman2009_rates(u[0], u[1]), _doman2009_rates(u[2], u[3])]
+    if "u" not in inputs:
+        return [_schenato2003_rates(inputs["p"], inputs["rho"], inputs["kappa"])]
+    u = inputs["u"]
+    return [_schenato2003_rates(inputs["p"], u[0], u[1]), _schenato2003_rates(inputs["p"], u[3], u[4])]
+
+
+def _clear(wings, t: float) -> bool:
+    """t is clear of every wing's switches by a thousand times the rounding of t mod its period: the
+    half-stroke it lies in is not in doubt."""
+    for period, switch, _, _ in wings:
+        tau = math.fmod(t, period) % period
+        if min(tau, abs(tau - switch), period - tau) <= 1e3 * 2.0**-52 * (abs(t) + period):
+            return False
+    return True
+
+
+def _edge_times(paper: str, inputs: dict) -> list[float]:
+    """The middle of each half-stroke of each wing, in the first wingbeat, three later and one before 0,
+    those clear of every wing's switches (at least one of each half-stroke of each wing)."""
+    wings, times = _wings(paper, inputs), []
+    for period, switch, _, _ in wings:
+        for middle in (switch / 2, (switch + period) / 2):
+            clear = [t for t in (middle, middle + 3 * period, middle - period) if _clear(wings, t)]
+            assert clear, f"no time in the middle of a half-stroke clear of the switches at {inputs}"
+            times += clear
+    return times
+
+
+def _local_rates(paper: str, inputs: dict, t: float) -> list[tuple[float, float]]:
+    """Each wing's (rate of the half-stroke t lies in, period)."""
+    wings = _wings(paper, inputs)
+    assert _clear(wings, t), f"t = {t!r} is at a switch of {inputs}"
+    return [(before if math.fmod(t, period) % period < switch else after, period)
+            for period, switch, before, after in wings]
+
+
+def _time_scales(paper: str, name: str, inputs: dict, values: list[float]) -> tuple[list[float], float]:
+    """The C tests' natural scales and kappa of the time-dependent outputs, with each wing's rate that of the
+    half-stroke t lies in (not the faster of the two: at the edges one is 1e9 times the other, and would
+    leave the other half-stroke unchecked)."""
+    p, t = inputs["p"], inputs["t"]
+    rates = _local_rates(paper, inputs, t)
+    kappa = max(1.0, max(rate * (abs(t) + period) for rate, period in rates))  # the phase's condition in t
+    if paper == "doman2009":
+        k = (p["k_L"] + p["k_D"]) * p["A"] ** 2
+        if name == "stroke":
+            return [p["A"] + abs(p["eta"]), p["A"] * rates[0][0]], kappa
+        force = k * sum(rate**2 for rate, _ in rates)
+        return [force] * 3 + [force * doman2009_lever(p)] * 3, kappa
+    if name == "stroke":
+        size = p["A_0"] * (abs(inputs["gamma"]) + 1 + inputs["kappa"])
+        return [size, rates[0][0]], max(1.0, rates[0][0] * (abs(t) + p["T"]) / size)
+    force = p["F"] * sum(rate**2 for rate, _ in rates)
+    return [force] * 3 + [force * p["L"]] * 3, kappa
+
+
+def _edge_inputs(paper: str, name: str) -> list[dict]:
+    """The function's inputs (as the C tests pass them) at every edge case, and at each of _edge_times."""
+    valid, wings = VALID[paper][name], {"doman2009": _DOMAN2009_WINGS, "schenato2003": _SCHENATO2003_WINGS}[paper]
+    out = []
+    for p_edges, (left, right), geometry_edges in EDGE_CASES[paper]:
+        inputs = {k: (dict(v) if isinstance(v, dict) else v) for k, v in valid.items()}
+        if "p" in inputs:
+            inputs["p"].update(p_edges)
+        if "geometry" in inputs:
+            inputs["geometry"].update(geometry_edges)
+        if "u" in inputs:
+            inputs["u"] = [*wings[left], *wings[right]]
+        elif name == "stroke":
+            inputs.update(dict(zip(("omega", "delta") if paper == "doman2009" else ("rho", "kappa", "gamma"),
+                                   wings[left])))
+        if "t" in inputs:
+            out += [{**inputs, "t": t} for t in _edge_times(paper, inputs)]
+        else:
+            out.append(inputs)
+    return out
+
+
+def _scales(paper: str, name: str, inputs: dict, values: list[float]) -> tuple[list[float], float, float]:
+    """(natural scales, kappa, conditioning of E) of the function's outputs at inputs: the C tests' (their
+    docstrings define them; written out here so that the model's values come from the evaluators the test
+    above has made already), the time-dependent ones from _time_scales."""
+    if "t" in inputs:
+        return (*_time_scales(paper, name, inputs, values), 1.0)
+    p, u = inputs.get("p"), inputs.get("u")
+    if name == "params_from_geometry":  # products and copies: each field against its own size
+        return [max(abs(v), 1e-300) for v in values], 1.0, 1.0
+    if paper == "doman2009":
+        if name == "average_wrench":
+            force = sum(doman2009_average_scale(p, u))
+            return [force] * 3 + [force * doman2009_lever(p)] * 3, 1.0, 1.0
+        if name == "average_wrench_jacobian":  # each wing's average over its distance to the pole
+            per_wing, dist = doman2009_average_scale(p, u), [u[0] - 2 * abs(u[1]), u[2] - 2 * abs(u[3])]
+            return [per_wing[j // 2] / dist[j // 2] * (1 if i < 3 else doman2009_lever(p))
+                    for i in range(6) for j in range(4)], 1.0, 1.0
+        if name == "hover_trim":
+            return [values[0]] * 5, 1.0, 1.0
+        if name == "allocation":  # E against S_i / v_j, E^-1 relative to its own norm
+            ell, omega_0 = doman2009_lever(p), inputs["omega_0"]
+            S = (p["k_L"] + p["k_D"]) * p["A"] ** 2 * omega_0**2
+            rows, cols = [S, S, S * ell, S * ell, S * ell], [omega_0] * 4 + [ell]
+            inverse = values[25:]
+            c = max(1.0, max(abs(inverse[j * 5 + i]) * rows[i] / cols[j] for i in range(5) for j in range(5)))
+            return ([rows[i] / cols[j] for i in range(5) for j in range(5)]
+                    + [c * cols[j] / rows[i] for j in range(5) for i in range(5)]), 1.0, c
+    else:
+        if name == "average_wrench":
+            force = schenato2003_wing_force(p, u, 0) + schenato2003_wing_force(p, u, 1)
+            return [force] * 3 + [force * p["L"]] * 3, 1.0, 1.0
+        if name == "average_wrench_jacobian":  # each wing's average over the reach of the input
+            scales = []
+            for i in range(6):
+                for j in range(6):
+                    rho, kappa, gamma = u[3 * (j // 3):3 * (j // 3) + 3]
+                    reach = [min(rho, 1 - rho), 1 + kappa, 1 / p["A_0"]][j % 3]
+                    scales.append(schenato2003_wing_force(p, u, j // 3) * (1 if i < 3 else p["L"])
+                                  * max(1.0, p["A_0"] * (1 + kappa + abs(gamma))) / reach)
+            return scales, 1.0, 1.0
+        if name == "input_map":  # entries of a few at most: against the larger of 1 and their own size
+            return [max(1.0, abs(v)) for v in values], 1.0, 1.0
+        if name == "hover_trim":  # T; u (numbers of order one); p at the hover period
+            return [values[0]] + [1.0] * 6 + [max(abs(v), 1e-300) for v in values[7:]], 1.0, 1.0
+    raise KeyError(f"{paper}.{name}")
+
+
+def _edge_reference(paper: str, name: str, inputs: dict):
+    """(values, scales, kappa, conditioning) of the model at inputs (the interior test's evaluators, at
+    DIGITS digits at exactly these binary inputs)."""
+    spec, f = SPECS[f"{paper}_{name}"], DECLARED[paper].function(name)
+    ports = {k: (v if isinstance(v, list) else [v]) for k, v in _python_values(f, inputs).items()}
+    with mpmath.workdps(DIGITS):
+        values = [float(v) for r in reference(spec.function_name) for v in r(*_mp_args(spec, ports))]
+    return (values, *_scales(paper, name, inputs, values))
+
+
+@pytest.mark.parametrize("paper,name", MODEL_FUNCTIONS)
+def test_api_matches_the_model_at_the_domains_edges(paper, name):
+    """The C tests' edge cases, stacked and evaluated in one call (kernels.c's vectorised loops, or
+    points.c's calls of the C library), against the model at 40 digits: each output within
+    EDGE_TOLERANCE of its natural scale there (the C tests' scales; the time-dependent ones by the
+    rate of the half-stroke t lies in), times kappa."""
+    f = DECLARED[paper].function(name)
+    cases = _edge_inputs(paper, name)
+    references = [_edge_reference(paper, name, c) for c in cases]
+    if name == "allocation":  # a near-singular E (a large inverse) is the C singularity test's business
+        kept = [k for k, r in enumerate(references) if r[3] < 1e3]
+        assert len(kept) >= 3, "too few well-conditioned edge cases"
+        cases, references = [cases[k] for k in kept], [references[k] for k in kept]
+    values = [_python_values(f, c) for c in cases]
+    stacked = {i.name: np.array([v[i.name] for v in values], dtype=float) for i in f.inputs}
+    got = getattr(MODULES[paper], name)(**stacked)
+    got = got if isinstance(got, tuple) else (got,)
+    flat = np.column_stack([np.asarray(g, dtype=float).reshape(len(cases), -1) for g in got])
+    worst, worst_nudged = 0.0, 0.0
+    for k, (want, scales, kappa, _) in enumerate(references):
+        assert np.all(np.isfinite(flat[k])), (name, cases[k])
+        errors = np.abs(flat[k] - want) / np.asarray(scales) / kappa
+        worst = max(worst, float(errors.max()))
+        # the negative control: the values 1e-9 off (relative) at points like this one are caught
+        nudged = np.abs(flat[k] * (1 + 1e-9) - want) / np.asarray(scales) / kappa
+        worst_nudged = max(worst_nudged, float(nudged.max()))
+        assert errors.max() <= EDGE_TOLERANCE, \
+            f"{paper}.{name} at {cases[k]}: output {int(errors.argmax())} rel.err {errors.max():.2e} (over kappa {kappa:.1e})"
+    assert worst_nudged > EDGE_TOLERANCE, f"a 1e-9 error would pass: {worst_nudged:.1e}"
 
 
 @pytest.mark.parametrize("paper", sorted(DECLARED))
