@@ -370,7 +370,8 @@ def _mp_args(spec, values):
     return [mpmath.mpf(v) for port in spec.inputs for v in values[port.name]]
 
 
-# the flight dynamics take a state and a body: tests/simulator/test_flight.py checks them against the model
+# the flight dynamics take a state and a body, at tests/codegen/backends/c/test_c_flight.py's points:
+# test_saved_flight_dynamics_match_model checks them against the model there
 FLIGHT = {f"{p}_{n}" for p in PAPERS for n in ("flight_dynamics", "averaged_flight_dynamics")}
 
 
@@ -404,6 +405,42 @@ def test_saved_function_matches_model(name):
             value = np.array(got[out.name]).reshape(ref.shape)
             worst = max(worst, relative_error(out, value, ref))
     assert worst <= MODEL_TOLERANCE, f"{name}: max relative error {worst:.2e}"
+
+
+# As the C flight dynamics (test_c_flight.py): each row against its natural scale (dp against |v|, dv
+# against |f| / m + g, dq against |omega|, domega against ||J^-1|| (|tau| + |omega| ||J omega||)), the
+# rigid body's solve of J domega = ... and the wrench's ~100 operations kept three digits above round-off.
+FLIGHT_TOLERANCE = 1e-11
+
+
+@pytest.mark.parametrize("name", sorted(FLIGHT))
+def test_saved_flight_dynamics_match_model(name):
+    """generated/casadi/*_flight_dynamics.casadi at test_c_flight.py's points (a positive definite body, a
+    unit quaternion, t within three wingbeats and away from the stroke reversals) against the declared
+    expression, the wrench composed with the rigid body (test_c_flight._reference_of), at 30 digits."""
+    import test_c_flight
+
+    spec, fn = SPECS[name], saved(name)
+    assert fn.name_in() == [p.name for p in spec.inputs]
+    assert fn.name_out() == [o.name for o in spec.outputs]
+    export = papers.exports(spec.paper).function(spec.name)
+    inputs, xdot, wrench = test_c_flight._reference_of(spec.paper, spec.name)
+    rng = random.Random(f"casadi-{name}")
+    worst, nudged = 0.0, 0.0
+    for _ in range(10):
+        values = test_c_flight._point(spec.paper, rng, False, spec.name == "flight_dynamics")
+        call = test_c_flight._call_inputs(export, values)
+        got = np.array(fn(**{port.name: list(call[port.name].values()) if isinstance(call[port.name], dict)
+                             else call[port.name] for port in spec.inputs})["xdot"]).ravel()
+        with mpmath.workdps(DIGITS):
+            args = [mpmath.mpf(values[sym.name]) for sym in inputs]
+            ref = np.array([float(v) for v in xdot(*args)], dtype=float).ravel()
+            scale = test_c_flight._scales(values, np.array([float(v) for v in wrench(*args)], dtype=float).ravel())
+        worst = max(worst, float(np.max(np.abs(got - ref) / scale)))
+        # the negative control: an error of 1e-9 of a row's scale would be caught
+        nudged = max(nudged, float(np.max(np.abs(got + 1e-9 * scale - ref) / scale)))
+    assert worst <= FLIGHT_TOLERANCE, f"{name}: max relative error {worst:.2e}"
+    assert nudged > FLIGHT_TOLERANCE
 
 
 @pytest.mark.parametrize("paper", PAPERS)
