@@ -2,10 +2,11 @@
 handling of bad input and of a run that diverges.
 
 The open-loop orders are fitted over T, T/2, T/4, T/8 (20 nominal wingbeats, the averaged wrench held
-fixed) and each must lie within 0.2 of the order derived in simulator/open_loop.py: 1 for the
-largest deviation and the drift of every quantity, 1 for the oscillation of velocity and rate, 2 for
-that of position and attitude. The integrator's tolerance (1e-10) is far below the smallest deviation
-measured (1e-7 m), so the fit sees the model, not the integrator.
+fixed) and each must lie within 0.2 of the order averaging predicts (OPEN_LOOP_ORDERS, written here from
+the argument in simulator/open_loop.py's docstring, not read from the module): 1 for the largest
+deviation and the drift of every quantity, 1 for the oscillation of velocity and rate, 2 for that of
+position and attitude. The integrator's tolerance (1e-10) is far below the smallest deviation measured
+(1e-7 m), so the fit sees the model, not the integrator.
 """
 from __future__ import annotations
 
@@ -23,6 +24,27 @@ from flapsym.runtime.vehicle_files import load
 
 DEFAULT_VEHICLES = {name: models.model(name).default_vehicle for name in models.flying()}
 
+# What averaging predicts (x' = fbar(x) + ftilde(x, t/T), ftilde zero-mean and forcing v and omega only):
+# each measure's order in T, written here; the modules' own tables must equal these.
+OPEN_LOOP_ORDERS = {
+    # oscillation about the path: v and omega gain the integral of ftilde over part of a wingbeat, O(T)
+    "velocity_oscillation": 1, "rate_oscillation": 1,
+    # ... and p and q integrate that O(T) oscillation once more, O(T^2)
+    "position_oscillation": 2, "attitude_oscillation": 2,
+    # drift at the wingbeat starts: the path's wingbeat mean starts T W(x(0), 0) off the averaged model's,
+    # an O(T) offset of v and omega, which moves p and q by O(T) per unit time
+    "position_drift": 1, "velocity_drift": 1, "attitude_drift": 1, "rate_drift": 1,
+    # largest deviation: drift and oscillation together, the O(T) drift the larger
+    "position_largest": 1, "velocity_largest": 1, "attitude_largest": 1, "rate_largest": 1,
+}
+HOVER_ORDERS = {
+    # the residual limit cycle: T W(t/T) has v and omega rows only, so the averaged closed loop's
+    # equilibrium moves by O(T^2), and about it v and omega oscillate by O(T) (as in open loop) ...
+    "velocity": 1, "rate": 1,
+    # ... and p and q by O(T^2), integrating that oscillation
+    "position": 2, "attitude": 2,
+}
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -34,10 +56,14 @@ def measured(request):
 
 def test_every_open_loop_order_is_the_predicted_one(measured):
     _, m = measured
-    wrong = {k: (round(v["fitted_order"], 2), v["predicted_order"]) for k, v in m["measures"].items()
-             if abs(v["fitted_order"] - v["predicted_order"]) > 0.2}
+    assert sorted(m["measures"]) == sorted(OPEN_LOOP_ORDERS)
+    wrong = {k: (round(v["fitted_order"], 2), OPEN_LOOP_ORDERS[k]) for k, v in m["measures"].items()
+             if abs(v["fitted_order"] - OPEN_LOOP_ORDERS[k]) > 0.2}
     assert not wrong, wrong
-    assert len(m["measures"]) == 12
+    # what the module reports (and the report prints) is the derived table
+    assert {k: v["predicted_order"] for k, v in m["measures"].items()} == OPEN_LOOP_ORDERS
+    assert {f"{q}_{measure}": open_loop.PREDICTED[q][col] for q in open_loop.QUANTITIES
+            for col, measure in enumerate(("largest", "drift", "oscillation"))} == OPEN_LOOP_ORDERS
 
 
 def test_deviations_shrink_with_the_period_and_the_averaged_model_stays_on_its_path(measured):
@@ -143,9 +169,12 @@ def test_hover_converges_and_its_limit_cycle_shrinks_at_the_predicted_order(pape
     # both linearisations are fully controllable: schenato2003 through its 5 virtual inputs, doman2009
     # through X, Z, L, M, N (Y reached by tilting the lift)
     assert m["controllability_rank"] == 12 and m["uncontrollable_directions"] == [] and m["held_states"] == []
+    assert hover.PREDICTED == HOVER_ORDERS
     for n in m["nominal"]:
         assert all(r["converged"] for r in n["runs"]), n["runs"]
-        wrong = {k: v for k, v in n["orders"].items() if abs(v["fitted_order"] - v["predicted_order"]) > 0.2}
+        assert sorted(n["orders"]) == sorted(HOVER_ORDERS)
+        wrong = {k: v for k, v in n["orders"].items() if abs(v["fitted_order"] - HOVER_ORDERS[k]) > 0.2
+                 or v["predicted_order"] != HOVER_ORDERS[k]}
         assert not wrong, wrong
     assert m["batch"]["converged"] == 3
 
