@@ -39,11 +39,15 @@ def test_a_released_array_is_reused_and_small_ones_are_numpys():
 
 def test_a_view_of_a_result_keeps_its_buffer():
     first = output_buffers.empty(BIG)
+    first[:] = 7.0
     column = first[:, 2]
+    assert np.shares_memory(column, first)  # the view is of the pool's memory, not a copy
     address = first.ctypes.data
     del first
-    assert output_buffers.empty(BIG).ctypes.data != address
-    assert column.base is not None
+    second = output_buffers.empty(BIG)
+    assert second.ctypes.data != address and not np.shares_memory(second, column)
+    second[:] = -1.0  # written over, the held buffer would show it in the view
+    assert column.ctypes.data == address + 2 * column.itemsize and np.all(column == 7.0)
 
 
 def test_arrays_taken_at_once_by_many_threads_are_all_distinct():
