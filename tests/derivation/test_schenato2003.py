@@ -183,9 +183,13 @@ def test_bad_params_raise_value_error_naming_the_parameter(index, value, name):
 
 def test_fields_the_average_does_not_read_are_not_checked():
     """As in the C: the thorax's K_DC, omega_n, Q do not enter the averaged wrench, so they are not read."""
-    p = list(P)
-    p[6] = float("nan")
-    assert len(numeric.evaluate_average_wrench(p, (0.5, 0.0, 0.0, 0.5, 0.0, 0.0))) == 6
+    for thorax in ([float("nan"), float("inf"), float("nan")], [-1.0, -1.0, -1.0]):  # not finite; outside
+        p = P[:4] + thorax  # K_DC, omega_n, Q
+        for u in ((0.5, 0.0, 0.0, 0.5, 0.0, 0.0), (0.37, 0.12, 0.07, 0.61, -0.15, -0.04)):
+            # unread, they change nothing: the same value as with the valid P, to the bit
+            assert numeric.evaluate_average_wrench(p, u) == numeric.evaluate_average_wrench(P, u)
+        fz = numeric.evaluate_average_wrench(p, (0.5, 0.0, 0.0, 0.5, 0.0, 0.0))[2]
+        assert fz == pytest.approx(32 * P[0] * P[2] ** 2 / P[3] ** 2, rel=1e-12)  # as test_symmetric_hover_lift_only
 
 
 @pytest.mark.parametrize("kwargs, name", [
