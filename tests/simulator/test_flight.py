@@ -93,14 +93,30 @@ def _run(capsys, *argv):
     return code, capsys.readouterr()
 
 
-def test_simulate_writes_the_named_figures(tmp_path, capsys):
+def test_simulate_writes_the_figures_of_the_flights_it_flew(tmp_path, capsys):
+    """--json: the measures of the same open-loop flights flown here, each order the slope of its values
+    and judged against the derived one."""
     out = tmp_path / "run.json"
     code, _ = _run(capsys, "--paper", "schenato2003", "--scenario", "open-loop", "--wingbeats", "4",
                    "--json", str(out), "--quiet")
     assert code == 0
     data = json.loads(out.read_text())
-    assert {"paper", "vehicle", "scenario", "integrator", "periods_s", "duration_s", "measures"} <= set(data)
-    assert set(data["measures"]["rate_oscillation"]) == {"values", "fitted_order", "predicted_order", "within_0_2"}
+    # the same flights flown here: the same functions and integrator in the same process, so the same
+    # figures to the last bit (JSON keeps a double's every digit)
+    m = open_loop.measure(craft("schenato2003", load(DEFAULT_VEHICLES["schenato2003"])), wingbeats=4)
+    assert (data["paper"], data["scenario"], data["integrator"]["tolerance"]) == ("schenato2003", "open-loop", 1e-10)
+    assert (data["periods_s"], data["duration_s"]) == (m["periods_s"], m["duration_s"])
+    assert sorted(data["measures"]) == sorted(OPEN_LOOP_ORDERS)
+    for k, v in data["measures"].items():
+        assert v["values"] == m["measures"][k]["values"] and v["fitted_order"] == m["measures"][k]["fitted_order"], k
+        assert all(np.isfinite(x) and x > 0 for x in v["values"]), (k, v["values"])
+        # the order is the least-squares slope of log value over log period (here by its formula: other
+        # roundings of sums of a few terms of size ~10, so 1e-12), judged against the derived one
+        x, y = np.log(data["periods_s"]), np.log(v["values"])
+        slope = np.sum((x - x.mean()) * (y - y.mean())) / np.sum((x - x.mean()) ** 2)
+        assert abs(v["fitted_order"] - slope) <= 1e-12, (k, v["fitted_order"], slope)
+        assert v["predicted_order"] == OPEN_LOOP_ORDERS[k]
+        assert v["within_0_2"] == (abs(v["fitted_order"] - OPEN_LOOP_ORDERS[k]) <= 0.2), k
 
 
 @pytest.mark.parametrize("argv, expect", [
