@@ -4,6 +4,7 @@ the integrated data (another machine's integrator)."""
 from __future__ import annotations
 
 import copy
+import io
 import re
 from dataclasses import replace
 from pathlib import Path
@@ -13,7 +14,11 @@ import pytest
 
 from flapsym.cli import main as cli
 from flapsym.runtime import locations
-from flapsym.runtime import figure_style
+from flapsym.runtime import figure_style, models
+from flapsym.runtime.vehicle_files import load
+from flapsym.simulator import open_loop
+from flapsym.simulator import plots as simulator_plots
+from flapsym.simulator.craft import craft
 from flapsym.codegen.backends.report import document, figures, flight_figures
 from flapsym.derivation.catalogue import Catalogue
 
@@ -162,4 +167,24 @@ def test_simulate_plots_writes_the_same_drawings_as_png(tmp_path, capsys):
                      "--plots", str(plots), "--quiet"]) == 0
     made = sorted(p.name for p in plots.iterdir())
     assert made == sorted(f"{n}.png" for n in flight_figures.FIGURES)
-    assert all((plots / n).read_bytes().startswith(b"\x89PNG") for n in made)
+    # the same flights flown here, drawn by the drawing the report's PDFs are (plots.draw) at --plots'
+    # resolution: each PNG decoded is that drawing pixel for pixel; of flights 1e-3 off, not one is
+    c = craft(PAPER, load(models.model(PAPER).default_vehicle))
+    here = (c, open_loop.measure(c, wingbeats=2), simulator_plots.hover_traces(c, 3))
+    for flights, same in ((here, True), (_nudged(here, 1e-3), False)):
+        with figure_style.style():
+            for name in flight_figures.FIGURES:
+                drawn = io.BytesIO()
+                simulator_plots.draw(name, *flights).savefig(drawn, format="png", dpi=150)
+                written, rendered = _pixels(plots / f"{name}.png"), _pixels(drawn)
+                assert written.shape == rendered.shape and written.shape[0] > 300, (name, written.shape)
+                assert np.array_equal(written, rendered) == same, (name, same)
+
+
+def _pixels(png) -> np.ndarray:
+    """A PNG (a path or a file) decoded: its RGBA pixels."""
+    from matplotlib import image
+
+    if hasattr(png, "seek"):
+        png.seek(0)
+    return image.imread(png, format="png")
