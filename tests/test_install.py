@@ -19,12 +19,18 @@ import zipfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from other_machine import other_machine
 from project_copy import CLI_STUB, tree_files
 
 ROOT = Path(__file__).resolve().parents[1]
+# The installed flapsym flies as on another machine (other_machine.py), which changes NumPy's and OpenBLAS's
+# kernels; the flights are CasADi's (CVODES on the JIT-compiled dynamics): here the values come out to the
+# bit and the fitted orders (NumPy's least squares) within 5e-16. 1e-9 leaves room for other last bits and
+# still catches a 1e-6 change of the input offset (1e-8 in the values).
+SIMULATE_TOLERANCE = 1e-9
 IGNORED_NAMES = (".venv", ".git", ".flapsym-cache", "build", "dist", "__pycache__", ".hypothesis", ".pytest_cache",
                  ".generated-*", "*.egg-info", "_native*.so")
 
@@ -127,13 +133,29 @@ def test_every_subcommand_from_an_empty_directory_gives_the_checkouts_bytes(inst
 
 
 def test_simulate_from_an_empty_directory(installed):
-    """The simulator reads the generated CasADi functions the wheel ships, not a checkout's generated/."""
+    """The simulator reads the generated CasADi functions the wheel ships, not a checkout's generated/: its
+    figures are those of the same flights flown here from the checkout, within SIMULATE_TOLERANCE."""
+    from flapsym.runtime import models
+    from flapsym.runtime.vehicle_files import load
+    from flapsym.simulator import open_loop
+    from flapsym.simulator.craft import craft
+
     result = run(installed, "simulate", "--paper", "schenato2003", "--scenario", "open-loop", "--wingbeats", "4",
                  "--json", "flight.json", "--quiet")
     assert result.returncode == 0, result.stderr[-3000:]
-    figures = json.loads((installed["cwd"] / "flight.json").read_text())
-    assert figures and "Traceback" not in result.stderr
+    assert "Traceback" not in result.stderr
+    there = json.loads((installed["cwd"] / "flight.json").read_text())
     (installed["cwd"] / "flight.json").unlink()
+    here = open_loop.measure(craft("schenato2003", load(models.model("schenato2003").default_vehicle)), wingbeats=4)
+    assert (there["paper"], there["scenario"], there["periods_s"]) == ("schenato2003", "open-loop", here["periods_s"])
+    assert sorted(there["measures"]) == sorted(here["measures"])
+    for k, v in here["measures"].items():
+        got = there["measures"][k]
+        assert np.all(np.isfinite(got["values"])), (k, got["values"])
+        assert np.max(np.abs(np.array(got["values"]) / v["values"] - 1)) <= SIMULATE_TOLERANCE, (k, got, v)
+        assert abs(got["fitted_order"] - v["fitted_order"]) <= SIMULATE_TOLERANCE, (k, got, v)
+        assert got["predicted_order"] == v["predicted_order"]
+        assert got["within_0_2"] == (abs(v["fitted_order"] - v["predicted_order"]) <= 0.2), k
 
 
 def test_the_numeric_api_from_the_wheel(installed):
