@@ -103,7 +103,7 @@ _DOMAN2009_WINGS = [(1e4, EDGE * 1e4 / 2), (1.0, -EDGE / 2), (700.0, EDGE * 350.
 _SCHENATO2003_WINGS = [(1e-9, -1 + 1e-3, 1.0), (EDGE, 1.0, -1.0), (0.01, 0.0, 0.0), (0.99, -1 + 1e-3, -1.0),
                        (0.5, 1.0, 1.0)]
 EDGE_CASES = {
-    "doman2009": [  # (p's edges, u's wings, geometry's edges)
+    "doman2009": [  # (p's edges, u's wings, geometry's edges; b from 0.01 to 0.99 of VALID's R = 0.015)
         ({"A": 3.0}, (0, 1), {"A": 3.0, "b": 0.99 * 0.015}),
         ({"A": 1e-3, "eta": 1.55}, (1, 0), {"A": 1e-3, "alpha": 1e-6}),
         ({"A": 2.5, "eta": -1.55, "alpha": 1e-3}, (2, 3), {"alpha": 1.5707, "eta": -1.55, "b": 0.01 * 0.015}),
@@ -297,11 +297,10 @@ def test_api_matches_the_model_at_the_domains_edges(paper, name):
     got = getattr(MODULES[paper], name)(**stacked)
     got = got if isinstance(got, tuple) else (got,)
     flat = np.column_stack([np.asarray(g, dtype=float).reshape(len(cases), -1) for g in got])
-    worst, worst_nudged = 0.0, 0.0
+    worst_nudged = 0.0
     for k, (want, scales, kappa, _) in enumerate(references):
         assert np.all(np.isfinite(flat[k])), (name, cases[k])
         errors = np.abs(flat[k] - want) / np.asarray(scales) / kappa
-        worst = max(worst, float(errors.max()))
         # the negative control: the values 1e-9 off (relative) at points like this one are caught
         nudged = np.abs(flat[k] * (1 + 1e-9) - want) / np.asarray(scales) / kappa
         worst_nudged = max(worst_nudged, float(nudged.max()))
