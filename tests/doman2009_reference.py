@@ -70,6 +70,29 @@ def rates(omega: float, delta: float) -> tuple[float, float]:
     return omega - delta, omega * (omega - delta) / (omega - 2 * delta)
 
 
+def rounding_window(t: float, period: float, single: bool) -> float:
+    """How far the C function's reduced time (and its switch time) may lie from the exact ones: t mod
+    period is rounded to a few eps (|t| + period) (the rounded period times the wingbeats counted, and
+    the subtraction); 8 of them, as schenato2003_reference.candidate_times."""
+    return 8 * (2.0**-23 if single else 2.0**-52) * (abs(t) + period)
+
+
+def active_rate(t: float, omega: float, delta: float, single: bool) -> float:
+    """The oscillator frequency of the half-stroke t falls in: Omega_U before t1 = pi / (omega - delta),
+    Omega_D after. Within the rounding of C's reduced time of a switch (t1, or the wingbeat's start and
+    end) C may compute either side, so there the larger of the two. At the edge delta -> omega / 2 the
+    two differ by omega / (omega - 2 delta), up to 1e9 in the tests: the other half-stroke's rate would
+    scale the tolerance of what C computes here by that much (its square for the forces)."""
+    up, down = rates(omega, delta)
+    with mpmath.workdps(DIGITS):
+        tau, period = reduced_time(t, omega), 2 * mpmath.pi / mp(omega)
+        t1 = mpmath.pi / (mp(omega) - mp(delta))
+        window = mp(rounding_window(t, float(period), single))
+        if abs(tau - t1) <= window or tau <= window or tau >= period - window:
+            return max(up, down)
+        return up if tau < t1 else down
+
+
 def lever(p: dict) -> float:
     return abs(p["x_cp"]) + p["y_cp"] + p["w"] / 2 + max(abs(p["dx_L"]), abs(p["dx_R"])) + \
         max(abs(p["dz_L"]), abs(p["dz_R"]))
@@ -96,8 +119,9 @@ class Reference:
     conditioning: float = 1.0  # allocation: largest dimensionless entry of E^-1
 
 
-def reference(name: str, inputs: dict) -> Reference:
-    """The model's outputs of the C function `name` at `inputs`, with their natural scales."""
+def reference(name: str, inputs: dict, single: bool = False) -> Reference:
+    """The model's outputs of the C function `name` at `inputs`, with their natural scales (single: the
+    C function computed in float, whose reduced time rounds more near a half-stroke switch)."""
     f = _functions()[name]
     kappa, conditioning = 1.0, 1.0
     with mpmath.workdps(DIGITS):
@@ -108,16 +132,24 @@ def reference(name: str, inputs: dict) -> Reference:
         elif name == "stroke":
             p, om, de, t = inputs["p"], inputs["omega"], inputs["delta"], inputs["t"]
             ref = f(mp(om), mp(de), reduced_time(t, om), mp(p["A"]), mp(p["eta"]))
-            big = max(rates(om, de))
-            scale = [p["A"] + abs(p["eta"]), p["A"] * big]
-            kappa = max(1.0, big * (abs(t) + 2 * math.pi / om))
+            rate = active_rate(t, om, de, single)
+            scale = [p["A"] + abs(p["eta"]), p["A"] * rate]
+            # t mod 2 pi / omega carries a rounding of eps (|t| + 2 pi / omega), which the half-stroke t
+            # falls in turns into a phase error of its own rate times that (the other one is not computed)
+            kappa = max(1.0, rate * (abs(t) + 2 * math.pi / om))
         elif name == "instantaneous_wrench":
             p, u, t = inputs["p"], inputs["u"], inputs["t"]
             ref = f(reduced_time(t, u[0]), reduced_time(t, u[2]), *[mp(x) for x in u], *_pvec(p))
-            big = [max(rates(u[0], u[1])), max(rates(u[2], u[3]))]
-            force = (p["k_L"] + p["k_D"]) * p["A"] ** 2 * sum(b * b for b in big)
+            # each wing at the rate of the half-stroke t falls in for it: its peak force there, and the
+            # conditioning of its own phase (its rate times the rounding of t mod its own period)
+            wings = [(active_rate(t, om, de, single), om) for om, de in ((u[0], u[1]), (u[2], u[3]))]
+            forces = [(p["k_L"] + p["k_D"]) * p["A"] ** 2 * rate * rate for rate, _ in wings]
+            conditions = [max(1.0, rate * (abs(t) + 2 * math.pi / om)) for rate, om in wings]
+            force = sum(forces)
             scale = [force] * 3 + [force * lever(p)] * 3
-            kappa = max(1.0, max(big) * (abs(t) + 2 * math.pi / min(u[0], u[2])))
+            # the wrench is the two wings' sum, so its error is at most the sum of theirs: tol times
+            # sum_W F_W kappa_W, written as the scale sum_W F_W times its force-weighted mean kappa
+            kappa = sum(F * k for F, k in zip(forces, conditions)) / force
         elif name == "average_wrench":
             p, u = inputs["p"], inputs["u"]
             ref = f(*[mp(x) for x in u], *_pvec(p))

@@ -159,7 +159,7 @@ def references(key: str, function: str, pt: dict, single: bool) -> list:
     paper, p = VEHICLES[key], parameters(key)
     inputs = {**pt, "p": p}
     if paper == "doman2009":
-        return [doman2009_reference.reference(function, inputs)]
+        return [doman2009_reference.reference(function, inputs, single)]
     return schenato2003_reference.references(function, inputs, single)
 
 

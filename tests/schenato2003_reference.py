@@ -61,6 +61,14 @@ def half_stroke_rates(p: dict, rho: float, kappa: float) -> tuple[float, float]:
     return a / rho, a / (1 - rho)
 
 
+def active_rate(p: dict, rho: float, kappa: float, tau) -> float:
+    """|phidot| of the half-stroke the reduced time tau falls in (the downstroke on tau <= rho T): what
+    C computes there. At the edges rho -> 0 and 1 the two rates differ by up to 1e9 in the tests; near
+    a switch, where C may take either side, references() gives a candidate time on each."""
+    down, up = half_stroke_rates(p, rho, kappa)
+    return down if tau <= mp(p["T"]) * mp(rho) else up
+
+
 def _pvec(p: dict) -> list:
     return [mp(p[n]) for n in PARAM_NAMES]
 
@@ -82,7 +90,9 @@ def candidate_times(t: float, T: float, rho: float, single: bool) -> list:
     if abs(tau - switch) <= window:
         out += [switch - window, switch + window]
     if tau <= window or tau >= mp(T) - window:  # the wingbeat's end is the next one's start
-        out += [window, mp(T) - window]
+        # 0 itself as well: C's wrap gives exactly 0 there (c_library's flapsym_wrap), the downstroke's
+        # start, and the downstroke (rho T = 2^-20 T in the float tests) can be shorter than the window
+        out += [mp(0), window, mp(T) - window]
     return out
 
 
@@ -111,19 +121,25 @@ def reference(name: str, inputs: dict, at: tuple | None = None) -> Reference:
             p, rho, kappa, t = inputs["p"], inputs["rho"], inputs["kappa"], inputs["t"]
             tau = at[0] if at else reduced_time(t, p["T"])
             ref = f(mp(rho), mp(kappa), mp(inputs["gamma"]), tau, *_pvec(p))
-            big = max(half_stroke_rates(p, rho, kappa))
-            scale = [p["A_0"] * (abs(inputs["gamma"]) + 1 + kappa), big]
-            # tau = t mod T is rounded to T eps; the angle moves by big * that
-            kappa_ = max(1.0, big * (abs(t) + p["T"]) / (p["A_0"] * (abs(inputs["gamma"]) + 1 + kappa)))
+            rate = active_rate(p, rho, kappa, tau)
+            scale = [p["A_0"] * (abs(inputs["gamma"]) + 1 + kappa), rate]
+            # tau = t mod T is rounded to eps (|t| + T); the angle moves by the rate of the half-stroke
+            # tau falls in times that (the other half-stroke's rate is not computed there)
+            kappa_ = max(1.0, rate * (abs(t) + p["T"]) / (p["A_0"] * (abs(inputs["gamma"]) + 1 + kappa)))
         elif name == "instantaneous_wrench":
             p, u, t = inputs["p"], inputs["u"], inputs["t"]
             taus = at or (reduced_time(t, p["T"]),) * 2
             ref = f(*taus, *[mp(x) for x in u], *_pvec(p))
-            rates = [max(half_stroke_rates(p, u[3 * w], u[3 * w + 1])) for w in (0, 1)]
-            force = p["F"] * sum(r * r for r in rates)
+            # each wing at the rate of the half-stroke its time falls in: its force F phidot^2 there, and
+            # its angle's condition w.r.t. t, that rate times the rounding eps (|t| + T) of t mod T
+            rates = [active_rate(p, u[3 * w], u[3 * w + 1], taus[w]) for w in (0, 1)]
+            forces = [p["F"] * r * r for r in rates]
+            conditions = [max(1.0, r * (abs(t) + p["T"])) for r in rates]
+            force = sum(forces)
             scale = [force] * 3 + [force * p["L"]] * 3
-            # the phase of each wing (its angle) has condition max rate * (|t| + T) w.r.t. t
-            kappa_ = max(1.0, max(rates) * (abs(t) + p["T"]))
+            # the wrench sums the wings, so its error is at most the sum of theirs: tol times
+            # sum_W F_W kappa_W, written as the scale sum_W F_W times its force-weighted mean kappa
+            kappa_ = sum(F * k for F, k in zip(forces, conditions)) / force
         elif name == "average_wrench":
             p, u = inputs["p"], inputs["u"]
             ref = f(*[mp(x) for x in u], *_pvec(p))

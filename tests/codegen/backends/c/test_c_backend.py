@@ -13,10 +13,15 @@ of roundoff: room for the few hundred operations of the longest function, not fo
 Natural scales (a relative error of a component that happens to vanish is meaningless, so each output is
 measured against the size of the quantity it belongs to):
 - Half-stroke rates: Omega_U = omega - delta, Omega_D = omega (omega - delta) / (omega - 2 delta);
-  Omega = max of the two; lever l = |x_cp| + y_cp + w/2 + max|dx| + max|dz|.
+  Omega = the rate of the half-stroke t falls in (the active one; near a switch, within the rounding of
+  t mod 2 pi / omega, the larger of the two, as C may compute either side); lever
+  l = |x_cp| + y_cp + w/2 + max|dx| + max|dz|. Not the larger rate wherever t lies: at the edge
+  delta -> omega/2 the downstroke is omega / (omega - 2 delta) times faster (1e9 in these tests) and
+  lasts that much less, and its rate (its square for the forces) made the tolerance of the whole slow
+  upstroke larger than what it compared.
 - stroke: phi against A + |eta|, phidot against A Omega.
-- wrench: forces against F = (k_L + k_D) A^2 sum_W Omega_W^2 (the peak aerodynamic force of the
-  wingbeat), moments against F l.
+- wrench: forces against F = (k_L + k_D) A^2 sum_W Omega_W^2 (each wing's peak force in its active
+  half-stroke), moments against F l.
 - average_wrench: forces against Fbar = (k_L + k_D) A^2 sum_W omega_W (Omega_U,W + Omega_D,W) / 4 (the
   cycle average of (k_L + k_D) phidot^2), moments against Fbar l.
 - average_wrench_jacobian: entry (i, wing W's input) against wing W's own Fbar_W (or Fbar_W l for
@@ -27,8 +32,10 @@ measured against the size of the quantity it belongs to):
   S l for the moment rows, v = omega_0 for the wing-input columns and l for zeta; E^-1[j][i] against
   c v_j / S_i, c the largest |E^-1[j][i]| S_i / v_j (at least 1): an inverse is accurate relative to its
   own norm.
-- kappa: 1, except for the time-dependent outputs, whose phase Omega t has condition number
-  Omega (|t| + 2 pi / omega) with respect to t: no evaluation in floating point can do better.
+- kappa: 1, except for the time-dependent outputs: t mod 2 pi / omega is rounded to eps (|t| + 2 pi /
+  omega), which moves the phase by the active rate Omega times that (condition number
+  Omega (|t| + 2 pi / omega)): no evaluation in floating point can do better. The wrench is the sum of
+  the wings' parts, so its kappa is the wings' own, weighted by their forces F_W.
 """
 from __future__ import annotations
 
@@ -120,7 +127,7 @@ def compare(lib, name, inputs, single) -> object:
     """Call name at inputs, compare every output with the model; returns the Reference."""
     status, out = lib.call(PREFIX + name, inputs)
     assert status == STATUS["FLAPSYM_OK"], f"{name} returned {status} at {inputs}"
-    ref = reference(name, inputs)
+    ref = reference(name, inputs, single)
     err = relative_errors(flat(out), ref.values, ref.scales)
     worst = int(np.argmax(err))
     assert err[worst] <= TOL[single] * ref.kappa, \

@@ -7,7 +7,8 @@ and prints each status and the bits of every output. It runs on the host in both
 -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os under QEMU with semihosting. The QEMU
 run must print the same statuses as the host float run, and values that agree with it and with the
 model within the float tolerance of tests/codegen/backends/c/test_c_backend.py (1e-5 of each output's natural scale):
-newlib's sinf and glibc's sinf may differ in the last bit, so bit equality is not expected.
+newlib's sinf and glibc's sinf may differ in the last bit, so bit equality is not expected. The
+time-dependent functions' scales take each wing's active half-stroke, as there.
 """
 from __future__ import annotations
 
@@ -142,8 +143,9 @@ def inputs_of(name: str, pt: dict) -> dict:
     }[name]
 
 
-def check_against_model(results: dict, points: list[dict], tol: float) -> int:
-    """Every OK result within tol of the model; returns how many outputs were compared."""
+def check_against_model(results: dict, points: list[dict], single: bool) -> int:
+    """Every OK result within the tolerance of the model; returns how many outputs were compared."""
+    tol = 1e-5 if single else 1e-12
     compared = 0
     for k, pt in enumerate(points):
         for name in FUNCTIONS[:-1]:
@@ -152,7 +154,7 @@ def check_against_model(results: dict, points: list[dict], tol: float) -> int:
                 continue
             if name == "allocation":
                 vals = vals + results["allocation_inverse", k][1]
-            ref = reference(name, inputs_of(name, pt))
+            ref = reference(name, inputs_of(name, pt), single)
             if name == "allocation" and ref.conditioning > 30:
                 continue  # as in test_c_backend: a near-singular E is not a float accuracy test
             err = relative_errors(vals, ref.values, ref.scales)
@@ -191,7 +193,7 @@ def test_sanitizers_find_nothing_and_results_match_the_model(tmp_path, single):
     assert "runtime error" not in done.stderr and "Sanitizer" not in done.stderr, done.stderr[-3000:]
     results = parse(done.stdout, single)
     points = probe_points(single)
-    assert check_against_model(results, points, 1e-5 if single else 1e-12) > 1000
+    assert check_against_model(results, points, single) > 1000
     # the bad points (the last eight) fail with their codes, for the functions that read the bad input
     n = len(points)
     expected = {("p", "k_L"): "FLAPSYM_ERR_NONFINITE", ("p", "A"): "FLAPSYM_ERR_DOMAIN"}
@@ -241,14 +243,14 @@ def test_cortex_m4_on_qemu_matches_the_host(cortex_m4, host_float):
         if status == STATUS["FLAPSYM_OK"] and vals:
             name, k = key
             ref_name = "allocation" if name == "allocation_inverse" else name
-            ref = reference(ref_name, inputs_of(ref_name, points[k]))
+            ref = reference(ref_name, inputs_of(ref_name, points[k]), True)
             scales = ref.scales[25:] if name == "allocation_inverse" else ref.scales[:len(vals)]
             if ref_name == "allocation" and ref.conditioning > 30:
                 continue
             err = relative_errors(vals, host_vals, scales)
             worst = max(worst, float(err.max()))
             assert err.max() <= 1e-5 * ref.kappa, (key, float(err.max()))
-    assert check_against_model(target, points, 1e-5) > 1000
+    assert check_against_model(target, points, True) > 1000
     print(f"largest Cortex-M4 vs host float difference: {worst:.2e} of the natural scale")
 
 

@@ -10,11 +10,14 @@ and 1e-5 in float.
 
 Natural scales:
 - Half-stroke rates Omega_D = 2 A_0 (1 + kappa) / (T rho), Omega_U = 2 A_0 (1 + kappa) / (T (1 - rho));
-  Omega = the larger.
+  Omega = the rate of the half-stroke t falls in (the active one, each wing's own). Not the larger one
+  wherever t lies: at the edges rho -> 0 and 1 one half-stroke is 1e9 times faster than the other (in
+  these tests) and that much shorter, and its rate (its square for the forces) made the tolerance of
+  the whole slow half-stroke larger than what it compared.
 - stroke: phi against A_0 (|gamma| + 1 + kappa) (the largest |phi| of the wingbeat), phidot against
   Omega.
-- wrench: forces against F sum_W Omega_W^2 (the peak force of the wingbeat), torques against that
-  times L.
+- wrench: forces against F sum_W Omega_W^2 (each wing's force in its active half-stroke), torques
+  against that times L.
 - average_wrench: forces against Fbar = sum_W 4 F A_0^2 (1 + kappa_W)^2 / (T^2 rho_W (1 - rho_W)) (the
   wingbeat mean of F phidot^2), torques against Fbar L.
 - average_wrench_jacobian: entry (i, wing W's input) against wing W's own Fbar_W (times L for torques)
@@ -23,8 +26,9 @@ Natural scales:
 - input_map: B and B^+ are dimensionless with entries of a few at most on 0 < A_0 <= pi/2: each entry
   against max(1, its magnitude).
 - kappa: 1, except for the time-dependent outputs: t mod T carries a rounding of eps (|t| + T), which
-  moves the phase by Omega times that. At a half-stroke switch the rate jumps; a C result within that
-  rounding of the switch may be either side's (schenato2003_reference.references).
+  moves the phase by the active Omega times that. At a half-stroke switch the rate jumps; a C result
+  within that rounding of the switch may be either side's (schenato2003_reference.references), each
+  with its own active rates. The wrench sums the wings: its kappa is theirs, weighted by their forces.
 """
 from __future__ import annotations
 
