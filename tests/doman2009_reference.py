@@ -4,6 +4,8 @@
 that tests/c_library.Library.call takes): the model's value of every output at exactly those binary
 inputs (40 digits), the size each output is measured against, and the condition factor of
 time-dependent outputs. The scales are defined in tests/codegen/backends/c/test_c_backend.py's docstring.
+`meaningful(ref, tol)` says whether a comparison at tol could have seen an error as large as what it
+compares (the property tests count those examples).
 """
 from __future__ import annotations
 
@@ -117,13 +119,27 @@ class Reference:
     scales: list[float]  # the natural scale of each
     kappa: float = 1.0  # condition factor of time-dependent outputs (multiplies the tolerance)
     conditioning: float = 1.0  # allocation: largest dimensionless entry of E^-1
+    # the quantity each output belongs to (stroke: angle, rate; wrench: forces, moments), for meaningful()
+    quantities: list[int] | None = None
+
+
+def meaningful(ref: Reference, tol: float) -> bool:
+    """Whether every quantity's tolerance tol * scale * kappa is below the quantity's size at this point
+    (its largest |value| over its outputs): whether an error as large as the quantity itself would fail.
+    Outputs without quantities are each their own."""
+    groups = ref.quantities or list(range(len(ref.values)))
+    for g in set(groups):
+        members = [i for i, q in enumerate(groups) if q == g]
+        if tol * ref.kappa * max(ref.scales[i] for i in members) >= max(abs(ref.values[i]) for i in members):
+            return False
+    return True
 
 
 def reference(name: str, inputs: dict, single: bool = False) -> Reference:
     """The model's outputs of the C function `name` at `inputs`, with their natural scales (single: the
     C function computed in float, whose reduced time rounds more near a half-stroke switch)."""
     f = _functions()[name]
-    kappa, conditioning = 1.0, 1.0
+    kappa, conditioning, quantities = 1.0, 1.0, None
     with mpmath.workdps(DIGITS):
         if name == "params_from_geometry":
             g = inputs["geometry"]
@@ -137,6 +153,7 @@ def reference(name: str, inputs: dict, single: bool = False) -> Reference:
             # t mod 2 pi / omega carries a rounding of eps (|t| + 2 pi / omega), which the half-stroke t
             # falls in turns into a phase error of its own rate times that (the other one is not computed)
             kappa = max(1.0, rate * (abs(t) + 2 * math.pi / om))
+            quantities = [0, 1]
         elif name == "instantaneous_wrench":
             p, u, t = inputs["p"], inputs["u"], inputs["t"]
             ref = f(reduced_time(t, u[0]), reduced_time(t, u[2]), *[mp(x) for x in u], *_pvec(p))
@@ -150,6 +167,7 @@ def reference(name: str, inputs: dict, single: bool = False) -> Reference:
             # the wrench is the two wings' sum, so its error is at most the sum of theirs: tol times
             # sum_W F_W kappa_W, written as the scale sum_W F_W times its force-weighted mean kappa
             kappa = sum(F * k for F, k in zip(forces, conditions)) / force
+            quantities = [0, 0, 0, 1, 1, 1]
         elif name == "average_wrench":
             p, u = inputs["p"], inputs["u"]
             ref = f(*[mp(x) for x in u], *_pvec(p))
@@ -180,7 +198,7 @@ def reference(name: str, inputs: dict, single: bool = False) -> Reference:
             conditioning = c
         else:
             raise KeyError(name)
-    return Reference([float(r) for r in ref], scale, kappa, conditioning)
+    return Reference([float(r) for r in ref], scale, kappa, conditioning, quantities)
 
 
 def relative_errors(got, ref, scale) -> np.ndarray:

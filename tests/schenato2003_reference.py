@@ -115,7 +115,7 @@ def reference(name: str, inputs: dict, at: tuple | None = None) -> Reference:
     """The model's outputs of the C function `name` at `inputs` (at the reduced times `at` instead of t
     mod T when given: (tau,) for the stroke, (tau_l, tau_r) for the wrench), with their natural scales."""
     f = _functions()[name]
-    kappa_ = 1.0
+    kappa_, quantities = 1.0, None
     with mpmath.workdps(DIGITS):
         if name == "stroke":
             p, rho, kappa, t = inputs["p"], inputs["rho"], inputs["kappa"], inputs["t"]
@@ -126,6 +126,7 @@ def reference(name: str, inputs: dict, at: tuple | None = None) -> Reference:
             # tau = t mod T is rounded to eps (|t| + T); the angle moves by the rate of the half-stroke
             # tau falls in times that (the other half-stroke's rate is not computed there)
             kappa_ = max(1.0, rate * (abs(t) + p["T"]) / (p["A_0"] * (abs(inputs["gamma"]) + 1 + kappa)))
+            quantities = [0, 1]
         elif name == "instantaneous_wrench":
             p, u, t = inputs["p"], inputs["u"], inputs["t"]
             taus = at or (reduced_time(t, p["T"]),) * 2
@@ -140,6 +141,7 @@ def reference(name: str, inputs: dict, at: tuple | None = None) -> Reference:
             # the wrench sums the wings, so its error is at most the sum of theirs: tol times
             # sum_W F_W kappa_W, written as the scale sum_W F_W times its force-weighted mean kappa
             kappa_ = sum(F * k for F, k in zip(forces, conditions)) / force
+            quantities = [0, 0, 0, 1, 1, 1]
         elif name == "average_wrench":
             p, u = inputs["p"], inputs["u"]
             ref = f(*[mp(x) for x in u], *_pvec(p))
@@ -175,4 +177,4 @@ def reference(name: str, inputs: dict, at: tuple | None = None) -> Reference:
             scale = [float(ref[0])] + [1.0] * 6 + [max(abs(float(r)), 1e-300) for r in ref[7:]]
         else:
             raise KeyError(name)
-    return Reference([float(r) for r in ref], scale, kappa_)
+    return Reference([float(r) for r in ref], scale, kappa_, quantities=quantities)

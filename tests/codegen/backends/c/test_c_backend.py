@@ -36,6 +36,10 @@ measured against the size of the quantity it belongs to):
   omega), which moves the phase by the active rate Omega times that (condition number
   Omega (|t| + 2 pi / omega)): no evaluation in floating point can do better. The wrench is the sum of
   the wings' parts, so its kappa is the wings' own, weighted by their forces F_W.
+
+Each property test of a time-dependent function counts its meaningful examples, those whose tolerance of
+every quantity (angle, rate; forces, moments) is below that quantity's size there (doman2009_reference.
+meaningful), and asserts a floor on them.
 """
 from __future__ import annotations
 
@@ -53,7 +57,7 @@ from c_library import (GENERATED, assert_null_pointers_rejected, assert_rejected
 from flapsym.derivation.doman2009 import exports as declared
 from conftest import require_tool
 from flapsym.derivation.doman2009 import symbols as s
-from doman2009_reference import as_real, reference, relative_errors
+from doman2009_reference import as_real, meaningful, reference, relative_errors
 
 PAPER = "doman2009"
 PREFIX = f"flapsym_{PAPER}_"
@@ -160,32 +164,61 @@ def test_params_from_geometry(libs, single):
     run()
 
 
-@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
-def test_stroke(libs, single):
-    @SETTINGS
+def stroke_property(lib, single: bool, run_settings=SETTINGS) -> int:
+    """stroke against the model at hypothesis points; returns how many examples were meaningful."""
+    checked = []
+
+    @run_settings
     @given(params(single), wing(single), st.data())
     def run(p, w_in, data):
         omega, delta = w_in
         period, t1 = 2 * math.pi / omega, math.pi / (omega - delta)
         t = data.draw(st.one_of(st.floats(-3 * period, 3 * period),
                                 st.sampled_from([0.0, t1, period, -period, 2 * t1, 5 * period])))
-        compare(libs[single], "stroke", {"p": p, "omega": omega, "delta": delta, "t": as_real(t, single)}, single)
+        ref = compare(lib, "stroke", {"p": p, "omega": omega, "delta": delta, "t": as_real(t, single)}, single)
+        checked.append(meaningful(ref, TOL[single]))
 
     run()
+    return sum(checked)
 
 
-@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
-def test_wrench(libs, single):
-    @SETTINGS
+def wrench_property(lib, single: bool, run_settings=SETTINGS) -> int:
+    """instantaneous_wrench against the model at hypothesis points; returns how many examples were
+    meaningful."""
+    checked = []
+
+    @run_settings
     @given(params(single), wing(single), wing(single), st.data())
     def run(p, left, right, data):
         (om_L, de_L), (om_R, de_R) = left, right
         period = 2 * math.pi / min(om_L, om_R)
         t = data.draw(st.one_of(st.floats(-2 * period, 2 * period),
                                 st.sampled_from([0.0, math.pi / (om_L - de_L), 2 * math.pi / om_R])))
-        compare(libs[single], "instantaneous_wrench", {"p": p, "u": [om_L, de_L, om_R, de_R], "t": as_real(t, single)}, single)
+        ref = compare(lib, "instantaneous_wrench", {"p": p, "u": [om_L, de_L, om_R, de_R], "t": as_real(t, single)},
+                      single)
+        checked.append(meaningful(ref, TOL[single]))
 
     run()
+    return sum(checked)
+
+
+# Of the 300 examples, at least this many must be meaningful (measured 89 and 84 for the stroke in double
+# and float, 86 and 79 for the wrench; with the faster half-stroke's rate wherever t lies 79, 74, 75, 63).
+# Most of the rest are at t = 0 or a switch, which the strategies draw on purpose and where the rate
+# and the forces vanish (at the edge a switch also takes the larger rate, as C may compute either side).
+MEANINGFUL = {"stroke": {False: 80, True: 75}, "instantaneous_wrench": {False: 77, True: 70}}
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_stroke(libs, single):
+    checked = stroke_property(libs[single], single)
+    assert checked >= MEANINGFUL["stroke"][single], checked
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_wrench(libs, single):
+    checked = wrench_property(libs[single], single)
+    assert checked >= MEANINGFUL["instantaneous_wrench"][single], checked
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])

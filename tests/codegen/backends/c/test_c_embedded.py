@@ -8,7 +8,8 @@ and prints each status and the bits of every output. It runs on the host in both
 run must print the same statuses as the host float run, and values that agree with it and with the
 model within the float tolerance of tests/codegen/backends/c/test_c_backend.py (1e-5 of each output's natural scale):
 newlib's sinf and glibc's sinf may differ in the last bit, so bit equality is not expected. The
-time-dependent functions' scales take each wing's active half-stroke, as there.
+time-dependent functions' scales take each wing's active half-stroke, as there; the points at the edge
+(delta = 0.999 omega / 2, a downstroke 1000 times faster) must be meaningful comparisons.
 """
 from __future__ import annotations
 
@@ -21,7 +22,7 @@ import pytest
 
 from c_library import GENERATED, ROOT, cmake_build, run, status_codes
 from conftest import require_tool
-from doman2009_reference import as_real, reference, relative_errors
+from doman2009_reference import as_real, meaningful, reference, relative_errors
 import schenato2003_probe
 
 EMBEDDED = Path(__file__).resolve().parents[3] / "embedded"
@@ -143,10 +144,11 @@ def inputs_of(name: str, pt: dict) -> dict:
     }[name]
 
 
-def check_against_model(results: dict, points: list[dict], single: bool) -> int:
-    """Every OK result within the tolerance of the model; returns how many outputs were compared."""
+def check_against_model(results: dict, points: list[dict], single: bool) -> tuple[int, int]:
+    """Every OK result within the tolerance of the model; returns how many outputs were compared, and at
+    how many points stroke and instantaneous_wrench were meaningful (doman2009_reference.meaningful)."""
     tol = 1e-5 if single else 1e-12
-    compared = 0
+    compared = checked = 0
     for k, pt in enumerate(points):
         for name in FUNCTIONS[:-1]:
             status, vals = results[name, k]
@@ -160,7 +162,14 @@ def check_against_model(results: dict, points: list[dict], single: bool) -> int:
             err = relative_errors(vals, ref.values, ref.scales)
             assert err.max() <= tol * ref.kappa, (name, k, float(err.max()))
             compared += len(vals)
-    return compared
+            checked += name in ("stroke", "instantaneous_wrench") and meaningful(ref, tol)
+    return compared, checked
+
+
+# Of the 30 points' 60 stroke and wrench results, at least this many must be meaningful: all 60 are, in
+# both precisions (with the faster half-stroke's rate wherever t lies 59 in double, 46 in float). The
+# points are seeded and meaningful() reads the model alone, so only a change of the points moves these.
+MEANINGFUL = {False: 58, True: 58}
 
 
 def probe_build(tmp: Path, single: bool, flags: str = "", toolchain: Path | None = None, opt: str = "-O2") -> Path:
@@ -193,7 +202,8 @@ def test_sanitizers_find_nothing_and_results_match_the_model(tmp_path, single):
     assert "runtime error" not in done.stderr and "Sanitizer" not in done.stderr, done.stderr[-3000:]
     results = parse(done.stdout, single)
     points = probe_points(single)
-    assert check_against_model(results, points, single) > 1000
+    compared, checked = check_against_model(results, points, single)
+    assert compared > 1000 and checked >= MEANINGFUL[single], (compared, checked)
     # the bad points (the last eight) fail with their codes, for the functions that read the bad input
     n = len(points)
     expected = {("p", "k_L"): "FLAPSYM_ERR_NONFINITE", ("p", "A"): "FLAPSYM_ERR_DOMAIN"}
@@ -250,7 +260,8 @@ def test_cortex_m4_on_qemu_matches_the_host(cortex_m4, host_float):
             err = relative_errors(vals, host_vals, scales)
             worst = max(worst, float(err.max()))
             assert err.max() <= 1e-5 * ref.kappa, (key, float(err.max()))
-    assert check_against_model(target, points, True) > 1000
+    compared, checked = check_against_model(target, points, True)
+    assert compared > 1000 and checked >= MEANINGFUL[True], (compared, checked)
     print(f"largest Cortex-M4 vs host float difference: {worst:.2e} of the natural scale")
 
 

@@ -29,6 +29,9 @@ Natural scales:
   moves the phase by the active Omega times that. At a half-stroke switch the rate jumps; a C result
   within that rounding of the switch may be either side's (schenato2003_reference.references), each
   with its own active rates. The wrench sums the wings: its kappa is theirs, weighted by their forces.
+
+The property tests of stroke and instantaneous_wrench count their meaningful examples (every quantity's
+tolerance below its size there, doman2009_reference.meaningful) and assert a floor on them.
 """
 from __future__ import annotations
 
@@ -45,7 +48,7 @@ from c_library import (GENERATED, assert_null_pointers_rejected, assert_rejected
 from flapsym.derivation.schenato2003 import exports as declared
 from conftest import require_tool
 from flapsym.derivation.schenato2003 import symbols as s
-from doman2009_reference import as_real, relative_errors
+from doman2009_reference import as_real, meaningful, relative_errors
 from schenato2003_reference import references
 
 PAPER = "schenato2003"
@@ -118,7 +121,7 @@ def compare(lib, name, inputs, single):
     assert err[worst] <= TOL[single], \
         f"{name} at {inputs}: output {worst} C={flat(out)[worst]!r} model={ref.values[worst]!r} " \
         f"rel.err={err[worst] * ref.kappa:.3e} kappa={ref.kappa:.1f}"
-    return float(err[worst])
+    return ref
 
 
 # ------------------------------------------------------------------------------------------ the tests
@@ -135,30 +138,58 @@ def test_params_from_geometry(libs, single):
     run()
 
 
-@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
-def test_stroke(libs, single):
-    @SETTINGS
+def stroke_property(lib, single: bool, run_settings=SETTINGS) -> int:
+    """stroke against the model at hypothesis points; returns how many examples were meaningful (for
+    the candidate reference C matched)."""
+    checked = []
+
+    @run_settings
     @given(params(single), wing(single), st.data())
     def run(p, w, data):
         rho, kappa, gamma = w
         T = p["T"]
         t = data.draw(st.one_of(st.floats(-3 * T, 3 * T), st.sampled_from([0.0, rho * T, T, -T, 2 * T + rho * T])))
-        compare(libs[single], "stroke", {"p": p, "rho": rho, "kappa": kappa, "gamma": gamma,
-                                         "t": as_real(t, single)}, single)
+        ref = compare(lib, "stroke", {"p": p, "rho": rho, "kappa": kappa, "gamma": gamma, "t": as_real(t, single)},
+                      single)
+        checked.append(meaningful(ref, TOL[single]))
 
     run()
+    return sum(checked)
 
 
-@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
-def test_wrench(libs, single):
-    @SETTINGS
+def wrench_property(lib, single: bool, run_settings=SETTINGS) -> int:
+    """instantaneous_wrench against the model at hypothesis points; returns how many examples were
+    meaningful."""
+    checked = []
+
+    @run_settings
     @given(params(single), wing(single), wing(single), st.data())
     def run(p, left, right, data):
         T = p["T"]
         t = data.draw(st.one_of(st.floats(-2 * T, 2 * T), st.sampled_from([0.0, left[0] * T, right[0] * T, T])))
-        compare(libs[single], "instantaneous_wrench", {"p": p, "u": left + right, "t": as_real(t, single)}, single)
+        ref = compare(lib, "instantaneous_wrench", {"p": p, "u": left + right, "t": as_real(t, single)}, single)
+        checked.append(meaningful(ref, TOL[single]))
 
     run()
+    return sum(checked)
+
+
+# Of the 300 examples, at least this many must be meaningful (measured 300 and 292 for the stroke in
+# double and float, 300 and 286 for the wrench; with the faster half-stroke's rate wherever t lies 278,
+# 270, 239, 194). The rest, in float, have a quantity smaller than the rounding of its phase allows.
+MEANINGFUL = {"stroke": {False: 280, True: 275}, "instantaneous_wrench": {False: 280, True: 265}}
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_stroke(libs, single):
+    checked = stroke_property(libs[single], single)
+    assert checked >= MEANINGFUL["stroke"][single], checked
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_wrench(libs, single):
+    checked = wrench_property(libs[single], single)
+    assert checked >= MEANINGFUL["instantaneous_wrench"][single], checked
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
