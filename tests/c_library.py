@@ -5,6 +5,7 @@ user would, and links the static library whole into a shared one for ctypes.
 """
 from __future__ import annotations
 
+import copy
 import ctypes
 import re
 import subprocess
@@ -138,6 +139,23 @@ class Library:
         if isinstance(buf, ctypes.Structure):
             return {f: getattr(buf, f) for f, _ in buf._fields_}
         return [float(x) for x in buf]
+
+
+class Mutant:
+    """A deliberately broken build, to test the tests: `call` is the library's, except that each OK call of
+    `function` has its outputs passed to wrong(inputs, outputs), which may change them in place."""
+
+    def __init__(self, lib: Library, function: str, wrong):
+        self.lib, self.function, self.wrong = lib, function, wrong
+        self.mutated = 0  # the calls whose outputs wrong() changed
+
+    def call(self, name: str, inputs: dict, **kw):
+        status, out = self.lib.call(name, inputs, **kw)
+        if name == self.function and status == 0:
+            before = copy.deepcopy(out)
+            self.wrong(inputs, out)
+            self.mutated += out != before
+        return status, out
 
 
 def log_uniform(lo: float, hi: float):

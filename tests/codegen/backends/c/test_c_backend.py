@@ -39,7 +39,7 @@ measured against the size of the quantity it belongs to):
 
 Each property test of a time-dependent function counts its meaningful examples, those whose tolerance of
 every quantity (angle, rate; forces, moments) is below that quantity's size there (doman2009_reference.
-meaningful), and asserts a floor on them.
+meaningful), and asserts a floor on them; deliberately broken functions (MUTANTS) must fail them.
 """
 from __future__ import annotations
 
@@ -49,15 +49,15 @@ import mpmath
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 
-from c_library import (GENERATED, assert_null_pointers_rejected, assert_rejected, assert_unread_fields_unchecked,
-                       shared_precisions, checked_fields, log_uniform, status_codes)
+from c_library import (GENERATED, Mutant, assert_null_pointers_rejected, assert_rejected,
+                       assert_unread_fields_unchecked, shared_precisions, checked_fields, log_uniform, status_codes)
 from flapsym.derivation.doman2009 import exports as declared
 from conftest import require_tool
 from flapsym.derivation.doman2009 import symbols as s
-from doman2009_reference import as_real, meaningful, reference, relative_errors
+from doman2009_reference import as_real, meaningful, rates, reduced_time, reference, relative_errors
 
 PAPER = "doman2009"
 PREFIX = f"flapsym_{PAPER}_"
@@ -65,6 +65,8 @@ TOL = {False: 1e-12, True: 1e-5}
 STATUS = status_codes()
 SETTINGS = settings(max_examples=300, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+# a mutant's run stops at its first failing example (no shrinking, no search for a second bug)
+MUTANT_SETTINGS = settings(SETTINGS, phases=[Phase.generate], report_multiple_bugs=False)
 
 
 @pytest.fixture(scope="session")
@@ -219,6 +221,75 @@ def test_stroke(libs, single):
 def test_wrench(libs, single):
     checked = wrench_property(libs[single], single)
     assert checked >= MEANINGFUL["instantaneous_wrench"][single], checked
+
+
+# ------------------------------------------------------------------ mutants: tests of the tests above
+
+# A wing is at the edge when its fast half-stroke is this many times faster than its slow one (the
+# strategies' delta = (1 - 1e-9) omega / 2, in float (1 - 2^-20) omega / 2; test_c_embedded's 0.999,
+# 1000 times; the strategies' other deltas, up to 0.9 omega / 2, give 10 at most): there the slow
+# half-stroke is the upstroke, nearly the whole wingbeat, where the fast one's rate made the tolerance blind.
+EDGE = 1e2
+
+
+def slow_phase(omega: float, delta: float, t: float) -> float | None:
+    """How far t is through the slow upstroke of a wing at the edge (0 at its start, 1 at the switch to
+    the fast downstroke); None when the wing is not at the edge, or t is in its downstroke or within
+    1e-4 of the upstroke of a switch (where C may compute the fast side, which the old tolerance saw)."""
+    up, down = rates(omega, delta)
+    if down < EDGE * up:
+        return None
+    phase = float(reduced_time(t, omega)) * (omega - delta) / math.pi
+    return phase if 1e-4 < phase < 1 - 1e-4 else None
+
+
+def near_a_switch(phase: float | None) -> bool:
+    """Whether slow_phase is within a quarter of the slow half-stroke of its start or its end (both are
+    switches, from and to the fast half-stroke)."""
+    return phase is not None and (phase < 0.25 or phase > 0.75)
+
+
+def rate_off_in_slow_half_stroke(inputs, out):
+    """phidot off by 1e-3 of the slow half-stroke's rate amplitude."""
+    if slow_phase(inputs["omega"], inputs["delta"], inputs["t"]) is not None:
+        out["phidot"][0] += 1e-3 * inputs["p"]["A"] * (inputs["omega"] - inputs["delta"])
+
+
+def rate_sign_wrong_near_switch(inputs, out):
+    """phidot of the wrong sign within a quarter of the slow half-stroke of either of its switches."""
+    if near_a_switch(slow_phase(inputs["omega"], inputs["delta"], inputs["t"])):
+        out["phidot"][0] = -out["phidot"][0]
+
+
+def left_force_off_in_slow_half_stroke(inputs, out):
+    """X off by 1e-3 of the left wing's peak force of its slow half-stroke."""
+    p, (om, de) = inputs["p"], inputs["u"][:2]
+    if slow_phase(om, de, inputs["t"]) is not None:
+        out["wrench"][0] += 1e-3 * (p["k_L"] + p["k_D"]) * p["A"] ** 2 * (om - de) ** 2
+
+
+def lateral_force_sign_wrong_near_switch(inputs, out):
+    """Y of the wrong sign within a quarter of the left wing's slow half-stroke of either of its
+    switches."""
+    if near_a_switch(slow_phase(*inputs["u"][:2], inputs["t"])):
+        out["wrench"][1] = -out["wrench"][1]
+
+
+MUTANTS = {"stroke": [rate_off_in_slow_half_stroke, rate_sign_wrong_near_switch],
+           "instantaneous_wrench": [left_force_off_in_slow_half_stroke, lateral_force_sign_wrong_near_switch]}
+PROPERTIES = {"stroke": stroke_property, "instantaneous_wrench": wrench_property}
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+@pytest.mark.parametrize("name, wrong", [(n, w) for n, ws in MUTANTS.items() for w in ws],
+                         ids=[w.__name__ for ws in MUTANTS.values() for w in ws])
+def test_a_wrong_function_at_the_edge_fails_the_comparison(libs, single, name, wrong):
+    """Each mutant errs only in the slow half-stroke of a wing at the edge, where the tolerance scaled by
+    the faster half-stroke's rate exceeded what it compared: the comparison must now fail on it."""
+    mutant = Mutant(libs[single], PREFIX + name, wrong)
+    with pytest.raises(AssertionError, match="rel.err"):
+        PROPERTIES[name](mutant, single, MUTANT_SETTINGS)
+    assert mutant.mutated
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])

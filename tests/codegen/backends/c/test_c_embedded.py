@@ -9,7 +9,8 @@ run must print the same statuses as the host float run, and values that agree wi
 model within the float tolerance of tests/codegen/backends/c/test_c_backend.py (1e-5 of each output's natural scale):
 newlib's sinf and glibc's sinf may differ in the last bit, so bit equality is not expected. The
 time-dependent functions' scales take each wing's active half-stroke, as there; the points at the edge
-(delta = 0.999 omega / 2, a downstroke 1000 times faster) must be meaningful comparisons.
+(delta = 0.999 omega / 2, a downstroke 1000 times faster) must be meaningful comparisons, and the model
+comparison must fail on results made wrong there (test_c_backend's MUTANTS).
 """
 from __future__ import annotations
 
@@ -24,6 +25,7 @@ from c_library import GENERATED, ROOT, cmake_build, run, status_codes
 from conftest import require_tool
 from doman2009_reference import as_real, meaningful, reference, relative_errors
 import schenato2003_probe
+from test_c_backend import MUTANTS
 
 EMBEDDED = Path(__file__).resolve().parents[3] / "embedded"
 EXAMPLE = ROOT / "examples" / "embedded"
@@ -263,6 +265,26 @@ def test_cortex_m4_on_qemu_matches_the_host(cortex_m4, host_float):
     compared, checked = check_against_model(target, points, True)
     assert compared > 1000 and checked >= MEANINGFUL[True], (compared, checked)
     print(f"largest Cortex-M4 vs host float difference: {worst:.2e} of the natural scale")
+
+
+@pytest.mark.parametrize("name, wrong", [(n, w) for n, ws in MUTANTS.items() for w in ws],
+                         ids=[w.__name__ for ws in MUTANTS.values() for w in ws])
+def test_a_wrong_result_at_the_edge_fails_the_comparison(host_float, name, wrong):
+    """The host float results made wrong as test_c_backend's mutants make them (in the slow half-stroke
+    of a wing at the edge, where the faster half-stroke's rate made the tolerance blind) fail the model
+    comparison."""
+    points = probe_points(True)
+    results, mutated = dict(host_float), 0
+    for k, pt in enumerate(points):
+        status, vals = host_float[name, k]
+        if status == STATUS["FLAPSYM_OK"]:
+            out = {"phi": vals[:1], "phidot": vals[1:]} if name == "stroke" else {"wrench": list(vals)}
+            wrong(inputs_of(name, pt), out)
+            results[name, k] = (status, [v for buf in out.values() for v in buf])
+            mutated += results[name, k][1] != vals
+    assert mutated
+    with pytest.raises(AssertionError, match=name):
+        check_against_model(results, points, True)
 
 
 def test_example_builds_for_the_host_and_for_cortex_m4(tmp_path):

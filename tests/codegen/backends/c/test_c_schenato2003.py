@@ -31,7 +31,8 @@ Natural scales:
   with its own active rates. The wrench sums the wings: its kappa is theirs, weighted by their forces.
 
 The property tests of stroke and instantaneous_wrench count their meaningful examples (every quantity's
-tolerance below its size there, doman2009_reference.meaningful) and assert a floor on them.
+tolerance below its size there, doman2009_reference.meaningful) and assert a floor on them; deliberately
+broken functions (MUTANTS) must fail them.
 """
 from __future__ import annotations
 
@@ -40,16 +41,16 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 
-from c_library import (GENERATED, assert_null_pointers_rejected, assert_rejected, assert_unread_fields_unchecked,
-                       shared_precisions, checked_fields, log_uniform, status_codes)
+from c_library import (GENERATED, Mutant, assert_null_pointers_rejected, assert_rejected,
+                       assert_unread_fields_unchecked, shared_precisions, checked_fields, log_uniform, status_codes)
 from flapsym.derivation.schenato2003 import exports as declared
 from conftest import require_tool
 from flapsym.derivation.schenato2003 import symbols as s
 from doman2009_reference import as_real, meaningful, relative_errors
-from schenato2003_reference import references
+from schenato2003_reference import half_stroke_rates, reduced_time, references
 
 PAPER = "schenato2003"
 PREFIX = f"flapsym_{PAPER}_"
@@ -57,6 +58,8 @@ TOL = {False: 1e-12, True: 1e-5}
 STATUS = status_codes()
 SETTINGS = settings(max_examples=300, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+# a mutant's run stops at its first failing example (no shrinking, no search for a second bug)
+MUTANT_SETTINGS = settings(SETTINGS, phases=[Phase.generate], report_multiple_bugs=False)
 # the functions of the paper's own header, as declared (test_exports checks that the C interface has
 # these names, in this order)
 FUNCTIONS = tuple(f.name for f in declared.exports().functions if not f.unit)
@@ -190,6 +193,76 @@ def test_stroke(libs, single):
 def test_wrench(libs, single):
     checked = wrench_property(libs[single], single)
     assert checked >= MEANINGFUL["instantaneous_wrench"][single], checked
+
+
+# ------------------------------------------------------------------ mutants: tests of the tests above
+
+# A wing is at the edge when one half-stroke is this many times faster than the other (the strategies'
+# rho = 1e-9 and 1 - 1e-9, in float 2^-20 and 1 - 2^-20): there the slow half-stroke is nearly the whole
+# wingbeat, where the fast one's rate made the tolerance blind.
+EDGE = 1e3
+
+
+def slow_phase(p: dict, rho: float, kappa: float, t: float) -> float | None:
+    """How far t is through the slow half-stroke of a wing at the edge (0 at its start, 1 at the switch
+    to the fast one); None when the wing is not at the edge, or t is in its fast half-stroke or within
+    1e-4 of the slow one of a switch (where C may compute the fast side, which the old tolerance saw)."""
+    down, up = half_stroke_rates(p, rho, kappa)
+    if max(down, up) < EDGE * min(down, up):
+        return None
+    tau = float(reduced_time(t, p["T"])) / p["T"]
+    phase = (tau - rho) / (1 - rho) if up < down else tau / rho  # the upstroke after rho T, the downstroke before
+    return phase if 1e-4 < phase < 1 - 1e-4 else None
+
+
+def near_a_switch(phase: float | None) -> bool:
+    """Whether slow_phase is within a quarter of the slow half-stroke of its start or its end (both are
+    switches, from and to the fast half-stroke)."""
+    return phase is not None and (phase < 0.25 or phase > 0.75)
+
+
+def rate_off_in_slow_half_stroke(inputs, out):
+    """phidot off by 1e-3 of the slow half-stroke's rate."""
+    p = inputs["p"]
+    if slow_phase(p, inputs["rho"], inputs["kappa"], inputs["t"]) is not None:
+        out["phidot"][0] += 1e-3 * min(half_stroke_rates(p, inputs["rho"], inputs["kappa"]))
+
+
+def rate_sign_wrong_near_switch(inputs, out):
+    """phidot of the wrong sign within a quarter of the slow half-stroke of either of its switches."""
+    if near_a_switch(slow_phase(inputs["p"], inputs["rho"], inputs["kappa"], inputs["t"])):
+        out["phidot"][0] = -out["phidot"][0]
+
+
+def left_force_off_in_slow_half_stroke(inputs, out):
+    """f_x off by 1e-3 of the left wing's force F phidot^2 in its slow half-stroke."""
+    p, (rho, kappa) = inputs["p"], inputs["u"][:2]
+    if slow_phase(p, rho, kappa, inputs["t"]) is not None:
+        out["wrench"][0] += 1e-3 * p["F"] * min(half_stroke_rates(p, rho, kappa)) ** 2
+
+
+def lateral_force_sign_wrong_near_switch(inputs, out):
+    """f_y of the wrong sign within a quarter of the left wing's slow half-stroke of either of its
+    switches."""
+    if near_a_switch(slow_phase(inputs["p"], *inputs["u"][:2], inputs["t"])):
+        out["wrench"][1] = -out["wrench"][1]
+
+
+MUTANTS = {"stroke": [rate_off_in_slow_half_stroke, rate_sign_wrong_near_switch],
+           "instantaneous_wrench": [left_force_off_in_slow_half_stroke, lateral_force_sign_wrong_near_switch]}
+PROPERTIES = {"stroke": stroke_property, "instantaneous_wrench": wrench_property}
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+@pytest.mark.parametrize("name, wrong", [(n, w) for n, ws in MUTANTS.items() for w in ws],
+                         ids=[w.__name__ for ws in MUTANTS.values() for w in ws])
+def test_a_wrong_function_at_the_edge_fails_the_comparison(libs, single, name, wrong):
+    """Each mutant errs only in the slow half-stroke of a wing at the edge, where the tolerance scaled by
+    the faster half-stroke's rate exceeded what it compared: the comparison must now fail on it."""
+    mutant = Mutant(libs[single], PREFIX + name, wrong)
+    with pytest.raises(AssertionError, match="rel.err"):
+        PROPERTIES[name](mutant, single, MUTANT_SETTINGS)
+    assert mutant.mutated
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
