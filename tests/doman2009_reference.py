@@ -4,6 +4,8 @@
 that tests/c_library.Library.call takes): the model's value of every output at exactly those binary
 inputs (40 digits), the size each output is measured against, and the condition factor of
 time-dependent outputs. The scales are defined in tests/codegen/backends/c/test_c_backend.py's docstring.
+`meaningful(ref, tol)` says whether a comparison at tol could have seen an error as large as what it
+compares (the property tests count those examples).
 """
 from __future__ import annotations
 
@@ -70,6 +72,29 @@ def rates(omega: float, delta: float) -> tuple[float, float]:
     return omega - delta, omega * (omega - delta) / (omega - 2 * delta)
 
 
+def rounding_window(t: float, period: float, single: bool) -> float:
+    """How far the C function's reduced time (and its switch time) may lie from the exact ones: t mod
+    period is rounded to a few eps (|t| + period) (the rounded period times the wingbeats counted, and
+    the subtraction); 8 of them, as schenato2003_reference.candidate_times."""
+    return 8 * (2.0**-23 if single else 2.0**-52) * (abs(t) + period)
+
+
+def active_rate(t: float, omega: float, delta: float, single: bool) -> float:
+    """The oscillator frequency of the half-stroke t falls in: Omega_U before t1 = pi / (omega - delta),
+    Omega_D after. Within the rounding of C's reduced time of a switch (t1, or the wingbeat's start and
+    end) C may compute either side, so there the larger of the two. At the edge delta -> omega / 2 the
+    two differ by omega / (omega - 2 delta), up to 1e9 in the tests: the other half-stroke's rate would
+    scale the tolerance of what C computes here by that much (its square for the forces)."""
+    up, down = rates(omega, delta)
+    with mpmath.workdps(DIGITS):
+        tau, period = reduced_time(t, omega), 2 * mpmath.pi / mp(omega)
+        t1 = mpmath.pi / (mp(omega) - mp(delta))
+        window = mp(rounding_window(t, float(period), single))
+        if abs(tau - t1) <= window or tau <= window or tau >= period - window:
+            return max(up, down)
+        return up if tau < t1 else down
+
+
 def lever(p: dict) -> float:
     return abs(p["x_cp"]) + p["y_cp"] + p["w"] / 2 + max(abs(p["dx_L"]), abs(p["dx_R"])) + \
         max(abs(p["dz_L"]), abs(p["dz_R"]))
@@ -94,12 +119,27 @@ class Reference:
     scales: list[float]  # the natural scale of each
     kappa: float = 1.0  # condition factor of time-dependent outputs (multiplies the tolerance)
     conditioning: float = 1.0  # allocation: largest dimensionless entry of E^-1
+    # the quantity each output belongs to (stroke: angle, rate; wrench: forces, moments), for meaningful()
+    quantities: list[int] | None = None
 
 
-def reference(name: str, inputs: dict) -> Reference:
-    """The model's outputs of the C function `name` at `inputs`, with their natural scales."""
+def meaningful(ref: Reference, tol: float) -> bool:
+    """Whether every quantity's tolerance tol * scale * kappa is below the quantity's size at this point
+    (its largest |value| over its outputs): whether an error as large as the quantity itself would fail.
+    Outputs without quantities are each their own."""
+    groups = ref.quantities or list(range(len(ref.values)))
+    for g in set(groups):
+        members = [i for i, q in enumerate(groups) if q == g]
+        if tol * ref.kappa * max(ref.scales[i] for i in members) >= max(abs(ref.values[i]) for i in members):
+            return False
+    return True
+
+
+def reference(name: str, inputs: dict, single: bool = False) -> Reference:
+    """The model's outputs of the C function `name` at `inputs`, with their natural scales (single: the
+    C function computed in float, whose reduced time rounds more near a half-stroke switch)."""
     f = _functions()[name]
-    kappa, conditioning = 1.0, 1.0
+    kappa, conditioning, quantities = 1.0, 1.0, None
     with mpmath.workdps(DIGITS):
         if name == "params_from_geometry":
             g = inputs["geometry"]
@@ -108,16 +148,26 @@ def reference(name: str, inputs: dict) -> Reference:
         elif name == "stroke":
             p, om, de, t = inputs["p"], inputs["omega"], inputs["delta"], inputs["t"]
             ref = f(mp(om), mp(de), reduced_time(t, om), mp(p["A"]), mp(p["eta"]))
-            big = max(rates(om, de))
-            scale = [p["A"] + abs(p["eta"]), p["A"] * big]
-            kappa = max(1.0, big * (abs(t) + 2 * math.pi / om))
+            rate = active_rate(t, om, de, single)
+            scale = [p["A"] + abs(p["eta"]), p["A"] * rate]
+            # t mod 2 pi / omega carries a rounding of eps (|t| + 2 pi / omega), which the half-stroke t
+            # falls in turns into a phase error of its own rate times that (the other one is not computed)
+            kappa = max(1.0, rate * (abs(t) + 2 * math.pi / om))
+            quantities = [0, 1]
         elif name == "instantaneous_wrench":
             p, u, t = inputs["p"], inputs["u"], inputs["t"]
             ref = f(reduced_time(t, u[0]), reduced_time(t, u[2]), *[mp(x) for x in u], *_pvec(p))
-            big = [max(rates(u[0], u[1])), max(rates(u[2], u[3]))]
-            force = (p["k_L"] + p["k_D"]) * p["A"] ** 2 * sum(b * b for b in big)
+            # each wing at the rate of the half-stroke t falls in for it: its peak force there, and the
+            # conditioning of its own phase (its rate times the rounding of t mod its own period)
+            wings = [(active_rate(t, om, de, single), om) for om, de in ((u[0], u[1]), (u[2], u[3]))]
+            forces = [(p["k_L"] + p["k_D"]) * p["A"] ** 2 * rate * rate for rate, _ in wings]
+            conditions = [max(1.0, rate * (abs(t) + 2 * math.pi / om)) for rate, om in wings]
+            force = sum(forces)
             scale = [force] * 3 + [force * lever(p)] * 3
-            kappa = max(1.0, max(big) * (abs(t) + 2 * math.pi / min(u[0], u[2])))
+            # the wrench is the two wings' sum, so its error is at most the sum of theirs: tol times
+            # sum_W F_W kappa_W, written as the scale sum_W F_W times its force-weighted mean kappa
+            kappa = sum(F * k for F, k in zip(forces, conditions)) / force
+            quantities = [0, 0, 0, 1, 1, 1]
         elif name == "average_wrench":
             p, u = inputs["p"], inputs["u"]
             ref = f(*[mp(x) for x in u], *_pvec(p))
@@ -148,7 +198,7 @@ def reference(name: str, inputs: dict) -> Reference:
             conditioning = c
         else:
             raise KeyError(name)
-    return Reference([float(r) for r in ref], scale, kappa, conditioning)
+    return Reference([float(r) for r in ref], scale, kappa, conditioning, quantities)
 
 
 def relative_errors(got, ref, scale) -> np.ndarray:

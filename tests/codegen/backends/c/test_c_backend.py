@@ -13,10 +13,15 @@ of roundoff: room for the few hundred operations of the longest function, not fo
 Natural scales (a relative error of a component that happens to vanish is meaningless, so each output is
 measured against the size of the quantity it belongs to):
 - Half-stroke rates: Omega_U = omega - delta, Omega_D = omega (omega - delta) / (omega - 2 delta);
-  Omega = max of the two; lever l = |x_cp| + y_cp + w/2 + max|dx| + max|dz|.
+  Omega = the rate of the half-stroke t falls in (the active one; near a switch, within the rounding of
+  t mod 2 pi / omega, the larger of the two, as C may compute either side); lever
+  l = |x_cp| + y_cp + w/2 + max|dx| + max|dz|. Not the larger rate wherever t lies: at the edge
+  delta -> omega/2 the downstroke is omega / (omega - 2 delta) times faster (1e9 in these tests) and
+  lasts that much less, and its rate (its square for the forces) made the tolerance of the whole slow
+  upstroke larger than what it compared.
 - stroke: phi against A + |eta|, phidot against A Omega.
-- wrench: forces against F = (k_L + k_D) A^2 sum_W Omega_W^2 (the peak aerodynamic force of the
-  wingbeat), moments against F l.
+- wrench: forces against F = (k_L + k_D) A^2 sum_W Omega_W^2 (each wing's peak force in its active
+  half-stroke), moments against F l.
 - average_wrench: forces against Fbar = (k_L + k_D) A^2 sum_W omega_W (Omega_U,W + Omega_D,W) / 4 (the
   cycle average of (k_L + k_D) phidot^2), moments against Fbar l.
 - average_wrench_jacobian: entry (i, wing W's input) against wing W's own Fbar_W (or Fbar_W l for
@@ -27,8 +32,14 @@ measured against the size of the quantity it belongs to):
   S l for the moment rows, v = omega_0 for the wing-input columns and l for zeta; E^-1[j][i] against
   c v_j / S_i, c the largest |E^-1[j][i]| S_i / v_j (at least 1): an inverse is accurate relative to its
   own norm.
-- kappa: 1, except for the time-dependent outputs, whose phase Omega t has condition number
-  Omega (|t| + 2 pi / omega) with respect to t: no evaluation in floating point can do better.
+- kappa: 1, except for the time-dependent outputs: t mod 2 pi / omega is rounded to eps (|t| + 2 pi /
+  omega), which moves the phase by the active rate Omega times that (condition number
+  Omega (|t| + 2 pi / omega)): no evaluation in floating point can do better. The wrench is the sum of
+  the wings' parts, so its kappa is the wings' own, weighted by their forces F_W.
+
+Each property test of a time-dependent function counts its meaningful examples, those whose tolerance of
+every quantity (angle, rate; forces, moments) is below that quantity's size there (doman2009_reference.
+meaningful), and asserts a floor on them; deliberately broken functions (MUTANTS) must fail them.
 """
 from __future__ import annotations
 
@@ -38,15 +49,15 @@ import mpmath
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 
-from c_library import (GENERATED, assert_null_pointers_rejected, assert_rejected, assert_unread_fields_unchecked,
-                       shared_precisions, checked_fields, log_uniform, status_codes)
+from c_library import (GENERATED, Mutant, assert_null_pointers_rejected, assert_rejected,
+                       assert_unread_fields_unchecked, shared_precisions, checked_fields, log_uniform, status_codes)
 from flapsym.derivation.doman2009 import exports as declared
 from conftest import require_tool
 from flapsym.derivation.doman2009 import symbols as s
-from doman2009_reference import as_real, reference, relative_errors
+from doman2009_reference import as_real, meaningful, rates, reduced_time, reference, relative_errors
 
 PAPER = "doman2009"
 PREFIX = f"flapsym_{PAPER}_"
@@ -54,6 +65,8 @@ TOL = {False: 1e-12, True: 1e-5}
 STATUS = status_codes()
 SETTINGS = settings(max_examples=300, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+# a mutant's run stops at its first failing example (no shrinking, no search for a second bug)
+MUTANT_SETTINGS = settings(SETTINGS, phases=[Phase.generate], report_multiple_bugs=False)
 
 
 @pytest.fixture(scope="session")
@@ -120,7 +133,7 @@ def compare(lib, name, inputs, single) -> object:
     """Call name at inputs, compare every output with the model; returns the Reference."""
     status, out = lib.call(PREFIX + name, inputs)
     assert status == STATUS["FLAPSYM_OK"], f"{name} returned {status} at {inputs}"
-    ref = reference(name, inputs)
+    ref = reference(name, inputs, single)
     err = relative_errors(flat(out), ref.values, ref.scales)
     worst = int(np.argmax(err))
     assert err[worst] <= TOL[single] * ref.kappa, \
@@ -153,32 +166,130 @@ def test_params_from_geometry(libs, single):
     run()
 
 
-@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
-def test_stroke(libs, single):
-    @SETTINGS
+def stroke_property(lib, single: bool, run_settings=SETTINGS) -> int:
+    """stroke against the model at hypothesis points; returns how many examples were meaningful."""
+    checked = []
+
+    @run_settings
     @given(params(single), wing(single), st.data())
     def run(p, w_in, data):
         omega, delta = w_in
         period, t1 = 2 * math.pi / omega, math.pi / (omega - delta)
         t = data.draw(st.one_of(st.floats(-3 * period, 3 * period),
                                 st.sampled_from([0.0, t1, period, -period, 2 * t1, 5 * period])))
-        compare(libs[single], "stroke", {"p": p, "omega": omega, "delta": delta, "t": as_real(t, single)}, single)
+        ref = compare(lib, "stroke", {"p": p, "omega": omega, "delta": delta, "t": as_real(t, single)}, single)
+        checked.append(meaningful(ref, TOL[single]))
 
     run()
+    return sum(checked)
 
 
-@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
-def test_wrench(libs, single):
-    @SETTINGS
+def wrench_property(lib, single: bool, run_settings=SETTINGS) -> int:
+    """instantaneous_wrench against the model at hypothesis points; returns how many examples were
+    meaningful."""
+    checked = []
+
+    @run_settings
     @given(params(single), wing(single), wing(single), st.data())
     def run(p, left, right, data):
         (om_L, de_L), (om_R, de_R) = left, right
         period = 2 * math.pi / min(om_L, om_R)
         t = data.draw(st.one_of(st.floats(-2 * period, 2 * period),
                                 st.sampled_from([0.0, math.pi / (om_L - de_L), 2 * math.pi / om_R])))
-        compare(libs[single], "instantaneous_wrench", {"p": p, "u": [om_L, de_L, om_R, de_R], "t": as_real(t, single)}, single)
+        ref = compare(lib, "instantaneous_wrench", {"p": p, "u": [om_L, de_L, om_R, de_R], "t": as_real(t, single)},
+                      single)
+        checked.append(meaningful(ref, TOL[single]))
 
     run()
+    return sum(checked)
+
+
+# Of the 300 examples, at least this many must be meaningful (measured 89 and 84 for the stroke in double
+# and float, 86 and 79 for the wrench; with the faster half-stroke's rate wherever t lies 79, 74, 75, 63).
+# Most of the rest are at t = 0 or a switch, which the strategies draw on purpose and where the rate
+# and the forces vanish (at the edge a switch also takes the larger rate, as C may compute either side).
+MEANINGFUL = {"stroke": {False: 80, True: 75}, "instantaneous_wrench": {False: 77, True: 70}}
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_stroke(libs, single):
+    checked = stroke_property(libs[single], single)
+    assert checked >= MEANINGFUL["stroke"][single], checked
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_wrench(libs, single):
+    checked = wrench_property(libs[single], single)
+    assert checked >= MEANINGFUL["instantaneous_wrench"][single], checked
+
+
+# ------------------------------------------------------------------ mutants: tests of the tests above
+
+# A wing is at the edge when its fast half-stroke is this many times faster than its slow one (the
+# strategies' delta = (1 - 1e-9) omega / 2, in float (1 - 2^-20) omega / 2; test_c_embedded's 0.999,
+# 1000 times; the strategies' other deltas, up to 0.9 omega / 2, give 10 at most): there the slow
+# half-stroke is the upstroke, nearly the whole wingbeat, where the fast one's rate made the tolerance blind.
+EDGE = 1e2
+
+
+def slow_phase(omega: float, delta: float, t: float) -> float | None:
+    """How far t is through the slow upstroke of a wing at the edge (0 at its start, 1 at the switch to
+    the fast downstroke); None when the wing is not at the edge, or t is in its downstroke or within
+    1e-4 of the upstroke of a switch (where C may compute the fast side, which the old tolerance saw)."""
+    up, down = rates(omega, delta)
+    if down < EDGE * up:
+        return None
+    phase = float(reduced_time(t, omega)) * (omega - delta) / math.pi
+    return phase if 1e-4 < phase < 1 - 1e-4 else None
+
+
+def near_a_switch(phase: float | None) -> bool:
+    """Whether slow_phase is within a quarter of the slow half-stroke of its start or its end (both are
+    switches, from and to the fast half-stroke)."""
+    return phase is not None and (phase < 0.25 or phase > 0.75)
+
+
+def rate_off_in_slow_half_stroke(inputs, out):
+    """phidot off by 1e-3 of the slow half-stroke's rate amplitude."""
+    if slow_phase(inputs["omega"], inputs["delta"], inputs["t"]) is not None:
+        out["phidot"][0] += 1e-3 * inputs["p"]["A"] * (inputs["omega"] - inputs["delta"])
+
+
+def rate_sign_wrong_near_switch(inputs, out):
+    """phidot of the wrong sign within a quarter of the slow half-stroke of either of its switches."""
+    if near_a_switch(slow_phase(inputs["omega"], inputs["delta"], inputs["t"])):
+        out["phidot"][0] = -out["phidot"][0]
+
+
+def left_force_off_in_slow_half_stroke(inputs, out):
+    """X off by 1e-3 of the left wing's peak force of its slow half-stroke."""
+    p, (om, de) = inputs["p"], inputs["u"][:2]
+    if slow_phase(om, de, inputs["t"]) is not None:
+        out["wrench"][0] += 1e-3 * (p["k_L"] + p["k_D"]) * p["A"] ** 2 * (om - de) ** 2
+
+
+def lateral_force_sign_wrong_near_switch(inputs, out):
+    """Y of the wrong sign within a quarter of the left wing's slow half-stroke of either of its
+    switches."""
+    if near_a_switch(slow_phase(*inputs["u"][:2], inputs["t"])):
+        out["wrench"][1] = -out["wrench"][1]
+
+
+MUTANTS = {"stroke": [rate_off_in_slow_half_stroke, rate_sign_wrong_near_switch],
+           "instantaneous_wrench": [left_force_off_in_slow_half_stroke, lateral_force_sign_wrong_near_switch]}
+PROPERTIES = {"stroke": stroke_property, "instantaneous_wrench": wrench_property}
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+@pytest.mark.parametrize("name, wrong", [(n, w) for n, ws in MUTANTS.items() for w in ws],
+                         ids=[w.__name__ for ws in MUTANTS.values() for w in ws])
+def test_a_wrong_function_at_the_edge_fails_the_comparison(libs, single, name, wrong):
+    """Each mutant errs only in the slow half-stroke of a wing at the edge, where the tolerance scaled by
+    the faster half-stroke's rate exceeded what it compared: the comparison must now fail on it."""
+    mutant = Mutant(libs[single], PREFIX + name, wrong)
+    with pytest.raises(AssertionError, match="rel.err"):
+        PROPERTIES[name](mutant, single, MUTANT_SETTINGS)
+    assert mutant.mutated
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
