@@ -204,11 +204,14 @@ def wrench_property(lib, single: bool, run_settings=SETTINGS) -> int:
     return sum(checked)
 
 
-# Of the 300 examples, at least this many must be meaningful (measured 89 and 84 for the stroke in double
-# and float, 86 and 79 for the wrench; with the faster half-stroke's rate wherever t lies 79, 74, 75, 63).
-# Most of the rest are at t = 0 or a switch, which the strategies draw on purpose and where the rate
-# and the forces vanish (at the edge a switch also takes the larger rate, as C may compute either side).
-MEANINGFUL = {"stroke": {False: 80, True: 75}, "instantaneous_wrench": {False: 77, True: 70}}
+# Of the 300 examples, at least this many must be meaningful. Hypothesis draws constants from the source
+# of every local module loaded, so the examples depend on which test files were collected: measured 89 and
+# 84 for the stroke in double and float, 86 and 79 for the wrench, with this file alone (with the faster
+# half-stroke's rate wherever t lies 79, 74, 75, 63), and 111, 99, 100, 65 with the whole suite collected.
+# The floors sit about 15 % under the lower of the two; the mutants below are what tells the old scaling
+# from the new. Most of the rest are at t = 0 or a switch, which the strategies draw on purpose and where
+# the rate and the forces vanish (at the edge a switch also takes the larger rate, as C may compute either side).
+MEANINGFUL = {"stroke": {False: 75, True: 70}, "instantaneous_wrench": {False: 73, True: 55}}
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])

@@ -177,10 +177,13 @@ def wrench_property(lib, single: bool, run_settings=SETTINGS) -> int:
     return sum(checked)
 
 
-# Of the 300 examples, at least this many must be meaningful (measured 300 and 292 for the stroke in
-# double and float, 300 and 286 for the wrench; with the faster half-stroke's rate wherever t lies 278,
-# 270, 239, 194). The rest, in float, have a quantity smaller than the rounding of its phase allows.
-MEANINGFUL = {"stroke": {False: 280, True: 275}, "instantaneous_wrench": {False: 280, True: 265}}
+# Of the 300 examples, at least this many must be meaningful. Hypothesis draws constants from the source
+# of every local module loaded, so the examples depend on which test files were collected: measured 300
+# and 292 for the stroke in double and float, 300 and 286 for the wrench, with this file alone (with the
+# faster half-stroke's rate wherever t lies 278, 270, 239, 194), and 300, 279, 300, 271 with the whole
+# suite collected; the floors sit under the lower of the two. The rest, in float, have a quantity smaller
+# than the rounding of its phase allows.
+MEANINGFUL = {"stroke": {False: 285, True: 255}, "instantaneous_wrench": {False: 285, True: 250}}
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
