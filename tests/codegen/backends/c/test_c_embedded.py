@@ -186,20 +186,31 @@ def probe_build(tmp: Path, single: bool, flags: str = "", toolchain: Path | None
 
 
 @pytest.fixture(scope="module")
-def host_float(tmp_path_factory):
-    require_tool("cmake", "cmake")
-    build = probe_build(tmp_path_factory.mktemp("probe-float"), True, SANITIZE)
-    done = run([str(build / "probe")])
+def sanitized(tmp_path_factory):
+    """The probe built under ASan + UBSan and run, by precision, once a module: the sanitizer test and the
+    tests against the host float results read the same run."""
+    runs = {}
+
+    def of(single: bool):
+        if single not in runs:
+            require_tool("cmake", "cmake")
+            build = probe_build(tmp_path_factory.mktemp("probe-float" if single else "probe-double"), single, SANITIZE)
+            runs[single] = run([str(build / "probe")])
+        return runs[single]
+    return of
+
+
+@pytest.fixture(scope="module")
+def host_float(sanitized):
+    done = sanitized(True)
     assert done.returncode == 0 and "runtime error" not in done.stderr and "ERROR" not in done.stderr, done.stderr
     return parse(done.stdout, True)
 
 
 @pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
-def test_sanitizers_find_nothing_and_results_match_the_model(tmp_path, single):
+def test_sanitizers_find_nothing_and_results_match_the_model(sanitized, single):
     """ASan + UBSan (every report is fatal) over every function, good and bad inputs alike."""
-    require_tool("cmake", "cmake")
-    build = probe_build(tmp_path, single, SANITIZE)
-    done = run([str(build / "probe")])
+    done = sanitized(single)
     assert done.returncode == 0, done.stderr[-3000:]
     assert "runtime error" not in done.stderr and "Sanitizer" not in done.stderr, done.stderr[-3000:]
     results = parse(done.stdout, single)
