@@ -8,11 +8,31 @@ The generated functions it goes with are the model's declared exports: `params_f
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Callable, Sequence
 
 import numpy as np
 
-Function = Callable[..., Sequence]  # a generated function: arrays in, its outputs in declared order
+Function = Callable[..., Sequence]
+# A hover controller starts a wing whose wingbeat ends within this fraction of a wingbeat of another's
+# start together with it: the wings of a vehicle at hover start within microseconds of each other for
+# long stretches, and a flight computer's clock (float, an ulp some 1e-5 of a wingbeat at 1 s) cannot
+# tell such starts apart. The simulator's feedback and the generated controller's alike.
+DUE_FRACTION = 1e-4  # a generated function: arrays in, its outputs in declared order
+
+
+@dataclass(frozen=True)
+class Limit:
+    """lo <= u[input] <= hi (None: unbounded). `per` says what the numbers multiply: "1" (they are the
+    bounds), "hover" (the input's hover value) or an input's index (that input, as already limited)."""
+    input: int
+    lo: float | None = None
+    hi: float | None = None
+    per: str | int = "1"
+
+    def bounds(self, u, u_hover) -> tuple[float | None, float | None]:
+        scale = 1.0 if self.per == "1" else float(u_hover[self.input]) if self.per == "hover" else float(u[self.per])
+        return (None if self.lo is None else self.lo * scale), (None if self.hi is None else self.hi * scale)
 
 
 class FlightDescription:
@@ -30,10 +50,12 @@ class FlightDescription:
     origin_inputs: int = 0
     # the open-loop scenario's offset from the hover inputs (see `inputs`)
     open_loop_offset: tuple[float, ...] = ()
-    # Bryson's rule for the hover LQR beyond the state's own scale: the integral of the position error
-    # (m s) and the size of each virtual input
-    integral_scale: float = 1.0
-    input_scale: float | tuple[float, ...] = 1.0
+    # the virtual input w of the hover controller (u = u_hover + M w), by name: its Bryson scales are the
+    # vehicle file's hover_input_<name> (vehicle_files.hover_weights)
+    virtual_inputs: tuple[str, ...] = ()
+    # the actuators' ranges the hover controller limits the inputs to, inside their declared domains
+    # with room, in this order (a bound may be a multiple of an input limited before it)
+    limits: tuple["Limit", ...] = ()
     batch_wingbeats: int = 60  # the hover batch's flight length, nominal wingbeats
     report_hover_wingbeats: int = 60  # the report's hover flights
     allocation_text: str = ""  # the map from the virtual input to the wing inputs, in words
@@ -58,8 +80,15 @@ class FlightDescription:
         raise NotImplementedError
 
     def saturated(self, u: np.ndarray, u_hover: np.ndarray) -> np.ndarray:
-        """u clipped to the generated functions' domain, with room (the actuator's saturation)."""
-        return np.array(u, float)
+        """u limited to `limits`, in their order (the actuators' saturation)."""
+        u = np.array(u, float)
+        for limit in self.limits:
+            lo, hi = limit.bounds(u, u_hover)
+            if lo is not None:
+                u[limit.input] = max(u[limit.input], lo)
+            if hi is not None:
+                u[limit.input] = min(u[limit.input], hi)
+        return u
 
     def inputs(self, u_hover: np.ndarray, offset) -> np.ndarray:
         """The hover inputs with an offset (the open-loop scenario's)."""

@@ -48,6 +48,22 @@ MOMENT = Field("kg m^2", 0.0, 1.0, meaning="a principal moment of inertia")
 PRODUCT = Field("kg m^2", -1.0, 1.0, meaning="a product of inertia")
 INERTIA = {"inertia_xx": MOMENT, "inertia_yy": MOMENT, "inertia_zz": MOMENT,
            "inertia_xy": PRODUCT, "inertia_xz": PRODUCT, "inertia_yz": PRODUCT}
+# The hover controller's weights, by Bryson's rule: the error each state block may have, and of the
+# integral of the position error (each file's source gives the reason); a model adds its virtual inputs'
+# sizes as hover_input_<name> (hover_input).
+HOVER_WEIGHTS = {
+    "hover_position_error": Field("m", 0.0, None, meaning="the position error the hover LQR may have"),
+    "hover_velocity_error": Field("m/s", 0.0, None, meaning="the velocity error the hover LQR may have"),
+    "hover_attitude_error": Field("rad", 0.0, None, meaning="the attitude error the hover LQR may have"),
+    "hover_rate_error": Field("rad/s", 0.0, None, meaning="the body-rate error the hover LQR may have"),
+    "hover_integral_error": Field("m s", 0.0, None, meaning="the integral of the position error the LQR may have"),
+}
+
+
+def hover_input(name: str, unit: str = "1") -> tuple[str, Field]:
+    """The vehicle-file key of the size a hover LQR gives the virtual input `name` (Bryson's rule)."""
+    return f"hover_input_{name}", Field(unit, 0.0, None, meaning=f"the size of the virtual input {name} the hover LQR may use")
+
 
 @dataclass(frozen=True)
 class VehicleSchema:
@@ -140,6 +156,15 @@ def body(v: VehicleFile) -> list[float]:
     """The rigid body of the flight dynamics: (m, g, J_xx, J_yy, J_zz, J_xy, J_xz, J_yz), SI units."""
     x = v.values
     return [x["mass"], x["gravity"], *(x[f"inertia_{k}"] for k in ("xx", "yy", "zz", "xy", "xz", "yz"))]
+
+
+def hover_weights(v: VehicleFile, virtual_inputs) -> dict[str, tuple[float, ...]]:
+    """The hover LQR's Bryson scales of a vehicle file: "state" (12: position, velocity, attitude and rate,
+    three each), "integral" (1) and "input" (one per virtual input named in `virtual_inputs`)."""
+    x = v.values
+    state = tuple(x[f"hover_{block}_error"] for block in ("position", "velocity", "attitude", "rate") for _ in range(3))
+    return {"state": state, "integral": (x["hover_integral_error"],),
+            "input": tuple(x[hover_input(n)[0]] for n in virtual_inputs)}
 
 
 def inertia_matrix(values: dict[str, float]) -> list[list[float]]:

@@ -49,6 +49,8 @@ class Craft:
     period: float  # the nominal wingbeat period at hover, s
     x_hover: np.ndarray = field(default_factory=lambda: np.zeros(13))
     functions: Path = field(default_factory=default_functions)  # the generated functions it flies
+    # the hover LQR's Bryson scales from the vehicle file (vehicle_files.hover_weights)
+    weights: dict = field(default_factory=dict)
 
     def function(self, name: str) -> ca.Function:
         return load_function(self.functions, self.paper, name)
@@ -116,4 +118,5 @@ def craft(paper: str, vehicle: VehicleFile, functions: Path | None = None) -> Cr
     p, u_hover, period = flight.hover(load_function(functions, paper, "hover_trim"), p, v["mass"], v["gravity"])
     x_hover = np.zeros(13)
     x_hover[6:10] = flight.hover_quaternion
-    return Craft(paper, vehicle.name, p, body, u_hover, period, x_hover, functions)
+    weights = vehicles.hover_weights(vehicle, flight.virtual_inputs) if flight.hovers else {}
+    return Craft(paper, vehicle.name, p, body, u_hover, period, x_hover, functions, weights)

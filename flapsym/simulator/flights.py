@@ -14,6 +14,8 @@ from typing import TYPE_CHECKING
 import casadi as ca
 import numpy as np
 
+from flapsym.runtime.flight_description import DUE_FRACTION
+
 from .integrate import GRID, Integrator, check_envelope, dynamics, kinks, outside_envelope, rotation_vectors
 from .craft import Craft, FlightError
 
@@ -66,6 +68,7 @@ class Flight:
     wingbeats: int
     force_scale: object = 1.0
     failure: str | None = None
+    sample_rate: float | None = None  # Hz: the state sampled at k / sample_rate (None: at the kinks only)
 
     def __post_init__(self):
         c = self.craft
@@ -79,15 +82,42 @@ class Flight:
         self.estimates, self.starts = [error_state(self.x, self.qh)], [0.0]
         self.intervals = []  # (a, the Simpson integral of x over [a, b]) since the oldest wing's origin
         self.origins = [0.0] * len(c.wings)
-        self.u = _command(c, self.design, c.u_hover, self.estimates[0], self.z, range(len(c.wings)))
+        self.u = np.array(c.u_hover, float)
+        self.u, _ = self.feedback(self.estimates[0], self.z, range(len(c.wings)), 0.0)
         self.done = False
         self._segment()
+
+    # a wing whose wingbeat ends within this fraction of a wingbeat of another's start starts with it
+    due_fraction = DUE_FRACTION
+
+    def feedback(self, e_hat: np.ndarray, z: np.ndarray, starting, t: float) -> tuple[np.ndarray, bool]:
+        """The inputs when the wings `starting` begin a wingbeat at t, and whether they were limited: the
+        design's feedback on the estimated error e_hat and the integral z (a subclass flies another)."""
+        return _command(self.craft, self.design, self.u, e_hat, z, starting)
+
+    def sampled(self, t: float, x: np.ndarray) -> None:
+        """The state at an edge of the integration (a subclass feeds its controller's samples here)."""
+
+    def extra_edges(self, a: float, b: float) -> list[float]:
+        """Times in (a, b) the integration must stop at besides the kinks: with a sample rate, the sample
+        times k / sample_rate (the feedback's estimate then integrates over those finer intervals)."""
+        if not self.sample_rate:
+            return []
+        first = math.floor(a * self.sample_rate) + 1
+        times = (k / self.sample_rate for k in range(first, math.ceil(b * self.sample_rate) + 1))
+        return [t for t in times if a < t < b]
 
     def _segment(self) -> None:
         """The kinks up to the next wingbeat start of either wing (or the end of the run)."""
         self.lengths = self.craft.wingbeat(self.u)
         self.next_start = min(o + n for o, n in zip(self.origins, self.lengths))
-        self.edges = kinks(self.craft, self.u, self.t, min(self.next_start, self.t_end), self.origins)[1:]
+        end = min(self.next_start, self.t_end)
+        edges = kinks(self.craft, self.u, self.t, end, self.origins)
+        extra = self.extra_edges(self.t, end)
+        if extra:
+            edges = sorted(set(edges) | set(extra))
+            edges = [t for i, t in enumerate(edges) if i == 0 or t - edges[i - 1] > 1e-12 * (end - self.t + abs(t))]
+        self.edges = edges[1:]
         # the integrator's parameters but the interval's start and length: fixed until the next start
         inputs = self.craft.timed_inputs(self.p, self.u, self.origins)
         self.inputs = np.concatenate([np.asarray(v, float).ravel() for v in inputs])
@@ -101,13 +131,15 @@ class Flight:
         self.sample_times.append(times)
         self.intervals.append((a, integral))
         self.x, self.t = x_end, b
+        self.sampled(b, x_end)
         if self.edges:
             return None
         if b >= self.t_end * (1 - 1e-12):
             self.done = True
             return None
         nxt = b
-        self._starting = [w for w, (o, n) in enumerate(zip(self.origins, self.lengths)) if o + n <= nxt * (1 + 1e-12)]
+        self._starting = [w for w, (o, n) in enumerate(zip(self.origins, self.lengths))
+                          if o + n * (1 - self.due_fraction) <= nxt * (1 + 1e-12)]
         # the averaged model's state at this start: the starting wing's last wingbeat's mean (its
         # oscillation averages out, to O(T^2)) carried half a wingbeat on by the averaged dynamics
         t0 = self.origins[self._starting[0]]
@@ -121,8 +153,10 @@ class Flight:
         t0 = self.origins[starting[0]]
         estimate = self._mean + (nxt - t0) / 2 * rate
         e_hat = error_state(estimate, self.qh)
-        self.z = self.z + (nxt - self.starts[-1]) * self.estimates[-1][0:3]  # the integral, forward Euler
-        self.u = _command(c, self.design, self.u, e_hat, self.z, starting)
+        z = self.z + (nxt - self.starts[-1]) * self.estimates[-1][0:3]  # the integral, forward Euler
+        self.u, limited = self.feedback(e_hat, z, starting, nxt)
+        if not limited:  # anti-windup: the integral is held while an input is limited
+            self.z = z
         for w in starting:
             self.origins[w] = nxt
         oldest = min(self.origins)
@@ -308,12 +342,14 @@ def fly_hover(craft: Craft, d: Design, e0, wingbeats: int, integrator: Integrato
     return f.record()
 
 
-def _command(craft: Craft, d: Design, u: np.ndarray, e_hat: np.ndarray, z: np.ndarray, starting) -> np.ndarray:
+def _command(craft: Craft, d: Design, u: np.ndarray, e_hat: np.ndarray, z: np.ndarray, starting) -> tuple[np.ndarray, bool]:
     """The inputs after the wings `starting` begin a wingbeat: theirs (and the shared ones) from the
-    feedback through the allocation, the other wing's kept until its own start."""
+    feedback through the allocation, the other wing's kept until its own start; and whether the
+    actuators' ranges limited them."""
     w = -d.K @ np.concatenate([e_hat, z])
     new = craft.u_hover + d.M @ w
     out = np.array(u, float)
     for k in [i for wing in starting for i in craft.wings[wing]] + list(craft.shared_inputs):
         out[k] = new[k]
-    return craft.saturated(out)
+    limited = craft.saturated(out)
+    return limited, bool(np.any(limited != out))

@@ -30,9 +30,7 @@ from .open_loop import fitted_order
 from .craft import Craft, FlightError
 
 # Bryson's rule: the error each state may have (m, m/s, rad, rad/s), of the integral of the position error
-# (m s), and the size of each virtual input (w per weight and weight times length)
-# (the integral's and the inputs' scales are the model's: FlightDescription.integral_scale, input_scale)
-STATE_SCALE = (1e-4,) * 3 + (1e-2,) * 3 + (0.1,) * 3 + (5.0,) * 3
+# (m s), and the size of each virtual input: the vehicle file's (Craft.weights)
 PERTURBATIONS = ((3e-3, -2e-3, 2e-3, 0, 0, 0, math.radians(5), math.radians(-3), math.radians(4), 2.0, -1.0, 1.0),
                  (-2e-3, 1e-3, -3e-3, 0.02, 0, -0.01, math.radians(-4), math.radians(2), math.radians(-5), -1.0, 2.0, 0.5))
 BLOCKS = {"position": slice(0, 3), "velocity": slice(3, 6), "attitude": slice(6, 9), "rate": slice(9, 12)}
@@ -83,7 +81,7 @@ def controllable_subspace(A: np.ndarray, B: np.ndarray) -> tuple[int, np.ndarray
 def design(craft: Craft) -> Design:
     """The LQR of the averaged model linearised at hover, commanding w through u = u_hover + M w, on the
     controllable subspace of the model with integral action on position."""
-    scales = {"state": STATE_SCALE, "integral": craft.flight.integral_scale, "input": craft.flight.input_scale}
+    scales = craft.weights
     f = craft.function("averaged_flight_dynamics")
     x, u = ca.SX.sym("x", 13), ca.SX.sym("u", len(craft.u_hover))
     rhs = f(craft.p, craft.body, u, x)
@@ -100,7 +98,7 @@ def design(craft: Craft) -> Design:
     # integral action on position: a constant force error (the batch's +-10 %) leaves no offset
     Aa = np.block([[A, np.zeros((12, 3))], [np.eye(3, 12), np.zeros((3, 3))]])
     Ba = np.vstack([B, np.zeros((3, B.shape[1]))])
-    Q = np.diag(np.r_[1 / np.square(scales["state"]), [1 / scales["integral"]**2] * 3])
+    Q = np.diag(np.r_[1 / np.square(scales["state"]), [1 / scales["integral"][0]**2] * 3])
     R = np.diag(1 / np.square(np.broadcast_to(scales["input"], B.shape[1])))
     _, Vc, _ = controllable_subspace(Aa, Ba)
     # the Riccati equation on the controllable subspace (the rest cannot be moved: held)
@@ -111,8 +109,7 @@ def design(craft: Craft) -> Design:
     return Design(A, B, K, M, rank, list(V_unc.T), np.linalg.eigvals(Ac - Bc @ K @ Vc), held)
 
 
-def summary(times, errors, estimates, starts, period: float, tail_wingbeats: int = 20,
-            state_scale=STATE_SCALE) -> dict:
+def summary(times, errors, estimates, starts, period: float, state_scale, tail_wingbeats: int = 20) -> dict:
     """Per block, the residual limit-cycle amplitude (the largest error over the last `tail_wingbeats`);
     convergence (the averaged state's error at the wingbeat starts, weighted by the state scales, ends
     below a fifth of its initial size); the settling time (after which that weighted error stays below
@@ -138,19 +135,35 @@ def summary(times, errors, estimates, starts, period: float, tail_wingbeats: int
 
 
 def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 100, batch_wingbeats: int | None = None,
-            seed: int = 2003, progress=None, perturbations=PERTURBATIONS, jobs: int = 1) -> dict:
+            seed: int = 2003, progress=None, perturbations=PERTURBATIONS, jobs: int = 1, controller=None,
+            sample_rate: float | None = None) -> dict:
     """The design, the nominal perturbations flown at each period of `factors` (the averaged wrench held
     fixed) with each block's residual and its fitted order, and a batch of random perturbations with
     force-constant errors of +-10 % at the nominal period. The nominal flights are flown together, and the
     batch together (fly_all); with jobs > 1 the two groups at once, in two processes (fly_groups: the
-    same figures whatever jobs is). progress(what, fraction of the work), now and then."""
+    same figures whatever jobs is). progress(what, fraction of the work), now and then.
+
+    With `controller` (a function giving a new controller, e.g. the generated C's HoverController) every
+    flight is flown by it instead (software_in_loop.GeneratedFlight), fed samples at `sample_rate` Hz, at
+    the nominal period only (its gain is the vehicle's own): no fitted orders. With sample_rate alone,
+    this feedback's estimate integrates over the same sample intervals."""
     d = design(craft)
-    scales = STATE_SCALE
+    if controller is not None:
+        from .software_in_loop import GeneratedFlight
+
+        factors = (1.0,)
+
+        def flight(ck, dk, e0, n, force=1.0):
+            return GeneratedFlight(ck, dk, e0, n, force, sample_rate=sample_rate, controller=controller())
+    else:
+        def flight(ck, dk, e0, n, force=1.0):
+            return Flight(ck, dk, e0, n, force, sample_rate=sample_rate)
+    scales = craft.weights["state"]
     batch_wingbeats = batch_wingbeats or craft.flight.batch_wingbeats
     input_rank = int(np.linalg.matrix_rank(d.B))
     scaled = [craft.scaled(k) for k in factors]
     designs = [design(ck) for ck in scaled]
-    flights = [Flight(ck, dk, np.asarray(e0, float), int(round(wingbeats / k)))
+    flights = [flight(ck, dk, np.asarray(e0, float), int(round(wingbeats / k)))
                for e0 in perturbations for k, ck, dk in zip(factors, scaled, designs)]
     rng = np.random.default_rng(seed)
     scale = np.r_[[3e-3] * 3, [0.02] * 3, [math.radians(5)] * 3, [2.0] * 3]
@@ -159,7 +172,7 @@ def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 10
         e0 = rng.uniform(-1, 1, 12) * scale
         # each force constant off by up to 10 % (doman2009: k_L and k_D independently)
         draw = rng.uniform(0.9, 1.1, len(craft.force_constants))
-        members.append(Flight(craft, d, e0, batch_wingbeats, draw))
+        members.append(flight(craft, d, e0, batch_wingbeats, draw))
     what = f"nominal perturbations at T, T/2, T/4 and a batch of {batch}"
     fly_groups([flights, members], jobs, progress=progress and (lambda x: progress(what, x)))
     failed = [f.failure for f in flights if f.failure]
@@ -171,7 +184,7 @@ def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 10
                 for f in flights[i * len(factors):(i + 1) * len(factors)]]
         periods = [r["period_s"] for r in runs]
         orders = {n: {"fitted_order": fitted_order(periods, [r["residual"][n] for r in runs]),
-                      "predicted_order": PREDICTED[n]} for n in BLOCKS}
+                      "predicted_order": PREDICTED[n]} for n in BLOCKS} if len(periods) > 1 else {}
         nominal.append({"initial_error": list(map(float, e0)), "runs": runs, "orders": orders})
     outcomes = []
     for f in members:

@@ -17,7 +17,7 @@ from matplotlib.ticker import FixedLocator, FuncFormatter, LogLocator, NullLocat
 
 from flapsym.runtime.figure_style import FEEDBACK_BITS, FEEDBACK_FLOOR_BITS, new_figure, on_log_grid, on_panel_grid, style
 from .flights import Flight, error_states, fly_all
-from .hover import FACTORS, PERTURBATIONS, STATE_SCALE, design, summary
+from .hover import FACTORS, PERTURBATIONS, design, summary
 from .hover import PREDICTED as RESIDUAL_ORDER
 from .open_loop import QUANTITIES, Run, fitted_order
 from .craft import Craft, FlightError
@@ -142,7 +142,7 @@ def hover_traces(craft: Craft, wingbeats: int, factors=FACTORS, e0=PERTURBATIONS
     out = []
     for k, f in zip(factors, flights):
         times, errors, estimates, starts = f.record()
-        s = summary(times, errors, estimates, starts, f.craft.period, state_scale=STATE_SCALE)
+        s = summary(times, errors, estimates, starts, f.craft.period, state_scale=f.craft.weights["state"])
         out.append(HoverTrace(k, f.craft.period, craft.period, times, errors, s["residual"]))
     return out
 

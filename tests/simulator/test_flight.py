@@ -207,13 +207,13 @@ def test_doman2009_wings_change_their_inputs_at_their_own_wingbeat_starts():
     original = flights._command
 
     def spy(craft_, d, u, e_hat, z, starting):
-        out = original(craft_, d, u, e_hat, z, starting)
+        out, limited = original(craft_, d, u, e_hat, z, starting)
         for w in (0, 1):
             if w not in starting:  # the other wing's (omega_W, delta_W) are kept mid-wingbeat
                 assert np.array_equal(out[list(craft_.wings[w])], np.asarray(u)[list(craft_.wings[w])])
         for w in starting:
             changes[w].append(out[list(craft_.wings[w])].copy())
-        return out
+        return out, limited
 
     e0 = np.zeros(12)
     e0[11] = 2.0  # a rate about z_B: the allocation answers with differential frequency

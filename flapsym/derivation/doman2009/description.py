@@ -7,9 +7,9 @@ import math
 import numpy as np
 
 from flapsym.runtime import locations
-from flapsym.runtime.flight_description import FlightDescription
+from flapsym.runtime.flight_description import FlightDescription, Limit
 from flapsym.runtime.models import Model
-from flapsym.runtime.vehicle_files import INERTIA, LENGTH, OFFSET, Field, VehicleSchema
+from flapsym.runtime.vehicle_files import HOVER_WEIGHTS, INERTIA, LENGTH, OFFSET, Field, VehicleSchema, hover_input
 
 FIELDS = {
     "mass": Field("kg", 0.0, 1.0, meaning="vehicle mass"),
@@ -25,6 +25,8 @@ FIELDS = {
     "stroke_bias": Field("rad", -math.pi / 2, math.pi / 2),
     "gravity": Field("m/s^2", 0.0, 100.0),
     **INERTIA,
+    **HOVER_WEIGHTS,
+    **dict(hover_input(n) for n in ("X", "Z", "L", "M", "N")),
 }
 
 
@@ -46,11 +48,10 @@ class Flight(FlightDescription):
     origin_inputs = 2  # t0_L, t0_R
     # relative frequency, split cycle as a fraction of the frequency, per wing; bob-weight in m
     open_loop_offset = (0.0, 0.004, 0.0, -0.002, 4e-6)
-    # poles 8 to 18 rad/s, far below the wingbeat (384 rad/s): twice that and the wings' inputs, each
-    # changed at its own start, feed the O(T) rate oscillation back into a growing limit cycle; the yaw
-    # torque L (differential split cycle) gets ten times the authority, or yaw settles last and slowly
-    integral_scale = 2e-6
-    input_scale = (1e-4, 1e-4, 1e-3, 1e-4, 1e-4)
+    virtual_inputs = ("X", "Z", "L", "M", "N")  # w per weight m g (X, Z) and per m g y_cp (L, M, N)
+    # frequencies above half their hover value, split cycles within 0.4 of |delta| < omega / 2
+    limits = (Limit(0, lo=0.5, per="hover"), Limit(1, lo=-0.4, hi=0.4, per=0),
+              Limit(2, lo=0.5, per="hover"), Limit(3, lo=-0.4, hi=0.4, per=2))
     batch_wingbeats = 90  # a few settling times (~0.9 s)
     # long enough for velocity and rate to settle into their limit cycle (~0.9 s at T: 55 wingbeats)
     report_hover_wingbeats = 72
@@ -75,13 +76,6 @@ class Flight(FlightDescription):
         pi / (omega_W - delta_W) (split_cycle.upstroke_end)."""
         wings = [(2 * math.pi / u[0], math.pi / (u[0] - u[1])), (2 * math.pi / u[2], math.pi / (u[2] - u[3]))]
         return [(P, o, (0.0, d)) for (P, d), o in zip(wings, origins)]
-
-    def saturated(self, u, u_hover):
-        u = np.array(u, float)
-        for w, d in ((0, 1), (2, 3)):
-            u[w] = max(u[w], 0.5 * u_hover[w])
-            u[d] = min(max(u[d], -0.4 * u[w]), 0.4 * u[w])  # |delta| < omega / 2
-        return u
 
     def inputs(self, u_hover, offset):
         """The split-cycle offsets are fractions of the frequency."""
@@ -122,7 +116,7 @@ MODEL = Model(
     flight=Flight(),
     parts={"exports": ".exports:exports", "catalogue": ".verification:build_catalogue",
            "parameters": ".vehicle_values:parameters", "trim": ".vehicle_values:trim",
-           "folded_values": ".vehicle_values:folded_values"},
+           "folded_values": ".vehicle_values:folded_values", "hover_plant": ".hover_plant:plant"},
     backends={"c": "flapsym.codegen.backends.c.doman2009",
               "report": "flapsym.codegen.backends.report.doman2009_figures"},
 )

@@ -7,9 +7,9 @@ import math
 import numpy as np
 
 from flapsym.runtime import locations
-from flapsym.runtime.flight_description import FlightDescription
+from flapsym.runtime.flight_description import FlightDescription, Limit
 from flapsym.runtime.models import Model
-from flapsym.runtime.vehicle_files import INERTIA, LENGTH, Field, VehicleSchema
+from flapsym.runtime.vehicle_files import HOVER_WEIGHTS, INERTIA, LENGTH, Field, VehicleSchema, hover_input
 
 FIELDS = {
     "mass": Field("kg", 0.0, 1.0),
@@ -25,6 +25,8 @@ FIELDS = {
     # the triangle wave keeps |phi| < pi/2 on each side of the offset
     "stroke_amplitude": Field("rad", 0.0, math.pi / 2),
     **INERTIA,
+    **HOVER_WEIGHTS,
+    **dict(hover_input(n) for n in ("w_1", "w_2", "w_3", "w_4", "w_5")),
 }
 
 
@@ -46,9 +48,9 @@ class Flight(FlightDescription):
     wings = ((0, 1, 2, 3, 4, 5),)
     # (rho, kappa, gamma) per wing
     open_loop_offset = (0.01, 0.02, 0.01, -0.01, -0.01, 0.0)
-    # closed-loop poles below 35 rad/s, far below the wingbeat (800 rad/s); the integral's near 10 rad/s
-    integral_scale = 5e-6
-    input_scale = 0.002
+    virtual_inputs = ("w_1", "w_2", "w_3", "w_4", "w_5")  # Eq 11's, per f_0 and tau_0
+    # each downstroke's share rho within [0.05, 0.95], the shape parameters above -0.9
+    limits = (Limit(0, 0.05, 0.95), Limit(3, 0.05, 0.95), Limit(1, lo=-0.9), Limit(4, lo=-0.9))
     batch_wingbeats = 60  # a few settling times (~0.3 s)
     # long enough for velocity and rate to settle into their limit cycle (~0.3 s at T: 35 wingbeats)
     report_hover_wingbeats = 60
@@ -72,14 +74,6 @@ class Flight(FlightDescription):
         """The wingbeat lasts T from t = 0 and wing w's downstroke rho_w T."""
         T = float(p[3])
         return [(T, 0.0, (0.0, u[0] * T, u[3] * T))]
-
-    def saturated(self, u, u_hover):
-        u = np.array(u, float)
-        for k in (0, 3):
-            u[k] = min(max(u[k], 0.05), 0.95)  # the domain of rho
-        for k in (1, 4):
-            u[k] = max(u[k], -0.9)
-        return u
 
     def allocation_map(self, function, p, u_hover, body):
         _, B_pinv = function("input_map")(p)
@@ -106,7 +100,7 @@ MODEL = Model(
     flight=Flight(),
     parts={"exports": ".exports:exports", "catalogue": ".verification:build_catalogue",
            "parameters": ".vehicle_values:parameters", "trim": ".vehicle_values:trim",
-           "folded_values": ".vehicle_values:folded_values"},
+           "folded_values": ".vehicle_values:folded_values", "hover_plant": ".hover_plant:plant"},
     backends={"c": "flapsym.codegen.backends.c.schenato2003",
               "report": "flapsym.codegen.backends.report.schenato2003_figures"},
 )

@@ -101,7 +101,8 @@ def _cases(vehicle: DrawnVehicle) -> list[tuple[float, str]]:
 
 def _vehicle_caption(vehicle: DrawnVehicle, omega0: float) -> str:
     v = vehicle.source
-    assumed = [k.replace("_", " ") for k, src in sorted(v.sources.items()) if src.startswith("assumed")]
+    assumed = [k.replace("_", " ") for k, src in sorted(v.sources.items())
+               if src.startswith("assumed") and not k.startswith("hover_")]  # the controller's weights: its section
     return (r"%s vehicle (vehicles/%s): $m = %s$\,mg, $R = %s$\,mm, $c = %s$\,mm, $b = %s$\,mm, "
             r"$\alpha = %s^\circ$, $\rho = %s$\,kg/m$^3$, $w = %s$\,mm, $A = %s$\,rad, $\eta = %s$\,rad "
             r"(assumed: %s); hover at $\omega_0 = %s$\,rad/s ($%s$\,Hz)."

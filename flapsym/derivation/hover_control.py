@@ -1,0 +1,186 @@
+"""The hover controller, designed when generated: an LQR with integral action on position, on the
+averaged model linearised at hover, commanding the virtual input w through u = u_hover + M w.
+
+The design is the simulator's (simulator/hover.py, with SciPy) done so that its committed constants are
+the same on every machine: the Jacobians are exact (SymPy, at the vehicle's exact values), and all that
+follows (the controllable subspace, the Riccati solution, the gain, the closed-loop poles) is mpmath's
+software arithmetic at DIGITS digits, no LAPACK and no libm; only then is the gain rounded to doubles.
+An entry below 10^-(DIGITS/2) of the gain's largest is a structural zero of the exact system (it would be
+exactly zero in exact arithmetic) and is printed as 0.
+
+Error state e = (dp, dv, dtheta, domega), dtheta = 2 vec(q_hover* q) (simulator/flights.py's); the
+Riccati equation is solved in Bryson-scaled coordinates (each state over its allowed error, each input
+over its allowed size), where Q and R are identities and the Hamiltonian is well scaled.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import mpmath
+import sympy as sp
+
+from . import flight
+
+DIGITS = 60
+RANK_TOLERANCE = mpmath.mpf(10) ** (-DIGITS // 3)  # a singular value below this (relative) is zero
+ZERO = mpmath.mpf(10) ** (-DIGITS // 2)  # a gain entry below this of the largest is a structural zero
+
+
+@dataclass(frozen=True)
+class Plant:
+    """A vehicle at hover as its controller sees it, exact (SymPy): the averaged dx/dt with the vehicle's
+    values in (free symbols: the state and the inputs), the trim, the allocation and the wingbeats."""
+    rhs: sp.Matrix  # 13 rows, in flight.STATE and `inputs`
+    inputs: tuple[sp.Symbol, ...]
+    u_hover: tuple[sp.Expr, ...]
+    q_hover: tuple[sp.Expr, ...]
+    allocation: sp.Matrix  # M of u = u_hover + M w: len(inputs) x len(w)
+    wingbeats: tuple[sp.Expr, ...]  # each wing's wingbeat length (s) in the inputs
+    values: dict  # symbol -> the exact number the vehicle fixes (p, the body, the trim)
+
+
+@dataclass(frozen=True)
+class Design:
+    """The LQR at DIGITS digits (mpmath matrices): w = -K (e, z), z the integral of the position error."""
+    A: mpmath.matrix  # 12 x 12, d e/dt = A e + B w
+    B: mpmath.matrix
+    K: mpmath.matrix  # n_w x 15
+    gain: mpmath.matrix  # M K: u = u_hover - gain (e, z)
+    rank: int  # of the controllability matrix of (A, B)
+    held: tuple[int, ...]  # error-state rows outside the controllable subspace
+    poles: tuple  # of the closed loop (augmented), mpc, sorted by modulus
+    riccati_residual: mpmath.mpf  # |A'P + PA - PBB'P + I| / |I|, scaled coordinates
+
+
+def _mp(m) -> mpmath.matrix:
+    m = sp.Matrix(m)
+    return mpmath.matrix([[mpmath.mpf(sp.Float(sp.N(e, DIGITS + 10), DIGITS + 10)) if e != 0 else mpmath.mpf(0)
+                           for e in m.row(i)] for i in range(m.rows)])
+
+
+@lru_cache(maxsize=None)
+def error_maps(q_hover: tuple) -> tuple[sp.Matrix, sp.Matrix]:
+    """(G, H): dx/de (13 x 12) of x = state_of(e) and de/dx (12 x 13) of e = error_state(x), at hover,
+    exact: q = q_hover (1, dtheta / 2) / |.| and dtheta = 2 vec(q_hover* q / |q|)."""
+    th = sp.symbols("theta_1:4", real=True)
+    dq = sp.Matrix([1, *(a / 2 for a in th)])
+    q = flight.quaternion_product(q_hover, dq / sp.sqrt(sum(c**2 for c in dq)))
+    dqdth = q.jacobian(th).subs({a: 0 for a in th}).applyfunc(sp.nsimplify)
+    G = sp.zeros(13, 12)
+    G[0:6, 0:6] = sp.eye(6)
+    G[6:10, 6:9] = dqdth
+    G[10:13, 9:12] = sp.eye(3)
+    qs = sp.Matrix(flight.QUATERNION)
+    conj = [q_hover[0], -q_hover[1], -q_hover[2], -q_hover[3]]
+    rel = flight.quaternion_product(conj, qs / sp.sqrt(sum(c**2 for c in qs)))
+    dthdq = (2 * rel[1:4, 0]).jacobian(qs).subs(dict(zip(flight.QUATERNION, q_hover))).applyfunc(sp.simplify)
+    H = sp.zeros(12, 13)
+    H[0:6, 0:6] = sp.eye(6)
+    H[6:9, 6:10] = dthdq
+    H[9:12, 10:13] = sp.eye(3)
+    return G, H
+
+
+def linearised(plant: Plant) -> tuple[sp.Matrix, sp.Matrix]:
+    """(A, B) of de/dt = A e + B w at hover, exact: H (d f / dx) G and H (d f / du) M."""
+    x = sp.Matrix(flight.STATE)
+    at = dict(zip(flight.STATE, [0] * 6 + list(plant.q_hover) + [0] * 3))
+    at.update(dict(zip(plant.inputs, plant.u_hover)))
+    G, H = error_maps(tuple(plant.q_hover))
+    Ax = plant.rhs.jacobian(x).xreplace(at)
+    Bu = plant.rhs.jacobian(sp.Matrix(plant.inputs)).xreplace(at)
+    return H * Ax * G, H * Bu * plant.allocation
+
+
+def _diag(values) -> mpmath.matrix:
+    d = mpmath.zeros(len(values))
+    for i, v in enumerate(values):
+        d[i, i] = v
+    return d
+
+
+def controllable_subspace(A: mpmath.matrix, B: mpmath.matrix) -> tuple[int, mpmath.matrix, mpmath.matrix]:
+    """(rank, orthonormal basis of the controllable subspace, of its complement) from the SVD of
+    [B, AB, ..., A^(n-1) B], each block scaled to norm 1 (A^k B grows like |A|^k)."""
+    n = A.rows
+    blocks, Ak_B = [], B
+    for _ in range(n):
+        blocks.append(Ak_B / max(mpmath.mnorm(Ak_B, "F"), mpmath.mpf(10) ** -300))
+        Ak_B = A * Ak_B
+    C = mpmath.matrix(n, n * B.cols)
+    for k, b in enumerate(blocks):
+        for i in range(n):
+            for j in range(B.cols):
+                C[i, k * B.cols + j] = b[i, j]
+    U, S, _ = mpmath.svd_r(C)
+    rank = sum(1 for s in S if s > S[0] * RANK_TOLERANCE)
+    return rank, U[:, 0:rank], U[:, rank:n] if rank < n else mpmath.matrix(n, 0)
+
+
+def care(A: mpmath.matrix, B: mpmath.matrix) -> mpmath.matrix:
+    """P of A'P + PA - P B B' P + I = 0 (Q = R = I), stabilising: from the Hamiltonian's stable invariant
+    subspace [X1; X2], P = X2 X1^-1 (real and symmetric; round-off's imaginary part dropped)."""
+    n = A.rows
+    Hm = mpmath.zeros(2 * n)
+    BBt = B * B.T
+    for i in range(n):
+        for j in range(n):
+            Hm[i, j], Hm[i, n + j] = A[i, j], -BBt[i, j]
+            Hm[n + i, j], Hm[n + i, n + j] = (-1 if i == j else 0), -A[j, i]
+    E, ER = mpmath.eig(Hm)
+    stable = sorted((k for k in range(2 * n) if mpmath.re(E[k]) < 0), key=lambda k: (abs(E[k]), mpmath.im(E[k])))
+    if len(stable) != n:
+        raise ValueError(f"the Hamiltonian has {len(stable)} stable eigenvalues, not {n}: no stabilising solution")
+    X1 = mpmath.matrix(n, n)
+    X2 = mpmath.matrix(n, n)
+    for c, k in enumerate(stable):
+        for i in range(n):
+            X1[i, c], X2[i, c] = ER[i, k], ER[n + i, k]
+    P = X2 * mpmath.inverse(X1)
+    return mpmath.matrix([[mpmath.re(P[i, j] + P[j, i]) / 2 for j in range(n)] for i in range(n)])
+
+
+def design(plant: Plant, weights: dict) -> Design:
+    """The LQR of `plant` with the vehicle file's Bryson scales (`weights`: "state" 12, "integral" 1,
+    "input" one per virtual input), on the controllable subspace of the system with integral action."""
+    with mpmath.workdps(DIGITS):
+        A_exact, B_exact = linearised(plant)
+        A, B = _mp(A_exact), _mp(B_exact)
+        nw = B.cols
+        Aa = mpmath.zeros(15)
+        Ba = mpmath.zeros(15, nw)
+        for i in range(12):
+            for j in range(12):
+                Aa[i, j] = A[i, j]
+            for j in range(nw):
+                Ba[i, j] = B[i, j]
+        for i in range(3):
+            Aa[12 + i, i] = 1
+        S = _diag([mpmath.mpf(float(v)) for v in [*weights["state"], *(tuple(weights["integral"]) * 3)]])
+        D = _diag([mpmath.mpf(float(v)) for v in weights["input"]])
+        Si = mpmath.inverse(S)
+        As, Bs = Si * Aa * S, Si * Ba * D
+        rank, _, V_unc = controllable_subspace(Si[0:12, 0:12] * A * S[0:12, 0:12], Si[0:12, 0:12] * B * D)
+        _, Vc, _ = controllable_subspace(As, Bs)
+        Ac, Bc = Vc.T * As * Vc, Vc.T * Bs
+        P = care(Ac, Bc)
+        I = mpmath.eye(Ac.rows)
+        residual = mpmath.mnorm(Ac.T * P + P * Ac - P * Bc * Bc.T * P + I, "F") / mpmath.mnorm(I, "F")
+        Ks = Bc.T * P * Vc.T
+        K = D * Ks * Si
+        largest = max(abs(K[i, j]) for i in range(K.rows) for j in range(K.cols))
+        for i in range(K.rows):
+            for j in range(K.cols):
+                if abs(K[i, j]) < largest * ZERO:
+                    K[i, j] = 0
+        M = _mp(plant.allocation)
+        poles = mpmath.eig(Ac - Bc * Bc.T * P)[0]
+        held = sorted({i for c in range(V_unc.cols) for i in range(12) if abs(V_unc[i, c]) > mpmath.mpf("1e-3")})
+        return Design(A, B, K, M * K, rank, tuple(held),
+                      tuple(sorted(poles, key=lambda p: (abs(p), mpmath.re(p), mpmath.im(p)))), residual)
+
+
+def doubles(m: mpmath.matrix) -> list[list[float]]:
+    """An mpmath matrix as the doubles nearest its entries (each rounded once, from DIGITS digits)."""
+    return [[float(m[i, j]) for j in range(m.cols)] for i in range(m.rows)]
