@@ -5,7 +5,9 @@ why, and writes no figure); 2 bad input (paper, scenario, vehicle file, a non-po
 """
 from __future__ import annotations
 
+import argparse
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -30,6 +32,20 @@ def _count(option: str, high: int, low: int = 1):
     return parse
 
 
+CONTROLLERS = ("python", "generated")
+DEFAULT_SAMPLE_RATE = 2000.0  # Hz: an IMU rate, some 15 to 35 samples a wingbeat of the shipped vehicles
+
+
+def _rate(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--sample-rate must be a number of Hz, got {text!r}") from None
+    if not (math.isfinite(value) and 10.0 <= value <= 1e6):
+        raise argparse.ArgumentTypeError(f"--sample-rate must be within [10, 1e6] Hz, got {text}")
+    return value
+
+
 def add_parser(sub) -> None:
     s = sub.add_parser("simulate", help="fly a vehicle on the generated dynamics: instantaneous against averaged")
     s.add_argument("--paper", required=True, choices=models.flying())
@@ -47,6 +63,13 @@ def add_parser(sub) -> None:
                    help="hover: processes flying its two groups of flights (the nominal ones, the batch) at "
                         "once (default 1; 2 shortens the wall time where two cores are free; the figures "
                         "are the same for any N)")
+    s.add_argument("--controller", choices=CONTROLLERS, default="python",
+                   help="hover: the feedback flown: the simulator's own (python, default) or the generated C "
+                        "controller of the vehicle (generated: generated/c/src/<vehicle>_hover.c through the "
+                        "Python API), at the nominal period only")
+    s.add_argument("--sample-rate", type=_rate, default=None, metavar="HZ",
+                   help="hover: the rate at which the controller is fed samples of the state (default with "
+                        f"--controller generated: {DEFAULT_SAMPLE_RATE:g} Hz; python: at the kinks)")
     s.add_argument("--json", metavar="FILE", help="write the figures as JSON")
     s.add_argument("--plots", metavar="DIR", help="write the figures' plots (PNG) into DIR")
     s.add_argument("--quiet", action="store_true")
@@ -76,11 +99,16 @@ def cmd_simulate(args) -> int:
         if args.functions and not Path(args.functions).is_dir():
             print(f"flapsym simulate: --functions {args.functions}: no such directory", file=sys.stderr)
             return 2
+        if args.scenario == "hover" and args.controller == "generated":
+            _generated_controller(args)  # the vehicle's generated controller exists, before anything is flown
         c = craft(args.paper, vehicle, args.functions)
         result = _open_loop(c, args) if args.scenario == "open-loop" else _hover(c, args)
     except FlightError as exc:
         print(f"flapsym simulate: the run diverged: {exc}", file=sys.stderr)
         return 1
+    except GeneratedControllerMissing as exc:
+        print(f"flapsym simulate: --controller generated: {exc}", file=sys.stderr)
+        return 2
     result["elapsed_s"] = round(time.perf_counter() - started, 2)
     if not args.quiet:
         (_print if args.scenario == "open-loop" else _print_hover)(result)
@@ -164,8 +192,11 @@ def _hover(c, args) -> dict:
         bar.start()
     try:
         progress = None if bar is None else (lambda what, done: bar.update(task, completed=done, what=what))
+        controller, rate = None, args.sample_rate
+        if args.controller == "generated":
+            controller, rate = _generated_controller(args), rate or DEFAULT_SAMPLE_RATE
         m = measure(c, wingbeats=args.wingbeats or 150, batch=args.batch, progress=progress,
-                    jobs=args.jobs)
+                    jobs=args.jobs, controller=controller, sample_rate=rate)
     finally:
         if bar:
             bar.stop()
@@ -177,10 +208,35 @@ def _hover(c, args) -> dict:
 
         hover_plots(Path(args.plots), c, args.wingbeats or 150)
     return {"paper": c.paper, "vehicle": c.name, "scenario": "hover",
+            "controller": {"python": "the simulator's own (flapsym/simulator/hover.py)",
+                           "generated": f"the generated C, flapsym_{_key(args)}_hover (double, the Python API)"}
+            [args.controller], "sample_rate_hz": rate,
             "integrator": {"method": "CasADi CVODES (Adams) between consecutive kinks, each group's n flights "
                                      "as one system at tolerance / sqrt(n) (each flight's local error test "
                                      "at least as strict as alone)", "tolerance": TOLERANCE},
             **m}
+
+
+class GeneratedControllerMissing(ValueError):
+    pass
+
+
+def _key(args) -> str:
+    """The vehicle's key: its file's stem (the C prefix of its folded library and controller)."""
+    return (Path(args.vehicle) if args.vehicle else models.model(args.paper).default_vehicle).stem
+
+
+def _generated_controller(args):
+    """A function giving a new generated controller of the vehicle (ValueError if none was generated)."""
+    from flapsym.runtime.hover_controller import HoverController, declaration
+
+    tree = Path(args.functions).parent if args.functions else None
+    key = _key(args)
+    try:
+        declaration(key, tree)
+    except ValueError as exc:
+        raise GeneratedControllerMissing(str(exc)) from None
+    return lambda: HoverController(key, tree)
 
 
 def _print_hover(result: dict) -> None:
@@ -201,13 +257,15 @@ def _print_hover(result: dict) -> None:
         table.add_column("T (ms)")
         table.add_column("converged")
         table.add_column("settling (s)", justify="right")
-        for name in n["orders"]:
+        blocks = list(n["runs"][0]["residual"])
+        for name in blocks:
             table.add_column(name, justify="right")
         for r in n["runs"]:
             table.add_row(f"{r['period_s'] * 1e3:.3g}", str(r["converged"]), f"{r['settling_s']:.3f}",
-                          *[f"{r['residual'][q]:.3e}" for q in n["orders"]])
-        table.add_row("order", "", "", *[f"{v['fitted_order']:.2f} (predicted {v['predicted_order']})"
-                                         for v in n["orders"].values()])
+                          *[f"{r['residual'][q]:.3e}" for q in blocks])
+        if n["orders"]:  # flown at several periods
+            table.add_row("order", "", "", *[f"{v['fitted_order']:.2f} (predicted {v['predicted_order']})"
+                                             for v in n["orders"].values()])
         console.print(table)
     b = result["batch"]
     if not b["runs"]:

@@ -5,8 +5,10 @@
 #include "flapsym/doman2009.h"
 #include "flapsym/doman2009_flight.h"
 #include "flapsym/mfi.h"
+#include "flapsym/mfi_hover.h"
 #include "flapsym/real.h"
 #include "flapsym/robofly.h"
+#include "flapsym/robofly_hover.h"
 #include "flapsym/schenato2003.h"
 #include "flapsym/schenato2003_flight.h"
 #include "flapsym/status.h"
@@ -300,4 +302,54 @@ int flapsym_schenato2003_averaged_flight_dynamics_points(size_t n, const double 
         }
     }
     return refused;
+}
+
+size_t flapsym_mfi_hover_memory_size(void)
+{
+    return sizeof(flapsym_mfi_hover);
+}
+
+int flapsym_mfi_hover_init_memory(void *memory)
+{
+    return flapsym_mfi_hover_init((flapsym_mfi_hover *)memory);
+}
+
+int flapsym_mfi_hover_sample_memory(void *memory, double t, const double x[13])
+{
+    return flapsym_mfi_hover_sample((flapsym_mfi_hover *)memory, t, x);
+}
+
+int flapsym_mfi_hover_next_start_memory(const void *memory, double *t)
+{
+    return flapsym_mfi_hover_next_start((const flapsym_mfi_hover *)memory, t);
+}
+
+int flapsym_mfi_hover_update_memory(void *memory, double t, double *u)
+{
+    return flapsym_mfi_hover_update((flapsym_mfi_hover *)memory, t, u);
+}
+
+size_t flapsym_robofly_hover_memory_size(void)
+{
+    return sizeof(flapsym_robofly_hover);
+}
+
+int flapsym_robofly_hover_init_memory(void *memory)
+{
+    return flapsym_robofly_hover_init((flapsym_robofly_hover *)memory);
+}
+
+int flapsym_robofly_hover_sample_memory(void *memory, double t, const double x[13])
+{
+    return flapsym_robofly_hover_sample((flapsym_robofly_hover *)memory, t, x);
+}
+
+int flapsym_robofly_hover_next_start_memory(const void *memory, double *t)
+{
+    return flapsym_robofly_hover_next_start((const flapsym_robofly_hover *)memory, t);
+}
+
+int flapsym_robofly_hover_update_memory(void *memory, double t, double *u)
+{
+    return flapsym_robofly_hover_update((flapsym_robofly_hover *)memory, t, u);
 }

@@ -22,3 +22,16 @@ int flapsym_schenato2003_input_map_points(size_t n, const double *const in[], co
 int flapsym_schenato2003_hover_trim_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_schenato2003_flight_dynamics_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_schenato2003_averaged_flight_dynamics_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
+
+/* Each vehicle's hover controller (flapsym/<vehicle>_hover.h) for the Python API: its memory is a buffer
+   of <vehicle>_hover_memory_size() bytes the caller allocates (aligned as malloc's). */
+size_t flapsym_mfi_hover_memory_size(void);
+int flapsym_mfi_hover_init_memory(void *memory);
+int flapsym_mfi_hover_sample_memory(void *memory, double t, const double x[13]);
+int flapsym_mfi_hover_next_start_memory(const void *memory, double *t);
+int flapsym_mfi_hover_update_memory(void *memory, double t, double *u);
+size_t flapsym_robofly_hover_memory_size(void);
+int flapsym_robofly_hover_init_memory(void *memory);
+int flapsym_robofly_hover_sample_memory(void *memory, double t, const double x[13]);
+int flapsym_robofly_hover_next_start_memory(const void *memory, double *t);
+int flapsym_robofly_hover_update_memory(void *memory, double t, double *u);

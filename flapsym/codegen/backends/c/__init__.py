@@ -108,10 +108,12 @@ def render_paper(env: jinja2.Environment, paper: PaperInterface) -> dict[str, st
     return {f"include/flapsym/{paper.stem}.h": header, f"src/{paper.stem}.c": source}
 
 
-def render(papers: list[PaperInterface], folded: list | None = None) -> dict[str, str]:
+def render(papers: list[PaperInterface], folded: list | None = None, hovering: list | None = None) -> dict[str, str]:
     """Every file of generated/c: each paper's header and source, and each vehicle's folded library
-    (codegen.backends.c.folded.FoldedLibrary) beside them."""
+    (codegen.backends.c.folded.FoldedLibrary) and hover controller (hover_controller.HoverController)
+    beside them."""
     from .folded_source import render_folded
+    from .hover_controller import render_controller
 
     env = _environment()
     sources: dict[str, str] = {}
@@ -119,6 +121,8 @@ def render(papers: list[PaperInterface], folded: list | None = None) -> dict[str
         sources.update(render_paper(env, paper))
     for lib in folded or []:
         sources.update(render_folded(env, lib))
+    for ctl in hovering or []:
+        sources.update(render_controller(env, ctl))
     # real.h maps only the <math.h> functions some source calls: no unused macro (MISRA C:2012 2.5)
     used = set(re.findall(r"\bFLAPSYM_[A-Z0-9_]+\b", "".join(sources.values())))
     files = {
@@ -129,7 +133,8 @@ def render(papers: list[PaperInterface], folded: list | None = None) -> dict[str
             constants=[(m, n) for m, n in CONSTANTS if m in used]),
         "CMakeLists.txt": env.get_template("CMakeLists.txt.j2").render(
             banner=banner(None), papers=[p.stem for p in papers],
-            vehicles=[(lib.key, lib.vehicle.name, lib.general.paper) for lib in folded or []]),
+            vehicles=[(lib.key, lib.vehicle.name, lib.general.paper) for lib in folded or []],
+            hovering=[ctl.key for ctl in hovering or []]),
         **sources,
     }
     return files
@@ -141,15 +146,19 @@ class Library:
     their units) and every header, by its name in include/flapsym/."""
     interfaces: tuple[PaperInterface, ...]
     headers: tuple[str, ...]
+    controllers: tuple = ()  # hover_controller.HoverController, one per vehicle that hovers
 
 
 @emitter("c")
 def emit(out: Path, ctx: Context) -> Library:
     from .folded import folded_libraries
+    from .hover_controller import controllers
 
     papers = interfaces(ctx)
-    files = render(papers, folded_libraries(ctx.vehicles, papers))
+    folded = folded_libraries(ctx.vehicles, papers)
+    hovering = controllers({lib.key: lib.vehicle for lib in folded}, papers)
+    files = render(papers, folded, hovering)
     for rel, text in sorted(files.items()):
         write_text(out / SUBDIR / rel, text)
     headers = sorted(Path(rel).name for rel in files if rel.startswith("include/flapsym/"))
-    return Library(tuple(papers), tuple(headers))
+    return Library(tuple(papers), tuple(headers), tuple(hovering))

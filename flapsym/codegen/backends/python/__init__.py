@@ -53,6 +53,17 @@ def declaration(declared: PaperExports) -> dict:
     return {"paper": declared.paper, "citation": declared.citation, "records": records, "functions": functions}
 
 
+def hover_declaration(ctl) -> dict:
+    """A vehicle's hover controller as data for the Python API: its C functions, sizes, inputs and the
+    status codes its update returns."""
+    from flapsym.codegen.backends.c import hover_controller, status
+
+    return {"vehicle": ctl.key, "name": ctl.vehicle.name, "model": ctl.paper, "prefix": ctl.prefix,
+            "inputs": [str(q) for q in ctl.plant.inputs], "wings": len(ctl.flight.wings), "states": 13,
+            "due_fraction": float(hover_controller.DUE_FRACTION),
+            "status": {str(v): m for _, v, m in status.CODES}}
+
+
 def _shape(out) -> list[int]:
     """The NumPy shape of one point's output: () for a scalar, (rows,) or (rows, cols)."""
     if out.kind == "scalar":
@@ -101,9 +112,13 @@ def emit(out: Path, ctx: Context, c: c_backend.Library) -> Path:
     paper_loops = [(d.paper, _loops(d, c_functions)) for d in declared]
     target = out / SUBDIR
     headers = list(c.headers)  # every header of the C library: a model's functions may span several
-    write_text(target / "points.h", env.get_template("points.h.j2").render(papers=paper_loops))
-    write_text(target / "points.c", env.get_template("points.c.j2").render(papers=paper_loops, headers=headers))
+    keys = [ctl.key for ctl in c.controllers]
+    write_text(target / "points.h", env.get_template("points.h.j2").render(papers=paper_loops, controllers=keys))
+    write_text(target / "points.c", env.get_template("points.c.j2").render(papers=paper_loops, headers=headers,
+                                                                           controllers=keys))
     write_text(target / "kernels.c", env.get_template("kernels.c.j2").render(
         papers=paper_loops, block=python_kernels.BLOCK, bessel=c_backend.bessel_context()))
     for d in declared:
         write_text(target / f"{d.paper}.json", json.dumps(declaration(d), indent=2))
+    for ctl in c.controllers:
+        write_text(target / f"{ctl.key}_hover.json", json.dumps(hover_declaration(ctl), indent=2))

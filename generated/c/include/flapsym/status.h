@@ -2,12 +2,18 @@
 #ifndef FLAPSYM_STATUS_H
 #define FLAPSYM_STATUS_H
 
-/* Every flapsym function returns one of these; on any code but FLAPSYM_OK no output was written. */
+/* Every flapsym function returns one of these; on a negative code no output was written (a hover
+ * controller's memory untouched), on FLAPSYM_OK and FLAPSYM_LIMITED every output was. */
 #define FLAPSYM_OK (0) /* success: every output was written */
+#define FLAPSYM_LIMITED (1) /* a hover controller's update: the inputs were written, limited to the actuators' ranges (the integral held) */
 #define FLAPSYM_ERR_NULL (-1) /* a pointer argument is NULL */
 #define FLAPSYM_ERR_NONFINITE (-2) /* an input is NaN or infinite */
 #define FLAPSYM_ERR_DOMAIN (-3) /* an input is outside its documented domain (e.g. omega <= 0, |delta| >= omega/2) */
 #define FLAPSYM_ERR_SINGULAR (-4) /* the requested matrix is singular at this point */
 #define FLAPSYM_ERR_RANGE (-5) /* a result is not finite (overflow) */
+#define FLAPSYM_ERR_TIME (-6) /* a hover controller's time before its last sample or update */
+#define FLAPSYM_ERR_NO_SAMPLE (-7) /* a hover controller's update (or next start) before any sample */
+#define FLAPSYM_ERR_TAG (-8) /* a hover controller's memory not initialised by this vehicle's init (its tag) */
+#define FLAPSYM_ERR_NOT_DUE (-9) /* a hover controller's update when no wing's wingbeat ends */
 
 #endif /* FLAPSYM_STATUS_H */
