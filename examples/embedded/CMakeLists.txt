@@ -1,6 +1,7 @@
 # An embedded project consuming flapsym: add_subdirectory on generated/c, link the static library.
 #   host:       cmake -S . -B build && cmake --build build && ./build/flapsym_example
-#   Cortex-M4F: cmake -S . -B build-m4 -DCMAKE_TOOLCHAIN_FILE=$PWD/cortex-m4.cmake && cmake --build build-m4
+#   Cortex-M4F: cmake -S . -B build-m4 -DCMAKE_TOOLCHAIN_FILE=$PWD/../../flapsym/simulator/firmware/cortex-m4.cmake \
+#               && cmake --build build-m4
 cmake_minimum_required(VERSION 3.13)
 project(flapsym_example C)
 

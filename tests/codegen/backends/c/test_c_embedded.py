@@ -28,8 +28,7 @@ import schenato2003_probe
 from test_c_backend import MUTANTS
 
 EMBEDDED = Path(__file__).resolve().parents[3] / "embedded"
-EXAMPLE = ROOT / "examples" / "embedded"
-TOOLCHAIN = EXAMPLE / "cortex-m4.cmake"
+TOOLCHAIN = ROOT / "flapsym" / "simulator" / "firmware" / "cortex-m4.cmake"
 SANITIZE = "-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g"
 CORTEX_M4 = "-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16"
 STATUS = status_codes()
