@@ -79,7 +79,8 @@ def test_the_wheel_holds_one_import_package_and_its_data(installed):
     assert top == {"flapsym"}, top
     for needed in ("flapsym/codegen/backends/c/templates/src/paper.c.j2", "flapsym/codegen/backends/report/templates/flapsym-derivations.tex.j2",
                    "flapsym/vehicles/robofly.toml", "flapsym/_generated/python/doman2009.json",
-                   "flapsym/codegen/backends/c/README.md", "flapsym/_generated/casadi/schenato2003_flight_dynamics.casadi"):
+                   "flapsym/codegen/backends/c/README.md", "flapsym/_generated/casadi/schenato2003_flight_dynamics.casadi",
+                   "flapsym/simulator/firmware/processor_in_loop.c", "flapsym/simulator/firmware/cortex-m4.cmake"):
         assert needed in names, needed
     assert any(n.startswith("flapsym/_native") and n.endswith(".so") for n in names)
 

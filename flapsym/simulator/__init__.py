@@ -7,4 +7,7 @@ models comes from each model's flight description (flapsym.runtime.flight_descri
 params_from_geometry and hover_trim), `integrate.py` holds the integrators, `open_loop.py` the averaging
 measurement, `hover.py` hover held through the generated allocation with `flights.py` flying it,
 `plots.py` the pictures (the report's flight figures, codegen/backends/report/flight_figures.py, and
-`flapsym simulate --plots`); the command itself is flapsym/cli/simulate.py."""
+`flapsym simulate --plots`); the command itself is flapsym/cli/simulate.py.
+
+`processor_in_loop.py` closes a loop through C running as firmware on QEMU's Cortex-M4 (`firmware/`),
+`firmware_measures.py` reads that firmware's sizes and worst-case stack from its build."""
