@@ -1,8 +1,8 @@
 """Processor in the loop: C running as firmware on QEMU's mps2-an386 (Cortex-M4F, float), called from the
 host one request at a time.
 
-`build_firmware` builds firmware/ (processor_in_loop.c's request loop, a vehicle's command table
-commands_<vehicle>.c, that vehicle's folded library of generated/c) with firmware/cortex-m4.cmake into a
+`build_firmware` builds firmware/ (processor_in_loop.c's request loop, a command table: by default
+commands_hover.c, the vehicle's generated hover controller; that vehicle's folded library of generated/c) with firmware/cortex-m4.cmake into a
 build directory, reusing the build while nothing it is made of changed. `ProcessorInLoop` starts QEMU on
 it with plain pipes for semihosting stdin and stdout and calls its commands: each reply carries the
 status, the outputs (as their float bits: exact both ways), the timer ticks of the call and the stack it
@@ -74,6 +74,15 @@ class Firmware:
     vehicle: str
 
     @property
+    def controller_object(self) -> Path:
+        """The object of the vehicle's hover controller (src/<vehicle>_hover.c) in the build."""
+        found = sorted(self.build_dir.rglob(f"{self.vehicle}_hover.c.obj")) + sorted(self.build_dir.rglob(f"{self.vehicle}_hover.c.o"))
+        if not found:
+            raise FileNotFoundError(f"no object of {self.vehicle}_hover.c under {self.build_dir}: the vehicle has no "
+                                    "generated hover controller")
+        return found[0]
+
+    @property
     def library(self) -> Path:
         """The vehicle's folded library as linked, libflapsym_<vehicle>.a."""
         return self.build_dir / "flapsym" / f"libflapsym_{self.vehicle}.a"
@@ -96,7 +105,7 @@ def build_firmware(build_dir: Path, vehicle: str = "robofly", generated_c: Path 
     """Build the firmware for `vehicle` (its folded library flapsym_<vehicle>) into build_dir: MinSizeRel
     (-Os), float, with firmware/cortex-m4.cmake. generated_c: the generated/c tree (default: the
     checkout's; an installed flapsym has none, name the `c/` of `flapsym regenerate --output DIR`).
-    commands: the command table (default firmware/commands_<vehicle>.c). Rebuilt only when a source, the
+    commands: the command table (default firmware/commands_hover.c, the vehicle's hover controller). Rebuilt only when a source, the
     vehicle, the table or the compiler changed."""
     if generated_c is None:
         output = locations.default_output()
@@ -106,7 +115,7 @@ def build_firmware(build_dir: Path, vehicle: str = "robofly", generated_c: Path 
     generated_c = Path(generated_c).resolve()
     if not (generated_c / "CMakeLists.txt").is_file():
         raise ValueError(f"{generated_c} is not a generated/c tree (no CMakeLists.txt)")
-    commands = Path(commands).resolve() if commands else FIRMWARE_SOURCE / f"commands_{vehicle}.c"
+    commands = Path(commands).resolve() if commands else FIRMWARE_SOURCE / "commands_hover.c"
     if not commands.is_file():
         raise ValueError(f"no command table {commands} for vehicle {vehicle!r}")
     cmake = _tool("cmake")

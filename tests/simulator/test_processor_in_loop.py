@@ -25,6 +25,7 @@ from flapsym.simulator.processor_in_loop import (FIRMWARE_SOURCE, UNTOUCHED, Fir
                                                  build_firmware, float_bits)
 
 ROOT = Path(__file__).resolve().parents[2]
+TABLES = Path(__file__).resolve().parent  # command tables of folded functions (pil_commands_<vehicle>.c)
 GENERATED_C = ROOT / "generated" / "c"
 HOVER = {"robofly": [384.0440818549415, 0.0, 384.0440818549415, 0.0], "mfi": [0.5, 0.0, 0.0, 0.5, 0.0, 0.0]}
 INPUTS = {"robofly": 4, "mfi": 6}
@@ -43,7 +44,8 @@ def firmware(tmp_path_factory):
 
     def of(vehicle: str):
         if vehicle not in built:
-            built[vehicle] = build_firmware(tmp_path_factory.mktemp(f"pil-{vehicle}"), vehicle)
+            built[vehicle] = build_firmware(tmp_path_factory.mktemp(f"pil-{vehicle}"), vehicle,
+                                            commands=TABLES / f"pil_commands_{vehicle}.c")
         return built[vehicle]
     return of
 
@@ -255,7 +257,7 @@ def test_stack_bounds_hold_the_measured_stack(robofly, firmware):
 
 def test_a_command_added_to_a_table_is_a_method(firmware, tmp_path):
     """A command table of one's own: a row and an adapter function; the build is reused until it changes."""
-    table = (FIRMWARE_SOURCE / "commands_robofly.c").read_text()
+    table = (TABLES / "pil_commands_robofly.c").read_text()
     table = table.replace("const pil_command pil_commands[] = {", """static int negate(const flapsym_real *in, flapsym_real *out)
 {
     out[0] = -in[0];

@@ -1,6 +1,6 @@
 # The processor-in-the-loop firmware for QEMU's mps2-an386 (Cortex-M4F, float), built with this folder's
-# cortex-m4.cmake: processor_in_loop.c's request loop, one vehicle's command table (commands_<vehicle>.c,
-# or PIL_COMMANDS), linked with that vehicle's folded library flapsym_<vehicle> of generated/c.
+# cortex-m4.cmake: processor_in_loop.c's request loop, a command table (commands_hover.c, the vehicle's
+# hover controller, or PIL_COMMANDS), linked with that vehicle's folded library flapsym_<vehicle> of generated/c.
 #   cmake -S . -B build -DCMAKE_TOOLCHAIN_FILE=$PWD/cortex-m4.cmake -DFLAPSYM_DIR=.../generated/c -DPIL_VEHICLE=robofly
 cmake_minimum_required(VERSION 3.13)
 project(flapsym_processor_in_loop C)
@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(FLAPSYM_DIR "" CACHE PATH "the generated/c directory")
 set(PIL_VEHICLE "robofly" CACHE STRING "the vehicle whose folded library is linked")
-set(PIL_COMMANDS "${CMAKE_CURRENT_SOURCE_DIR}/commands_${PIL_VEHICLE}.c" CACHE FILEPATH "the command table")
+set(PIL_COMMANDS "${CMAKE_CURRENT_SOURCE_DIR}/commands_hover.c" CACHE FILEPATH "the command table")
 
 # every function its own section (the link keeps only what is called, nm sizes each function), and each
 # unit's stack frames and call graph (.su, .ci beside the objects) for the worst-case stack of a call
@@ -21,6 +21,9 @@ add_subdirectory(${FLAPSYM_DIR} flapsym)
 
 add_executable(processor_in_loop processor_in_loop.c ${PIL_COMMANDS} startup.c)
 target_include_directories(processor_in_loop PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# the vehicle the command table serves (commands_hover.c: its hover controller)
+target_compile_definitions(processor_in_loop PRIVATE "PIL_VEHICLE_NAME=\"${PIL_VEHICLE}\""
+                           "PIL_HOVER_HEADER=\"flapsym/${PIL_VEHICLE}_hover.h\"" "PIL_HOVER_PREFIX=flapsym_${PIL_VEHICLE}_hover")
 target_link_libraries(processor_in_loop PRIVATE flapsym_${PIL_VEHICLE})
 set_target_properties(processor_in_loop PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
                       SUFFIX ".elf")

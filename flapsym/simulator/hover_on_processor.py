@@ -1,0 +1,98 @@
+"""Hover with the generated controller on the Cortex-M4 (processor in the loop): the firmware built from
+generated/c for the vehicle (float, -Os, firmware/cortex-m4.cmake) runs the controller in QEMU while this
+process flies the vehicle on the inputs it writes back; and the same flight with the same C in double on
+the host (software_in_loop), against which the processor's flight is measured.
+
+What it reports: convergence of both, the largest difference between them per state block, the
+controller's .text and .rodata on the M4 (its object in the vehicle's folded library), the worst-case
+stack of an update, and the instructions per update and per sample (QEMU's instruction count).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .craft import Craft
+from .firmware_measures import section_sizes, worst_stack
+from .hover import BLOCKS, PERTURBATIONS, design, summary
+from .flights import fly_all
+from .processor_in_loop import Firmware, ProcessorInLoop
+from .software_in_loop import GeneratedFlight
+
+SAMPLE_STATES = 13
+
+
+class FirmwareController:
+    """The firmware's controller with the interface of runtime.hover_controller.HoverController; each
+    call one request. It keeps the instructions of every update and sample it made."""
+
+    def __init__(self, pil: ProcessorInLoop, due_fraction: float):
+        self.pil = pil
+        self.due_fraction = due_fraction
+        self.update_instructions: list[float] = []
+        self.sample_instructions: list[float] = []
+        self.limited = 0
+        self._overhead = pil.call("nop").ticks  # the timer readings and the dispatch of an empty command
+
+    def _checked(self, name: str, reply):
+        if reply.status < 0:
+            raise RuntimeError(f"the firmware's {name} refused the call: status {reply.status}")
+        return reply
+
+    def _instructions(self, reply) -> float:
+        return (reply.ticks - self._overhead) * self.pil.resolution
+
+    def init(self) -> None:
+        self._checked("hover_init", self.pil.call("hover_init"))
+
+    def sample(self, t: float, x) -> None:
+        reply = self._checked("hover_sample", self.pil.call("hover_sample", t, *np.asarray(x, float).ravel()))
+        self.sample_instructions.append(self._instructions(reply))
+
+    def next_start(self) -> float:
+        return float(self._checked("hover_next_start", self.pil.call("hover_next_start")).outputs[0])
+
+    def update(self, t: float) -> tuple[np.ndarray, bool]:
+        reply = self._checked("hover_update", self.pil.call("hover_update", t))
+        self.update_instructions.append(self._instructions(reply))
+        self.limited += reply.status == 1
+        return np.array(reply.outputs, float), reply.status == 1
+
+
+def fly(craft: Craft, firmware: Firmware, host_controller, wingbeats: int, sample_rate: float,
+        e0=PERTURBATIONS[0], timeout: float = 30.0) -> dict:
+    """The first nominal perturbation flown with the controller on the processor and on the host
+    (`host_controller`: the generated C in double, a HoverController), and what the processor costs."""
+    d = design(craft)
+    e0 = np.asarray(e0, float)
+    host = GeneratedFlight(craft, d, e0, wingbeats, sample_rate=sample_rate, controller=host_controller)
+    with ProcessorInLoop(firmware, timeout=timeout) as pil:
+        remote = FirmwareController(pil, host_controller.due_fraction)
+        m4 = GeneratedFlight(craft, d, e0, wingbeats, sample_rate=sample_rate, controller=remote)
+        fly_all([host, m4])
+    for f in (host, m4):
+        if f.failure:
+            raise RuntimeError(f"the hover flight with the controller on the {'host' if f is host else 'M4'} "
+                               f"diverged: {f.failure}")
+    (th, eh, esth, sh), (tm, em, estm, sm) = host.record(), m4.record()
+    scales = craft.weights["state"]
+    difference = {}
+    for name, rows in BLOCKS.items():  # the M4 flight's error at the host flight's samples
+        m4_at = np.column_stack([np.interp(th, tm, em[:, j]) for j in range(rows.start, rows.stop)])
+        difference[name] = float(np.linalg.norm(m4_at - eh[:, rows], axis=1).max())
+    largest = {name: float(np.linalg.norm(eh[:, rows], axis=1).max()) for name, rows in BLOCKS.items()}
+    obj = firmware.controller_object
+    sizes = section_sizes(obj)
+    stack = worst_stack(firmware, f"flapsym_{firmware.vehicle}_hover_update")
+    return {
+        "wingbeats": wingbeats, "sample_rate_hz": sample_rate,
+        "host": summary(th, eh, esth, sh, craft.period, scales),
+        "cortex_m4": summary(tm, em, estm, sm, craft.period, scales),
+        "largest_difference": difference, "largest_host_error": largest,
+        "updates": len(remote.update_instructions), "limited_updates": remote.limited,
+        "text_bytes": sizes.get("text", 0), "rodata_bytes": sizes.get("rodata", 0),
+        "worst_stack_bytes": stack.bytes,
+        "instructions_per_update": {"mean": float(np.mean(remote.update_instructions)),
+                                    "max": float(np.max(remote.update_instructions))},
+        "instructions_per_sample": {"mean": float(np.mean(remote.sample_instructions)),
+                                    "max": float(np.max(remote.sample_instructions))},
+    }

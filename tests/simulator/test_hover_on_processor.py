@@ -1,0 +1,46 @@
+"""Processor in the loop: the generated hover controller built for the Cortex-M4 (float, -Os) runs in
+QEMU while the host flies the vehicle on the inputs it writes back; the flight converges and stays
+within a stated bound of the same controller in double on the host."""
+from __future__ import annotations
+
+import pytest
+
+from conftest import require_tool
+from flapsym.runtime.hover_controller import HoverController
+from flapsym.runtime.models import model
+from flapsym.runtime.vehicle_files import load
+from flapsym.simulator.craft import craft
+from flapsym.simulator.hover_on_processor import fly
+from flapsym.simulator.processor_in_loop import build_firmware
+
+# The M4 runs the same C in float: its samples are the state rounded to float, its arithmetic float. The
+# flights part by round-off amplified along the flight; measured (2 kHz, RoboFly-class 90 wingbeats,
+# MFI-class 60): at most 2e-3 of the host's largest error in a block. Bound: 2 % of it, ten times that.
+RELATIVE_BOUND = 0.02
+FLIGHTS = {"doman2009": ("robofly", 90), "schenato2003": ("mfi", 60)}
+
+
+@pytest.fixture(scope="module", params=sorted(FLIGHTS))
+def flown(request, tmp_path_factory):
+    for tool, package in (("cmake", "cmake"), ("arm-none-eabi-gcc", "gcc-arm-none-eabi libnewlib-arm-none-eabi"),
+                          ("qemu-system-arm", "qemu-system-arm")):
+        require_tool(tool, package)
+    paper = request.param
+    key, wingbeats = FLIGHTS[paper]
+    c = craft(paper, load(model(paper).default_vehicle))
+    firmware = build_firmware(tmp_path_factory.mktemp(f"hover-{key}"), key)
+    return fly(c, firmware, HoverController(key), wingbeats, 2000.0)
+
+
+def test_the_hover_flown_on_the_cortex_m4_converges_within_the_bound_of_the_host(flown):
+    assert flown["host"]["converged"] and flown["cortex_m4"]["converged"], flown
+    for block, difference in flown["largest_difference"].items():
+        assert difference <= RELATIVE_BOUND * flown["largest_host_error"][block], (block, flown)
+
+
+def test_the_controller_costs_are_measured(flown):
+    assert 500 < flown["text_bytes"] < 20000 and flown["rodata_bytes"] >= 0
+    assert 100 < flown["worst_stack_bytes"] < 4096
+    assert 100 < flown["instructions_per_update"]["mean"] <= flown["instructions_per_update"]["max"] < 50000
+    assert 20 < flown["instructions_per_sample"]["mean"] < 5000
+    assert flown["updates"] > flown["wingbeats"] / 2
