@@ -32,7 +32,7 @@ def _count(option: str, high: int, low: int = 1):
     return parse
 
 
-CONTROLLERS = ("python", "generated")
+CONTROLLERS = ("python", "generated", "cortex-m4")
 DEFAULT_SAMPLE_RATE = 2000.0  # Hz: an IMU rate, some 15 to 35 samples a wingbeat of the shipped vehicles
 
 
@@ -64,9 +64,11 @@ def add_parser(sub) -> None:
                         "once (default 1; 2 shortens the wall time where two cores are free; the figures "
                         "are the same for any N)")
     s.add_argument("--controller", choices=CONTROLLERS, default="python",
-                   help="hover: the feedback flown: the simulator's own (python, default) or the generated C "
+                   help="hover: the feedback flown: the simulator's own (python, default), the generated C "
                         "controller of the vehicle (generated: generated/c/src/<vehicle>_hover.c through the "
-                        "Python API), at the nominal period only")
+                        "Python API), at the nominal period only, or that C built for the Cortex-M4 (float, -Os) "
+                        "running in QEMU against the same on the host (cortex-m4: the first perturbation, "
+                        "no batch; needs cmake, arm-none-eabi-gcc, qemu-system-arm)")
     s.add_argument("--sample-rate", type=_rate, default=None, metavar="HZ",
                    help="hover: the rate at which the controller is fed samples of the state (default with "
                         f"--controller generated: {DEFAULT_SAMPLE_RATE:g} Hz; python: at the kinks)")
@@ -99,10 +101,15 @@ def cmd_simulate(args) -> int:
         if args.functions and not Path(args.functions).is_dir():
             print(f"flapsym simulate: --functions {args.functions}: no such directory", file=sys.stderr)
             return 2
-        if args.scenario == "hover" and args.controller == "generated":
+        if args.scenario == "hover" and args.controller != "python":
             _generated_controller(args)  # the vehicle's generated controller exists, before anything is flown
         c = craft(args.paper, vehicle, args.functions)
-        result = _open_loop(c, args) if args.scenario == "open-loop" else _hover(c, args)
+        if args.scenario == "open-loop":
+            result = _open_loop(c, args)
+        elif args.controller == "cortex-m4":
+            result = _processor(c, args)
+        else:
+            result = _hover(c, args)
     except FlightError as exc:
         print(f"flapsym simulate: the run diverged: {exc}", file=sys.stderr)
         return 1
@@ -111,7 +118,12 @@ def cmd_simulate(args) -> int:
         return 2
     result["elapsed_s"] = round(time.perf_counter() - started, 2)
     if not args.quiet:
-        (_print if args.scenario == "open-loop" else _print_hover)(result)
+        if args.scenario == "open-loop":
+            _print(result)
+        elif args.controller == "cortex-m4":
+            _print_processor(result)
+        else:
+            _print_hover(result)
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
     return 0
@@ -237,6 +249,52 @@ def _generated_controller(args):
     except ValueError as exc:
         raise GeneratedControllerMissing(str(exc)) from None
     return lambda: HoverController(key, tree)
+
+
+def _processor(c, args) -> dict:
+    """The hover flown with the generated controller on the Cortex-M4 in QEMU and in double on the host."""
+    from flapsym.runtime.hover_controller import HoverController
+    from flapsym.simulator.hover_on_processor import fly
+    from flapsym.simulator.processor_in_loop import MissingTool, build_firmware
+
+    tree = Path(args.functions).parent if args.functions else None
+    key = _key(args)
+    rate = args.sample_rate or DEFAULT_SAMPLE_RATE
+    try:
+        firmware = build_firmware(locations.cache_root() / "firmware" / key, key,
+                                  generated_c=(tree / "c") if tree else None)
+    except MissingTool as exc:
+        raise GeneratedControllerMissing(f"the Cortex-M4 build needs {exc}") from None
+    m = fly(c, firmware, HoverController(key, tree), args.wingbeats or c.flight.batch_wingbeats, rate)
+    traces = m.pop("traces")
+    if args.plots:
+        from flapsym.simulator.plots import processor_plots
+
+        processor_plots(Path(args.plots), c, traces)
+    return {"paper": c.paper, "vehicle": c.name, "scenario": "hover", "controller":
+            f"flapsym_{key}_hover on the Cortex-M4 (QEMU mps2-an386, float, -Os) against the host (double)", **m}
+
+
+def _print_processor(result: dict) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console(width=140)
+    console.print(f"{result['paper']} ({result['vehicle']}), hover: {result['controller']}, {result['wingbeats']} "
+                  f"wingbeats, samples at {result['sample_rate_hz']:g} Hz", highlight=False)
+    table = Table(title="the Cortex-M4's flight against the host's")
+    for column in ("block", "largest difference", "of the host's largest error", "host's largest error"):
+        table.add_column(column, justify="right")
+    for block, d in result["largest_difference"].items():
+        largest = result["largest_host_error"][block]
+        table.add_row(block, f"{d:.3e}", f"{d / largest:.1e}", f"{largest:.3e}")
+    console.print(table)
+    console.print(f"converged: host {result['host']['converged']}, Cortex-M4 {result['cortex_m4']['converged']}; "
+                  f"{result['updates']} updates ({result['limited_updates']} limited); controller .text "
+                  f"{result['text_bytes']} B, .rodata {result['rodata_bytes']} B, worst-case stack of an update "
+                  f"{result['worst_stack_bytes']} B; instructions per update {result['instructions_per_update']['mean']:.0f} "
+                  f"(at most {result['instructions_per_update']['max']:.0f}), per sample "
+                  f"{result['instructions_per_sample']['mean']:.0f}; {result['elapsed_s']} s", highlight=False)
 
 
 def _print_hover(result: dict) -> None:

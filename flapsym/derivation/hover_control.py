@@ -181,6 +181,31 @@ def design(plant: Plant, weights: dict) -> Design:
                       tuple(sorted(poles, key=lambda p: (abs(p), mpmath.re(p), mpmath.im(p)))), residual)
 
 
+_DESIGNS: dict = {}
+
+
+def hovering(vehicles: dict) -> list:
+    """(key, vehicle file) of every vehicle file whose model hovers and declares its plant ("hover_plant"),
+    by key."""
+    from flapsym.runtime.models import model
+
+    return [(key, v) for key, v in sorted(vehicles.items())
+            if model(v.paper).flight is not None and model(v.paper).flight.hovers and model(v.paper).has("hover_plant")]
+
+
+def designed(vehicle, virtual_inputs, plant_of) -> tuple[Plant, Design, dict]:
+    """(plant, design, weights) of a vehicle file (runtime.vehicle_files.VehicleFile), its model's plant
+    built by `plant_of`: designed once per process and vehicle (the C and the report both read it)."""
+    from flapsym.runtime.vehicle_files import hover_weights
+
+    key = (vehicle.paper, vehicle.file, tuple(sorted(vehicle.values.items())))
+    if key not in _DESIGNS:
+        weights = hover_weights(vehicle, virtual_inputs)
+        plant = plant_of(vehicle)
+        _DESIGNS[key] = (plant, design(plant, weights), weights)
+    return _DESIGNS[key]
+
+
 def doubles(m: mpmath.matrix) -> list[list[float]]:
     """An mpmath matrix as the doubles nearest its entries (each rounded once, from DIGITS digits)."""
     return [[float(m[i, j]) for j in range(m.cols)] for i in range(m.rows)]

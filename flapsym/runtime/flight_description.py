@@ -14,11 +14,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 Function = Callable[..., Sequence]
-# A hover controller starts a wing whose wingbeat ends within this fraction of a wingbeat of another's
-# start together with it: the wings of a vehicle at hover start within microseconds of each other for
-# long stretches, and a flight computer's clock (float, an ulp some 1e-5 of a wingbeat at 1 s) cannot
-# tell such starts apart. The simulator's feedback and the generated controller's alike.
-DUE_FRACTION = 1e-4  # a generated function: arrays in, its outputs in declared order
+  # a generated function: arrays in, its outputs in declared order
 
 
 @dataclass(frozen=True)

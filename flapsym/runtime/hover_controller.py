@@ -61,14 +61,13 @@ class HoverController:
         self._module = _module(tree)
         self._lib, self._ffi = self._module.lib, self._module.ffi
         self.vehicle = vehicle
-        # a wing whose wingbeat ends within this fraction of a wingbeat of an update's time starts then
-        self.due_fraction = float(self.declaration["due_fraction"])
         prefix = f"flapsym_{vehicle}_hover"
         self._calls = {name: getattr(self._lib, f"{prefix}_{name}_memory")
-                       for name in ("init", "sample", "next_start", "update")}
+                       for name in ("init", "sample", "next_start", "origins", "update")}
         self._memory = self._ffi.new("char[]", int(getattr(self._lib, f"{prefix}_memory_size")()))
         self._x = self._ffi.new("double[13]")
         self._t = self._ffi.new("double *")
+        self._origins = self._ffi.new(f"double[{self.declaration['wings']}]")
         self._u = self._ffi.new(f"double[{len(self.declaration['inputs'])}]")
 
     def __getstate__(self) -> dict:  # another process (a flight group of its own) takes the memory's bytes
@@ -99,6 +98,11 @@ class HoverController:
         """The time of the next wingbeat start, s."""
         self._checked("next_start", self._calls["next_start"](self._memory, self._t))
         return float(self._t[0])
+
+    def origins(self) -> list[float]:
+        """Each wing's current wingbeat start, s (where the last update started it)."""
+        self._checked("origins", self._calls["origins"](self._memory, self._origins))
+        return list(self._ffi.unpack(self._origins, self.declaration["wings"]))
 
     def update(self, t: float) -> tuple[np.ndarray, bool]:
         """At the wingbeat start t: the inputs, and whether the actuators' ranges limited them."""

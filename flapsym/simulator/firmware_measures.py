@@ -43,12 +43,14 @@ class Symbol:
 
 
 def symbol_sizes(path: Path, names=None) -> dict[str, Symbol]:
-    """Each sized symbol of an ELF or a library (functions, constant tables), or those of `names` only."""
+    """Each sized symbol of an ELF or a library (functions, constant tables), or those of `names` only; a
+    static name several objects of a library define (the template's helpers) with their sizes summed."""
     found: dict[str, Symbol] = {}
     for line in _run("arm-none-eabi-nm", "--size-sort", "-S", str(path)).splitlines():
         words = line.split()
         if len(words) == 4 and words[2].lower() in KINDS:
-            found[words[3]] = Symbol(KINDS[words[2].lower()], int(words[1], 16))
+            size = int(words[1], 16) + (found[words[3]].size if words[3] in found else 0)
+            found[words[3]] = Symbol(KINDS[words[2].lower()], size)
     if names is None:
         return found
     missing = [n for n in names if n not in found]

@@ -14,8 +14,6 @@ from typing import TYPE_CHECKING
 import casadi as ca
 import numpy as np
 
-from flapsym.runtime.flight_description import DUE_FRACTION
-
 from .integrate import GRID, Integrator, check_envelope, dynamics, kinks, outside_envelope, rotation_vectors
 from .craft import Craft, FlightError
 
@@ -87,13 +85,22 @@ class Flight:
         self.done = False
         self._segment()
 
-    # a wing whose wingbeat ends within this fraction of a wingbeat of another's start starts with it
-    due_fraction = DUE_FRACTION
-
     def feedback(self, e_hat: np.ndarray, z: np.ndarray, starting, t: float) -> tuple[np.ndarray, bool]:
         """The inputs when the wings `starting` begin a wingbeat at t, and whether they were limited: the
         design's feedback on the estimated error e_hat and the integral z (a subclass flies another)."""
         return _command(self.craft, self.design, self.u, e_hat, z, starting)
+
+    def wingbeat_start(self) -> float:
+        """The next wingbeat start of either wing (a subclass's controller may keep the wings' clock)."""
+        return min(o + n for o, n in zip(self.origins, self.lengths))
+
+    def ending(self, t: float) -> list[int]:
+        """The wings whose wingbeat ends at t (to round-off)."""
+        return [w for w, (o, n) in enumerate(zip(self.origins, self.lengths)) if o + n <= t * (1 + 1e-12)]
+
+    def started(self, starting, t: float) -> list[int]:
+        """The wings whose wingbeat starts at t, given those whose wingbeat ended then (`starting`)."""
+        return list(starting)
 
     def sampled(self, t: float, x: np.ndarray) -> None:
         """The state at an edge of the integration (a subclass feeds its controller's samples here)."""
@@ -110,7 +117,7 @@ class Flight:
     def _segment(self) -> None:
         """The kinks up to the next wingbeat start of either wing (or the end of the run)."""
         self.lengths = self.craft.wingbeat(self.u)
-        self.next_start = min(o + n for o, n in zip(self.origins, self.lengths))
+        self.next_start = self.wingbeat_start()
         end = min(self.next_start, self.t_end)
         edges = kinks(self.craft, self.u, self.t, end, self.origins)
         extra = self.extra_edges(self.t, end)
@@ -138,8 +145,7 @@ class Flight:
             self.done = True
             return None
         nxt = b
-        self._starting = [w for w, (o, n) in enumerate(zip(self.origins, self.lengths))
-                          if o + n * (1 - self.due_fraction) <= nxt * (1 + 1e-12)]
+        self._starting = self.ending(nxt)
         # the averaged model's state at this start: the starting wing's last wingbeat's mean (its
         # oscillation averages out, to O(T^2)) carried half a wingbeat on by the averaged dynamics
         t0 = self.origins[self._starting[0]]
@@ -157,7 +163,7 @@ class Flight:
         self.u, limited = self.feedback(e_hat, z, starting, nxt)
         if not limited:  # anti-windup: the integral is held while an input is limited
             self.z = z
-        for w in starting:
+        for w in self.started(starting, nxt):
             self.origins[w] = nxt
         oldest = min(self.origins)
         self.intervals = [i for i in self.intervals if i[0] >= oldest - 1e-12 * nxt]

@@ -15,6 +15,7 @@ from .craft import Craft
 from .firmware_measures import section_sizes, worst_stack
 from .hover import BLOCKS, PERTURBATIONS, design, summary
 from .flights import fly_all
+from .plots import HoverTrace
 from .processor_in_loop import Firmware, ProcessorInLoop
 from .software_in_loop import GeneratedFlight
 
@@ -25,9 +26,8 @@ class FirmwareController:
     """The firmware's controller with the interface of runtime.hover_controller.HoverController; each
     call one request. It keeps the instructions of every update and sample it made."""
 
-    def __init__(self, pil: ProcessorInLoop, due_fraction: float):
+    def __init__(self, pil: ProcessorInLoop):
         self.pil = pil
-        self.due_fraction = due_fraction
         self.update_instructions: list[float] = []
         self.sample_instructions: list[float] = []
         self.limited = 0
@@ -51,6 +51,9 @@ class FirmwareController:
     def next_start(self) -> float:
         return float(self._checked("hover_next_start", self.pil.call("hover_next_start")).outputs[0])
 
+    def origins(self) -> list[float]:
+        return list(self._checked("hover_origins", self.pil.call("hover_origins")).outputs)
+
     def update(self, t: float) -> tuple[np.ndarray, bool]:
         reply = self._checked("hover_update", self.pil.call("hover_update", t))
         self.update_instructions.append(self._instructions(reply))
@@ -61,12 +64,13 @@ class FirmwareController:
 def fly(craft: Craft, firmware: Firmware, host_controller, wingbeats: int, sample_rate: float,
         e0=PERTURBATIONS[0], timeout: float = 30.0) -> dict:
     """The first nominal perturbation flown with the controller on the processor and on the host
-    (`host_controller`: the generated C in double, a HoverController), and what the processor costs."""
+    (`host_controller`: the generated C in double, a HoverController), and what the processor costs;
+    "traces" the two flights for plots.processor_plots."""
     d = design(craft)
     e0 = np.asarray(e0, float)
     host = GeneratedFlight(craft, d, e0, wingbeats, sample_rate=sample_rate, controller=host_controller)
     with ProcessorInLoop(firmware, timeout=timeout) as pil:
-        remote = FirmwareController(pil, host_controller.due_fraction)
+        remote = FirmwareController(pil)
         m4 = GeneratedFlight(craft, d, e0, wingbeats, sample_rate=sample_rate, controller=remote)
         fly_all([host, m4])
     for f in (host, m4):
@@ -83,13 +87,16 @@ def fly(craft: Craft, firmware: Firmware, host_controller, wingbeats: int, sampl
     obj = firmware.controller_object
     sizes = section_sizes(obj)
     stack = worst_stack(firmware, f"flapsym_{firmware.vehicle}_hover_update")
+    traces = [HoverTrace(1.0, craft.period, craft.period, t, e, {}, label)
+              for t, e, label in ((th, eh, "host, double"), (tm, em, "Cortex-M4, float"))]
     return {
+        "traces": traces,
         "wingbeats": wingbeats, "sample_rate_hz": sample_rate,
         "host": summary(th, eh, esth, sh, craft.period, scales),
         "cortex_m4": summary(tm, em, estm, sm, craft.period, scales),
         "largest_difference": difference, "largest_host_error": largest,
         "updates": len(remote.update_instructions), "limited_updates": remote.limited,
-        "text_bytes": sizes.get("text", 0), "rodata_bytes": sizes.get("rodata", 0),
+        "text_bytes": sizes.get(".text", 0), "rodata_bytes": sizes.get(".rodata", 0),
         "worst_stack_bytes": stack.bytes,
         "instructions_per_update": {"mean": float(np.mean(remote.update_instructions)),
                                     "max": float(np.max(remote.update_instructions))},

@@ -128,6 +128,7 @@ class HoverTrace:
     times: np.ndarray
     errors: np.ndarray
     residual: dict
+    label: str = ""  # the legend's (the period's name if empty)
 
 
 def hover_traces(craft: Craft, wingbeats: int, factors=FACTORS, e0=PERTURBATIONS[0]) -> list[HoverTrace]:
@@ -167,7 +168,8 @@ def hover_transient(fig, traces: list[HoverTrace]) -> None:
         for i, tr in enumerate(traces):
             t, largest = _largest_per_wingbeat(tr, rows)
             shown.append(_hover_log_grid(largest * scale))
-            ax.semilogy(_hover_grid([t])[0], shown[-1], color=f"C{i}", label=_period_name(tr.factor))
+            ax.semilogy(_hover_grid([t])[0], shown[-1], color=f"C{i}", label=tr.label or _period_name(tr.factor),
+                        linestyle="--" if tr.label and i else "-")  # two runs of one flight: the second dashed
         ax.set_ylabel(f"|{name} error| ({unit})")
         _log_axis(ax.yaxis, *shown)
     axes[0, 0].legend(loc="upper right")
@@ -235,6 +237,18 @@ def _pngs(directory: Path, craft: Craft, names, m=None, traces=None) -> list[Pat
             paths.append(directory / f"{name}.png")
             draw(name, craft, m, traces).savefig(paths[-1], dpi=150)
     return paths
+
+
+def processor_plots(directory: Path, craft: Craft, traces: list[HoverTrace]) -> list[Path]:
+    """hover-processor.png: the hover transient with the generated controller on the host (double) and
+    on the Cortex-M4 (float), hover_on_processor.fly's traces."""
+    directory.mkdir(parents=True, exist_ok=True)
+    path = directory / "hover-processor.png"
+    with style():
+        fig = new_figure(*SIZES["hover-transient"], layout=None)
+        hover_transient(fig, traces)
+        fig.savefig(path, dpi=150)
+    return [path]
 
 
 def open_loop_plots(directory: Path, craft: Craft, m: dict) -> list[Path]:

@@ -25,11 +25,9 @@ class GeneratedFlight(Flight):
     def __post_init__(self):
         if not self.sample_rate:
             raise ValueError("a flight with the generated controller needs a sample rate (Hz)")
-        if self.controller.due_fraction != self.due_fraction:  # one rule for wings starting together
-            raise ValueError(f"the controller starts wings together within {self.controller.due_fraction} of a "
-                             f"wingbeat, the simulator within {self.due_fraction}: regenerate it")
         self.controller.init()
         self._sample_index = 0
+        self._updated = False
         super().__post_init__()
 
     def sampled(self, t: float, x: np.ndarray) -> None:
@@ -38,8 +36,22 @@ class GeneratedFlight(Flight):
             self.controller.sample(t, x)
             self._sample_index = k
 
+    # The controller keeps the wings' clock, as a flight computer driving the wings does: the next start
+    # is the one it gives, and the wings it starts there are those whose wingbeat origin it moved to t
+    # (in float on a processor, its own sums of origins and lengths, ulps from the host's).
+    def wingbeat_start(self) -> float:
+        return self.controller.next_start() if self._updated else super().wingbeat_start()
+
+    def ending(self, t: float) -> list[int]:
+        ends = [o + n for o, n in zip(self.origins, self.lengths)]
+        return super().ending(t) or [int(np.argmin(ends))]  # the record's estimate only: the earliest
+
+    def started(self, starting, t: float) -> list[int]:
+        return [w for w, o in enumerate(self.controller.origins()) if o == t]
+
     def feedback(self, e_hat, z, starting, t):
         if t == 0.0:  # the sample at t = 0, before the first update
             self.controller.sample(0.0, self.x)
         u, limited = self.controller.update(t)
+        self._updated = True
         return np.asarray(u, float), limited

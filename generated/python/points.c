@@ -324,6 +324,11 @@ int flapsym_mfi_hover_next_start_memory(const void *memory, double *t)
     return flapsym_mfi_hover_next_start((const flapsym_mfi_hover *)memory, t);
 }
 
+int flapsym_mfi_hover_origins_memory(const void *memory, double *origin)
+{
+    return flapsym_mfi_hover_origins((const flapsym_mfi_hover *)memory, origin);
+}
+
 int flapsym_mfi_hover_update_memory(void *memory, double t, double *u)
 {
     return flapsym_mfi_hover_update((flapsym_mfi_hover *)memory, t, u);
@@ -347,6 +352,11 @@ int flapsym_robofly_hover_sample_memory(void *memory, double t, const double x[1
 int flapsym_robofly_hover_next_start_memory(const void *memory, double *t)
 {
     return flapsym_robofly_hover_next_start((const flapsym_robofly_hover *)memory, t);
+}
+
+int flapsym_robofly_hover_origins_memory(const void *memory, double *origin)
+{
+    return flapsym_robofly_hover_origins((const flapsym_robofly_hover *)memory, origin);
 }
 
 int flapsym_robofly_hover_update_memory(void *memory, double t, double *u)

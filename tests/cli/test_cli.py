@@ -262,3 +262,46 @@ def test_hover_without_its_batch(tmp_path):
     refused = subprocess.run([sys.executable, "-m", "flapsym.cli.main", "simulate", "--paper", "schenato2003",
                               "--scenario", "hover", "--batch", "-1"], cwd=ROOT, capture_output=True, text=True)
     assert refused.returncode == 2 and "--batch must be between 0 and 10000, got -1" in refused.stderr
+
+
+def _simulate(*argv, cwd=ROOT):
+    return subprocess.run([sys.executable, "-m", "flapsym.cli.main", "simulate", *argv], cwd=cwd,
+                          capture_output=True, text=True, env=dict(os.environ, COLUMNS="200"))
+
+
+def test_hover_with_the_generated_controller(tmp_path):
+    """--controller generated flies the vehicle's generated C at the nominal period, fed samples at
+    --sample-rate; the figures say which controller and rate; a bad rate or a vehicle without a
+    generated controller is refused with exit status 2, naming why."""
+    out = tmp_path / "hover.json"
+    done = _simulate("--paper", "schenato2003", "--scenario", "hover", "--controller", "generated",
+                     "--sample-rate", "3000", "--batch", "2", "--wingbeats", "20", "--json", str(out))
+    assert done.returncode == 0, done.stderr[-2000:]
+    figures = json.loads(out.read_text())
+    assert figures["controller"].startswith("the generated C, flapsym_mfi_hover") and figures["sample_rate_hz"] == 3000
+    assert [len(n["runs"]) for n in figures["nominal"]] == [1, 1] and figures["batch"]["runs"] == 2
+    refused = _simulate("--paper", "schenato2003", "--scenario", "hover", "--controller", "generated",
+                        "--sample-rate", "5")
+    assert refused.returncode == 2 and "--sample-rate must be within [10, 1e6] Hz, got 5" in refused.stderr
+    other = tmp_path / "other.toml"
+    other.write_text((ROOT / "flapsym" / "vehicles" / "mfi.toml").read_text())
+    missing = _simulate("--paper", "schenato2003", "--scenario", "hover", "--controller", "generated",
+                        "--vehicle", str(other))
+    assert missing.returncode == 2 and "no generated hover controller for vehicle 'other'" in missing.stderr
+
+
+def test_hover_with_the_controller_on_the_cortex_m4(tmp_path):
+    from conftest import require_tool
+
+    for tool, package in (("cmake", "cmake"), ("arm-none-eabi-gcc", "gcc-arm-none-eabi"),
+                          ("qemu-system-arm", "qemu-system-arm")):
+        require_tool(tool, package)
+    out = tmp_path / "m4.json"
+    done = _simulate("--paper", "schenato2003", "--scenario", "hover", "--controller", "cortex-m4",
+                     "--wingbeats", "30", "--json", str(out), "--plots", str(tmp_path / "plots"))
+    assert done.returncode == 0, done.stderr[-2000:]
+    figures = json.loads(out.read_text())
+    assert set(figures["largest_difference"]) == {"position", "velocity", "attitude", "rate"}
+    assert figures["text_bytes"] > 0 and figures["instructions_per_update"]["mean"] > 0
+    assert (tmp_path / "plots" / "hover-processor.png").stat().st_size > 10000
+    assert "the Cortex-M4's flight against the host's" in done.stdout

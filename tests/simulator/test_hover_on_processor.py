@@ -13,10 +13,12 @@ from flapsym.simulator.craft import craft
 from flapsym.simulator.hover_on_processor import fly
 from flapsym.simulator.processor_in_loop import build_firmware
 
-# The M4 runs the same C in float: its samples are the state rounded to float, its arithmetic float. The
-# flights part by round-off amplified along the flight; measured (2 kHz, RoboFly-class 90 wingbeats,
-# MFI-class 60): at most 2e-3 of the host's largest error in a block. Bound: 2 % of it, ten times that.
-RELATIVE_BOUND = 0.02
+# The M4 runs the same C in float: its samples are the state rounded to float, its arithmetic and its
+# wingbeat clock float (each wingbeat start an ulp of t, ~1e-7 s, from the host's), which the closed loop
+# damps. Measured (2 kHz, RoboFly-class 90 wingbeats, MFI-class 60): the largest difference in a block at
+# most 1.9e-3 (RoboFly-class attitude: its two wings' clocks) and 2.3e-6 (MFI-class, one clock) of the
+# host's largest error in it. Bound: 1e-2 of it.
+RELATIVE_BOUND = 1e-2
 FLIGHTS = {"doman2009": ("robofly", 90), "schenato2003": ("mfi", 60)}
 
 
@@ -39,7 +41,7 @@ def test_the_hover_flown_on_the_cortex_m4_converges_within_the_bound_of_the_host
 
 
 def test_the_controller_costs_are_measured(flown):
-    assert 500 < flown["text_bytes"] < 20000 and flown["rodata_bytes"] >= 0
+    assert 1000 < flown["text_bytes"] < 8192 and 0 < flown["rodata_bytes"] < 1024
     assert 100 < flown["worst_stack_bytes"] < 4096
     assert 100 < flown["instructions_per_update"]["mean"] <= flown["instructions_per_update"]["max"] < 50000
     assert 20 < flown["instructions_per_sample"]["mean"] < 5000

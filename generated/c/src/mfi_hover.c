@@ -295,9 +295,11 @@ int flapsym_mfi_hover_init(flapsym_mfi_hover *c)
     c->sampled = 0;
     c->started = 0;
     c->t_sample = FLAPSYM_REAL(0.0);
+    c->t_before = FLAPSYM_REAL(0.0);
     c->t_update = FLAPSYM_REAL(0.0);
     for (i = 0; i < FLAPSYM_MFI_HOVER_STATES; ++i) {
         c->x_sample[i] = FLAPSYM_REAL(0.0);
+        c->x_before[i] = FLAPSYM_REAL(0.0);
         for (w = 0; w < FLAPSYM_MFI_HOVER_WINGS; ++w) {
             c->sum[w][i] = FLAPSYM_REAL(0.0);
         }
@@ -353,10 +355,12 @@ int flapsym_mfi_hover_sample(flapsym_mfi_hover *c, flapsym_real t, const flapsym
         }
     }
     for (i = 0; i < FLAPSYM_MFI_HOVER_STATES; ++i) {
+        c->x_before[i] = c->x_sample[i];
         c->x_sample[i] = x[i];
     }
+    c->t_before = c->t_sample;
     c->t_sample = t;
-    c->sampled = 1;
+    c->sampled = (c->sampled < 2) ? (c->sampled + 1) : 2;
     return FLAPSYM_OK;
 }
 
@@ -384,6 +388,24 @@ int flapsym_mfi_hover_next_start(const flapsym_mfi_hover *c, flapsym_real *t)
         }
     }
     *t = next;
+    return FLAPSYM_OK;
+}
+
+int flapsym_mfi_hover_origins(const flapsym_mfi_hover *c, flapsym_real origin[FLAPSYM_MFI_HOVER_WINGS])
+{
+    int w;
+    if ((c == NULL) || (origin == NULL)) {
+        return FLAPSYM_ERR_NULL;
+    }
+    if (c->tag != FLAPSYM_MFI_HOVER_TAG) {
+        return FLAPSYM_ERR_TAG;
+    }
+    if (c->started == 0) {
+        return FLAPSYM_ERR_NO_SAMPLE;
+    }
+    for (w = 0; w < FLAPSYM_MFI_HOVER_WINGS; ++w) {
+        origin[w] = c->origin[w];
+    }
     return FLAPSYM_OK;
 }
 
@@ -420,7 +442,9 @@ int flapsym_mfi_hover_update(flapsym_mfi_hover *c, flapsym_real t, flapsym_real 
         return FLAPSYM_ERR_TIME;
     }
     for (w = 0; w < FLAPSYM_MFI_HOVER_WINGS; ++w) {
-        starting[w] = (c->started == 0) || (t >= (c->origin[w] + (FLAPSYM_REAL(0.9999)*c->length[w])));
+        /* its wingbeat has ended: the caller passes the start next_start gave, this same sum (no
+         * tolerance: a start cut short by one would shift the wing's phase, wingbeat after wingbeat) */
+        starting[w] = (c->started == 0) || ((c->origin[w] + c->length[w]) <= t);
         if ((starting[w] != 0) && (first < 0)) {
             first = w;
         }
@@ -437,11 +461,17 @@ int flapsym_mfi_hover_update(flapsym_mfi_hover *c, flapsym_real t, flapsym_real 
          * oscillation averages out: the averaged state half that wingbeat ago, carried on to t */
         flapsym_real span = t - c->origin[first];
         flapsym_real a = (c->origin[first] > c->t_sample) ? c->origin[first] : c->t_sample;
+        flapsym_real h = t - a;
+        /* the line through the last two samples carried from a to t (the last sample held when there is
+         * one only): the piece after the last sample, O(h^3) off where holding it is O(h^2) */
+        flapsym_real s = ((c->sampled > 1) && (c->t_sample > c->t_before)) ?
+                         (((a - c->t_sample) + (FLAPSYM_REAL(0.5) * h)) / (c->t_sample - c->t_before)) :
+                         FLAPSYM_REAL(0.0);
         flapsym_real mean[FLAPSYM_MFI_HOVER_STATES];
         flapsym_real rate[FLAPSYM_MFI_HOVER_STATES];
         int status;
         for (i = 0; i < FLAPSYM_MFI_HOVER_STATES; ++i) {
-            mean[i] = (c->sum[first][i] + ((t - a) * c->x_sample[i])) / span;
+            mean[i] = (c->sum[first][i] + (h * (c->x_sample[i] + (s * (c->x_sample[i] - c->x_before[i]))))) / span;
         }
         status = flapsym_mfi_hover_averaged_flight_dynamics(c->u, mean, rate);
         if (status != FLAPSYM_OK) {

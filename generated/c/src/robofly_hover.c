@@ -285,9 +285,11 @@ int flapsym_robofly_hover_init(flapsym_robofly_hover *c)
     c->sampled = 0;
     c->started = 0;
     c->t_sample = FLAPSYM_REAL(0.0);
+    c->t_before = FLAPSYM_REAL(0.0);
     c->t_update = FLAPSYM_REAL(0.0);
     for (i = 0; i < FLAPSYM_ROBOFLY_HOVER_STATES; ++i) {
         c->x_sample[i] = FLAPSYM_REAL(0.0);
+        c->x_before[i] = FLAPSYM_REAL(0.0);
         for (w = 0; w < FLAPSYM_ROBOFLY_HOVER_WINGS; ++w) {
             c->sum[w][i] = FLAPSYM_REAL(0.0);
         }
@@ -342,10 +344,12 @@ int flapsym_robofly_hover_sample(flapsym_robofly_hover *c, flapsym_real t, const
         }
     }
     for (i = 0; i < FLAPSYM_ROBOFLY_HOVER_STATES; ++i) {
+        c->x_before[i] = c->x_sample[i];
         c->x_sample[i] = x[i];
     }
+    c->t_before = c->t_sample;
     c->t_sample = t;
-    c->sampled = 1;
+    c->sampled = (c->sampled < 2) ? (c->sampled + 1) : 2;
     return FLAPSYM_OK;
 }
 
@@ -373,6 +377,24 @@ int flapsym_robofly_hover_next_start(const flapsym_robofly_hover *c, flapsym_rea
         }
     }
     *t = next;
+    return FLAPSYM_OK;
+}
+
+int flapsym_robofly_hover_origins(const flapsym_robofly_hover *c, flapsym_real origin[FLAPSYM_ROBOFLY_HOVER_WINGS])
+{
+    int w;
+    if ((c == NULL) || (origin == NULL)) {
+        return FLAPSYM_ERR_NULL;
+    }
+    if (c->tag != FLAPSYM_ROBOFLY_HOVER_TAG) {
+        return FLAPSYM_ERR_TAG;
+    }
+    if (c->started == 0) {
+        return FLAPSYM_ERR_NO_SAMPLE;
+    }
+    for (w = 0; w < FLAPSYM_ROBOFLY_HOVER_WINGS; ++w) {
+        origin[w] = c->origin[w];
+    }
     return FLAPSYM_OK;
 }
 
@@ -409,7 +431,9 @@ int flapsym_robofly_hover_update(flapsym_robofly_hover *c, flapsym_real t, flaps
         return FLAPSYM_ERR_TIME;
     }
     for (w = 0; w < FLAPSYM_ROBOFLY_HOVER_WINGS; ++w) {
-        starting[w] = (c->started == 0) || (t >= (c->origin[w] + (FLAPSYM_REAL(0.9999)*c->length[w])));
+        /* its wingbeat has ended: the caller passes the start next_start gave, this same sum (no
+         * tolerance: a start cut short by one would shift the wing's phase, wingbeat after wingbeat) */
+        starting[w] = (c->started == 0) || ((c->origin[w] + c->length[w]) <= t);
         if ((starting[w] != 0) && (first < 0)) {
             first = w;
         }
@@ -426,11 +450,17 @@ int flapsym_robofly_hover_update(flapsym_robofly_hover *c, flapsym_real t, flaps
          * oscillation averages out: the averaged state half that wingbeat ago, carried on to t */
         flapsym_real span = t - c->origin[first];
         flapsym_real a = (c->origin[first] > c->t_sample) ? c->origin[first] : c->t_sample;
+        flapsym_real h = t - a;
+        /* the line through the last two samples carried from a to t (the last sample held when there is
+         * one only): the piece after the last sample, O(h^3) off where holding it is O(h^2) */
+        flapsym_real s = ((c->sampled > 1) && (c->t_sample > c->t_before)) ?
+                         (((a - c->t_sample) + (FLAPSYM_REAL(0.5) * h)) / (c->t_sample - c->t_before)) :
+                         FLAPSYM_REAL(0.0);
         flapsym_real mean[FLAPSYM_ROBOFLY_HOVER_STATES];
         flapsym_real rate[FLAPSYM_ROBOFLY_HOVER_STATES];
         int status;
         for (i = 0; i < FLAPSYM_ROBOFLY_HOVER_STATES; ++i) {
-            mean[i] = (c->sum[first][i] + ((t - a) * c->x_sample[i])) / span;
+            mean[i] = (c->sum[first][i] + (h * (c->x_sample[i] + (s * (c->x_sample[i] - c->x_before[i]))))) / span;
         }
         status = flapsym_robofly_hover_averaged_flight_dynamics(c->u, mean, rate);
         if (status != FLAPSYM_OK) {

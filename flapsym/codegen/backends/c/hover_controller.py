@@ -17,9 +17,9 @@ import mpmath
 import sympy as sp
 
 from flapsym.derivation import hover_control
-from flapsym.runtime.flight_description import DUE_FRACTION as DUE, FlightDescription
+from flapsym.runtime.flight_description import FlightDescription
 from flapsym.runtime.models import model
-from flapsym.runtime.vehicle_files import VehicleFile, hover_weights
+from flapsym.runtime.vehicle_files import VehicleFile
 
 from .documentation import wrap
 from .folded import fold_interface
@@ -27,8 +27,6 @@ from .interface import PaperInterface
 from .printer import FlapsymCPrinter, real_literal
 
 STATES = 13
-# a wing's wingbeat has ended when t is within this fraction of a wingbeat of its end (the simulator's rule)
-DUE_FRACTION = sp.Rational(DUE)
 
 
 @dataclass(frozen=True)
@@ -51,14 +49,10 @@ class HoverController:
 def controllers(vehicles: dict, papers: list[PaperInterface]) -> list[HoverController]:
     """A controller for every vehicle file whose model hovers and declares its plant ("hover_plant")."""
     out = []
-    for key, v in sorted(vehicles.items()):
+    for key, v in hover_control.hovering(vehicles):
         m = model(v.paper)
-        if m.flight is None or not m.flight.hovers or not m.has("hover_plant"):
-            continue
         unit = next(p for p in papers if p.paper == v.paper and p.unit == "flight")
-        plant = m.load("hover_plant")(v)
-        weights = hover_weights(v, m.flight.virtual_inputs)
-        design = hover_control.design(plant, weights)
+        plant, design, weights = hover_control.designed(v, m.flight.virtual_inputs, m.load("hover_plant"))
         folded, _ = fold_interface(unit, plant.values, f"{key}_hover", "")  # its own names (MISRA C:2012 5.6-5.9)
         averaged = replace(folded, functions=tuple(f for f in folded.functions if f.name == "averaged_flight_dynamics"))
         out.append(HoverController(key, v, v.paper, m.flight, plant, design, weights, averaged))
@@ -153,7 +147,7 @@ def context(ctl: HoverController) -> dict:
         "file": ctl.vehicle.file, "paper": ctl.paper, "inputs": len(names), "input_names": names,
         "wings": len(wings), "set_by": set_by, "commands": commands, "limits": _limit_lines(ctl),
         "wingbeats": _wingbeat_lines(ctl), "relative": _relative_attitude(ctl),
-        "due": _literal(1 - DUE_FRACTION), "tag": _tag(ctl.key, constants_text),
+        "tag": _tag(ctl.key, constants_text),
         "u_hover": [_literal(sp.N(u, 30)) for u in ctl.plant.u_hover],
         "poles": _poles(ctl), "rank": ctl.design.rank, "held": list(ctl.design.held),
         "weights": [(n, repr(v), u, s) for n, v, u, s in weights],

@@ -56,11 +56,10 @@ def declaration(declared: PaperExports) -> dict:
 def hover_declaration(ctl) -> dict:
     """A vehicle's hover controller as data for the Python API: its C functions, sizes, inputs and the
     status codes its update returns."""
-    from flapsym.codegen.backends.c import hover_controller, status
+    from flapsym.codegen.backends.c import status
 
     return {"vehicle": ctl.key, "name": ctl.vehicle.name, "model": ctl.paper, "prefix": ctl.prefix,
             "inputs": [str(q) for q in ctl.plant.inputs], "wings": len(ctl.flight.wings), "states": 13,
-            "due_fraction": float(hover_controller.DUE_FRACTION),
             "status": {str(v): m for _, v, m in status.CODES}}
 
 

@@ -245,15 +245,19 @@ def flight_view(section) -> dict:
             "figures": section.figures}
 
 
-def render(catalogues: dict[str, Catalogue], figures: dict[str, list[ReportFigure]], flights=()) -> str:
+def render(catalogues: dict[str, Catalogue], figures: dict[str, list[ReportFigure]], flights=(), controllers=()) -> str:
     """The whole .tex of the report: papers in id order, each with its figures and entries; then the
-    flight section, a part per paper in `flights` (none: no section)."""
+    flight section, a part per paper in `flights` (none: no section); then the generated hover
+    controllers (c.hover_controller.HoverController, by vehicle)."""
+    from .controllers import controller_view
+
     papers = [paper_view(p, catalogues[p], figures.get(p, [])) for p in sorted(catalogues)]
     errata = [(paper, entry) for paper in papers for entry in paper.errata]
     return environment().get_template(TEMPLATE).render(
         papers=papers,
         errata=errata,
         flights=[flight_view(f) for f in sorted(flights, key=lambda f: f.paper)],
+        controllers=[controller_view(c) for c in sorted(controllers, key=lambda c: c.key)],
         verdicts=[(escape(v), VERDICT_COLOURS[v], escape(m)) for v, m in VERDICT_MEANINGS.items()],
         tolerance=number(QUADRATURE_TOLERANCE),
         paper_ids=", ".join(r"\texttt{%s}" % typewriter(p) for p in sorted(catalogues)),

@@ -71,10 +71,12 @@ extern "C" {
 /* The controller's memory, owned by the caller; written only by these functions. */
 typedef struct {
     uint32_t tag; /* set by flapsym_mfi_hover_init: this vehicle's controller */
-    int sampled; /* a sample was taken */
+    int sampled; /* the samples taken, up to 2 */
     int started; /* the first update set every wing's inputs */
     flapsym_real t_sample; /* the last sample's time, s */
     flapsym_real x_sample[FLAPSYM_MFI_HOVER_STATES]; /* the last sample */
+    flapsym_real t_before; /* the sample's before it, s */
+    flapsym_real x_before[FLAPSYM_MFI_HOVER_STATES];
     flapsym_real origin[FLAPSYM_MFI_HOVER_WINGS]; /* each wing's current wingbeat start, s */
     flapsym_real length[FLAPSYM_MFI_HOVER_WINGS]; /* that wingbeat's length at its inputs, s */
     flapsym_real sum[FLAPSYM_MFI_HOVER_WINGS][FLAPSYM_MFI_HOVER_STATES]; /* the integral of x over it so far */
@@ -98,11 +100,17 @@ int flapsym_mfi_hover_sample(flapsym_mfi_hover *c, flapsym_real t, const flapsym
  * Returns FLAPSYM_OK; FLAPSYM_ERR_NULL; FLAPSYM_ERR_TAG; FLAPSYM_ERR_NO_SAMPLE. */
 int flapsym_mfi_hover_next_start(const flapsym_mfi_hover *c, flapsym_real *t);
 
+/* Each wing's current wingbeat start, s: where the update last started it (the controller keeps the
+ * wings' clock: a wing's next wingbeat starts at its origin plus 2 pi / its frequency).
+ * Returns FLAPSYM_OK; FLAPSYM_ERR_NULL; FLAPSYM_ERR_TAG; FLAPSYM_ERR_NO_SAMPLE (before the first update). */
+int flapsym_mfi_hover_origins(const flapsym_mfi_hover *c, flapsym_real origin[FLAPSYM_MFI_HOVER_WINGS]);
+
 /* At a wingbeat start t (s): the inputs u of the wings starting (the others' as they were), from the
  * state estimated from the starting wing's last wingbeat.
  * Returns FLAPSYM_OK; FLAPSYM_LIMITED (u written, limited to the actuators' ranges, the integral held);
  * FLAPSYM_ERR_NULL; FLAPSYM_ERR_TAG; FLAPSYM_ERR_NONFINITE (t); FLAPSYM_ERR_NO_SAMPLE; FLAPSYM_ERR_TIME
- * (t before the last sample or update); FLAPSYM_ERR_NOT_DUE (no wing's wingbeat ends at t); or the
+ * (t before the last sample or update); FLAPSYM_ERR_NOT_DUE (no wing's wingbeat has ended by t: pass the
+ * time next_start gives, or a later one); or the
  * status of the averaged dynamics at the wingbeat's mean state (FLAPSYM_ERR_DOMAIN: its q = 0). */
 int flapsym_mfi_hover_update(flapsym_mfi_hover *c, flapsym_real t, flapsym_real u[FLAPSYM_MFI_HOVER_INPUTS]);
 

@@ -49,6 +49,7 @@ static void same(const char *what, const void *a, const void *b, size_t n)
         expect(#P " update before init", P##_update(&c, 0, u), FLAPSYM_ERR_TAG);                         \
         expect(#P " next_start before init", P##_next_start(&c, &t), FLAPSYM_ERR_TAG);                   \
         expect(#P " init", P##_init(&c), FLAPSYM_OK);                                                    \
+        expect(#P " origins before the first update", P##_origins(&c, u), FLAPSYM_ERR_NO_SAMPLE);        \
         for (k = 0; k < N; ++k) {                                                                        \
             u[k] = (flapsym_real)12345;                                                                  \
         }                                                                                                \
@@ -80,6 +81,7 @@ static void same(const char *what, const void *a, const void *b, size_t n)
         same(#P " u after refused updates (sampled)", u, u_saved, sizeof u);                             \
         expect(#P " first update", P##_update(&c, 0, u), FLAPSYM_OK);                                    \
         expect(#P " next_start", P##_next_start(&c, &t), FLAPSYM_OK);                                   \
+        expect(#P " origins(NULL)", P##_origins(&c, NULL), FLAPSYM_ERR_NULL);                            \
         if (!(t > 0)) {                                                                                  \
             printf("FAIL " #P " next start %g not after the first update\n", (double)t);                \
             failures++;                                                                                  \
