@@ -124,6 +124,8 @@ def test_every_subcommand_from_an_empty_directory_gives_the_checkouts_bytes(inst
         assert report.result().returncode == 0, report.result().stderr[-3000:]
         assert "inputs unchanged: emitting from the cached catalogues" in report.result().stderr
     assert tree_files(installed["cwd"] / "out") == committed
+    # among them the hover controllers, whose gains LAPACK would round differently on another machine
+    assert {"c/src/robofly_hover.c", "c/src/mfi_hover.c", "c/include/flapsym/robofly_hover.h"} <= set(committed)
     # --check (a cache hit) on the tree with one file changed: that file stale, every other one current
     (installed["cwd"] / "out" / "catalogue" / "doman2009.json").write_text("{}")
     stale = run(installed, "regenerate", "--output", "out", "--check", "--json")

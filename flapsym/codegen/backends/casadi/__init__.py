@@ -24,7 +24,7 @@ def specs_of(paper: str) -> tuple[FunctionSpec, ...]:
     return specs(papers.exports(paper))
 
 
-def render_readme(built: list[tuple[FunctionSpec, ca.Function]]) -> str:
+def render_readme(built: list[tuple[FunctionSpec, ca.Function]], controllers=()) -> str:
     from jinja2 import Environment, FileSystemLoader, StrictUndefined
 
     env = Environment(loader=FileSystemLoader(TEMPLATES), undefined=StrictUndefined,
@@ -34,12 +34,16 @@ def render_readme(built: list[tuple[FunctionSpec, ca.Function]]) -> str:
         papers.setdefault(spec.paper, []).append({"spec": spec, "instructions": fn.n_instructions()})
     from .bessel import TERMS, X_MAX
 
-    return env.get_template("README.md.j2").render(papers=papers, j1_terms=TERMS, j1_max=X_MAX)
+    return env.get_template("README.md.j2").render(papers=papers, j1_terms=TERMS, j1_max=X_MAX,
+                                                   controllers=list(controllers))
 
 
 @emitter("casadi")
 def emit(out: Path, ctx: Context) -> Path:
-    """Every verified model's functions as .casadi files and their README; the directory they are in."""
+    """Every verified model's functions as .casadi files, each hovering vehicle's controller functions
+    (hover_controller.py) and their README; the directory they are in."""
+    from . import hover_controller
+
     target = out / SUBDIR
     target.mkdir(parents=True, exist_ok=True)
     built = []
@@ -48,5 +52,7 @@ def emit(out: Path, ctx: Context) -> Path:
             fn = build(spec)
             fn.save(str(target / spec.file_name))
             built.append((spec, fn))
-    write_text(target / "README.md", render_readme(built))
+    averaged = {spec.paper: fn for spec, fn in built if spec.name == "averaged_flight_dynamics"}
+    controllers = hover_controller.emit(target, ctx.vehicles, averaged)
+    write_text(target / "README.md", render_readme(built, controllers))
     return target

@@ -697,7 +697,10 @@ def test_casadi_c_compiles_and_agrees_with_the_saved_functions(tmp_path):
     from flapsym.codegen.backends.casadi.c_sources import generate_c
 
     written = generate_c(tmp_path)
-    assert sorted(written) == sorted(spec.function_name for spec in SPECS.values())
+    declared = {spec.function_name for spec in SPECS.values()}
+    # beside the declared functions, each hovering vehicle's controller (test_casadi_hover.py)
+    assert declared <= set(written) and all(n.endswith(("_hover_estimate", "_hover_feedback"))
+                                            for n in set(written) - declared)
     values = {paper: random_inputs(paper, random.Random("casadi-c")) for paper in PAPERS}
     for spec in SPECS.values():
         c_file, header = written[spec.function_name]
