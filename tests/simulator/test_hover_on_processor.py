@@ -16,7 +16,7 @@ from flapsym.simulator.processor_in_loop import build_firmware
 # The M4 runs the same C in float: its samples are the state rounded to float, its arithmetic and its
 # wingbeat clock float (each wingbeat start an ulp of t, ~1e-7 s, from the host's), which the closed loop
 # damps. Measured (2 kHz, RoboFly-class 90 wingbeats, MFI-class 60): the largest difference in a block at
-# most 1.9e-3 (RoboFly-class attitude: its two wings' clocks) and 2.3e-6 (MFI-class, one clock) of the
+# most 1.6e-3 (RoboFly-class attitude: its two wings' clocks) and 1.9e-6 (MFI-class, one clock) of the
 # host's largest error in it. Bound: 1e-2 of it.
 RELATIVE_BOUND = 1e-2
 FLIGHTS = {"doman2009": ("robofly", 90), "schenato2003": ("mfi", 60)}

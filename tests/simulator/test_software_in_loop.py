@@ -14,10 +14,10 @@ from flapsym.simulator.software_in_loop import GeneratedFlight
 
 VEHICLES = {"doman2009": "robofly", "schenato2003": "mfi"}
 RATE = 2000.0  # Hz
-# The two differ only in the estimate's quadrature (Simpson's rule on each sample interval there; the
-# trapezoid of the samples here, the line through the last two carried to the start) and the gains'
-# round-off (1e-10): measured at 2 kHz over 60 wingbeats, about 1e-3 (doman2009) and 2e-3
-# (schenato2003) of a block's largest error. Bound: 1e-2 of it.
+# The two differ only in the estimate's quadrature (Simpson's rule on each sample interval there; here
+# the parabola through each sample and the two before, carried on to the start) and the gains' round-off
+# (1e-10): measured at 2 kHz over 60 wingbeats, about 1e-3 (doman2009) and 1e-3 (schenato2003) of a
+# block's largest error. Bound: 1e-2 of it.
 RELATIVE = 1e-2
 
 

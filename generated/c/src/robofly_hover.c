@@ -274,6 +274,28 @@ static int flapsym_robofly_hover_finite(flapsym_real t, const flapsym_real *x, i
     return zero == FLAPSYM_REAL(0.0);
 }
 
+/* Adds to sum the integral over [lo, hi] of the parabola through (t0 - h1, xb), (t0, x0), (t0 + h2, x1),
+ * each of the states (the line through the last two where h1 is not positive). Over a wingbeat of
+ * samples at spacing h its error is O(h^3) where the trapezoid's is O(h^2): the ends of the window, an
+ * update between two samples, do not cancel as they would over a whole number of sample periods. */
+static void flapsym_robofly_hover_piece(flapsym_real lo, flapsym_real hi, flapsym_real t0, flapsym_real h1, flapsym_real h2,
+                               const flapsym_real *xb, const flapsym_real *x0, const flapsym_real *x1, flapsym_real *sum)
+{
+    const flapsym_real ul = lo - t0;
+    const flapsym_real uh = hi - t0;
+    const flapsym_real squares = (uh * uh) - (ul * ul);
+    const flapsym_real w1 = FLAPSYM_REAL(0.5) * squares;
+    const flapsym_real w2 = ((((uh * uh) * uh) - ((ul * ul) * ul)) / FLAPSYM_REAL(3.0)) - (w1 * h2);
+    const flapsym_real curved = (h1 > FLAPSYM_REAL(0.0)) ? (FLAPSYM_REAL(1.0) / (h1 * (h1 + h2))) : FLAPSYM_REAL(0.0);
+    const flapsym_real per_h2 = FLAPSYM_REAL(1.0) / h2;
+    int i;
+    for (i = 0; i < FLAPSYM_ROBOFLY_HOVER_STATES; ++i) {
+        const flapsym_real slope = (x1[i] - x0[i]) * per_h2;
+        const flapsym_real bend = ((xb[i] - x0[i]) + (slope * h1)) * curved;
+        sum[i] += ((x0[i] * (uh - ul)) + (slope * w1)) + (bend * w2);
+    }
+}
+
 int flapsym_robofly_hover_init(flapsym_robofly_hover *c)
 {
     int i;
@@ -286,10 +308,12 @@ int flapsym_robofly_hover_init(flapsym_robofly_hover *c)
     c->started = 0;
     c->t_sample = FLAPSYM_REAL(0.0);
     c->t_before = FLAPSYM_REAL(0.0);
+    c->t_early = FLAPSYM_REAL(0.0);
     c->t_update = FLAPSYM_REAL(0.0);
     for (i = 0; i < FLAPSYM_ROBOFLY_HOVER_STATES; ++i) {
         c->x_sample[i] = FLAPSYM_REAL(0.0);
         c->x_before[i] = FLAPSYM_REAL(0.0);
+        c->x_early[i] = FLAPSYM_REAL(0.0);
         for (w = 0; w < FLAPSYM_ROBOFLY_HOVER_WINGS; ++w) {
             c->sum[w][i] = FLAPSYM_REAL(0.0);
         }
@@ -330,26 +354,25 @@ int flapsym_robofly_hover_sample(flapsym_robofly_hover *c, flapsym_real t, const
         return FLAPSYM_ERR_TIME;
     }
     if (c->started != 0) {
-        /* each wing's wingbeat so far: the trapezoid of the straight line between the samples, from its
-         * start (an update between two samples) or the last sample */
+        /* each wing's wingbeat so far, from its start (an update between two samples) or the last
+         * sample: the parabola through this sample and the two before */
+        const flapsym_real h1 = (c->sampled > 1) ? (c->t_sample - c->t_before) : FLAPSYM_REAL(0.0);
         for (w = 0; w < FLAPSYM_ROBOFLY_HOVER_WINGS; ++w) {
-            flapsym_real a = (c->origin[w] > c->t_sample) ? c->origin[w] : c->t_sample;
+            const flapsym_real a = (c->origin[w] > c->t_sample) ? c->origin[w] : c->t_sample;
             if (t > a) {
-                flapsym_real s = (a - c->t_sample) / (t - c->t_sample);
-                for (i = 0; i < FLAPSYM_ROBOFLY_HOVER_STATES; ++i) {
-                    flapsym_real xa = c->x_sample[i] + (s * (x[i] - c->x_sample[i]));
-                    c->sum[w][i] += (t - a) * FLAPSYM_REAL(0.5) * (xa + x[i]);
-                }
+                flapsym_robofly_hover_piece(a, t, c->t_sample, h1, t - c->t_sample, c->x_before, c->x_sample, x, c->sum[w]);
             }
         }
     }
     for (i = 0; i < FLAPSYM_ROBOFLY_HOVER_STATES; ++i) {
+        c->x_early[i] = c->x_before[i];
         c->x_before[i] = c->x_sample[i];
         c->x_sample[i] = x[i];
     }
+    c->t_early = c->t_before;
     c->t_before = c->t_sample;
     c->t_sample = t;
-    c->sampled = (c->sampled < 2) ? (c->sampled + 1) : 2;
+    c->sampled = (c->sampled < 3) ? (c->sampled + 1) : 3;
     return FLAPSYM_OK;
 }
 
@@ -448,35 +471,45 @@ int flapsym_robofly_hover_update(flapsym_robofly_hover *c, flapsym_real t, flaps
     } else {
         /* the mean over the starting wing's wingbeat (the last sample held to t), where the flapping's
          * oscillation averages out: the averaged state half that wingbeat ago, carried on to t */
-        flapsym_real span = t - c->origin[first];
-        flapsym_real a = (c->origin[first] > c->t_sample) ? c->origin[first] : c->t_sample;
-        flapsym_real h = t - a;
-        /* the line through the last two samples carried from a to t (the last sample held when there is
-         * one only): the piece after the last sample, O(h^3) off where holding it is O(h^2) */
-        flapsym_real s = ((c->sampled > 1) && (c->t_sample > c->t_before)) ?
-                         (((a - c->t_sample) + (FLAPSYM_REAL(0.5) * h)) / (c->t_sample - c->t_before)) :
-                         FLAPSYM_REAL(0.0);
+        const flapsym_real per_span = FLAPSYM_REAL(1.0) / (t - c->origin[first]);
+        const flapsym_real a = (c->origin[first] > c->t_sample) ? c->origin[first] : c->t_sample;
         flapsym_real mean[FLAPSYM_ROBOFLY_HOVER_STATES];
         flapsym_real rate[FLAPSYM_ROBOFLY_HOVER_STATES];
         int status;
         for (i = 0; i < FLAPSYM_ROBOFLY_HOVER_STATES; ++i) {
-            mean[i] = (c->sum[first][i] + (h * (c->x_sample[i] + (s * (c->x_sample[i] - c->x_before[i]))))) / span;
+            mean[i] = c->sum[first][i];
+        }
+        /* the piece after the last sample: the parabola through the last three carried on to t (the
+         * line through two, the one held) */
+        if (t > a) {
+            if ((c->sampled > 1) && (c->t_sample > c->t_before)) {
+                const flapsym_real h1 = (c->sampled > 2) ? (c->t_before - c->t_early) : FLAPSYM_REAL(0.0);
+                flapsym_robofly_hover_piece(a, t, c->t_before, h1, c->t_sample - c->t_before, c->x_early, c->x_before,
+                                   c->x_sample, mean);
+            } else {
+                for (i = 0; i < FLAPSYM_ROBOFLY_HOVER_STATES; ++i) {
+                    mean[i] += (t - a) * c->x_sample[i];
+                }
+            }
+        }
+        for (i = 0; i < FLAPSYM_ROBOFLY_HOVER_STATES; ++i) {
+            mean[i] *= per_span;
         }
         status = flapsym_robofly_hover_averaged_flight_dynamics(c->u, mean, rate);
         if (status != FLAPSYM_OK) {
             return status;
         }
         for (i = 0; i < FLAPSYM_ROBOFLY_HOVER_STATES; ++i) {
-            est[i] = mean[i] + (FLAPSYM_REAL(0.5) * span * rate[i]);
+            est[i] = mean[i] + ((FLAPSYM_REAL(0.5) * (t - c->origin[first])) * rate[i]);
         }
     }
     /* the error state (dp, dv, dtheta, domega), dtheta = 2 vec(q_hover* q / |q|), its scalar part made
      * positive; and the integral, advanced by the last update's position error (forward Euler) */
-    n = FLAPSYM_SQRT((est[6]*est[6]) + (est[7]*est[7]) + (est[8]*est[8]) + (est[9]*est[9]));
-    q_w = est[6] / n;
-    q_x = est[7] / n;
-    q_y = est[8] / n;
-    q_z = est[9] / n;
+    n = FLAPSYM_REAL(1.0) / FLAPSYM_SQRT((est[6]*est[6]) + (est[7]*est[7]) + (est[8]*est[8]) + (est[9]*est[9]));
+    q_w = est[6] * n;
+    q_x = est[7] * n;
+    q_y = est[8] * n;
+    q_z = est[9] * n;
     sign = (((FLAPSYM_REAL(0.707106781186547524401)*q_w) - (FLAPSYM_REAL(0.707106781186547524401)*q_y)) >= FLAPSYM_REAL(0.0)) ? FLAPSYM_REAL(2.0) : FLAPSYM_REAL(-2.0);
     for (i = 0; i < 6; ++i) {
         ez[i] = est[i];
@@ -497,13 +530,13 @@ int flapsym_robofly_hover_update(flapsym_robofly_hover *c, flapsym_real t, flaps
     if (starting[0] != 0) {
         cmd[0] = FLAPSYM_REAL(384.0440818549415) - (FLAPSYM_REAL(2.858598978039957)*ez[11]) - (FLAPSYM_REAL(9270.544762224526)*ez[13]) - (FLAPSYM_REAL(9601.102046373539)*ez[14]) - (FLAPSYM_REAL(1694.3123667139448)*ez[1]) - (FLAPSYM_REAL(2445.2172951333728)*ez[2]) - (FLAPSYM_REAL(152.97467779249754)*ez[4]) - (FLAPSYM_REAL(309.45484838700725)*ez[5]) - (FLAPSYM_REAL(83.35408540143708)*ez[8]);
         cmd[1] = (-FLAPSYM_REAL(1446.5387709573458)*ez[0]) - (FLAPSYM_REAL(0.917853348062162)*ez[10]) - (FLAPSYM_REAL(9787.470112974657)*ez[12]) - (FLAPSYM_REAL(105.0456616051762)*ez[3]) - (FLAPSYM_REAL(3.5778644856762334)*ez[6]) - (FLAPSYM_REAL(43.49982892273705)*ez[7]) - (FLAPSYM_REAL(0.4803504557213879)*ez[9]);
-        cmd[4] = (FLAPSYM_REAL(0.09130785610762698)*ez[0]) + (FLAPSYM_REAL(0.00014968952994171613)*ez[10]) + (FLAPSYM_REAL(0.5078298960813903)*ez[12]) + (FLAPSYM_REAL(0.008149065024839782)*ez[3]) + (FLAPSYM_REAL(0.004399896731086461)*ez[7]);
     }
     if (starting[1] != 0) {
         cmd[2] = (FLAPSYM_REAL(2.858598978039957)*ez[11]) + (FLAPSYM_REAL(9270.544762224526)*ez[13]) - (FLAPSYM_REAL(9601.102046373539)*ez[14]) + (FLAPSYM_REAL(1694.3123667139448)*ez[1]) - (FLAPSYM_REAL(2445.2172951333728)*ez[2]) + (FLAPSYM_REAL(152.97467779249754)*ez[4]) - (FLAPSYM_REAL(309.45484838700725)*ez[5]) + (FLAPSYM_REAL(83.35408540143708)*ez[8]) + FLAPSYM_REAL(384.0440818549415);
         cmd[3] = (FLAPSYM_REAL(3.5778644856762334)*ez[6]) - (FLAPSYM_REAL(1446.5387709573458)*ez[0]) - (FLAPSYM_REAL(0.917853348062162)*ez[10]) - (FLAPSYM_REAL(9787.470112974657)*ez[12]) - (FLAPSYM_REAL(105.0456616051762)*ez[3]) - (FLAPSYM_REAL(43.49982892273705)*ez[7]) + (FLAPSYM_REAL(0.4803504557213879)*ez[9]);
-        cmd[4] = (FLAPSYM_REAL(0.09130785610762698)*ez[0]) + (FLAPSYM_REAL(0.00014968952994171613)*ez[10]) + (FLAPSYM_REAL(0.5078298960813903)*ez[12]) + (FLAPSYM_REAL(0.008149065024839782)*ez[3]) + (FLAPSYM_REAL(0.004399896731086461)*ez[7]);
     }
+    /* the inputs no wing's wingbeat owns: at every start */
+    cmd[4] = (FLAPSYM_REAL(0.09130785610762698)*ez[0]) + (FLAPSYM_REAL(0.00014968952994171613)*ez[10]) + (FLAPSYM_REAL(0.5078298960813903)*ez[12]) + (FLAPSYM_REAL(0.008149065024839782)*ez[3]) + (FLAPSYM_REAL(0.004399896731086461)*ez[7]);
     /* the actuators' ranges, in order (a bound may follow an input limited before it) */
     if (cmd[0] < (FLAPSYM_REAL(192.02204092747075))) {
         cmd[0] = FLAPSYM_REAL(192.02204092747075);

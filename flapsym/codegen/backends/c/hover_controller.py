@@ -1,9 +1,9 @@
 """Each vehicle's hover controller as C: include/flapsym/<key>_hover.h and src/<key>_hover.c.
 
-The controller is simulator/hover.py's, generated: at every sample it adds the trapezoid of the state to
-each wing's integral over its current wingbeat; at a wing's wingbeat start it takes the mean over that
-wingbeat (where the flapping's oscillation averages out), carries it half a wingbeat on by the folded
-averaged dynamics, and sets that wing's inputs (and the shared ones) from the error state and the
+The controller is simulator/hover.py's, generated: at every sample it adds to each wing's integral over
+its current wingbeat the piece since the last sample (the parabola through it and the two before); at a
+wing's wingbeat start it takes the mean over that wingbeat (where the flapping's oscillation averages
+out), carries it half a wingbeat on by the folded averaged dynamics, and sets that wing's inputs (and the shared ones) from the error state and the
 integral of the position error through the gain M K, limited to the actuators' ranges (the integral held
 then: anti-windup). The gain is designed when generated (derivation/hover_control.py, in mpmath from
 exact Jacobians) and compiled in as constants; the caller owns the controller's memory (a struct).
@@ -137,7 +137,7 @@ def context(ctl: HoverController) -> dict:
     f = ctl.flight
     wings = [list(w) for w in f.wings]
     commands = dict(_command_lines(ctl))
-    set_by = [[k for k in w] + list(f.shared_inputs) for w in wings]
+    wing_inputs = [list(w) for w in wings]
     constants_text = "\n".join(commands.values())
     names = [str(q) for q in ctl.plant.inputs]
     weights = [(k.removeprefix("hover_"), ctl.vehicle.values[k], ctl.vehicle.units[k], ctl.vehicle.sources[k])
@@ -145,7 +145,7 @@ def context(ctl: HoverController) -> dict:
     return {
         "key": ctl.key, "KEY": ctl.key.upper(), "prefix": ctl.prefix, "vehicle": ctl.vehicle.name,
         "file": ctl.vehicle.file, "paper": ctl.paper, "inputs": len(names), "input_names": names,
-        "wings": len(wings), "set_by": set_by, "commands": commands, "limits": _limit_lines(ctl),
+        "wings": len(wings), "wing_inputs": wing_inputs, "shared": list(f.shared_inputs), "commands": commands, "limits": _limit_lines(ctl),
         "wingbeats": _wingbeat_lines(ctl), "relative": _relative_attitude(ctl),
         "tag": _tag(ctl.key, constants_text),
         "u_hover": [_literal(sp.N(u, 30)) for u in ctl.plant.u_hover],

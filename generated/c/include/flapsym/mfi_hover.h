@@ -71,12 +71,14 @@ extern "C" {
 /* The controller's memory, owned by the caller; written only by these functions. */
 typedef struct {
     uint32_t tag; /* set by flapsym_mfi_hover_init: this vehicle's controller */
-    int sampled; /* the samples taken, up to 2 */
+    int sampled; /* the samples taken, up to 3 */
     int started; /* the first update set every wing's inputs */
     flapsym_real t_sample; /* the last sample's time, s */
     flapsym_real x_sample[FLAPSYM_MFI_HOVER_STATES]; /* the last sample */
-    flapsym_real t_before; /* the sample's before it, s */
+    flapsym_real t_before; /* the sample before it, s */
     flapsym_real x_before[FLAPSYM_MFI_HOVER_STATES];
+    flapsym_real t_early; /* and the one before that, s */
+    flapsym_real x_early[FLAPSYM_MFI_HOVER_STATES];
     flapsym_real origin[FLAPSYM_MFI_HOVER_WINGS]; /* each wing's current wingbeat start, s */
     flapsym_real length[FLAPSYM_MFI_HOVER_WINGS]; /* that wingbeat's length at its inputs, s */
     flapsym_real sum[FLAPSYM_MFI_HOVER_WINGS][FLAPSYM_MFI_HOVER_STATES]; /* the integral of x over it so far */
@@ -111,7 +113,7 @@ int flapsym_mfi_hover_origins(const flapsym_mfi_hover *c, flapsym_real origin[FL
  * FLAPSYM_ERR_NULL; FLAPSYM_ERR_TAG; FLAPSYM_ERR_NONFINITE (t); FLAPSYM_ERR_NO_SAMPLE; FLAPSYM_ERR_TIME
  * (t before the last sample or update); FLAPSYM_ERR_NOT_DUE (no wing's wingbeat has ended by t: pass the
  * time next_start gives, or a later one); or the
- * status of the averaged dynamics at the wingbeat's mean state (FLAPSYM_ERR_DOMAIN: its q = 0). */
+ * status of the averaged dynamics at the wingbeat's mean state (FLAPSYM_ERR_SINGULAR: its q = 0). */
 int flapsym_mfi_hover_update(flapsym_mfi_hover *c, flapsym_real t, flapsym_real u[FLAPSYM_MFI_HOVER_INPUTS]);
 
 #ifdef __cplusplus
