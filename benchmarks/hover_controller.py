@@ -694,6 +694,34 @@ def object_sizes(obj: Path) -> tuple[int, int, dict[str, int], list[str]]:
     return text, rodata, symbols, undefined
 
 
+def linked_sizes(key: str, nu: int, tmp: Path, ours_o: Path, peer_os: list[Path], peer_dir: Path) -> dict:
+    """`.text` a firmware gains by calling the five functions (a program calling each once, linked with
+    newlib's nosys specs and --gc-sections, less the same program calling none): the objects' code that
+    is reached and what it pulls in from libm and libgcc (CasADi's float C calls the double sqrt, sin, cos)."""
+    out = {}
+    for who, objs, prefix in (("none", [], None), ("ours", [ours_o], f"flapsym_{key}_hover"),
+                              ("casadi", peer_os, f"cas_{key}_hover")):
+        calls = "" if prefix is None else (
+            f"{prefix}_init(&c); {prefix}_sample(&c, 0.0f, x); {prefix}_next_start(&c, &t);"
+            f" {prefix}_update(&c, t, u); {prefix}_origins(&c, u);")
+        main = tmp / f"main_{key}_{who}.c"
+        main.write_text(f'#include "flapsym/{key}_hover.h"\n'
+                        + "".join(f"int cas_{key}_hover_{n};\n" for n in (
+                            f"init(flapsym_{key}_hover *c)", f"sample(flapsym_{key}_hover *c, float t, const float x[13])",
+                            f"next_start(const flapsym_{key}_hover *c, float *t)",
+                            f"update(flapsym_{key}_hover *c, float t, float u[{nu}])",
+                            f"origins(const flapsym_{key}_hover *c, float o[])"))
+                        + f"static flapsym_{key}_hover c; volatile float sink;\n"
+                        f"int main(void) {{ float x[13] = {{0}}, u[{nu}] = {{0}}, t = 0; x[6] = 1; {calls}"
+                        " sink = u[0] + t; return 0; }\n")
+        elf = tmp / f"{key}_{who}.elf"
+        run(["arm-none-eabi-gcc", *M4, "-I", str(GENERATED / "include"), "-I", str(peer_dir), str(main),
+             *map(str, objs), "--specs=nosys.specs", "-Wl,--gc-sections", "-o", str(elf), "-lm"])
+        out[who] = sum(int(line.split()[1]) for line in run(["arm-none-eabi-size", "-A", str(elf)]).splitlines()
+                       if line.split() and line.split()[0] == ".text")
+    return {"ours": out["ours"] - out["none"], "casadi": out["casadi"] - out["none"], "program": out["none"]}
+
+
 def m4_sizes(key: str, paper: str, d: dict, tmp: Path) -> dict:
     include = ["-I", str(GENERATED / "include")]
     ours_o = tmp / f"{key}_hover_m4.o"
@@ -702,6 +730,15 @@ def m4_sizes(key: str, paper: str, d: dict, tmp: Path) -> dict:
     cas_o, wrap_o = tmp / f"cas_{key}_m4.o", tmp / f"cas_{key}_hover_m4.o"
     run(["arm-none-eabi-gcc", *M4, "-c", str(cas_c), "-o", str(cas_o)])
     run(["arm-none-eabi-gcc", *M4, *include, "-I", str(cas_c.parent), "-c", str(wrapper), "-o", str(wrap_o)])
+    linked = linked_sizes(key, len(d["u_hover"]), tmp, ours_o, [cas_o, wrap_o], cas_c.parent)
+    # CasADi's float C still calls the double sqrt, sin and cos (PITFALLS.md): the same source with its
+    # calls made float, beside it, to show what that costs (not CasADi's output: a fairer floor for it)
+    float_c = cas_c.with_name(f"{cas_c.stem}_float_math.c")
+    float_c.write_text(re.sub(r"\b(sqrt|sin|cos)\(", r"\1f(", cas_c.read_text()))
+    float_o = tmp / f"cas_{key}_float_math_m4.o"
+    run(["arm-none-eabi-gcc", *M4, "-c", str(float_c), "-o", str(float_o)])
+    float_text = object_sizes(float_o)[0] + object_sizes(wrap_o)[0]
+    float_linked = linked_sizes(key, len(d["u_hover"]), tmp, ours_o, [float_o, wrap_o], cas_c.parent)["casadi"]
     ot, orod, osym, _ = object_sizes(ours_o)
     ct, crod, csym, cundef = object_sizes(cas_o)
     wt, wrod, wsym, _ = object_sizes(wrap_o)
@@ -728,5 +765,189 @@ def m4_sizes(key: str, paper: str, d: dict, tmp: Path) -> dict:
             "casadi_generated_text": ct, "wrapper_text": wt, "casadi_interface_text": sum(interface.values()),
             "casadi_used_text": used, "ratio": round(ot / peer_text, 3), "ratio_used": round(ot / used, 3),
             "met": ot / peer_text < TARGET, "met_used": ot / used < TARGET, "per_function": per,
-            "ours_static": ours_static, "wrapper_static": wrap_static,
+            "ours_static": ours_static, "wrapper_static": wrap_static, "linked": linked,
+            "float_math": {"text": float_text, "linked": float_linked},
             "casadi_double": [u for u in cundef if u.startswith(("__aeabi_d", "__aeabi_f2d")) or u in ("sqrt", "sin", "cos")]}
+
+
+# ------------------------------------------------------------------------------ the report
+
+def machine() -> str:
+    cpu = platform.processor() or platform.machine()
+    for line in Path("/proc/cpuinfo").read_text().splitlines() if Path("/proc/cpuinfo").exists() else []:
+        if line.startswith("model name"):
+            cpu = line.split(":", 1)[1].strip()
+            break
+    tools = [f"gcc {run(['gcc', '-dumpfullversion']).strip()}", f"CasADi {ca.__version__}"]
+    if shutil.which("arm-none-eabi-gcc"):
+        tools.append(f"arm-none-eabi-gcc {run(['arm-none-eabi-gcc', '-dumpfullversion']).strip()}")
+    return f"{cpu} ({', '.join(tools)})"
+
+
+def load_average() -> str:
+    return f"{', '.join(f'{x:.2f}' for x in os.getloadavg())} (1, 5, 15 min) on {os.cpu_count()} cores"
+
+
+def verdict(ratio: float) -> str:
+    return f"< {TARGET:g} met by {TARGET - ratio:.3f}" if ratio < TARGET else f"< {TARGET:g} missed by {ratio - TARGET:.3f}"
+
+
+def report(results: dict, loads: tuple[str, str], rounds: int, runs: int) -> str:
+    """The section "## Hover controller against CasADi's C", every number from this run."""
+    lines = ["## Hover controller against CasADi's C", "",
+             f"Written by `python benchmarks/hover_controller.py` (one run measures everything below) on "
+             f"{time.strftime('%Y-%m-%d', time.gmtime())} on {machine()}. Load average at the start {loads[0]}; "
+             f"at the end {loads[1]}.", "",
+             "Each vehicle's generated hover controller (`generated/c/src/<vehicle>_hover.c`) against the same "
+             "controller with CasADi's C for its arithmetic. The peer: the sample's accumulation (each wing's "
+             "trapezoid), the update's estimate (the mean over the starting wing's wingbeat, carried half a "
+             "wingbeat on by `generated/casadi/<paper>_averaged_flight_dynamics.casadi` with the vehicle's p "
+             "and body as numbers) and its command (the error state from the quaternion, u = u_hover - gain "
+             "(e, z) for the starting wings with the gain and hover inputs of `derivation/hover_control.py` "
+             "rounded to doubles as ours are, the actuators' limits in order with `if_else`, the wingbeat "
+             "lengths) as three CasADi SX functions (`cse` on), their C by `casadi.CodeGenerator`, called from "
+             "a small C controller (in the script) on our struct type with our checks, statuses, anti-windup "
+             "and commit, so only the arithmetic differs. The sequence: a hover flight recorded through the "
+             "Python API (`HoverController` flown by `GeneratedFlight`, the state sampled at "
+             f"{RATE:g} Hz, the first nominal perturbation of `simulator/hover.py`, {WINGBEATS} nominal "
+             "wingbeats): its sample and update calls. Before any timing both replay it in order, each "
+             "updating at the wingbeat start it gives itself (each keeps the wings' clock), and each update "
+             "and each run of samples is also replayed on the peer from our controller's memory at that "
+             f"point: every input within {AGREEMENT:g} of its largest size over the flight, every sum within "
+             f"{AGREEMENT:g} of its largest, the same statuses, or the run stops (the two differ by round-off, "
+             "the same formulas in another order). Time: double, gcc `" + " ".join(CFLAGS) + "`, each call "
+             "from a copy of our controller's memory where the flight had it (an update from the memory before "
+             "it, a run of samples from the memory at its start); the copies alone are timed beside them and "
+             "taken off (the restore column). The six timers alternate: each of "
+             f"{rounds} rounds (about {ROUND_CALLS} calls each, on the thread's CPU-time clock) times every one "
+             f"of them once in turn, each keeps its best round, and the best of {runs} process(es) is taken. "
+             "Cortex-M4: the float build (`" + " ".join(M4[:6]) + " -DFLAPSYM_SINGLE_PRECISION`; CasADi's "
+             "`casadi_real=float`), `.text` and `.rodata` of our whole object against CasADi's generated C "
+             "plus the wrapper, per function by symbol (`arm-none-eabi-nm -S`; a peer call counts its wrapper "
+             "function and the CasADi functions it calls); and what a firmware gains in `.text` by calling the "
+             "five functions (linked with newlib's nosys specs and `--gc-sections`, less the same program "
+             "calling none: CasADi's interface functions drop out, libm's and libgcc's code comes in).", "",
+             f"Targets: ours / CasADi below {TARGET:g} for the update's and the sample's time and for Cortex-M4 "
+             "`.text` (\"faster and smaller than that\")."]
+    for key, entry in results.items():
+        timing, m4 = entry["timing"], entry["cortex_m4"]
+        if isinstance(timing, str):
+            lines += ["", f"### {key} ({entry['paper']}): skipped", "", timing]
+            continue
+        oks = [timing["sample"]["met"], timing["update"]["met"]]
+        if not isinstance(m4, str):
+            oks.append(m4["met"])
+        verdict_text = ("all targets met" if all(oks) else "all targets missed" if not any(oks)
+                        else f"{sum(oks)} of {len(oks)} targets met")
+        ch, n = timing["checks"], timing["counts"]
+        lines += ["", f"### {key} ({entry['paper']}, `vehicles/{key}.toml`): {verdict_text}", "",
+                  f"Recorded: {n['samples']} samples and {n['updates']} updates ({int(ch['limited'])} limited), "
+                  f"{n['runs_of_samples']} runs of samples. Agreement: in order, the inputs within "
+                  f"{ch['sequence']:.2e} of their largest, the wingbeat starts within {ch['clock']:.2e} s; from "
+                  f"our memory, inputs and sums within {ch['snapshots']:.2e}; statuses the same at every call. "
+                  f"Our C compiled here gives the recorded inputs and starts to {ch['recorded']:.1e} and "
+                  f"{ch['recorded_clock']:.1e} s.", "",
+                  "| call | ours ns | CasADi ns | ours / CasADi | target | restore ns (taken off) |",
+                  "| --- | ---: | ---: | ---: | --- | ---: |"]
+        for call in ("sample", "update"):
+            t = timing[call]
+            lines.append(f"| `_{call}` | {t['ours_ns']:.2f} | {t['casadi_ns']:.2f} | {t['ratio']:.3f} | "
+                         f"{verdict(t['ratio'])} | {t['restore_ns']:.2f} |")
+        if isinstance(m4, str):
+            lines += ["", f"Cortex-M4: {m4}."]
+            continue
+        lines += ["", f"Cortex-M4 float build: `.text` ours {m4['ours_text']} bytes, CasADi {m4['casadi_text']} "
+                  f"(its generated C {m4['casadi_generated_text']}, of which {m4['casadi_interface_text']} its "
+                  f"interface functions nothing calls, and the wrapper {m4['wrapper_text']}), ratio "
+                  f"{m4['ratio']:.3f} ({verdict(m4['ratio'])}); without CasADi's interface functions "
+                  f"{m4['casadi_used_text']}, ratio {m4['ratio_used']:.3f}. `.rodata` ours {m4['ours_rodata']}, "
+                  f"CasADi {m4['casadi_rodata']}. Linked into a firmware: ours adds {m4['linked']['ours']} bytes of "
+                  f"`.text`, CasADi's {m4['linked']['casadi']} (ratio "
+                  f"{m4['linked']['ours'] / m4['linked']['casadi']:.3f}); CasADi's float object calls "
+                  + ", ".join(f"`{u}`" for u in m4["casadi_double"]) + " (double precision); with those calls "
+                  f"made float in its source (`sqrtf`, `sinf`, `cosf`: not what CasADi writes, a floor for it) "
+                  f"{m4['float_math']['text']} bytes of `.text` and {m4['float_math']['linked']} linked (ratios "
+                  f"{m4['ours_text'] / m4['float_math']['text']:.3f}, "
+                  f"{m4['linked']['ours'] / m4['float_math']['linked']:.3f}). Per function:", "",
+                  "| function | ours [B] | CasADi [B] | of which CasADi's generated C | ours / CasADi |",
+                  "| --- | ---: | ---: | --- | ---: |"]
+        for call, f in m4["per_function"].items():
+            parts = ", ".join(f"`{p}` {v}" for p, v in f["casadi_parts"].items()) or "none"
+            ratio = f"{f['ours'] / f['casadi']:.2f}" if f["casadi"] else "-"
+            lines.append(f"| `{call}` | {f['ours']} | {f['casadi']} | {parts} | {ratio} |")
+        statics = lambda syms: ", ".join(f"`{k}` {v}" for k, v in sorted(syms.items(), key=lambda kv: -kv[1])) or "none"  # noqa: E731
+        lines += [f"| static helpers | {sum(m4['ours_static'].values())} | {sum(m4['wrapper_static'].values())} | | |",
+                  f"| whole object(s) (`.text`) | {m4['ours_text']} | {m4['casadi_text']} | "
+                  f"{m4['casadi_generated_text']} | {m4['ratio']:.3f} |", "",
+                  f"Static helpers: ours {statics(m4['ours_static'])} (the averaged dynamics is in line in "
+                  f"`update`); the wrapper's {statics(m4['wrapper_static'])}."]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    global ROUNDS, RUNS
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", type=Path, help="also write the results to this file")
+    parser.add_argument("--no-write", action="store_true", help="print the section instead of writing it")
+    parser.add_argument("--rounds", type=int, default=ROUNDS, help=f"rounds a process (default {ROUNDS})")
+    parser.add_argument("--runs", type=int, default=RUNS, help=f"processes (default {RUNS})")
+    args = parser.parse_args(argv)
+    ROUNDS, RUNS = args.rounds, args.runs
+    start = load_average()
+    results = {}
+    with tempfile.TemporaryDirectory() as directory:
+        tmp = Path(directory)
+        for key, paper in VEHICLES.items():
+            c, events = record(key, paper)
+            d = controller_data(key, paper, c)
+            entry = {"paper": paper}
+            try:
+                entry["timing"] = time_vehicle(key, paper, d, events, tmp)
+            except (RuntimeError, OSError) as error:  # a peer that cannot be built is skipped, never beaten
+                entry["timing"] = f"skipped: the peer could not be built or run ({str(error).splitlines()[0]})"
+            if not shutil.which("arm-none-eabi-gcc"):
+                entry["cortex_m4"] = "skipped: arm-none-eabi-gcc not installed"
+            else:
+                try:
+                    entry["cortex_m4"] = m4_sizes(key, paper, d, tmp)
+                except RuntimeError as error:
+                    entry["cortex_m4"] = f"skipped: the float build failed ({str(error).splitlines()[0]})"
+            results[key] = entry
+    print(f"load average {load_average()}")
+    met = True
+    for key, entry in results.items():
+        timing, m4 = entry["timing"], entry["cortex_m4"]
+        print(f"\n{key} ({entry['paper']}), gcc {' '.join(CFLAGS)}, ns per call (best of {RUNS} runs x {ROUNDS} "
+              "alternating rounds, the memory's copy taken off):")
+        if isinstance(timing, str):
+            print(timing)
+            met = False
+        else:
+            print(f"checks: {json.dumps(timing['checks'])}")
+            for call in ("sample", "update"):
+                t = timing[call]
+                met &= t["met"]
+                print(f"{call:8} ours {t['ours_ns']:8.2f}  CasADi {t['casadi_ns']:8.2f}  ratio {t['ratio']:.3f}  "
+                      f"(restore {t['restore_ns']:.2f})  {verdict(t['ratio'])}")
+        if isinstance(m4, str):
+            print(f"Cortex-M4: {m4}")
+        else:
+            met &= m4["met"]
+            print(f"Cortex-M4 -Os float .text: ours {m4['ours_text']} B, CasADi {m4['casadi_text']} B "
+                  f"(without its interface functions {m4['casadi_used_text']}), ratio {m4['ratio']:.3f} "
+                  f"{verdict(m4['ratio'])}; .rodata ours {m4['ours_rodata']} B, CasADi {m4['casadi_rodata']} B; "
+                  f"linked: ours +{m4['linked']['ours']} B, CasADi +{m4['linked']['casadi']} B")
+    if args.json:
+        args.json.write_text(json.dumps(results, indent=2))
+    # a missed target is printed, not a failure (as the other benchmarks)
+    print(f"\ntargets: {'all met' if met else 'some MISSED or skipped (above)'}")
+    text = report(results, (start, load_average()), ROUNDS, RUNS)
+    if args.no_write:
+        print("\n" + text)
+    else:
+        print(f"wrote {write_section(text)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
