@@ -91,6 +91,11 @@ def lit(x: float) -> str:
     return repr(float(x))  # the shortest decimal that round-trips the double
 
 
+def rows(values: list[list[float]]) -> str:
+    """A C initialiser's rows: {a, b}, {c, d}."""
+    return ", ".join("{" + ", ".join(lit(v) for v in row) + "}" for row in values)
+
+
 # ------------------------------------------------------------------------------ the recorded flight
 
 class Recorder:
@@ -140,7 +145,8 @@ def controller_data(key: str, paper: str, c) -> dict:
     plant, design, _ = hover_control.designed(load(m.default_vehicle), m.flight.virtual_inputs, m.load("hover_plant"))
     return {"gain": hover_control.doubles(design.gain), "u_hover": [float(sp.N(u, 30)) for u in plant.u_hover],
             "q_hover": [float(sp.N(q, 30)) for q in plant.q_hover], "inputs": list(plant.inputs),
-            "wingbeats": list(plant.wingbeats), "limits": list(m.flight.limits), "wings": [list(w) for w in m.flight.wings],
+            "wingbeats": list(plant.wingbeats), "limits": list(m.flight.limits),
+            "wings": [list(w) for w in m.flight.wings],
             "shared": list(m.flight.shared_inputs), "p": np.asarray(c.p, float), "body": np.asarray(c.body, float)}
 
 
@@ -177,7 +183,8 @@ def casadi_functions(key: str, paper: str, d: dict) -> list[ca.Function]:
                            ["mean", "rate", "est"], opts)
     # the command: the error state, u_hover - gain (e, z) for the starting wings, the limits, wingbeats
     e, integral, position = ca.SX.sym("est", 13), ca.SX.sym("integral", 3), ca.SX.sym("position", 3)
-    tu, started, starting, previous = ca.SX.sym("t_update"), ca.SX.sym("started"), ca.SX.sym("starting", W), ca.SX.sym("u", nu)
+    tu, started = ca.SX.sym("t_update"), ca.SX.sym("started")
+    starting, previous = ca.SX.sym("starting", W), ca.SX.sym("u", nu)
     q = e[6:10] / ca.sqrt(ca.sumsqr(e[6:10]))
     hw, hx, hy, hz = d["q_hover"][0], -d["q_hover"][1], -d["q_hover"][2], -d["q_hover"][3]
     rel = [hw * q[0] - hx * q[1] - hy * q[2] - hz * q[3], hw * q[1] + hx * q[0] + hy * q[3] - hz * q[2],
@@ -553,9 +560,9 @@ def harness_source(key: str, events: list, d: dict) -> str:
          " return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec; }",
          f'static const char ORDER[NE + 1] = "{order}";',
          "static const double TS[NS] = {" + ", ".join(lit(e[1]) for e in samples) + "};",
-         "static const double XS[NS][13] = {" + ", ".join("{" + ", ".join(lit(v) for v in e[2]) + "}" for e in samples) + "};",
+         "static const double XS[NS][13] = {" + rows([e[2] for e in samples]) + "};",
          "static const double TU[NU_EV] = {" + ", ".join(lit(e[1]) for e in updates) + "};",
-         "static const double U_REC[NU_EV][NU] = {" + ", ".join("{" + ", ".join(lit(v) for v in e[2]) + "}" for e in updates) + "};",
+         "static const double U_REC[NU_EV][NU] = {" + rows([e[2] for e in updates]) + "};",
          "static const int SEG_START[NSEG] = {" + ", ".join(map(str, seg_start)) + "};",
          "static const int SEG_LEN[NSEG] = {" + ", ".join(map(str, seg_len)) + "};",
          f"static {T} SNAP_S[NSEG], SNAP_U[NU_EV];",
@@ -587,22 +594,26 @@ def harness_source(key: str, events: list, d: dict) -> str:
              f" memset(diff, 0, sizeof diff); memset(size, 0, sizeof size);"
              f" for (j = 0; j < NSEG; ++j) {{ {T} a = SNAP_S[j], b = SNAP_S[j];"
              f" for (i = SEG_START[j]; i < SEG_START[j] + SEG_LEN[j]; ++i) {{"
-             f" if (flapsym_{key}_hover_sample(&a, TS[i], XS[i]) != cas_{key}_hover_sample(&b, TS[i], XS[i])) ++*statuses; }}"
+             f" if (flapsym_{key}_hover_sample(&a, TS[i], XS[i]) != cas_{key}_hover_sample(&b, TS[i], XS[i]))"
+             f" ++*statuses; }}"
              f" for (w = 0; w < W; ++w) for (i = 0; i < 13; ++i) {{"
              f" if (fabs(a.sum[w][i] - b.sum[w][i]) > diff[w][i]) diff[w][i] = fabs(a.sum[w][i] - b.sum[w][i]);"
              f" if (fabs(a.sum[w][i]) > size[w][i]) size[w][i] = fabs(a.sum[w][i]); }} }}"
              f" for (w = 0; w < W; ++w) for (i = 0; i < 13; ++i) if (diff[w][i] > 0 && diff[w][i] / size[w][i] > worst)"
              f" worst = diff[w][i] / size[w][i];"
-             f" sink = worst; {{ double u_worst = worst_inputs(u1, U_OURS); return u_worst > worst ? u_worst : worst; }} }}")
+             f" sink = worst; {{ double u_worst = worst_inputs(u1, U_OURS);"
+             f" return u_worst > worst ? u_worst : worst; }} }}")
     for who, prefix in (("ours", f"flapsym_{key}_hover"), ("cas", f"cas_{key}_hover"), ("restore", None)):
         call_s = f"status |= {prefix}_sample(&c, TS[i], XS[i]);" if prefix else "KEEP(&c);"
         call_u = (f"status |= {prefix}_update(&c, TU[k], u); acc += u[0];" if prefix else "acc += c.u[0];")
         L.append(f"static double time_{who}_sample(void) {{ long p; int j, i, status = 0; double acc = 0, t0; {T} c;"
-                 f" t0 = now(); for (p = 0; p < {sample_passes}; ++p) for (j = 0; j < NSEG; ++j) {{ c = SNAP_S[j]; KEEP(&c);"
+                 f" t0 = now(); for (p = 0; p < {sample_passes}; ++p) for (j = 0; j < NSEG; ++j) {{"
+                 f" c = SNAP_S[j]; KEEP(&c);"
                  f" for (i = SEG_START[j]; i < SEG_START[j] + SEG_LEN[j]; ++i) {{ {call_s} }} acc += c.sum[0][0]; }}"
                  f" sink = acc + status; return (now() - t0) / ({sample_passes}.0 * NS); }}")
-        L.append(f"static double time_{who}_update(void) {{ long p; int k, status = 0; double acc = 0, t0, u[NU]; {T} c;"
-                 f" t0 = now(); for (p = 0; p < {update_passes}; ++p) for (k = 0; k < NU_EV; ++k) {{ c = SNAP_U[k]; KEEP(&c);"
+        L.append(f"static double time_{who}_update(void) {{ long p; int k, status = 0; double acc = 0, t0, u[NU];"
+                 f" {T} c; t0 = now(); for (p = 0; p < {update_passes}; ++p) for (k = 0; k < NU_EV; ++k) {{"
+                 f" c = SNAP_U[k]; KEEP(&c);"
                  f" {call_u} }} sink = acc + status; return (now() - t0) / ({update_passes}.0 * NU_EV); }}")
     labels = ["ours_sample", "cas_sample", "restore_sample", "ours_update", "cas_update", "restore_update"]
     L.append("int main(void) { int r, j, st, statuses; double lo[6];"
@@ -621,7 +632,8 @@ def harness_source(key: str, events: list, d: dict) -> str:
              ' printf("count limited %d\\n", statuses);'
              # the labels in alternation, every round timing each once in turn: this machine's speed drifts
              f" for (j = 0; j < 6; ++j) lo[j] = INFINITY;"
-             f" for (r = 0; r < {ROUNDS}; ++r) for (j = 0; j < 6; ++j) {{ double t = f[j](); if (t < lo[j]) lo[j] = t; }}"
+             f" for (r = 0; r < {ROUNDS}; ++r) for (j = 0; j < 6; ++j) {{"
+             " double t = f[j](); if (t < lo[j]) lo[j] = t; }"
              + "".join(f' printf("time {lb} %.3f\\n", lo[{j}]);' for j, lb in enumerate(labels)) + " return 0; }")
     return "\n".join(L) + "\n", {"samples": len(samples), "updates": len(updates), "runs_of_samples": len(seg_start),
                                  "sample_passes": sample_passes, "update_passes": update_passes}
@@ -690,7 +702,8 @@ def object_sizes(obj: Path) -> tuple[int, int, dict[str, int], list[str]]:
         parts = line.split()
         if len(parts) == 4 and parts[2] in ("t", "T"):
             symbols[parts[3]] = int(parts[1])
-    undefined = sorted(line.split()[-1] for line in run(["arm-none-eabi-nm", "-u", str(obj)]).splitlines() if line.strip())
+    undefined = sorted(line.split()[-1] for line in run(["arm-none-eabi-nm", "-u", str(obj)]).splitlines()
+                       if line.strip())
     return text, rodata, symbols, undefined
 
 
@@ -707,7 +720,8 @@ def linked_sizes(key: str, nu: int, tmp: Path, ours_o: Path, peer_os: list[Path]
         main = tmp / f"main_{key}_{who}.c"
         main.write_text(f'#include "flapsym/{key}_hover.h"\n'
                         + "".join(f"int cas_{key}_hover_{n};\n" for n in (
-                            f"init(flapsym_{key}_hover *c)", f"sample(flapsym_{key}_hover *c, float t, const float x[13])",
+                            f"init(flapsym_{key}_hover *c)",
+                            f"sample(flapsym_{key}_hover *c, float t, const float x[13])",
                             f"next_start(const flapsym_{key}_hover *c, float *t)",
                             f"update(flapsym_{key}_hover *c, float t, float u[{nu}])",
                             f"origins(const flapsym_{key}_hover *c, float o[])"))
@@ -767,7 +781,8 @@ def m4_sizes(key: str, paper: str, d: dict, tmp: Path) -> dict:
             "met": ot / peer_text < TARGET, "met_used": ot / used < TARGET, "per_function": per,
             "ours_static": ours_static, "wrapper_static": wrap_static, "linked": linked,
             "float_math": {"text": float_text, "linked": float_linked},
-            "casadi_double": [u for u in cundef if u.startswith(("__aeabi_d", "__aeabi_f2d")) or u in ("sqrt", "sin", "cos")]}
+            "casadi_double": [u for u in cundef
+                              if u.startswith(("__aeabi_d", "__aeabi_f2d")) or u in ("sqrt", "sin", "cos")]}
 
 
 # ------------------------------------------------------------------------------ the report
@@ -789,7 +804,9 @@ def load_average() -> str:
 
 
 def verdict(ratio: float) -> str:
-    return f"< {TARGET:g} met by {TARGET - ratio:.3f}" if ratio < TARGET else f"< {TARGET:g} missed by {ratio - TARGET:.3f}"
+    if ratio < TARGET:
+        return f"< {TARGET:g} met by {TARGET - ratio:.3f}"
+    return f"< {TARGET:g} missed by {ratio - TARGET:.3f}"
 
 
 def report(results: dict, loads: tuple[str, str], rounds: int, runs: int) -> str:
@@ -819,7 +836,7 @@ def report(results: dict, loads: tuple[str, str], rounds: int, runs: int) -> str
              "from a copy of our controller's memory where the flight had it (an update from the memory before "
              "it, a run of samples from the memory at its start); the copies alone are timed beside them and "
              "taken off (the restore column). The six timers alternate: each of "
-             f"{rounds} rounds (about {ROUND_CALLS} calls each, on the thread's CPU-time clock) times every one "
+             f"{rounds} rounds (at least {ROUND_CALLS} calls each, on the thread's CPU-time clock) times every one "
              f"of them once in turn, each keeps its best round, and the best of {runs} process(es) is taken. "
              "Cortex-M4: the float build (`" + " ".join(M4[:6]) + " -DFLAPSYM_SINGLE_PRECISION`; CasADi's "
              "`casadi_real=float`), `.text` and `.rodata` of our whole object against CasADi's generated C "
@@ -875,7 +892,8 @@ def report(results: dict, loads: tuple[str, str], rounds: int, runs: int) -> str
             parts = ", ".join(f"`{p}` {v}" for p, v in f["casadi_parts"].items()) or "none"
             ratio = f"{f['ours'] / f['casadi']:.2f}" if f["casadi"] else "-"
             lines.append(f"| `{call}` | {f['ours']} | {f['casadi']} | {parts} | {ratio} |")
-        statics = lambda syms: ", ".join(f"`{k}` {v}" for k, v in sorted(syms.items(), key=lambda kv: -kv[1])) or "none"  # noqa: E731
+        statics = lambda syms: ", ".join(  # noqa: E731
+            f"`{k}` {v}" for k, v in sorted(syms.items(), key=lambda kv: -kv[1])) or "none"
         lines += [f"| static helpers | {sum(m4['ours_static'].values())} | {sum(m4['wrapper_static'].values())} | | |",
                   f"| whole object(s) (`.text`) | {m4['ours_text']} | {m4['casadi_text']} | "
                   f"{m4['casadi_generated_text']} | {m4['ratio']:.3f} |", "",
