@@ -156,31 +156,44 @@ def casadi_functions(key: str, paper: str, d: dict) -> list[ca.Function]:
     W, nu = len(d["wings"]), len(d["u_hover"])
     dyn = ca.Function.load(str(ROOT / "generated" / "casadi" / f"{paper}_averaged_flight_dynamics.casadi"))
     opts = {"cse": True}
-    # the sample: each wing's trapezoid from max(its origin, the last sample) to t
-    t, ts = ca.SX.sym("t"), ca.SX.sym("t_sample")
-    x, xs = ca.SX.sym("x", 13), ca.SX.sym("x_sample", 13)
+    def piece(lo, hi, t0, h1, h2, xb, x0, x1):
+        """The integral over [lo, hi] of the parabola through (t0 - h1, xb), (t0, x0), (t0 + h2, x1) (the
+        line through the last two where h1 is not positive): our controller's piece."""
+        ul, uh = lo - t0, hi - t0
+        w1 = 0.5 * (uh * uh - ul * ul)
+        w2 = (uh * uh * uh - ul * ul * ul) / 3 - w1 * h2
+        curved = ca.if_else(h1 > 0, 1 / (h1 * (h1 + h2)), 0)
+        slope = (x1 - x0) * (1 / h2)
+        bend = ((xb - x0) + slope * h1) * curved
+        return x0 * (uh - ul) + slope * w1 + bend * w2
+
+    # the sample: each wing's piece from max(its origin, the last sample) to t
+    t, ts, tb, te = ca.SX.sym("t"), ca.SX.sym("t_sample"), ca.SX.sym("t_before"), ca.SX.sym("t_early")
+    sampled = ca.SX.sym("sampled")
+    x, xs, xb, xe = ca.SX.sym("x", 13), ca.SX.sym("x_sample", 13), ca.SX.sym("x_before", 13), ca.SX.sym("x_early", 13)
     origin, total = ca.SX.sym("origin", W), ca.SX.sym("sum", 13 * W)
     sums = []
+    h1 = ca.if_else(sampled > 1, ts - tb, 0)
     for w in range(W):
         a = ca.if_else(origin[w] > ts, origin[w], ts)
-        s = (a - ts) / (t - ts)
-        xa = xs + s * (x - xs)
-        sums.append(total[13 * w:13 * (w + 1)] + ca.if_else(t > a, (t - a) * 0.5 * (xa + x), 0))
-    accumulate = ca.Function(f"cas_{key}_accumulate", [t, ts, x, xs, origin, total], [ca.vertcat(*sums)],
-                             ["t", "t_sample", "x", "x_sample", "origin", "sum"], ["sum_out"], opts)
+        sums.append(total[13 * w:13 * (w + 1)] + ca.if_else(t > a, piece(a, t, ts, h1, t - ts, xb, xs, x), 0))
+    accumulate = ca.Function(f"cas_{key}_accumulate", [t, ts, tb, sampled, x, xs, xb, origin, total],
+                             [ca.vertcat(*sums)],
+                             ["t", "t_sample", "t_before", "sampled", "x", "x_sample", "x_before", "origin", "sum"],
+                             ["sum_out"], opts)
     # the update's estimate: the mean over the starting wing's wingbeat, carried half of it on
-    o, tb, sampled = ca.SX.sym("origin"), ca.SX.sym("t_before"), ca.SX.sym("sampled")
-    s1, xb, u = ca.SX.sym("sum", 13), ca.SX.sym("x_before", 13), ca.SX.sym("u", nu)
+    o = ca.SX.sym("origin")
+    s1, u = ca.SX.sym("sum", 13), ca.SX.sym("u", nu)
     span = t - o
     a = ca.if_else(o > ts, o, ts)
-    h = t - a
-    s = ca.if_else(ca.logic_and(sampled > 1, ts > tb), ((a - ts) + 0.5 * h) / (ts - tb), 0)
-    mean = (s1 + h * (xs + s * (xs - xb))) / span
+    curve = piece(a, t, tb, ca.if_else(sampled > 2, tb - te, 0), ts - tb, xe, xb, xs)
+    closing = ca.if_else(t > a, ca.if_else(ca.logic_and(sampled > 1, ts > tb), curve, (t - a) * xs), 0)
+    mean = (s1 + closing) * (1 / span)
     rate = dyn(d["p"], d["body"], u, mean)
-    est = mean + 0.5 * span * rate
-    estimate = ca.Function(f"cas_{key}_estimate", [t, o, ts, tb, sampled, s1, xs, xb, u], [mean, rate, est],
-                           ["t", "origin", "t_sample", "t_before", "sampled", "sum", "x_sample", "x_before", "u"],
-                           ["mean", "rate", "est"], opts)
+    est = mean + (0.5 * span) * rate
+    estimate = ca.Function(f"cas_{key}_estimate", [t, o, ts, tb, te, sampled, s1, xs, xb, xe, u], [mean, rate, est],
+                           ["t", "origin", "t_sample", "t_before", "t_early", "sampled", "sum", "x_sample", "x_before",
+                            "x_early", "u"], ["mean", "rate", "est"], opts)
     # the command: the error state, u_hover - gain (e, z) for the starting wings, the limits, wingbeats
     e, integral, position = ca.SX.sym("est", 13), ca.SX.sym("integral", 3), ca.SX.sym("position", 3)
     tu, started = ca.SX.sym("t_update"), ca.SX.sym("started")
@@ -285,10 +298,12 @@ int {P}_init({T} *c)
     c->started = 0;
     c->t_sample = 0;
     c->t_before = 0;
+    c->t_early = 0;
     c->t_update = 0;
     for (i = 0; i < {S}; ++i) {{
         c->x_sample[i] = 0;
         c->x_before[i] = 0;
+        c->x_early[i] = 0;
         for (w = 0; w < {W}; ++w) {{
             c->sum[w][i] = 0;
         }}
@@ -327,16 +342,20 @@ int {P}_sample({T} *c, flapsym_real t, const flapsym_real x[{S}])
     }}
     if (c->started != 0) {{
         flapsym_real sum[{W * 13}];
-        const casadi_real *arg[6];
+        const casadi_real *arg[9];
         casadi_real *res[1];
         casadi_int iw[IW_SIZE];
         casadi_real work[W_SIZE];
+        flapsym_real sampled = (flapsym_real)c->sampled;
         arg[0] = &t;
         arg[1] = &c->t_sample;
-        arg[2] = x;
-        arg[3] = c->x_sample;
-        arg[4] = c->origin;
-        arg[5] = &c->sum[0][0];
+        arg[2] = &c->t_before;
+        arg[3] = &sampled;
+        arg[4] = x;
+        arg[5] = c->x_sample;
+        arg[6] = c->x_before;
+        arg[7] = c->origin;
+        arg[8] = &c->sum[0][0];
         res[0] = sum;
         (void)cas_{key}_accumulate(arg, res, iw, work, 0);
         for (i = 0; i < {W * 13}; ++i) {{
@@ -344,12 +363,14 @@ int {P}_sample({T} *c, flapsym_real t, const flapsym_real x[{S}])
         }}
     }}
     for (i = 0; i < {S}; ++i) {{
+        c->x_early[i] = c->x_before[i];
         c->x_before[i] = c->x_sample[i];
         c->x_sample[i] = x[i];
     }}
+    c->t_early = c->t_before;
     c->t_before = c->t_sample;
     c->t_sample = t;
-    c->sampled = (c->sampled < 2) ? (c->sampled + 1) : 2;
+    c->sampled = (c->sampled < 3) ? (c->sampled + 1) : 3;
     return FLAPSYM_OK;
 }}
 
@@ -410,7 +431,7 @@ int {P}_update({T} *c, flapsym_real t, flapsym_real u[{nu}])
     flapsym_real z[3];
     flapsym_real limited;
     flapsym_real started;
-    const casadi_real *arg[9];
+    const casadi_real *arg[11];
     casadi_real *res[4];
     casadi_int iw[IW_SIZE];
     casadi_real work[W_SIZE];
@@ -455,11 +476,13 @@ int {P}_update({T} *c, flapsym_real t, flapsym_real u[{nu}])
         arg[1] = &c->origin[first];
         arg[2] = &c->t_sample;
         arg[3] = &c->t_before;
-        arg[4] = &sampled;
-        arg[5] = c->sum[first];
-        arg[6] = c->x_sample;
-        arg[7] = c->x_before;
-        arg[8] = c->u;
+        arg[4] = &c->t_early;
+        arg[5] = &sampled;
+        arg[6] = c->sum[first];
+        arg[7] = c->x_sample;
+        arg[8] = c->x_before;
+        arg[9] = c->x_early;
+        arg[10] = c->u;
         res[0] = mean;
         res[1] = rate;
         res[2] = est;
@@ -817,7 +840,7 @@ def report(results: dict, loads: tuple[str, str], rounds: int, runs: int) -> str
              f"at the end {loads[1]}.", "",
              "Each vehicle's generated hover controller (`generated/c/src/<vehicle>_hover.c`) against the same "
              "controller with CasADi's C for its arithmetic. The peer: the sample's accumulation (each wing's "
-             "trapezoid), the update's estimate (the mean over the starting wing's wingbeat, carried half a "
+             "piece since the last sample, the parabola through it and the two before), the update's estimate (the mean over the starting wing's wingbeat, carried half a "
              "wingbeat on by `generated/casadi/<paper>_averaged_flight_dynamics.casadi` with the vehicle's p "
              "and body as numbers) and its command (the error state from the quaternion, u = u_hover - gain "
              "(e, z) for the starting wings with the gain and hover inputs of `derivation/hover_control.py` "
