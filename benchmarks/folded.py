@@ -19,7 +19,6 @@ Results go to BENCHMARKS.md under "## C folded for one vehicle" (the section is 
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os
@@ -39,7 +38,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from flapsym.runtime.models import model  # noqa: E402
 from flapsym.runtime.vehicle_files import default_files, load  # noqa: E402
-from sections import write_section  # noqa: E402
+from sections import publish, timing_parser  # noqa: E402
 from sine_cosine import without_trig  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"
@@ -348,12 +347,7 @@ def report(results: dict, loads: tuple[str, str], rounds: int, runs: int) -> str
 
 def main(argv=None) -> int:
     global ROUNDS, RUNS
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", type=Path, help="also write the results to this file")
-    parser.add_argument("--no-write", action="store_true", help="print the section instead of writing it")
-    parser.add_argument("--rounds", type=int, default=ROUNDS, help=f"rounds a process (default {ROUNDS})")
-    parser.add_argument("--runs", type=int, default=RUNS, help=f"processes (default {RUNS})")
-    args = parser.parse_args(argv)
+    args = timing_parser(__doc__.splitlines()[0], ROUNDS, RUNS).parse_args(argv)
     ROUNDS, RUNS = args.rounds, args.runs
     start = load_average()
     results = {}
@@ -395,10 +389,7 @@ def main(argv=None) -> int:
     # a missed target is printed, not a failure (as the other benchmarks): `make benchmark` runs on
     print(f"\ntargets: {'all met' if met else 'some MISSED (above)'}")
     text = report(results, (start, load_average()), ROUNDS, RUNS)
-    if args.no_write:
-        print("\n" + text)
-    else:
-        print(f"wrote {write_section(text)}")
+    publish(text, args.no_write)
     return 0
 
 

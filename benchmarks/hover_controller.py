@@ -26,7 +26,6 @@ rest kept).
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os
@@ -54,7 +53,7 @@ from flapsym.runtime.vehicle_files import load  # noqa: E402
 from flapsym.simulator import flights, hover  # noqa: E402
 from flapsym.simulator.craft import craft  # noqa: E402
 from flapsym.simulator.software_in_loop import GeneratedFlight  # noqa: E402
-from sections import write_section  # noqa: E402
+from sections import publish, timing_parser  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"
 VEHICLES = {"robofly": "doman2009", "mfi": "schenato2003"}
@@ -553,7 +552,7 @@ def harness_source(key: str, events: list, d: dict) -> str:
     sequence: each update from the memory it had in the flight, each run of samples between two updates
     from the memory at its start. The copy costs the same for both and is timed alone beside them (the
     restore rows), and taken off."""
-    KEY, W, nu = key.upper(), len(d["wings"]), len(d["u_hover"])
+    W, nu = len(d["wings"]), len(d["u_hover"])
     T = f"flapsym_{key}_hover"
     samples = [e for e in events if e[0] == "sample"]
     updates = [e for e in events if e[0] == "update"]
@@ -927,12 +926,7 @@ def report(results: dict, loads: tuple[str, str], rounds: int, runs: int) -> str
 
 def main(argv=None) -> int:
     global ROUNDS, RUNS
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", type=Path, help="also write the results to this file")
-    parser.add_argument("--no-write", action="store_true", help="print the section instead of writing it")
-    parser.add_argument("--rounds", type=int, default=ROUNDS, help=f"rounds a process (default {ROUNDS})")
-    parser.add_argument("--runs", type=int, default=RUNS, help=f"processes (default {RUNS})")
-    args = parser.parse_args(argv)
+    args = timing_parser(__doc__.splitlines()[0], ROUNDS, RUNS).parse_args(argv)
     ROUNDS, RUNS = args.rounds, args.runs
     start = load_average()
     results = {}
@@ -983,10 +977,7 @@ def main(argv=None) -> int:
     # a missed target is printed, not a failure (as the other benchmarks)
     print(f"\ntargets: {'all met' if met else 'some MISSED or skipped (above)'}")
     text = report(results, (start, load_average()), ROUNDS, RUNS)
-    if args.no_write:
-        print("\n" + text)
-    else:
-        print(f"wrote {write_section(text)}")
+    publish(text, args.no_write)
     return 0
 
 

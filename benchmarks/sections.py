@@ -3,6 +3,7 @@
 is that script's, from one run."""
 from __future__ import annotations
 
+import argparse
 import re
 from pathlib import Path
 
@@ -22,3 +23,21 @@ def write_section(text: str, path: Path = PATH) -> Path:
         new = old.rstrip() + "\n\n" + text
     path.write_text(new.rstrip() + "\n")
     return path
+
+
+def timing_parser(description: str, rounds: int, runs: int) -> argparse.ArgumentParser:
+    """The options of a timing benchmark: --json FILE, --no-write, --rounds N, --runs N."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--json", type=Path, help="also write the results to this file")
+    parser.add_argument("--no-write", action="store_true", help="print the section instead of writing it")
+    parser.add_argument("--rounds", type=int, default=rounds, help=f"rounds a process (default {rounds})")
+    parser.add_argument("--runs", type=int, default=runs, help=f"processes (default {runs})")
+    return parser
+
+
+def publish(text: str, no_write: bool) -> None:
+    """The section printed (--no-write) or written into BENCHMARKS.md."""
+    if no_write:
+        print("\n" + text)
+    else:
+        print(f"wrote {write_section(text)}")
