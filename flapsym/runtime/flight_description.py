@@ -13,8 +13,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-Function = Callable[..., Sequence]
-  # a generated function: arrays in, its outputs in declared order
+Function = Callable[..., Sequence]  # a generated function: arrays in, its outputs in declared order
 
 
 @dataclass(frozen=True)

@@ -155,7 +155,7 @@ class Flight:
     def start(self, rate: np.ndarray) -> None:
         """At the wingbeat start take() reached, with `rate` the averaged dynamics at (the design's model,
         the inputs, the mean take() returned): estimate the averaged state, set the starting wings' inputs."""
-        c, nxt, starting = self.craft, self.t, self._starting
+        nxt, starting = self.t, self._starting
         t0 = self.origins[starting[0]]
         estimate = self._mean + (nxt - t0) / 2 * rate
         e_hat = error_state(estimate, self.qh)

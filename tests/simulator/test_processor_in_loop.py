@@ -20,7 +20,7 @@ import pytest
 
 from conftest import require_tool
 from flapsym.simulator import firmware_measures as measures
-from flapsym.simulator.processor_in_loop import (FIRMWARE_SOURCE, UNTOUCHED, FirmwareError, FirmwareExited,
+from flapsym.simulator.processor_in_loop import (UNTOUCHED, FirmwareError, FirmwareExited,
                                                  FirmwareTimeout, MissingTool, ProcessorInLoop, bits_float,
                                                  build_firmware, float_bits)
 
