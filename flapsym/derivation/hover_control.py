@@ -119,26 +119,35 @@ def controllable_subspace(A: mpmath.matrix, B: mpmath.matrix) -> tuple[int, mpma
 
 
 def care(A: mpmath.matrix, B: mpmath.matrix) -> mpmath.matrix:
-    """P of A'P + PA - P B B' P + I = 0 (Q = R = I), stabilising: from the Hamiltonian's stable invariant
-    subspace [X1; X2], P = X2 X1^-1 (real and symmetric; round-off's imaginary part dropped)."""
+    """P of A'P + PA - P B B' P + I = 0 (Q = R = I), stabilising: by the sign function of the Hamiltonian
+    H = [[A, -BB'], [-I, -A']] (Newton's iteration with determinant scaling, real arithmetic: a few times
+    faster than its eigenvectors in complex), whose stable invariant subspace [I; P] solves
+    [W12; W22 + I] P = -[W11 + I; W21] for W = sign(H)."""
     n = A.rows
-    Hm = mpmath.zeros(2 * n)
+    Z = mpmath.zeros(2 * n)
     BBt = B * B.T
     for i in range(n):
         for j in range(n):
-            Hm[i, j], Hm[i, n + j] = A[i, j], -BBt[i, j]
-            Hm[n + i, j], Hm[n + i, n + j] = (-1 if i == j else 0), -A[j, i]
-    E, ER = mpmath.eig(Hm)
-    stable = sorted((k for k in range(2 * n) if mpmath.re(E[k]) < 0), key=lambda k: (abs(E[k]), mpmath.im(E[k])))
-    if len(stable) != n:
-        raise ValueError(f"the Hamiltonian has {len(stable)} stable eigenvalues, not {n}: no stabilising solution")
-    X1 = mpmath.matrix(n, n)
-    X2 = mpmath.matrix(n, n)
-    for c, k in enumerate(stable):
-        for i in range(n):
-            X1[i, c], X2[i, c] = ER[i, k], ER[n + i, k]
-    P = X2 * mpmath.inverse(X1)
-    return mpmath.matrix([[mpmath.re(P[i, j] + P[j, i]) / 2 for j in range(n)] for i in range(n)])
+            Z[i, j], Z[i, n + j] = A[i, j], -BBt[i, j]
+            Z[n + i, j], Z[n + i, n + j] = (-1 if i == j else 0), -A[j, i]
+    tolerance = mpmath.mpf(10) ** (-(mpmath.mp.dps - 10))
+    for _ in range(200):
+        scale = abs(mpmath.det(Z)) ** (mpmath.mpf(-1) / (2 * n))
+        nxt = (Z * scale + mpmath.inverse(Z) / scale) / 2
+        done = mpmath.mnorm(nxt - Z, 1) <= tolerance * mpmath.mnorm(Z, 1)
+        Z = nxt
+        if done:
+            break
+    else:
+        raise ValueError("the sign function of the Hamiltonian did not converge: no stabilising solution")
+    lhs = mpmath.matrix(2 * n, n)
+    rhs = mpmath.matrix(2 * n, n)
+    for i in range(n):
+        for j in range(n):
+            lhs[i, j], lhs[n + i, j] = Z[i, n + j], Z[n + i, n + j] + (1 if i == j else 0)
+            rhs[i, j], rhs[n + i, j] = -(Z[i, j] + (1 if i == j else 0)), -Z[n + i, j]
+    P = mpmath.inverse(lhs.T * lhs) * (lhs.T * rhs)  # the normal equations: lhs has full column rank
+    return mpmath.matrix([[(P[i, j] + P[j, i]) / 2 for j in range(n)] for i in range(n)])
 
 
 def design(plant: Plant, weights: dict) -> Design:
