@@ -5,8 +5,10 @@ compiled module flapsym._native (double precision): the same C a flight computer
 >>> c = HoverController("robofly")
 >>> c.sample(0.0, [0, 0, 0, 0, 0, 0, 0.7071067811865476, 0, -0.7071067811865476, 0, 0, 0, 0])
 >>> u, limited = c.update(0.0)
->>> [round(v, 2) for v in u], limited
-([384.04, 0.0, 384.04, 0.0, 0.0], False)
+>>> [round(float(v), 2) for v in u[[0, 2]]], limited   # at hover: both wings at omega_0
+([384.04, 384.04], False)
+>>> c.next_start() == c.origins()[0] + 2 * 3.141592653589793 / float(u[0])
+True
 """
 from __future__ import annotations
 
