@@ -21,8 +21,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import platform
 import random
 import re
 import shutil
@@ -38,7 +36,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from flapsym.runtime.models import model  # noqa: E402
 from flapsym.runtime.vehicle_files import default_files, load  # noqa: E402
-from sections import publish, timing_parser  # noqa: E402
+from sections import load_average, machine, publish, timing_parser  # noqa: E402
 from sine_cosine import without_trig  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"
@@ -256,22 +254,6 @@ def m4_sizes(key: str, paper: str, tmp: Path) -> dict:
     ft, fr, fs = sections(GENERATED / "src" / f"{key}.c")
     return {"general_text": gt, "general_rodata": gr, "folded_text": ft, "folded_rodata": fr,
             "ratio": round(ft / gt, 3), "target": 0.5, "general_symbols": gs, "folded_symbols": fs}
-
-
-def machine() -> str:
-    cpu = platform.processor() or platform.machine()
-    for line in Path("/proc/cpuinfo").read_text().splitlines() if Path("/proc/cpuinfo").exists() else []:
-        if line.startswith("model name"):
-            cpu = line.split(":", 1)[1].strip()
-            break
-    tools = [f"gcc {run(['gcc', '-dumpfullversion']).strip()}"]
-    if shutil.which("arm-none-eabi-gcc"):
-        tools.append(f"arm-none-eabi-gcc {run(['arm-none-eabi-gcc', '-dumpfullversion']).strip()}")
-    return f"{cpu} ({', '.join(tools)})"
-
-
-def load_average() -> str:
-    return f"{', '.join(f'{x:.2f}' for x in os.getloadavg())} (1, 5, 15 min) on {os.cpu_count()} cores"
 
 
 def report(results: dict, loads: tuple[str, str], rounds: int, runs: int) -> str:

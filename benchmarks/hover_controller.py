@@ -28,8 +28,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import platform
 import re
 import shutil
 import subprocess
@@ -53,7 +51,7 @@ from flapsym.runtime.vehicle_files import load  # noqa: E402
 from flapsym.simulator import flights, hover  # noqa: E402
 from flapsym.simulator.craft import craft  # noqa: E402
 from flapsym.simulator.software_in_loop import GeneratedFlight  # noqa: E402
-from sections import publish, timing_parser  # noqa: E402
+from sections import load_average, machine, publish, timing_parser  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"
 VEHICLES = {"robofly": "doman2009", "mfi": "schenato2003"}
@@ -141,7 +139,8 @@ def controller_data(key: str, paper: str, c) -> dict:
     """What the controller's arithmetic needs: the gain and hover inputs as the generated C has them
     (derivation/hover_control.py, rounded to doubles once), the limits, wings, wingbeats, q_hover."""
     m = model(paper)
-    plant, design, _ = hover_control.designed(load(m.default_vehicle), m.flight.virtual_inputs, m.load("hover_plant"))
+    (designed,) = hover_control.designs({key: load(m.default_vehicle)})
+    plant, design = designed.plant, designed.design
     return {"gain": hover_control.doubles(design.gain), "u_hover": [float(sp.N(u, 30)) for u in plant.u_hover],
             "q_hover": [float(sp.N(q, 30)) for q in plant.q_hover], "inputs": list(plant.inputs),
             "wingbeats": list(plant.wingbeats), "limits": list(m.flight.limits),
@@ -809,22 +808,6 @@ def m4_sizes(key: str, paper: str, d: dict, tmp: Path) -> dict:
 
 # ------------------------------------------------------------------------------ the report
 
-def machine() -> str:
-    cpu = platform.processor() or platform.machine()
-    for line in Path("/proc/cpuinfo").read_text().splitlines() if Path("/proc/cpuinfo").exists() else []:
-        if line.startswith("model name"):
-            cpu = line.split(":", 1)[1].strip()
-            break
-    tools = [f"gcc {run(['gcc', '-dumpfullversion']).strip()}", f"CasADi {ca.__version__}"]
-    if shutil.which("arm-none-eabi-gcc"):
-        tools.append(f"arm-none-eabi-gcc {run(['arm-none-eabi-gcc', '-dumpfullversion']).strip()}")
-    return f"{cpu} ({', '.join(tools)})"
-
-
-def load_average() -> str:
-    return f"{', '.join(f'{x:.2f}' for x in os.getloadavg())} (1, 5, 15 min) on {os.cpu_count()} cores"
-
-
 def verdict(ratio: float) -> str:
     if ratio < TARGET:
         return f"< {TARGET:g} met by {TARGET - ratio:.3f}"
@@ -835,7 +818,7 @@ def report(results: dict, loads: tuple[str, str], rounds: int, runs: int) -> str
     """The section "## Hover controller against CasADi's C", every number from this run."""
     lines = ["## Hover controller against CasADi's C", "",
              f"Written by `python benchmarks/hover_controller.py` (one run measures everything below) on "
-             f"{time.strftime('%Y-%m-%d', time.gmtime())} on {machine()}. Load average at the start {loads[0]}; "
+             f"{time.strftime('%Y-%m-%d', time.gmtime())} on {machine('CasADi ' + ca.__version__)}. Load average at the start {loads[0]}; "
              f"at the end {loads[1]}.", "",
              "Each vehicle's generated hover controller (`generated/c/src/<vehicle>_hover.c`) against the same "
              "controller with CasADi's C for its arithmetic. The peer: the sample's accumulation (each wing's "

@@ -4,7 +4,11 @@ is that script's, from one run."""
 from __future__ import annotations
 
 import argparse
+import os
+import platform
 import re
+import shutil
+import subprocess
 from pathlib import Path
 
 PATH = Path(__file__).resolve().parent.parent / "BENCHMARKS.md"
@@ -41,3 +45,25 @@ def publish(text: str, no_write: bool) -> None:
         print("\n" + text)
     else:
         print(f"wrote {write_section(text)}")
+
+
+def load_average() -> str:
+    """The 1, 5 and 15 minute load averages and the number of cores: how busy the machine was."""
+    return f"{', '.join(f'{x:.2f}' for x in os.getloadavg())} (1, 5, 15 min) on {os.cpu_count()} cores"
+
+
+def machine(*tools: str) -> str:
+    """The CPU's model name, with gcc's version, `tools` and arm-none-eabi-gcc's where it is installed."""
+    cpu = platform.processor() or platform.machine()
+    for line in Path("/proc/cpuinfo").read_text().splitlines() if Path("/proc/cpuinfo").exists() else []:
+        if line.startswith("model name"):
+            cpu = line.split(":", 1)[1].strip()
+            break
+
+    def version(compiler: str) -> str:
+        return subprocess.run([compiler, "-dumpfullversion"], capture_output=True, text=True, check=True).stdout.strip()
+
+    named = [f"gcc {version('gcc')}", *tools]
+    if shutil.which("arm-none-eabi-gcc"):
+        named.append(f"arm-none-eabi-gcc {version('arm-none-eabi-gcc')}")
+    return f"{cpu} ({', '.join(named)})"

@@ -190,29 +190,51 @@ def design(plant: Plant, weights: dict) -> Design:
                       tuple(sorted(poles, key=lambda p: (abs(p), mpmath.re(p), mpmath.im(p)))), residual)
 
 
+@dataclass(frozen=True)
+class VehicleDesign:
+    """One vehicle file's hover controller as designed: what every backend prints of it."""
+    key: str  # the vehicle file's stem
+    vehicle: object  # runtime.vehicle_files.VehicleFile
+    flight: object  # its model's runtime.flight_description.FlightDescription
+    plant: Plant
+    design: Design
+
+    @property
+    def paper(self) -> str:
+        return self.vehicle.paper
+
+
 _DESIGNS: dict = {}
 
 
-def hovering(vehicles: dict) -> list:
-    """(key, vehicle file) of every vehicle file whose model hovers and declares its plant ("hover_plant"),
-    by key."""
+def designs(vehicles: dict) -> list[VehicleDesign]:
+    """The design of every vehicle file (by key) whose model hovers and declares its plant ("hover_plant"),
+    each designed once per process (the C, CasADi and the report all read it)."""
     from flapsym.runtime.models import model
-
-    return [(key, v) for key, v in sorted(vehicles.items())
-            if model(v.paper).flight is not None and model(v.paper).flight.hovers and model(v.paper).has("hover_plant")]
-
-
-def designed(vehicle, virtual_inputs, plant_of) -> tuple[Plant, Design, dict]:
-    """(plant, design, weights) of a vehicle file (runtime.vehicle_files.VehicleFile), its model's plant
-    built by `plant_of`: designed once per process and vehicle (the C and the report both read it)."""
     from flapsym.runtime.vehicle_files import hover_weights
 
-    key = (vehicle.paper, vehicle.file, tuple(sorted(vehicle.values.items())))
-    if key not in _DESIGNS:
-        weights = hover_weights(vehicle, virtual_inputs)
-        plant = plant_of(vehicle)
-        _DESIGNS[key] = (plant, design(plant, weights), weights)
-    return _DESIGNS[key]
+    out = []
+    for key, v in sorted(vehicles.items()):
+        m = model(v.paper)
+        if m.flight is None or not m.flight.hovers or not m.has("hover_plant"):
+            continue
+        memo = (v.paper, v.file, tuple(sorted(v.values.items())))
+        if memo not in _DESIGNS:
+            plant = m.load("hover_plant")(v)
+            _DESIGNS[memo] = (plant, design(plant, hover_weights(v, m.flight.virtual_inputs)))
+        out.append(VehicleDesign(key, v, m.flight, *_DESIGNS[memo]))
+    return out
+
+
+def upper_poles(d: Design) -> list[tuple[mpmath.mpf, mpmath.mpf]]:
+    """(real, imaginary part) of each closed-loop pole with imaginary part >= 0 (a conjugate pair once), a
+    real pole's round-off imaginary part as 0, by modulus."""
+    out = []
+    for p in d.poles:
+        im = mpmath.im(p) if abs(mpmath.im(p)) >= abs(p) * ZERO else mpmath.mpf(0)
+        if im >= 0:
+            out.append((mpmath.re(p), im))
+    return out
 
 
 def doubles(m: mpmath.matrix) -> list[list[float]]:

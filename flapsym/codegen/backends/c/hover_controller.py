@@ -17,9 +17,6 @@ import mpmath
 import sympy as sp
 
 from flapsym.derivation import hover_control
-from flapsym.runtime.flight_description import FlightDescription
-from flapsym.runtime.models import model
-from flapsym.runtime.vehicle_files import VehicleFile
 
 from .documentation import wrap
 from .folded import fold_interface
@@ -30,15 +27,8 @@ STATES = 13
 
 
 @dataclass(frozen=True)
-class HoverController:
-    """One vehicle's controller: its plant and design, and the folded averaged dynamics it carries by."""
-    key: str
-    vehicle: VehicleFile
-    paper: str
-    flight: FlightDescription
-    plant: hover_control.Plant
-    design: hover_control.Design
-    weights: dict
+class HoverController(hover_control.VehicleDesign):
+    """One vehicle's controller: its design, and the folded averaged dynamics it carries by."""
     averaged: PaperInterface  # the folded averaged_flight_dynamics: static flapsym_<key>_hover_averaged_flight_dynamics
 
     @property
@@ -49,13 +39,11 @@ class HoverController:
 def controllers(vehicles: dict, papers: list[PaperInterface]) -> list[HoverController]:
     """A controller for every vehicle file whose model hovers and declares its plant ("hover_plant")."""
     out = []
-    for key, v in hover_control.hovering(vehicles):
-        m = model(v.paper)
-        unit = next(p for p in papers if p.paper == v.paper and p.unit == "flight")
-        plant, design, weights = hover_control.designed(v, m.flight.virtual_inputs, m.load("hover_plant"))
-        folded, _ = fold_interface(unit, plant.values, f"{key}_hover", "")  # its own names (MISRA C:2012 5.6-5.9)
+    for d in hover_control.designs(vehicles):
+        unit = next(p for p in papers if p.paper == d.paper and p.unit == "flight")
+        folded, _ = fold_interface(unit, d.plant.values, f"{d.key}_hover", "")  # its own names (MISRA C:2012 5.6-5.9)
         averaged = replace(folded, functions=tuple(f for f in folded.functions if f.name == "averaged_flight_dynamics"))
-        out.append(HoverController(key, v, v.paper, m.flight, plant, design, weights, averaged))
+        out.append(HoverController(d.key, d.vehicle, d.flight, d.plant, d.design, averaged))
     return out
 
 
@@ -122,15 +110,8 @@ def _relative_attitude(ctl: HoverController) -> list[str]:
 
 def _poles(ctl: HoverController) -> list[str]:
     """The closed-loop poles, rad/s, four significant digits (conjugate pairs once)."""
-    out = []
-    for p in ctl.design.poles:
-        re, im = mpmath.re(p), mpmath.im(p)
-        if abs(im) < abs(p) * hover_control.ZERO:  # a real pole: round-off's imaginary part
-            im = 0
-        if im < 0:
-            continue
-        out.append(mpmath.nstr(re, 4) + (f" +- {mpmath.nstr(im, 4)}i" if im > 0 else ""))
-    return out
+    return [mpmath.nstr(re, 4) + (f" +- {mpmath.nstr(im, 4)}i" if im > 0 else "")
+            for re, im in hover_control.upper_poles(ctl.design)]
 
 
 def context(ctl: HoverController) -> dict:

@@ -17,7 +17,6 @@ from pathlib import Path
 import casadi as ca
 
 from flapsym.derivation import hover_control, papers
-from flapsym.runtime.models import model
 
 
 def _error_state(x, q_hover) -> ca.SX:
@@ -71,12 +70,10 @@ def emit(target: Path, vehicles: dict, averaged: dict[str, ca.Function]) -> list
     """Both functions of every hovering vehicle whose paper's averaged dynamics is in `averaged`, saved
     in target; their names."""
     names = []
-    for key, v in hover_control.hovering(vehicles):
-        if v.paper not in averaged:
+    for d in hover_control.designs(vehicles):
+        if d.paper not in averaged:
             continue
-        m = model(v.paper)
-        plant, design, _ = hover_control.designed(v, m.flight.virtual_inputs, m.load("hover_plant"))
-        for fn in (estimate(key, v.paper, plant, averaged[v.paper]), feedback(key, m.flight, plant, design)):
+        for fn in (estimate(d.key, d.paper, d.plant, averaged[d.paper]), feedback(d.key, d.flight, d.plant, d.design)):
             fn.save(str(target / f"{fn.name()}.casadi"))
             names.append(fn.name())
     return names

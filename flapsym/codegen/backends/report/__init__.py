@@ -21,7 +21,7 @@ def emit(out: Path, ctx: Context, casadi: Path) -> Path:
     """The report below out/report/, its flight figures flown on the CasADi functions in the directory
     `casadi` (none for a model whose flight functions are not there), and the hovering vehicles'
     generated controllers (their designs: derivation/hover_control.py)."""
-    from .controllers import designs
+    from flapsym.derivation.hover_control import designs
 
     from .flight_figures import section
 

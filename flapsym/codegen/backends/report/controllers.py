@@ -4,13 +4,9 @@ flown in the loop. Everything printed is the design's (mpmath at regenerate time
 machine); nothing measured by a flight is, its bounds are."""
 from __future__ import annotations
 
-from dataclasses import dataclass
-
-import mpmath
 import sympy as sp
 
 from flapsym.derivation import hover_control
-from flapsym.runtime.models import model
 
 from .text import escape, label, number, typewriter
 
@@ -19,11 +15,8 @@ SOFTWARE_BOUND = "1\\,\\%"
 PROCESSOR_BOUND = "1\\,\\%"
 
 
-def _pole(p) -> str:
-    re, im = float(mpmath.re(p)), float(mpmath.im(p))
-    if abs(im) < abs(complex(p)) * float(hover_control.ZERO):
-        return "$%s$" % number(re)
-    return "$%s \\pm %s\\,i$" % (number(re), number(abs(im)))
+def _pole(re, im) -> str:
+    return "$%s$" % number(float(re)) if im == 0 else "$%s \\pm %s\\,i$" % (number(float(re)), number(float(im)))
 
 
 def _limit(lim, names) -> str:
@@ -35,50 +28,24 @@ def _limit(lim, names) -> str:
     return "$" + " ".join(parts) + "$"
 
 
-@dataclass(frozen=True)
-class Designed:
-    """A hovering vehicle's controller as the report states it."""
-    key: str
-    vehicle: object  # runtime.vehicle_files.VehicleFile
-    paper: str
-    flight: object  # runtime.flight_description.FlightDescription
-    plant: hover_control.Plant
-    design: hover_control.Design
-
-    @property
-    def prefix(self) -> str:
-        return f"flapsym_{self.key}_hover"
-
-
-def designs(vehicles: dict) -> list[Designed]:
-    """The controller of every vehicle file (by key) whose model hovers and declares its plant."""
-    out = []
-    for key, v in hover_control.hovering(vehicles):
-        m = model(v.paper)
-        plant, design, _ = hover_control.designed(v, m.flight.virtual_inputs, m.load("hover_plant"))
-        out.append(Designed(key, v, v.paper, m.flight, plant, design))
-    return out
-
-
 def _tt(text: str) -> str:
     """typewriter() breakable after each underscore and slash (long file and function names)."""
     return typewriter(text).replace(r"{\char95}", r"{\char95}\allowbreak{}").replace("/", r"/\allowbreak{}")
 
 
-def controller_view(ctl: Designed) -> dict:
+def controller_view(ctl: hover_control.VehicleDesign) -> dict:
     """One vehicle's controller for the template."""
     names = [sp.latex(q) for q in ctl.plant.inputs]
     weights = [{"name": _tt(k.removeprefix("hover_")), "value": "$%s$" % number(ctl.vehicle.values[k]),
                 "unit": escape(ctl.vehicle.units[k]),
                 "reason": escape(ctl.vehicle.sources[k])} for k in ctl.vehicle.values if k.startswith("hover_")]
     K = hover_control.doubles(ctl.design.K)
-    poles = [p for p in ctl.design.poles if mpmath.im(p) >= -abs(p) * hover_control.ZERO]
     return {
         "key": label("controller", ctl.key), "id": typewriter(ctl.key), "vehicle": escape(ctl.vehicle.name),
         "file": _tt(f"vehicles/{ctl.vehicle.file}"), "paper": _tt(ctl.paper),
-        "header": _tt(f"include/flapsym/{ctl.key}_hover.h"), "prefix": _tt(ctl.prefix),
+        "header": _tt(f"include/flapsym/{ctl.key}_hover.h"), "prefix": _tt(f"flapsym_{ctl.key}_hover"),
         "virtual": ", ".join(f"${n}$" for n in ctl.flight.virtual_inputs), "allocation": ctl.flight.allocation_tex,
-        "weights": weights, "poles": ", ".join(_pole(p) for p in poles), "rank": ctl.design.rank,
+        "weights": weights, "poles": ", ".join(_pole(re, im) for re, im in hover_control.upper_poles(ctl.design)), "rank": ctl.design.rank,
         "nonzero": sum(1 for row in K for v in row if v != 0), "entries": len(K) * len(K[0]),
         "rows": len(K), "limits": "; ".join(_limit(lim, names) for lim in ctl.flight.limits) or "none",
         "wings": len(ctl.flight.wings), "digits": hover_control.DIGITS,
