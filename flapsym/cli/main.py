@@ -255,6 +255,9 @@ def build_parser() -> argparse.ArgumentParser:
     from .simulate import add_parser as add_simulate
 
     add_simulate(sub)
+    from .stability import add_parser as add_stability
+
+    add_stability(sub)
     return parser
 
 
