@@ -3,7 +3,9 @@
 Both models start from the same state (at rest, hover attitude) with the same inputs (the hover trim and
 a small offset) and are flown for the same physical time at wingbeat periods T, T/2, T/4, T/8, the
 averaged wrench held fixed (force constants scaled with T^2, frequencies with 1/T), so that the wrench
-keeps its shape in the wing phase and its size.
+keeps its shape in the wing phase and its size. The averaged model is flown a second time, from the
+transformed start: the flapping start less the first-order averaging's near-identity term there
+(near_identity.py), x(0) - w(x(0), 0).
 
 What averaging predicts (derived). Write the instantaneous dynamics as x' = fbar(x) + ftilde(x, t/T), the
 zero-mean part ftilde forcing only the velocity and rate rows, with a size independent of T.
@@ -15,6 +17,23 @@ zero-mean part ftilde forcing only the velocity and rate rows, with a size indep
   q by O(T) per unit time; and over t / T wingbeats the O(T) variation of the state within each one leaves
   O(T^2) each. Order 1 for all four.
 - Largest deviation over the run: drift and oscillation together, order 1 for all four.
+- Drift from the transformed start. Put x = y + w(y, t), dw/dt = ftilde, w zero-mean in t: w = T W is
+  O(T), with v and omega rows only. Then y' = fbar(y) + (d ftilde/dx) w + [(d fbar/dx) w - (dw/dy) fbar]
+  + O(T^2), the bracket zero-mean. The wrench depends on time and the inputs only, so ftilde depends on
+  the state through q alone, and w has no q rows: (d ftilde/dx) w = 0, and with it the mean that
+  second-order averaging would add at O(T). A second transform, O(T^2), takes the bracket's zero-mean
+  O(T) terms off: y follows fbar to O(T^2) per unit time. The averaged model started at
+  x(0) - w(x(0), 0), which is y(0) (w(y, 0) = w(x, 0): x and y share q), stays O(T^2) from y over the
+  run. Order 2 for all four. With several wing clocks w is the sum of each clock's own term, ftilde_c
+  still depending on q alone: the same orders.
+  It is read at the wingbeat starts against the flapping state less its oscillation there,
+  x - w(x, t), which is y (the same map as at t = 0, so the deviation starts at zero). Not against x
+  itself: at a start x carries w(x, 0), O(T) in v and omega, the very offset the transformed start
+  took off, so v and omega would show order 1 whatever the start. Nor against the wingbeat means:
+  they too average w out, to O(T^2), but read from the integrator's few samples a smooth interval,
+  whose quadrature error is a fixed fraction of the O(T) oscillation (an O(T) floor), and with the
+  wings at different periods no one wingbeat averages out the other wing's oscillation. w itself is
+  computed at the fixed state, by quadrature to round-off.
 """
 from __future__ import annotations
 
@@ -22,13 +41,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .integrate import dynamics, fly, rotation_vectors
+from .integrate import dynamics, fly, normalised, rotation_vectors
 from .craft import Craft
+from .near_identity import oscillation, transformed_start, wingbeat_start
 
 FACTORS = (1.0, 0.5, 0.25, 0.125)
 QUANTITIES = ("position", "velocity", "attitude", "rate")
-# predicted orders in T: (largest deviation, drift at the wingbeat starts, oscillation about the path)
-PREDICTED = {"position": (1, 1, 2), "velocity": (1, 1, 1), "attitude": (1, 1, 2), "rate": (1, 1, 1)}
+MEASURES = ("largest", "drift", "oscillation", "drift_from_transformed_start")
+# predicted orders in T, one per measure: (largest deviation, drift at the wingbeat starts, oscillation
+# about the path, drift at the wingbeat starts from the transformed start)
+PREDICTED = {"position": (1, 1, 2, 2), "velocity": (1, 1, 1, 2), "attitude": (1, 1, 2, 2), "rate": (1, 1, 1, 2)}
 
 
 def attitude_angle(q: np.ndarray, qbar: np.ndarray) -> np.ndarray:
@@ -46,15 +68,18 @@ def deviations(x: np.ndarray, xbar: np.ndarray) -> dict[str, np.ndarray]:
 
 @dataclass
 class Run:
-    """One period: the largest deviation, the drift and the oscillation of each quantity."""
+    """One period: the largest deviation, the drift, the oscillation and the drift from the transformed
+    start of each quantity; the samples of the flapping path and of both averaged ones."""
     period: float
     wingbeats: int
     largest: dict
     drift: dict
     oscillation: dict
+    drift_from_transformed_start: dict
     times: np.ndarray
     states: np.ndarray
     averaged: np.ndarray
+    transformed: np.ndarray  # the averaged model from x(0) - w(x(0), 0)
 
 
 def run(craft: Craft, offset, duration: float, inst=None, avg=None) -> Run:
@@ -63,17 +88,23 @@ def run(craft: Craft, offset, duration: float, inst=None, avg=None) -> Run:
     avg = avg or dynamics(craft, averaged=True)
     t, x = fly(craft, inst, craft.x_hover, u, duration)
     t2, xbar = fly(craft, avg, craft.x_hover, u, duration)
-    assert np.allclose(t, t2)  # the same sample times: both split at the same kinks
+    t3, ybar = fly(craft, avg, transformed_start(craft, u, craft.x_hover), u, duration)
+    assert np.allclose(t, t2) and np.allclose(t, t3)  # the same sample times: all split at the same kinks
     dev = deviations(x, xbar)
     beat = craft.period
     strobe = np.isclose((t / beat) - np.round(t / beat), 0.0, atol=1e-9)
-    out = {"largest": {}, "drift": {}, "oscillation": {}}
+    # the flapping state less its oscillation, y = x - w(x, t), at every wing's wingbeat starts
+    starts = wingbeat_start(craft, u, t)
+    y = np.array([normalised(r) for r in x[starts] - oscillation(craft, u, x[starts], t[starts])])
+    transformed = deviations(y, ybar[starts])
+    out = {m: {} for m in MEASURES}
     for q in QUANTITIES:
         out["largest"][q] = float(dev[q].max())
         out["drift"][q] = float(dev[q][strobe].max())
         # the deviation vector less its trend through the wingbeat starts: what comes back each beat
         out["oscillation"][q] = float(_oscillation(t, x, xbar, q, strobe))
-    return Run(beat, int(round(duration / beat)), out["largest"], out["drift"], out["oscillation"], t, x, xbar)
+        out["drift_from_transformed_start"][q] = float(transformed[q].max())
+    return Run(beat, int(round(duration / beat)), *(out[m] for m in MEASURES), t, x, xbar, ybar)
 
 
 def _oscillation(t, x, xbar, q, strobe) -> float:
@@ -108,7 +139,7 @@ def measure(craft: Craft, wingbeats: int = 20, factors=FACTORS, offset=None, pro
             progress(k)
     periods = [r.period for r in runs]
     table = {}
-    for col, measure_ in enumerate(("largest", "drift", "oscillation")):
+    for col, measure_ in enumerate(MEASURES):
         for q in QUANTITIES:
             values = [getattr(r, measure_)[q] for r in runs]
             table[f"{q}_{measure_}"] = {"values": values, "fitted_order": fitted_order(periods, values),

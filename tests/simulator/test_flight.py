@@ -5,7 +5,7 @@ The open-loop orders are fitted over T, T/2, T/4, T/8 (20 nominal wingbeats, the
 fixed) and each must lie within 0.2 of the order averaging predicts (OPEN_LOOP_ORDERS, written here from
 the argument in simulator/open_loop.py's docstring, not read from the module): 1 for the largest
 deviation and the drift of every quantity, 1 for the oscillation of velocity and rate, 2 for that of
-position and attitude. The integrator's tolerance (1e-10) is far below the smallest deviation measured
+position and attitude, 2 for the drift of every quantity from the transformed start. The integrator's tolerance (1e-10) is far below the smallest deviation measured
 (1e-7 m), so the fit sees the model, not the integrator.
 """
 from __future__ import annotations
@@ -36,6 +36,11 @@ OPEN_LOOP_ORDERS = {
     "position_drift": 1, "velocity_drift": 1, "attitude_drift": 1, "rate_drift": 1,
     # largest deviation: drift and oscillation together, the O(T) drift the larger
     "position_largest": 1, "velocity_largest": 1, "attitude_largest": 1, "rate_largest": 1,
+    # drift from the transformed start x(0) - w(x(0), 0), against x - w(x, t) at the starts: ftilde
+    # depends on the state through q alone and w has no q rows, so (d ftilde/dx) w = 0, no O(T) mean
+    # correction: the averaged path follows y = x - w to O(T^2)
+    "position_drift_from_transformed_start": 2, "velocity_drift_from_transformed_start": 2,
+    "attitude_drift_from_transformed_start": 2, "rate_drift_from_transformed_start": 2,
 }
 HOVER_ORDERS = {
     # the residual limit cycle: T W(t/T) has v and omega rows only, so the averaged closed loop's
@@ -63,7 +68,20 @@ def test_every_open_loop_order_is_the_predicted_one(measured):
     # what the module reports (and the report prints) is the derived table
     assert {k: v["predicted_order"] for k, v in m["measures"].items()} == OPEN_LOOP_ORDERS
     assert {f"{q}_{measure}": open_loop.PREDICTED[q][col] for q in open_loop.QUANTITIES
-            for col, measure in enumerate(("largest", "drift", "oscillation"))} == OPEN_LOOP_ORDERS
+            for col, measure in enumerate(open_loop.MEASURES)} == OPEN_LOOP_ORDERS
+
+
+# At T over 20 wingbeats (this machine; the last digits differ elsewhere), today's drift against the drift
+# from the transformed start:
+#   doman2009:    0.241 m, 2.20 m/s, 1.456 rad (83 deg), 5.50 rad/s  against
+#                 7.46e-3 m, 5.12e-2 m/s, 3.54e-2 rad (2.0 deg), 9.85e-2 rad/s
+#   schenato2003: 2.20e-3 m, 5.62e-2 m/s, 0.200 rad, 1.84 rad/s  against
+#                 1.19e-3 m, 1.90e-2 m/s, 2.72e-2 rad, 0.494 rad/s
+def test_the_transformed_start_drifts_less_at_the_nominal_period(measured):
+    _, m = measured
+    for q in open_loop.QUANTITIES:
+        today, transformed = (m["measures"][f"{q}_{k}"]["values"][0] for k in ("drift", "drift_from_transformed_start"))
+        assert transformed < today, (q, transformed, today)
 
 
 def test_deviations_shrink_with_the_period_and_the_averaged_model_stays_on_its_path(measured):
