@@ -28,7 +28,9 @@ PERIOD_NAMES = {1.0: "T", 0.5: "T/2", 0.25: "T/4", 0.125: "T/8"}
 PANELS = (("position", "mm", 1e3, slice(0, 3)), ("velocity", "mm/s", 1e3, slice(3, 6)),
           ("attitude", "deg", 180 / math.pi, slice(6, 9)), ("rate", "rad/s", 1.0, slice(9, 12)))
 UNITS = {"position": "m", "velocity": "m/s", "attitude": "rad", "rate": "rad/s"}
-MEASURES = (("largest", "o-"), ("drift", "s--"), ("oscillation", "^-"))
+# open loop's measures: key, marker and line, name in the figure's legend
+MEASURES = (("largest", "o-", "largest"), ("drift", "s--", "drift"), ("oscillation", "^-", "oscillation"),
+            ("drift_from_transformed_start", "D:", "drift from the transformed start"))
 # the margins of a 2 x 2 figure (a fixed layout: constrained layout would draw each figure twice)
 GRID_2X2 = dict(left=0.115, right=0.985, bottom=0.09, top=0.98, wspace=0.3, hspace=0.08)
 ZOOM_WINGBEATS = 2  # the limit cycle's zoom: the last nominal wingbeats of each hover flight
@@ -95,25 +97,46 @@ def trajectories(fig, run: Run, q_hover) -> None:
     fig.legend(handles=handles, loc="upper center", ncols=5, bbox_to_anchor=(0.5, 1.0))
 
 
+LEGEND_SHARE = 0.5  # of a convergence panel's height, its slopes' legend with the title and margins
+
+
+def _room_below(ax, shown, periods) -> None:
+    """The log y-limits: the data with a 5 % margin, the bottom lowered until every value at the two
+    longest periods lies above the lower-right legend (the lines rise with T, the corner is theirs)."""
+    values = np.concatenate([np.ravel(v) for v in shown])
+    right = np.concatenate([np.asarray(v)[np.asarray(periods) >= sorted(periods)[-2]] for v in shown])
+    lo, hi = np.log10(values[values > 0].min()), np.log10(values.max())
+    top = hi + 0.05 * (hi - lo)
+    bottom = min(lo - 0.05 * (hi - lo), (np.log10(right[right > 0].min()) - LEGEND_SHARE * top) / (1 - LEGEND_SHARE))
+    ax.set_ylim(10.0 ** bottom, 10.0 ** top)
+
+
 def convergence(fig, m: dict) -> None:
-    """Per quantity, its largest deviation, drift and oscillation against T on log-log axes, each with
-    its fitted slope and the order averaging predicts."""
+    """Per quantity, its largest deviation, drift, oscillation and drift from the transformed start
+    against T on log-log axes, each with its fitted slope and the order averaging predicts."""
     periods = on_log_grid(np.asarray(m["periods_s"]) * 1e3)
     factors = [round(p / m["periods_s"][0], 6) for p in m["periods_s"]]  # 0.5, not 0.5 + an ulp
-    axes = fig.subplots(2, 2, sharex=True, gridspec_kw=GRID_2X2)
+    # the measures named once above the panels; each panel's legend gives their slopes only, small
+    # enough for the corner below the lines (they rise with T)
+    axes = fig.subplots(2, 2, sharex=True, gridspec_kw={**GRID_2X2, "top": 0.91})
     for ax, q in zip(axes.flat, QUANTITIES):
         shown = []
-        for measure, marker in MEASURES:
+        for measure, marker, _ in MEASURES:
             v = m["measures"][f"{q}_{measure}"]
             shown.append(on_log_grid(v["values"]))
             ax.loglog(periods, shown[-1], marker, markersize=3.5,
-                      label=f"{measure}: {slope(v['fitted_order'])} ({v['predicted_order']})")
+                      label=f"{slope(v['fitted_order'])} ({v['predicted_order']})")
         ax.set_ylabel(f"{q} deviation ({UNITS[q]})")
-        ax.legend(loc="lower right", title="slope (predicted)", title_fontsize=7)
+        ax.legend(loc="lower right", title="slope (predicted)", title_fontsize=7, fontsize=7, labelspacing=0.25,
+                  borderpad=0.3)
+        _room_below(ax, shown, periods)
         _log_axis(ax.yaxis, *shown)
         _period_axis(ax, periods, factors)
     for ax in axes[0]:
         ax.set_xlabel("")
+    fig.legend(handles=[Line2D([], [], color=f"C{k}", linestyle=marker.lstrip("osD^"), marker=marker[0],
+                               markersize=3.5, label=name) for k, (_, marker, name) in enumerate(MEASURES)],
+               loc="upper center", ncols=len(MEASURES), bbox_to_anchor=(0.5, 1.0))
 
 
 # ------------------------------------------------------------------------------------------ hover
@@ -213,7 +236,7 @@ def limit_cycle(fig, traces: list[HoverTrace]) -> None:
 
 # ------------------------------------------------------------------------------------------ --plots
 
-SIZES = {"trajectories": (6.3, 4.4), "convergence": (6.3, 4.4), "hover-transient": (6.3, 4.2),
+SIZES = {"trajectories": (6.3, 4.4), "convergence": (6.3, 4.7), "hover-transient": (6.3, 4.2),
          "hover-limit-cycle": (6.3, 2.4)}
 DRAWINGS = {"trajectories": lambda fig, c, m, traces: trajectories(fig, m["runs"][0], c.x_hover[6:10]),
             "convergence": lambda fig, c, m, traces: convergence(fig, m),
@@ -253,7 +276,8 @@ def processor_plots(directory: Path, craft: Craft, traces: list[HoverTrace]) -> 
 
 def open_loop_plots(directory: Path, craft: Craft, m: dict) -> list[Path]:
     """trajectories.png: the instantaneous against the averaged model at the nominal period;
-    convergence.png: each deviation against T on log-log axes with its fitted slope."""
+    convergence.png: each deviation against T on log-log axes with its fitted slope, the drift from
+    the common start and from the transformed one among them."""
     return _pngs(directory, craft, ("trajectories", "convergence"), m=m)
 
 

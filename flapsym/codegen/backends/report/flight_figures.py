@@ -2,10 +2,11 @@
 simulator (simulator) on the CasADi functions of the tree being written, drawn by simulator/plots.py.
 
 The runs are short, so that a cold `flapsym regenerate` stays quick (about 15 s of CPU for both papers):
-open loop over OPEN_LOOP_WINGBEATS nominal wingbeats at T to T/8; hover from the first nominal
-perturbation only, at T, T/2, T/4, over the model's report_hover_wingbeats, and no batch. `flapsym simulate` flies the full
-scenarios. The text says what is flown and what averaging predicts, never what was measured:
-another machine's integrator differs in the last bits.
+open loop over OPEN_LOOP_WINGBEATS nominal wingbeats at T to T/8 (the averaged model from the common
+and from the transformed start); hover from the first nominal perturbation only, at T, T/2, T/4, over
+the model's report_hover_wingbeats, and no batch. `flapsym simulate` flies the full scenarios. The text
+says what is flown and what averaging predicts, never what was measured: another machine's integrator
+differs in the last bits.
 """
 from __future__ import annotations
 
@@ -112,7 +113,10 @@ def flight_section(paper: str, out_dir: Path, vehicle, c, m: dict, traces) -> Fl
     scenario = (
         r"The %s vehicle (\texttt{vehicles/%s}) at its hover trim, wingbeat period $T = %s$\,ms; both models "
         r"integrated by CVODES (Adams, absolute and relative tolerance $%s$) from one kink to the next. "
-        r"Open loop: from rest at the hover attitude, the hover inputs plus %s, over %d nominal wingbeats. "
+        r"Open loop: from rest at the hover attitude, the hover inputs plus %s, over %d nominal wingbeats; the "
+        r"averaged model flown once more from the transformed start $x(0) - w(x(0), 0)$, $w(x, t)$ the "
+        r"zero-mean antiderivative in $t$ of the flapping part $\tilde f = f - \bar f$ of the dynamics at the "
+        r"fixed state (each wingbeat clock's own, summed; Gauss--Legendre between kinks). "
         r"Hover: from the perturbation $\delta p = %s$\,mm, $\delta v = 0$, $\delta\theta = %s^\circ$, "
         r"$\delta\omega = %s$\,rad/s, under the LQR of the averaged model linearised at hover (with "
         r"integral action on position), through %s, over %d nominal wingbeats."
@@ -128,12 +132,15 @@ def flight_section(paper: str, out_dir: Path, vehicle, c, m: dict, traces) -> Fl
         % (paper, period),
         r"\texttt{%s}, open loop: the deviation of the flapping vehicle from its averaged model at $T$, "
         r"$T/2$, $T/4$, $T/8$ (the averaged wrench held fixed), over the same time: the largest over the run, "
-        r"the drift (the largest at the wingbeat starts) and the oscillation about the drift's trend. Each "
-        r"legend gives the least-squares slope on these axes and, in brackets, the order averaging predicts "
+        r"the drift (the largest at the wingbeat starts) and the oscillation about the drift's trend; and the "
+        r"drift from the transformed start, the averaged model started at $x(0) - w(x(0), 0)$ against the "
+        r"flapping state less its oscillation, $x - w(x, t)$, at the wingbeat starts. Each panel's legend gives, "
+        r"in the order of the measures above, the least-squares slope on its axes and, in brackets, the order "
+        r"averaging predicts "
         r"(\texttt{simulator/open\_loop.py}): for the largest deviation %s, for the drift %s, for the "
-        r"oscillation %s. The drift, read at the wingbeat starts only, is the least precise of the three over "
-        r"a run this short."
-        % (paper, _orders(0), _orders(1), _orders(2)),
+        r"oscillation %s, for the drift from the transformed start %s. The drifts, read at the wingbeat "
+        r"starts only, are the least precise over a run this short."
+        % (paper, _orders(0), _orders(1), _orders(2), _orders(3)),
         r"\texttt{%s}, hover: the flights from the perturbation at $T$, $T/2$, $T/4$ (the averaged wrench "
         r"held fixed), the feedback designed on the averaged model at each period; each block's error "
         r"norm, the largest over each nominal wingbeat. The transient is the averaged closed loop's; what "

@@ -78,8 +78,8 @@ def _nudged(flown, relative: float):
         return a * (1 + relative * rng.choice([-1.0, 1.0], size=a.shape))
 
     m = copy.deepcopy(m)
-    m["runs"] = [replace(r, times=nudge(r.times), states=nudge(r.states), averaged=nudge(r.averaged))
-                 for r in m["runs"]]
+    m["runs"] = [replace(r, times=nudge(r.times), states=nudge(r.states), averaged=nudge(r.averaged),
+                         transformed=nudge(r.transformed)) for r in m["runs"]]
     m["periods_s"] = list(nudge(m["periods_s"]))
     for v in m["measures"].values():
         v["values"] = list(nudge(v["values"]))
