@@ -54,9 +54,11 @@ PREDICTED = {"position": (1, 1, 2, 2), "velocity": (1, 1, 1, 2), "attitude": (1,
 
 
 def attitude_angle(q: np.ndarray, qbar: np.ndarray) -> np.ndarray:
-    """The rotation angle between the attitudes q and qbar (rows of unit quaternions), rad."""
-    dot = np.abs(np.sum(q * qbar, axis=-1)) / (np.linalg.norm(q, axis=-1) * np.linalg.norm(qbar, axis=-1))
-    return 2 * np.arccos(np.clip(dot, -1.0, 1.0))
+    """The rotation angle between the attitudes q and qbar (rows of quaternions), rad: 2 atan2(|vec|,
+    |scalar|) of qbar* q, exact for small angles too (an arccos of the scalar part alone bottoms out
+    near 2e-8 rad, above the transformed start's deviations of a vehicle close to its average)."""
+    sine = np.linalg.norm(rotation_vectors(qbar, q), axis=-1) / 2
+    return 2 * np.arctan2(sine, np.abs(np.sum(q * qbar, axis=-1)))
 
 
 def deviations(x: np.ndarray, xbar: np.ndarray) -> dict[str, np.ndarray]:
