@@ -30,7 +30,7 @@ import numpy as np
 from .craft import Craft
 from .integrate import dynamics, normalised
 
-NODES = 24  # per smooth piece: the quadrature converges to round-off by 16 (doman2009, schenato2003)
+NODES = 24  # per smooth piece: on both shipped models the integrals reach round-off by 16
 
 
 @dataclass(frozen=True)
@@ -105,7 +105,8 @@ class _Rates:
 
 
 def oscillation(craft: Craft, u, states, times, origins=None) -> np.ndarray:
-    """w(x_k, t_k) of each state x_k (rows of `states`) at the time t_k, the inputs u held: (n, 13)."""
+    """w(x_k, t_k) of each state x_k (rows of `states`) at the time t_k, the inputs u held and the wings'
+    wingbeats counted from `origins` (default: all from t = 0, as open loop flies them): (n, 13)."""
     states = np.atleast_2d(np.asarray(states, float))
     times = np.broadcast_to(np.asarray(times, float), (len(states),))
     every = clocks(craft, u, origins)
@@ -116,7 +117,8 @@ def oscillation(craft: Craft, u, states, times, origins=None) -> np.ndarray:
         s, weight = (v.ravel() for v in _nodes(pieces[:, 0], pieces[:, 1]))
         m = len(s)
         g = rates(np.repeat(states, m, axis=0), np.tile(s, len(states))).reshape(len(states), m, 13)
-        mean = np.einsum("j,kjr->kr", weight, g) / P  # ~1e-13 alone; the held clocks' parts otherwise
+        # round-off for a clock of its own (fbar is its mean); with others held, their parts at the held phases
+        mean = np.einsum("j,kjr->kr", weight, g) / P
         w = -np.einsum("j,kjr->kr", weight * (P - s), g - mean[:, None, :]) / P
         # and int_0^phase of the zero-mean part: each piece below the phase, the last cut at it
         phase = np.mod(times - clock.origin, P)
