@@ -74,12 +74,12 @@ benchmark: setup
 	fi
 	$(BIN)/python benchmarks/pipeline.py
 	$(BIN)/python benchmarks/schenato2003.py 3
-	$(BIN)/python benchmarks/c_backend.py
+	$(BIN)/python benchmarks/c_backend.py --write
 	$(BIN)/python benchmarks/c_analysis.py
 	$(BIN)/python benchmarks/sine_cosine.py
-	$(BIN)/python benchmarks/folded.py
-	$(BIN)/python benchmarks/misra.py --before 40ced4b
-	$(BIN)/python benchmarks/python_api.py
+	$(BIN)/python benchmarks/folded.py --write
+	$(BIN)/python benchmarks/misra.py --write --before 40ced4b
+	$(BIN)/python benchmarks/python_api.py --write
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .hypothesis

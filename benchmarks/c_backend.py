@@ -14,15 +14,15 @@ One run measures, for every function of doman2009 and of schenato2003:
 - arithmetic operation counts of every source, counted the same way (count_operations below);
 - .text bytes per function of the Cortex-M4 float build (arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb
   -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os -ffunction-sections), ours against CasADi's (casadi_real=float).
-Results go to BENCHMARKS.md under "## C backend" (the section is replaced, the rest of the file kept).
+The section is printed; with --write it replaces "## C backend" in BENCHMARKS.md (the rest of the file kept).
 The peers' sources are written to a temporary directory, never to generated/. A C++ peer that is not
 installed (`pip install -e '.[bench]'`) or has no g++ or Eigen here is reported as skipped.
 The script is long but one idea, one measurement: a run builds, times, counts and sizes every function of
-both papers against the same peers and writes the one section of BENCHMARKS.md; what is not that run's
+both papers against the same peers and makes the one section of BENCHMARKS.md; what is not that run's
 own is apart already (the C++ peers in peers.py, wrenfold_cpp.py and symforce_cpp.py, the section's
 timing tables and targets in peer_report.py, the SymPy-to-CasADi translation in the CasADi backend).
 
-    python benchmarks/c_backend.py [--quick] [--timing-only] [--no-write]
+    python benchmarks/c_backend.py [--quick] [--timing-only] [--write]
 """
 from __future__ import annotations
 
@@ -55,7 +55,7 @@ from flapsym.derivation.doman2009 import symbols as s  # noqa: E402
 
 import peer_report  # noqa: E402
 import peers  # noqa: E402
-from sections import write_section  # noqa: E402
+from sections import publish, section_parser  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"
 CFLAGS = ["-O2", "-std=c99"]
@@ -939,14 +939,17 @@ def report(timing, lamb, ops, sizes, schenato: dict, loads: tuple[str, str]) -> 
     return "\n".join(lines)
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def parser() -> argparse.ArgumentParser:
+    parser = section_parser(__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer lambdify repetitions")
-    parser.add_argument("--no-write", action="store_true", help="print the section instead of writing it")
     parser.add_argument("--generated", type=Path, default=None,
                         help="another generated C tree to measure (default: generated/c)")
     parser.add_argument("--timing-only", action="store_true", help="C timings only (for quick comparisons)")
-    args = parser.parse_args(argv)
+    return parser
+
+
+def main(argv=None) -> int:
+    args = parser().parse_args(argv)
     if args.generated is not None:
         globals()["GENERATED"] = args.generated.resolve()
     for tool in ("gcc", "arm-none-eabi-gcc"):
@@ -980,11 +983,7 @@ def main(argv=None) -> int:
         schenato = schenato_measure(tmp, schenato_points(random.Random(2003)), args.quick)
     lamb = time_lambdify(model_functions(), points, doman_env, args.quick)
     text = report(timing, lamb, ops, sizes, schenato, (start, load_average()))
-    if args.no_write:
-        print(text)
-    else:
-        print(f"wrote {write_section(text)}")
-        print(text)
+    publish(text, args.write)
     return 0
 
 

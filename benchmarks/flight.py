@@ -8,9 +8,9 @@ wingbeats. Both final states are compared, and the run stops (exit 1, nothing wr
 more than the bound agreement_bound derives from the tolerance; then the time of `flapsym simulate` for
 each scenario, a fresh process each.
 
-Results go to BENCHMARKS.md under "## Flight simulation" (the section is replaced, the rest kept).
+The section is printed; with --write it replaces "## Flight simulation" in BENCHMARKS.md (the rest kept).
 
-    python benchmarks/flight.py [--no-write] [--wingbeats N]
+    python benchmarks/flight.py [--write] [--wingbeats N] [--no-simulate]
 """
 from __future__ import annotations
 
@@ -35,7 +35,7 @@ from flapsym.runtime.models import model  # noqa: E402
 from flapsym.simulator.craft import craft  # noqa: E402
 from flapsym.runtime.vehicle_files import load  # noqa: E402
 from flapsym.derivation import papers  # noqa: E402
-from sections import write_section  # noqa: E402
+from sections import publish, section_parser  # noqa: E402
 
 PAPERS = ("doman2009", "schenato2003")
 TARGET = 20.0  # the issue's: at least 20 times the peer's wingbeats per second
@@ -178,16 +178,20 @@ def report(results: list[dict], sims: dict, loads) -> str:
     return "\n".join(lines) + "\n"
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--no-write", action="store_true", help="print the section instead of writing it")
+def parser() -> argparse.ArgumentParser:
+    parser = section_parser(__doc__.splitlines()[0])
     parser.add_argument("--wingbeats", type=int, default=WINGBEATS,
                         help=f"wingbeats each side flies (default {WINGBEATS})")
     parser.add_argument("--no-simulate", action="store_true",
-                        help="skip the `flapsym simulate` times (with --no-write: a quick check of the rest)")
-    args = parser.parse_args(argv)
-    if args.no_simulate and not args.no_write:
-        parser.error("--no-simulate leaves the section's simulate table out: use it with --no-write")
+                        help="skip the `flapsym simulate` times (a quick check of the rest; not with --write)")
+    return parser
+
+
+def main(argv=None) -> int:
+    options = parser()
+    args = options.parse_args(argv)
+    if args.no_simulate and args.write:
+        options.error("--no-simulate leaves the section's simulate table out: not with --write")
     loads = [" ".join(f"{x:.2f}" for x in os.getloadavg())]
     results = []
     for paper in PAPERS:
@@ -207,9 +211,7 @@ def main(argv=None) -> int:
     sims = {run: simulate_time(*run) for run in runs}
     loads.append(" ".join(f"{x:.2f}" for x in os.getloadavg()))
     text = report(results, sims, loads)
-    print(text)
-    if not args.no_write:
-        print(f"written to {write_section(text)}")
+    publish(text, args.write)
     return 0
 
 

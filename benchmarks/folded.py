@@ -13,9 +13,10 @@ For every vehicle file, in one run:
   -mfpu=fpv4-sp-d16 -Os -ffunction-sections, the size-optimised build), the whole folded source against
   the whole general source of its paper, and their ratio (target: at most 0.5), with `.rodata` beside.
 
-Results go to BENCHMARKS.md under "## C folded for one vehicle" (the section is replaced, the rest kept).
+The section is printed; with --write it replaces "## C folded for one vehicle" in BENCHMARKS.md (the rest
+kept).
 
-    .venv/bin/python benchmarks/folded.py [--json FILE] [--no-write] [--rounds N] [--runs N]
+    .venv/bin/python benchmarks/folded.py [--write] [--json FILE] [--rounds N] [--runs N]
 """
 from __future__ import annotations
 
@@ -327,9 +328,13 @@ def report(results: dict, loads: tuple[str, str], rounds: int, runs: int) -> str
     return "\n".join(lines) + "\n"
 
 
+def parser():
+    return timing_parser(__doc__.splitlines()[0], ROUNDS, RUNS)
+
+
 def main(argv=None) -> int:
     global ROUNDS, RUNS
-    args = timing_parser(__doc__.splitlines()[0], ROUNDS, RUNS).parse_args(argv)
+    args = parser().parse_args(argv)
     ROUNDS, RUNS = args.rounds, args.runs
     start = load_average()
     results = {}
@@ -371,7 +376,7 @@ def main(argv=None) -> int:
     # a missed target is printed, not a failure (as the other benchmarks): `make benchmark` runs on
     print(f"\ntargets: {'all met' if met else 'some MISSED (above)'}")
     text = report(results, (start, load_average()), ROUNDS, RUNS)
-    publish(text, args.no_write)
+    publish(text, args.write)
     return 0
 
 

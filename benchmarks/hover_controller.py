@@ -19,10 +19,10 @@ For every hovering vehicle (robofly, mfi), in one run:
   -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os -ffunction-sections, -DFLAPSYM_SINGLE_PRECISION; CasADi's
   casadi_real=float), the whole objects and per function (target: ours / CasADi < 1 for `.text`).
 
-Results go to BENCHMARKS.md under "## Hover controller against CasADi's C" (the section is replaced, the
-rest kept).
+The section is printed; with --write it replaces "## Hover controller against CasADi's C" in BENCHMARKS.md
+(the rest kept).
 
-    .venv/bin/python benchmarks/hover_controller.py [--json FILE] [--no-write] [--rounds N] [--runs N]
+    .venv/bin/python benchmarks/hover_controller.py [--write] [--json FILE] [--rounds N] [--runs N]
 """
 from __future__ import annotations
 
@@ -907,9 +907,13 @@ def report(results: dict, loads: tuple[str, str], rounds: int, runs: int) -> str
     return "\n".join(lines) + "\n"
 
 
+def parser():
+    return timing_parser(__doc__.splitlines()[0], ROUNDS, RUNS)
+
+
 def main(argv=None) -> int:
     global ROUNDS, RUNS
-    args = timing_parser(__doc__.splitlines()[0], ROUNDS, RUNS).parse_args(argv)
+    args = parser().parse_args(argv)
     ROUNDS, RUNS = args.rounds, args.runs
     start = load_average()
     results = {}
@@ -960,7 +964,7 @@ def main(argv=None) -> int:
     # a missed target is printed, not a failure (as the other benchmarks)
     print(f"\ntargets: {'all met' if met else 'some MISSED or skipped (above)'}")
     text = report(results, (start, load_average()), ROUNDS, RUNS)
-    publish(text, args.no_write)
+    publish(text, args.write)
     return 0
 
 

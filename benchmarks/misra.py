@@ -6,9 +6,10 @@ once). CasADi's: the C the C backend's benchmark times (benchmarks/c_backend.py:
 over the same SymPy model expressions, cse on), one file per paper, each checked alone (the two define
 the same external names, so they are not one program) with casadi_real double and float; the two papers'
 counts are summed. Categories are MISRA's (codegen/backends/c/misra.py); "deviated" counts the advisory findings
-under a deviation of our compliance record. Results go to BENCHMARKS.md under "## MISRA C:2012".
+under a deviation of our compliance record. The section is printed; with --write it replaces
+"## MISRA C:2012" in BENCHMARKS.md.
 
-    python benchmarks/misra.py [--no-write] [--generated DIR] [--before REVISION]
+    python benchmarks/misra.py [--write] [--generated DIR] [--before REVISION]
 """
 from __future__ import annotations
 
@@ -25,7 +26,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from flapsym.codegen.backends.c import misra  # noqa: E402
-from sections import write_section  # noqa: E402
+from sections import publish, section_parser  # noqa: E402
 
 GENERATED = ROOT / "generated" / "c"
 PAPER_UNITS = {"doman2009", "schenato2003", "real", "status"}  # what CasADi's C of the same functions stands for
@@ -127,14 +128,20 @@ def report(ours: misra.Report, casadi: dict[str, misra.Report], version: str,
     return "\n".join(lines) + "\n"
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--no-write", action="store_true", help="print the section instead of writing it")
+def parser() -> argparse.ArgumentParser:
+    parser = section_parser(__doc__.splitlines()[0])
     parser.add_argument("--generated", type=Path, default=None,
-                        help="another generated C tree to count (default: generated/c); implies --no-write")
+                        help="another generated C tree to count (default: generated/c); not with --write")
     parser.add_argument("--before", metavar="REVISION", default=None,
                         help="also count generated/c as committed at REVISION (a git revision)")
-    args = parser.parse_args(argv)
+    return parser
+
+
+def main(argv=None) -> int:
+    options = parser()
+    args = options.parse_args(argv)
+    if args.generated is not None and args.write:
+        options.error("--generated counts another tree than BENCHMARKS.md's: not with --write")
     if shutil.which("cppcheck") is None:
         print("cppcheck not found; install the Debian package cppcheck", file=sys.stderr)
         return 2
@@ -144,11 +151,7 @@ def main(argv=None) -> int:
         old = tree_at(args.before, Path(tmp)) if args.before else None
         before = (args.before, misra.check(old), old) if old is not None else None
         text = report(ours, casadi, misra.cppcheck_version(), before)
-    if args.no_write or args.generated is not None:
-        print(text)
-    else:
-        print(f"wrote {write_section(text)}")
-        print(text)
+    publish(text, args.write)
     return 0
 
 

@@ -13,9 +13,10 @@ in alternation, every round timing each once in turn, and each keeps its best: t
 drifts by a quarter over minutes (other work on the host), and alternating puts ours and the peer in the
 same spells.
 
-Results go to BENCHMARKS.md under "## Python API against lambdify" (the section is replaced, the rest kept).
+The section is printed; with --write it replaces "## Python API against lambdify" in BENCHMARKS.md (the
+rest kept).
 
-    .venv/bin/python benchmarks/python_api.py [POINTS] [--repeats N] [--no-write]
+    .venv/bin/python benchmarks/python_api.py [POINTS] [--repeats N] [--write]
 """
 from __future__ import annotations
 
@@ -39,7 +40,7 @@ import flapsym.schenato2003  # noqa: E402
 from flapsym.derivation.doman2009 import model as doman2009_model  # noqa: E402
 from flapsym.derivation.schenato2003 import model as schenato2003_model  # noqa: E402
 from flapsym.runtime import points  # noqa: E402
-from sections import write_section  # noqa: E402
+from sections import publish, section_parser  # noqa: E402
 
 POINTS = 10**6
 REPEATS = 5
@@ -245,12 +246,15 @@ def report(n: int, repeats: int, rows: list[dict], small: list[dict], first: tup
     return "\n".join(lines) + "\n"
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def parser() -> argparse.ArgumentParser:
+    parser = section_parser(__doc__.splitlines()[0])
     parser.add_argument("points", nargs="?", type=int, default=POINTS, help=f"points a batch (default {POINTS})")
     parser.add_argument("--repeats", type=int, default=REPEATS, help=f"alternating rounds (default {REPEATS})")
-    parser.add_argument("--no-write", action="store_true", help="print the section instead of writing it")
-    args = parser.parse_args(argv)
+    return parser
+
+
+def main(argv=None) -> int:
+    args = parser().parse_args(argv)
     start = load_average()
     print(f"{args.points} points; best of {args.repeats} alternating rounds; flapsym {flapsym.__version__}, "
           f"numpy {np.__version__}, sympy {sp.__version__}; {points.THREADS} threads")
@@ -266,10 +270,7 @@ def main(argv=None) -> int:
     print(f"slowest speed-up over the faster lambdify: per core {core:.1f}x (target >= {TARGET:g}x: "
           f"{'met' if core >= TARGET else 'MISSED'}); all cores {min(r['ratio_all'] for r in rows):.1f}x")
     text = report(args.points, args.repeats, rows, small, first, (start, load_average()))
-    if args.no_write:
-        print("\n" + text)
-    else:
-        print(f"wrote {write_section(text)}")
+    publish(text, args.write)
     return 0
 
 

@@ -1,6 +1,7 @@
-"""BENCHMARKS.md's sections as the benchmark scripts write them: a script replaces its own section (from its
-"## " heading to the next one) and keeps the rest of the file, so that every number in a script's section
-is that script's, from one run."""
+"""BENCHMARKS.md's sections as the benchmark scripts write them: a script prints its section, and with --write
+replaces it in BENCHMARKS.md (from its "## " heading to the next one), keeping the rest of the file, so that
+every number in a script's section is that script's, from one run. Writing is asked for, never the default:
+a run to look at a number leaves the committed file alone (`make benchmark` passes --write)."""
 from __future__ import annotations
 
 import argparse
@@ -29,22 +30,28 @@ def write_section(text: str, path: Path = PATH) -> Path:
     return path
 
 
-def timing_parser(description: str, rounds: int, runs: int) -> argparse.ArgumentParser:
-    """The options of a timing benchmark: --json FILE, --no-write, --rounds N, --runs N."""
+def section_parser(description: str) -> argparse.ArgumentParser:
+    """The options of every script that has a section: --write, off unless given."""
     parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--write", action="store_true",
+                        help=f"also write the section into {PATH.name} (default: print it only)")
+    return parser
+
+
+def timing_parser(description: str, rounds: int, runs: int) -> argparse.ArgumentParser:
+    """The options of a timing benchmark: --write, --json FILE, --rounds N, --runs N."""
+    parser = section_parser(description)
     parser.add_argument("--json", type=Path, help="also write the results to this file")
-    parser.add_argument("--no-write", action="store_true", help="print the section instead of writing it")
     parser.add_argument("--rounds", type=int, default=rounds, help=f"rounds a process (default {rounds})")
     parser.add_argument("--runs", type=int, default=runs, help=f"processes (default {runs})")
     return parser
 
 
-def publish(text: str, no_write: bool) -> None:
-    """The section printed (--no-write) or written into BENCHMARKS.md."""
-    if no_write:
-        print("\n" + text)
-    else:
-        print(f"wrote {write_section(text)}")
+def publish(text: str, write: bool, path: Path = PATH) -> None:
+    """The section printed, and written into BENCHMARKS.md when asked (--write)."""
+    print("\n" + text)
+    if write:
+        print(f"wrote {write_section(text, path)}")
 
 
 def load_average() -> str:
