@@ -47,13 +47,14 @@ docs: setup
 	$(BIN)/sphinx-build -W --keep-going -q -b html docs build/docs
 	$(BIN)/sphinx-build -W -q -b doctest docs build/docs-doctest
 
-# `flapsym regenerate --check` runs beside the tests: when the sources changed it derives into the cache,
-# and the tests' one regeneration (tests/conftest.py) waits for it and reuses that derivation. A stale
-# generated/ is reported after the tests (each file, its first differing line, the fix) and fails the run.
+# `flapsym regenerate --check --fill-cache` runs beside the tests: when the sources changed it derives into
+# the cache (a plain --check writes nothing), and the tests' one regeneration (tests/conftest.py) waits for it
+# and reuses that derivation. A stale generated/ is reported after the tests (each file, its first differing
+# line, the fix) and fails the run.
 # The tests run on every core, a test file per worker at a time (its fixtures are built once), in the
 # order tests/conftest.py gives (the longest files first; xdist would otherwise start the files with most tests).
 test: setup system-packages
-	@mkdir -p build; $(BIN)/flapsym regenerate --check > build/regenerate-check.log 2>&1 & check_pid=$$!; \
+	@mkdir -p build; $(BIN)/flapsym regenerate --check --fill-cache > build/regenerate-check.log 2>&1 & check_pid=$$!; \
 	tests=0; $(BIN)/pytest -n auto --dist loadfile --no-loadscope-reorder || tests=$$?; \
 	check=0; wait $$check_pid || check=$$?; \
 	if [ $$check != 0 ]; then cat build/regenerate-check.log >&2; fi; \

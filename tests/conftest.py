@@ -108,7 +108,7 @@ def once(root: Path, name: str, make: Callable[[Path], None]) -> Path:
 
 def _regenerate(out: Path) -> None:
     """`flapsym regenerate --output out/tree` in a fresh interpreter with the checkout's cache: the tree and
-    catalogues cached for today's sources (the derivation `make test`'s `regenerate --check` just did or
+    catalogues cached for today's sources (the derivation `make test`'s `regenerate --check --fill-cache` did or
     found), else a cold derivation under DERIVED_SEED, which the cache then keeps. The catalogues are
     pickled as verify returned them (cli_stub.py, mode record: the CLI and the derivation are the real ones)."""
     env = dict(os.environ, PYTHONHASHSEED=DERIVED_SEED)

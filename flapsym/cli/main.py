@@ -112,7 +112,7 @@ def cmd_verify(args) -> int:
 
 
 def cmd_regenerate(args) -> int:
-    from flapsym.codegen.generated_tree import locked
+    from flapsym.codegen.generated_tree import held, locked
 
     try:
         target = output_tree(args)
@@ -122,6 +122,12 @@ def cmd_regenerate(args) -> int:
     if target.exists() and not target.is_dir():
         print(f"flapsym regenerate: --output {args.output} exists and is not a directory", file=sys.stderr)
         return EXIT_BAD_INPUT
+    if args.fill_cache and not args.check:
+        print("flapsym regenerate: --fill-cache is for --check (a regenerate fills the cache anyway)", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if args.check and not args.fill_cache:  # writes nothing: shares the lock with other readers
+        with held(locations.cache_root(), shared=True):
+            return _regenerate(args, target)
     with locked(locations.cache_root()):
         return _regenerate(args, target)
 
@@ -133,7 +139,8 @@ def _regenerate(args, target: Path) -> int:
     label = args.output.rstrip("/") if args.output else "generated"  # files are named as the user knows the tree
     files = [Path(f) for f in args.vehicle] if args.vehicle else None
     with Steps(args.quiet or args.json) as steps:
-        out = job.run(target, files, check=args.check, cache_root=None if args.no_cache else locations.cache_root(),
+        out = job.run(target, files, check=args.check, fill_cache=not args.check or args.fill_cache,
+                      cache_root=None if args.no_cache else locations.cache_root(),
                       label=label, papers=args.paper, progress=steps)
     report = {"command": "regenerate", "check": bool(args.check), "cache": out.cache}
     if out.papers is not None:
@@ -170,8 +177,8 @@ def _regenerate(args, target: Path) -> int:
 def cmd_report(args) -> int:
     """Render the report into generated/report/ (or DIR/report/ with --output DIR) from the catalogues
     cached for unchanged inputs (the last regenerate's) or else a fresh verification, its flight figures
-    flown on that tree's CasADi functions; with --pdf, build the PDF
-    in build/report/ beside that tree (a build output)."""
+    flown on that tree's CasADi functions; with --pdf, build the PDF in the checkout's build/report/ (or
+    DIR/build/report/: nothing is written outside the DIR named). The cache is read, never written."""
     log = (lambda m: None) if args.quiet else (lambda m: print(m, file=sys.stderr))
     typeset = None
     if args.pdf:  # before the slow derivation: say at once what is missing
@@ -188,11 +195,11 @@ def cmd_report(args) -> int:
         print(exc, file=sys.stderr)
         return EXIT_BAD_INPUT
     from flapsym.codegen import job
-    from flapsym.codegen.generated_tree import locked
+    from flapsym.codegen.generated_tree import held
 
     functions = target / "casadi"  # the tree's own functions, else the checkout's or the installed ones
     functions = functions if functions.is_dir() else locations.generated_data() / "casadi"
-    with locked(locations.cache_root(), "flapsym report"):
+    with held(locations.cache_root(), shared=False):  # it writes the tree: no check reads it meanwhile
         out = job.run(target, only=("report",), given={"casadi": functions}, progress=log,
                       cache_root=None if args.no_cache else locations.cache_root())
     if out.status == "bad_input":
@@ -206,7 +213,7 @@ def cmd_report(args) -> int:
     if typeset is not None:
         log("building the PDF with latexmk")
         try:
-            pdf = typeset.build_pdf(out.tree, target.parent / "build" / "report")
+            pdf = typeset.build_pdf(out.tree, pdf_build(args, target))
         except typeset.TexFailed as exc:
             print(str(exc), file=sys.stderr)
             return EXIT_FAILED
@@ -215,6 +222,11 @@ def cmd_report(args) -> int:
             print(f"warning: {line}", file=sys.stderr)
         print(locations.shown(pdf))
     return EXIT_OK
+
+
+def pdf_build(args, target: Path) -> Path:
+    """Where `report --pdf` builds: the checkout's build/report/, or DIR/build/report/ for --output DIR."""
+    return (target if args.output else target.parent) / "build" / "report"
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -230,7 +242,10 @@ def build_parser() -> argparse.ArgumentParser:
     v.set_defaults(func=cmd_verify)
 
     r = sub.add_parser("regenerate", help="derive, verify and rewrite generated/ atomically")
-    r.add_argument("--check", action="store_true", help="exit 1 listing stale or missing files instead of writing")
+    r.add_argument("--check", action="store_true",
+                   help="exit 1 listing stale, missing or extra files; writes nothing (not even the cache)")
+    r.add_argument("--fill-cache", action="store_true",
+                   help="with --check: keep what it derived in the cache, for the next run (make test does)")
     r.add_argument("--no-cache", action="store_true", help="derive everything again even if no input changed")
     r.add_argument("--vehicle", action="append", metavar="FILE",
                    help=f"vehicle file to use instead of the shipped {locations.shown(locations.VEHICLES)}/*.toml (repeatable)")
@@ -245,7 +260,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     rep = sub.add_parser("report", help="render the LaTeX report of the derivations into generated/report/")
     rep.add_argument("--pdf", action="store_true",
-                     help="also build build/report/flapsym-derivations.pdf with latexmk (TeX Live from Debian)")
+                     help="also build build/report/flapsym-derivations.pdf with latexmk (TeX Live from Debian); "
+                          "with --output DIR, DIR/build/report/")
     rep.add_argument("--output", metavar="DIR",
                      help="write DIR/report/ (default: the checkout's generated/report/; required elsewhere)")
     rep.add_argument("--no-cache", action="store_true", help="derive and verify again even if no input changed")

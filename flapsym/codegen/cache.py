@@ -60,9 +60,10 @@ def cache_dir(cache: Path) -> Path:
     return cache / "regenerate"
 
 
-def lookup(cache: Path, key: str) -> Path | None:
-    """The cached tree for key, if every file still has the bytes its manifest records; otherwise the entry
-    is removed (with a line on stderr) and None returned, so the tree is derived afresh."""
+def lookup(cache: Path, key: str, repair: bool = True) -> Path | None:
+    """The cached tree for key, if every file still has the bytes its manifest records; otherwise None
+    (with a line on stderr), so the tree is derived afresh, and the entry is removed unless `repair` is
+    False (a run that writes nothing of the cache leaves it to the next one that does)."""
     slot = cache_dir(cache) / key
     if not slot.is_dir():
         return None
@@ -70,7 +71,8 @@ def lookup(cache: Path, key: str) -> Path | None:
     if problem is None:
         return slot / "tree"
     print(f"flapsym: cached tree {key[:12]} failed its manifest ({problem}); deriving afresh", file=sys.stderr)
-    shutil.rmtree(slot, ignore_errors=True)
+    if repair:
+        shutil.rmtree(slot, ignore_errors=True)
     return None
 
 

@@ -78,20 +78,26 @@ def current_umask() -> int:
     return mask
 
 
+def _take(handle, mode: int) -> None:
+    """flock(handle, mode), saying who holds the lock when it has to wait for them."""
+    try:
+        fcntl.flock(handle, mode | fcntl.LOCK_NB)
+    except BlockingIOError:
+        handle.seek(0)
+        holder = handle.read().strip()  # a writer's name; a run that writes nothing leaves none
+        who = (f"{holder} is writing with this cache" if holder
+               else "another run (a --check or a report) holds this cache")
+        print(f"flapsym: {who}; waiting for it to finish", file=sys.stderr, flush=True)
+        fcntl.flock(handle, mode)
+
+
 @contextlib.contextmanager
 def locked(lock_dir: Path, what: str = "flapsym regenerate") -> Iterator[None]:
     """Hold an advisory lock on the cache directory for the whole run; a second run sharing that cache
     says that it waits, then waits for the first to finish (the lock dies with its process)."""
     lock_dir.mkdir(parents=True, exist_ok=True)
     with open(lock_dir / "lock", "a+") as handle:
-        try:
-            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            handle.seek(0)
-            holder = handle.read().strip() or "another process"
-            print(f"flapsym: {holder} is writing with this cache; waiting for it to finish",
-                  file=sys.stderr, flush=True)
-            fcntl.flock(handle, fcntl.LOCK_EX)
+        _take(handle, fcntl.LOCK_EX)
         handle.seek(0)
         handle.truncate()
         handle.write(f"{what} (pid {os.getpid()})")
@@ -102,6 +108,21 @@ def locked(lock_dir: Path, what: str = "flapsym regenerate") -> Iterator[None]:
             handle.seek(0)
             handle.truncate()
             fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+@contextlib.contextmanager
+def held(lock_dir: Path, shared: bool) -> Iterator[None]:
+    """The same lock for a run that writes nothing of the cache: the lock file opened read-only, never
+    created and never written (a --check shares it with other readers; a report, which writes only its
+    own tree, holds it alone). Without a lock file no run has written this cache: there is no one to wait for."""
+    try:
+        handle = open(lock_dir / "lock")
+    except FileNotFoundError:
+        yield
+        return
+    with handle:  # the lock is released when the file is closed
+        _take(handle, fcntl.LOCK_SH if shared else fcntl.LOCK_EX)
+        yield
 
 
 def compare_trees(fresh: Path, target: Path, label: str = "generated") -> list[str]:

@@ -1,11 +1,17 @@
 """The job `flapsym regenerate`, `regenerate --check` and `flapsym report` share: load the vehicle files,
 derive and verify (or take the cached tree whose inputs hash alike, or for some emitters only the
-catalogues cached with it), emit into a new tree beside the target, then compare it with the target (--check) or install it atomically (the whole tree, or only the
-emitters' own subdirectories when the job runs some of them). The command line only parses and prints.
+catalogues cached with it), emit into a new tree, then compare it with the target (--check) or install it
+atomically (the whole tree, or only the emitters' own subdirectories when the job runs some of them).
+The command line only parses and prints.
+
+What each writes: a regenerate, the target (its new tree made beside it, for the swap) and the cache; a
+--check, nothing (its tree is made in the system's temporary directory), unless asked to keep what it
+derived in the cache; a job of some emitters, only below the target.
 """
 from __future__ import annotations
 
 import shutil
+import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
@@ -35,6 +41,7 @@ def summary(cats) -> dict:
 
 
 def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = False,
+        fill_cache: bool | None = None,
         cache_root: Path | None = None, label: str = "generated", only: tuple[str, ...] | None = None,
         given: dict[str, Any] | None = None, papers: list[str] | None = None,
         progress: Callable[[str], None] | None = None) -> Outcome:
@@ -42,10 +49,12 @@ def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = 
     model's own; `cache_root` None derives without the cache. `only` runs just those emitters (their
     needs from `given`) and installs just their subdirectories, from the catalogues cached with the whole
     tree when there are some (the cache stores whole trees only).
-    `papers` derives only those models (a tree of theirs alone, with their vehicle files)."""
+    `papers` derives only those models (a tree of theirs alone, with their vehicle files).
+    `fill_cache` stores a derivation of the whole tree in the cache (default: unless `check`)."""
     progress = progress or (lambda message: None)
     out = Outcome()
-    recover(target)
+    if not check:  # a check reports an interrupted swap's tree as it finds it; the next regenerate recovers it
+        recover(target)
     files = list(vehicle_files) if vehicle_files else default_files()
     try:
         vehicles = load_all(files)
@@ -55,9 +64,10 @@ def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = 
         vehicles = {k: v for k, v in vehicles.items() if v.paper in papers}
         files = [f for f in files if f.stem in vehicles]
     use_cache = cache_root is not None
+    writes_cache = use_cache and only is None and (not check if fill_cache is None else fill_cache)
     options = {"vehicles": [f.name for f in files], **({"papers": sorted(papers)} if papers else {})}
     key = cache.input_key(files, options) if use_cache else None
-    cached = cache.lookup(cache_root, key) if use_cache else None
+    cached = cache.lookup(cache_root, key, repair=writes_cache) if use_cache else None
     out.cache = "off" if not use_cache else ("hit" if cached is not None else "miss")
     out.key = key
 
@@ -95,7 +105,7 @@ def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = 
         pipeline.check_verified(ctx)
     except pipeline.VerificationFailed as exc:
         return Outcome(status="verification_failed", cache=out.cache, papers=out.papers, error=str(exc))
-    store = (lambda tree: cache.store(cache_root, key, tree, cats)) if use_cache and cached is None else None
+    store = (lambda tree: cache.store(cache_root, key, tree, cats)) if writes_cache and cached is None else None
     try:
         if not check and only is None:
             pipeline.regenerate(target, ctx, progress=progress, on_generated=store)
@@ -108,10 +118,14 @@ def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = 
 
 def _partial(out: Outcome, target: Path, ctx, check: bool, only, given, store, compare, label: str, progress) -> None:
     """--check (the whole tree or only some emitters'), or an install of only some emitters' parts."""
-    tmp = new_tree(target)
+    if check:
+        tmp = Path(tempfile.mkdtemp(prefix="flapsym-check-"))
+    else:  # built inside the target, whose subdirectories its parts replace (a rename on one file system)
+        target.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=".parts-new-", dir=target))
     try:
         written = pipeline.generate_into(tmp, ctx, progress=progress, only=only, given=given)
-        if store is not None and only is None:
+        if store is not None:
             store(tmp)
         if check:
             out.problems = compare(tmp) if only is None else [

@@ -5,7 +5,10 @@ from __future__ import annotations
 
 import json
 import subprocess
+import sys
 import time
+
+import pytest
 
 from project_copy import copy_project, stubbed_cli, tree_files
 
@@ -45,3 +48,59 @@ def test_two_runs_at_once_take_turns(tmp_path):
     assert not list(proj.glob(".generated-*"))
     slots = list((proj / ".flapsym-cache" / "regenerate").iterdir())
     assert slots and all(cache.lookup(proj / ".flapsym-cache", slot.name) for slot in slots)  # each matches its manifest
+
+
+# A process that takes the lock as `mode` says (locked: a writer; shared/alone: held) and holds it until
+# the file `release` exists: the lock's sides, without a run of the CLI.
+HOLDER = """
+import os, sys, time
+from pathlib import Path
+from flapsym.codegen.generated_tree import held, locked
+mode, cache_dir, release = sys.argv[1:]
+lock = locked(Path(cache_dir)) if mode == "locked" else held(Path(cache_dir), shared=mode == "shared")
+with lock:
+    print("holding", flush=True)
+    while not os.path.exists(release):
+        time.sleep(0.02)
+"""
+
+
+def _hold(mode: str, cache_dir, release) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-c", HOLDER, mode, str(cache_dir), str(release)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+@pytest.mark.parametrize("first, second, said", [
+    ("shared", "shared", None),  # two checks read at once
+    ("shared", "locked", "another run (a --check or a report) holds this cache; waiting"),
+    ("alone", "shared", "another run (a --check or a report) holds this cache; waiting"),
+    ("locked", "shared", "is writing with this cache; waiting"),
+])
+def test_a_run_that_writes_nothing_takes_turns_with_a_writer(tmp_path, first, second, said):
+    """held() (a --check shared, a report alone) against locked() (a writer): who waits, and what it says;
+    held() neither creates nor writes the lock file."""
+    cache_dir = tmp_path / "cache"
+    cache_dir.mkdir()
+    (cache_dir / "lock").touch()
+    lock_time = (cache_dir / "lock").stat().st_mtime_ns
+    holding = _hold(first, cache_dir, tmp_path / "release-first")
+    assert holding.stdout.readline() == "holding\n"
+    other = _hold(second, cache_dir, tmp_path / "release-second")
+    (tmp_path / "release-second").touch()  # the second lets go as soon as it holds
+    if said is None:
+        assert other.wait(timeout=60) == 0 and "waiting" not in other.stderr.read()
+    else:
+        assert said in other.stderr.readline()
+        assert other.poll() is None  # still waiting
+    (tmp_path / "release-first").touch()
+    assert holding.wait(timeout=60) == 0 and other.wait(timeout=60) == 0
+    if "locked" not in (first, second):
+        assert (cache_dir / "lock").stat().st_mtime_ns == lock_time
+
+
+def test_held_without_a_lock_file_creates_none(tmp_path):
+    from flapsym.codegen.generated_tree import held
+
+    with held(tmp_path / "cache", shared=True):
+        pass
+    assert not (tmp_path / "cache").exists()
