@@ -248,7 +248,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="with --check: keep what it derived in the cache, for the next run (make test does)")
     r.add_argument("--no-cache", action="store_true", help="derive everything again even if no input changed")
     r.add_argument("--vehicle", action="append", metavar="FILE",
-                   help=f"vehicle file to use instead of the shipped {locations.shown(locations.VEHICLES)}/*.toml (repeatable)")
+                   help=f"vehicle file to use instead of the shipped `{locations.shown(locations.VEHICLES)}/*.toml` (repeatable)")
     r.add_argument("--paper", action="append", choices=models.names(), metavar="MODEL",
                    help="derive only this model (repeatable; one of " + ", ".join(models.names()) + "): a tree of its "
                         "files alone, e.g. a model of your own's, with --output DIR")
