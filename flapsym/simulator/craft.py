@@ -73,7 +73,7 @@ class Craft:
 
     @property
     def shared_inputs(self) -> tuple[int, ...]:
-        """Inputs that are not a wing's wingbeat parameter: set at every start."""
+        """Inputs that are not a wing's wingbeat parameter, set at every start."""
         return self.flight.shared_inputs
 
     @property

@@ -69,7 +69,7 @@ def allocation_map(craft: Craft) -> np.ndarray:
 def controllable_subspace(A: np.ndarray, B: np.ndarray) -> tuple[int, np.ndarray, np.ndarray]:
     """(rank, orthonormal basis of the controllable subspace, of its complement) from the SVD of the
     controllability matrix [B, AB, ..., A^(n-1) B]; a singular value below 1e-9 of the largest is zero.
-    Columns are scaled first (A^k B grows like |A|^k)."""
+    Columns are scaled first (A^k B grows like the k-th power of the norm of A)."""
     n = A.shape[0]
     blocks = [np.linalg.matrix_power(A, k) @ B for k in range(n)]
     C = np.hstack([b / max(np.linalg.norm(b), 1e-300) for b in blocks])

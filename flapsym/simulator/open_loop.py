@@ -7,6 +7,7 @@ keeps its shape in the wing phase and its size.
 
 What averaging predicts (derived). Write the instantaneous dynamics as x' = fbar(x) + ftilde(x, t/T), the
 zero-mean part ftilde forcing only the velocity and rate rows, with a size independent of T.
+
 - Oscillation about the path: within a wingbeat, v and omega gain the integral of ftilde over part of
   a period, O(T): order 1. p and q integrate that O(T) oscillation once more: O(T^2), order 2.
 - Drift of the path (the deviation at the wingbeat starts, where the oscillation has come back): the
