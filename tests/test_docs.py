@@ -1,6 +1,9 @@
-"""The API reference builds from the docstrings with warnings as errors, and its examples run."""
+"""The reference builds from the docstrings, the argument parser and the generated headers with warnings as
+errors, its examples run, and its generated pages are whole: every C declaration, every option."""
 from __future__ import annotations
 
+import argparse
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -8,13 +11,59 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
+HEADERS = ROOT / "generated" / "c" / "include" / "flapsym"
 
 
-@pytest.mark.parametrize("builder", ["html", "doctest"])
-def test_docs_build_without_warnings(builder, tmp_path):
-    result = subprocess.run([sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", builder,
-                             str(ROOT / "docs"), str(tmp_path / builder)], capture_output=True, text=True)
+def sphinx(builder: str, out: Path) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", builder,
+                           str(ROOT / "docs"), str(out)], capture_output=True, text=True)
+
+
+@pytest.fixture(scope="module")
+def html(tmp_path_factory) -> Path:
+    """The HTML reference, built once for the tests that read it."""
+    out = tmp_path_factory.mktemp("docs") / "html"
+    result = sphinx("html", out)
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    return out
+
+
+def test_the_html_builds_without_warnings(html):
+    assert {"index.html", "conventions.html", "cli.html", "api.html", "simulator.html", "c_library.html"} <= {
+        p.name for p in html.glob("*.html")}
+
+
+def test_the_examples_run(tmp_path):
+    result = sphinx("doctest", tmp_path / "doctest")
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+
+
+def test_the_c_page_declares_everything_the_headers_do(html):
+    """Read apart from the docs' own reader: each function and constant a header declares, each struct type
+    and each macro (but the include guards, and real.h's, one set per precision, which its comment covers)
+    has its entry on the C library page."""
+    declared = set()
+    for path in HEADERS.glob("*.h"):
+        text = re.sub(r"/\*.*?\*/", "", path.read_text(), flags=re.S)
+        declared |= set(re.findall(r"^\w[\w\s*]*?\b(flapsym_\w+)\(", text, re.M))  # functions
+        declared |= set(re.findall(r"^extern const \w+ (\w+)", text, re.M))
+        declared |= set(re.findall(r"^} (\w+);", text, re.M))
+        if path.name != "real.h":
+            declared |= set(re.findall(r"^#define (\w+)", text, re.M)) - {f"FLAPSYM_{path.stem.upper()}_H"}
+    assert len(declared) > 60, sorted(declared)
+    page = (html / "c_library.html").read_text()
+    assert sorted(n for n in declared if f'id="c.{n}"' not in page) == []
+
+
+def test_the_cli_page_has_every_option(html):
+    from flapsym.cli.main import build_parser
+
+    subcommands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    page = (html / "cli.html").read_text()
+    missing = [f"{name} {option}" for name, parser in subcommands.choices.items()
+               for action in parser._actions for option in action.option_strings
+               if option not in ("-h", "--help") and option not in page]
+    assert missing == [] and all(f'id="flapsym-{name}"' in page for name in subcommands.choices)  # its section
 
 
 def test_the_readmes_python_session_runs_as_shown():
