@@ -9,6 +9,7 @@ transformed start: the flapping start less the first-order averaging's near-iden
 
 What averaging predicts (derived). Write the instantaneous dynamics as x' = fbar(x) + ftilde(x, t/T), the
 zero-mean part ftilde forcing only the velocity and rate rows, with a size independent of T.
+
 - Oscillation about the path: within a wingbeat, v and omega gain the integral of ftilde over part of
   a period, O(T): order 1. p and q integrate that O(T) oscillation once more: O(T^2), order 2.
 - Drift of the path (the deviation at the wingbeat starts, where the oscillation has come back): the
