@@ -16,10 +16,10 @@ For every hovering vehicle, at its periodic orbit (simulator/floquet.py), in one
   (target: central differences / sensitivities >= 10);
 - `flapsym stability --paper P --quiet` run as a process (target: under a minute).
 
-Results go to BENCHMARKS.md under "## Floquet: the monodromy matrix by sensitivities" (the section is
-replaced, the rest kept).
+The section is printed; with --write it replaces "## Floquet: the monodromy matrix by sensitivities" in
+BENCHMARKS.md (the rest kept).
 
-    .venv/bin/python benchmarks/floquet.py [--json FILE] [--no-write] [--rounds N]
+    .venv/bin/python benchmarks/floquet.py [--write] [--json FILE] [--rounds N]
 """
 from __future__ import annotations
 
@@ -120,15 +120,18 @@ def section(results: list[dict], rounds: int) -> str:
     return "\n".join(lines) + "\n"
 
 
+def parser():
+    return timing_parser(__doc__.splitlines()[0], rounds=3, runs=1)
+
+
 def main() -> None:
-    parser = timing_parser(__doc__.splitlines()[0], rounds=3, runs=1)
-    args = parser.parse_args()
+    args = parser().parse_args()
     results = [measure(p, args.rounds) for p in flying() if model(p).flight.hovers]
     for r in results:
         print(json.dumps(r))
     if args.json:
         args.json.write_text(json.dumps(results, indent=2) + "\n")
-    publish(section(results, args.rounds), args.no_write)
+    publish(section(results, args.rounds), args.write)
 
 
 if __name__ == "__main__":

@@ -129,7 +129,7 @@ SWITCHED_WINGBEATS = 2000  # iterations of the switched linearisation (its growt
 def switched_growth(craft: Craft, m: WingbeatMap, xi, J: dict, scales, seed: int = 28) -> float:
     """The growth per wingbeat of the linearised loop about the orbit when its starts coincide there: each
     wingbeat the perturbation v is mapped by the monodromy matrix of the order its starts come in (the
-    starts' first-order times along v), the mean of log |v| (in the state's scales) over the second half
+    starts' first-order times along v), the mean of log norm(v) (in the state's scales) over the second half
     of SWITCHED_WINGBEATS, from a few random v (the largest). With one order, the spectral radius."""
     n = len(xi)
     times = event_times(craft, m, xi)

@@ -55,8 +55,8 @@ PREDICTED = {"position": (1, 1, 2, 2), "velocity": (1, 1, 1, 2), "attitude": (1,
 
 
 def attitude_angle(q: np.ndarray, qbar: np.ndarray) -> np.ndarray:
-    """The rotation angle between the attitudes q and qbar (rows of quaternions), rad: 2 atan2(|vec|,
-    |scalar|) of qbar* q, exact for small angles too (an arccos of the scalar part alone bottoms out
+    """The rotation angle between the attitudes q and qbar (rows of quaternions), rad: 2 atan2(norm(vec),
+    abs(scalar)) of qbar* q, exact for small angles too (an arccos of the scalar part alone bottoms out
     near 2e-8 rad, above the transformed start's deviations of a vehicle close to its average)."""
     sine = np.linalg.norm(rotation_vectors(qbar, q), axis=-1) / 2
     return 2 * np.arctan2(sine, np.abs(np.sum(q * qbar, axis=-1)))

@@ -4,10 +4,10 @@ forward sensitivities, interval by interval between kinks.
 
 The map is the hover scenario's loop exactly (flights.Flight: the estimate from the starting wing's last
 wingbeat mean carried half a wingbeat on, the integral by forward Euler, the inputs through the
-allocation), its state taken just after the cycle's last update:
-  e (12, the error state), z (3, the integral), the last estimate's position error (3, the next Euler
-  step's), u (the wing inputs), and with several wing clocks, per clock its wingbeat origin relative to
-  now (1) and the integral of x over its wingbeat so far (13).
+allocation), its state taken just after the cycle's last update: e (12, the error state), z (3, the
+integral), the last estimate's position error (3, the next Euler step's), u (the wing inputs), and with
+several wing clocks, per clock its wingbeat origin relative to now (1) and the integral of x over its
+wingbeat so far (13).
 Its event order is fixed: the wings' starts are taken in `order`, at their own times. Where two starts
 coincide (doman2009's wings on the symmetric orbit), the loop meets them in the order the perturbation
 sets: the map is smooth on either side, not across (floquet.py switches between the orders as the loop
