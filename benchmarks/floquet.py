@@ -38,21 +38,12 @@ from flapsym.runtime import vehicle_files  # noqa: E402
 from flapsym.runtime.models import flying, model  # noqa: E402
 from flapsym.simulator import floquet, hover  # noqa: E402
 from flapsym.simulator.craft import craft  # noqa: E402
+from flapsym.simulator.stability import best_of as best  # noqa: E402
 from flapsym.simulator.wingbeat_map import WingbeatMap  # noqa: E402
 
 TOLERANCES = (1e-10, 1e-11, 1e-12)  # the peer's
 LOOSER = (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)  # ours, loosest first, for the same accuracy as the peer's
 REFERENCE_TOLERANCE = 1e-13
-
-
-def best(f, rounds: int):
-    out = f()
-    times = []
-    for _ in range(rounds):
-        t = time.perf_counter()
-        out = f()
-        times.append(time.perf_counter() - t)
-    return min(times), out
 
 
 def error(J, ref) -> float:

@@ -78,19 +78,29 @@ def add_parser(sub) -> None:
     s.set_defaults(func=cmd_simulate)
 
 
-def cmd_simulate(args) -> int:
+def vehicle_of(args, command: str):
+    """The vehicle file of --vehicle (the model's own by default) and its path, or None having said why
+    (unreadable, or another model's) on stderr."""
     from flapsym.runtime.vehicle_files import VehicleError, load
-    from flapsym.simulator.craft import FlightError, craft
 
     path = Path(args.vehicle) if args.vehicle else models.model(args.paper).default_vehicle
     try:
         vehicle = load(path)
     except VehicleError as exc:
-        print(f"flapsym simulate: {exc}", file=sys.stderr)
-        return 2
+        print(f"flapsym {command}: {exc}", file=sys.stderr)
+        return None, path
     if vehicle.paper != args.paper:
-        print(f"flapsym simulate: {path}: key 'paper' is {vehicle.paper!r}, but --paper is {args.paper!r}",
+        print(f"flapsym {command}: {path}: key 'paper' is {vehicle.paper!r}, but --paper is {args.paper!r}",
               file=sys.stderr)
+        return None, path
+    return vehicle, path
+
+
+def cmd_simulate(args) -> int:
+    from flapsym.simulator.craft import FlightError, craft
+
+    vehicle, _ = vehicle_of(args, "simulate")
+    if vehicle is None:
         return 2
     started = time.perf_counter()
     try:

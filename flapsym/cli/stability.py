@@ -62,18 +62,13 @@ def add_parser(sub) -> None:
 
 
 def cmd_stability(args) -> int:
-    from flapsym.runtime.vehicle_files import VehicleError, load
     from flapsym.simulator.craft import FlightError, craft
     from flapsym.simulator.stability import StabilityError, analyse, check_period
 
-    path = Path(args.vehicle) if args.vehicle else models.model(args.paper).default_vehicle
-    try:
-        vehicle = load(path)
-    except VehicleError as exc:
-        print(f"flapsym stability: {exc}", file=sys.stderr)
-        return 2
-    if vehicle.paper != args.paper:
-        print(f"flapsym stability: {path}: key 'paper' is {vehicle.paper!r}, but --paper is {args.paper!r}", file=sys.stderr)
+    from .simulate import vehicle_of
+
+    vehicle, path = vehicle_of(args, "stability")
+    if vehicle is None:
         return 2
     if args.functions and not Path(args.functions).is_dir():
         print(f"flapsym stability: --functions {args.functions}: no such directory", file=sys.stderr)

@@ -94,6 +94,18 @@ def analyse(craft: Craft, factors=FACTORS, largest_factor: float = 16.0, confirm
             "frontier": frontiers, "confirming_flights": flights, "jacobian_cost": jacobian_cost(craft, d)}
 
 
+def best_of(f, repeats: int):
+    """(the least seconds of `repeats` calls of f, after one untimed call that builds what it needs, and
+    f's last result)."""
+    out = f()
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        out = f()
+        times.append(time.perf_counter() - t)
+    return min(times), out
+
+
 def jacobian_cost(craft: Craft, d, repeats: int = 3) -> dict:
     """Seconds for the monodromy matrix by forward sensitivities and by central differences of the same
     map at the orbit (the best of `repeats`, after one untimed call that builds each), and the largest
@@ -105,17 +117,7 @@ def jacobian_cost(craft: Craft, d, repeats: int = 3) -> dict:
     o = floquet.periodic_orbit(craft, gain)
     m = WingbeatMap(craft, gain, order)
     base = m.nudged(o.state)
-
-    def best(f):
-        f()
-        times = []
-        for _ in range(repeats):
-            t = time.perf_counter()
-            out = f()
-            times.append(time.perf_counter() - t)
-        return min(times), out
-
-    t_sens, J = best(lambda: m.jacobian(o.state))
-    t_cd, Jc = best(lambda: m.central_differences(base))
+    t_sens, J = best_of(lambda: m.jacobian(o.state), repeats)
+    t_cd, Jc = best_of(lambda: m.central_differences(base), repeats)
     return {"sensitivities_s": t_sens, "central_differences_s": t_cd, "ratio": t_cd / t_sens,
             "state_size": len(o.state), "largest_difference": float(np.max(np.abs(J - Jc)) / np.max(np.abs(J)))}
