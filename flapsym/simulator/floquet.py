@@ -249,12 +249,12 @@ def sampled_lqr(craft: Craft, design) -> np.ndarray:
     return np.linalg.solve(Rd + Gamma.T @ P @ Gamma, Gamma.T @ P @ Phi + Nd.T)
 
 
-def frontier(craft: Craft, design, gain_kind: str, largest_factor: float = 64.0, samples: int = 8) -> dict:
+def frontier(craft: Craft, design, gain_kind: str, largest_factor: float = 64.0) -> dict:
     """The spectral radius against the wingbeat period from the vehicle's T (force constants scaled with
     T^2: the averaged wrench fixed) up to where it reaches 1, for one gain kind of _gains: the radius on
-    a geometric grid of factors, then the crossing by the secant method on log(radius) between the last
-    factor below 1 and the first above. No crossing below `largest_factor`: reported as such."""
-    grid = [1.0]
+    a geometric grid of factors (four a doubling), then the crossing by the secant method on log(radius)
+    between the last factor below 1 and the first above. No crossing below `largest_factor`: reported as
+    such."""
     curve, starts = [], None
     below = above = None
     k = 1.0
@@ -271,8 +271,7 @@ def frontier(craft: Craft, design, gain_kind: str, largest_factor: float = 64.0,
             above = (k, r, starts)
             break
         below = (k, r, starts)
-        k *= 2 ** 0.5
-        grid.append(k)
+        k *= 2 ** 0.25
     result = {"gain": gain_kind, "curve": curve, "largest_factor": largest_factor}
     if above is None or above[1] is None or below is None:
         result["frontier"] = None

@@ -106,6 +106,17 @@ def best_of(f, repeats: int):
     return min(times), out
 
 
+def figure_data(craft: Craft, largest_factor: float = 8.0) -> dict:
+    """What the two figures draw (stability_plots.py), for the report: the orbit's multipliers by event
+    order beside exp(T lambda), and both gains' frontier curves; no flights, no fits, no timings."""
+    d = lqr(craft)
+    o = floquet.periodic_orbit(craft, floquet.Gain(d.K, d.M))
+    return {"paper": craft.paper, "vehicle": craft.name, "period_s": craft.period,
+            "orbit": {"by_order": [{"order": list(k), "multipliers": _complex(mu)} for k, mu in o.multipliers.items()]},
+            "against_averaging": {"runs": [{"predicted": _complex(floquet.averaged_multipliers(craft, d.poles))}]},
+            "frontier": {kind: floquet.frontier(craft, d, kind, largest_factor) for kind in ("fixed", "redesigned")}}
+
+
 def jacobian_cost(craft: Craft, d, repeats: int = 3) -> dict:
     """Seconds for the monodromy matrix by forward sensitivities and by central differences of the same
     map at the orbit (the best of `repeats`, after one untimed call that builds each), and the largest

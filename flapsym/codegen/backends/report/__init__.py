@@ -20,15 +20,18 @@ SUBDIR = "report"
 def emit(out: Path, ctx: Context, casadi: Path) -> Path:
     """The report below out/report/, its flight figures flown on the CasADi functions in the directory
     `casadi` (none for a model whose flight functions are not there), and the hovering vehicles'
-    generated controllers (their designs: derivation/hover_control.py)."""
+    generated controllers (their designs: derivation/hover_control.py), and the Floquet stability of
+    their hover loops (stability_figures.py)."""
     from flapsym.derivation.hover_control import designs
 
     from .flight_figures import section
+    from .stability_figures import section as stability_section
 
     functions = casadi
     root = out / SUBDIR
     figures = {paper: figures_for(paper, root, ctx.vehicles) for paper in sorted(ctx.catalogues)}
     flights = [s for s in (section(paper, root, ctx.vehicles, functions) for paper in sorted(ctx.catalogues)) if s]
+    stability = [s for s in (stability_section(paper, root, ctx.vehicles, functions) for paper in sorted(ctx.catalogues)) if s]
     write_text(root / f"{document.TEMPLATE.removesuffix('.j2')}",
-               document.render(ctx.catalogues, figures, flights, designs(ctx.vehicles)))
+               document.render(ctx.catalogues, figures, flights, designs(ctx.vehicles), stability))
     return root

@@ -245,7 +245,8 @@ def flight_view(section) -> dict:
             "figures": section.figures}
 
 
-def render(catalogues: dict[str, Catalogue], figures: dict[str, list[ReportFigure]], flights=(), controllers=()) -> str:
+def render(catalogues: dict[str, Catalogue], figures: dict[str, list[ReportFigure]], flights=(), controllers=(),
+           stability=()) -> str:
     """The whole .tex of the report: papers in id order, each with its figures and entries; then the
     flight section, a part per paper in `flights` (none: no section); then the generated hover
     controllers (c.hover_controller.HoverController, by vehicle)."""
@@ -258,6 +259,8 @@ def render(catalogues: dict[str, Catalogue], figures: dict[str, list[ReportFigur
         errata=errata,
         flights=[flight_view(f) for f in sorted(flights, key=lambda f: f.paper)],
         controllers=[controller_view(c) for c in sorted(controllers, key=lambda c: c.key)],
+        stability=[{"id": typewriter(s.paper), "key": label("stability", s.paper), "figures": s.figures}
+                   for s in sorted(stability, key=lambda s: s.paper)],
         verdicts=[(escape(v), VERDICT_COLOURS[v], escape(m)) for v, m in VERDICT_MEANINGS.items()],
         tolerance=number(QUADRATURE_TOLERANCE),
         paper_ids=", ".join(r"\texttt{%s}" % typewriter(p) for p in sorted(catalogues)),

@@ -1,0 +1,46 @@
+"""The report's stability section: per paper that hovers, the Floquet multipliers of the flapping hover
+loop beside the averaged design's exp(T lambda), and the growth per wingbeat against the wingbeat period
+for the fixed and the redesigned gain (simulator/stability.py, drawn by simulator/stability_plots.py on
+the report's coarse grid). The text says what is computed and what averaging predicts, never a measured
+number: the frontier's digits are `flapsym stability`'s (--json), another machine's last bits differ.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from .figures import ReportFigure, first_vehicle
+from .flight_figures import has_functions
+
+LARGEST_FACTOR = 8.0  # the frontier searched up to 8 T (the shipped vehicles' are below 3 T)
+
+
+@dataclass(frozen=True)
+class StabilitySection:
+    paper: str
+    vehicle: str
+    figures: list[ReportFigure]
+
+
+def section(paper: str, out_dir: Path, vehicles: dict | None, functions: Path) -> StabilitySection | None:
+    """The paper's part, its two PDFs below out_dir/figures; None without its flight functions."""
+    if not has_functions(paper, functions):
+        return None
+    from flapsym.simulator.craft import craft
+    from flapsym.simulator.stability import figure_data
+    from flapsym.simulator.stability_plots import report_pdfs
+
+    vehicle = first_vehicle(paper, vehicles)
+    c = craft(paper, vehicle, functions)
+    paths = report_pdfs(out_dir / "figures", figure_data(c, LARGEST_FACTOR))
+    name = r"\texttt{%s}, the %s vehicle" % (paper, vehicle.name)
+    captions = (
+        name + r": the Floquet multipliers of the flapping hover loop at its wingbeat period $T$ (one set per "
+        r"order in which coinciding wing starts are taken), beside $e^{T\lambda}$ of the averaged closed "
+        r"loop's poles; the unit circle is the stability boundary.",
+        name + r": the growth per wingbeat of the flapping hover loop against the wingbeat period (force "
+        r"constants scaled with $T^2$, the averaged wrench fixed), with the averaged design's gain held "
+        r"fixed and with a gain redesigned for each period; where it crosses 1 the averaged design no "
+        r"longer hovers.")
+    return StabilitySection(paper, vehicle.name, [ReportFigure(f"figures/{p.name}", cap, r"0.7\linewidth")
+                                                  for p, cap in zip(paths, captions)])
