@@ -133,7 +133,8 @@ def _print(r: dict) -> None:
             print(f"  gain {kind}: the radius reaches 1 at {edge['factor']:.4g} T = {edge['period_s'] * 1e3:.4g} ms "
                   f"({edge['frequency_hz']:.4g} Hz)")
     for fl in r["confirming_flights"]:
-        verdict = "converges" if fl["converges"] else "diverges"
+        verdict = ("converges" if fl["converges"] else f"diverges ({fl['diverged']})" if fl.get("diverged")
+                   else "does not settle onto the orbit")
         growth = f", successive starts' difference x{fl['growth_per_wingbeat']:.4f} a wingbeat" if fl.get("growth_per_wingbeat") else ""
         print(f"  flown at {fl['factor']:.4g} T with the fixed gain: {verdict}{growth}")
     j = r["jacobian_cost"]

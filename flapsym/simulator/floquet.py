@@ -5,7 +5,8 @@ The periodic orbit is the fixed point of the wingbeat map (wingbeat_map.py), fou
 from the averaged equilibrium; the monodromy matrix is the map's Jacobian there (CVODES's forward
 sensitivities). With several wing clocks whose starts coincide on the orbit, the map is smooth on either
 side of the coincidence but not across (which wing's update comes first sets the other's estimate): both
-orders are analysed and the spectral radius is the larger.
+orders' monodromy matrices are computed, and the loop's growth per wingbeat is that of the linearised
+loop switching between them as the starts' times say (switched_growth).
 
 What averaging predicts (derived). In the near-identity coordinates y = x - T W(x, t / T) the flapping
 loop's wingbeat map is, to second order, that of the averaged model sampled once per wingbeat; the
@@ -14,7 +15,11 @@ and the integral's forward Euler step is O(T^2) per wingbeat, so the map is y ->
 with A_cl the averaged closed loop (A - B K with the integral). Its multipliers are 1 + T lambda_i +
 O(T^2), and exp(T lambda_i) is too: they differ by O(T^2) (PREDICTED_ORDER). The map's other entries
 (the last estimate, the inputs, another clock's window) are copies of what the loop computes from the
-last wingbeat: their multipliers are O(T) small, and the averaged design says nothing of them.
+last wingbeat: their multipliers are O(T) small, and the averaged design says nothing of them. One is
+not: with two clocks, their relative phase is a slow mode of its own (measured 1 - 18 T on doman2009's
+vehicle), and where its rate lies next to averaged poles (doman2009's -17.7/s pair) the modes mix and
+those multipliers' difference falls like T^1.2-1.4 only (measured over T/4..T/32): the predicted order
+holds for the single clock (schenato2003: 2.16 over T/4..T/16), not there.
 """
 from __future__ import annotations
 
@@ -155,21 +160,11 @@ def averaged_multipliers(craft: Craft, poles) -> np.ndarray:
     return np.exp(craft.period * np.asarray(poles, complex))
 
 
-def averaged_modes(monodromy: np.ndarray, scales: np.ndarray, phases: list) -> np.ndarray:
-    """The multipliers less the modes of the other clocks' phases (the entries `phases`), which the
-    averaged model does not see: per phase entry, the mode whose eigenvector (in units of the state's
-    scales) leans most on it (the clocks' phases relative to the last start: one fewer than the clocks)."""
-    mu, vectors = np.linalg.eig(monodromy)
-    v = np.abs(vectors) / np.asarray(scales)[:, None]
-    v /= np.linalg.norm(v, axis=0)
-    keep = np.ones(len(mu), bool)
-    for i in phases:
-        keep[np.argmax(np.where(keep, v[i], -1.0))] = False
-    return mu[keep]
-
-
 def matched(multipliers, predicted) -> np.ndarray:
-    """For each predicted multiplier, the map's multiplier paired with it (a least-distance assignment)."""
+    """For each predicted multiplier, the map's multiplier paired with it (a least-distance assignment over
+    all of the map's: the loop's own modes, which the averaged model has not, are left unpaired, unless one
+    lies nearer a prediction than the averaged mode it stands for, as doman2009's wings' relative phase
+    does beside its -17.7/s poles at T/8 and below)."""
     cost = np.abs(np.asarray(predicted)[:, None] - np.asarray(multipliers)[None, :])
     rows, cols = linear_sum_assignment(cost)
     return np.asarray(multipliers)[cols[np.argsort(rows)]]
@@ -190,9 +185,7 @@ def against_averaging(craft: Craft, design, factors=FACTORS) -> dict:
         d = lqr(ck) if k != 1.0 else design
         predicted = averaged_multipliers(ck, d.poles)
         o = periodic_orbit(ck, Gain(d.K, d.M))
-        m = WingbeatMap(ck, Gain(d.K, d.M), orders(ck)[0])
-        phases = [m.layout.blocks()[f"origin_{c}"].start for c in m.layout.others][1:]
-        pairs = {order: matched(averaged_modes(Jk, o.scales, phases), predicted) for order, Jk in o.monodromies.items()}
+        pairs = {order: matched(mu, predicted) for order, mu in o.multipliers.items()}
         worst = max(float(np.max(np.abs(pair - predicted))) for pair in pairs.values())
         runs.append({"factor": k, "period_s": ck.period, "predicted": predicted, "orbit": o, "matched": pairs,
                      "largest_difference": worst})
