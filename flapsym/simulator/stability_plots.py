@@ -17,17 +17,25 @@ REPORT_BITS = 10
 SIZE = (5.0, 4.2)
 
 
+def _points(values, bits: int):
+    """(real parts, imaginary parts) of [re, im] pairs on the grid, in lexicographic order: the order an
+    eigenvalue routine returns them in is not the same everywhere (seen between two environments here)."""
+    v = np.array(values, float)
+    re, im = on_panel_grid([v[:, 0], v[:, 1]], bits)
+    order = np.lexsort((im, re))
+    return re[order], im[order]
+
+
 def multipliers(fig, result: dict, bits: int = FLIGHT_BITS) -> None:
     ax = fig.add_subplot(1, 1, 1)
     angle = np.linspace(0, 2 * np.pi, 361)
     ax.plot(np.cos(angle), np.sin(angle), color="0.7", linewidth=0.8)
     predicted = np.array(result["against_averaging"]["runs"][0]["predicted"])
     for orbit, marker in zip(result["orbit"]["by_order"], "o^"):
-        mu = np.array(orbit["multipliers"])
-        re, im = on_panel_grid([mu[:, 0], mu[:, 1]], bits)
+        re, im = _points(orbit["multipliers"], bits)
         ax.plot(re, im, marker, markersize=4, fillstyle="none",
                 label=f"flapping, starts taken in order {tuple(orbit['order'])}")
-    re, im = on_panel_grid([predicted[:, 0], predicted[:, 1]], bits)
+    re, im = _points(predicted, bits)
     ax.plot(re, im, "x", markersize=4, color="k", label=r"averaged design: $e^{T\lambda}$")
     ax.set_aspect("equal")
     ax.set_xlabel("real part")
