@@ -99,9 +99,10 @@ def vehicle_of(args, command: str):
 def cmd_simulate(args) -> int:
     from flapsym.simulator.craft import FlightError, craft
 
-    vehicle, _ = vehicle_of(args, "simulate")
+    vehicle, path = vehicle_of(args, "simulate")
     if vehicle is None:
         return 2
+    args.vehicle_stem = path.stem  # the --plots files' names
     started = time.perf_counter()
     try:
         if args.scenario == "hover" and not models.model(args.paper).flight.hovers:
@@ -165,7 +166,7 @@ def _open_loop(c, args) -> dict:
     if args.plots:
         from flapsym.simulator.plots import open_loop_plots
 
-        open_loop_plots(Path(args.plots), c, m)
+        open_loop_plots(Path(args.plots), c, m, args.vehicle_stem)
     return {
         "paper": c.paper, "vehicle": c.name, "scenario": "open-loop",
         "integrator": {"method": "CasADi CVODES (Adams) between consecutive kinks", "tolerance": TOLERANCE},
@@ -228,7 +229,7 @@ def _hover(c, args) -> dict:
     if args.plots:
         from flapsym.simulator.plots import hover_plots
 
-        hover_plots(Path(args.plots), c, args.wingbeats or 150)
+        hover_plots(Path(args.plots), c, args.wingbeats or 150, args.vehicle_stem)
     return {"paper": c.paper, "vehicle": c.name, "scenario": "hover",
             "controller": {"python": "the simulator's own (flapsym/simulator/hover.py)",
                            "generated": f"the generated C, flapsym_{_key(args)}_hover (double, the Python API)"}
@@ -280,7 +281,7 @@ def _processor(c, args) -> dict:
     if args.plots:
         from flapsym.simulator.plots import processor_plots
 
-        processor_plots(Path(args.plots), c, traces)
+        processor_plots(Path(args.plots), c, traces, args.vehicle_stem)
     return {"paper": c.paper, "vehicle": c.name, "scenario": "hover", "controller":
             f"flapsym_{key}_hover on the Cortex-M4 (QEMU mps2-an386, float, -Os) against the host (double)", **m}
 

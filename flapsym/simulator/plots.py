@@ -8,6 +8,7 @@ decimals: the integrators' last bits differ between machines, the committed PDFs
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -252,21 +253,28 @@ def draw(name: str, craft: Craft, m: dict | None = None, traces: list[HoverTrace
     return fig
 
 
-def _pngs(directory: Path, craft: Craft, names, m=None, traces=None) -> list[Path]:
+def _pngs(directory: Path, craft: Craft, names, m=None, traces=None, stem: str = "") -> list[Path]:
     directory.mkdir(parents=True, exist_ok=True)
     paths = []
     with style():
         for name in names:
-            paths.append(directory / f"{name}.png")
+            paths.append(directory / png_name(craft, stem, name))
             draw(name, craft, m, traces).savefig(paths[-1], dpi=150)
     return paths
 
 
-def processor_plots(directory: Path, craft: Craft, traces: list[HoverTrace]) -> list[Path]:
-    """hover-processor.png: the hover transient with the generated controller on the host (double) and
-    on the Cortex-M4 (float), hover_on_processor.fly's traces."""
+def png_name(craft: Craft, stem: str, name: str) -> str:
+    """<paper>-<vehicle file's stem>-<name>.png: two papers' or vehicles' runs into one directory do not
+    overwrite each other (the stem defaults to the vehicle's name, lower case)."""
+    vehicle = stem or re.sub(r"[^a-z0-9]+", "-", craft.name.lower()).strip("-")
+    return f"{craft.paper}-{vehicle}-{name}.png"
+
+
+def processor_plots(directory: Path, craft: Craft, traces: list[HoverTrace], stem: str = "") -> list[Path]:
+    """<paper>-<vehicle>-hover-processor.png: the hover transient with the generated controller on the
+    host (double) and on the Cortex-M4 (float), hover_on_processor.fly's traces."""
     directory.mkdir(parents=True, exist_ok=True)
-    path = directory / "hover-processor.png"
+    path = directory / png_name(craft, stem, "hover-processor")
     with style():
         fig = new_figure(*SIZES["hover-transient"], layout=None)
         hover_transient(fig, traces)
@@ -274,14 +282,15 @@ def processor_plots(directory: Path, craft: Craft, traces: list[HoverTrace]) -> 
     return [path]
 
 
-def open_loop_plots(directory: Path, craft: Craft, m: dict) -> list[Path]:
-    """trajectories.png: the instantaneous against the averaged model at the nominal period;
-    convergence.png: each deviation against T on log-log axes with its fitted slope, the drift from
+def open_loop_plots(directory: Path, craft: Craft, m: dict, stem: str = "") -> list[Path]:
+    """<paper>-<vehicle>-trajectories.png: the instantaneous against the averaged model at the nominal period;
+    -convergence.png: each deviation against T on log-log axes with its fitted slope, the drift from
     the common start and from the transformed one among them."""
-    return _pngs(directory, craft, ("trajectories", "convergence"), m=m)
+    return _pngs(directory, craft, ("trajectories", "convergence"), m=m, stem=stem)
 
 
-def hover_plots(directory: Path, craft: Craft, wingbeats: int = 150) -> list[Path]:
-    """hover-transient.png, hover-limit-cycle.png: the first nominal perturbation flown at T, T/2, T/4
+def hover_plots(directory: Path, craft: Craft, wingbeats: int = 150, stem: str = "") -> list[Path]:
+    """<paper>-<vehicle>-hover-transient.png, -hover-limit-cycle.png: the first nominal perturbation flown at T, T/2, T/4
     for `wingbeats` nominal wingbeats."""
-    return _pngs(directory, craft, ("hover-transient", "hover-limit-cycle"), traces=hover_traces(craft, wingbeats))
+    return _pngs(directory, craft, ("hover-transient", "hover-limit-cycle"), traces=hover_traces(craft, wingbeats),
+                 stem=stem)

@@ -303,5 +303,5 @@ def test_hover_with_the_controller_on_the_cortex_m4(tmp_path):
     figures = json.loads(out.read_text())
     assert set(figures["largest_difference"]) == {"position", "velocity", "attitude", "rate"}
     assert figures["text_bytes"] > 0 and figures["instructions_per_update"]["mean"] > 0
-    assert (tmp_path / "plots" / "hover-processor.png").stat().st_size > 10000
+    assert (tmp_path / "plots" / "schenato2003-mfi-hover-processor.png").stat().st_size > 10000
     assert "the Cortex-M4's flight against the host's" in done.stdout

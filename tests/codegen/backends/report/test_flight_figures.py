@@ -166,7 +166,8 @@ def test_simulate_plots_writes_the_same_drawings_as_png(tmp_path, capsys):
     assert cli.main(["simulate", "--paper", PAPER, "--scenario", "hover", "--wingbeats", "3", "--batch", "1",
                      "--plots", str(plots), "--quiet"]) == 0
     made = sorted(p.name for p in plots.iterdir())
-    assert made == sorted(f"{n}.png" for n in flight_figures.FIGURES)
+    stem = f"{PAPER}-{models.model(PAPER).default_vehicle.stem}"
+    assert made == sorted(f"{stem}-{n}.png" for n in flight_figures.FIGURES)
     # the same flights flown here, drawn by the drawing the report's PDFs are (plots.draw) at --plots'
     # resolution: each PNG decoded is that drawing pixel for pixel; of flights 1e-3 off, not one is
     c = craft(PAPER, load(models.model(PAPER).default_vehicle))
@@ -176,7 +177,7 @@ def test_simulate_plots_writes_the_same_drawings_as_png(tmp_path, capsys):
             for name in flight_figures.FIGURES:
                 drawn = io.BytesIO()
                 simulator_plots.draw(name, *flights).savefig(drawn, format="png", dpi=150)
-                written, rendered = _pixels(plots / f"{name}.png"), _pixels(drawn)
+                written, rendered = _pixels(plots / f"{stem}-{name}.png"), _pixels(drawn)
                 assert written.shape == rendered.shape and written.shape[0] > 300, (name, written.shape)
                 assert np.array_equal(written, rendered) == same, (name, same)
 
