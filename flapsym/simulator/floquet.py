@@ -31,6 +31,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from .craft import Craft, FlightError
+from .open_loop import fitted_order
 from .wingbeat_map import WingbeatMap
 
 PREDICTED_ORDER = 2
@@ -69,11 +70,11 @@ def orders(craft: Craft) -> list[tuple[int, ...]]:
     return list(permutations(range(len(craft.flight.wings))))
 
 
-def event_times(craft: Craft, m: WingbeatMap, xi) -> np.ndarray:
+def event_times(m: WingbeatMap, xi) -> np.ndarray:
     """Each clock's next start after the map's sampling instant, s (its origin plus its wingbeat)."""
     b = m.layout.blocks()
     u = [float(v) for v in np.asarray(xi)[b["u"]]]
-    lengths = craft.flight.wingbeats(m.p, u)
+    lengths = m.craft.flight.wingbeats(m.p, u)
     return np.array([(float(xi[b[f"origin_{c}"]][0]) if m.layout.others else 0.0) + float(lengths[c])
                      for c in range(len(lengths))])
 
@@ -98,10 +99,10 @@ def periodic_orbit(craft: Craft, gain, start: np.ndarray | None = None) -> Orbit
         start = np.zeros(m0.layout.size)
         start[blocks["u"]] = craft.u_hover
     xi = np.array(start, float)
-    scales = m0._scales(xi)
+    scales = m0.scales(xi)
     n = len(xi)
     for step in range(1, NEWTON_STEPS + 1):
-        m = maps[time_order(event_times(craft, m0, xi))]
+        m = maps[time_order(event_times(m0, xi))]
         r = m(xi) - xi
         if not np.all(np.isfinite(r)):
             raise OrbitError(f"the wingbeat map left its domain at Newton step {step} (T = {craft.period:.6g} s)")
@@ -120,7 +121,7 @@ def periodic_orbit(craft: Craft, gain, start: np.ndarray | None = None) -> Orbit
     if len(J) == 1:
         growth = float(np.abs(next(iter(mu.values()))[0]))
     else:
-        growth = switched_growth(craft, m0, xi, J, scales)
+        growth = switched_growth(m0, xi, J, scales)
     return Orbit(xi, m0.layout.names(), J, mu, growth, step, residual, scales)
 
 
@@ -131,15 +132,15 @@ def _by_modulus(mu: np.ndarray) -> np.ndarray:
 SWITCHED_WINGBEATS = 2000  # iterations of the switched linearisation (its growth's last digits settle by ~1e3)
 
 
-def switched_growth(craft: Craft, m: WingbeatMap, xi, J: dict, scales, seed: int = 28) -> float:
+def switched_growth(m: WingbeatMap, xi, J: dict, scales, seed: int = 28) -> float:
     """The growth per wingbeat of the linearised loop about the orbit when its starts coincide there: each
     wingbeat the perturbation v is mapped by the monodromy matrix of the order its starts come in (the
     starts' first-order times along v), the mean of log norm(v) (in the state's scales) over the second half
     of SWITCHED_WINGBEATS, from a few random v (the largest). With one order, the spectral radius."""
     n = len(xi)
-    times = event_times(craft, m, xi)
+    times = event_times(m, xi)
     steps = np.asarray(scales) * 1e-6
-    slopes = np.column_stack([(event_times(craft, m, xi + d) - event_times(craft, m, xi - d)) / (2 * h)
+    slopes = np.column_stack([(event_times(m, xi + d) - event_times(m, xi - d)) / (2 * h)
                               for d, h in ((np.eye(n)[j] * steps[j], steps[j]) for j in range(n))])
     rng = np.random.default_rng(seed)
     best = -np.inf
@@ -170,10 +171,6 @@ def matched(multipliers, predicted) -> np.ndarray:
     return np.asarray(multipliers)[cols[np.argsort(rows)]]
 
 
-def fitted_order(periods, values) -> float:
-    return float(np.polyfit(np.log(periods), np.log(values), 1)[0])
-
-
 def against_averaging(craft: Craft, design, factors=FACTORS) -> dict:
     """The multipliers at each period of `factors` (the averaged wrench held fixed) beside exp(T lambda),
     the largest difference per period and its fitted order."""
@@ -202,14 +199,13 @@ def radius(craft: Craft, gain, start=None) -> tuple[float, np.ndarray]:
     return o.radius, o.state
 
 
-def _gains(craft: Craft, design):
-    """The two gains of the frontier at the craft's period: the nominal design's K held fixed (the
-    allocation M is the vehicle's at that period: the averaged loop is then the same at every T), and a
-    gain redesigned for that period (the discrete-time LQR of the averaged model updated once a wingbeat)."""
+def frontier_gain(craft: Craft, design, kind: str) -> Gain:
+    """A gain of the frontier at the craft's period: "fixed", the nominal design's K (the allocation M is
+    the vehicle's at that period: the averaged loop is then the same at every T), or "redesigned", the
+    discrete-time LQR of the averaged model updated once a wingbeat."""
     from .hover import allocation_map
 
-    M = allocation_map(craft)
-    return {"fixed": Gain(design.K, M), "redesigned": Gain(sampled_lqr(craft, design), M)}
+    return Gain(design.K if kind == "fixed" else sampled_lqr(craft, design), allocation_map(craft))
 
 
 def sampled_lqr(craft: Craft, design) -> np.ndarray:
@@ -244,7 +240,7 @@ def sampled_lqr(craft: Craft, design) -> np.ndarray:
 
 def frontier(craft: Craft, design, gain_kind: str, largest_factor: float = 64.0) -> dict:
     """The spectral radius against the wingbeat period from the vehicle's T (force constants scaled with
-    T^2: the averaged wrench fixed) up to where it reaches 1, for one gain kind of _gains: the radius on
+    T^2: the averaged wrench fixed) up to where it reaches 1, for one gain kind of frontier_gain: the radius on
     a geometric grid of factors (four a doubling), then the crossing by the secant method on log(radius)
     between the last factor below 1 and the first above. No crossing below `largest_factor`: reported as
     such."""
@@ -254,7 +250,7 @@ def frontier(craft: Craft, design, gain_kind: str, largest_factor: float = 64.0)
     while k <= largest_factor:
         ck = craft.scaled(k)
         try:
-            r, starts = radius(ck, _gains(ck, design)[gain_kind], starts)
+            r, starts = radius(ck, frontier_gain(ck, design, gain_kind), starts)
         except OrbitError as exc:
             curve.append({"factor": k, "period_s": ck.period, "radius": None, "no_orbit": str(exc)})
             above = above or (k, None)
@@ -274,7 +270,8 @@ def frontier(craft: Craft, design, gain_kind: str, largest_factor: float = 64.0)
         x0, x1, y0, y1 = math.log(k0), math.log(k1), math.log(r0), math.log(r1)
         k = math.exp(x0 - y0 * (x1 - x0) / (y1 - y0))
         k = min(max(k, k0 + 0.05 * (k1 - k0)), k1 - 0.05 * (k1 - k0))
-        r, s = radius(craft.scaled(k), _gains(craft.scaled(k), design)[gain_kind], s0)
+        ck = craft.scaled(k)
+        r, s = radius(ck, frontier_gain(ck, design, gain_kind), s0)
         if r < 1.0:
             k0, r0, s0 = k, r, s
         else:
@@ -294,12 +291,10 @@ def confirm(craft: Craft, design, factor: float, wingbeats: int) -> dict:
     states approach each other (the orbit's slowest multiplier, if the loop converges to it) or part."""
     from .flights import Flight, fly_all
     from .hover import PERTURBATIONS
-
-    ck = craft.scaled(factor)
-    gains = _gains(ck, design)
     from .hover import design as lqr
 
-    d = replace(lqr(ck), K=gains["fixed"].K, M=gains["fixed"].M)
+    ck = craft.scaled(factor)
+    d = replace(lqr(ck), K=design.K)  # frontier_gain(ck, design, "fixed"): the period's own allocation
     e0 = np.asarray(PERTURBATIONS[0], float) * 0.1
     (f,) = fly_all([Flight(ck, d, e0, wingbeats)])
     est = np.array(f.estimates)

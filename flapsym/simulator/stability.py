@@ -13,6 +13,7 @@ from flapsym.runtime.points import declaration
 from . import floquet
 from .craft import Craft, FlightError
 from .hover import design as lqr
+from .open_loop import fitted_order
 
 # the orders' fit: the issue's T, T/2, T/4, and T/4 to T/16 where the fast modes' T |lambda| is small
 FACTORS = (1.0, 0.5, 0.25, 0.125, 0.0625)
@@ -70,8 +71,8 @@ def analyse(craft: Craft, factors=FACTORS, largest_factor: float = 16.0, confirm
             for r in ours["runs"]]
     periods = [r["period_s"] for r in runs]
     diffs = [r["largest_difference"] for r in runs]
-    orders = {"issue_periods": floquet.fitted_order(periods[:3], diffs[:3]),
-              "asymptotic": floquet.fitted_order(periods[-3:], diffs[-3:]), "predicted": floquet.PREDICTED_ORDER}
+    orders = {"issue_periods": fitted_order(periods[:3], diffs[:3]),
+              "asymptotic": fitted_order(periods[-3:], diffs[-3:]), "predicted": floquet.PREDICTED_ORDER}
     frontiers = {}
     for kind in ("fixed", "redesigned"):
         say(f"the frontier, gain {kind}")
@@ -91,7 +92,7 @@ def analyse(craft: Craft, factors=FACTORS, largest_factor: float = 16.0, confirm
             "orbit": orbit, "growth_per_wingbeat": o.radius,
             "against_averaging": {"runs": runs, "fitted_order": orders,
                                   "poles_rad_s": _complex(d.poles)},
-            "frontier": frontiers, "confirming_flights": flights, "jacobian_cost": jacobian_cost(craft, d)}
+            "frontier": frontiers, "confirming_flights": flights, "jacobian_cost": jacobian_cost(craft, d, o)}
 
 
 def best_of(f, repeats: int):
@@ -117,16 +118,13 @@ def figure_data(craft: Craft, largest_factor: float = 8.0) -> dict:
             "frontier": {kind: floquet.frontier(craft, d, kind, largest_factor) for kind in ("fixed", "redesigned")}}
 
 
-def jacobian_cost(craft: Craft, d, repeats: int = 3) -> dict:
+def jacobian_cost(craft: Craft, d, o: floquet.Orbit, repeats: int = 3) -> dict:
     """Seconds for the monodromy matrix by forward sensitivities and by central differences of the same
-    map at the orbit (the best of `repeats`, after one untimed call that builds each), and the largest
+    map at the orbit o (the best of `repeats`, after one untimed call that builds each), and the largest
     difference between the two relative to the matrix's largest entry."""
     from .wingbeat_map import WingbeatMap
 
-    order = floquet.orders(craft)[0]
-    gain = floquet.Gain(d.K, d.M)
-    o = floquet.periodic_orbit(craft, gain)
-    m = WingbeatMap(craft, gain, order)
+    m = WingbeatMap(craft, floquet.Gain(d.K, d.M), floquet.orders(craft)[0])
     base = m.nudged(o.state)
     t_sens, J = best_of(lambda: m.jacobian(o.state), repeats)
     t_cd, Jc = best_of(lambda: m.central_differences(base), repeats)

@@ -59,30 +59,28 @@ def radius(fig, result: dict, bits: int = FLIGHT_BITS) -> None:
     ax.legend(fontsize=7)
 
 
+DRAWINGS = {"multipliers": multipliers, "radius": radius}
+
+
+def _drawn(paths, result: dict, bits: int, save) -> list[Path]:
+    """Each of DRAWINGS into its path (in DRAWINGS' order), saved by save(fig, path)."""
+    with style():
+        for path, draw in zip(paths, DRAWINGS.values()):
+            fig = new_figure(*SIZE, layout="constrained")
+            draw(fig, result, bits)
+            save(fig, path)
+    return list(paths)
+
+
 def stability_plots(directory: Path, result: dict) -> list[Path]:
     """<paper>-<vehicle file>-multipliers.png and -radius.png in directory."""
     directory.mkdir(parents=True, exist_ok=True)
     stem = f"{result['paper']}-{result['vehicle_file']}"
-    paths = []
-    with style():
-        for name, draw in DRAWINGS.items():
-            fig = new_figure(*SIZE, layout="constrained")
-            draw(fig, result)
-            paths.append(directory / f"{stem}-{name}.png")
-            fig.savefig(paths[-1], dpi=150)
-    return paths
-
-
-DRAWINGS = {"multipliers": multipliers, "radius": radius}
+    return _drawn([directory / f"{stem}-{name}.png" for name in DRAWINGS], result, FLIGHT_BITS,
+                  lambda fig, path: fig.savefig(path, dpi=150))
 
 
 def report_pdfs(directory: Path, result: dict) -> list[Path]:
     """<paper>-floquet-multipliers.pdf and -floquet-radius.pdf in directory, on the report's grid."""
-    paths = []
-    with style():
-        for name, draw in DRAWINGS.items():
-            fig = new_figure(*SIZE, layout="constrained")
-            draw(fig, result, REPORT_BITS)
-            paths.append(directory / f"{result['paper']}-floquet-{name}.pdf")
-            save_pdf(fig, paths[-1])
-    return paths
+    return _drawn([directory / f"{result['paper']}-floquet-{name}.pdf" for name in DRAWINGS], result,
+                  REPORT_BITS, save_pdf)

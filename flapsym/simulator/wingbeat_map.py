@@ -265,7 +265,7 @@ class WingbeatMap:
         wrong where a step reorders two coincident kinks: the sequence is not that point's)."""
         xi = np.asarray(xi, float)
         n = len(xi)
-        d = step * self._scales(xi)
+        d = step * self.scales(xi)
         points = np.hstack([xi[:, None] + np.diag(d), xi[:, None] - np.diag(d)])
         if one_sequence:
             values = np.array(self.values(xi, 2 * n)(points))
@@ -273,7 +273,7 @@ class WingbeatMap:
             values = np.column_stack([self(points[:, j]) for j in range(2 * n)])
         return (values[:, :n] - values[:, n:]) / (2 * d)
 
-    def _scales(self, xi) -> np.ndarray:
+    def scales(self, xi) -> np.ndarray:
         """A size per state entry for difference steps and comparisons: the design's Bryson scales, a
         wingbeat for an origin, a wingbeat times the state's scales for a window."""
         w = self.craft.weights
