@@ -66,3 +66,10 @@ def flight_dynamics(p, body, u, t0_L, t0_R, t, x):
 @_PAPER.wrap
 def averaged_flight_dynamics(p, body, u, x):
     """State derivative of the averaged vehicle: the same rigid body driven by the cycle-averaged wrench."""
+
+
+@_PAPER.wrap
+def hover_linearisation(p, body):
+    """The averaged dynamics linearised at hover: A_hover (12 x 12) and B_hover (12 x 5) of
+    de/dt = A e + B du, e = (position, velocity, theta, body rates) with theta = 2 vec(q_hover* q), u the
+    wing inputs and bob-weight (omega_L, delta_L, omega_R, delta_R, zeta): returns (A_hover, B_hover)."""

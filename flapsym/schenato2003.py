@@ -58,3 +58,10 @@ def flight_dynamics(p, body, u, t, x):
 @_PAPER.wrap
 def averaged_flight_dynamics(p, body, u, x):
     """State derivative of the averaged vehicle: the same rigid body driven by the cycle-averaged wrench."""
+
+
+@_PAPER.wrap
+def hover_linearisation(p, body):
+    """The averaged dynamics linearised at hover (T the hover period; the entry T of p is not read):
+    A_hover (12 x 12) and B_hover (12 x 6) of de/dt = A e + B du, e = (position, velocity, theta, body
+    rates) with theta = 2 vec(q_hover* q), u the six wing parameters: returns (A_hover, B_hover)."""

@@ -67,13 +67,22 @@ def test_the_cli_page_has_every_option(html):
 
 
 def test_the_readmes_python_session_runs_as_shown():
+    _run_session("## The Python API", 6)
+
+
+def test_the_readmes_linearisation_session_runs_as_shown():
+    _run_session("## The hover linearisation", 5)
+
+
+def _run_session(heading: str, least: int) -> None:
+    """The first Python session under `heading` in README.md, run as a doctest: every output as shown."""
     import doctest
 
     text = (ROOT / "README.md").read_text()
-    section = text[text.index("## The Python API"):]
+    section = text[text.index(heading):]
     session = section[section.index("```python\n") + len("```python\n"):section.index("```\n", section.index("```python"))]
-    test = doctest.DocTestParser().get_doctest(session, {}, "README.md: The Python API", "README.md", 0)
+    test = doctest.DocTestParser().get_doctest(session, {}, f"README.md: {heading[3:]}", "README.md", 0)
     runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
     runner.run(test)
     assert runner.summarize(verbose=False).failed == 0
-    assert runner.summarize(verbose=False).attempted >= 6
+    assert runner.summarize(verbose=False).attempted >= least

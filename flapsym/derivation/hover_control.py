@@ -82,15 +82,23 @@ def error_maps(q_hover: tuple) -> tuple[sp.Matrix, sp.Matrix]:
     return G, H
 
 
-def linearised(plant: Plant) -> tuple[sp.Matrix, sp.Matrix]:
-    """(A, B) of de/dt = A e + B w at hover, exact: H (d f / dx) G and H (d f / du) M."""
+def at_hover(rhs: sp.Matrix, inputs, u_hover, q_hover) -> tuple[sp.Matrix, sp.Matrix]:
+    """(A, B) of de/dt = A e + B du at rest at the hover attitude q_hover and the inputs u_hover, exact:
+    H (d f / dx) G and H (d f / du), in whatever rhs and u_hover leave free (each entry over a common
+    denominator: a fraction of the terms and far cheaper than simplify)."""
     x = sp.Matrix(flight.STATE)
-    at = dict(zip(flight.STATE, [0] * 6 + list(plant.q_hover) + [0] * 3))
-    at.update(dict(zip(plant.inputs, plant.u_hover)))
-    G, H = error_maps(tuple(plant.q_hover))
-    Ax = plant.rhs.jacobian(x).xreplace(at)
-    Bu = plant.rhs.jacobian(sp.Matrix(plant.inputs)).xreplace(at)
-    return H * Ax * G, H * Bu * plant.allocation
+    at = dict(zip(flight.STATE, [0] * 6 + list(q_hover) + [0] * 3))
+    at.update(dict(zip(inputs, u_hover)))
+    G, H = error_maps(tuple(q_hover))
+    Ax = rhs.jacobian(x).xreplace(at)
+    Bu = rhs.jacobian(sp.Matrix(inputs)).xreplace(at)
+    return (H * Ax * G).applyfunc(sp.together), (H * Bu).applyfunc(sp.together)
+
+
+def linearised(plant: Plant) -> tuple[sp.Matrix, sp.Matrix]:
+    """(A, B) of de/dt = A e + B w at hover, exact: `at_hover`'s, B through the allocation M."""
+    A, Bu = at_hover(plant.rhs, plant.inputs, plant.u_hover, plant.q_hover)
+    return A, Bu * plant.allocation
 
 
 def _diag(values) -> mpmath.matrix:
@@ -240,3 +248,85 @@ def upper_poles(d: Design) -> list[tuple[mpmath.mpf, mpmath.mpf]]:
 def doubles(m: mpmath.matrix) -> list[list[float]]:
     """An mpmath matrix as the doubles nearest its entries (each rounded once, from DIGITS digits)."""
     return [[float(m[i, j]) for j in range(m.cols)] for i in range(m.rows)]
+
+
+# ------------------------------------------------------------------ the linearisation as an export
+
+ERROR_STATE = (("p_x", "m"), ("p_y", "m"), ("p_z", "m"), ("v_x", "m/s"), ("v_y", "m/s"), ("v_z", "m/s"),
+               ("theta_x", "rad"), ("theta_y", "rad"), ("theta_z", "rad"),
+               ("omega_x", "rad/s"), ("omega_y", "rad/s"), ("omega_z", "rad/s"))
+_RATE = {"m": "m/s", "m/s": "m/s^2", "rad": "rad/s", "rad/s": "rad/s^2"}
+LINEARISATION_NOTES = (
+    "Error state e = (p, v, theta, omega^b): position and velocity (fixed frame), theta = 2 vec(q_hover* q) "
+    "(body axes, rad; q = q_hover (1, theta/2)/|.| to first order) and the body rates: the coordinates "
+    "the hover controller is designed in. A is d(de/dt)/de, B is d(de/dt)/du, at rest at the hover "
+    "attitude and the trim the function computes from p and body (an equilibrium of the averaged "
+    "dynamics).",)
+
+
+def linearisation_outputs(rhs, inputs, u_hover, q_hover, input_components) -> tuple:
+    """The declared outputs A (12 x 12) and B (12 x len(inputs)) of `at_hover` for a model's export;
+    rhs and u_hover are builders (called once, when a backend first asks)."""
+    from .exports import Component, Output
+
+    @lru_cache(maxsize=None)
+    def both():
+        return at_hover(rhs(), inputs, u_hover(), q_hover)
+
+    states = tuple(Component(n, u) for n, u in ERROR_STATE)
+    rates = tuple(Component(f"d{n}", _RATE[u]) for n, u in ERROR_STATE)
+    return (Output("A_hover", lambda: both()[0], "d(de/dt)/de at hover, 12 x 12 row-major", rates, states),
+            Output("B_hover", lambda: both()[1], f"d(de/dt)/du at hover, 12 x {len(inputs)} row-major", rates,
+                   tuple(input_components)))
+
+
+def linearisation_error(rhs: sp.Matrix, inputs, u_hover, q_hover, A: sp.Matrix, B: sp.Matrix, point: dict,
+                        digits: int = 40) -> float:
+    """The largest difference of A and B from central differences of H f(x(e), u) at hover (f the averaged
+    dx/dt, x(e) the error state's map, H its inverse's Jacobian, at `point`: symbol -> number), relative to
+    each matrix's largest entry; in mpmath at `digits` digits, steps of 10^-(digits/3) of each
+    coordinate's scale (truncation and round-off both far below 1e-20)."""
+    with mpmath.workdps(digits):
+        e, du = sp.symbols("e_0:12", real=True), sp.symbols("du_0:%d" % len(inputs), real=True)
+        th = sp.Matrix([1, *(a / 2 for a in e[6:9])])
+        q = flight.quaternion_product(q_hover, th / sp.sqrt(sum(c**2 for c in th)))
+        x = list(e[0:6]) + list(q) + list(e[9:12])
+        _, H = error_maps(tuple(q_hover))
+        numbers = {k: sp.Float(v, digits) for k, v in point.items()}
+        rate = (H * rhs.xreplace(dict(zip(flight.STATE, x)))
+                .xreplace({i: sp.sympify(u).xreplace(numbers) + d for i, u, d in zip(inputs, u_hover, du)})
+                .xreplace(numbers))
+        f = sp.lambdify([e, du], list(rate), "mpmath")
+        A_n = _mp(A.xreplace(numbers))
+        B_n = _mp(B.xreplace(numbers))
+        zero_e, zero_u = [mpmath.mpf(0)] * 12, [mpmath.mpf(0)] * len(inputs)
+        u_sizes = [max(abs(mpmath.mpf(str(sp.N(sp.sympify(u).xreplace(numbers), digits)))), 1) for u in u_hover]
+        worst = mpmath.mpf(0)
+        for exact, sizes, call in ((A_n, [1] * 12, lambda v: f(v, zero_u)), (B_n, u_sizes, lambda v: f(zero_e, v))):
+            n = len(sizes)
+            scale = max(max(abs(exact[i, j]) for i in range(12) for j in range(n)), mpmath.mpf(10) ** -digits)
+            for j in range(n):
+                h = sizes[j] * mpmath.mpf(10) ** (-digits // 3)
+                plus = [h if k == j else 0 for k in range(n)]
+                minus = [-h if k == j else 0 for k in range(n)]
+                column = [(a - b) / (2 * h) for a, b in zip(call(plus), call(minus))]
+                worst = max(worst, max(abs(column[i] - exact[i, j]) for i in range(12)) / scale)
+        return float(worst)
+
+
+def linearisation_entry(export, rhs, inputs, u_hover, q_hover, point: dict, hover: str):
+    """The catalogue entry of a model's hover_linearisation export: A and B against central differences
+    of the averaged dynamics at a random admissible vehicle (`point`), `hover` saying where it is taken."""
+    from .catalogue import QUADRATURE_TOLERANCE, Check, Entry, measured_text
+
+    A, B = export.output("A_hover").values(), export.output("B_hover").values()
+    err = linearisation_error(rhs, inputs, u_hover, q_hover, A, B, point)
+    return Entry("hover_linearisation", "The averaged dynamics linearised at hover (A and B)", "definition",
+                 derived=A, checks=[Check(
+                     "A and B equal central differences of the averaged de/dt = H f(x(e), u) at hover, at a random "
+                     "admissible vehicle (p and body)", err <= QUADRATURE_TOLERANCE,
+                     f"mpmath at 40 digits, steps of 1e-13 of each coordinate's size; relative to each matrix's "
+                     f"largest entry, within {QUADRATURE_TOLERANCE:.0e}", measured_text(err))],
+                 note="Not in the paper. de/dt = A e + B du of the averaged flight dynamics about hover (" + hover
+                      + "), e = (p, v, theta, omega^b) with theta = 2 vec(q_hover* q): the coordinates the hover "
+                      "controller is designed in. A (A_hover of the export) is shown; B_hover is the export's.")

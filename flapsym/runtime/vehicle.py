@@ -3,11 +3,22 @@ declared functions take (doman2009's geometry and lumped parameters p, schenato2
 from __future__ import annotations
 
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
 from flapsym.runtime import locations, vehicle_files as vehicles
+from flapsym.runtime.models import model
 from flapsym.runtime.points import Paper
+
+
+class Hover(NamedTuple):
+    """A vehicle at hover, the same for every model: p at hover (a model whose p holds the wingbeat
+    period has it replaced by the hover period), the trim input u of its declared functions, and the
+    wingbeat period, s."""
+    p: np.ndarray
+    u: np.ndarray
+    period: float
 
 
 class Vehicle:
@@ -37,6 +48,11 @@ class Vehicle:
     @property
     def name(self) -> str:
         return self._v.name
+
+    @property
+    def file(self) -> vehicles.Vehicle:
+        """The vehicle file as read (what the simulator's `craft` takes)."""
+        return self._v
 
     @property
     def paper(self) -> str:
@@ -102,6 +118,17 @@ class Vehicle:
         if name == "body":
             return np.array(vehicles.body(self._v))
         raise ValueError(f"a vehicle gives the records p, geometry and body, not {name!r}")
+
+    def hover(self) -> Hover:
+        """The vehicle at the hover its mass needs, by the generated hover_trim: ``p, u, period``. A
+        vehicle file's wingbeat frequency is its paper's nominal drive (mfi.toml: 150 Hz); the hover
+        trim's is the one that lifts the weight (130 Hz for mfi.toml's 100 mg), so
+        ``average_wrench(*vehicle.hover()[:2])`` is the hover wrench for either model."""
+        trim = Paper(self.paper).functions["hover_trim"]
+        outputs = trim(self.record("p"), self.mass, self.gravity)
+        names = [o["name"] for o in trim.entry["outputs"]]
+        p, _, period = model(self.paper).flight.hover(lambda *_: outputs, self.record("p"), self.mass, self.gravity)
+        return Hover(np.array(p, float), np.array(outputs[names.index("u")], float), float(period))
 
     @property
     def mass(self) -> float:

@@ -184,6 +184,46 @@ int flapsym_doman2009_averaged_flight_dynamics_points(size_t n, const double *co
     return refused;
 }
 
+int flapsym_doman2009_hover_linearisation_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
+{
+    size_t i;
+    int refused = 0;
+    for (i = 0u; i < n; ++i) {
+        const double *p_in = in[0] + ((ptrdiff_t)i * stride[0]);
+        flapsym_doman2009_params p;
+        p.k_L = p_in[0];
+        p.k_D = p_in[1];
+        p.x_cp = p_in[2];
+        p.y_cp = p_in[3];
+        p.alpha = p_in[4];
+        p.w = p_in[5];
+        p.dx_R = p_in[6];
+        p.dz_R = p_in[7];
+        p.dx_L = p_in[8];
+        p.dz_L = p_in[9];
+        p.A = p_in[10];
+        p.eta = p_in[11];
+        const double *body_in = in[1] + ((ptrdiff_t)i * stride[1]);
+        flapsym_doman2009_body body;
+        body.m = body_in[0];
+        body.g = body_in[1];
+        body.J_xx = body_in[2];
+        body.J_yy = body_in[3];
+        body.J_zz = body_in[4];
+        body.J_xy = body_in[5];
+        body.J_xz = body_in[6];
+        body.J_yz = body_in[7];
+        const int code = flapsym_doman2009_hover_linearisation(&p, &body, out[0] + (i * 144u), out[1] + (i * 60u));
+        if (status != NULL) {
+            status[i] = code;
+        }
+        if (code != FLAPSYM_OK) {
+            ++refused;
+        }
+    }
+    return refused;
+}
+
 int flapsym_schenato2003_stroke_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
 {
     size_t i;
@@ -294,6 +334,41 @@ int flapsym_schenato2003_averaged_flight_dynamics_points(size_t n, const double 
         body.J_xz = body_in[6];
         body.J_yz = body_in[7];
         const int code = flapsym_schenato2003_averaged_flight_dynamics(&p, &body, in[2] + ((ptrdiff_t)i * stride[2]), in[3] + ((ptrdiff_t)i * stride[3]), out[0] + (i * 13u));
+        if (status != NULL) {
+            status[i] = code;
+        }
+        if (code != FLAPSYM_OK) {
+            ++refused;
+        }
+    }
+    return refused;
+}
+
+int flapsym_schenato2003_hover_linearisation_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[])
+{
+    size_t i;
+    int refused = 0;
+    for (i = 0u; i < n; ++i) {
+        const double *p_in = in[0] + ((ptrdiff_t)i * stride[0]);
+        flapsym_schenato2003_params p;
+        p.F = p_in[0];
+        p.L = p_in[1];
+        p.A_0 = p_in[2];
+        p.T = p_in[3];
+        p.K_DC = p_in[4];
+        p.omega_n = p_in[5];
+        p.Q = p_in[6];
+        const double *body_in = in[1] + ((ptrdiff_t)i * stride[1]);
+        flapsym_schenato2003_body body;
+        body.m = body_in[0];
+        body.g = body_in[1];
+        body.J_xx = body_in[2];
+        body.J_yy = body_in[3];
+        body.J_zz = body_in[4];
+        body.J_xy = body_in[5];
+        body.J_xz = body_in[6];
+        body.J_yz = body_in[7];
+        const int code = flapsym_schenato2003_hover_linearisation(&p, &body, out[0] + (i * 144u), out[1] + (i * 72u));
         if (status != NULL) {
             status[i] = code;
         }

@@ -13,6 +13,7 @@ int flapsym_doman2009_hover_trim_points(size_t n, const double *const in[], cons
 int flapsym_doman2009_allocation_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_doman2009_flight_dynamics_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_doman2009_averaged_flight_dynamics_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
+int flapsym_doman2009_hover_linearisation_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_schenato2003_params_from_geometry_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_schenato2003_stroke_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_schenato2003_instantaneous_wrench_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
@@ -22,6 +23,7 @@ int flapsym_schenato2003_input_map_points(size_t n, const double *const in[], co
 int flapsym_schenato2003_hover_trim_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_schenato2003_flight_dynamics_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 int flapsym_schenato2003_averaged_flight_dynamics_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
+int flapsym_schenato2003_hover_linearisation_points(size_t n, const double *const in[], const ptrdiff_t stride[], double *const out[], int status[]);
 
 /* Each vehicle's hover controller (flapsym/<vehicle>_hover.h) for the Python API: its memory is a buffer
    of <vehicle>_hover_memory_size() bytes the caller allocates (aligned as malloc's). */

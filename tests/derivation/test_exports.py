@@ -32,7 +32,7 @@ C_INTERFACES = {"doman2009": c_doman2009.interface, "schenato2003": c_schenato20
 # an admissible value of every input of every function, as the C tests call them
 VALID = {"doman2009": test_c_backend.valid_inputs(), "schenato2003": test_c_schenato2003.valid_inputs()}
 for _paper, _valid in VALID.items():  # the flight dynamics, as tests/codegen/backends/c/test_c_flight.py calls them
-    for _f in ("flight_dynamics", "averaged_flight_dynamics"):
+    for _f in ("flight_dynamics", "averaged_flight_dynamics", "hover_linearisation"):
         _export = (doman2009 if _paper == "doman2009" else schenato2003).exports().function(_f)
         _valid[_f] = test_c_flight._call_inputs(_export, test_c_flight._point(
             _paper, random.Random("valid"), False, _f == "flight_dynamics"))

@@ -24,8 +24,8 @@ from flapsym.runtime import native_sources, points
 from flapsym.codegen.backends.python import kernels as python_kernels
 from flapsym.derivation.doman2009 import exports as doman2009_exports
 from flapsym.derivation.schenato2003 import exports as schenato2003_exports
-from test_casadi_backend import (DIGITS, FLIGHT, MODEL_TOLERANCE, SPECS, _mp_args, random_inputs, reference,
-                                 relative_error, saved, spec_inputs)
+from test_casadi_backend import (DIGITS, FLIGHT, MODEL_TOLERANCE, SPECS, _mp_args, natural_scale, random_inputs,
+                                 reference, relative_error, saved, spec_inputs)
 from test_exports import VALID, _python_values, boundary_cases
 from doman2009_reference import average_scale as doman2009_average_scale, lever as doman2009_lever
 from schenato2003_reference import half_stroke_rates as schenato2003_half_stroke_rates
@@ -231,6 +231,13 @@ def _scales(paper: str, name: str, inputs: dict, values: list[float]) -> tuple[l
     p, u = inputs.get("p"), inputs.get("u")
     if name == "params_from_geometry":  # products and copies: each field against its own size
         return [max(abs(v), 1e-300) for v in values], 1.0, 1.0
+    if name == "hover_linearisation":  # each entry against the largest of its unit (the CasADi test's)
+        scales, at = [], 0
+        for out in DECLARED[paper].function(name).outputs:
+            ref = np.array(values[at:at + out.size], dtype=float).reshape(out.shape)
+            scales += [max(v, 1e-300) for v in natural_scale(out, ref).ravel()]
+            at += out.size
+        return scales, 1.0, 1.0
     if paper == "doman2009":
         if name == "average_wrench":
             force = sum(doman2009_average_scale(p, u))

@@ -11,6 +11,7 @@ from ..exports import (
     scalar_input, vector_input,
 )
 from .. import flight as rigid
+from ..hover_control import LINEARISATION_NOTES, linearisation_outputs
 from . import allocation, flight, model
 from . import symbols as s
 from .description import MODEL
@@ -177,6 +178,16 @@ def exports() -> PaperExports:
                    (P, BODY, FLIGHT_U, STATE),
                    (Output("xdot", flight.averaged, "d/dt of the state", XDOT),),
                    notes=FLIGHT_NOTES, unit="flight"),
+            Export("hover_linearisation",
+                   "The averaged dynamics linearised at hover: A and B of de/dt = A e + B du (continuous).",
+                   "Schenato 2003 Eq 1 with a quaternion attitude driven by the cycle-averaged wrench (Eqs 40-68), "
+                   "differentiated at rest at the hover attitude and the trim of hover_trim with zeta = 0 "
+                   "(catalogue entry hover_linearisation)",
+                   (P, BODY),
+                   linearisation_outputs(flight.averaged, flight.FLIGHT_INPUTS,
+                                         lambda: [*_hover_inputs(), sp.Integer(0)], flight.HOVER_QUATERNION,
+                                         components(flight.FLIGHT_INPUTS)),
+                   notes=FLIGHT_NOTES[:1] + LINEARISATION_NOTES, unit="flight"),
         ),
         notes=("Body axes: x_B anterior, normal to the stroke plane (vertical at hover, so X is the lift), "
                "y_B towards the right wing, z_B ventral; wrench order {X, Y, Z, L, M, N}.",

@@ -307,8 +307,21 @@ def build_catalogue() -> Catalogue:
     _hover_and_allocation(cat, quad)
     for entry in flight.catalogue_entries():
         cat.add(entry)
+    cat.add(_linearisation_entry())
     order = {f"eq{i}": i for i in range(1, 69)}
     order.update({"table1": 10.5, "table2": 10.6, "table3": 11.5, "table4": 13.5, "flight_dynamics": 2000,
-                  "averaged_flight_dynamics": 2001})
+                  "averaged_flight_dynamics": 2001, "hover_linearisation": 2002})
     cat.entries.sort(key=lambda e: order.get(e.id, 1000))
     return cat
+
+
+def _linearisation_entry():
+    """The catalogue entry of the exported hover_linearisation (derivation/hover_control.py's check)."""
+    from ..hover_control import linearisation_entry
+    from .exports import _hover_inputs, exports
+    from .flight import FLIGHT_INPUTS, HOVER_QUATERNION, averaged, frozen_state_point
+
+    point, _, _ = frozen_state_point("doman2009-hover-linearisation")
+    return linearisation_entry(exports().function("hover_linearisation"), averaged(), FLIGHT_INPUTS,
+                               [*_hover_inputs(), 0], HOVER_QUATERNION, point,
+                               "attitude q = (cos(pi/4), 0, -sin(pi/4), 0), both wings at omega_0, delta = zeta = 0")

@@ -11,6 +11,7 @@ from ..exports import (
     scalar_input, vector_input,
 )
 from .. import flight as rigid
+from ..hover_control import LINEARISATION_NOTES, linearisation_outputs
 from . import delayed_stall, flight, model
 from . import symbols as s
 from .description import MODEL
@@ -82,6 +83,11 @@ def _periodic_stroke() -> sp.Matrix:
 def _hover_inputs() -> sp.Matrix:
     """u at symmetric hover (rho = 1/2, kappa = gamma = 0 on both wings): it does not depend on p."""
     return sp.Matrix([s.HOVER[q] for q in model.INPUTS])
+
+
+def _averaged_at_hover_period() -> sp.Matrix:
+    """The averaged dx/dt with T the hover period (hover_trim's): hover is then an equilibrium."""
+    return flight.averaged().xreplace({s.T: model.hover_period()})
 
 
 def _hover_params() -> sp.Matrix:
@@ -173,6 +179,15 @@ def exports() -> PaperExports:
                    (P, BODY, U, STATE),
                    (Output("xdot", flight.averaged, "d/dt of the state", XDOT),),
                    notes=FLIGHT_NOTES, unit="flight"),
+            Export("hover_linearisation",
+                   "The averaged dynamics linearised at hover: A and B of de/dt = A e + B du (continuous).",
+                   "Eq 1 with a quaternion attitude driven by the wingbeat-averaged wrench (Eqs 9-10 derived), "
+                   "differentiated at rest at the identity attitude, the symmetric trim and T the hover period "
+                   "of hover_trim (catalogue entry hover_linearisation; the entry T of p is not read)",
+                   (P, BODY),
+                   linearisation_outputs(_averaged_at_hover_period, model.INPUTS, _hover_inputs, flight.HOVER_QUATERNION,
+                                         U_COMPONENTS),
+                   notes=LINEARISATION_NOTES, unit="flight"),
         ),
         notes=("Body frame: wrench order {f_x, f_y, f_z, tau_x, tau_y, tau_z}; gravity along z_f; tip "
                "positions p_l = L (sin phi_l, -cos phi_l, 0), p_r = L (sin phi_r, cos phi_r, 0).",

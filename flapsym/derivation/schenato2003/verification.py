@@ -48,6 +48,7 @@ def build_catalogue() -> Catalogue:
     quality_factor.add(cat, numbers)
     for entry in flight.catalogue_entries():
         cat.add(entry)
+    cat.add(_linearisation_entry())
     order = {f"eq{i}": float(i) for i in range(1, 22)}
     order.update({"eq4_rotation": 4.1, "tip_positions": 2.5, "eq5_F": 5.1, "eq9_fz": 9.1, "eq10_tz": 10.1, "jacobian": 10.2,
                   "input_map": 12.1, "input_map_pinv": 12.2, "pseudo_inverse": 12.3, "hover_trim": 12.4,
@@ -55,8 +56,22 @@ def build_catalogue() -> Catalogue:
                   "phase_plane_area": 18.2, "quadrant_table": 18.3,
                   "operating_quadrants": 18.35, "fz_maximum": 18.4,
                   "pi_local_invertibility": 19.1, "time_constant": 21.1, "settling_within_a_cycle": 21.2,
-                  "lift_quality_factor": 21.3, "flight_dynamics": 1.1, "averaged_flight_dynamics": 1.2})
+                  "lift_quality_factor": 21.3, "flight_dynamics": 1.1, "averaged_flight_dynamics": 1.2,
+                  "hover_linearisation": 1.3})
     for i, name in enumerate(s.WRENCH_NAMES):
         order[f"eq6_{name}"] = 6.1 + i / 100
     cat.entries.sort(key=lambda e: order.get(e.id, 1000.0))
     return cat
+
+
+def _linearisation_entry():
+    """The catalogue entry of the exported hover_linearisation (derivation/hover_control.py's check)."""
+    from ..hover_control import linearisation_entry
+    from .exports import _averaged_at_hover_period, _hover_inputs, exports
+    from . import model
+    from .flight import HOVER_QUATERNION, frozen_state_point
+
+    point, _, _ = frozen_state_point("schenato2003-hover-linearisation")
+    return linearisation_entry(exports().function("hover_linearisation"), _averaged_at_hover_period(),
+                               model.INPUTS, _hover_inputs(), HOVER_QUATERNION, point,
+                               "identity attitude, symmetric inputs, T the hover period")

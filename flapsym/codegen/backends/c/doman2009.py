@@ -15,7 +15,7 @@ from flapsym.derivation.doman2009 import flight as doman_flight
 from flapsym.derivation.doman2009 import symbols as s
 from flapsym.derivation.schenato2003 import symbols as s_
 
-from .declared import Recipe, interface as declared_interface, struct
+from .declared import Recipe, generic_program, interface as declared_interface, struct
 from .interface import PaperInterface
 from .inverse import inverse_program
 from .program import Branch, Call, Let, Program, Subroutine, inline_calls
@@ -238,8 +238,19 @@ def rigid_body_guards() -> tuple[tuple[sp.Expr, ...], tuple[str, ...]]:
             ("det J (the inertia tensor is singular)", "|q|^2 (the attitude quaternion is zero)"))
 
 
+def linearisation_recipe(declared) -> Recipe:
+    """A paper's hover_linearisation: its declared outputs (generic_program), guarded against a singular
+    inertia as the dynamics are (B holds J^-1)."""
+    def program() -> Program:
+        base = generic_program(declared.function("hover_linearisation"))
+        guards, texts = rigid_body_guards()
+        return Program(base.steps, base.results, guards[:1], texts[:1])
+    return Recipe(program)
+
+
 FLIGHT_RECIPES = {"flight_dynamics": Recipe(flight_dynamics, notes=WRENCH_NOTES),
-                  "averaged_flight_dynamics": Recipe(averaged_flight_dynamics)}
+                  "averaged_flight_dynamics": Recipe(averaged_flight_dynamics),
+                  "hover_linearisation": linearisation_recipe(exports.exports())}
 
 
 @lru_cache(maxsize=None)

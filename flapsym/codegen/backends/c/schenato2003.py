@@ -119,7 +119,14 @@ def averaged_flight_dynamics() -> Program:
     return rigid_body_program((), tuple(model.average_wrench()))
 
 
-FLIGHT_RECIPES = {"flight_dynamics": Recipe(flight_dynamics), "averaged_flight_dynamics": Recipe(averaged_flight_dynamics)}
+def _linearisation_recipe() -> Recipe:
+    from .doman2009 import linearisation_recipe
+
+    return linearisation_recipe(exports.exports())
+
+
+FLIGHT_RECIPES = {"flight_dynamics": Recipe(flight_dynamics), "averaged_flight_dynamics": Recipe(averaged_flight_dynamics),
+                  "hover_linearisation": _linearisation_recipe()}
 
 
 @lru_cache(maxsize=None)

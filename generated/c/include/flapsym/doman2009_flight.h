@@ -158,6 +158,48 @@ int flapsym_doman2009_flight_dynamics(const flapsym_doman2009_params *p, const f
  */
 int flapsym_doman2009_averaged_flight_dynamics(const flapsym_doman2009_params *p, const flapsym_doman2009_body *body, const flapsym_real u[5], const flapsym_real x[13], flapsym_real xdot[13]);
 
+/* The averaged dynamics linearised at hover: A and B of de/dt = A e + B du (continuous).
+ *
+ * Source: doman2009, Schenato 2003 Eq 1 with a quaternion attitude driven by the cycle-averaged wrench
+ *   (Eqs 40-68), differentiated at rest at the hover attitude and the trim of hover_trim with zeta = 0
+ *   (catalogue entry hover_linearisation).
+ *
+ * Inputs:
+ *   p: flapsym_doman2009_params; every field is checked against its domain (see the
+ *     struct).
+ *   body: flapsym_doman2009_body; every field is checked against its domain (see the
+ *     struct).
+ * Outputs (written only when the function returns FLAPSYM_OK):
+ *   A_hover[144]: d(de/dt)/de at hover, 12 x 12 row-major [row unit over column unit; rows m/s (dp_x,
+ *     dp_y, dp_z), m/s^2 (dv_x, dv_y, dv_z), rad/s (dtheta_x, dtheta_y, dtheta_z), rad/s^2 (domega_x,
+ *     domega_y, domega_z); columns m (p_x, p_y, p_z), m/s (v_x, v_y, v_z), rad (theta_x, theta_y,
+ *     theta_z), rad/s (omega_x, omega_y, omega_z)].
+ *     rows {dp_x, dp_y, dp_z, dv_x, dv_y, dv_z, dtheta_x, dtheta_y, dtheta_z, domega_x, domega_y,
+ *       domega_z}, columns {p_x, p_y, p_z, v_x, v_y, v_z, theta_x, theta_y, theta_z, omega_x, omega_y,
+ *       omega_z}.
+ *   B_hover[60]: d(de/dt)/du at hover, 12 x 5 row-major [row unit over column unit; rows m/s (dp_x,
+ *     dp_y, dp_z), m/s^2 (dv_x, dv_y, dv_z), rad/s (dtheta_x, dtheta_y, dtheta_z), rad/s^2 (domega_x,
+ *     domega_y, domega_z); columns rad/s (omega_L, delta_L, omega_R, delta_R), m (zeta)].
+ *     rows {dp_x, dp_y, dp_z, dv_x, dv_y, dv_z, dtheta_x, dtheta_y, dtheta_z, domega_x, domega_y,
+ *       domega_z}, columns {omega_L, delta_L, omega_R, delta_R, zeta}.
+ * Returns FLAPSYM_OK, or FLAPSYM_ERR_NULL (a NULL pointer), FLAPSYM_ERR_NONFINITE (an input is NaN or
+ *   infinite), FLAPSYM_ERR_DOMAIN (an input is outside its domain above), FLAPSYM_ERR_SINGULAR (see
+ *   below), FLAPSYM_ERR_RANGE (a result overflowed). Arguments are checked in order, each for
+ *   finiteness before its domain.
+ * State: position and velocity of the centre of gravity in a fixed frame with z_f up, the attitude
+ *   quaternion (body to fixed; any q != 0, R(q) is normalised by |q|^2) and the body rates. Hover
+ *   attitude q = (cos(pi/4), 0, -sin(pi/4), 0): x_B, the lift, up.
+ * Error state e = (p, v, theta, omega^b): position and velocity (fixed frame), theta = 2 vec(q_hover*
+ *   q) (body axes, rad; q = q_hover (1, theta/2)/|.| to first order) and the body rates: the
+ *   coordinates the hover controller is designed in. A is d(de/dt)/de, B is d(de/dt)/du, at rest at
+ *   the hover attitude and the trim the function computes from p and body (an equilibrium of the
+ *   averaged dynamics).
+ * FLAPSYM_ERR_SINGULAR when one of these vanishes (|value| <= 64 epsilon times the sum of the
+ *   magnitudes of its terms, or that sum is below FLAPSYM_MIN / FLAPSYM_EPSILON, where underflow has
+ *   taken its digits): det J (the inertia tensor is singular).
+ */
+int flapsym_doman2009_hover_linearisation(const flapsym_doman2009_params *p, const flapsym_doman2009_body *body, flapsym_real A_hover[144], flapsym_real B_hover[60]);
+
 #ifdef __cplusplus
 }
 #endif

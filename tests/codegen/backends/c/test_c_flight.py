@@ -190,3 +190,58 @@ def test_bad_inputs_and_singular_bodies_are_refused(case, name):
                   ("NaN origin", dict(valid, t0_R=float("nan")), "FLAPSYM_ERR_NONFINITE")]
     assert_rejected(lib, fn, valid, cases)
     assert_null_pointers_rejected(lib, fn, valid)
+
+
+# ------------------------------------------------------------------------------ the hover linearisation
+
+# Each entry against the largest of its unit group at the point (test_casadi_backend.natural_scale): A is
+# a few products (g and zeros), B the averaged wrench's derivatives through R(q_hover) / m and J^-1, ~100
+# operations and a 3 x 3 solve: 1e-10 in double (three digits above round-off), 1e-4 in float.
+LINEARISATION_TOL = {False: 1e-10, True: 1e-4}
+
+
+@lru_cache(maxsize=None)
+def _linearisation_reference(paper: str):
+    export = papers.exports(paper).function("hover_linearisation")
+    inputs = [sym for inp in export.inputs for sym in inp.symbols]
+    outputs = [o.values() for o in export.outputs]
+    return export, inputs, sp.lambdify(inputs, outputs, "mpmath", cse=True)
+
+
+@pytest.mark.parametrize("single", [False, True], ids=["double", "float"])
+def test_hover_linearisation_matches_the_model(case, single):
+    from test_casadi_backend import natural_scale
+
+    paper, libs = case
+    export, inputs, reference = _linearisation_reference(paper)
+    rng = random.Random(f"{paper}:hover_linearisation:{single}")
+    worst = 0.0
+    mpmath.mp.dps = 30
+    for _ in range(POINTS):
+        values = _point(paper, rng, single, False)
+        status, out = libs[single].call(f"flapsym_{paper}_hover_linearisation", _call_inputs(export, values))
+        assert status == STATUS["FLAPSYM_OK"], values
+        refs = reference(*[mpmath.mpf(values[sym.name]) for sym in inputs])
+        for declared, ref in zip(export.outputs, refs):
+            want = np.array(ref.tolist(), dtype=float).reshape(declared.shape)
+            got = np.array(out[declared.name], dtype=float).reshape(declared.shape)
+            scale = natural_scale(declared, want)
+            assert np.all(got[scale == 0] == 0), declared.name  # a structural zero stays exactly zero
+            err = np.where(scale > 0, np.abs(got - want) / np.where(scale > 0, scale, 1.0), 0.0)
+            worst = max(worst, float(err.max()))
+            assert err.max() <= LINEARISATION_TOL[single], (declared.name, np.unravel_index(np.argmax(err), err.shape))
+    assert worst > 0.0 or not single  # the float build really is float
+
+
+def test_hover_linearisation_refuses_bad_bodies(case):
+    paper, libs = case
+    export = papers.exports(paper).function("hover_linearisation")
+    valid = _call_inputs(export, _point(paper, random.Random("bad"), False, False))
+    flat_body = dict(valid, body={**valid["body"], "J_xx": 1.0, "J_yy": 1.0, "J_zz": 1.0, "J_xy": 1.0,
+                                  "J_xz": 1.0, "J_yz": 1.0})
+    cases = [("negative mass", dict(valid, body={**valid["body"], "m": -1.0}), "FLAPSYM_ERR_DOMAIN"),
+             ("NaN gravity", dict(valid, body={**valid["body"], "g": float("nan")}), "FLAPSYM_ERR_NONFINITE"),
+             ("singular inertia", flat_body, "FLAPSYM_ERR_SINGULAR")]
+    fn = f"flapsym_{paper}_hover_linearisation"
+    assert_rejected(libs[False], fn, valid, cases)
+    assert_null_pointers_rejected(libs[False], fn, valid)

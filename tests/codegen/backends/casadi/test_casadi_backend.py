@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from flapsym.derivation import papers
+from flapsym.derivation import flight as rigid, papers
 from flapsym.codegen.backends import casadi as casadi_backend
 from flapsym.codegen.backends.casadi import bessel, translator
 from flapsym.codegen.backends.casadi.functions import Component, FunctionSpec, Input, Output, build
@@ -270,7 +270,15 @@ def doman2009_inputs(rng: random.Random) -> dict[str, list[float]]:
               "omega_0": [sampling.wing_inputs(rng)[0]], "omega": [u[0]], "delta": [u[1]]}
     # from a generator of its own, so the other inputs' draws stay as they were
     geo = {**sampling.geometry(random.Random(repr(u))), **params}
-    return {**values, "geometry": [geo[q.symbol] for q in doman_exports.GEOMETRY.fields]}
+    return {**values, "geometry": [geo[q.symbol] for q in doman_exports.GEOMETRY.fields],
+            "body": _body(values["m"][0], params[s.y_cp], repr(u))}
+
+
+def _body(mass: float, length: float, seed: str) -> list[float]:
+    """A positive definite body of the sampled mass (the hover linearisation's), from a generator of its
+    own so that the other inputs' draws stay as they were."""
+    body = rigid.random_body(random.Random("body" + seed), mass, length)
+    return [body[q.symbol] for q in rigid.BODY.fields]
 
 
 def _doman2009_wings(values):
@@ -307,7 +315,8 @@ def schenato2003_inputs(rng: random.Random) -> dict[str, list[float]]:
     return {"p": [params[sym] for sym in sch.PARAMS], "u": u, "t": [rng.uniform(-2.0, 6.0) * params[sch.T]],
             "m": [math.exp(rng.uniform(math.log(2e-5), math.log(2e-3)))], "g": [9.80665],
             "rho": [u[0]], "kappa": [u[1]], "gamma": [u[2]],
-            "geometry": [geometry[q.symbol] for q in schenato_exports.GEOMETRY.fields]}
+            "geometry": [geometry[q.symbol] for q in schenato_exports.GEOMETRY.fields],
+            "body": _body(2e-4, params[sch.L], repr(u))}
 
 
 def _schenato2003_wings(values):
