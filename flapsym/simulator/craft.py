@@ -17,6 +17,7 @@ import numpy as np
 from flapsym.runtime import locations, vehicle_files as vehicles
 from flapsym.runtime.flight_description import FlightDescription
 from flapsym.runtime.models import model
+from flapsym.runtime.points import declaration
 from flapsym.runtime.vehicle_files import VehicleFile
 
 
@@ -54,6 +55,18 @@ class Craft:
 
     def function(self, name: str) -> ca.Function:
         return load_function(self.functions, self.paper, name)
+
+    @property
+    def declaration(self) -> dict:
+        """The declaration of the model's flight_dynamics (its inputs' names, units and domains) in the
+        tree of the functions flown: <tree>/python/<paper>.json beside <tree>/casadi."""
+        tree = Path(self.functions).parent
+        try:
+            functions = declaration(self.paper, tree)["functions"]
+        except FileNotFoundError:
+            raise FileNotFoundError(f"{tree / 'python' / (self.paper + '.json')} is missing: the declaration of the "
+                                    "functions flown is generated beside them (`flapsym regenerate`)") from None
+        return next(f for f in functions if f["name"] == "flight_dynamics")
 
     @property
     def flight(self) -> FlightDescription:

@@ -21,6 +21,12 @@ if TYPE_CHECKING:
     from .hover import Design
 
 
+# the error state's components: (dp, dv, dtheta, domega), m, m/s, rad (a rotation vector), rad/s
+STATE_NAMES = ("p_x", "p_y", "p_z", "v_x", "v_y", "v_z", "theta_x", "theta_y", "theta_z", "omega_x", "omega_y",
+               "omega_z")
+ERROR_UNITS = ("m",) * 3 + ("m/s",) * 3 + ("rad",) * 3 + ("rad/s",) * 3
+
+
 def _qmul(a, b):
     aw, av, bw, bv = a[0], np.asarray(a[1:]), b[0], np.asarray(b[1:])
     return np.r_[aw * bw - av @ bv, aw * bv + bw * av + np.cross(av, bv)]
@@ -81,7 +87,9 @@ class Flight:
         self.intervals = []  # (a, the Simpson integral of x over [a, b]) since the oldest wing's origin
         self.origins = [0.0] * len(c.wings)
         self.u = np.array(c.u_hover, float)
-        self.u, _ = self.feedback(self.estimates[0], self.z, range(len(c.wings)), 0.0)
+        self.u, limited = self.feedback(self.estimates[0], self.z, range(len(c.wings)), 0.0)
+        # at each start: the inputs set, the integral the feedback read, whether the actuators limited them
+        self.commands = [(self.u.copy(), self.z.copy(), limited)]
         self.done = False
         self._segment()
 
@@ -161,6 +169,7 @@ class Flight:
         e_hat = error_state(estimate, self.qh)
         z = self.z + (nxt - self.starts[-1]) * self.estimates[-1][0:3]  # the integral, forward Euler
         self.u, limited = self.feedback(e_hat, z, starting, nxt)
+        self.commands.append((np.array(self.u, float), z, limited))
         if not limited:  # anti-windup: the integral is held while an input is limited
             self.z = z
         for w in self.started(starting, nxt):
@@ -349,11 +358,16 @@ def fly_hover(craft: Craft, d: Design, e0, wingbeats: int, integrator: Integrato
 
 
 def _command(craft: Craft, d: Design, u: np.ndarray, e_hat: np.ndarray, z: np.ndarray, starting) -> tuple[np.ndarray, bool]:
-    """The inputs after the wings `starting` begin a wingbeat: theirs (and the shared ones) from the
-    feedback through the allocation, the other wing's kept until its own start; and whether the
-    actuators' ranges limited them."""
+    """The inputs after the wings `starting` begin a wingbeat: the feedback through the allocation,
+    applied as merged() applies any controller's."""
     w = -d.K @ np.concatenate([e_hat, z])
-    new = craft.u_hover + d.M @ w
+    return merged(craft, u, craft.u_hover + d.M @ w, starting)
+
+
+def merged(craft: Craft, u: np.ndarray, new: np.ndarray, starting) -> tuple[np.ndarray, bool]:
+    """The inputs after the wings `starting` begin a wingbeat with a controller asking for `new`: theirs
+    (and the shared ones) from `new`, the other wing's kept until its own start; limited to the actuators'
+    ranges, and whether that limited them."""
     out = np.array(u, float)
     for k in [i for wing in starting for i in craft.wings[wing]] + list(craft.shared_inputs):
         out[k] = new[k]

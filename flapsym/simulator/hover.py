@@ -25,9 +25,10 @@ import casadi as ca
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
-from .flights import Flight, error_state, fly_groups, state_of
+from .flights import STATE_NAMES, Flight, error_state, fly_groups, state_of
 from .open_loop import fitted_order
 from .craft import Craft, FlightError
+from .histories import factor_label, of_flight
 
 # Bryson's rule: the error each state may have (m, m/s, rad, rad/s), of the integral of the position error
 # (m s), and the size of each virtual input: the vehicle file's (Craft.weights)
@@ -46,8 +47,6 @@ FACTORS = (1.0, 0.5, 0.25)
 # time and the inputs only, and with the wings at their own periods ftilde is the sum of two zero-mean
 # periodic terms, each of the same orders; their relative phase sets the constant, not the order.
 PREDICTED = {"position": 2, "velocity": 1, "attitude": 2, "rate": 1}
-STATE_NAMES = ("p_x", "p_y", "p_z", "v_x", "v_y", "v_z", "theta_x", "theta_y", "theta_z", "omega_x", "omega_y",
-               "omega_z")
 
 @dataclass
 class Design:
@@ -78,9 +77,10 @@ def controllable_subspace(A: np.ndarray, B: np.ndarray) -> tuple[int, np.ndarray
     return rank, U[:, :rank], U[:, rank:]
 
 
-def design(craft: Craft) -> Design:
+def design(craft: Craft, Q: np.ndarray | None = None, R: np.ndarray | None = None) -> Design:
     """The LQR of the averaged model linearised at hover, commanding w through u = u_hover + M w, on the
-    controllable subspace of the model with integral action on position."""
+    controllable subspace of the model with integral action on position. Q (15 x 15: the error state, then
+    the integral) and R (per virtual input) are Bryson's from the craft's weights unless given."""
     scales = craft.weights
     f = craft.function("averaged_flight_dynamics")
     x, u = ca.SX.sym("x", 13), ca.SX.sym("u", len(craft.u_hover))
@@ -98,8 +98,10 @@ def design(craft: Craft) -> Design:
     # integral action on position: a constant force error (the batch's +-10 %) leaves no offset
     Aa = np.block([[A, np.zeros((12, 3))], [np.eye(3, 12), np.zeros((3, 3))]])
     Ba = np.vstack([B, np.zeros((3, B.shape[1]))])
-    Q = np.diag(np.r_[1 / np.square(scales["state"]), [1 / scales["integral"][0]**2] * 3])
-    R = np.diag(1 / np.square(np.broadcast_to(scales["input"], B.shape[1])))
+    if Q is None:
+        Q = np.diag(np.r_[1 / np.square(scales["state"]), [1 / scales["integral"][0]**2] * 3])
+    if R is None:
+        R = np.diag(1 / np.square(np.broadcast_to(scales["input"], B.shape[1])))
     _, Vc, _ = controllable_subspace(Aa, Ba)
     # the Riccati equation on the controllable subspace (the rest cannot be moved: held)
     Ac, Bc, Qc = Vc.T @ Aa @ Vc, Vc.T @ Ba, Vc.T @ Q @ Vc
@@ -107,6 +109,18 @@ def design(craft: Craft) -> Design:
     K = np.linalg.solve(R, Bc.T @ P) @ Vc.T
     held = sorted({STATE_NAMES[i] for v in V_unc.T for i in np.nonzero(np.abs(v) > 1e-3)[0]})
     return Design(A, B, K, M, rank, list(V_unc.T), np.linalg.eigvals(Ac - Bc @ K @ Vc), held)
+
+
+# the batch's random perturbation: each error state component uniform within +- these (m, m/s, rad, rad/s)
+BATCH_SCALE = (3e-3,) * 3 + (0.02,) * 3 + (math.radians(5),) * 3 + (2.0,) * 3
+BATCH_FORCE_ERROR = 0.1  # each force constant off by up to 10 % (doman2009: k_L and k_D independently)
+
+
+def batch_draw(rng: np.random.Generator, force_constants: int) -> tuple[np.ndarray, np.ndarray]:
+    """A batch member's initial error state and force-constant scales, drawn in that order from rng (a
+    seeded generator gives its members one after another: the API's seed flies the first)."""
+    e0 = rng.uniform(-1, 1, 12) * np.asarray(BATCH_SCALE)
+    return e0, rng.uniform(1 - BATCH_FORCE_ERROR, 1 + BATCH_FORCE_ERROR, force_constants)
 
 
 def summary(times, errors, estimates, starts, period: float, state_scale, tail_wingbeats: int = 20) -> dict:
@@ -136,7 +150,7 @@ def summary(times, errors, estimates, starts, period: float, state_scale, tail_w
 
 def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 100, batch_wingbeats: int | None = None,
             seed: int = 2003, progress=None, perturbations=PERTURBATIONS, jobs: int = 1, controller=None,
-            sample_rate: float | None = None) -> dict:
+            sample_rate: float | None = None, histories: bool = False) -> dict:
     """The design, the nominal perturbations flown at each period of `factors` (the averaged wrench held
     fixed) with each block's residual and its fitted order, and a batch of random perturbations with
     force-constant errors of +-10 % at the nominal period. The nominal flights are flown together, and the
@@ -146,7 +160,8 @@ def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 10
     With `controller` (a function giving a new controller, e.g. the generated C's HoverController) every
     flight is flown by it instead (software_in_loop.GeneratedFlight), fed samples at `sample_rate` Hz, at
     the nominal period only (its gain is the vehicle's own): no fitted orders. With sample_rate alone,
-    this feedback's estimate integrates over the same sample intervals."""
+    this feedback's estimate integrates over the same sample intervals. With `histories`, the result's
+    "histories" holds each nominal flight's (histories.History, labelled perturbation<i>_<period>)."""
     d = design(craft)
     if controller is not None:
         from .software_in_loop import GeneratedFlight
@@ -166,12 +181,9 @@ def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 10
     flights = [flight(ck, dk, np.asarray(e0, float), int(round(wingbeats / k)))
                for e0 in perturbations for k, ck, dk in zip(factors, scaled, designs)]
     rng = np.random.default_rng(seed)
-    scale = np.r_[[3e-3] * 3, [0.02] * 3, [math.radians(5)] * 3, [2.0] * 3]
     members = []
     for _ in range(batch):
-        e0 = rng.uniform(-1, 1, 12) * scale
-        # each force constant off by up to 10 % (doman2009: k_L and k_D independently)
-        draw = rng.uniform(0.9, 1.1, len(craft.force_constants))
+        e0, draw = batch_draw(rng, len(craft.force_constants))
         members.append(flight(craft, d, e0, batch_wingbeats, draw))
     what = f"nominal perturbations at T, T/2, T/4 and a batch of {batch}"
     fly_groups([flights, members], jobs, progress=progress and (lambda x: progress(what, x)))
@@ -194,7 +206,7 @@ def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 10
         else:
             outcomes.append({"force_scale": force, **summary(*f.record(), craft.period, state_scale=scales)})
     done = [o for o in outcomes if "residual" in o]
-    return {
+    result = {
         "controllability_rank": d.rank, "states": 12, "virtual_inputs": int(d.B.shape[1]), "input_rank": input_rank,
         "uncontrollable_directions": [{n: round(float(v), 3) for n, v in zip(STATE_NAMES, u) if abs(v) > 1e-3}
                                       for u in d.uncontrollable],
@@ -202,10 +214,16 @@ def measure(craft: Craft, wingbeats: int = 150, factors=FACTORS, batch: int = 10
         "closed_loop_poles_rad_s": sorted(float(abs(p)) for p in d.poles),
         "gain": d.K.tolist(),
         "nominal": nominal,
-        "batch": {"runs": batch, "wingbeats": batch_wingbeats, "force_constant_error": 0.1,
+        "batch": {"runs": batch, "wingbeats": batch_wingbeats, "force_constant_error": BATCH_FORCE_ERROR,
                   "converged": sum(bool(o["converged"]) for o in outcomes),
                   "diverged": sum("diverged" in o for o in outcomes),
                   "worst_final_weighted_error": max(o["final_weighted_error"] for o in done) if done else None,
                   "worst_residual": {n: max(o["residual"][n] for o in done) for n in BLOCKS} if done else None,
                   "worst_settling_s": max(o["settling_s"] for o in done) if done else None},
     }
+    if histories:  # the nominal flights', in the order flown: each perturbation at each period
+        result["histories"] = [
+            of_flight(f, f"perturbation{i // len(factors) + 1}_{factor_label(k)}",
+                      {"factor": k, "period_s": f.craft.period, "initial_error": list(map(float, f.e0))})
+            for i, (f, k) in enumerate(zip(flights, list(factors) * len(perturbations)))]
+    return result
