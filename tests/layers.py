@@ -18,7 +18,7 @@ ALLOWED = {
     "codegen": {"runtime", "derivation", "simulator"},  # the report flies the simulator on what it wrote
     "simulator": {"runtime"},
     "cli": {"runtime", "derivation", "codegen", "simulator", "api"},
-    "api": {"runtime", "cli"},  # __main__ runs the command line
+    "api": {"runtime", "simulator", "cli"},  # __main__ runs the command line; flapsym.simulate flies
 }
 # third-party packages a layer must not import: the runtime and the simulator run without SymPy
 FORBIDDEN = {"runtime": {"sympy"}, "simulator": {"sympy"}, "api": {"sympy"}}
