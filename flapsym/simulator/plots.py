@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import re
+import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,6 +18,7 @@ from matplotlib.lines import Line2D
 from matplotlib.ticker import FixedLocator, FuncFormatter, LogLocator, NullLocator
 
 from flapsym.runtime.figure_style import FEEDBACK_BITS, FEEDBACK_FLOOR_BITS, new_figure, on_log_grid, on_panel_grid, style
+from flapsym.runtime.models import model
 from .flights import Flight, error_states, fly_all
 from .hover import FACTORS, PERTURBATIONS, design, summary
 from .hover import PREDICTED as RESIDUAL_ORDER
@@ -253,13 +255,31 @@ def draw(name: str, craft: Craft, m: dict | None = None, traces: list[HoverTrace
     return fig
 
 
+# what each --plots figure shows, in its title after the paper and the vehicle
+SCENARIO_TITLES = {"trajectories": "open loop at T, the flapping (solid) against the averaged model (dashed)",
+                   "convergence": "open loop, each deviation against the wingbeat period",
+                   "hover-transient": "hover under the LQR, the first nominal perturbation at T, T/2, T/4",
+                   "hover-limit-cycle": "hover under the LQR, the residual limit cycle at T, T/2, T/4",
+                   "hover-processor": "hover under the generated controller, on the host (double) and the "
+                                      "Cortex-M4 (float)"}
+
+
+def save_png(fig, path: Path, craft: Craft, stem: str, name: str) -> None:
+    """The figure as a PNG titled with the paper (its model and citation), the vehicle and the scenario,
+    the title above the drawing (the report's PDFs, captioned by the report, have none)."""
+    vehicle = f"{craft.name} ({stem}.toml)" if stem else craft.name
+    citation = textwrap.fill(model(craft.paper).citation, 110)
+    fig.suptitle(f"{craft.paper}, {vehicle}: {SCENARIO_TITLES[name]}\n{citation}", y=1.0, va="bottom", fontsize=7.5)
+    fig.savefig(path, dpi=150, bbox_inches="tight", pad_inches=0.05)  # the canvas grown to hold the title
+
+
 def _pngs(directory: Path, craft: Craft, names, m=None, traces=None, stem: str = "") -> list[Path]:
     directory.mkdir(parents=True, exist_ok=True)
     paths = []
     with style():
         for name in names:
             paths.append(directory / png_name(craft, stem, name))
-            draw(name, craft, m, traces).savefig(paths[-1], dpi=150)
+            save_png(draw(name, craft, m, traces), paths[-1], craft, stem, name)
     return paths
 
 
@@ -278,7 +298,7 @@ def processor_plots(directory: Path, craft: Craft, traces: list[HoverTrace], ste
     with style():
         fig = new_figure(*SIZES["hover-transient"], layout=None)
         hover_transient(fig, traces)
-        fig.savefig(path, dpi=150)
+        save_png(fig, path, craft, stem, "hover-processor")
     return [path]
 
 
