@@ -66,14 +66,26 @@ def test_the_cli_page_has_every_option(html):
     assert missing == [] and all(f'id="flapsym-{name}"' in page for name in subcommands.choices)  # its section
 
 
-def test_the_readmes_python_session_runs_as_shown():
+def _readme_session(section: str):
+    """(attempted, failed) of the first ```python block after the README's heading `section`, run as doctest."""
     import doctest
 
     text = (ROOT / "README.md").read_text()
-    section = text[text.index("## The Python API"):]
-    session = section[section.index("```python\n") + len("```python\n"):section.index("```\n", section.index("```python"))]
-    test = doctest.DocTestParser().get_doctest(session, {}, "README.md: The Python API", "README.md", 0)
+    part = text[text.index(section):]
+    session = part[part.index("```python\n") + len("```python\n"):part.index("```\n", part.index("```python"))]
+    test = doctest.DocTestParser().get_doctest(session, {}, f"README.md: {section}", "README.md", 0)
     runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
     runner.run(test)
-    assert runner.summarize(verbose=False).failed == 0
-    assert runner.summarize(verbose=False).attempted >= 6
+    return runner.summarize(verbose=False)
+
+
+def test_the_readmes_python_session_runs_as_shown():
+    result = _readme_session("## The Python API")
+    assert result.failed == 0 and result.attempted >= 6
+
+
+def test_the_readmes_simulation_session_runs_as_shown(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # it saves flight.npz where it runs
+    result = _readme_session("## Flight simulation")
+    assert result.failed == 0 and result.attempted >= 6
+    assert (tmp_path / "flight.npz").stat().st_size > 1000

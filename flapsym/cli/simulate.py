@@ -74,6 +74,10 @@ def add_parser(sub) -> None:
                         f"--controller generated: {DEFAULT_SAMPLE_RATE:g} Hz; python: at the kinks)")
     s.add_argument("--json", metavar="FILE", help="write the figures as JSON")
     s.add_argument("--plots", metavar="DIR", help="write the figures' plots (PNG) into DIR")
+    s.add_argument("--output-histories", metavar="FILE",
+                   help="write the flights' time histories to FILE, NPZ (.npz, with the figures) or CSV (.csv): "
+                        "open loop each period's run, hover each nominal flight (not the batch's); whole or "
+                        "not at all")
     s.add_argument("--quiet", action="store_true")
     s.set_defaults(func=cmd_simulate)
 
@@ -103,6 +107,18 @@ def cmd_simulate(args) -> int:
     if vehicle is None:
         return 2
     args.vehicle_stem = path.stem  # the --plots files' names
+    if args.output_histories:
+        from flapsym.simulator.histories import check_path
+
+        if args.controller == "cortex-m4" and args.scenario == "hover":
+            print("flapsym simulate: --output-histories: not with --controller cortex-m4 (its flights are "
+                  "compared, not kept)", file=sys.stderr)
+            return 2
+        try:
+            check_path(Path(args.output_histories))
+        except ValueError as exc:
+            print(f"flapsym simulate: --output-histories: {exc}", file=sys.stderr)
+            return 2
     started = time.perf_counter()
     try:
         if args.scenario == "hover" and not models.model(args.paper).flight.hovers:
@@ -127,6 +143,7 @@ def cmd_simulate(args) -> int:
     except GeneratedControllerMissing as exc:
         print(f"flapsym simulate: --controller generated: {exc}", file=sys.stderr)
         return 2
+    histories = result.pop("histories", None)
     result["elapsed_s"] = round(time.perf_counter() - started, 2)
     if not args.quiet:
         if args.scenario == "open-loop":
@@ -137,11 +154,14 @@ def cmd_simulate(args) -> int:
             _print_hover(result)
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+    if args.output_histories:
+        from flapsym.simulator.histories import save
+
+        save(Path(args.output_histories), histories, result)
     return 0
 
 
 def _open_loop(c, args) -> dict:
-    from flapsym.simulator.integrate import TOLERANCE
     from flapsym.simulator.open_loop import FACTORS, measure
 
     def progress_factory():
@@ -167,14 +187,12 @@ def _open_loop(c, args) -> dict:
         from flapsym.simulator.plots import open_loop_plots
 
         open_loop_plots(Path(args.plots), c, m, args.vehicle_stem)
-    return {
-        "paper": c.paper, "vehicle": c.name, "scenario": "open-loop",
-        "integrator": {"method": "CasADi CVODES (Adams) between consecutive kinks", "tolerance": TOLERANCE},
-        "periods_s": m["periods_s"], "duration_s": m["duration_s"], "wingbeats_at_nominal": m["wingbeats_at_nominal"],
-        "inputs_offset": m["inputs_offset"],
-        "measures": {k: {**v, "within_0_2": abs(v["fitted_order"] - v["predicted_order"]) <= 0.2}
-                     for k, v in m["measures"].items()},
-    }
+    from flapsym.simulator.api import open_loop_histories, open_loop_summary
+
+    result = open_loop_summary(c, m)
+    if args.output_histories:
+        result["histories"] = open_loop_histories(c, m, FACTORS)
+    return result
 
 
 def _print(result: dict) -> None:
@@ -219,7 +237,7 @@ def _hover(c, args) -> dict:
         if args.controller == "generated":
             controller, rate = _generated_controller(args), rate or DEFAULT_SAMPLE_RATE
         m = measure(c, wingbeats=args.wingbeats or 150, batch=args.batch, progress=progress,
-                    jobs=args.jobs, controller=controller, sample_rate=rate)
+                    jobs=args.jobs, controller=controller, sample_rate=rate, histories=bool(args.output_histories))
     finally:
         if bar:
             bar.stop()
