@@ -100,32 +100,54 @@ def simulate(paper: str, scenario: str = "hover", *, vehicle=None, functions=Non
              force_constant_errors=None, sample_rate: float | None = None) -> Simulation:
     """Fly `paper`'s vehicle on its generated functions and return the histories and the summary.
 
-    scenario: "hover" (one flight under feedback) or "open-loop" (the instantaneous against the averaged
-    model at T, T/2, T/4, T/8, as `flapsym simulate --scenario open-loop`).
-    vehicle: None (the model's own vehicle file), a vehicle file's path, or a flapsym.Vehicle.
-    functions: the directory of generated CasADi functions (default: generated/casadi, or the copy
-    installed with flapsym), with the declaration beside it (../python/<paper>.json).
-    wingbeats: the run's length in nominal wingbeats, 1 to 10000 (default: hover 150, open loop 20).
+    Parameters
+    ----------
+    paper : str
+        A registered model the simulator flies (``flapsym simulate --help`` lists them).
+    scenario : str
+        ``"hover"``: one flight under feedback; ``"open-loop"``: the instantaneous against the averaged
+        model at T, T/2, T/4, T/8, as ``flapsym simulate --scenario open-loop`` flies them.
+    vehicle : None, path or flapsym.Vehicle
+        The vehicle file (None: the model's own).
+    functions : None or path
+        The directory of generated CasADi functions (None: generated/casadi, or the copy installed with
+        flapsym), with the declaration beside it (``../python/<paper>.json``).
+    wingbeats : int
+        The run's length in nominal wingbeats, 1 to 10000 (None: hover 150, open loop 20).
+    controller : None or callable
+        Hover only. None: the simulator's LQR. A callable ``controller(t, estimate, integral, starting)``
+        returning the inputs u, called at each wingbeat start (flapsym.simulator.user_controller says
+        what each argument is).
+    weights : None or mapping
+        Hover only: the vehicle file's Bryson scales of the LQR overridden by their keys
+        (``hover_position_error``, ..., ``hover_input_<w>``), or ``"Q"`` (15 x 15: the error state, then
+        the integral) and ``"R"`` (per virtual input) in their place. The summary's convergence is
+        judged on the vehicle file's own state scales whatever the weights.
+    initial_error : None or array of 12
+        Hover only: the error state at t = 0 (position, velocity, attitude as a rotation vector, rate;
+        m, m/s, rad, rad/s). None: the command's first nominal perturbation (hover.PERTURBATIONS[0]).
+    seed : None or int
+        Hover only: draw the initial error and the force constants' errors as the command's batch draws
+        its first member with this seed (the command's batch is seed 2003); an initial_error or
+        force_constant_errors given as well takes the place of its draw.
+    force_constant_errors : None, float or array
+        Hover only: the relative errors of the force constants, which the design ignores (one for all,
+        or one per constant; each within (-1, 1)). None: none.
+    sample_rate : None or float
+        Hover only, Hz: the feedback's estimate integrated over samples at k / sample_rate (None: over
+        the integration's own intervals).
 
-    Hover only:
-    controller: None (the simulator's LQR) or a callable controller(t, estimate, integral, starting)
-    -> u, called at each wingbeat start (flapsym.simulator.user_controller says what each is).
-    weights: a mapping overriding the vehicle file's Bryson scales of the LQR by their keys
-    (hover_position_error, ..., hover_input_<w>), or "Q" (15 x 15: the error state, then the integral)
-    and "R" (per virtual input) in their place. The summary's convergence is judged on the vehicle
-    file's own state scales whatever the weights.
-    initial_error: the error state at t = 0 (12: position, velocity, attitude as a rotation vector,
-    rate; m, m/s, rad, rad/s), default the command's first nominal perturbation (hover.PERTURBATIONS[0]).
-    seed: draw the initial error and the force constants' errors as the command's batch draws its first
-    member with this seed (flapsym simulate's batch is seed 2003); an initial_error or
-    force_constant_errors given as well takes the place of its draw.
-    force_constant_errors: the relative errors of the force constants the design ignores (one for all,
-    or one per constant; each within (-1, 1)), default none.
-    sample_rate: Hz, the feedback's estimate integrated over samples at k / sample_rate (default: over
-    the integration's own intervals).
+    Returns
+    -------
+    Simulation
+        A diverged flight (a state left its envelope) returns what it flew, its summary's
+        ``"diverged"`` the reason (None otherwise).
 
-    A diverged flight (a state left its envelope) returns what it flew, its summary's "diverged" the
-    reason. Bad arguments raise a ValueError naming the argument and what is allowed.
+    Raises
+    ------
+    ValueError
+        A bad argument, named with what is allowed; a controller's answer of the wrong length, not
+        finite or outside the declared domains, named by its field and range.
     """
     if scenario not in SCENARIOS:
         raise ValueError(f"scenario must be one of {', '.join(SCENARIOS)}, got {scenario!r}")
