@@ -24,7 +24,6 @@ from flapsym.simulator import flights, histories, hover
 from flapsym.simulator.craft import craft
 
 PAPER = "schenato2003"
-ROOT = models.model(PAPER).default_vehicle.parents[2]
 
 
 @pytest.fixture(scope="module")
@@ -72,6 +71,30 @@ def test_the_lqr_reimplemented_by_a_user_flies_the_same_flight(lqr_flight):
     assert np.array_equal(run.state, lqr_flight.state) and np.array_equal(run.inputs, lqr_flight.inputs)
     assert run.summary["residual"] == lqr_flight.summary["residual"]
     assert run.summary["controller"] == "your own (lqr)"
+
+
+def test_each_wing_takes_its_own_inputs_at_its_own_starts():
+    """doman2009's wings start at their own times: the controller is told which start, and only their
+    inputs (and the bob-weight, no wing's) change there, whatever it returns for the other wing; the
+    LQR re-implemented so still flies the simulator's flight to the bit."""
+    d = flapsym.hover_design("doman2009")
+    told = []
+
+    def lqr(t, estimate, integral, starting):
+        told.append(starting)
+        return d.u_hover + d.allocation @ (-d.gain @ np.concatenate([estimate, integral]))
+
+    e0 = np.zeros(12)
+    e0[11] = 2.0  # a yaw rate: the allocation answers with differential frequency, the wings drift apart
+    own = flapsym.simulate("doman2009", wingbeats=10, initial_error=e0)
+    run = flapsym.simulate("doman2009", wingbeats=10, initial_error=e0, controller=lqr)
+    assert np.array_equal(run.state, own.state) and np.array_equal(run.inputs, own.inputs)
+    assert told[0] == (0, 1) and {(0,), (1,)} <= set(told) and len(told) == len(run.starts)
+    at = run.inputs[run.start_index]
+    for k, starting in enumerate(told[1:], 1):
+        for wing, rows in enumerate(d.wings):
+            if wing not in starting:
+                assert np.array_equal(at[k, list(rows)], at[k - 1, list(rows)]), (k, starting)
 
 
 def test_a_proportional_controller_flies_with_the_documented_histories():
