@@ -44,10 +44,11 @@ def check_period(craft: Craft, factor: float) -> None:
                              f"declared domains: {exc}") from None
 
 
-def analyse(craft: Craft, factors=FACTORS, largest_factor: float = 16.0, confirm: bool = True, progress=None) -> dict:
+def analyse(craft: Craft, factors=FACTORS, largest_factor: float = 16.0, confirm: bool = True, progress=None,
+            timed: bool = True) -> dict:
     """The periodic orbit and its multipliers at the vehicle's period, against exp(T lambda) at each period
     of `factors`, the frontier for both gains, the confirming flights and the Jacobian's cost by
-    sensitivities and by central differences."""
+    sensitivities and by central differences (timed=False: their agreement only, each computed once)."""
     say = progress or (lambda message: None)
     for k in (min(factors), largest_factor):
         check_period(craft, k)
@@ -92,30 +93,20 @@ def analyse(craft: Craft, factors=FACTORS, largest_factor: float = 16.0, confirm
             "orbit": orbit, "growth_per_wingbeat": o.radius,
             "against_averaging": {"runs": runs, "fitted_order": orders,
                                   "poles_rad_s": _complex(d.poles)},
-            "frontier": frontiers, "confirming_flights": flights, "jacobian_cost": jacobian_cost(craft, d, o)}
+            "frontier": frontiers, "confirming_flights": flights,
+            "jacobian_cost": jacobian_cost(craft, d, o, repeats=3 if timed else 0)}
 
 
 def best_of(f, repeats: int):
     """(the least seconds of `repeats` calls of f, after one untimed call that builds what it needs, and
-    f's last result)."""
+    f's last result); no seconds (None) for repeats = 0."""
     out = f()
     times = []
     for _ in range(repeats):
         t = time.perf_counter()
         out = f()
         times.append(time.perf_counter() - t)
-    return min(times), out
-
-
-def figure_data(craft: Craft, largest_factor: float = 8.0) -> dict:
-    """What the two figures draw (stability_plots.py), for the report: the orbit's multipliers by event
-    order beside exp(T lambda), and both gains' frontier curves; no flights, no fits, no timings."""
-    d = lqr(craft)
-    o = floquet.periodic_orbit(craft, floquet.Gain(d.K, d.M))
-    return {"paper": craft.paper, "vehicle": craft.name, "period_s": craft.period,
-            "orbit": {"by_order": [{"order": list(k), "multipliers": _complex(mu)} for k, mu in o.multipliers.items()]},
-            "against_averaging": {"runs": [{"predicted": _complex(floquet.averaged_multipliers(craft, d.poles))}]},
-            "frontier": {kind: floquet.frontier(craft, d, kind, largest_factor) for kind in ("fixed", "redesigned")}}
+    return (min(times) if times else None), out
 
 
 def jacobian_cost(craft: Craft, d, o: floquet.Orbit, repeats: int = 3) -> dict:
@@ -128,5 +119,5 @@ def jacobian_cost(craft: Craft, d, o: floquet.Orbit, repeats: int = 3) -> dict:
     base = m.nudged(o.state)
     t_sens, J = best_of(lambda: m.jacobian(o.state), repeats)
     t_cd, Jc = best_of(lambda: m.central_differences(base), repeats)
-    return {"sensitivities_s": t_sens, "central_differences_s": t_cd, "ratio": t_cd / t_sens,
+    return {"sensitivities_s": t_sens, "central_differences_s": t_cd, "ratio": t_cd / t_sens if repeats else None,
             "state_size": len(o.state), "largest_difference": float(np.max(np.abs(J - Jc)) / np.max(np.abs(J)))}

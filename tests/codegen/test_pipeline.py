@@ -57,5 +57,6 @@ def test_a_missing_or_circular_need_is_refused(registry):
 def test_every_backend_registers_and_the_report_flies_what_casadi_wrote():
     pipeline.load_backends()
     emitters = {e.name: e for e in pipeline.emitters()}
-    assert set(emitters) == {"c", "casadi", "catalogue", "python", "report", "vehicles"}
-    assert emitters["report"].needs == ("casadi",) and emitters["python"].needs == ("c",)
+    assert set(emitters) == {"c", "casadi", "catalogue", "python", "report", "stability", "vehicles"}
+    assert emitters["report"].needs == ("casadi", "stability") and emitters["python"].needs == ("c",)
+    assert emitters["stability"].needs == ("casadi",) and emitters["catalogue"].needs == ("stability",)

@@ -10,18 +10,19 @@ from pathlib import Path
 
 from flapsym.codegen.pipeline import Context, emitter, write_text
 
+from ..catalogue import with_stability
 from . import document
 from .figures import figures_for
 
 SUBDIR = "report"
 
 
-@emitter("report", needs=("casadi",))
-def emit(out: Path, ctx: Context, casadi: Path) -> Path:
+@emitter("report", needs=("casadi", "stability"))
+def emit(out: Path, ctx: Context, casadi: Path, stability: dict) -> Path:
     """The report below out/report/, its flight figures flown on the CasADi functions in the directory
     `casadi` (none for a model whose flight functions are not there), and the hovering vehicles'
     generated controllers (their designs: derivation/hover_control.py), and the Floquet stability of
-    their hover loops (stability_figures.py)."""
+    their hover loops (the stability backend's analysis, its entries after each model's own)."""
     from flapsym.derivation.hover_control import designs
 
     from .flight_figures import section
@@ -31,7 +32,8 @@ def emit(out: Path, ctx: Context, casadi: Path) -> Path:
     root = out / SUBDIR
     figures = {paper: figures_for(paper, root, ctx.vehicles) for paper in sorted(ctx.catalogues)}
     flights = [s for s in (section(paper, root, ctx.vehicles, functions) for paper in sorted(ctx.catalogues)) if s]
-    stability = [s for s in (stability_section(paper, root, ctx.vehicles, functions) for paper in sorted(ctx.catalogues)) if s]
+    sections = [stability_section(s, root) for _, s in sorted(stability.items())]
     write_text(root / f"{document.TEMPLATE.removesuffix('.j2')}",
-               document.render(ctx.catalogues, figures, flights, designs(ctx.vehicles), stability))
+               document.render(with_stability(ctx.catalogues, stability), figures, flights, designs(ctx.vehicles),
+                               sections))
     return root

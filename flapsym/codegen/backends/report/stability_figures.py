@@ -9,10 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from .figures import ReportFigure, first_vehicle
-from .flight_figures import has_functions
-
-LARGEST_FACTOR = 8.0  # the frontier searched up to 8 T (the shipped vehicles' are below 3 T)
+from .figures import ReportFigure
 
 
 @dataclass(frozen=True)
@@ -22,18 +19,12 @@ class StabilitySection:
     figures: list[ReportFigure]
 
 
-def section(paper: str, out_dir: Path, vehicles: dict | None, functions: Path) -> StabilitySection | None:
-    """The paper's part, its two PDFs below out_dir/figures; None without its flight functions."""
-    if not has_functions(paper, functions):
-        return None
-    from flapsym.simulator.craft import craft
-    from flapsym.simulator.stability import figure_data
+def section(stability, out_dir: Path) -> StabilitySection:
+    """A model's part (the stability backend's analysis of it), its two PDFs below out_dir/figures."""
     from flapsym.simulator.stability_plots import report_pdfs
 
-    vehicle = first_vehicle(paper, vehicles)
-    c = craft(paper, vehicle, functions)
-    paths = report_pdfs(out_dir / "figures", figure_data(c, LARGEST_FACTOR))
-    name = r"\texttt{%s}, the %s vehicle" % (paper, vehicle.name)
+    paths = report_pdfs(out_dir / "figures", stability.result)
+    name = r"\texttt{%s}, the %s vehicle" % (stability.paper, stability.vehicle)
     captions = (
         name + r": the Floquet multipliers of the flapping hover loop at its wingbeat period $T$ (one set per "
         r"order in which coinciding wing starts are taken), beside $e^{T\lambda}$ of the averaged closed "
@@ -42,5 +33,5 @@ def section(paper: str, out_dir: Path, vehicles: dict | None, functions: Path) -
         r"constants scaled with $T^2$, the averaged wrench fixed), with the averaged design's gain held "
         r"fixed and with a gain redesigned for each period; where it crosses 1 the averaged design no "
         r"longer hovers.")
-    return StabilitySection(paper, vehicle.name, [ReportFigure(f"figures/{p.name}", cap, r"0.7\linewidth")
-                                                  for p, cap in zip(paths, captions)])
+    return StabilitySection(stability.paper, stability.vehicle,
+                            [ReportFigure(f"figures/{p.name}", cap, r"0.7\linewidth") for p, cap in zip(paths, captions)])

@@ -4,7 +4,6 @@ the integrated data (another machine's integrator)."""
 from __future__ import annotations
 
 import copy
-import io
 import re
 from dataclasses import replace
 from pathlib import Path
@@ -168,15 +167,16 @@ def test_simulate_plots_writes_the_same_drawings_as_png(tmp_path, capsys):
     made = sorted(p.name for p in plots.iterdir())
     stem = f"{PAPER}-{models.model(PAPER).default_vehicle.stem}"
     assert made == sorted(f"{stem}-{n}.png" for n in flight_figures.FIGURES)
-    # the same flights flown here, drawn by the drawing the report's PDFs are (plots.draw) at --plots'
-    # resolution: each PNG decoded is that drawing pixel for pixel; of flights 1e-3 off, not one is
+    # the same flights flown here, drawn by the drawing the report's PDFs are (plots.draw) and titled as
+    # --plots titles it: each PNG decoded is that drawing pixel for pixel; of flights 1e-3 off, not one is
     c = craft(PAPER, load(models.model(PAPER).default_vehicle))
     here = (c, open_loop.measure(c, wingbeats=2), simulator_plots.hover_traces(c, 3))
     for flights, same in ((here, True), (_nudged(here, 1e-3), False)):
         with figure_style.style():
             for name in flight_figures.FIGURES:
-                drawn = io.BytesIO()
-                simulator_plots.draw(name, *flights).savefig(drawn, format="png", dpi=150)
+                drawn = tmp_path / f"drawn-{name}.png"
+                simulator_plots.save_png(simulator_plots.draw(name, *flights), drawn, c,
+                                         models.model(PAPER).default_vehicle.stem, name)
                 written, rendered = _pixels(plots / f"{stem}-{name}.png"), _pixels(drawn)
                 assert written.shape == rendered.shape and written.shape[0] > 300, (name, written.shape)
                 assert np.array_equal(written, rendered) == same, (name, same)

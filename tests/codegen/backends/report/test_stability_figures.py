@@ -1,4 +1,4 @@
-"""The report's stability figures: drawn from the Floquet analysis on the generated functions, the same
+"""The report's stability figures: drawn from the stability backend's Floquet analysis on the generated functions, the same
 bytes as the committed ones, unchanged by noise far above another machine's last bits (the multipliers
 move by ~3e-9 when the integration's tolerance goes from 1e-10 to 1e-11; the report's grid is 2^-10 of
 the largest value), and set by the report's stability section."""
@@ -10,11 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from flapsym.codegen.backends.report import stability_figures
+from flapsym.codegen.backends.stability.entries import LARGEST_FACTOR
 from flapsym.runtime import locations, models
 from flapsym.runtime.vehicle_files import load
 from flapsym.simulator.craft import craft
-from flapsym.simulator.stability import figure_data
+from flapsym.simulator.stability import analyse
 from flapsym.simulator.stability_plots import report_pdfs
 
 ROOT = Path(__file__).resolve().parents[4]
@@ -25,8 +25,9 @@ PAPER = next(p for p in models.flying() if models.model(p).flight.hovers and len
 
 @pytest.fixture(scope="module")
 def data():
-    return figure_data(craft(PAPER, load(models.model(PAPER).default_vehicle), FUNCTIONS),
-                       stability_figures.LARGEST_FACTOR)
+    """The analysis the stability backend makes (and the report draws), at the model's own vehicle."""
+    return analyse(craft(PAPER, load(models.model(PAPER).default_vehicle), FUNCTIONS), largest_factor=LARGEST_FACTOR,
+                   timed=False)
 
 
 def _drawn(result, out: Path) -> dict[str, bytes]:
