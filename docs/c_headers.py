@@ -112,7 +112,7 @@ def _declaration(line: str, lines) -> Declaration | None:
         code += " " + next(lines).strip()
     signature = " ".join(code.rstrip(";").split())
     if "(" in signature:
-        return Declaration("function", signature.split("(")[0].split()[-1], signature, comment)
+        return Declaration("function", signature.split("(")[0].split()[-1].lstrip("*"), signature, comment)
     if signature.startswith("extern "):
         signature = signature.removeprefix("extern ")
         return Declaration("var", re.split(r"[\s\[]", signature.split()[-1])[0], signature, comment)

@@ -10,27 +10,60 @@
 #   target_link_libraries(your_target PRIVATE flapsym_mfi)
 # or, to choose the vehicle at configure time, set FLAPSYM_VEHICLE (one of: mfi, robofly)
 # and link flapsym::vehicle.
+#
+# Or install it as a package (this folder as the top-level project) and find it:
+#   cmake -S generated/c -B build/flapsym -DFLAPSYM_SINGLE_PRECISION=ON && cmake --build build/flapsym
+#   cmake --install build/flapsym --prefix <prefix>
+#   find_package(flapsym CONFIG REQUIRED)        # with <prefix> in CMAKE_PREFIX_PATH
+#   target_link_libraries(your_target PRIVATE flapsym::flapsym)
+# (or flapsym::flapsym_mfi; find_package(flapsym CONFIG REQUIRED COMPONENTS mfi) requires it)
+#
+# Without CMake, sources.mk lists each library's sources (README.md).
 cmake_minimum_required(VERSION 3.13)
-project(flapsym LANGUAGES C)
+project(flapsym VERSION 0.1.0 LANGUAGES C)
+
+include(GNUInstallDirs)
 
 option(FLAPSYM_SINGLE_PRECISION "flapsym_real is float: float literals and float functions only" OFF)
+# Install rules only when this folder is the top-level project: under add_subdirectory the parent
+# project's install is its own.
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+    set(FLAPSYM_TOP_LEVEL ON)
+else()
+    set(FLAPSYM_TOP_LEVEL OFF)
+endif()
+option(FLAPSYM_INSTALL "install the libraries, their headers and the package config flapsymConfig.cmake" ${FLAPSYM_TOP_LEVEL})
+# An installed package holds every vehicle's folded library (a few kB each), so they are then built with
+# the rest: CMake leaves install(TARGETS) of an EXCLUDE_FROM_ALL target undefined.
+if(FLAPSYM_INSTALL)
+    set(FLAPSYM_FOLDED_SCOPE "")
+else()
+    set(FLAPSYM_FOLDED_SCOPE EXCLUDE_FROM_ALL)
+endif()
 
+# flapsym_status_string, the text of each status code of flapsym/status.h (every library below links it)
+add_library(flapsym_status STATIC src/status.c)
+# every model's functions, taking the model's parameters as a struct
 add_library(flapsym STATIC
     src/doman2009.c
     src/doman2009_flight.c
     src/schenato2003.c
     src/schenato2003_flight.c
 )
-add_library(flapsym::flapsym ALIAS flapsym)
-# MFI-class (schenato2003 folded for vehicles/mfi.toml, with its hover controller)
-add_library(flapsym_mfi STATIC EXCLUDE_FROM_ALL src/mfi.c src/mfi_hover.c)
-# RoboFly-class (doman2009 folded for vehicles/robofly.toml, with its hover controller)
-add_library(flapsym_robofly STATIC EXCLUDE_FROM_ALL src/robofly.c src/robofly_hover.c)
-foreach(target IN ITEMS flapsym flapsym_mfi flapsym_robofly)
-    target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# MFI-class: schenato2003 folded for vehicles/mfi.toml, with its hover controller
+add_library(flapsym_mfi STATIC ${FLAPSYM_FOLDED_SCOPE} src/mfi.c src/mfi_hover.c)
+# RoboFly-class: doman2009 folded for vehicles/robofly.toml, with its hover controller
+add_library(flapsym_robofly STATIC ${FLAPSYM_FOLDED_SCOPE} src/robofly.c src/robofly_hover.c)
+foreach(target IN ITEMS flapsym_status flapsym flapsym_mfi flapsym_robofly)
+    add_library(flapsym::${target} ALIAS ${target})
+    target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     set_target_properties(${target} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
     if(FLAPSYM_SINGLE_PRECISION)
         target_compile_definitions(${target} PUBLIC FLAPSYM_SINGLE_PRECISION)
+    endif()
+    if(NOT target STREQUAL "flapsym_status")
+        target_link_libraries(${target} PUBLIC flapsym_status)
     endif()
     if(NOT MSVC)
         target_link_libraries(${target} PUBLIC m)
@@ -44,4 +77,21 @@ if(FLAPSYM_VEHICLE)
         message(FATAL_ERROR "FLAPSYM_VEHICLE=${FLAPSYM_VEHICLE} names no vehicle; one of: mfi robofly")
     endif()
     add_library(flapsym::vehicle ALIAS flapsym_${FLAPSYM_VEHICLE})
+endif()
+
+if(FLAPSYM_INSTALL)
+    include(CMakePackageConfigHelpers)
+    set(FLAPSYM_CONFIG_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/flapsym)
+    install(TARGETS flapsym_status flapsym flapsym_mfi flapsym_robofly EXPORT flapsymTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    install(DIRECTORY include/flapsym DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    install(EXPORT flapsymTargets NAMESPACE flapsym:: DESTINATION ${FLAPSYM_CONFIG_DIR})
+    configure_package_config_file(cmake/flapsymConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/flapsymConfig.cmake
+                                  INSTALL_DESTINATION ${FLAPSYM_CONFIG_DIR})
+    # 0.x: a minor version may change the functions (SameMinorVersion); the pointer size is checked
+    # too, so a 32-bit Cortex-M4 package is not taken by a 64-bit host build
+    write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flapsymConfigVersion.cmake
+                                     COMPATIBILITY SameMinorVersion)
+    install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flapsymConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/flapsymConfigVersion.cmake
+            DESTINATION ${FLAPSYM_CONFIG_DIR})
 endif()

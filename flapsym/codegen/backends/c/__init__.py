@@ -14,16 +14,18 @@ from pathlib import Path
 
 import jinja2
 
+from flapsym import __version__
 from flapsym.codegen.pipeline import Context, emitter, write_text
 from flapsym.derivation import papers
 from flapsym.runtime import models
 
-from . import status
+from . import status, targets
 from .bessel import bessel_context
 from .declared import interface as declared_interface, units
 from .documentation import struct_documentation, wrap
 from .domain_checks import domain_type
 from .interface import PaperInterface
+from .library_readme import cell, library_readme
 from .printer import MATH_MACROS
 from .source import function_code, subroutine_code
 
@@ -38,8 +40,10 @@ CONSTANTS = (("FLAPSYM_EPSILON", "EPSILON"), ("FLAPSYM_MIN", "MIN"))
 
 
 def _environment() -> jinja2.Environment:
-    return jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)), trim_blocks=True,
-                              lstrip_blocks=True, keep_trailing_newline=True, undefined=jinja2.StrictUndefined)
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)), trim_blocks=True,
+                             lstrip_blocks=True, keep_trailing_newline=True, undefined=jinja2.StrictUndefined)
+    env.filters["cell"] = cell
+    return env
 
 
 def banner(paper: str | None) -> str:
@@ -125,18 +129,27 @@ def render(papers: list[PaperInterface], folded: list | None = None, hovering: l
         sources.update(render_controller(env, ctl))
     # real.h maps only the <math.h> functions some source calls: no unused macro (MISRA C:2012 2.5)
     used = set(re.findall(r"\bFLAPSYM_[A-Z0-9_]+\b", "".join(sources.values())))
+    built = targets.libraries([p.stem for p in papers],
+                              [(lib.key, lib.vehicle.name, lib.general.paper) for lib in folded or []],
+                              [ctl.key for ctl in hovering or []])
+    build = {"banner": banner(None), "version": __version__, "status": targets.STATUS, "libraries": built,
+             "vehicles": [lib for lib in built if lib.vehicle]}
+    codes = [(name, value, meaning, status.c_literal(status.string(name))) for name, value, meaning in status.CODES]
+    unknown = status.c_literal(status.UNKNOWN)
     files = {
         "include/flapsym/status.h": env.get_template("include/flapsym/status.h.j2").render(
-            banner=banner(None), codes=status.CODES),
+            banner=banner(None), codes=codes, unknown=unknown),
+        targets.STATUS_SOURCE: env.get_template("src/status.c.j2").render(banner=banner(None), codes=codes,
+                                                                          unknown=unknown),
         "include/flapsym/real.h": env.get_template("include/flapsym/real.h.j2").render(
             banner=banner(None), functions=[(m, n) for m, n in FUNCTIONS if m in used],
             constants=[(m, n) for m, n in CONSTANTS if m in used]),
-        "CMakeLists.txt": env.get_template("CMakeLists.txt.j2").render(
-            banner=banner(None), papers=[p.stem for p in papers],
-            vehicles=[(lib.key, lib.vehicle.name, lib.general.paper) for lib in folded or []],
-            hovering=[ctl.key for ctl in hovering or []]),
+        "CMakeLists.txt": env.get_template("CMakeLists.txt.j2").render(**build),
+        "cmake/flapsymConfig.cmake.in": env.get_template("cmake/flapsymConfig.cmake.in.j2").render(**build),
+        "sources.mk": env.get_template("sources.mk.j2").render(**build),
         **sources,
     }
+    files["README.md"] = library_readme(env, build, papers, folded or [], hovering or [], files)
     return files
 
 

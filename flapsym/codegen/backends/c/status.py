@@ -1,4 +1,5 @@
-"""The status codes every generated function returns (include/flapsym/status.h is rendered from these)."""
+"""The status codes every generated function returns (include/flapsym/status.h is rendered from these,
+and src/status.c's flapsym_status_string from their names and meanings)."""
 from __future__ import annotations
 
 # (name, value, meaning); 0 is success, errors are negative (nothing written), a positive code is a
@@ -17,3 +18,18 @@ CODES = (
     ("FLAPSYM_ERR_NOT_DUE", -9, "a hover controller's update when no wing's wingbeat ends"),
 )
 VALUE = {name: value for name, value, _ in CODES}
+# what flapsym_status_string gives for a code not above: the caller still has the number to log
+UNKNOWN = "unknown flapsym status"
+
+
+def string(name: str) -> str:
+    """flapsym_status_string's text for a code: its name (to grep the header for) and its meaning."""
+    meaning = next(m for n, _, m in CODES if n == name)
+    return f"{name}: {meaning}"
+
+
+def c_literal(text: str) -> str:
+    """A C string literal of plain ASCII text."""
+    if not text.isascii() or any(ord(ch) < 32 for ch in text):
+        raise ValueError(f"a status text must be printable ASCII: {text!r}")
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'

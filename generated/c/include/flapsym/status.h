@@ -16,4 +16,18 @@
 #define FLAPSYM_ERR_TAG (-8) /* a hover controller's memory not initialised by this vehicle's init (its tag) */
 #define FLAPSYM_ERR_NOT_DUE (-9) /* a hover controller's update when no wing's wingbeat ends */
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The status code's name and meaning, for a log line: "FLAPSYM_ERR_DOMAIN: an input is outside its
+ * documented domain (...)", one constant string per code above; for any other value,
+ * "unknown flapsym status". Never NULL; the string is a literal (do not modify or free it). Defined in
+ * src/status.c, the library flapsym_status, which every flapsym library links. */
+const char *flapsym_status_string(int status);
+
+#ifdef __cplusplus
+}
+#endif
+
 #endif /* FLAPSYM_STATUS_H */
