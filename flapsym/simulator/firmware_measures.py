@@ -118,6 +118,8 @@ def _registers(args: str) -> int:
 
 
 def _call_graph(build_dir: Path) -> tuple[dict[str, int], dict[str, set[str]]]:
+    """Frames and calls by the .ci titles: a static function's is <file>:<name>, so the same static helper
+    in two sources (each generated source has its copy of flapsym_check_domains) keeps its own frame."""
     frames: dict[str, int] = {}
     calls: dict[str, set[str]] = {}
     found = sorted(p for p in build_dir.rglob("*.ci") if "CompilerId" not in str(p))
@@ -130,9 +132,9 @@ def _call_graph(build_dir: Path) -> tuple[dict[str, int], dict[str, set[str]]]:
             if frame:
                 if "dynamic" in frame.group(2) and "bounded" not in frame.group(2):
                     raise RuntimeError(f"{_bare(title)} has a dynamic stack frame: no bound")
-                frames[_bare(title)] = int(frame.group(1))
+                frames[title] = int(frame.group(1))
         for source, target in _EDGE.findall(text):
-            calls.setdefault(_bare(source), set()).add(_bare(target))
+            calls.setdefault(source, set()).add(target)
     return frames, calls
 
 
@@ -144,22 +146,28 @@ def worst_stack(firmware: Firmware, function: str) -> StackBound:
     frames, calls = _call_graph(firmware.build_dir)
     asm_frames, asm_calls = _disassembly(firmware.elf)
     elf_names = {re.sub(r"\.(constprop|isra|part)\.\d+$", "", n): n for n in asm_frames}
+    root = function
+    if function not in frames:
+        statics = [title for title in frames if _bare(title) == function]
+        if len(statics) > 1:
+            raise RuntimeError(f"{function} names a static function of several files: {', '.join(statics)}")
+        root = statics[0] if statics else function
 
     def frame_and_calls(name: str) -> tuple[int, set[str], bool]:
         if name == "__indirect_call" or name == "<indirect>":
             raise RuntimeError(f"an indirect call below {function}: no static bound")
         if name in frames:
             return frames[name], calls.get(name, set()), False
-        elf_name = elf_names.get(name, name)
+        elf_name = elf_names.get(_bare(name), _bare(name))
         if elf_name not in asm_frames:
-            raise RuntimeError(f"{name} (called below {function}) is neither compiled here nor in {firmware.elf.name}")
+            raise RuntimeError(f"{_bare(name)} (called below {function}) is neither compiled here nor in {firmware.elf.name}")
         return asm_frames[elf_name], set(asm_calls[elf_name]), True
 
     memo: dict[str, tuple[int, tuple[tuple[str, int], ...], tuple[str, ...]]] = {}
 
     def deepest(name: str, path: tuple[str, ...]):
         if name in path:
-            raise RuntimeError(f"recursion {' -> '.join(path + (name,))}: no static bound")
+            raise RuntimeError(f"recursion {' -> '.join(_bare(n) for n in path + (name,))}: no static bound")
         if name not in memo:
             frame, callees, disassembled = frame_and_calls(name)
             best = (0, (), ())
@@ -167,8 +175,9 @@ def worst_stack(firmware: Firmware, function: str) -> StackBound:
                 below = deepest(callee, path + (name,))
                 if below[0] > best[0]:
                     best = below
-            memo[name] = (frame + best[0], ((name, frame),) + best[1], ((name,) if disassembled else ()) + best[2])
+            memo[name] = (frame + best[0], ((_bare(name), frame),) + best[1],
+                          ((_bare(name),) if disassembled else ()) + best[2])
         return memo[name]
 
-    total, chain, disassembled = deepest(function, ())
+    total, chain, disassembled = deepest(root, ())
     return StackBound(total, chain, disassembled)

@@ -264,8 +264,14 @@ class ProcessorInLoop:
         """Instructions one call of `name` takes beyond an empty command's (`nop`, called the same way and
         timed the same way: the difference drops the timer readings and the dispatch), averaged over
         `repeat` calls in a row. Exact to `resolution / repeat`."""
-        ticks = self.call(name, *inputs, repeat=repeat).ticks - self.call("nop", repeat=repeat).ticks
-        return ticks * self.resolution / repeat
+        return self.measured(name, *inputs, repeat=repeat)[1]
+
+    def measured(self, name: str, *inputs, repeat: int = 1) -> tuple[Reply, float]:
+        """The reply of `name` and its `instructions`, from the same calls (for a command whose state
+        changes with each call, such as a controller's update)."""
+        reply = self.call(name, *inputs, repeat=repeat)
+        ticks = reply.ticks - self.call("nop", repeat=repeat).ticks
+        return reply, ticks * self.resolution / repeat
 
     def close(self, code: int = 0, timeout: float | None = None) -> int:
         """Ask the firmware to exit with `code`; returns QEMU's exit code (the firmware's)."""

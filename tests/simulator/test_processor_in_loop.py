@@ -255,6 +255,20 @@ def test_stack_bounds_hold_the_measured_stack(robofly, firmware):
         measures.worst_stack(fw, "main")  # the dispatch calls through the table
 
 
+def test_a_static_helper_counts_with_the_frame_of_its_own_file(firmware):
+    """Each generated source has its own copy of the template's static helpers (flapsym_check_domains): the
+    call graph keeps each under its file (the general library is built beside the folded one), and the bare
+    name of a helper several files define is refused rather than resolved to one of them."""
+    fw = firmware("robofly")
+    frames, calls = measures._call_graph(fw.build_dir)
+    copies = sorted(t for t in frames if t.endswith(":flapsym_check_domains"))
+    assert len(copies) >= 2 and any(c.endswith("robofly.c:flapsym_check_domains") for c in copies), copies
+    below = {t for t in calls["flapsym_robofly_stroke"] if t.endswith(":flapsym_check_domains")}
+    assert len(below) == 1 and next(iter(below)).endswith("/robofly.c:flapsym_check_domains"), below
+    with pytest.raises(RuntimeError, match="names a static function of several files"):
+        measures.worst_stack(fw, "flapsym_check_domains")
+
+
 def test_a_command_added_to_a_table_is_a_method(firmware, tmp_path):
     """A command table of one's own: a row and an adapter function; the build is reused until it changes."""
     table = (TABLES / "pil_commands_robofly.c").read_text()
