@@ -82,6 +82,7 @@ benchmark: setup
 	$(BIN)/python benchmarks/misra.py --write --before 40ced4b
 	$(BIN)/python benchmarks/python_api.py --write
 	$(BIN)/python benchmarks/floquet.py --write
+	$(BIN)/python benchmarks/embedded_figures.py --write
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .hypothesis
