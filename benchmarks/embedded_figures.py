@@ -492,7 +492,9 @@ def report(figures: list[Figure], vehicles: dict, tools: str) -> str:
              "model's exact value at the same float inputs (mpmath, 30 digits, from the declared SymPy "
              "expressions; a folded function's vehicle values exact, so their rounding to float constants "
              "counts), per output unit the largest difference over the largest magnitude, the worst unit's, "
-             "to 2 significant digits; a hover controller's against its double build given the same inputs.", "",
+             "to 2 significant digits; a hover controller's against its double build given the same inputs "
+             "(on the host: its own error, about 1e-16, and the last bits glibc's sin and cos may differ by "
+             "between machines, are far below the digits shown).", "",
              f"The point, per vehicle: its file's values (parameters, body, geometry), the wing inputs at the "
              f"hover trim (one wing's for a one-wing function; an input the trim does not give at 0), t = "
              f"{PHASE} of the wingbeat, the wingbeat origins at 0, the state near hover (position "
