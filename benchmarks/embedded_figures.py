@@ -158,6 +158,11 @@ def libraries() -> dict[str, list[str]]:
 
 # ------------------------------------------------------------------------------------- the command table
 
+def read_name(function: str, output: str, piece: int) -> str:
+    """The command reading piece `piece` (REPLY_VALUES values each) of a spilled output."""
+    return f"read_{function}_{output}" + (f"_{piece}" if piece else "")
+
+
 def command_table(key: str, functions: list[Prototype], types: dict[str, list[str]], with_status: bool) -> str:
     """A processor-in-the-loop command table (firmware/processor_in_loop.h) calling each function: a struct
     input is a static the command set_<type> fills; a struct output a static read_<function>_<name> reads;
@@ -183,11 +188,15 @@ def command_table(key: str, functions: list[Prototype], types: dict[str, list[st
         for p in f.parameters:
             if spill and p.kind in ("out", "out_array"):
                 static = f"out_{f.name}_{p.name}"
-                lines += [f"static flapsym_real {static}[{p.size}];",
-                          f"static int read_{f.name}_{p.name}(const flapsym_real *in, flapsym_real *out)", "{",
-                          "    int k;", "    (void)in;", f"    for (k = 0; k < {p.size}; ++k) {{",
-                          f"        out[k] = {static}[k];", "    }", "    return 0;", "}", ""]
-                rows.append((f"read_{f.name}_{p.name}", 0, p.size))
+                lines.append(f"static flapsym_real {static}[{p.size}];")
+                # read in pieces a reply holds (a 12 x 12 matrix is three)
+                for c, start in enumerate(range(0, p.size, REPLY_VALUES)):
+                    n = min(REPLY_VALUES, p.size - start)
+                    lines += [f"static int {read_name(f.name, p.name, c)}(const flapsym_real *in, flapsym_real *out)",
+                              "{", "    int k;", "    (void)in;", f"    for (k = 0; k < {n}; ++k) {{",
+                              f"        out[k] = {static}[{start} + k];", "    }", "    return 0;", "}", ""]
+                    rows.append((read_name(f.name, p.name, c), 0, n))
+                lines.append("")
                 args.append(static)
                 continue
             if p.kind == "struct":
@@ -393,8 +402,11 @@ def measure_vehicle(key: str, tmp: Path, types: dict, with_status: bool) -> tupl
                 raise RuntimeError(f"{f.name} returned {reply.status} at the point")
             outputs = list(reply.outputs)
             for p in f.parameters:  # the outputs a command of their own reads, in their order
-                if p.kind == "out_struct" or (p.kind in ("out", "out_array") and not reply.outputs):
+                if p.kind == "out_struct":
                     outputs += list(pil.call(f"read_{f.name}_{p.name}").outputs)
+                elif p.kind in ("out", "out_array") and not reply.outputs:
+                    for c in range(-(-p.size // REPLY_VALUES)):
+                        outputs += list(pil.call(read_name(f.name, p.name, c)).outputs)
             values = {s: (mp(symbols[s.name]) if s.name in symbols else mp(point.exact[s]))
                       for i in export.inputs for s in i.symbols if s.name in symbols or s in point.exact}
             exact, units = evaluate(export, values)

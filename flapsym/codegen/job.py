@@ -125,6 +125,7 @@ def _partial(out: Outcome, target: Path, ctx, check: bool, only, given, store, c
         tmp = Path(tempfile.mkdtemp(prefix=".parts-new-", dir=target))
     try:
         written = pipeline.generate_into(tmp, ctx, progress=progress, only=only, given=given)
+        written = [name for name in written or () if (tmp / name).exists()]  # some write no part (stability)
         if store is not None:
             store(tmp)
         if check:
