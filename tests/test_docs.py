@@ -91,6 +91,20 @@ def test_the_readmes_simulation_session_runs_as_shown(tmp_path, monkeypatch):
     assert (tmp_path / "flight.npz").stat().st_size > 1000
 
 
+def test_the_readmes_processor_in_the_loop_session_runs_as_shown(tmp_path, monkeypatch):
+    """From the root of a copy of the project, as written (it builds under build/pil there)."""
+    from conftest import require_tool
+    from project_copy import copy_project
+
+    require_tool("arm-none-eabi-gcc", "gcc-arm-none-eabi libnewlib-arm-none-eabi")
+    require_tool("qemu-system-arm", "qemu-system-arm")
+    project = copy_project(tmp_path / "project")
+    monkeypatch.chdir(project)
+    result = _readme_session("## Processor in the loop")
+    assert result.failed == 0 and result.attempted >= 4
+    assert (project / "build" / "pil").is_dir()
+
+
 def test_the_readmes_linearisation_session_runs_as_shown():
     result = _readme_session("## The hover linearisation")
     assert result.failed == 0 and result.attempted >= 5
