@@ -108,3 +108,35 @@ def test_the_readmes_processor_in_the_loop_session_runs_as_shown(tmp_path, monke
 def test_the_readmes_linearisation_session_runs_as_shown():
     result = _readme_session("## The hover linearisation")
     assert result.failed == 0 and result.attempted >= 5
+
+
+def test_the_readmes_lists_name_every_declared_function_and_header():
+    """The README's CasADi section names every function each model declares; its C library section
+    names every kind of generated header (by its pattern)."""
+    from flapsym.derivation import papers
+    from flapsym.runtime import locations, models
+
+    text = (ROOT / "README.md").read_text()
+    casadi = _section(text, "## CasADi functions")
+    missing = [f"{paper}.{f.name}" for paper in models.names() if paper in papers.names()
+               for f in papers.exports(paper).functions if f"`{f.name}`" not in casadi]
+    assert missing == []
+    c = _section(text, "## The C library")
+    names = {models.model(p).name for p in models.names()}
+    vehicles = {v.stem for v in locations.VEHICLES.glob("*.toml")}
+    headers = sorted(h.name for h in (ROOT / "generated" / "c" / "include" / "flapsym").glob("*.h"))
+    for header in headers:
+        stem = header.removesuffix(".h")
+        pattern = (f"`{header}`" if stem in ("status", "real") else
+                   "`<model>_flight.h`" if stem.removesuffix("_flight") in names else
+                   "`<model>.h`" if stem in names else
+                   "`<vehicle>_hover.h`" if stem.removesuffix("_hover") in vehicles else "`<vehicle>.h`")
+        assert pattern in c, (header, pattern)
+
+
+def _section(text: str, heading: str) -> str:
+    """The text from `heading` to the next heading of its level, or to the end."""
+    part = text[text.index(heading):]
+    end = part.find("\n## ", 1)
+    return part if end < 0 else part[:end]
+
