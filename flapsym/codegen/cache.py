@@ -77,20 +77,23 @@ def lookup(cache: Path, key: str, repair: bool = True) -> Path | None:
 
 
 CATALOGUES = "catalogues.pickle"  # beside an entry's tree: the catalogues verify returned for it
+RESULTS = "results.pickle"  # and the results of the emitters that keep theirs (pipeline.Emitter.kept)
+PICKLES = {"catalogues": CATALOGUES, "results": RESULTS}  # manifest key -> file
 
 
-def store(cache: Path, key: str, tree: Path, catalogues: dict | None = None) -> None:
-    """Copy a finished tree (and the catalogues it was emitted from) into the cache; its manifest is written
-    last, so an interrupted store has none."""
+def store(cache: Path, key: str, tree: Path, catalogues: dict | None = None, results: dict | None = None) -> None:
+    """Copy a finished tree (and the catalogues it was emitted from, and the kept emitters' results) into the
+    cache; its manifest is written last, so an interrupted store has none."""
     slot = cache_dir(cache) / key
     shutil.rmtree(slot, ignore_errors=True)
     shutil.copytree(tree, slot / "tree")
     # the hashes of the tree as generated, so that a copy that went wrong fails at lookup too
     recorded = {"sha256": _hashes(tree)}
-    if catalogues is not None:
-        data = pickle.dumps(catalogues)
-        (slot / CATALOGUES).write_bytes(data)
-        recorded["catalogues"] = hashlib.sha256(data).hexdigest()
+    for name, value in (("catalogues", catalogues), ("results", results)):
+        if value is not None:
+            data = pickle.dumps(value)
+            (slot / PICKLES[name]).write_bytes(data)
+            recorded[name] = hashlib.sha256(data).hexdigest()
     manifest = json.dumps(recorded, indent=1, sort_keys=True)
     (slot / "manifest.json.tmp").write_text(manifest)
     os.replace(slot / "manifest.json.tmp", slot / "manifest.json")  # a manifest is whole or absent
@@ -102,10 +105,19 @@ def store(cache: Path, key: str, tree: Path, catalogues: dict | None = None) -> 
 def catalogues(cache: Path, key: str) -> dict | None:
     """The catalogues stored with the entry for key (after lookup found it whole), or None if it has none or
     they no longer match its manifest."""
+    return _pickled(cache, key, "catalogues")
+
+
+def results(cache: Path, key: str) -> dict | None:
+    """The kept emitters' results stored with the entry for key (emitter name -> result), as catalogues."""
+    return _pickled(cache, key, "results")
+
+
+def _pickled(cache: Path, key: str, name: str):
     slot = cache_dir(cache) / key
     try:
-        expected = json.loads((slot / "manifest.json").read_text()).get("catalogues")
-        data = (slot / CATALOGUES).read_bytes() if expected else b""
+        expected = json.loads((slot / "manifest.json").read_text()).get(name)
+        data = (slot / PICKLES[name]).read_bytes() if expected else b""
     except (OSError, ValueError):
         return None
     if not expected or hashlib.sha256(data).hexdigest() != expected:
@@ -137,12 +149,13 @@ def _check(slot: Path) -> str | None:
         "missing": [rel for rel in expected if rel not in found],
         "extra": [rel for rel in found if rel not in expected],
     }
-    if "catalogues" in manifest:  # the catalogues file is checked with its tree
-        try:
-            if hashlib.sha256((slot / CATALOGUES).read_bytes()).hexdigest() != manifest["catalogues"]:
-                faults["changed"].append(CATALOGUES)
-        except OSError:
-            faults["missing"].append(CATALOGUES)
+    for name, file in PICKLES.items():  # the catalogues and results files are checked with their tree
+        if name in manifest:
+            try:
+                if hashlib.sha256((slot / file).read_bytes()).hexdigest() != manifest[name]:
+                    faults["changed"].append(file)
+            except OSError:
+                faults["missing"].append(file)
     named = [f"{kind}: {_names(rels)}" for kind, rels in faults.items() if rels]
     return "; ".join(named) or None
 

@@ -105,7 +105,10 @@ def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = 
         pipeline.check_verified(ctx)
     except pipeline.VerificationFailed as exc:
         return Outcome(status="verification_failed", cache=out.cache, papers=out.papers, error=str(exc))
-    store = (lambda tree: cache.store(cache_root, key, tree, cats)) if writes_cache and cached is None else None
+    store = ((lambda tree, results: cache.store(cache_root, key, tree, cats, results))
+             if writes_cache and cached is None else None)
+    if only is not None and cached is not None:  # the kept emitters' results of the same inputs: not rerun
+        given = {**(cache.results(cache_root, key) or {}), **(given or {})}
     try:
         if not check and only is None:
             pipeline.regenerate(target, ctx, progress=progress, on_generated=store)
@@ -124,10 +127,10 @@ def _partial(out: Outcome, target: Path, ctx, check: bool, only, given, store, c
         target.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=".parts-new-", dir=target))
     try:
-        written = pipeline.generate_into(tmp, ctx, progress=progress, only=only, given=given)
-        written = [name for name in written or () if (tmp / name).exists()]  # some write no part (stability)
+        ran = pipeline.generate_into(tmp, ctx, progress=progress, only=only, given=given)
+        written = [name for name in ran or () if (tmp / name).exists()]  # some write no part (stability)
         if store is not None:
-            store(tmp)
+            store(tmp, pipeline.kept_results(ran))
         if check:
             out.problems = compare(tmp) if only is None else [
                 p for name in written for p in compare_trees(tmp / name, target / name, f"{label}/{name}")]

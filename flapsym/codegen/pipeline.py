@@ -37,19 +37,25 @@ class Emitter:
     name: str
     emit: Callable[..., Any]
     needs: tuple[str, ...] = ()
+    kept: bool = False  # its result is cached with the tree: a job of some emitters takes it, not a rerun
 
 
 EMITTERS: dict[str, Emitter] = {}
 
 
-def emitter(name: str, needs: tuple[str, ...] = ()) -> Callable:
+def emitter(name: str, needs: tuple[str, ...] = (), kept: bool = False) -> Callable:
     def register(fn: Callable) -> Callable:
         if name in EMITTERS:
             raise ValueError(f"emitter {name} registered twice")
-        EMITTERS[name] = Emitter(name, fn, tuple(needs))
+        EMITTERS[name] = Emitter(name, fn, tuple(needs), kept)
         return fn
 
     return register
+
+
+def kept_results(results: dict[str, Any]) -> dict[str, Any]:
+    """The results of the emitters that keep theirs (Emitter.kept), for the cache."""
+    return {name: value for name, value in (results or {}).items() if name in EMITTERS and EMITTERS[name].kept}
 
 
 def emitters() -> list[Emitter]:
@@ -103,7 +109,7 @@ def generate_into(out: Path, ctx: Context, progress: Callable[[str], None] | Non
     results: dict[str, Any] = dict(given or {})
     ran: dict[str, Any] = {}
     for e in emitters():
-        if only is not None and e.name not in only:
+        if only is not None and (e.name not in only or e.name in results):  # given: taken, not run again
             continue
         missing = [n for n in e.needs if n not in results]
         if missing:
@@ -121,15 +127,16 @@ def check_verified(ctx: Context) -> None:
 
 
 def regenerate(target: Path, ctx: Context, progress: Callable[[str], None] | None = None,
-               on_generated: Callable[[Path], None] | None = None) -> Path:
+               on_generated: Callable[[Path, dict], None] | None = None) -> Path:
     """Write a fresh tree beside target (generated/) and swap it in; on any failure the old tree stays.
-    `on_generated(tree)` sees the finished tree before it is installed (the cache copies it)."""
+    `on_generated(tree, results)` sees the finished tree and the kept emitters' results before the tree is
+    installed (the cache copies them)."""
     check_verified(ctx)
     tmp = new_tree(target)
     try:
-        generate_into(tmp, ctx, progress)
+        results = generate_into(tmp, ctx, progress)
         if on_generated is not None:
-            on_generated(tmp)
+            on_generated(tmp, kept_results(results))
         install(target, tmp)
     finally:
         if tmp.exists():

@@ -77,15 +77,24 @@ def test_the_catalogues_are_kept_with_their_tree(tmp_path):
     assert cache.lookup(root, KEY) is not None and cache.catalogues(root, KEY) is None
 
 
+def test_the_kept_emitters_results_are_kept_with_their_tree(tmp_path):
+    root = tmp_path / "cache"
+    cache.store(root, KEY, write_tree(tmp_path / "fresh"), CATALOGUES, {"stability": {"doman2009": [1.5]}})
+    assert cache.lookup(root, KEY) is not None
+    assert cache.results(root, KEY) == {"stability": {"doman2009": [1.5]}}
+    cache.store(root, KEY, write_tree(tmp_path / "fresh"), CATALOGUES)  # stored without: none served
+    assert cache.results(root, KEY) is None and cache.catalogues(root, KEY) == CATALOGUES
+
+
 @pytest.mark.parametrize("corrupt, detail", [
     (lambda slot: (slot / cache.CATALOGUES).open("ab").write(b"\0"), "changed: catalogues.pickle"),
     (lambda slot: (slot / cache.CATALOGUES).unlink(), "missing: catalogues.pickle"),
-], ids=["changed", "missing"])
+    (lambda slot: (slot / cache.RESULTS).open("ab").write(b"\0"), "changed: results.pickle"),
+], ids=["changed", "missing", "results changed"])
 def test_an_entry_whose_catalogues_fail_the_manifest_is_dropped(tmp_path, capsys, corrupt, detail):
     root = tmp_path / "cache"
-    cache.store(root, KEY, write_tree(tmp_path / "fresh"), CATALOGUES)
+    cache.store(root, KEY, write_tree(tmp_path / "fresh"), CATALOGUES, {"stability": {}})
     corrupt(cache.cache_dir(root) / KEY)
-    assert cache.catalogues(root, KEY) is None
     assert cache.lookup(root, KEY) is None
     assert f"failed its manifest ({detail})" in capsys.readouterr().err
     assert not (cache.cache_dir(root) / KEY).exists()

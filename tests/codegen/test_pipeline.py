@@ -36,6 +36,19 @@ def test_an_emitter_gets_what_it_needs_by_name(registry, tmp_path):
     assert results == {"c": "library", "casadi": tmp_path / "casadi", "report": "tex"}
 
 
+def test_a_job_of_some_emitters_takes_a_given_result_instead_of_running_that_emitter(registry, tmp_path):
+    """flapsym report's job: the stability analysis cached with the tree is given, so only the report runs;
+    a regeneration keeps that emitter's result for the cache (kept_results)."""
+    ran = []
+    pipeline.emitter("analysis", kept=True)(lambda out, ctx: ran.append("analysis") or {"growth": 0.9})
+    pipeline.emitter("report", needs=("analysis",))(lambda out, ctx, analysis: ran.append(("report", analysis)))
+    given = {"analysis": {"growth": 0.5}}
+    pipeline.generate_into(tmp_path, pipeline.Context(catalogues={}), only=("analysis", "report"), given=given)
+    assert ran == [("report", {"growth": 0.5})]
+    results = pipeline.generate_into(tmp_path, pipeline.Context(catalogues={}))
+    assert pipeline.kept_results(results) == {"analysis": {"growth": 0.9}}
+
+
 def test_the_order_does_not_depend_on_registration(registry):
     for name, needs in (("python", ("c",)), ("c", ()), ("report", ("casadi",)), ("casadi", ()), ("vehicles", ())):
         pipeline.emitter(name, needs)(lambda out, ctx, **_: None)
