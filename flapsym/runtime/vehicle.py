@@ -127,6 +127,7 @@ class Vehicle:
         trim = Paper(self.paper).functions["hover_trim"]
         outputs = trim(self.record("p"), self.mass, self.gravity)
         names = [o["name"] for o in trim.entry["outputs"]]
+        # the model's description reads p and the period from hover_trim's outputs (given, not called again)
         p, _, period = model(self.paper).flight.hover(lambda *_: outputs, self.record("p"), self.mass, self.gravity)
         return Hover(np.array(p, float), np.array(outputs[names.index("u")], float), float(period))
 

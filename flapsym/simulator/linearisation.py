@@ -20,7 +20,7 @@ import numpy as np
 from flapsym.runtime.points import declaration
 
 from .craft import Craft, craft as make_craft
-from .floquet import Gain, orders
+from .floquet import Gain, orders, time_order
 from .hover import STATE_NAMES, design
 from .wingbeat_map import WingbeatMap
 
@@ -35,7 +35,7 @@ class Linearisation:
     B: np.ndarray  # 12 x n_u
     Phi: np.ndarray  # 12 x 12, dimensionless (row unit over column unit)
     Gamma: np.ndarray  # 12 x n_u, the row's unit over the input's, per wingbeat
-    period: float  # the wingbeat the map spans, s
+    period: float  # the time the map spans, s: a wingbeat (with several clocks, the longest of theirs)
     e_next: np.ndarray  # e_{k+1} at (e_0, u_0): where one wingbeat from the base point leads
 
     def to_json(self) -> dict:
@@ -49,11 +49,14 @@ def averaged(craft: Craft) -> tuple[np.ndarray, np.ndarray]:
     return np.array(A), np.array(B)
 
 
-def open_loop_map(craft: Craft) -> WingbeatMap:
+def open_loop_map(craft: Craft, u0=None) -> WingbeatMap:
     """The wingbeat map with a zero gain: the inputs at each start are the trim's (design's M keeps the
-    map's input scales)."""
+    map's input scales); the wing clocks' starts taken in their time order at the inputs u0 (the trim if
+    None), so that the map ends at the last of them."""
     M = np.asarray(design(craft).M, float)
-    return WingbeatMap(craft, Gain(np.zeros((M.shape[1], 15)), M), orders(craft)[0])
+    u = np.asarray(craft.u_hover if u0 is None else u0, float)
+    order = time_order(craft.wingbeat(u)) if len(craft.wings) > 1 else orders(craft)[0]
+    return WingbeatMap(craft, Gain(np.zeros((M.shape[1], 15)), M), order)
 
 
 def base_point(m: WingbeatMap, e0=None, u0=None) -> np.ndarray:
@@ -73,14 +76,14 @@ def linearise(vehicle, functions=None, e0=None, u0=None) -> Linearisation:
     generated functions of the directory `functions` (generated/casadi if None) fly it."""
     craft = vehicle if isinstance(vehicle, Craft) else make_craft(vehicle.paper, getattr(vehicle, "file", vehicle),
                                                                    functions)
-    m = open_loop_map(craft)
+    m = open_loop_map(craft, u0)
     xi = base_point(m, e0, u0)
     J = m.jacobian(xi)
     blocks = m.layout.blocks()
     e, u = blocks["e"], blocks["u"]
     A, B = averaged(craft)
-    return Linearisation(tuple(STATE_NAMES), input_names(craft), A, B, J[e, e], J[e, u],
-                         float(sum(craft.wingbeat(xi[u])) / len(craft.wings)), m(xi)[e])
+    span = float(craft.wingbeat(xi[u])[m.order[-1]])  # every clock starts at 0: the map ends at the last's
+    return Linearisation(tuple(STATE_NAMES), input_names(craft), A, B, J[e, e], J[e, u], span, m(xi)[e])
 
 
 def input_names(craft: Craft) -> tuple[str, ...]:

@@ -92,3 +92,13 @@ def test_the_wingbeat_map_matches_central_differences(vehicle):
     # one wingbeat of the open loop from hover: Phi is I + T A to first order in T
     T = lin.period
     assert np.max(np.abs(lin.Phi - np.eye(12) - T * lin.A)) < 0.5 * np.max(np.abs(T * lin.A))
+
+
+@pytest.mark.parametrize("paper", [p for p in PAPERS if len(models.model(p).flight.wings) > 1])
+def test_with_two_wing_clocks_apart_the_map_spans_the_longest_wingbeat(paper):
+    vehicle = craft(paper, load(models.model(paper).default_vehicle))
+    u0 = np.array(vehicle.u_hover, float)
+    u0[list(vehicle.flight.wings[0])[:1]] *= 1.02  # the first wing's first input (its frequency) 2 % up
+    lin = linearisation.linearise(vehicle, u0=u0)
+    assert lin.period == pytest.approx(max(vehicle.wingbeat(u0)), rel=1e-12)
+    assert np.all(np.isfinite(lin.Phi)) and np.all(np.isfinite(lin.Gamma))
