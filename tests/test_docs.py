@@ -140,3 +140,23 @@ def _section(text: str, heading: str) -> str:
     end = part.find("\n## ", 1)
     return part if end < 0 else part[:end]
 
+
+
+def test_the_readmes_casadi_c_command_runs_as_written(tmp_path):
+    """`.venv/bin/python -m flapsym.codegen.backends.casadi.c_sources` from the root of a copy of the
+    project (whose flapsym it imports): a .c and a .h in build/casadi_c/ for every saved function."""
+    import os
+    import subprocess
+    import sys
+
+    from project_copy import copy_project
+
+    text = _section((ROOT / "README.md").read_text(), "## CasADi functions")
+    assert ".venv/bin/python -m flapsym.codegen.backends.casadi.c_sources   # writes build/casadi_c/" in text
+    project = copy_project(tmp_path / "project")
+    done = subprocess.run([sys.executable, "-m", "flapsym.codegen.backends.casadi.c_sources"], cwd=project,
+                          env=dict(os.environ, PYTHONPATH=str(project)), capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    saved = sorted(p.stem for p in (project / "generated" / "casadi").glob("*.casadi"))
+    written = project / "build" / "casadi_c"
+    assert saved and all((written / f"{n}.c").is_file() and (written / f"{n}.h").is_file() for n in saved)

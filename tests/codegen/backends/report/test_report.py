@@ -48,10 +48,37 @@ def rendered(catalogues, tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="session")
-def built(rendered, tmp_path_factory) -> tuple[Path, str]:
+def made(derived, tmp_path_factory) -> Path:
+    """The README's `make report` command, `flapsym report --pdf`, run as written from the root of a copy of
+    the project (whose flapsym it imports), on the session's cache (the derivation and the stability
+    analysis `derived` stored): it rewrites the copy's generated/report and builds build/report there."""
+    from flapsym.runtime import locations
+    from project_copy import copy_project
+
     _require_tex()
-    pdf = typeset.build_pdf(rendered, tmp_path_factory.mktemp("build") / "report")
+    project = copy_project(tmp_path_factory.mktemp("report") / "project")
+    env = dict(os.environ, PYTHONPATH=str(project), FLAPSYM_CACHE=str(locations.cache_root()))
+    done = subprocess.run([sys.executable, "-m", "flapsym", "report", "--pdf"], cwd=project, env=env,
+                          capture_output=True, text=True, timeout=1800)
+    assert done.returncode == 0, done.stderr[-3000:]
+    return project
+
+
+@pytest.fixture(scope="session")
+def built(made) -> tuple[Path, str]:
+    """The PDF `make report` builds (README: build/report/flapsym-derivations.pdf) and its log."""
+    pdf = made / "build" / "report" / "flapsym-derivations.pdf"
     return pdf, pdf.with_suffix(".log").read_text(errors="replace")
+
+
+def test_make_reports_command_rewrites_the_committed_report_as_it_is(made):
+    from project_copy import tree_files
+
+    assert tree_files(made / "generated" / "report") == tree_files(ROOT / "generated" / "report")
+    readme = (ROOT / "README.md").read_text()
+    assert "make report                            # or: .venv/bin/flapsym report --pdf" in readme
+    assert "# -> build/report/flapsym-derivations.pdf" in readme
+    assert "\t$(BIN)/flapsym report --pdf\n" in (ROOT / "Makefile").read_text()  # make report's recipe
 
 
 def test_report_builds_without_undefined_references(built):
