@@ -132,4 +132,3 @@ def catalogue_entries() -> list:
                 note="The same rigid body as flight_dynamics with (X, ..., N) the cycle-averaged wrench (Eqs 40-68) "
                      "about the displaced centre of gravity.")
     return [inst, avg]
-

@@ -69,4 +69,3 @@ def catalogue_entries() -> list:
                               rest == sp.zeros(13, 1), "symbolic")],
                 note="The same rigid body as flight_dynamics with (f, tau) the wingbeat average of Eqs 9-10.")
     return [inst, avg]
-

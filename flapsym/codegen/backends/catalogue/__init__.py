@@ -1,6 +1,7 @@
 """The catalogue backend: every verified model's catalogue as JSON (generated/catalogue/<model>.json):
-per equation its id, printed and derived forms and the verdict of each check, without the figures a
-machine measures differently (those go to `flapsym verify --json`)."""
+per equation its id, printed and derived forms and the verdict of each check, then the Floquet entries
+of the stability backend, without the figures a machine measures differently (those go to
+`flapsym verify --json`, and the Floquet ones to `flapsym stability --json`)."""
 from __future__ import annotations
 
 import json
