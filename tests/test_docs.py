@@ -105,6 +105,12 @@ def test_the_readmes_processor_in_the_loop_session_runs_as_shown(tmp_path, monke
     assert (project / "build" / "pil").is_dir()
 
 
+def test_the_readmes_casadi_session_runs_as_shown(monkeypatch):
+    monkeypatch.chdir(ROOT)  # it loads generated/casadi/ from the checkout's root, as the README's commands run
+    result = _readme_session("## CasADi functions")
+    assert result.failed == 0 and result.attempted >= 5
+
+
 def test_the_readmes_linearisation_session_runs_as_shown():
     result = _readme_session("## The hover linearisation")
     assert result.failed == 0 and result.attempted >= 5
