@@ -37,6 +37,7 @@ from .craft import Craft, load_function
 from .integrate import GRID, INSIDE, TOLERANCE
 
 NUDGE = 1e-7  # relative: how far the inputs are moved to separate coincident kinks (see above)
+SLIVER = 1e-5  # of a wingbeat: an interval this short is a nudge's sliver, one midpoint step (_interval)
 STATE, WINDOW = 13, 13
 
 
@@ -131,6 +132,7 @@ class WingbeatMap:
         self.qh = [float(v) for v in c.x_hover[6:10]]
         self.K, self.M = np.asarray(self.design.K), np.asarray(self.design.M)
         self._averaged = c.function("averaged_flight_dynamics")
+        self._dynamics = c.function("flight_dynamics")
         self._built = {}
 
     def solver(self) -> ca.Function:
@@ -161,13 +163,17 @@ class WingbeatMap:
             # the kinks of every clock between now and this start, in time order (recorded, then replayed)
             if record:
                 keys = self._kinks(u, origins, float(t), float(end))
-                plan.append(keys)
             else:
-                keys = plan.pop(0)
+                keys, short = plan.pop(0)
             marks = fd.reversals(self.p, u, origins)
             times = [marks[k][1] + n * marks[k][0] + marks[k][2][d] for k, n, d in keys] + [end]
-            for b_ in times:
-                x, integral = self._interval(x, u, origins, t, b_)
+            if record:  # which intervals are a nudge's sliver between two coincident kinks
+                bounds = [float(t)] + [float(v) for v in times]
+                short = tuple(abs(q - p_) < SLIVER * float(fd.wingbeats(self.p, u)[clock])
+                              for p_, q in zip(bounds, bounds[1:]))
+                plan.append((keys, short))
+            for b_, sliver in zip(times, short):
+                x, integral = self._interval(x, u, origins, t, b_, sliver)
                 for k in range(n_clocks):
                     windows[k] = windows[k] + integral
                 t = b_
@@ -207,9 +213,17 @@ class WingbeatMap:
         found.sort(key=lambda item: item[0], reverse=b < a)
         return [key for _, key in found]
 
-    def _interval(self, x, u, origins, a, b):
-        """x at b from x at a with the inputs u, and the Simpson integral of x over [a, b]."""
+    def _interval(self, x, u, origins, a, b, sliver: bool = False):
+        """x at b from x at a with the inputs u, and the Simpson integral of x over [a, b]; a sliver (an
+        interval a nudge leaves between coincident kinks, SLIVER of a wingbeat or less) by one midpoint
+        step, exact to O(h^3) ~ 1e-20 of the state there and without CVODES's set-up, which costs more
+        than the integration of a whole interval with sensitivities."""
         fd = self.craft.flight
+        if sliver:
+            h, mid = b - a, a + (b - a) / 2  # the midpoint lies inside: the right-hand side's branch
+            args = (ca.DM(self.p), ca.DM(self.craft.body), ca.vertcat(*u), *origins[:fd.origin_inputs])
+            half = x + h / 2 * self._dynamics(*args, mid, x)
+            return _normalised(x + h * self._dynamics(*args, mid, half)), h * half
         params = ca.vertcat(ca.DM(self.p), ca.DM(self.craft.body), *u, *origins[:fd.origin_inputs], a, b - a)
         xs = self.solver()(x0=x, p=params)["xf"]
         h = b - a
@@ -222,23 +236,30 @@ class WingbeatMap:
         out, _ = self._walk(ca.DM(np.asarray(xi, float)), None)
         return np.array(out).ravel()
 
-    def _graph(self, xi):
-        """(the state's symbol, the map's expression) with the event sequence of the base point xi."""
-        _, plan = self._walk(ca.DM(np.asarray(xi, float)), None)
+    def _plan(self, xi) -> list:
+        """The event sequence of the base point xi (the numeric walk's record)."""
+        return self._walk(ca.DM(np.asarray(xi, float)), None)[1]
+
+    def _symbolic(self, plan) -> tuple:
+        """(the state's symbol, the map's expression) with the event sequence `plan` replayed."""
         sym = ca.MX.sym("xi", self.layout.size)
-        return repr(plan), sym, self._walk(sym, plan)[0]
+        return sym, self._walk(sym, plan)[0]
 
     def values(self, xi, count: int) -> ca.Function:
         """The map alone, mapped over `count` states (columns), its event sequence that of xi."""
-        key, sym, out = self._graph(xi)
-        if (key, count) not in self._built:
-            self._built[(key, count)] = ca.Function("wingbeat_map_values", [sym], [out]).map(count)
-        return self._built[(key, count)]
+        plan = self._plan(xi)
+        key = (repr(plan), count)
+        if key not in self._built:  # a graph is built once per event sequence, not per call
+            sym, out = self._symbolic(plan)
+            self._built[key] = ca.Function("wingbeat_map_values", [sym], [out]).map(count)
+        return self._built[key]
 
     def function(self, xi) -> ca.Function:
         """The map and its Jacobian as a CasADi function of the state, its event sequence that of xi."""
-        key, sym, out = self._graph(xi)
+        plan = self._plan(xi)
+        key = repr(plan)
         if key not in self._built:
+            sym, out = self._symbolic(plan)
             # forward mode, one direction per state entry: CVODES's forward sensitivities
             jac = ca.jtimes(out, sym, ca.MX.eye(self.layout.size), False)
             self._built[key] = ca.Function("wingbeat_map", [sym], [out, jac])
