@@ -143,7 +143,10 @@ class WingbeatMap:
         return {k: xi[s] for k, s in self.layout.blocks().items()}
 
     # -- the walk over one cycle of events, numerically (recording its decisions) or symbolically (replaying)
-    def _walk(self, xi, plan: list | None):
+    def _walk(self, xi, plan: list | None, plan_only: bool = False):
+        """(the map's value, the event sequence): recorded at numbers (plan None) or replayed on symbols;
+        plan_only stops once the last clock's sequence is known (its own interval need not be flown:
+        its kinks follow from the inputs it starts with)."""
         c, fd, lay = self.craft, self.craft.flight, self.layout
         record = plan is None
         plan = [] if record else list(plan)
@@ -172,6 +175,8 @@ class WingbeatMap:
                 short = tuple(abs(q - p_) < SLIVER * float(fd.wingbeats(self.p, u)[clock])
                               for p_, q in zip(bounds, bounds[1:]))
                 plan.append((keys, short))
+                if plan_only and len(plan) == len(self.order):
+                    return None, plan
             for b_, sliver in zip(times, short):
                 x, integral = self._interval(x, u, origins, t, b_, sliver)
                 for k in range(n_clocks):
@@ -238,7 +243,7 @@ class WingbeatMap:
 
     def _plan(self, xi) -> list:
         """The event sequence of the base point xi (the numeric walk's record)."""
-        return self._walk(ca.DM(np.asarray(xi, float)), None)[1]
+        return self._walk(ca.DM(np.asarray(xi, float)), None, plan_only=True)[1]
 
     def _symbolic(self, plan) -> tuple:
         """(the state's symbol, the map's expression) with the event sequence `plan` replayed."""

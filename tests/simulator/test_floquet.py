@@ -131,3 +131,15 @@ def test_the_sampled_lqr_tends_to_the_continuous_design():
     d = hover.design(c)
     K = floquet.sampled_lqr(c.scaled(1 / 64), d)
     assert np.max(np.abs(K - d.K)) / np.max(np.abs(d.K)) < 0.05
+
+
+def test_the_event_sequence_alone_is_the_whole_walks(loop):
+    """The Jacobian's event sequence is found by a walk that stops at the last clock's start (its own
+    kinks follow from its inputs): the same sequence as the whole walk's, at the orbit, nudged and moved."""
+    import casadi as ca
+
+    c, _, gain, o = loop
+    for order in floquet.orders(c):
+        m = WingbeatMap(c, gain, order)
+        for xi in (o.state, m.nudged(o.state), o.state * (1 + 1e-3)):
+            assert m._plan(xi) == m._walk(ca.DM(xi), None)[1]
