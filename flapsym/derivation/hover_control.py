@@ -59,13 +59,18 @@ def _mp(m) -> mpmath.matrix:
                            for e in m.row(i)] for i in range(m.rows)])
 
 
+def attitude_of(q_hover, theta) -> sp.Matrix:
+    """The attitude of the error state's theta: q = q_hover (1, theta / 2) / |.| (simulator/flights.state_of)."""
+    dq = sp.Matrix([1, *(a / 2 for a in theta)])
+    return flight.quaternion_product(q_hover, dq / sp.sqrt(sum(c**2 for c in dq)))
+
+
 @lru_cache(maxsize=None)
 def error_maps(q_hover: tuple) -> tuple[sp.Matrix, sp.Matrix]:
     """(G, H): dx/de (13 x 12) of x = state_of(e) and de/dx (12 x 13) of e = error_state(x), at hover,
-    exact: q = q_hover (1, dtheta / 2) / |.| and dtheta = 2 vec(q_hover* q / |q|)."""
+    exact: q = attitude_of(q_hover, dtheta) and dtheta = 2 vec(q_hover* q / |q|)."""
     th = sp.symbols("theta_1:4", real=True)
-    dq = sp.Matrix([1, *(a / 2 for a in th)])
-    q = flight.quaternion_product(q_hover, dq / sp.sqrt(sum(c**2 for c in dq)))
+    q = attitude_of(q_hover, th)
     dqdth = q.jacobian(th).subs({a: 0 for a in th}).applyfunc(sp.nsimplify)
     G = sp.zeros(13, 12)
     G[0:6, 0:6] = sp.eye(6)
@@ -288,9 +293,7 @@ def linearisation_error(rhs: sp.Matrix, inputs, u_hover, q_hover, A: sp.Matrix, 
     coordinate's scale (truncation and round-off both far below 1e-20)."""
     with mpmath.workdps(digits):
         e, du = sp.symbols("e_0:12", real=True), sp.symbols("du_0:%d" % len(inputs), real=True)
-        th = sp.Matrix([1, *(a / 2 for a in e[6:9])])
-        q = flight.quaternion_product(q_hover, th / sp.sqrt(sum(c**2 for c in th)))
-        x = list(e[0:6]) + list(q) + list(e[9:12])
+        x = list(e[0:6]) + list(attitude_of(q_hover, e[6:9])) + list(e[9:12])
         _, H = error_maps(tuple(q_hover))
         numbers = {k: sp.Float(v, digits) for k, v in point.items()}
         rate = (H * rhs.xreplace(dict(zip(flight.STATE, x)))

@@ -13,11 +13,8 @@ inputs are held until each clock has started once more.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
-
-from flapsym.runtime.points import declaration
 
 from .craft import Craft, craft as make_craft
 from .floquet import Gain, orders, time_order
@@ -87,9 +84,5 @@ def linearise(vehicle, functions=None, e0=None, u0=None) -> Linearisation:
 
 
 def input_names(craft: Craft) -> tuple[str, ...]:
-    """The flight inputs' names, from the declaration generated beside the craft's functions (or the
-    checkout's)."""
-    tree = Path(craft.functions).parent
-    found = declaration(craft.paper, tree if (tree / "python" / f"{craft.paper}.json").exists() else None)
-    entry = next(f for f in found["functions"] if f["name"] == "averaged_flight_dynamics")
-    return tuple(next(i for i in entry["inputs"] if i["name"] == "u")["names"])
+    """The flight inputs' names, from the declaration generated beside the craft's functions."""
+    return tuple(next(i for i in craft.declaration["inputs"] if i["name"] == "u")["names"])

@@ -8,7 +8,6 @@ import time
 import numpy as np
 
 from flapsym.runtime import validation
-from flapsym.runtime.points import declaration
 
 from . import floquet
 from .craft import Craft, FlightError
@@ -32,8 +31,7 @@ def _complex(values) -> list[list[float]]:
 def check_period(craft: Craft, factor: float) -> None:
     """The scaled craft's parameters and inputs inside the declared domains of its flight dynamics."""
     ck = craft.scaled(factor)
-    entry = next(f for f in declaration(craft.paper, craft.functions.parent)["functions"]
-                 if f["name"] == "flight_dynamics")
+    entry = craft.declaration
     names = [i["name"] for i in entry["inputs"]]
     given = [ck.p, ck.body, ck.u_hover] + [np.zeros(1)] * ck.flight.origin_inputs + [np.zeros(1), ck.x_hover]
     values = {n: (np.asarray(v, float) if np.size(v) > 1 else float(np.ravel(v)[0])) for n, v in zip(names, given)}
