@@ -82,11 +82,20 @@ def event_times(m: WingbeatMap, xi) -> np.ndarray:
 def time_order(times, slopes=None) -> tuple[int, ...]:
     """The clocks by their next start; where starts coincide (to 1e-12 of a wingbeat), by `slopes` (the
     first-order change of each start along a perturbation)."""
+    return _orderer(times)(slopes)
+
+
+def _orderer(times):
+    """time_order(times, slopes) as a function of slopes alone: the starts' rounding done once (the
+    switched loop orders its starts 8000 times at the same times)."""
     times = np.asarray(times, float)
     tie = 1e-12 * float(np.max(np.abs(times)))
-    keys = [(round(float(t) / tie) if tie else 0.0, 0.0 if slopes is None else float(slopes[c]), c)
-            for c, t in enumerate(times)]
-    return tuple(c for *_, c in sorted(keys))
+    first = [round(float(t) / tie) if tie else 0.0 for t in times]
+
+    def order(slopes=None) -> tuple[int, ...]:
+        keys = [(first[c], 0.0 if slopes is None else float(slopes[c]), c) for c in range(len(first))]
+        return tuple(c for *_, c in sorted(keys))
+    return order
 
 
 def periodic_orbit(craft: Craft, gain, start: np.ndarray | None = None) -> Orbit:
@@ -144,12 +153,15 @@ def switched_growth(m: WingbeatMap, xi, J: dict, scales, seed: int = 28) -> floa
                               for d, h in ((np.eye(n)[j] * steps[j], steps[j]) for j in range(n))])
     rng = np.random.default_rng(seed)
     best = -np.inf
+    order = _orderer(times)
+    scales = np.asarray(scales, float)
     for _ in range(4):
         v = rng.standard_normal(n) * scales
         logs = []
         for _ in range(SWITCHED_WINGBEATS):
-            v = J[time_order(times, slopes @ v)] @ v
-            size = float(np.linalg.norm(v / scales))
+            v = J[order(slopes @ v)] @ v
+            w = v / scales
+            size = math.sqrt(float(w.dot(w)))  # np.linalg.norm's own sum, without its checks
             logs.append(math.log(size))
             v /= size
         best = max(best, float(np.mean(logs[len(logs) // 2:])))
@@ -238,6 +250,12 @@ def sampled_lqr(craft: Craft, design) -> np.ndarray:
     return np.linalg.solve(Rd + Gamma.T @ P @ Gamma, Gamma.T @ P @ Phi + Nd.T)
 
 
+# The bracket's width at which the secant stops, relative: the switched loop's growth (the mean over
+# SWITCHED_WINGBEATS) is resolved to about 1e-4, so narrower brackets only follow its noise (doman2009's
+# radius is not monotone below 1e-5 of the period: the secant ran its 20 steps without converging).
+FRONTIER_RESOLUTION = 1e-4
+
+
 def frontier(craft: Craft, design, gain_kind: str, largest_factor: float = 64.0) -> dict:
     """The spectral radius against the wingbeat period from the vehicle's T (force constants scaled with
     T^2: the averaged wrench fixed) up to where it reaches 1, for one gain kind of frontier_gain: the radius on
@@ -276,7 +294,7 @@ def frontier(craft: Craft, design, gain_kind: str, largest_factor: float = 64.0)
             k0, r0, s0 = k, r, s
         else:
             k1, r1 = k, r
-        if abs(math.log(r)) < 1e-6 or (k1 - k0) < 1e-6 * k1:
+        if abs(math.log(r)) < 1e-6 or (k1 - k0) < FRONTIER_RESOLUTION * k1:
             break
     curve.append({"factor": k, "period_s": craft.period * k, "radius": r})
     curve.sort(key=lambda p: p["factor"])
