@@ -105,6 +105,17 @@ def test_the_readmes_processor_in_the_loop_session_runs_as_shown(tmp_path, monke
     assert (project / "build" / "pil").is_dir()
 
 
+def test_the_readmes_float_build_session_runs_as_shown(tmp_path, monkeypatch):
+    """From the root of a copy of the project, as written (it builds under build/host there)."""
+    from project_copy import copy_project
+
+    project = copy_project(tmp_path / "project")
+    monkeypatch.chdir(project)
+    result = _readme_session("**The float build on the host.**")
+    assert result.failed == 0 and result.attempted >= 5
+    assert (project / "build" / "host" / "robofly_hover_float.so").is_file()
+
+
 def test_the_readmes_casadi_session_runs_as_shown(monkeypatch):
     monkeypatch.chdir(ROOT)  # it loads generated/casadi/ from the checkout's root, as the README's commands run
     result = _readme_session("## CasADi functions")

@@ -200,7 +200,7 @@ def cmd_report(args) -> int:
     functions = target / "casadi"  # the tree's own functions, else the checkout's or the installed ones
     functions = functions if functions.is_dir() else locations.generated_data() / "casadi"
     with held(locations.cache_root(), shared=False):  # it writes the tree: no check reads it meanwhile
-        out = job.run(target, only=("stability", "report"), given={"casadi": functions}, progress=log,
+        out = job.run(target, only=("report",), given={"casadi": functions}, progress=log,
                       cache_root=None if args.no_cache else locations.cache_root())
     if out.status == "bad_input":
         print(f"flapsym: bad vehicle file: {out.error}", file=sys.stderr)

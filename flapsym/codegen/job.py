@@ -46,8 +46,8 @@ def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = 
         given: dict[str, Any] | None = None, papers: list[str] | None = None,
         progress: Callable[[str], None] | None = None) -> Outcome:
     """The job on `target` (a generated/ tree). `vehicle_files` default to the shipped ones and each
-    model's own; `cache_root` None derives without the cache. `only` runs just those emitters (their
-    needs from `given`) and installs just their subdirectories, from the catalogues cached with the whole
+    model's own; `cache_root` None derives without the cache. `only` runs just those emitters (and what
+    they need that `given` has not, which are not installed) and installs just their subdirectories, from the catalogues cached with the whole
     tree when there are some (the cache stores whole trees only).
     `papers` derives only those models (a tree of theirs alone, with their vehicle files).
     `fill_cache` stores a derivation of the whole tree in the cache (default: unless `check`)."""
@@ -128,7 +128,9 @@ def _partial(out: Outcome, target: Path, ctx, check: bool, only, given, store, c
         tmp = Path(tempfile.mkdtemp(prefix=".parts-new-", dir=target))
     try:
         ran = pipeline.generate_into(tmp, ctx, progress=progress, only=only, given=given)
-        written = [name for name in ran or () if (tmp / name).exists()]  # some write no part (stability)
+        # the parts of the emitters asked for (those run only for what they need are not installed);
+        # some write no part (stability)
+        written = [name for name in ran or () if (only is None or name in only) and (tmp / name).exists()]
         if store is not None:
             store(tmp, pipeline.kept_results(ran))
         if check:

@@ -103,13 +103,14 @@ def verify(selected: list[str] | None = None, progress: Callable[[str], None] | 
 
 def generate_into(out: Path, ctx: Context, progress: Callable[[str], None] | None = None,
                   only: tuple[str, ...] | None = None, given: dict[str, Any] | None = None) -> dict[str, Any]:
-    """Run every emitter into out (or those in `only`, what they need that does not run taken from
-    `given`); each one's result by name."""
+    """Run every emitter into out (or those in `only` and what they need, in turn, that `given` has not);
+    each one's result by name."""
     load_backends()
     results: dict[str, Any] = dict(given or {})
     ran: dict[str, Any] = {}
+    wanted = None if only is None else _wanted(only, results)
     for e in emitters():
-        if only is not None and (e.name not in only or e.name in results):  # given: taken, not run again
+        if wanted is not None and e.name not in wanted:  # given: taken, not run again
             continue
         missing = [n for n in e.needs if n not in results]
         if missing:
@@ -118,6 +119,21 @@ def generate_into(out: Path, ctx: Context, progress: Callable[[str], None] | Non
             progress(f"emitting {e.name}")
         results[e.name] = ran[e.name] = e.emit(out, ctx, **{n: results[n] for n in e.needs})
     return ran
+
+
+def _wanted(only: tuple[str, ...], given: dict[str, Any]) -> set[str]:
+    """The emitters in `only` and, in turn, those they need: each unless its result is given."""
+    wanted: set[str] = set()
+    stack = list(only)
+    while stack:
+        name = stack.pop()
+        if name in wanted or name in given:
+            continue
+        if name not in EMITTERS:
+            raise ValueError(f"no backend registers an emitter {name}")
+        wanted.add(name)
+        stack.extend(EMITTERS[name].needs)
+    return wanted
 
 
 def check_verified(ctx: Context) -> None:

@@ -62,22 +62,33 @@ class FirmwareController:
 
 
 def fly(craft: Craft, firmware: Firmware, host_controller, wingbeats: int, sample_rate: float,
-        e0=PERTURBATIONS[0], timeout: float = 30.0) -> dict:
+        e0=PERTURBATIONS[0], timeout: float = 30.0, float_build=None) -> dict:
     """The first nominal perturbation flown with the controller on the processor and on the host
     (`host_controller`: the generated C in double, a HoverController), and what the processor costs;
-    "traces" the two flights for plots.processor_plots."""
+    "traces" the two flights for plots.processor_plots. float_build (host_controller.BuiltController in
+    float), if given, is flown beside them (one integration: the same steps) and measured against the M4."""
     d = design(craft)
     e0 = np.asarray(e0, float)
     host = GeneratedFlight(craft, d, e0, wingbeats, sample_rate=sample_rate, controller=host_controller)
+    built = [] if float_build is None else [GeneratedFlight(craft, d, e0, wingbeats, sample_rate=sample_rate,
+                                                            controller=float_build)]
     with ProcessorInLoop(firmware, timeout=timeout) as pil:
         remote = FirmwareController(pil)
         m4 = GeneratedFlight(craft, d, e0, wingbeats, sample_rate=sample_rate, controller=remote)
-        fly_all([host, m4])
-    for f in (host, m4):
+        fly_all([host, m4, *built])
+    for f, where in ((host, "host"), (m4, "M4"), *((b, "host in float") for b in built)):
         if f.failure:
-            raise RuntimeError(f"the hover flight with the controller on the {'host' if f is host else 'M4'} "
-                               f"diverged: {f.failure}")
+            raise RuntimeError(f"the hover flight with the controller on the {where} diverged: {f.failure}")
     (th, eh, esth, sh), (tm, em, estm, sm) = host.record(), m4.record()
+    against_float_build = {}
+    if built:  # the float build's flight at the M4's samples: the same times, unless a start moved
+        tb, eb, *_ = built[0].record()
+        same = len(tb) == len(tm) and bool(np.all(tb == tm))
+        against_float_build = {"identical": same and bool(np.all(eb == em)), "same_samples": same,
+                               "largest_difference": {
+                                   name: float(np.linalg.norm(np.column_stack(
+                                       [np.interp(tm, tb, eb[:, j]) for j in range(rows.start, rows.stop)])
+                                       - em[:, rows], axis=1).max()) for name, rows in BLOCKS.items()}}
     scales = craft.weights["state"]
     difference = {}
     for name, rows in BLOCKS.items():  # the M4 flight's error at the host flight's samples
@@ -95,6 +106,7 @@ def fly(craft: Craft, firmware: Firmware, host_controller, wingbeats: int, sampl
         "host": summary(th, eh, esth, sh, craft.period, scales),
         "cortex_m4": summary(tm, em, estm, sm, craft.period, scales),
         "largest_difference": difference, "largest_host_error": largest,
+        "against_float_build": against_float_build,
         "updates": len(remote.update_instructions), "limited_updates": remote.limited,
         "text_bytes": sizes.get(".text", 0), "rodata_bytes": sizes.get(".rodata", 0),
         "worst_stack_bytes": stack.bytes,

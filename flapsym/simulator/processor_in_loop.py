@@ -100,13 +100,8 @@ def _key(generated_c: Path, vehicle: str, commands: Path, compiler: str) -> str:
     return h.hexdigest()
 
 
-def build_firmware(build_dir: Path, vehicle: str = "robofly", generated_c: Path | None = None,
-                   commands: Path | None = None) -> Firmware:
-    """Build the firmware for `vehicle` (its folded library flapsym_<vehicle>) into build_dir: MinSizeRel
-    (-Os), float, with firmware/cortex-m4.cmake. generated_c: the generated/c tree (default: the
-    checkout's; an installed flapsym has none, name the `c/` of `flapsym regenerate --output DIR`).
-    commands: the command table (default firmware/commands_hover.c, the vehicle's hover controller). Rebuilt only when a source, the
-    vehicle, the table or the compiler changed."""
+def generated_c_tree(generated_c: Path | None) -> Path:
+    """generated_c resolved, or the checkout's generated/c; checked to be a generated/c tree."""
     if generated_c is None:
         output = locations.default_output()
         if output is None:
@@ -115,6 +110,17 @@ def build_firmware(build_dir: Path, vehicle: str = "robofly", generated_c: Path 
     generated_c = Path(generated_c).resolve()
     if not (generated_c / "CMakeLists.txt").is_file():
         raise ValueError(f"{generated_c} is not a generated/c tree (no CMakeLists.txt)")
+    return generated_c
+
+
+def build_firmware(build_dir: Path, vehicle: str = "robofly", generated_c: Path | None = None,
+                   commands: Path | None = None) -> Firmware:
+    """Build the firmware for `vehicle` (its folded library flapsym_<vehicle>) into build_dir: MinSizeRel
+    (-Os), float, with firmware/cortex-m4.cmake. generated_c: the generated/c tree (default: the
+    checkout's; an installed flapsym has none, name the `c/` of `flapsym regenerate --output DIR`).
+    commands: the command table (default firmware/commands_hover.c, the vehicle's hover controller). Rebuilt only when a source, the
+    vehicle, the table or the compiler changed."""
+    generated_c = generated_c_tree(generated_c)
     commands = Path(commands).resolve() if commands else FIRMWARE_SOURCE / "commands_hover.c"
     if not commands.is_file():
         raise ValueError(f"no command table {commands} for vehicle {vehicle!r}")

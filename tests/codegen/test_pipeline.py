@@ -49,6 +49,27 @@ def test_a_job_of_some_emitters_takes_a_given_result_instead_of_running_that_emi
     assert pipeline.kept_results(results) == {"analysis": {"growth": 0.9}}
 
 
+def test_a_job_of_some_emitters_runs_what_they_need_that_is_not_given(registry, tmp_path):
+    """`only` names the emitters asked for: one they need runs too unless its result is given (flapsym
+    report without a cached analysis), and one whose result is given does not run."""
+    ran = []
+    pipeline.emitter("c")(lambda out, ctx: ran.append("c") or "library")
+    pipeline.emitter("flights", needs=("c",), kept=True)(lambda out, ctx, c: ran.append(("flights", c)) or "traces")
+    pipeline.emitter("analysis")(lambda out, ctx: ran.append("analysis") or "growth")
+    pipeline.emitter("report", needs=("flights", "analysis"))(
+        lambda out, ctx, flights, analysis: ran.append(("report", flights, analysis)))
+    results = pipeline.generate_into(tmp_path, pipeline.Context(catalogues={}), only=("report",),
+                                     given={"analysis": "cached"})
+    assert ran == ["c", ("flights", "library"), ("report", "traces", "cached")]
+    assert set(results) == {"c", "flights", "report"}
+    ran.clear()
+    pipeline.generate_into(tmp_path, pipeline.Context(catalogues={}), only=("report",),
+                           given={"analysis": "cached", "flights": "kept"})
+    assert ran == [("report", "kept", "cached")]
+    with pytest.raises(ValueError, match="no backend registers an emitter pdf"):
+        pipeline.generate_into(tmp_path, pipeline.Context(catalogues={}), only=("pdf",))
+
+
 def test_the_order_does_not_depend_on_registration(registry):
     for name, needs in (("python", ("c",)), ("c", ()), ("report", ("casadi",)), ("casadi", ()), ("vehicles", ())):
         pipeline.emitter(name, needs)(lambda out, ctx, **_: None)
@@ -70,6 +91,7 @@ def test_a_missing_or_circular_need_is_refused(registry):
 def test_every_backend_registers_and_the_report_flies_what_casadi_wrote():
     pipeline.load_backends()
     emitters = {e.name: e for e in pipeline.emitters()}
-    assert set(emitters) == {"c", "casadi", "catalogue", "python", "report", "stability", "vehicles"}
-    assert emitters["report"].needs == ("casadi", "stability") and emitters["python"].needs == ("c",)
+    assert set(emitters) == {"c", "casadi", "catalogue", "hover_in_loop", "python", "report", "stability", "vehicles"}
+    assert emitters["report"].needs == ("casadi", "stability", "hover_in_loop") and emitters["python"].needs == ("c",)
+    assert emitters["hover_in_loop"].needs == ("c", "casadi") and emitters["hover_in_loop"].kept
     assert emitters["stability"].needs == ("casadi",) and emitters["catalogue"].needs == ("stability",)

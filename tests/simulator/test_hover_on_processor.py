@@ -10,6 +10,7 @@ from flapsym.runtime.hover_controller import HoverController
 from flapsym.runtime.models import model
 from flapsym.runtime.vehicle_files import load
 from flapsym.simulator.craft import craft
+from flapsym.simulator.host_controller import BuiltController, build
 from flapsym.simulator.hover_on_processor import fly
 from flapsym.simulator.processor_in_loop import build_firmware
 
@@ -20,6 +21,14 @@ from flapsym.simulator.processor_in_loop import build_firmware
 # host's largest error in it. Bound: 1e-2 of it.
 RELATIVE_BOUND = 1e-2
 FLIGHTS = {"doman2009": ("robofly", 90), "schenato2003": ("mfi", 60)}
+# The same C built for the host in float (host_controller.py, what the report's controller figures fly)
+# is the M4's arithmetic with the host's C library: the RoboFly-class controller calls no libm function
+# but sqrtf (exact in both) and gives the M4's flight bit for bit; the MFI-class estimator calls sinf and
+# cosf, glibc's here and newlib's there, which differ in last bits. Measured (as above): its largest
+# difference in a block at most 1.3e-6 of the host's largest error in it (the M4 against the host in
+# double: 1.4e-6). Bound: 1e-4 of it.
+FLOAT_BUILD_BOUND = 1e-4
+IDENTICAL = {"robofly": True, "mfi": False}
 
 
 @pytest.fixture(scope="module", params=sorted(FLIGHTS))
@@ -30,8 +39,10 @@ def flown(request, tmp_path_factory):
     paper = request.param
     key, wingbeats = FLIGHTS[paper]
     c = craft(paper, load(model(paper).default_vehicle))
-    firmware = build_firmware(tmp_path_factory.mktemp(f"hover-{key}"), key)
-    return fly(c, firmware, HoverController(key), wingbeats, 2000.0)
+    work = tmp_path_factory.mktemp(f"hover-{key}")
+    firmware = build_firmware(work, key)
+    float_build = BuiltController(build(work / "host", key, single=True))
+    return {"key": key, **fly(c, firmware, HoverController(key), wingbeats, 2000.0, float_build=float_build)}
 
 
 def test_the_hover_flown_on_the_cortex_m4_converges_within_the_bound_of_the_host(flown):
@@ -46,3 +57,13 @@ def test_the_controller_costs_are_measured(flown):
     assert 100 < flown["instructions_per_update"]["mean"] <= flown["instructions_per_update"]["max"] < 50000
     assert 20 < flown["instructions_per_sample"]["mean"] < 5000
     assert flown["updates"] > flown["wingbeats"] / 2
+
+
+def test_the_float_build_on_the_host_flies_as_the_cortex_m4(flown):
+    """The report's float flight stands for the M4's: bit for bit where no libm function but sqrtf is
+    called, else within FLOAT_BUILD_BOUND of the host's largest error per block."""
+    against = flown["against_float_build"]
+    assert against["identical"] == IDENTICAL[flown["key"]], against
+    for block, difference in against["largest_difference"].items():
+        assert difference <= FLOAT_BUILD_BOUND * flown["largest_host_error"][block], (block, against)
+        assert (difference == 0.0) == IDENTICAL[flown["key"]], (block, against)

@@ -160,6 +160,7 @@ class Library:
     interfaces: tuple[PaperInterface, ...]
     headers: tuple[str, ...]
     controllers: tuple = ()  # hover_controller.HoverController, one per vehicle that hovers
+    directory: Path | None = None  # where the C library was written (generated/c of the tree)
 
 
 @emitter("c")
@@ -174,4 +175,4 @@ def emit(out: Path, ctx: Context) -> Library:
     for rel, text in sorted(files.items()):
         write_text(out / SUBDIR / rel, text)
     headers = sorted(Path(rel).name for rel in files if rel.startswith("include/flapsym/"))
-    return Library(tuple(papers), tuple(headers), tuple(hovering))
+    return Library(tuple(papers), tuple(headers), tuple(hovering), out / SUBDIR)

@@ -17,14 +17,16 @@ from .figures import figures_for
 SUBDIR = "report"
 
 
-@emitter("report", needs=("casadi", "stability"))
-def emit(out: Path, ctx: Context, casadi: Path, stability: dict) -> Path:
+@emitter("report", needs=("casadi", "stability", "hover_in_loop"))
+def emit(out: Path, ctx: Context, casadi: Path, stability: dict, hover_in_loop: dict) -> Path:
     """The report below out/report/, its flight figures flown on the CasADi functions in the directory
     `casadi` (none for a model whose flight functions are not there), and the hovering vehicles'
-    generated controllers (their designs: derivation/hover_control.py), and the Floquet stability of
-    their hover loops (the stability backend's analysis, its entries after each model's own)."""
+    generated controllers (their designs: derivation/hover_control.py; their flights in the loop: the
+    hover_in_loop backend's), and the Floquet stability of their hover loops (the stability backend's
+    analysis, its entries after each model's own)."""
     from flapsym.derivation.hover_control import designs
 
+    from .controllers import in_loop_figures
     from .flight_figures import section
     from .stability_figures import section as stability_section
 
@@ -35,5 +37,5 @@ def emit(out: Path, ctx: Context, casadi: Path, stability: dict) -> Path:
     sections = [stability_section(s, root) for _, s in sorted(stability.items())]
     write_text(root / f"{document.TEMPLATE.removesuffix('.j2')}",
                document.render(with_stability(ctx.catalogues, stability), figures, flights, designs(ctx.vehicles),
-                               sections))
+                               sections, in_loop_figures(hover_in_loop, root)))
     return root

@@ -246,10 +246,11 @@ def flight_view(section) -> dict:
 
 
 def render(catalogues: dict[str, Catalogue], figures: dict[str, list[ReportFigure]], flights=(), controllers=(),
-           stability=()) -> str:
+           stability=(), controller_figures: dict | None = None) -> str:
     """The whole .tex of the report: papers in id order, each with its figures and entries; then the
     flight section, a part per paper in `flights` (none: no section); then the generated hover
-    controllers (c.hover_controller.HoverController, by vehicle)."""
+    controllers (c.hover_controller.HoverController, by vehicle), each with its figure of
+    `controller_figures` (vehicle key -> ReportFigure) if it has one."""
     from .controllers import controller_view
 
     papers = [paper_view(p, catalogues[p], figures.get(p, [])) for p in sorted(catalogues)]
@@ -258,7 +259,8 @@ def render(catalogues: dict[str, Catalogue], figures: dict[str, list[ReportFigur
         papers=papers,
         errata=errata,
         flights=[flight_view(f) for f in sorted(flights, key=lambda f: f.paper)],
-        controllers=[controller_view(c) for c in sorted(controllers, key=lambda c: c.key)],
+        controllers=[controller_view(c, (controller_figures or {}).get(c.key))
+                     for c in sorted(controllers, key=lambda c: c.key)],
         stability=[{"id": typewriter(s.paper), "key": label("stability", s.paper), "figures": s.figures}
                    for s in sorted(stability, key=lambda s: s.paper)],
         verdicts=[(escape(v), VERDICT_COLOURS[v], escape(m)) for v, m in VERDICT_MEANINGS.items()],

@@ -43,7 +43,7 @@ def _pdftotext(pdf: Path) -> str:
 @pytest.fixture(scope="session")
 def rendered(catalogues, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("generated")
-    emit(out, Context(catalogues=catalogues), casadi=out / "casadi", stability={})  # no functions: no flights
+    emit(out, Context(catalogues=catalogues), casadi=out / "casadi", stability={}, hover_in_loop={})  # no functions: no flights
     return out / "report"
 
 
@@ -182,7 +182,7 @@ def _awkward_catalogue() -> Catalogue:
 def test_latex_breaking_catalogue_text_is_escaped_and_compiles(tmp_path):
     cat = _awkward_catalogue()
     emit(tmp_path / "generated", Context(catalogues={cat.paper: cat}), casadi=tmp_path / "generated" / "casadi",
-         stability={})
+         stability={}, hover_in_loop={})
     source = tmp_path / "generated" / "report"
     tex = (source / "flapsym-derivations.tex").read_text()
     assert "100\\% \\& more" in tex and "{braces}" not in tex
