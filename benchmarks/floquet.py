@@ -12,8 +12,8 @@ For every hovering vehicle, at its periodic orbit (simulator/floquet.py), in one
   reorders two coincident kinks);
 - "the same accuracy": ours at the loosest tolerance of LOOSER whose error is at most the peer's at 1e-10,
   timed against the peer at 1e-10;
-- the best of `--rounds` timed calls each (after an untimed one that builds it), and the ratio
-  (target: central differences / sensitivities >= 10);
+- the best of `--rounds` timed calls each (after an untimed one that builds it), the timers taking turns
+  round by round (alternating), and the ratio (target: central differences / sensitivities >= 10);
 - `flapsym stability --paper P --quiet` run as a process (target: under a minute).
 
 The section is printed; with --write it replaces "## Floquet: the monodromy matrix by sensitivities" in
@@ -38,16 +38,29 @@ from flapsym.runtime import vehicle_files  # noqa: E402
 from flapsym.runtime.models import flying, model  # noqa: E402
 from flapsym.simulator import floquet, hover  # noqa: E402
 from flapsym.simulator.craft import craft  # noqa: E402
-from flapsym.simulator.stability import best_of as best  # noqa: E402
 from flapsym.simulator.wingbeat_map import WingbeatMap  # noqa: E402
 
 TOLERANCES = (1e-10, 1e-11, 1e-12)  # the peer's
-LOOSER = (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)  # ours, loosest first, for the same accuracy as the peer's
+LOOSER = (1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 1e-10)  # ours, loosest first, half-decades
 REFERENCE_TOLERANCE = 1e-13
 
 
 def error(J, ref) -> float:
     return float(np.max(np.abs(J - ref)) / np.max(np.abs(ref)))
+
+
+def alternating(timers: dict, rounds: int) -> dict:
+    """name -> (the least seconds of its `rounds` timed calls, its result): each timer called once untimed
+    (it builds what it needs), then every round times each once in turn, so that the machine's drift
+    (this VM's speed moves with its host's load) falls on all of them alike."""
+    results = {name: f() for name, f in timers.items()}
+    best = dict.fromkeys(timers, float("inf"))
+    for _ in range(rounds):
+        for name, f in timers.items():
+            started = time.perf_counter()
+            results[name] = f()
+            best[name] = min(best[name], time.perf_counter() - started)
+    return {name: (best[name], results[name]) for name in timers}
 
 
 def measure(paper: str, rounds: int) -> dict:
@@ -59,36 +72,34 @@ def measure(paper: str, rounds: int) -> dict:
     xi = orbit.state
     ref = WingbeatMap(c, gain, order, tol=REFERENCE_TOLERANCE).jacobian(xi)
     ours = WingbeatMap(c, gain, order)
-    t_ours, J = best(lambda: ours.jacobian(xi), rounds)
-    e_ours = error(J, ref)
     base = ours.nudged(xi)  # the point the sensitivities are taken at
-    peer = []
-    for tol in TOLERANCES:
-        m = WingbeatMap(c, gain, order, tol=tol)
-        t, Jc = best(lambda: m.central_differences(base), rounds)
-        peer.append({"tolerance": tol, "seconds": t, "error": error(Jc, ref)})
-    m = WingbeatMap(c, gain, order)
-    t_one, J1 = best(lambda: m.central_differences(base, one_sequence=True), rounds)
+    maps = {tol: WingbeatMap(c, gain, order, tol=tol) for tol in sorted({*TOLERANCES, *LOOSER})}
+    timers = {"ours": lambda: ours.jacobian(xi),
+              "one_sequence": lambda: maps[1e-10].central_differences(base, one_sequence=True)}
+    timers.update({("peer", tol): (lambda m=maps[tol]: m.central_differences(base)) for tol in TOLERANCES})
+    timers.update({("looser", tol): (lambda m=maps[tol]: m.jacobian(xi)) for tol in LOOSER})
+    timed = alternating(timers, rounds)
+    t_ours, J = timed["ours"]
+    peer = [{"tolerance": tol, "seconds": timed["peer", tol][0], "error": error(timed["peer", tol][1], ref)}
+            for tol in TOLERANCES]
+    t_one, J1 = timed["one_sequence"]
     one = {"seconds": t_one, "error": error(J1, ref)}
-    matched = None
-    for tol in LOOSER:
-        m = WingbeatMap(c, gain, order, tol=tol)
-        t, Jl = best(lambda: m.jacobian(xi), rounds)
-        if error(Jl, ref) <= peer[0]["error"]:
-            matched = {"tolerance": tol, "seconds": t, "error": error(Jl, ref)}
-            break
+    matched = next({"tolerance": tol, "seconds": timed["looser", tol][0], "error": error(timed["looser", tol][1], ref)}
+                   for tol in LOOSER if error(timed["looser", tol][1], ref) <= peer[0]["error"])
     started = time.perf_counter()
     subprocess.run([sys.executable, "-m", "flapsym", "stability", "--paper", paper, "--quiet"], check=True)
     wall = time.perf_counter() - started
     return {"paper": paper, "vehicle": c.name, "state_size": len(xi), "sensitivities_s": t_ours,
-            "sensitivities_error": e_ours, "central_differences": peer, "ratio_at_1e-10": peer[0]["seconds"] / t_ours,
+            "sensitivities_error": error(J, ref), "central_differences": peer,
+            "ratio_at_1e-10": peer[0]["seconds"] / t_ours,
             "one_sequence": one, "one_sequence_ratio": t_one / t_ours,
             "same_accuracy": matched, "ratio": peer[0]["seconds"] / matched["seconds"], "stability_s": wall}
 
 
 def section(results: list[dict], rounds: int) -> str:
     lines = ["## Floquet: the monodromy matrix by sensitivities", "",
-             f"`python benchmarks/floquet.py` (best of {rounds} calls each; one process). Machine: {machine()}; "
+             f"`python benchmarks/floquet.py` (best of {rounds} calls each, the timers taking turns round by round; one "
+             f"process). Machine: {machine()}; "
              f"load {load_average()}. The Jacobian of the hover loop's wingbeat map at its periodic orbit: "
              "CVODES's forward sensitivities at the simulator's tolerance 1e-10 against central differences "
              "of the same map (error: the largest entry's difference from sensitivities at 1e-13, over the "
