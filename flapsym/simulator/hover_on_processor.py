@@ -85,15 +85,9 @@ def fly(craft: Craft, firmware: Firmware, host_controller, wingbeats: int, sampl
         tb, eb, *_ = built[0].record()
         same = len(tb) == len(tm) and bool(np.all(tb == tm))
         against_float_build = {"identical": same and bool(np.all(eb == em)), "same_samples": same,
-                               "largest_difference": {
-                                   name: float(np.linalg.norm(np.column_stack(
-                                       [np.interp(tm, tb, eb[:, j]) for j in range(rows.start, rows.stop)])
-                                       - em[:, rows], axis=1).max()) for name, rows in BLOCKS.items()}}
+                               "largest_difference": _largest_difference(tm, em, tb, eb)}
     scales = craft.weights["state"]
-    difference = {}
-    for name, rows in BLOCKS.items():  # the M4 flight's error at the host flight's samples
-        m4_at = np.column_stack([np.interp(th, tm, em[:, j]) for j in range(rows.start, rows.stop)])
-        difference[name] = float(np.linalg.norm(m4_at - eh[:, rows], axis=1).max())
+    difference = _largest_difference(th, eh, tm, em)  # the M4 flight's error at the host flight's samples
     largest = {name: float(np.linalg.norm(eh[:, rows], axis=1).max()) for name, rows in BLOCKS.items()}
     obj = firmware.controller_object
     sizes = section_sizes(obj)
@@ -115,3 +109,10 @@ def fly(craft: Craft, firmware: Firmware, host_controller, wingbeats: int, sampl
         "instructions_per_sample": {"mean": float(np.mean(remote.sample_instructions)),
                                     "max": float(np.max(remote.sample_instructions))},
     }
+
+
+def _largest_difference(t_at, e_at, t, e) -> dict:
+    """Per block, the largest norm of the difference of flight (t, e), interpolated to the samples t_at,
+    from the error states e_at there."""
+    return {name: float(np.linalg.norm(np.column_stack([np.interp(t_at, t, e[:, j]) for j in range(rows.start, rows.stop)])
+                                       - e_at[:, rows], axis=1).max()) for name, rows in BLOCKS.items()}

@@ -9,7 +9,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from flapsym.codegen.pipeline import Context, emitter
+from flapsym.codegen.pipeline import Context, VerificationFailed, emitter
 
 SAMPLE_RATE = 2000.0  # Hz: the samples the controller is fed, as `flapsym simulate --controller` has by default
 LABELS = ("host, double", "float build")
@@ -37,7 +37,7 @@ def libm_calls(source: str) -> tuple[str, ...]:
 @emitter("hover_in_loop", needs=("c", "casadi"), kept=True)
 def emit(out: Path, ctx: Context, c, casadi: Path) -> dict[str, InLoop]:
     """vehicle key -> its flights, for every hovering vehicle of the C library whose model's flight
-    functions are in `casadi`."""
+    functions are in `casadi`; a flight that diverges raises VerificationFailed (nothing is written)."""
     from flapsym.runtime.models import model
     from flapsym.simulator.craft import craft
     from flapsym.simulator.flights import fly_all
@@ -61,7 +61,7 @@ def emit(out: Path, ctx: Context, c, casadi: Path) -> dict[str, InLoop]:
             fly_all(flights)
             for f in flights:
                 if f.failure:
-                    raise RuntimeError(f"{ctl.key}: the hover with its generated controller diverged: {f.failure}")
+                    raise VerificationFailed(f"{ctl.key}: the hover with its generated controller diverged: {f.failure}")
             traces = []
             for f, label in zip(flights, LABELS):
                 t, e, *_ = f.record()
