@@ -22,7 +22,7 @@ class Stability:
     entries: list
 
 
-@emitter("stability", needs=("casadi",), kept=True)  # about 45 s: `flapsym report` takes the cached one
+@emitter("stability", needs=("casadi",), kept=True)  # about 30 s: `flapsym report` takes the cached one
 def emit(out: Path, ctx: Context, casadi: Path) -> dict[str, Stability]:
     """paper -> its Stability, for every model of the run that hovers and whose flight functions are in
     the directory `casadi`; a failed check raises VerificationFailed (nothing is written)."""
