@@ -16,49 +16,31 @@ from .firmware_measures import section_sizes, worst_stack
 from .hover import BLOCKS, PERTURBATIONS, design, summary
 from .flights import fly_all
 from .plots import HoverTrace
-from .processor_in_loop import Firmware, ProcessorInLoop
+from .processor_in_loop import Firmware, ProcessorInLoop, TableController
 from .software_in_loop import GeneratedFlight
 
 SAMPLE_STATES = 13
 
 
-class FirmwareController:
+class FirmwareController(TableController):
     """The firmware's controller with the interface of runtime.hover_controller.HoverController; each
     call one request. It keeps the instructions of every update and sample it made."""
+    where = "firmware"
 
     def __init__(self, pil: ProcessorInLoop):
+        super().__init__()
         self.pil = pil
         self.update_instructions: list[float] = []
         self.sample_instructions: list[float] = []
-        self.limited = 0
         self._overhead = pil.call("nop").ticks  # the timer readings and the dispatch of an empty command
 
-    def _checked(self, name: str, reply):
-        if reply.status < 0:
-            raise RuntimeError(f"the firmware's {name} refused the call: status {reply.status}")
-        return reply
+    def request(self, name: str, *inputs):
+        return self.pil.call(name, *inputs)
 
-    def _instructions(self, reply) -> float:
-        return (reply.ticks - self._overhead) * self.pil.resolution
-
-    def init(self) -> None:
-        self._checked("hover_init", self.pil.call("hover_init"))
-
-    def sample(self, t: float, x) -> None:
-        reply = self._checked("hover_sample", self.pil.call("hover_sample", t, *np.asarray(x, float).ravel()))
-        self.sample_instructions.append(self._instructions(reply))
-
-    def next_start(self) -> float:
-        return float(self._checked("hover_next_start", self.pil.call("hover_next_start")).outputs[0])
-
-    def origins(self) -> list[float]:
-        return list(self._checked("hover_origins", self.pil.call("hover_origins")).outputs)
-
-    def update(self, t: float) -> tuple[np.ndarray, bool]:
-        reply = self._checked("hover_update", self.pil.call("hover_update", t))
-        self.update_instructions.append(self._instructions(reply))
-        self.limited += reply.status == 1
-        return np.array(reply.outputs, float), reply.status == 1
+    def accepted(self, name: str, reply) -> None:
+        kept = {"hover_sample": self.sample_instructions, "hover_update": self.update_instructions}.get(name)
+        if kept is not None:
+            kept.append((reply.ticks - self._overhead) * self.pil.resolution)
 
 
 def fly(craft: Craft, firmware: Firmware, host_controller, wingbeats: int, sample_rate: float,

@@ -88,16 +88,34 @@ class Firmware:
         return self.build_dir / "flapsym" / f"libflapsym_{self.vehicle}.a"
 
 
-def _key(generated_c: Path, vehicle: str, commands: Path, compiler: str) -> str:
-    """What the build is made of: every source file and the compiler's version."""
-    h = hashlib.sha256(f"{vehicle}\0{commands}\0".encode())
-    for root in (FIRMWARE_SOURCE, generated_c):
-        for path in sorted(p for p in root.rglob("*") if p.is_file() and "__pycache__" not in p.parts):
-            h.update(path.relative_to(root).as_posix().encode() + b"\0" + hashlib.sha256(path.read_bytes()).digest())
-    h.update(hashlib.sha256(commands.read_bytes()).digest())
-    version = subprocess.run([compiler, "--version"], capture_output=True, text=True).stdout
-    h.update(version.encode())
+def build_key(compiler: str, texts, files) -> str:
+    """What a build is made of: `texts` (the options that are not files), each (name, path) of `files` by
+    its content, and the compiler's version."""
+    h = hashlib.sha256("\0".join(texts).encode())
+    for name, path in files:
+        h.update(name.encode() + b"\0" + hashlib.sha256(Path(path).read_bytes()).digest())
+    h.update(subprocess.run([compiler, "--version"], capture_output=True, text=True).stdout.encode())
     return h.hexdigest()
+
+
+def stamped(product: Path, stamp: Path, key: str, commands) -> None:
+    """Run `commands` (each an argument list) to make `product`, unless `stamp` holds `key` (build_key's)
+    from the run that made it; the stamp is written last, so an interrupted build is made again."""
+    if product.is_file() and stamp.is_file() and stamp.read_text() == key:
+        return
+    stamp.unlink(missing_ok=True)
+    for command in commands:
+        done = subprocess.run(command, capture_output=True, text=True)
+        if done.returncode != 0:
+            raise RuntimeError(f"{' '.join(command)} failed:\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}")
+    stamp.write_text(key)
+
+
+def _tree_files(*roots: Path):
+    """(relative name, path) of every file below the roots, in order."""
+    for root in roots:
+        for path in sorted(p for p in root.rglob("*") if p.is_file() and "__pycache__" not in p.parts):
+            yield path.relative_to(root).as_posix(), path
 
 
 def generated_c_tree(generated_c: Path | None) -> Path:
@@ -128,20 +146,54 @@ def build_firmware(build_dir: Path, vehicle: str = "robofly", generated_c: Path 
     compiler = _tool("arm-none-eabi-gcc")
     build_dir = Path(build_dir).resolve()
     firmware = Firmware(build_dir / "processor_in_loop.elf", build_dir, vehicle)
-    key = _key(generated_c, vehicle, commands, compiler)
-    stamp = build_dir / "firmware.key"
-    if firmware.elf.is_file() and stamp.is_file() and stamp.read_text() == key:
-        return firmware
-    stamp.unlink(missing_ok=True)
+    key = build_key(compiler, (vehicle, str(commands)),
+                    [*_tree_files(FIRMWARE_SOURCE, generated_c), ("commands", commands)])
     configure = [cmake, "-S", str(FIRMWARE_SOURCE), "-B", str(build_dir), f"-DCMAKE_TOOLCHAIN_FILE={TOOLCHAIN_FILE}",
                  f"-DFLAPSYM_DIR={generated_c}", f"-DPIL_VEHICLE={vehicle}", f"-DPIL_COMMANDS={commands}",
                  "-DCMAKE_BUILD_TYPE=MinSizeRel"]
-    for command in (configure, [cmake, "--build", str(build_dir)]):
-        done = subprocess.run(command, capture_output=True, text=True)
-        if done.returncode != 0:
-            raise RuntimeError(f"{' '.join(command)} failed:\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}")
-    stamp.write_text(key)
+    stamped(firmware.elf, build_dir / "firmware.key", key, (configure, [cmake, "--build", str(build_dir)]))
     return firmware
+
+
+class TableController:
+    """The hover controller behind a command table (firmware/commands_hover.c) with the interface of
+    runtime.hover_controller.HoverController. A subclass says how a request is made (`request`: a reply
+    with .status and .outputs) and whose it is (`where`, named in a refusal); `accepted` sees every reply
+    that was not refused."""
+    where = "command table"
+
+    def __init__(self):
+        self.limited = 0
+
+    def request(self, name: str, *inputs):
+        raise NotImplementedError
+
+    def accepted(self, name: str, reply) -> None:
+        pass
+
+    def _checked(self, name: str, *inputs):
+        reply = self.request(name, *inputs)
+        if reply.status < 0:
+            raise RuntimeError(f"the {self.where}'s {name} refused the call: status {reply.status}")
+        self.accepted(name, reply)
+        return reply
+
+    def init(self) -> None:
+        self._checked("hover_init")
+
+    def sample(self, t: float, x) -> None:
+        self._checked("hover_sample", t, *np.asarray(x, float).ravel())
+
+    def next_start(self) -> float:
+        return float(self._checked("hover_next_start").outputs[0])
+
+    def origins(self) -> list[float]:
+        return [float(v) for v in self._checked("hover_origins").outputs]
+
+    def update(self, t: float) -> tuple[np.ndarray, bool]:
+        reply = self._checked("hover_update", t)
+        self.limited += reply.status == 1
+        return np.array(reply.outputs, float), reply.status == 1
 
 
 def float_bits(values) -> list[int]:
