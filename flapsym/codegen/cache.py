@@ -24,7 +24,8 @@ from flapsym.runtime.locations import PACKAGE
 
 # The package's own files, the same installed or in a checkout (nothing outside the package is read).
 SOURCE_DIRS = ("derivation", "codegen", "runtime", "simulator")  # the simulator draws the report's flights
-SOURCE_SUFFIXES = (".py", ".j2", ".md", ".toml", ".json", ".txt")
+# .c and .h: the firmware's command table, which the hover_in_loop backend builds for the host and flies
+SOURCE_SUFFIXES = (".py", ".j2", ".md", ".toml", ".json", ".txt", ".c", ".h")
 TOOLS = ("sympy", "numpy", "scipy", "mpmath", "jinja2", "casadi", "matplotlib")
 KEEP = 3  # cached trees kept; older ones are removed
 

@@ -202,3 +202,22 @@ def test_some_emitters_run_from_the_cached_catalogues(tmp_path, monkeypatch):
     assert emitted_from[-1] == {"cached": stand_in(1)} and (target / "report" / "r.tex").read_text() == "report\n"
     job.run(target, cache_root=None, only=("report",))
     assert len(verified) == 2 and emitted_from[-1] == CATALOGUES
+
+
+def test_the_key_changes_with_the_firmwares_c_sources(tmp_path, monkeypatch):
+    """The hover_in_loop backend flies the firmware's command table built for the host: a change to a .c
+    or .h of the package is a change of the inputs, as a .py's is."""
+    import shutil
+
+    package = tmp_path / "flapsym"
+    for d in cache.SOURCE_DIRS:
+        (package / d).mkdir(parents=True)
+    shutil.copytree(cache.PACKAGE / "simulator" / "firmware", package / "simulator" / "firmware")
+    monkeypatch.setattr(cache, "PACKAGE", package)
+    before = cache.input_key([])
+    assert cache.input_key([]) == before
+    for name in ("host_library.c", "processor_in_loop.h"):
+        path = package / "simulator" / "firmware" / name
+        path.write_text(path.read_text() + "\n/* changed */\n")
+        assert cache.input_key([]) != before, name
+        before = cache.input_key([])
