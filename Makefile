@@ -32,7 +32,8 @@ setup-digest:
 system-packages:
 	@sh scripts/system-packages.sh
 
-regenerate: setup
+# The Arm toolchain and QEMU: the cortex_m4 backend measures the C library on the Cortex-M4 (system-packages).
+regenerate: setup system-packages
 	$(BIN)/flapsym regenerate
 
 verify: setup
@@ -82,7 +83,6 @@ benchmark: setup
 	$(BIN)/python benchmarks/misra.py --write --before 40ced4b
 	$(BIN)/python benchmarks/python_api.py --write
 	$(BIN)/python benchmarks/floquet.py --write
-	$(BIN)/python benchmarks/embedded_figures.py --write
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .hypothesis

@@ -76,8 +76,11 @@ def test_the_tree_holds_every_backend_of_the_model(tree):
     files = sorted(p.relative_to(tree).as_posix() for p in tree.rglob("*") if p.is_file())
     for expected in ("c/src/toy.c", "c/src/toy_flight.c", "c/include/flapsym/toy.h", "c/include/flapsym/toy_flight.h",
                      "casadi/toy_average_wrench.casadi", "casadi/toy_flight_dynamics.casadi",
-                     "python/toy.json", "python/points.c", "catalogue/toy.json", "report/flapsym-derivations.tex"):
+                     "python/toy.json", "python/points.c", "catalogue/toy.json", "report/flapsym-derivations.tex",
+                     "cortex_m4/README.md"):
         assert expected in files, expected
+    # the toy declares no folded_values: no folded library, so no firmware to measure its functions in
+    assert "Nothing is measured" in (tree / "cortex_m4" / "README.md").read_text()
     assert not [f for f in files if "doman2009" in f or "schenato2003" in f]  # --paper toy: its files alone
     catalogue = json.loads((tree / "catalogue" / "toy.json").read_text())
     assert [e["id"] for e in catalogue["equations"]] == ["average_wrench"]

@@ -155,9 +155,10 @@ def _regenerate(args, target: Path) -> int:
     if out.status == "bad_input":
         print(f"flapsym: bad vehicle file: {out.error}", file=sys.stderr)
         return finish(EXIT_BAD_INPUT, error=out.error)
-    if out.status == "verification_failed":
-        print(out.error, file=sys.stderr)
-        return finish(EXIT_FAILED)
+    if out.status in ("verification_failed", "missing_tool"):
+        print(out.error if out.status == "verification_failed" else f"flapsym regenerate: {out.error}",
+              file=sys.stderr)
+        return finish(EXIT_FAILED, **({"error": out.error} if out.status == "missing_tool" else {}))
     if out.status == "stale":
         if not args.json:
             for p in out.problems:
@@ -205,6 +206,9 @@ def cmd_report(args) -> int:
     if out.status == "bad_input":
         print(f"flapsym: bad vehicle file: {out.error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    if out.status == "missing_tool":
+        print(f"flapsym report: {out.error}", file=sys.stderr)
+        return EXIT_FAILED
     if out.status == "verification_failed":
         failed = [f"{p}:{e}" for p, s in (out.papers or {}).items() for e in s["failed"]]
         print("verification failed, report not written: " + ", ".join(failed), file=sys.stderr)
@@ -231,7 +235,8 @@ def pdf_build(args, target: Path) -> Path:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="flapsym", description=__doc__.splitlines()[0],
-                                     epilog="exit codes: 0 ok, 1 verification failed or generated/ stale, 2 bad input")
+                                     epilog="exit codes: 0 ok, 1 verification failed, generated/ stale or a program "
+                                            "it runs missing, 2 bad input")
     parser.add_argument("--version", action="version", version=f"flapsym {flapsym.__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 

@@ -1,10 +1,11 @@
 """The regenerate cache: a content hash of every input, and the generated tree it produced with the
 catalogues verify returned for it.
 
-A run whose inputs (the derivation, codegen, runtime and simulator sources, the templates, vehicle files, pinned tool versions)
-hash to a stored key reuses that tree instead of deriving again, and a run of some emitters only (`flapsym
-report`) their catalogues. The key never includes paths or times. Each stored entry carries a manifest of
-its files' hashes; an entry that no longer matches it is not served.
+A run whose inputs (the derivation, codegen, runtime and simulator sources, the templates, vehicle files,
+pinned tool versions, the versions of the programs the emitters run) hash to a stored key reuses that tree
+instead of deriving again, and a run of some emitters only (`flapsym report`) their catalogues. The key
+never includes paths or times. Each stored entry carries a manifest of its files' hashes; an entry that no
+longer matches it is not served.
 """
 from __future__ import annotations
 
@@ -24,8 +25,9 @@ from flapsym.runtime.locations import PACKAGE
 
 # The package's own files, the same installed or in a checkout (nothing outside the package is read).
 SOURCE_DIRS = ("derivation", "codegen", "runtime", "simulator")  # the simulator draws the report's flights
-# .c and .h: the firmware's command table, which the hover_in_loop backend builds for the host and flies
-SOURCE_SUFFIXES = (".py", ".j2", ".md", ".toml", ".json", ".txt", ".c", ".h")
+# .c, .h, .cmake and .ld: the firmware, which the hover_in_loop backend builds for the host and flies, and
+# the cortex_m4 backend builds for the Cortex-M4 and measures
+SOURCE_SUFFIXES = (".py", ".j2", ".md", ".toml", ".json", ".txt", ".c", ".h", ".cmake", ".ld")
 TOOLS = ("sympy", "numpy", "scipy", "mpmath", "jinja2", "casadi", "matplotlib")
 KEEP = 3  # cached trees kept; older ones are removed
 
@@ -46,6 +48,9 @@ def input_key(vehicle_files: list[Path], options: dict | None = None) -> str:
     versions = {name: _version(name) for name in TOOLS}
     versions["python"] = platform.python_version()
     add("tools", json.dumps(versions, sort_keys=True).encode())
+    from .pipeline import tool_versions  # the programs the emitters run (the Arm toolchain, QEMU)
+
+    add("programs", json.dumps(tool_versions(), sort_keys=True).encode())
     add("options", json.dumps(options or {}, sort_keys=True).encode())
     return h.hexdigest()
 

@@ -24,7 +24,8 @@ from .generated_tree import compare_trees, first_difference, install, new_tree, 
 
 @dataclass
 class Outcome:
-    """What a job did: `status` ok, stale (--check found differences), verification_failed or bad_input."""
+    """What a job did: `status` ok, stale (--check found differences), verification_failed, bad_input or
+    missing_tool (a program an emitter runs is not on PATH: nothing derived or written)."""
     status: str = "ok"
     cache: str = "off"  # hit, miss or off
     key: str | None = None  # the inputs' cache key, when the cache is used
@@ -94,6 +95,10 @@ def run(target: Path, vehicle_files: list[Path] | None = None, *, check: bool = 
             out.problems = []
         return _finish(out, check, target)
 
+    try:  # before the derivation: a program an emitter runs is missing
+        pipeline.require_tools(only, given)
+    except pipeline.ToolMissing as exc:
+        return Outcome(status="missing_tool", cache=out.cache, error=str(exc))
     cats = cache.catalogues(cache_root, key) if cached is not None else None
     if cats is not None:
         progress("inputs unchanged: emitting from the cached catalogues")

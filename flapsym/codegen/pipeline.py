@@ -38,19 +38,59 @@ class Emitter:
     emit: Callable[..., Any]
     needs: tuple[str, ...] = ()
     kept: bool = False  # its result is cached with the tree: a job of some emitters takes it, not a rerun
+    tools: tuple[tuple[str, str], ...] = ()  # (program on PATH, the Debian packages that install it)
 
 
 EMITTERS: dict[str, Emitter] = {}
 
 
-def emitter(name: str, needs: tuple[str, ...] = (), kept: bool = False) -> Callable:
+def emitter(name: str, needs: tuple[str, ...] = (), kept: bool = False,
+            tools: dict[str, str] | None = None) -> Callable:
+    """Register `emit` under `name`; `tools`: the programs it runs, each with the Debian packages that
+    install it (the job asks for them before deriving; their versions are part of the cache key)."""
     def register(fn: Callable) -> Callable:
         if name in EMITTERS:
             raise ValueError(f"emitter {name} registered twice")
-        EMITTERS[name] = Emitter(name, fn, tuple(needs), kept)
+        EMITTERS[name] = Emitter(name, fn, tuple(needs), kept, tuple(sorted((tools or {}).items())))
         return fn
 
     return register
+
+
+class ToolMissing(RuntimeError):
+    """A program an emitter runs is not on PATH: nothing is derived or written."""
+
+
+def require_tools(only: tuple[str, ...] | None = None, given: dict[str, Any] | None = None) -> None:
+    """Raise ToolMissing naming every program the emitters of a job (all, or `only` and what they need
+    that is not given) run and PATH lacks, with the packages to install."""
+    load_backends()
+    wanted = set(EMITTERS) if only is None else _wanted(only, given or {})
+    missing = {program: packages for name in sorted(wanted) for program, packages in EMITTERS[name].tools
+               if shutil.which(program) is None}
+    if missing:
+        users = sorted(name for name in wanted if any(p in missing for p, _ in EMITTERS[name].tools))
+        packages = " ".join(dict.fromkeys(" ".join(missing.values()).split()))
+        raise ToolMissing(f"{', '.join(sorted(missing))} not found on PATH, which the {', '.join(users)} "
+                          f"backend{'s' if len(users) > 1 else ''} run{'' if len(users) > 1 else 's'} "
+                          f"(Debian: apt-get install {packages})")
+
+
+def tool_versions() -> dict[str, str]:
+    """Each emitter's programs' first line of `--version` (or "absent"): what the cache key pins of them."""
+    import subprocess
+
+    load_backends()
+    out = {}
+    for program in sorted({p for e in EMITTERS.values() for p, _ in e.tools}):
+        path = shutil.which(program)
+        if path is None:
+            out[program] = "absent"
+            continue
+        done = subprocess.run([path, "--version"], capture_output=True, text=True)
+        lines = (done.stdout or done.stderr).splitlines()
+        out[program] = lines[0].strip() if lines else f"exit {done.returncode}"
+    return out
 
 
 def kept_results(results: dict[str, Any]) -> dict[str, Any]:

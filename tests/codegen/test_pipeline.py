@@ -91,7 +91,11 @@ def test_a_missing_or_circular_need_is_refused(registry):
 def test_every_backend_registers_and_the_report_flies_what_casadi_wrote():
     pipeline.load_backends()
     emitters = {e.name: e for e in pipeline.emitters()}
-    assert set(emitters) == {"c", "casadi", "catalogue", "hover_in_loop", "python", "report", "stability", "vehicles"}
+    assert set(emitters) == {"c", "casadi", "catalogue", "cortex_m4", "hover_in_loop", "python", "report", "stability",
+                             "vehicles"}
+    assert emitters["cortex_m4"].needs == ("c",) and dict(emitters["cortex_m4"].tools).keys() == {
+        "cmake", "arm-none-eabi-gcc", "qemu-system-arm"}
+    assert all(not e.tools for name, e in emitters.items() if name != "cortex_m4")  # the rest need no Debian tool
     assert emitters["report"].needs == ("casadi", "stability", "hover_in_loop") and emitters["python"].needs == ("c",)
     assert emitters["hover_in_loop"].needs == ("c", "casadi") and emitters["hover_in_loop"].kept
     assert emitters["stability"].needs == ("casadi",) and emitters["catalogue"].needs == ("stability",)

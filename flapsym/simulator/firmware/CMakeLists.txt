@@ -24,7 +24,7 @@ target_include_directories(processor_in_loop PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 # the vehicle the command table serves (commands_hover.c: its hover controller)
 target_compile_definitions(processor_in_loop PRIVATE "PIL_VEHICLE_NAME=\"${PIL_VEHICLE}\""
                            "PIL_HOVER_HEADER=\"flapsym/${PIL_VEHICLE}_hover.h\"" "PIL_HOVER_PREFIX=flapsym_${PIL_VEHICLE}_hover")
-# the general library too, for a table calling it (benchmarks/embedded_figures.py): from a static
+# the general library too, for a table calling it (the cortex_m4 backend's): from a static
 # library the link takes only the objects some command calls
 target_link_libraries(processor_in_loop PRIVATE flapsym_${PIL_VEHICLE} flapsym)
 set_target_properties(processor_in_loop PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF

@@ -1,7 +1,7 @@
 """generated/c/README.md: the library for a firmware engineer, from what the rest of generated/c is rendered
 from: the libraries and their sources (targets.py), the status codes, and every function's inputs with
-their units and declared domains (the interfaces). Nothing measured is written here (generated/ is the same
-bytes on every machine): the measured figures are BENCHMARKS.md's, which the README names."""
+their units and declared domains (the interfaces). The Cortex-M4 figures per function are the cortex_m4
+backend's (its own README beside this folder), which this one names."""
 from __future__ import annotations
 
 import re
@@ -10,9 +10,6 @@ import jinja2
 
 from . import status
 from .interface import ArrayIn, PaperInterface, ScalarIn, StructIn
-
-# BENCHMARKS.md's section of the per-function Cortex-M4 figures (benchmarks/embedded_figures.py writes it)
-FIGURES_SECTION = "C library on the Cortex-M4, per function"
 
 
 def cell(text: str) -> str:
@@ -97,7 +94,7 @@ def library_readme(env: jinja2.Environment, build: dict, papers: list[PaperInter
     codes = [{"name": name, "value": value, "string": status.string(name)} for name, value, _ in status.CODES]
     example = build["vehicles"][0] if build["vehicles"] else None
     text = env.get_template("README.md.j2").render(**build, headers=headers, codes=codes, unknown=status.UNKNOWN,
-                                                    example=example, figures=FIGURES_SECTION)
+                                                    example=example)
     # the template's optional parts leave runs of blank lines: one between blocks, as Markdown has them
     return re.sub(r"\n{3,}", "\n\n", text).strip() + "\n"
 
