@@ -123,8 +123,14 @@ def _print(r: dict) -> None:
     print("  largest |multiplier - exp(T lambda)|: " + ", ".join(
         f"{x['factor']:g} T: {x['largest_difference']:.3g}" for x in a["runs"]))
     f = a["fitted_order"]
-    print(f"  fitted order: {f['issue_periods']:.2f} over T..T/4, {f['asymptotic']:.2f} over T/4..T/16 "
+    print(f"  fitted order: {f['issue_periods']:.2f} over T..T/4, {f['asymptotic']:.2f} over T/16..T/64 "
           f"(predicted {f['predicted']})")
+    if len(f["by_modes"]) > 1:
+        for kind, words in (("phase_free", "the modes that keep the wing clocks together"),
+                            ("phase_coupled", "those that move them apart")):
+            g = f["by_modes"][kind]
+            print(f"    {words}: {g['issue_periods']:.2f} over T..T/4, {g['asymptotic']:.2f} over T/16..T/64 "
+                  f"(predicted {g['predicted']})")
     for kind, fr in r["frontier"].items():
         edge = fr["frontier"]
         if edge is None:

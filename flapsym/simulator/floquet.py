@@ -15,11 +15,22 @@ and the integral's forward Euler step is O(T^2) per wingbeat, so the map is y ->
 with A_cl the averaged closed loop (A - B K with the integral). Its multipliers are 1 + T lambda_i +
 O(T^2), and exp(T lambda_i) is too: they differ by O(T^2) (PREDICTED_ORDER). The map's other entries
 (the last estimate, the inputs, another clock's window) are copies of what the loop computes from the
-last wingbeat: their multipliers are O(T) small, and the averaged design says nothing of them. One is
-not: with two clocks, their relative phase is a slow mode of its own (measured 1 - 18 T on doman2009's
-vehicle), and where its rate lies next to averaged poles (doman2009's -17.7/s pair) the modes mix and
-those multipliers' difference falls like T^1.2-1.4 only (measured over T/4..T/32): the predicted order
-holds for the single clock (schenato2003: 2.16 over T/4..T/16), not there.
+last wingbeat: their multipliers are O(T) small, and the averaged design says nothing of them.
+
+With two wing clocks one more state is slow: their relative timing tau (s), which the averaged model,
+whose wrench is each wing's mean over its own stroke, does not have. It moves at O(1): each wingbeat
+changes it by the difference of the wings' wingbeat lengths, O(T) for an O(1) input deviation, so
+d tau / dt = c^T v along a mode v of A_cl, c the wingbeat lengths' difference through u = u_hover - M K v
+divided by T. And it acts at O(1): the wings' relative phase phi = 2 pi tau / T enters the wingbeat only
+at second order (T^2 g(phi) per wingbeat: the first-order averages are phase-free), which is T^2 (2 pi / T)
+g'(phi) = O(T) per wingbeat and unit tau, O(1) per unit time. As T -> 0 the loop tends to the averaged
+closed loop bordered by tau, [[A_cl, b], [c^T, 0]] with b and c of O(1): a mode with c^T v = 0 keeps its
+eigenvalue exactly ([v, 0] is an eigenvector), one with c^T v != 0 moves by O(1). So the modes that do not
+move the clocks apart keep the difference O(T^2); those that do (doman2009's lateral modes, steered by
+the wings' frequency difference; never with one clock) differ in exp(T lambda) by O(T): order 1
+(COUPLED_ORDER), the order of the largest difference with two clocks (phase_coupled says which modes).
+The orders are asymptotic: where T abs(lambda) is not small (about 0.3 for the fastest modes at the
+vehicles' own periods) the fit over T..T/4 need not show them; over T/16..T/64 it does.
 """
 from __future__ import annotations
 
@@ -34,8 +45,11 @@ from .craft import Craft, FlightError
 from .open_loop import fitted_order
 from .wingbeat_map import WingbeatMap
 
-PREDICTED_ORDER = 2
+PREDICTED_ORDER = 2  # the multipliers of the modes that do not move the wing clocks apart
+COUPLED_ORDER = 1  # those of the modes that do (two clocks)
 FACTORS = (1.0, 0.5, 0.25)
+# a mode moves the clocks apart where their wingbeat lengths' changes differ by this of T norm(du) / norm(u)
+APART = 1e-6
 NEWTON_TOLERANCE = 1e-8  # the fixed point's residual per entry, of the state's scales (the integration's floor ~1e-9)
 NEWTON_STEPS = 30
 
@@ -173,35 +187,111 @@ def averaged_multipliers(craft: Craft, poles) -> np.ndarray:
     return np.exp(craft.period * np.asarray(poles, complex))
 
 
-def matched(multipliers, predicted) -> np.ndarray:
-    """For each predicted multiplier, the map's multiplier paired with it (a least-distance assignment over
-    all of the map's: the loop's own modes, which the averaged model has not, are left unpaired, unless one
-    lies nearer a prediction than the averaged mode it stands for, as doman2009's wings' relative phase
-    does beside its -17.7/s poles at T/8 and below)."""
+def augmented(design) -> tuple[np.ndarray, np.ndarray]:
+    """(A, B) of the averaged model with the integral of position: the state (e, z), 15 entries."""
+    A, B = design.A, design.B
+    Aa = np.zeros((15, 15))
+    Aa[:12, :12], Aa[12:, 0:3] = A, np.eye(3)
+    return Aa, np.vstack([B, np.zeros((3, B.shape[1]))])
+
+
+def averaged_modes(design) -> tuple[np.ndarray, np.ndarray]:
+    """The averaged closed loop's poles (design.poles: on the controllable subspace) and their eigenvectors
+    in (e, z), a column each."""
+    from .hover import controllable_subspace
+
+    Aa, Ba = augmented(design)
+    _, Vc, _ = controllable_subspace(Aa, Ba)
+    poles, W = np.linalg.eig(Vc.T @ (Aa - Ba @ design.K) @ Vc)
+    return poles, Vc @ W
+
+
+def phase_coupled(craft: Craft, design) -> tuple[np.ndarray, np.ndarray]:
+    """(poles, coupled): each averaged pole, and whether its mode moves the wing clocks apart (c^T v != 0 in
+    the module's derivation: the wingbeat lengths' change along u = u_hover - M K v differs between the
+    clocks by more than APART of T norm(du) / norm(u)). Never with one clock."""
+    poles, V = averaged_modes(design)
+    coupled = np.zeros(len(poles), bool)
+    if len(craft.flight.wings) < 2:
+        return poles, coupled
+    u0 = np.asarray(craft.u_hover, float)
+
+    def change(direction: np.ndarray) -> np.ndarray:
+        """The wingbeat lengths' derivative along `direction` of the inputs (central differences: smooth)."""
+        size = float(np.linalg.norm(direction))
+        if size == 0.0:
+            return np.zeros(len(craft.flight.wings))
+        h = 1e-6 * float(np.linalg.norm(u0)) / size
+        ahead, behind = (np.array(craft.flight.wingbeats(craft.p, u0 + s * h * direction)) for s in (1, -1))
+        return (ahead - behind) / (2 * h)
+
+    for i, v in enumerate(V.T):
+        du = -(design.M @ (design.K @ v))
+        dT = change(du.real) + 1j * change(du.imag)
+        # against what a wingbeat's length moves by for an input change of that size (T norm(du) / norm(u))
+        scale = craft.period * float(np.linalg.norm(du) / np.linalg.norm(u0))
+        coupled[i] = float(np.max(np.abs(dT - dT[0]))) > APART * scale
+    return poles, coupled
+
+
+def matched(multipliers, predicted, coupled=None) -> np.ndarray:
+    """For each predicted multiplier, the map's multiplier paired with it: a least-distance assignment over
+    all of the map's (the loop's own modes, which the averaged model has not, are left unpaired), first of
+    the modes that keep their eigenvalue (not `coupled`), then of those that move the clocks apart among
+    the rest (their limit is not the averaged pole: paired by proximity they would take a nearly equal
+    pole of the others, as doman2009's nearly mirror-equal lateral and longitudinal poles are)."""
+    predicted, multipliers = np.asarray(predicted), np.asarray(multipliers)
+    coupled = np.zeros(len(predicted), bool) if coupled is None else np.asarray(coupled, bool)
+    out = np.empty(len(predicted), complex)
+    free = np.flatnonzero(~coupled)
+    cols = _assigned(predicted[free], multipliers)
+    out[free] = multipliers[cols]
+    if coupled.any():
+        rest = np.setdiff1d(np.arange(len(multipliers)), cols)
+        out[coupled] = multipliers[rest[_assigned(predicted[coupled], multipliers[rest])]]
+    return out
+
+
+def _assigned(predicted, multipliers) -> np.ndarray:
     cost = np.abs(np.asarray(predicted)[:, None] - np.asarray(multipliers)[None, :])
     rows, cols = linear_sum_assignment(cost)
-    return np.asarray(multipliers)[cols[np.argsort(rows)]]
+    return cols[np.argsort(rows)]
+
+
+MODES = ("phase_free", "phase_coupled")  # the modes that do not move the wing clocks apart, those that do
 
 
 def against_averaging(craft: Craft, design, factors=FACTORS) -> dict:
     """The multipliers at each period of `factors` (the averaged wrench held fixed) beside exp(T lambda),
-    the largest difference per period and its fitted order."""
+    the largest difference per period (of all modes, and of each kind of MODES) and its fitted order, with
+    the predicted one (COUPLED_ORDER where some mode moves the clocks apart, else PREDICTED_ORDER)."""
     from .hover import design as lqr
 
     runs = []
     for k in factors:
         ck = craft.scaled(k)
         d = lqr(ck) if k != 1.0 else design
-        predicted = averaged_multipliers(ck, d.poles)
+        poles, coupled = phase_coupled(ck, d)
+        predicted = averaged_multipliers(ck, poles)
         o = periodic_orbit(ck, Gain(d.K, d.M))
-        pairs = {order: matched(mu, predicted) for order, mu in o.multipliers.items()}
-        worst = max(float(np.max(np.abs(pair - predicted))) for pair in pairs.values())
-        runs.append({"factor": k, "period_s": ck.period, "predicted": predicted, "orbit": o, "matched": pairs,
-                     "largest_difference": worst})
+        pairs = {order: matched(mu, predicted, coupled) for order, mu in o.multipliers.items()}
+        by_modes = {}
+        for kind, mask in zip(MODES, (~coupled, coupled)):
+            if mask.any():
+                by_modes[kind] = max(float(np.max(np.abs(pair[mask] - predicted[mask]))) for pair in pairs.values())
+        runs.append({"factor": k, "period_s": ck.period, "poles": poles, "predicted": predicted,
+                     "coupled": coupled, "orbit": o, "matched": pairs, "largest_difference": max(by_modes.values()),
+                     "by_modes": by_modes})
     periods = [r["period_s"] for r in runs]
-    diffs = [r["largest_difference"] for r in runs]
-    return {"runs": runs, "fitted_order": fitted_order(periods, diffs) if len(runs) > 1 else None,
-            "predicted_order": PREDICTED_ORDER}
+    predicted_orders = {"phase_free": PREDICTED_ORDER, "phase_coupled": COUPLED_ORDER}
+    kinds = [kind for kind in MODES if all(kind in r["by_modes"] for r in runs)]
+    fits = {kind: fitted_order(periods, [r["by_modes"][kind] for r in runs]) if len(runs) > 1 else None
+            for kind in kinds}
+    return {"runs": runs, "fitted_order": fitted_order(periods, [r["largest_difference"] for r in runs])
+            if len(runs) > 1 else None,
+            "predicted_order": COUPLED_ORDER if "phase_coupled" in kinds else PREDICTED_ORDER,
+            "by_modes": {kind: {"fitted_order": fits[kind], "predicted_order": predicted_orders[kind]}
+                         for kind in kinds}}
 
 
 def radius(craft: Craft, gain, start=None) -> tuple[float, np.ndarray]:
@@ -227,11 +317,8 @@ def sampled_lqr(craft: Craft, design) -> np.ndarray:
     from scipy.linalg import expm, solve_discrete_are
 
     w = craft.weights
-    A, B = design.A, design.B
-    n, m = A.shape[0] + 3, B.shape[1]
-    Aa = np.zeros((n, n))
-    Aa[:12, :12], Aa[12:, 0:3] = A, np.eye(3)
-    Ba = np.vstack([B, np.zeros((3, m))])
+    Aa, Ba = augmented(design)
+    n, m = Ba.shape
     Q = np.diag(np.r_[1 / np.square(w["state"]), [1 / w["integral"][0] ** 2] * 3])
     R = np.diag(1 / np.square(np.broadcast_to(w["input"], m)))
     T = craft.period

@@ -14,8 +14,10 @@ from .craft import Craft, FlightError
 from .hover import design as lqr
 from .open_loop import fitted_order
 
-# the orders' fit: the issue's T, T/2, T/4, and T/4 to T/16 where the fast modes' T |lambda| is small
-FACTORS = (1.0, 0.5, 0.25, 0.125, 0.0625)
+# the orders' fit: the issue's T, T/2, T/4, and T/16 to T/64, where T abs(lambda) is small for every mode and
+# the coupled modes' O(T) term has overtaken their O(T^2) one (floquet.py)
+FACTORS = (1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125, 0.015625)
+SPANS = {"issue_periods": slice(0, 3), "asymptotic": slice(-3, None)}
 CONFIRM_MARGIN = 0.1  # the confirming flights fly at (1 -+ this) x the frontier's period
 CONFIRM_WINGBEATS = 200
 
@@ -57,7 +59,7 @@ def analyse(craft: Craft, factors=FACTORS, largest_factor: float = 16.0, confirm
     if d.rank < 12:
         raise StabilityError(f"the averaged hover of {craft.name} is not controllable (rank {d.rank} of 12): "
                              f"held {', '.join(d.held)}")
-    say("the periodic orbit and its multipliers at T, T/2, ..., T/16")
+    say("the periodic orbit and its multipliers at T, T/2, ..., T/64")
     ours = floquet.against_averaging(craft, d, factors)
     o = ours["runs"][0]["orbit"]
     orbit = {"newton_steps": o.newton_steps, "residual": o.residual, "state": dict(zip(o.names, map(float, o.state))),
@@ -65,13 +67,18 @@ def analyse(craft: Craft, factors=FACTORS, largest_factor: float = 16.0, confirm
                           for k, mu in o.multipliers.items()],
              "growth_per_wingbeat": o.radius}
     runs = [{"factor": r["factor"], "period_s": r["period_s"], "predicted": _complex(r["predicted"]),
+             "moves_clocks_apart": [bool(c) for c in r["coupled"]],
              "matched": [_complex(pair) for pair in r["matched"].values()], "growth_per_wingbeat": r["orbit"].radius,
-             "largest_difference": r["largest_difference"]}
+             "largest_difference": r["largest_difference"], "by_modes": r["by_modes"]}
             for r in ours["runs"]]
     periods = [r["period_s"] for r in runs]
-    diffs = [r["largest_difference"] for r in runs]
-    orders = {"issue_periods": fitted_order(periods[:3], diffs[:3]),
-              "asymptotic": fitted_order(periods[-3:], diffs[-3:]), "predicted": floquet.PREDICTED_ORDER}
+
+    def fits(diffs) -> dict:
+        return {span: fitted_order(periods[at], diffs[at]) for span, at in SPANS.items()}
+
+    orders = {**fits([r["largest_difference"] for r in runs]), "predicted": ours["predicted_order"],
+              "by_modes": {kind: {**fits([r["by_modes"][kind] for r in runs]), "predicted": v["predicted_order"]}
+                           for kind, v in ours["by_modes"].items()}}
     frontiers = {}
     for kind in ("fixed", "redesigned"):
         say(f"the frontier, gain {kind}")

@@ -86,14 +86,52 @@ def test_the_map_is_the_simulators_hover_loop():
         assert np.max(np.abs(u - xi[b["u"]]) / o.scales[b["u"]]) < 1e-4
 
 
+ASYMPTOTIC = (1 / 16, 1 / 32, 1 / 64)  # where T |lambda| is small for every mode (floquet.py's derivation)
+
+
 def test_multipliers_approach_exp_T_lambda_at_the_predicted_order():
-    # the derived order (floquet.py's docstring) is asymptotic: fitted where T |lambda| is small (T/4 to
-    # T/16: measured 2.16 for schenato2003; over T..T/4 the fastest modes' T |lambda| ~ 0.3 give 3.05)
+    # the derived order is asymptotic: measured 2.03 over T/16..T/64 for schenato2003 (3.05 over T..T/4,
+    # where the fastest modes' T |lambda| is about 0.3)
     paper = next(p for p in PAPERS if len(models.model(p).flight.wings) == 1)
     c = craft(paper, load(models.model(paper).default_vehicle))
-    result = floquet.against_averaging(c, hover.design(c), factors=(0.25, 0.125, 0.0625))
+    result = floquet.against_averaging(c, hover.design(c), factors=ASYMPTOTIC)
+    assert result["predicted_order"] == floquet.PREDICTED_ORDER and list(result["by_modes"]) == ["phase_free"]
     assert abs(result["fitted_order"] - floquet.PREDICTED_ORDER) < 0.2
     assert result["runs"][-1]["largest_difference"] < result["runs"][0]["largest_difference"] / 10
+
+
+def test_with_two_clocks_the_modes_that_move_them_apart_converge_at_order_one():
+    """Measured on doman2009's vehicle over T/16..T/64: 1.15 for the modes that move the clocks apart (their
+    O(T) term overtakes the O(T^2) one below T/4: 1.51 over T/4..T/16), 2.04 for the others."""
+    paper = next(p for p in PAPERS if len(models.model(p).flight.wings) == 2)
+    c = craft(paper, load(models.model(paper).default_vehicle))
+    d = hover.design(c)
+    poles, coupled = floquet.phase_coupled(c, d)
+    assert np.allclose(np.sort_complex(poles), np.sort_complex(d.poles), atol=1e-9)
+    assert 0 < coupled.sum() < len(coupled)  # the mirror-antisymmetric modes steered by the wings' frequencies
+    result = floquet.against_averaging(c, d, factors=ASYMPTOTIC)
+    assert result["predicted_order"] == floquet.COUPLED_ORDER
+    for kind, fit in result["by_modes"].items():
+        assert abs(fit["fitted_order"] - fit["predicted_order"]) < 0.2, (kind, fit)
+    # the exponents' error, log(mu) / T - lambda: O(T) for the modes that keep their poles (0.67 rad/s at T/16,
+    # 0.16 at T/64), O(1) for those that move the clocks apart (their limit is another pole: 2.1 and 1.7)
+    def exponent_error(run, moving: bool) -> float:
+        mu = run["matched"][next(iter(run["matched"]))]
+        mask = run["coupled"] if moving else ~run["coupled"]
+        return float(np.max(np.abs(np.log(mu) / run["period_s"] - run["poles"])[mask]))
+
+    first, last = result["runs"][0], result["runs"][-1]
+    assert exponent_error(last, False) < 0.35 * exponent_error(first, False)
+    assert exponent_error(last, True) > 0.5 * exponent_error(first, True) > 0.5
+
+
+def test_the_modes_that_keep_their_poles_are_paired_first():
+    """Two nearly equal predictions, one of a mode that moves the clocks apart: the one that keeps its pole
+    takes the multiplier beside it, though the other lies as near."""
+    predicted = np.array([0.9, 0.9 + 1e-4])
+    multipliers = np.array([0.9 + 1.5e-4, 0.95])
+    assert np.allclose(floquet.matched(multipliers, predicted, [True, False]), [0.95, 0.9 + 1.5e-4])
+    assert np.allclose(floquet.matched(multipliers, predicted), [0.9 + 1.5e-4, 0.95])
 
 
 def test_the_frontier_is_confirmed_by_flights():

@@ -41,13 +41,21 @@ def _orbit(r: dict, clocks: int) -> Entry:
              f"{len(r['map']['state'])} entries; event orders: {len(r['map']['event_orders'])}.")
 
 
+MODES = {None: "all", "phase_free": "keeping the wing clocks together", "phase_coupled": "moving them apart"}
+SPANS = (("issue_periods", "T, T/2, T/4"), ("asymptotic", "T/16, T/32, T/64"))
+
+
 def _multipliers(r: dict) -> Entry:
     runs = r["against_averaging"]["runs"]
     diffs = [run["largest_difference"] for run in runs]
     orders = r["against_averaging"]["fitted_order"]
-    predicted = orders["predicted"]
     falls = all(b < a for a, b in zip(diffs, diffs[1:]))
-    spans = (("issue_periods", "T, T/2, T/4"), ("asymptotic", "T/4, T/8, T/16"))
+    kinds = [None] + (list(orders["by_modes"]) if len(orders["by_modes"]) > 1 else [])
+    rows = []
+    for kind in kinds:
+        fit = orders if kind is None else orders["by_modes"][kind]
+        rows += [[MODES[kind], span, str(fit["predicted"]),
+                  "yes" if abs(fit[key] - fit["predicted"]) <= ORDER_MARGIN else "no"] for key, span in SPANS]
     return Entry(
         "floquet_multipliers", "The Floquet multipliers against the averaged design's exp(T lambda)", "definition",
         checks=[Check("the averaged design stabilises the flapping vehicle at its own wingbeat: the loop's growth "
@@ -55,17 +63,18 @@ def _multipliers(r: dict) -> Entry:
                       "the spectral radius, or with coinciding wing starts the growth of the loop switching "
                       "between their orders", _text(r["growth_per_wingbeat"])),
                 Check("the multipliers approach exp(T lambda) of the averaged closed loop's poles: their largest "
-                      "difference falls at each halving of T from T to T/16", falls,
-                      "the multipliers paired with exp(T lambda) by least total distance",
-                      ", ".join(f"{d:.2e}" for d in diffs))],
-        tables=[Table(f"Fitted order of the largest difference in T (predicted {predicted}, derived in "
-                      f"simulator/floquet.py)", ["periods", f"within {ORDER_MARGIN} of {predicted}"],
-                      [[span, "yes" if abs(orders[key] - predicted) <= ORDER_MARGIN else "no"]
-                       for key, span in spans])],
-        note="Not in the papers. Where the fitted order is not the predicted one: the fastest modes are not yet "
-             "asymptotic at T (T |lambda| about 0.3), or two wing clocks' relative phase, a mode of the flapping "
-             "loop of its own, lies beside averaged poles and mixes with them (simulator/floquet.py). "
-             "`flapsym stability --json` gives the orders and multipliers to full precision.")
+                      "difference falls at each halving of T from T to T/64", falls,
+                      "the multipliers paired with exp(T lambda) by least total distance, first those of the "
+                      "modes that keep the wing clocks together", ", ".join(f"{d:.2e}" for d in diffs))],
+        tables=[Table("Fitted order of the largest difference in T, against the order derived in "
+                      "simulator/floquet.py (2; 1 for modes that move two wing clocks apart)",
+                      ["modes", "periods", "predicted", f"within {ORDER_MARGIN}"], rows)],
+        note="Not in the papers. The predicted orders are asymptotic: at the vehicle's own period the fastest "
+             "modes' T |lambda| is about 0.3, so the fit over T..T/4 need not show them. With two wing clocks "
+             "their relative timing is a slow state the averaged model has not; it moves and acts at O(1), so "
+             "the modes that move the clocks apart tend to other poles and differ from exp(T lambda) by O(T) "
+             "(simulator/floquet.py). `flapsym stability --json` gives the orders and multipliers to full "
+             "precision.")
 
 
 def _frontier(r: dict) -> Entry:

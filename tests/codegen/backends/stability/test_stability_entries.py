@@ -45,9 +45,22 @@ def test_the_entries_pass_at_the_vehicle_and_the_order_table_says_where_the_pred
     entries = entries_of(result, 1)
     assert [e.id for e in entries] == IDS and not any(e.failed for e in entries)
     (table,) = entries[1].tables
-    # the single clock's fastest modes are pre-asymptotic at T (3.05 over T..T/4), asymptotic below (2.16)
-    assert [row[1] for row in table.rows] == ["no", "yes"]
+    # the single clock's fastest modes are pre-asymptotic at T (3.05 over T..T/4), asymptotic below (2.03)
+    assert [row[0] for row in table.rows] == ["all", "all"]
+    assert [row[2:] for row in table.rows] == [["2", "no"], ["2", "yes"]]
     assert len(entries[2].checks) == 1 and entries[2].checks[0].passed  # the confirming flights
+
+
+def test_the_committed_order_tables_hold_the_derived_orders_below_T_16():
+    """Each committed fitted-order table says 'yes' over T/16..T/64 for every kind of mode (two clocks: all,
+    those keeping the clocks together, those moving them apart, with their predicted orders 1, 2, 1)."""
+    for paper in HOVERING:
+        (entry,) = [e for e in json.loads((CATALOGUE / f"{paper}.json").read_text())["equations"]
+                    if e["id"] == "floquet_multipliers"]
+        (table,) = entry["tables"]
+        rows = [r for r in table["rows"] if r[1] == "T/16, T/32, T/64"]
+        two = len(models.model(paper).flight.wings) == 2
+        assert [r[2] for r in rows] == (["1", "2", "1"] if two else ["2"]) and all(r[3] == "yes" for r in rows)
 
 
 def test_a_loop_that_no_longer_hovers_or_disagreeing_sensitivities_fail_their_entries(result):
