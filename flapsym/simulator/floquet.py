@@ -26,8 +26,8 @@ at second order (T^2 g(phi) per wingbeat: the first-order averages are phase-fre
 g'(phi) = O(T) per wingbeat and unit tau, O(1) per unit time. As T -> 0 the loop tends to the averaged
 closed loop bordered by tau, [[A_cl, b], [c^T, 0]] with b and c of O(1): a mode with c^T v = 0 keeps its
 eigenvalue exactly ([v, 0] is an eigenvector), one with c^T v != 0 moves by O(1). So the modes that do not
-move the clocks apart keep the difference O(T^2); those that do (doman2009's lateral modes, steered by
-the wings' frequency difference; never with one clock) differ in exp(T lambda) by O(T): order 1
+move the clocks apart keep the difference O(T^2); those that do (the modes steered by the wings' frequency
+difference, five of doman2009's lateral ones; never with one clock) differ in exp(T lambda) by O(T): order 1
 (COUPLED_ORDER), the order of the largest difference with two clocks (phase_coupled says which modes).
 The orders are asymptotic: where T abs(lambda) is not small (about 0.3 for the fastest modes at the
 vehicles' own periods) the fit over T..T/4 need not show them; over T/16..T/64 it does.
