@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -49,7 +50,7 @@ def test_every_exported_function_is_measured_once_with_consistent_figures():
 
 
 def test_the_table_names_the_toolchain_this_machine_measures_with():
-    if not all(map(__import__("shutil").which, cortex_m4.TOOLS)):
+    if not all(map(shutil.which, cortex_m4.TOOLS)):
         pytest.skip("the Arm toolchain or QEMU is missing (Debian: " + " ".join(cortex_m4.TOOLS.values()) + ")")
     assert f"Toolchain: {measure.tool_versions()}." in TABLE.read_text()
 
