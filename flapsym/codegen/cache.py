@@ -48,9 +48,9 @@ def input_key(vehicle_files: list[Path], options: dict | None = None) -> str:
     versions = {name: _version(name) for name in TOOLS}
     versions["python"] = platform.python_version()
     add("tools", json.dumps(versions, sort_keys=True).encode())
-    from .pipeline import tool_versions  # the programs the emitters run (the Arm toolchain, QEMU)
+    from .pipeline import program_versions  # the programs the emitters run (the Arm toolchain, QEMU)
 
-    add("programs", json.dumps(tool_versions(), sort_keys=True).encode())
+    add("programs", json.dumps(program_versions(), sort_keys=True).encode())
     add("options", json.dumps(options or {}, sort_keys=True).encode())
     return h.hexdigest()
 

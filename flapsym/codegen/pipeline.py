@@ -76,7 +76,7 @@ def require_tools(only: tuple[str, ...] | None = None, given: dict[str, Any] | N
                           f"(Debian: apt-get install {packages})")
 
 
-def tool_versions() -> dict[str, str]:
+def program_versions() -> dict[str, str]:
     """Each emitter's programs' first line of `--version` (or "absent"): what the cache key pins of them."""
     import subprocess
 

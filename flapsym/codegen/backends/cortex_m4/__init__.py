@@ -58,5 +58,5 @@ def emit(out: Path, ctx: Context, c) -> list:
     """cortex_m4/README.md: the figures of every function a vehicle's firmware links; the figures."""
     with tempfile.TemporaryDirectory(prefix="flapsym-cortex-m4-") as work:
         figures, sizes = measure.measure_all(c.directory, ctx.vehicles, Path(work))
-    write_text(out / SUBDIR / "README.md", render(figures, sizes, measure.tool_versions()))
+    write_text(out / SUBDIR / "README.md", render(figures, sizes, measure.toolchain()))
     return figures

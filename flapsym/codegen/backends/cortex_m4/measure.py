@@ -43,7 +43,7 @@ class Figure:
     status: int
 
 
-def tool_versions() -> str:
+def toolchain() -> str:
     """The Arm compiler's and QEMU's versions, as the figures name them."""
     def first(cmd):
         return subprocess.run(cmd, capture_output=True, text=True, check=True).stdout.splitlines()[0].strip()

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from flapsym.derivation.catalogue import Check, Entry, Table
 from flapsym.simulator.floquet import NEWTON_TOLERANCE
+from flapsym.simulator.stability import SPANS
 
 LARGEST_FACTOR = 8.0  # the frontier searched up to 8 T (the shipped vehicles' are below 3 T)
 ORDER_MARGIN = 0.2  # how near the fitted order must come to the predicted one (the issue's)
@@ -42,7 +43,11 @@ def _orbit(r: dict, clocks: int) -> Entry:
 
 
 MODES = {None: "all", "phase_free": "keeping the wing clocks together", "phase_coupled": "moving them apart"}
-SPANS = (("issue_periods", "T, T/2, T/4"), ("asymptotic", "T/16, T/32, T/64"))
+
+
+def _period(factor: float) -> str:
+    """A period as a fraction of the vehicle's: T, T/2, ..."""
+    return "T" if factor == 1.0 else f"T/{1 / factor:g}"
 
 
 def _multipliers(r: dict) -> Entry:
@@ -50,12 +55,13 @@ def _multipliers(r: dict) -> Entry:
     diffs = [run["largest_difference"] for run in runs]
     orders = r["against_averaging"]["fitted_order"]
     falls = all(b < a for a, b in zip(diffs, diffs[1:]))
+    spans = [(key, ", ".join(_period(run["factor"]) for run in runs[at])) for key, at in SPANS.items()]
     kinds = [None] + (list(orders["by_modes"]) if len(orders["by_modes"]) > 1 else [])
     rows = []
     for kind in kinds:
         fit = orders if kind is None else orders["by_modes"][kind]
         rows += [[MODES[kind], span, str(fit["predicted"]),
-                  "yes" if abs(fit[key] - fit["predicted"]) <= ORDER_MARGIN else "no"] for key, span in SPANS]
+                  "yes" if abs(fit[key] - fit["predicted"]) <= ORDER_MARGIN else "no"] for key, span in spans]
     return Entry(
         "floquet_multipliers", "The Floquet multipliers against the averaged design's exp(T lambda)", "definition",
         checks=[Check("the averaged design stabilises the flapping vehicle at its own wingbeat: the loop's growth "
@@ -63,7 +69,7 @@ def _multipliers(r: dict) -> Entry:
                       "the spectral radius, or with coinciding wing starts the growth of the loop switching "
                       "between their orders", _text(r["growth_per_wingbeat"])),
                 Check("the multipliers approach exp(T lambda) of the averaged closed loop's poles: their largest "
-                      "difference falls at each halving of T from T to T/64", falls,
+                      f"difference falls at each halving of T from T to {_period(runs[-1]['factor'])}", falls,
                       "the multipliers paired with exp(T lambda) by least total distance, first those of the "
                       "modes that keep the wing clocks together", ", ".join(f"{d:.2e}" for d in diffs))],
         tables=[Table("Fitted order of the largest difference in T, against the order derived in "

@@ -52,7 +52,7 @@ def test_every_exported_function_is_measured_once_with_consistent_figures():
 def test_the_table_names_the_toolchain_this_machine_measures_with():
     if not all(map(shutil.which, cortex_m4.TOOLS)):
         pytest.skip("the Arm toolchain or QEMU is missing (Debian: " + " ".join(cortex_m4.TOOLS.values()) + ")")
-    assert f"Toolchain: {measure.tool_versions()}." in TABLE.read_text()
+    assert f"Toolchain: {measure.toolchain()}." in TABLE.read_text()
 
 
 def test_the_command_table_reads_a_large_output_in_pieces():
@@ -74,7 +74,7 @@ def test_without_a_folded_library_nothing_is_measured_and_the_table_says_why():
 
 def test_the_cache_key_pins_the_programs_versions(monkeypatch):
     before = cache.input_key([])
-    monkeypatch.setattr(pipeline, "tool_versions", lambda: {"arm-none-eabi-gcc": "another"})
+    monkeypatch.setattr(pipeline, "program_versions", lambda: {"arm-none-eabi-gcc": "another"})
     assert cache.input_key([]) != before
 
 
