@@ -27,7 +27,8 @@ STATE_NAMES = ("p_x", "p_y", "p_z", "v_x", "v_y", "v_z", "theta_x", "theta_y", "
 ERROR_UNITS = ("m",) * 3 + ("m/s",) * 3 + ("rad",) * 3 + ("rad/s",) * 3
 
 
-def _qmul(a, b):
+def quaternion_product(a, b) -> np.ndarray:
+    """Hamilton's product a b of quaternions (w, x, y, z), in numbers."""
     aw, av, bw, bv = a[0], np.asarray(a[1:]), b[0], np.asarray(b[1:])
     return np.r_[aw * bw - av @ bv, aw * bv + bw * av + np.cross(av, bv)]
 
@@ -57,7 +58,7 @@ def error_states(xs: np.ndarray, q_hover) -> np.ndarray:
 
 def state_of(e: np.ndarray, q_hover) -> np.ndarray:
     dq = np.r_[1.0, e[6:9] / 2]
-    q = _qmul(q_hover, dq / np.linalg.norm(dq))
+    q = quaternion_product(q_hover, dq / np.linalg.norm(dq))
     return np.r_[e[0:6], q, e[9:12]]
 
 

@@ -187,30 +187,11 @@ def averaged_multipliers(craft: Craft, poles) -> np.ndarray:
     return np.exp(craft.period * np.asarray(poles, complex))
 
 
-def augmented(design) -> tuple[np.ndarray, np.ndarray]:
-    """(A, B) of the averaged model with the integral of position: the state (e, z), 15 entries."""
-    A, B = design.A, design.B
-    Aa = np.zeros((15, 15))
-    Aa[:12, :12], Aa[12:, 0:3] = A, np.eye(3)
-    return Aa, np.vstack([B, np.zeros((3, B.shape[1]))])
-
-
-def averaged_modes(design) -> tuple[np.ndarray, np.ndarray]:
-    """The averaged closed loop's poles (design.poles: on the controllable subspace) and their eigenvectors
-    in (e, z), a column each."""
-    from .hover import controllable_subspace
-
-    Aa, Ba = augmented(design)
-    _, Vc, _ = controllable_subspace(Aa, Ba)
-    poles, W = np.linalg.eig(Vc.T @ (Aa - Ba @ design.K) @ Vc)
-    return poles, Vc @ W
-
-
 def phase_coupled(craft: Craft, design) -> tuple[np.ndarray, np.ndarray]:
     """(poles, coupled): each averaged pole, and whether its mode moves the wing clocks apart (c^T v != 0 in
     the module's derivation: the wingbeat lengths' change along u = u_hover - M K v differs between the
     clocks by more than APART of T norm(du) / norm(u)). Never with one clock."""
-    poles, V = averaged_modes(design)
+    poles, V = design.poles, design.modes
     coupled = np.zeros(len(poles), bool)
     if len(craft.flight.wings) < 2:
         return poles, coupled
@@ -316,8 +297,10 @@ def sampled_lqr(craft: Craft, design) -> np.ndarray:
     Riccati equation; the continuous design is its limit as T -> 0."""
     from scipy.linalg import expm, solve_discrete_are
 
+    from .hover import augmented
+
     w = craft.weights
-    Aa, Ba = augmented(design)
+    Aa, Ba = augmented(design.A, design.B)
     n, m = Ba.shape
     Q = np.diag(np.r_[1 / np.square(w["state"]), [1 / w["integral"][0] ** 2] * 3])
     R = np.diag(1 / np.square(np.broadcast_to(w["input"], m)))

@@ -58,6 +58,7 @@ class Design:
     uncontrollable: list
     poles: np.ndarray
     held: list  # states the LQR cannot move (outside the controllable subspace): held where they are
+    modes: np.ndarray | None = None  # each pole's eigenvector of the closed loop in (e, z), a column each
 
 
 def allocation_map(craft: Craft) -> np.ndarray:
@@ -75,6 +76,12 @@ def controllable_subspace(A: np.ndarray, B: np.ndarray) -> tuple[int, np.ndarray
     U, sv, _ = np.linalg.svd(C)
     rank = int(np.sum(sv > sv[0] * 1e-9))
     return rank, U[:, :rank], U[:, rank:]
+
+
+def augmented(A: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(A, B) of the averaged model with integral action on position: the state (e, z), 15 entries."""
+    Aa = np.block([[A, np.zeros((12, 3))], [np.eye(3, 12), np.zeros((3, 3))]])
+    return Aa, np.vstack([B, np.zeros((3, B.shape[1]))])
 
 
 def design(craft: Craft, Q: np.ndarray | None = None, R: np.ndarray | None = None) -> Design:
@@ -96,8 +103,7 @@ def design(craft: Craft, Q: np.ndarray | None = None, R: np.ndarray | None = Non
     A, B = H @ Ax @ G, H @ Bu @ M
     rank, _, V_unc = controllable_subspace(A, B)
     # integral action on position: a constant force error (the batch's +-10 %) leaves no offset
-    Aa = np.block([[A, np.zeros((12, 3))], [np.eye(3, 12), np.zeros((3, 3))]])
-    Ba = np.vstack([B, np.zeros((3, B.shape[1]))])
+    Aa, Ba = augmented(A, B)
     if Q is None:
         Q = np.diag(np.r_[1 / np.square(scales["state"]), [1 / scales["integral"][0]**2] * 3])
     if R is None:
@@ -108,7 +114,8 @@ def design(craft: Craft, Q: np.ndarray | None = None, R: np.ndarray | None = Non
     P = solve_continuous_are(Ac, Bc, Qc, R)
     K = np.linalg.solve(R, Bc.T @ P) @ Vc.T
     held = sorted({STATE_NAMES[i] for v in V_unc.T for i in np.nonzero(np.abs(v) > 1e-3)[0]})
-    return Design(A, B, K, M, rank, list(V_unc.T), np.linalg.eigvals(Ac - Bc @ K @ Vc), held)
+    poles, W = np.linalg.eig(Ac - Bc @ K @ Vc)
+    return Design(A, B, K, M, rank, list(V_unc.T), poles, held, Vc @ W)
 
 
 # the batch's random perturbation: each error state component uniform within +- these (m, m/s, rad, rad/s)

@@ -12,13 +12,13 @@ from pathlib import Path
 import jinja2
 
 from flapsym.codegen.pipeline import Context, emitter, write_text
+from flapsym.simulator.processor_in_loop import PACKAGES
 
 from . import measure, reference
 
 SUBDIR = "cortex_m4"
 TEMPLATES = Path(__file__).parent / "templates"
-TOOLS = {"cmake": "cmake", "arm-none-eabi-gcc": "gcc-arm-none-eabi libnewlib-arm-none-eabi",
-         "qemu-system-arm": "qemu-system-arm"}
+TOOLS = dict(PACKAGES)  # the firmware's build and run: cmake, arm-none-eabi-gcc, qemu-system-arm
 
 
 def significant(x: float | None) -> str:

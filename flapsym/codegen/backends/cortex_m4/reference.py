@@ -14,6 +14,7 @@ import sympy as sp
 from flapsym.derivation import papers
 from flapsym.runtime import vehicle_files
 from flapsym.runtime.models import model
+from flapsym.simulator.flights import quaternion_product
 from flapsym.simulator.processor_in_loop import bits_float, float_bits
 
 DIGITS = 30  # the reference's working precision
@@ -33,17 +34,10 @@ def mp(x) -> mpmath.mpf:
     return mpmath.mpf(str(sp.N(x, DIGITS + 10))) if isinstance(x, sp.Basic) else mpmath.mpf(float(x))
 
 
-def quaternion_product(a, b):
-    w1, x1, y1, z1 = a
-    w2, x2, y2, z2 = b
-    return (w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2)
-
-
 def near_hover(hover_quaternion) -> dict[str, float]:
     norm = math.sqrt(sum(a * a for a in AXIS))
     turn = (math.cos(TILT / 2), *(math.sin(TILT / 2) * a / norm for a in AXIS))
-    q = quaternion_product(hover_quaternion, turn)
+    q = quaternion_product(np.asarray(hover_quaternion, float), np.asarray(turn)).tolist()
     names = ("p_x", "p_y", "p_z", "v_x", "v_y", "v_z", "q_w", "q_x", "q_y", "q_z", "omega_x", "omega_y", "omega_z")
     return dict(zip(names, (*POSITION, *VELOCITY, *q, *RATES)))
 
